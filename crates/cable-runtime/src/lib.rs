@@ -1,1 +1,17 @@
+//! Run-time side of `cable`: parameters, the [`CableModel`] trait that generated
+//! models implement, and [`DynamicCable`], the same physics for any `n`.
+//!
+//! The physics is MODEL.md's Eq. 9: `I(q) q̈ + C q̇ + K q + F(q, q̇) + G(q) = T`.
 
+pub mod coefficients;
+pub mod dense;
+mod dynamic;
+mod model;
+pub mod params;
+
+pub use coefficients::{Coefficients, FixedCoefficients};
+pub use dynamic::DynamicCable;
+pub use model::{CableModel, CompiledCable, Energy, SolveError, node_positions};
+pub use params::{
+    CableBuilder, CableParams, End, Forcing, Link, ParamError, Platform, Segment, Terminal,
+};

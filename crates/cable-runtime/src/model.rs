@@ -1,0 +1,124 @@
+//! The trait every cable model implements: generated ones and [`crate::DynamicCable`].
+
+use crate::params::{CableParams, ParamError};
+
+/// Matrices are `dof × dof`, row-major, in a flat slice; vectors have `dof`
+/// entries, index 0 for `y` and `i` for `θ_i`.
+///
+/// Implementations fill the terms of Eq. 9,
+/// `I(q) q̈ + C q̇ + K q + F(q, q̇) + G(q) = T(q, q̇, t)`,
+/// in place so that an integrator's hot loop allocates nothing.
+pub trait CableModel {
+    /// Builds the model, computing every coefficient once.
+    fn new(params: &CableParams) -> Result<Self, ParamError>
+    where
+        Self: Sized;
+
+    /// The parameters the model was built from.
+    fn params(&self) -> &CableParams;
+
+    /// Number of links `n`.
+    fn links(&self) -> usize {
+        self.params().n()
+    }
+
+    /// Degrees of freedom, `n + 1`.
+    fn dof(&self) -> usize {
+        self.links() + 1
+    }
+
+    /// `I(q)`, the inertia matrix.
+    fn mass_matrix(&self, q: &[f64], out: &mut [f64]);
+
+    /// `C`, the constant damping matrix (platform and joint dampers).
+    fn damping(&self, out: &mut [f64]);
+
+    /// `K`, the constant stiffness matrix (platform and joint springs).
+    fn stiffness(&self, out: &mut [f64]);
+
+    /// `F(q, q̇)`, the centrifugal terms.
+    fn coriolis(&self, q: &[f64], qd: &[f64], out: &mut [f64]);
+
+    /// `G(q)`, wet gravity with upthrust (`G_0 = 0`: `y` is measured from equilibrium).
+    fn gravity(&self, q: &[f64], out: &mut [f64]);
+
+    /// The paper's drag (Eq. 10), `T_i = −γ_i (l_i²/4) θ̇_i |θ̇_i|`; `T_0 = 0`.
+    fn drag(&self, qd: &[f64], out: &mut [f64]);
+
+    /// `q̈` from Eq. 9 at time `t`, by an O(n) recursion along the chain.
+    fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]);
+
+    /// `q̈` from Eq. 9 by assembling every term and a dense Cholesky solve:
+    /// O(n³), for analysis and cross-checks.
+    fn accelerations_dense(
+        &self,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &mut [f64],
+    ) -> Result<(), SolveError> {
+        crate::dense::accelerations(self, t, q, qd, qdd)
+    }
+
+    /// Nodes `P_0..P_n` in the user frame: `x` horizontal, `z = −D` up, origin at
+    /// the platform's equilibrium hang-off point.
+    fn node_positions(&self, q: &[f64], out: &mut [[f64; 2]]) {
+        node_positions(self.params(), q, out)
+    }
+
+    /// Kinetic and potential energy (Eq. 9's conservative part).
+    fn energy(&self, q: &[f64], qd: &[f64]) -> Energy {
+        crate::dense::energy(self, q, qd)
+    }
+}
+
+/// A model generated for a fixed number of links.
+///
+/// `LINKS` and `DOF` are associated constants here rather than on [`CableModel`],
+/// because [`crate::DynamicCable`] learns its `n` only at run time.
+pub trait CompiledCable: CableModel + Sized {
+    /// `n`.
+    const LINKS: usize;
+    /// `n + 1`.
+    const DOF: usize;
+    /// The end kind the model was generated for.
+    const END: crate::End;
+}
+
+/// Energies of a state, J.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Energy {
+    /// `½ q̇ᵀ I(q) q̇`.
+    pub kinetic: f64,
+    /// Springs, platform spring and wet gravity, zero at `q = 0` for gravity's part.
+    pub potential: f64,
+}
+
+impl Energy {
+    /// Kinetic plus potential.
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.potential
+    }
+}
+
+/// Why a dense solve of Eq. 9 failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SolveError {
+    /// Cholesky found `I(q)` not positive definite (non-finite state or parameters).
+    #[error("the mass matrix is not positive definite at this state")]
+    NotPositiveDefinite,
+}
+
+/// MODEL.md's node positions, shared by every model.
+pub fn node_positions(p: &CableParams, q: &[f64], out: &mut [[f64; 2]]) {
+    let n = p.n();
+    assert!(q.len() > n && out.len() > n, "need {} coordinates and nodes", n + 1);
+    let (mut x, mut z) = (0.0, -q[0]);
+    out[0] = [x, z];
+    for (i, link) in p.links.iter().enumerate() {
+        let (s, c) = q[i + 1].sin_cos();
+        x += link.length * s;
+        z -= link.length * c;
+        out[i + 1] = [x, z];
+    }
+}

@@ -1,0 +1,446 @@
+//! Physical parameters of a cable, link by link (MODEL.md, "The paper's parameters").
+
+use std::f64::consts::PI;
+use std::fmt;
+
+/// How the far end of the cable is held.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum End {
+    /// A free terminal mass `m_c` hangs at node `P_n`.
+    Free,
+    /// The end is held at the ground by a terminal mass so heavy it does not move
+    /// (MODEL.md: `m_c = 8e8 kg`, upthrust equal to its weight).
+    Fixed,
+}
+
+impl End {
+    /// The lower-case name used in macro arguments, files and the CLI.
+    pub fn name(self) -> &'static str {
+        match self {
+            End::Free => "free",
+            End::Fixed => "fixed",
+        }
+    }
+}
+
+impl fmt::Display for End {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for End {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "free" => Ok(End::Free),
+            "fixed" => Ok(End::Fixed),
+            other => Err(format!("unknown end `{other}`: expected `free` or `fixed`")),
+        }
+    }
+}
+
+/// One rigid link `i` and the joint at its upper end (joint 1 is the hang-off).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Link {
+    /// `l_i`, m.
+    pub length: f64,
+    /// Dry mass `m_i`, kg: carries inertia.
+    pub mass: f64,
+    /// Wet mass `w_i = m_i − ρ_w V_i`, kg: carries gravity with upthrust. Negative for buoyant links.
+    pub wet_mass: f64,
+    /// Joint stiffness `k_i`, N m/rad.
+    pub stiffness: f64,
+    /// Joint damping `c_i`, N m s/rad.
+    pub damping: f64,
+    /// Paper drag coefficient `γ_i` (Eq. 10), kg.
+    pub drag: f64,
+}
+
+/// The heaving platform: `M ÿ + c_m ẏ + k_m y = T_0`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Platform {
+    /// `M`, kg.
+    pub mass: f64,
+    /// `k_m`, N/m.
+    pub stiffness: f64,
+    /// `c_m`, N s/m.
+    pub damping: f64,
+    /// `T_0 = F_wave(t)`.
+    pub forcing: Forcing,
+}
+
+/// The external vertical force on the platform, `T_0(t)` (positive down, like `y`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Forcing {
+    /// No wave force (the paper's two runs).
+    #[default]
+    None,
+    /// `F_0 sin(ω t + φ)`.
+    Harmonic {
+        /// `F_0`, N.
+        amplitude: f64,
+        /// `ω`, rad/s.
+        omega: f64,
+        /// `φ`, rad.
+        phase: f64,
+    },
+}
+
+impl Forcing {
+    /// `T_0(t)`, N.
+    pub fn force(&self, t: f64) -> f64 {
+        match *self {
+            Forcing::None => 0.0,
+            Forcing::Harmonic {
+                amplitude,
+                omega,
+                phase,
+            } => amplitude * (omega * t + phase).sin(),
+        }
+    }
+}
+
+/// The body at node `P_n`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Terminal {
+    /// Dry mass `m_c`, kg (0 for none).
+    pub mass: f64,
+    /// Wet mass `w_c`, kg.
+    pub wet_mass: f64,
+}
+
+/// Everything a model needs at run time: per link, so non-uniform cables work.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CableParams {
+    /// How the far end is held.
+    pub end: End,
+    /// Links from the platform (`links[0]` is link 1) to the end.
+    pub links: Vec<Link>,
+    /// The heaving platform.
+    pub platform: Platform,
+    /// The body at the end node.
+    pub terminal: Terminal,
+    /// `g`, m/s².
+    pub gravity: f64,
+}
+
+/// A parameter that no physical cable can have.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ParamError {
+    /// A value must be finite and greater than zero.
+    #[error("{field}{} must be positive and finite, got {value}", at_link(*.link))]
+    NotPositive {
+        /// The parameter's name.
+        field: &'static str,
+        /// 1-based link number, where the field belongs to a link.
+        link: Option<usize>,
+        /// The rejected value.
+        value: f64,
+    },
+    /// A value must be finite and not negative.
+    #[error("{field}{} must be finite and not negative, got {value}", at_link(*.link))]
+    Negative {
+        /// The parameter's name.
+        field: &'static str,
+        /// 1-based link number, where the field belongs to a link.
+        link: Option<usize>,
+        /// The rejected value.
+        value: f64,
+    },
+    /// A value must be finite.
+    #[error("{field}{} must be finite, got {value}", at_link(*.link))]
+    NotFinite {
+        /// The parameter's name.
+        field: &'static str,
+        /// 1-based link number, where the field belongs to a link.
+        link: Option<usize>,
+        /// The rejected value.
+        value: f64,
+    },
+    /// A cable needs at least one link.
+    #[error("a cable needs at least one link, got 0")]
+    NoLinks,
+    /// A model compiled for `expected` links was given parameters for `found`.
+    #[error("this model is compiled for {expected} links, but the parameters have {found}")]
+    LinkCount {
+        /// Links the model was generated for.
+        expected: usize,
+        /// Links in the parameters.
+        found: usize,
+    },
+    /// A model generated for one end kind was given parameters for the other.
+    #[error("this model is generated for a {expected} end, but the parameters are for a {found} end")]
+    EndMismatch {
+        /// End the model was generated for.
+        expected: End,
+        /// End in the parameters.
+        found: End,
+    },
+    /// Segment or link counts that do not add up.
+    #[error("{0}")]
+    Layout(String),
+}
+
+fn at_link(link: Option<usize>) -> String {
+    link.map(|i| format!(" of link {i}")).unwrap_or_default()
+}
+
+fn positive(field: &'static str, link: Option<usize>, value: f64) -> Result<(), ParamError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(ParamError::NotPositive { field, link, value })
+    }
+}
+
+fn non_negative(field: &'static str, link: Option<usize>, value: f64) -> Result<(), ParamError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(ParamError::Negative { field, link, value })
+    }
+}
+
+fn finite(field: &'static str, link: Option<usize>, value: f64) -> Result<(), ParamError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(ParamError::NotFinite { field, link, value })
+    }
+}
+
+/// The paper's cable length `L`, m.
+pub const PAPER_LENGTH: f64 = 240.0;
+/// The paper's cable radius `r`, m.
+pub const PAPER_RADIUS: f64 = 0.01;
+/// The paper's steel density `ρ_c`, kg/m³.
+pub const STEEL_DENSITY: f64 = 7850.0;
+/// Sea water density `ρ_w`, kg/m³ (fixed by MODEL.md; the paper does not give it).
+pub const SEA_WATER_DENSITY: f64 = 1025.0;
+/// Standard gravity used by the paper, m/s².
+pub const GRAVITY: f64 = 9.81;
+/// The terminal mass that holds the fixed end at the ground, kg.
+pub const ANCHOR_MASS: f64 = 8e8;
+
+impl CableParams {
+    /// The paper's parameters (MODEL.md) for `n` equal links of a 240 m steel cable:
+    /// a 60 kg steel terminal mass for the free end, the 8e8 kg neutrally buoyant
+    /// anchor for the fixed end.
+    pub fn paper(n: usize, end: End) -> Self {
+        let terminal = match end {
+            End::Free => Terminal::of_density(60.0, STEEL_DENSITY, SEA_WATER_DENSITY),
+            End::Fixed => Terminal {
+                mass: ANCHOR_MASS,
+                wet_mass: 0.0,
+            },
+        };
+        CableBuilder::new(end)
+            .segment(Segment::paper(n))
+            .terminal(terminal)
+            .build()
+            .expect("the paper's parameters are valid")
+    }
+
+    /// Number of links `n`.
+    pub fn n(&self) -> usize {
+        self.links.len()
+    }
+
+    /// Total length, m.
+    pub fn length(&self) -> f64 {
+        self.links.iter().map(|l| l.length).sum()
+    }
+
+    /// Checks every value; the error names the field, the link and the value.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        if self.links.is_empty() {
+            return Err(ParamError::NoLinks);
+        }
+        for (i, l) in self.links.iter().enumerate() {
+            let at = Some(i + 1);
+            positive("length", at, l.length)?;
+            positive("mass", at, l.mass)?;
+            finite("wet_mass", at, l.wet_mass)?;
+            non_negative("stiffness", at, l.stiffness)?;
+            non_negative("damping", at, l.damping)?;
+            non_negative("drag", at, l.drag)?;
+        }
+        positive("platform.mass", None, self.platform.mass)?;
+        non_negative("platform.stiffness", None, self.platform.stiffness)?;
+        non_negative("platform.damping", None, self.platform.damping)?;
+        if let Forcing::Harmonic {
+            amplitude,
+            omega,
+            phase,
+        } = self.platform.forcing
+        {
+            finite("platform.forcing.amplitude", None, amplitude)?;
+            finite("platform.forcing.omega", None, omega)?;
+            finite("platform.forcing.phase", None, phase)?;
+        }
+        non_negative("terminal.mass", None, self.terminal.mass)?;
+        finite("terminal.wet_mass", None, self.terminal.wet_mass)?;
+        positive("gravity", None, self.gravity)?;
+        Ok(())
+    }
+}
+
+impl Terminal {
+    /// A solid body of the given dry mass and density, in water of density `rho_w`.
+    pub fn of_density(mass: f64, density: f64, rho_w: f64) -> Self {
+        Terminal {
+            mass,
+            wet_mass: mass * (1.0 - rho_w / density),
+        }
+    }
+}
+
+/// A stretch of uniform cable, split into `links` equal links.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Segment {
+    /// Length of the stretch, m.
+    pub length: f64,
+    /// Number of links it is split into.
+    pub links: usize,
+    /// Outer radius, m: sets volume, hence upthrust.
+    pub radius: f64,
+    /// Mass per unit length, kg/m, as a density of the full cross-section, kg/m³.
+    pub density: f64,
+    /// Joint stiffness `k_i` at the top of each link, N m/rad.
+    pub joint_stiffness: f64,
+    /// Joint damping `c_i`, N m s/rad.
+    pub joint_damping: f64,
+    /// Paper drag `γ_i`.
+    pub drag: f64,
+}
+
+impl Segment {
+    /// The paper's 240 m steel cable in `n` links.
+    pub fn paper(n: usize) -> Self {
+        Segment {
+            length: PAPER_LENGTH,
+            links: n,
+            radius: PAPER_RADIUS,
+            density: STEEL_DENSITY,
+            joint_stiffness: 104.7,
+            joint_damping: 2.8,
+            drag: 200.0,
+        }
+    }
+}
+
+/// Builds [`CableParams`] from physical properties, uniform or segment by segment
+/// (risers with buoyancy sections, tethers with clump weights).
+#[derive(Debug, Clone)]
+pub struct CableBuilder {
+    end: End,
+    segments: Vec<Segment>,
+    platform: Platform,
+    hang_off: Option<(f64, f64)>,
+    terminal: Terminal,
+    water_density: f64,
+    gravity: f64,
+}
+
+impl CableBuilder {
+    /// The paper's platform, sea water and gravity, no segments, no terminal mass.
+    pub fn new(end: End) -> Self {
+        CableBuilder {
+            end,
+            segments: Vec::new(),
+            platform: Platform {
+                mass: 6000.0,
+                stiffness: 1200.0,
+                damping: 237.6,
+                forcing: Forcing::None,
+            },
+            hang_off: None,
+            terminal: Terminal {
+                mass: 0.0,
+                wet_mass: 0.0,
+            },
+            water_density: SEA_WATER_DENSITY,
+            gravity: GRAVITY,
+        }
+    }
+
+    /// Appends a stretch of cable below the ones already added.
+    pub fn segment(mut self, segment: Segment) -> Self {
+        self.segments.push(segment);
+        self
+    }
+
+    /// The platform's mass, stiffness and damping.
+    pub fn platform(mut self, platform: Platform) -> Self {
+        self.platform = platform;
+        self
+    }
+
+    /// Stiffness and damping of the hang-off joint (joint 1), if they differ from
+    /// the first segment's joints; `(0, 0)` pins the hang-off.
+    pub fn hang_off(mut self, stiffness: f64, damping: f64) -> Self {
+        self.hang_off = Some((stiffness, damping));
+        self
+    }
+
+    /// The body at the end node.
+    pub fn terminal(mut self, terminal: Terminal) -> Self {
+        self.terminal = terminal;
+        self
+    }
+
+    /// `ρ_w`, kg/m³.
+    pub fn water_density(mut self, rho_w: f64) -> Self {
+        self.water_density = rho_w;
+        self
+    }
+
+    /// `g`, m/s².
+    pub fn gravity(mut self, g: f64) -> Self {
+        self.gravity = g;
+        self
+    }
+
+    /// Splits the segments into links and validates the result.
+    pub fn build(self) -> Result<CableParams, ParamError> {
+        non_negative("water_density", None, self.water_density)?;
+        let mut links = Vec::new();
+        for (s, seg) in self.segments.iter().enumerate() {
+            if seg.links == 0 {
+                return Err(ParamError::Layout(format!(
+                    "segment {} has 0 links; every segment needs at least one",
+                    s + 1
+                )));
+            }
+            positive("segment.length", None, seg.length)?;
+            positive("segment.radius", None, seg.radius)?;
+            positive("segment.density", None, seg.density)?;
+            let l = seg.length / seg.links as f64;
+            let area = PI * seg.radius * seg.radius;
+            for _ in 0..seg.links {
+                links.push(Link {
+                    length: l,
+                    mass: seg.density * area * l,
+                    wet_mass: (seg.density - self.water_density) * area * l,
+                    stiffness: seg.joint_stiffness,
+                    damping: seg.joint_damping,
+                    drag: seg.drag,
+                });
+            }
+        }
+        if let (Some((k, c)), Some(first)) = (self.hang_off, links.first_mut()) {
+            first.stiffness = k;
+            first.damping = c;
+        }
+        let params = CableParams {
+            end: self.end,
+            links,
+            platform: self.platform,
+            terminal: self.terminal,
+            gravity: self.gravity,
+        };
+        params.validate()?;
+        Ok(params)
+    }
+}
