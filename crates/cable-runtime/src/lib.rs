@@ -3,7 +3,11 @@
 //!
 //! The physics is MODEL.md's Eq. 9: `I(q) q̈ + C q̇ + K q + F(q, q̇) + G(q) = T`.
 
+// Generated code names `::cable_runtime`, also when it is compiled in here.
+extern crate self as cable_runtime;
+
 pub mod coefficients;
+pub mod generated;
 pub mod dense;
 mod dynamic;
 mod model;

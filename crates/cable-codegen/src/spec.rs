@@ -1,0 +1,281 @@
+//! What to generate: parsed from `cable_model!(n = 60, end = fixed, name = MyCable)`
+//! with every token's span kept, then validated as a separate step.
+
+use proc_macro2::{Span, TokenStream};
+use syn::parse::{Parse, ParseStream, Parser};
+use syn::punctuated::Punctuated;
+use syn::{Expr, Ident, Lit, Token};
+
+/// Largest `n` the generator accepts.
+///
+/// The dense terms (`I(q)`, `F(q, q̇)`) have O(n²) entries, so the emitted source
+/// and rustc's time grow quadratically; past this size a build takes minutes and
+/// `DynamicCable` is the better tool.
+pub const MAX_LINKS: usize = 400;
+
+/// How the far end is held; mirrors `cable_runtime::End`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum EndKind {
+    /// A free terminal mass.
+    Free,
+    /// Held at the ground by a heavy terminal mass.
+    Fixed,
+}
+
+impl EndKind {
+    /// The lower-case name, as in macro arguments and the CLI.
+    pub fn name(self) -> &'static str {
+        match self {
+            EndKind::Free => "free",
+            EndKind::Fixed => "fixed",
+        }
+    }
+}
+
+/// A model to generate.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ModelSpec {
+    /// Number of links `n`.
+    pub links: usize,
+    /// End kind.
+    pub end: EndKind,
+    /// Name of the generated struct.
+    pub name: String,
+}
+
+impl ModelSpec {
+    /// A spec with the default name `Cable<n>`, validated.
+    pub fn new(links: usize, end: EndKind) -> Result<Self, String> {
+        check_links(links)?;
+        Ok(ModelSpec {
+            links,
+            end,
+            name: format!("Cable{links}"),
+        })
+    }
+
+    /// Parses and validates macro arguments, reporting every bad argument at its
+    /// own token, all at once.
+    pub fn parse(args: TokenStream) -> Result<Self, syn::Error> {
+        let parsed = Punctuated::<Arg, Token![,]>::parse_terminated.parse2(args)?;
+        RawSpec::collect(parsed.into_iter().collect())?.validate()
+    }
+
+    /// Dof, `n + 1`.
+    pub fn dof(&self) -> usize {
+        self.links + 1
+    }
+}
+
+fn check_links(n: usize) -> Result<(), String> {
+    if n == 0 {
+        Err("`n` must be at least 1: a cable has one link or more".into())
+    } else if n > MAX_LINKS {
+        Err(format!(
+            "`n = {n}` is over the supported maximum of {MAX_LINKS}: the generated mass matrix \
+             has (n+1)² entries, so compile time grows quadratically; use \
+             `cable_runtime::DynamicCable` for larger cables"
+        ))
+    } else {
+        Ok(())
+    }
+}
+
+/// One `key = value` argument, kept as tokens until validation.
+struct Arg {
+    key: Ident,
+    value: Expr,
+}
+
+impl Parse for Arg {
+    fn parse(input: ParseStream<'_>) -> syn::Result<Self> {
+        let key: Ident = input.parse()?;
+        input.parse::<Token![=]>()?;
+        let value: Expr = input.parse()?;
+        Ok(Arg { key, value })
+    }
+}
+
+/// The arguments by key, before their values are checked.
+struct RawSpec {
+    span: Span,
+    n: Option<Arg>,
+    end: Option<Arg>,
+    name: Option<Arg>,
+}
+
+/// Collects several errors into one, like serde_derive's `Ctxt`.
+#[derive(Default)]
+struct Errors(Option<syn::Error>);
+
+impl Errors {
+    fn push(&mut self, e: syn::Error) {
+        match &mut self.0 {
+            Some(all) => all.combine(e),
+            None => self.0 = Some(e),
+        }
+    }
+    fn finish(self) -> Result<(), syn::Error> {
+        self.0.map_or(Ok(()), Err)
+    }
+}
+
+impl RawSpec {
+    fn collect(args: Vec<Arg>) -> Result<Self, syn::Error> {
+        let mut errors = Errors::default();
+        let mut raw = RawSpec {
+            span: Span::call_site(),
+            n: None,
+            end: None,
+            name: None,
+        };
+        for arg in args {
+            let slot = match arg.key.to_string().as_str() {
+                "n" => &mut raw.n,
+                "end" => &mut raw.end,
+                "name" => &mut raw.name,
+                other => {
+                    errors.push(syn::Error::new(
+                        arg.key.span(),
+                        format!("unknown argument `{other}`: expected `n`, `end` or `name`"),
+                    ));
+                    continue;
+                }
+            };
+            if slot.is_some() {
+                errors.push(syn::Error::new(
+                    arg.key.span(),
+                    format!("duplicate argument `{}`", arg.key),
+                ));
+            } else {
+                *slot = Some(arg);
+            }
+        }
+        errors.finish()?;
+        Ok(raw)
+    }
+
+    fn validate(self) -> Result<ModelSpec, syn::Error> {
+        let mut errors = Errors::default();
+        let links = match &self.n {
+            None => {
+                errors.push(syn::Error::new(
+                    self.span,
+                    "missing argument `n`: write `cable_model!(n = 60)`",
+                ));
+                None
+            }
+            Some(arg) => match links_value(&arg.value) {
+                Ok(n) => Some(n),
+                Err(e) => {
+                    errors.push(e);
+                    None
+                }
+            },
+        };
+        let end = match &self.end {
+            None => Some(EndKind::Free),
+            Some(arg) => match end_value(&arg.value) {
+                Ok(e) => Some(e),
+                Err(e) => {
+                    errors.push(e);
+                    None
+                }
+            },
+        };
+        let name = match &self.name {
+            None => links.map(|n| format!("Cable{n}")),
+            Some(arg) => match name_value(&arg.value) {
+                Ok(n) => Some(n),
+                Err(e) => {
+                    errors.push(e);
+                    None
+                }
+            },
+        };
+        match (errors.finish(), links, end, name) {
+            (Ok(()), Some(links), Some(end), Some(name)) => Ok(ModelSpec { links, end, name }),
+            (Err(e), ..) => Err(e),
+            _ => Err(syn::Error::new(self.span, "invalid `cable_model!` arguments")),
+        }
+    }
+}
+
+fn links_value(value: &Expr) -> Result<usize, syn::Error> {
+    let negative = |span| {
+        syn::Error::new_spanned(
+            span,
+            "`n` must be a positive integer: a cable has one link or more",
+        )
+    };
+    match value {
+        Expr::Lit(lit) => match &lit.lit {
+            Lit::Int(int) => {
+                let n: usize = int.base10_parse().map_err(|_| {
+                    syn::Error::new(
+                        int.span(),
+                        format!("`n = {int}` does not fit; the maximum is {MAX_LINKS}"),
+                    )
+                })?;
+                check_links(n).map_err(|msg| syn::Error::new(int.span(), msg))?;
+                Ok(n)
+            }
+            _ => Err(syn::Error::new_spanned(
+                value,
+                "`n` must be an integer literal, the number of links, e.g. `n = 60`",
+            )),
+        },
+        Expr::Unary(u) if matches!(u.op, syn::UnOp::Neg(_)) => Err(negative(value)),
+        _ => Err(syn::Error::new_spanned(
+            value,
+            "`n` must be an integer literal, the number of links, e.g. `n = 60`",
+        )),
+    }
+}
+
+fn end_value(value: &Expr) -> Result<EndKind, syn::Error> {
+    let err = || {
+        syn::Error::new_spanned(
+            value,
+            "`end` must be `free` (a terminal mass) or `fixed` (anchored to the ground)",
+        )
+    };
+    match value {
+        Expr::Path(p) => match p.path.get_ident().map(|i| i.to_string()).as_deref() {
+            Some("free") => Ok(EndKind::Free),
+            Some("fixed") => Ok(EndKind::Fixed),
+            _ => Err(err()),
+        },
+        _ => Err(err()),
+    }
+}
+
+fn name_value(value: &Expr) -> Result<String, syn::Error> {
+    match value {
+        Expr::Path(p) if p.path.get_ident().is_some() => {
+            Ok(p.path.get_ident().map(|i| i.to_string()).unwrap_or_default())
+        }
+        _ => Err(syn::Error::new_spanned(
+            value,
+            "`name` must be a type name, e.g. `name = MyCable`",
+        )),
+    }
+}
+
+/// The type name bad arguments were meant to produce, if it can be told:
+/// an explicit `name = X`, else `Cable<n>` for an integer `n`.
+pub(crate) fn name_hint(args: TokenStream) -> Option<String> {
+    let args = Punctuated::<Arg, Token![,]>::parse_terminated
+        .parse2(args)
+        .ok()?;
+    let value = |key: &str| args.iter().find(|a| a.key == key).map(|a| &a.value);
+    if let Some(name) = value("name") {
+        return name_value(name).ok();
+    }
+    match value("n") {
+        Some(Expr::Lit(syn::ExprLit {
+            lit: Lit::Int(int), ..
+        })) => int.base10_parse::<u64>().ok().map(|n| format!("Cable{n}")),
+        _ => None,
+    }
+}
