@@ -39,8 +39,86 @@ pub fn reference_states(end: &str, n: usize) -> Vec<RefState> {
         .collect()
 }
 
-/// Largest absolute difference relative to the largest `|reference|`.
-pub fn rel_err(got: &[f64], want: &[f64]) -> f64 {
+pub mod oracle;
+
+use cable_runtime::{CableParams, End, Forcing, Link, Platform, Terminal};
+
+/// A small deterministic generator (SplitMix64): reproducible states without a dependency.
+#[derive(Debug, Clone)]
+pub struct Rng(u64);
+
+impl Rng {
+    /// A generator from a seed.
+    pub fn new(seed: u64) -> Self {
+        Rng(seed)
+    }
+
+    /// Uniform in `[0, 1)`.
+    pub fn unit(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Uniform in `[lo, hi)`.
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+
+    /// The reference files' distribution: θ in [−π, π], rates and ẏ in [−1, 1], y in [−2, 2].
+    pub fn state(&mut self, n: usize) -> (Vec<f64>, Vec<f64>) {
+        let pi = std::f64::consts::PI;
+        let mut q = vec![self.range(-2.0, 2.0)];
+        q.extend((0..n).map(|_| self.range(-pi, pi)));
+        let qd = (0..=n).map(|_| self.range(-1.0, 1.0)).collect();
+        (q, qd)
+    }
+}
+
+/// A cable of `n` links with random, unequal lengths, masses, wet masses, joints
+/// and drag, so that no misprint can hide behind equal links.
+pub fn random_params(n: usize, end: End, rng: &mut Rng) -> CableParams {
+    let links = (0..n)
+        .map(|_| {
+            let mass = rng.range(1.0, 40.0);
+            Link {
+                length: rng.range(0.5, 8.0),
+                mass,
+                wet_mass: mass * rng.range(-0.5, 0.95),
+                stiffness: rng.range(0.0, 200.0),
+                damping: rng.range(0.0, 5.0),
+                drag: rng.range(0.0, 300.0),
+            }
+        })
+        .collect();
+    let terminal = match end {
+        End::Free => {
+            let mass = rng.range(0.0, 100.0);
+            Terminal { mass, wet_mass: mass * rng.range(-0.2, 0.9) }
+        }
+        End::Fixed => Terminal { mass: cable_runtime::params::ANCHOR_MASS, wet_mass: 0.0 },
+    };
+    CableParams {
+        end,
+        links,
+        platform: Platform {
+            mass: rng.range(1000.0, 8000.0),
+            stiffness: rng.range(100.0, 2000.0),
+            damping: rng.range(0.0, 500.0),
+            forcing: Forcing::None,
+        },
+        terminal,
+        gravity: 9.81,
+    }
+}
+
+/// Largest absolute difference relative to the largest `|want|` (or 1 if all zero).
+pub fn rel_diff(got: &[f64], want: &[f64]) -> f64 {
+    assert_eq!(got.len(), want.len());
     let scale = want.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    got.iter().zip(want).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / scale
+    let diff = got.iter().zip(want).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    if scale == 0.0 { diff } else { diff / scale }
 }

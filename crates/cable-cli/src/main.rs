@@ -1,1 +1,65 @@
-fn main() {}
+//! `cable`: the command-line front end of the lumped-mass cable models.
+//!
+//! Each subcommand lives in its own module with two entry points: `command()`,
+//! its clap definition, and `run(&ArgMatches)`, which does the work. This file
+//! only wires them together and turns errors into messages and exit codes.
+
+mod accel;
+
+use std::process::ExitCode;
+
+use clap::Command;
+
+/// The whole command line: one `.subcommand(..)` per module.
+fn cli() -> Command {
+    Command::new("cable")
+        .version(env!("CARGO_PKG_VERSION"))
+        .about("Lumped-mass dynamic models of underwater cables")
+        .long_about(
+            "Lumped-mass dynamic models of underwater cables: a heaving platform \
+             with a chain of n rigid links below it, ending in a free terminal mass \
+             or fixed at the ground (MODEL.md, Eq. 9).\n\n\
+             Exit codes: 0 on success, 2 for bad arguments or bad input, 1 when \
+             the output cannot be written.",
+        )
+        .after_help("Run `cable <COMMAND> --help` for a command's input, output and errors.")
+        .subcommand_required(true)
+        .arg_required_else_help(true)
+        .subcommand(accel::command())
+}
+
+fn main() -> ExitCode {
+    // Usage errors exit with 2, `--help` and `--version` with 0 (clap's rules).
+    let matches = cli().get_matches();
+    let result = match matches.subcommand() {
+        Some((accel::NAME, m)) => accel::run(m).map_err(anyhow::Error::from),
+        Some((other, _)) => Err(anyhow::anyhow!("unknown subcommand `{other}`")),
+        None => Err(anyhow::anyhow!("no subcommand given; see `cable --help`")),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            ExitCode::from(exit_code(&err))
+        }
+    }
+}
+
+/// The subcommand's own code where it has one (2 for bad input, 1 for output
+/// that cannot be written); 2 for the untyped errors above, which are usage errors.
+fn exit_code(err: &anyhow::Error) -> u8 {
+    match err.downcast_ref::<accel::Error>() {
+        Some(e) => e.exit_code(),
+        None => 2,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_command_line_is_well_formed() {
+        cli().debug_assert();
+    }
+}

@@ -125,86 +125,90 @@ pub fn vector_terms(spec: &ModelSpec) -> TokenStream {
 ///
 /// Backward from the tip, the chain below node `P_{i−1}` pushes on it with
 /// `A_i a_{i−1} + b_i` (`A` a symmetric 2×2 articulated inertia); forward from
-/// the platform, `ÿ` and then each `θ̈_i`. O(n), with no solve.
+/// the platform, `ÿ` and then each `θ̈_i`. O(n), with no solve. Values live in
+/// arrays and reassigned locals, not one `let` each (see `Graph::emit`).
 pub fn accelerations(spec: &ModelSpec) -> TokenStream {
     let n = spec.links;
     let dof = idx(spec.dof());
-    let mut body = TokenStream::new();
+    let mut body = quote! {
+        let mut s = [0.0f64; #dof];
+        let mut c = [0.0f64; #dof];
+        let mut w2 = [0.0f64; #dof];
+        let mut jm = [0.0f64; #dof];
+        let mut h_x = [0.0f64; #dof];
+        let mut h_d = [0.0f64; #dof];
+        let mut beta = [0.0f64; #dof];
+        let mut inv_d = [0.0f64; #dof];
+    };
     for i in 1..=n {
-        let (s, c, w, w2, jm) = link_idents(i);
         let (qi, qu, k) = (idx(i), idx(i - 1), idx(i - 1));
         body.extend(quote! {
-            let (#s, #c) = q[#qi].sin_cos();
-            let #w = qd[#qi];
-            let #w2 = #w * #w;
+            (s[#qi], c[#qi]) = q[#qi].sin_cos();
+            w2[#qi] = qd[#qi] * qd[#qi];
         });
         body.extend(if i == 1 {
-            quote! { let #jm = self.c.k[0] * q[1] + self.c.c[0] * qd[1]; }
+            quote! { jm[1] = self.c.k[0] * q[1] + self.c.c[0] * qd[1]; }
         } else {
-            quote! { let #jm = self.c.k[#k] * (q[#qi] - q[#qu]) + self.c.c[#k] * (qd[#qi] - qd[#qu]); }
+            quote! { jm[#qi] = self.c.k[#k] * (q[#qi] - q[#qu]) + self.c.c[#k] * (qd[#qi] - qd[#qu]); }
         });
     }
     body.extend(quote! {
-        let a_xx = self.c.m_c;
-        let a_xd = 0.0;
-        let a_dd = self.c.m_c;
-        let b_x = 0.0;
-        let b_d = 0.0;
+        let mut a_xx = self.c.m_c;
+        let mut a_xd = 0.0;
+        let mut a_dd = self.c.m_c;
+        let mut b_x = 0.0;
+        let mut b_d = 0.0;
+        let (mut an_x, mut an_d, mut ae_x, mut ae_d, mut l, mut half);
     });
     for i in (1..=n).rev() {
-        let (s, c, w, w2, jm) = link_idents(i);
-        let (hx, hd, beta, inv_d) = step_idents(i);
-        let k = idx(i - 1);
+        let (qi, k) = (idx(i), idx(i - 1));
         let below = if i < n {
-            let jm_below = format_ident!("jm{}", i + 1);
-            quote! { + #jm_below }
+            let b = idx(i + 1);
+            quote! { + jm[#b] }
         } else {
             TokenStream::new()
         };
         body.extend(quote! {
-            let moment = -self.c.drag[#k] * #w * #w.abs() - self.c.gravity_l[#k] * #s - #jm #below;
-            let an_x = a_xx * #c - a_xd * #s;
-            let an_d = a_xd * #c - a_dd * #s;
-            let ae_x = a_xx * #s + a_xd * #c;
-            let ae_d = a_xd * #s + a_dd * #c;
-            let l = self.c.l[#k];
-            let half = self.c.m_l_half[#k];
-            let #inv_d = 1.0 / (self.c.m_l2_third[#k] + l * l * (#c * an_x - #s * an_d));
-            let #beta = moment - l * (#c * b_x - #s * b_d) + l * l * #w2 * (#c * ae_x - #s * ae_d);
-            let #hx = half * #c + l * an_x;
-            let #hd = -half * #s + l * an_d;
-            let b_d = b_d + #hd * #beta * #inv_d - #w2 * (half * #c + l * ae_d);
-            let a_dd = a_dd + self.c.m[#k] - #hd * #hd * #inv_d;
+            an_x = a_xx * c[#qi] - a_xd * s[#qi];
+            an_d = a_xd * c[#qi] - a_dd * s[#qi];
+            ae_x = a_xx * s[#qi] + a_xd * c[#qi];
+            ae_d = a_xd * s[#qi] + a_dd * c[#qi];
+            l = self.c.l[#k];
+            half = self.c.m_l_half[#k];
+            inv_d[#qi] = 1.0 / (self.c.m_l2_third[#k] + l * l * (c[#qi] * an_x - s[#qi] * an_d));
+            h_x[#qi] = half * c[#qi] + l * an_x;
+            h_d[#qi] = -half * s[#qi] + l * an_d;
+            beta[#qi] = -self.c.drag[#k] * qd[#qi] * qd[#qi].abs() - self.c.gravity_l[#k] * s[#qi]
+                - jm[#qi] #below
+                - l * (c[#qi] * b_x - s[#qi] * b_d)
+                + l * l * w2[#qi] * (c[#qi] * ae_x - s[#qi] * ae_d);
+            b_d += h_d[#qi] * beta[#qi] * inv_d[#qi] - w2[#qi] * (half * c[#qi] + l * ae_d);
+            a_dd += self.c.m[#k] - h_d[#qi] * h_d[#qi] * inv_d[#qi];
         });
-        // The platform moves vertically only: it needs just the vertical parts.
+        // The platform moves vertically only: after link 1 just the vertical parts count.
         if i > 1 {
             body.extend(quote! {
-                let b_x = b_x + #hx * #beta * #inv_d - #w2 * (half * #s + l * ae_x);
-                let a_xx = a_xx + self.c.m[#k] - #hx * #hx * #inv_d;
-                let a_xd = a_xd - #hx * #hd * #inv_d;
+                b_x += h_x[#qi] * beta[#qi] * inv_d[#qi] - w2[#qi] * (half * s[#qi] + l * ae_x);
+                a_xx += self.c.m[#k] - h_x[#qi] * h_x[#qi] * inv_d[#qi];
+                a_xd -= h_x[#qi] * h_d[#qi] * inv_d[#qi];
             });
         }
     }
     body.extend(quote! {
         let force = self.params.platform.forcing.force(t) - self.c.c_m * qd[0] - self.c.k_m * q[0];
-        let ydd = (force - b_d) / (self.c.platform_mass + a_dd);
-        qdd[0] = ydd;
-        let acc_x = 0.0;
-        let acc_d = ydd;
+        qdd[0] = (force - b_d) / (self.c.platform_mass + a_dd);
+        let mut acc_x = 0.0;
+        let mut acc_d = qdd[0];
     });
     for i in 1..=n {
-        let (s, c, _, w2, _) = link_idents(i);
-        let (hx, hd, beta, inv_d) = step_idents(i);
         let (qi, k) = (idx(i), idx(i - 1));
-        let thdd = format_ident!("thdd{}", i);
         body.extend(quote! {
-            let #thdd = (#beta - (#hx * acc_x + #hd * acc_d)) * #inv_d;
-            qdd[#qi] = #thdd;
+            qdd[#qi] = (beta[#qi] - (h_x[#qi] * acc_x + h_d[#qi] * acc_d)) * inv_d[#qi];
         });
         if i < n {
             body.extend(quote! {
-                let acc_x = acc_x + self.c.l[#k] * (#thdd * #c - #w2 * #s);
-                let acc_d = acc_d - self.c.l[#k] * (#thdd * #s + #w2 * #c);
+                acc_x += self.c.l[#k] * (qdd[#qi] * c[#qi] - w2[#qi] * s[#qi]);
+                acc_d -= self.c.l[#k] * (qdd[#qi] * s[#qi] + w2[#qi] * c[#qi]);
             });
         }
     }
@@ -218,40 +222,6 @@ pub fn accelerations(spec: &ModelSpec) -> TokenStream {
             #body
         }
     }
-}
-
-fn link_idents(
-    i: usize,
-) -> (
-    proc_macro2::Ident,
-    proc_macro2::Ident,
-    proc_macro2::Ident,
-    proc_macro2::Ident,
-    proc_macro2::Ident,
-) {
-    (
-        format_ident!("s{}", i),
-        format_ident!("c{}", i),
-        format_ident!("w{}", i),
-        format_ident!("w{}sq", i),
-        format_ident!("jm{}", i),
-    )
-}
-
-fn step_idents(
-    i: usize,
-) -> (
-    proc_macro2::Ident,
-    proc_macro2::Ident,
-    proc_macro2::Ident,
-    proc_macro2::Ident,
-) {
-    (
-        format_ident!("h{}_x", i),
-        format_ident!("h{}_d", i),
-        format_ident!("beta{}", i),
-        format_ident!("inv_d{}", i),
-    )
 }
 
 /// The struct, its constants and constructors.

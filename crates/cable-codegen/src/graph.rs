@@ -8,7 +8,7 @@
 use std::collections::HashMap;
 
 use proc_macro2::TokenStream;
-use quote::{format_ident, quote};
+use quote::quote;
 
 use crate::symbolic::{Coef, Expr};
 
@@ -31,7 +31,6 @@ enum Node {
 #[derive(Debug, Default)]
 pub struct Graph {
     nodes: Vec<Node>,
-    names: Vec<Option<String>>,
     index: HashMap<Node, Id>,
     outputs: Vec<(TokenStream, Id)>,
 }
@@ -48,27 +47,20 @@ impl Graph {
         }
         let id = self.nodes.len();
         self.nodes.push(node);
-        self.names.push(None);
         self.index.insert(node, id);
-        id
-    }
-
-    fn named(&mut self, node: Node, name: String) -> Id {
-        let id = self.intern(node);
-        self.names[id].get_or_insert(name);
         id
     }
 
     fn lower(&mut self, e: &Expr) -> Id {
         match e {
             Expr::Coef(c) => self.intern(Node::Coef(canonical(*c))),
-            Expr::Sin(i) => self.named(Node::Sin(*i), format!("s{i}")),
-            Expr::Cos(i) => self.named(Node::Cos(*i), format!("c{i}")),
+            Expr::Sin(i) => self.intern(Node::Sin(*i)),
+            Expr::Cos(i) => self.intern(Node::Cos(*i)),
             Expr::CosDiff(i, j) => {
                 let (a, b) = ((*i).min(*j), (*i).max(*j));
                 let cc = self.lower(&Expr::Mul(vec![Expr::Cos(a), Expr::Cos(b)]));
                 let ss = self.lower(&Expr::Mul(vec![Expr::Sin(a), Expr::Sin(b)]));
-                self.named(Node::Add(cc, ss), format!("cd{a}_{b}"))
+                self.intern(Node::Add(cc, ss))
             }
             Expr::SinDiff(i, j) if i > j => {
                 let d = self.lower(&Expr::SinDiff(*j, *i));
@@ -77,11 +69,11 @@ impl Graph {
             Expr::SinDiff(i, j) => {
                 let sc = self.lower(&Expr::Mul(vec![Expr::Sin(*i), Expr::Cos(*j)]));
                 let cs = self.lower(&Expr::Mul(vec![Expr::Cos(*i), Expr::Sin(*j)]));
-                self.named(Node::Sub(sc, cs), format!("sd{i}_{j}"))
+                self.intern(Node::Sub(sc, cs))
             }
             Expr::RateSq(i) => {
                 let w = self.intern(Node::Qd(*i));
-                self.named(Node::Mul(w, w), format!("w{i}sq"))
+                self.intern(Node::Mul(w, w))
             }
             Expr::RateAbs(i) => {
                 let w = self.intern(Node::Qd(*i));
@@ -97,26 +89,46 @@ impl Graph {
                 acc
             }
             Expr::Add(ts) => {
-                let mut acc = self.lower(&ts[0]);
-                for t in &ts[1..] {
-                    acc = match t {
-                        Expr::Neg(x) => {
-                            let x = self.lower(x);
-                            self.intern(Node::Sub(acc, x))
-                        }
-                        _ => {
-                            let x = self.lower(t);
-                            self.intern(Node::Add(acc, x))
-                        }
-                    };
+                let terms: Vec<(bool, Id)> = ts
+                    .iter()
+                    .map(|t| match t {
+                        Expr::Neg(x) => (true, self.lower(x)),
+                        _ => (false, self.lower(t)),
+                    })
+                    .collect();
+                let (negative, id) = self.sum(terms);
+                if negative {
+                    self.intern(Node::Neg(id))
+                } else {
+                    id
                 }
-                acc
             }
             Expr::Neg(x) => {
                 let x = self.lower(x);
                 self.intern(Node::Neg(x))
             }
         }
+    }
+
+    /// Sums signed terms pairwise: the tree is log₂(n) deep, not n, which keeps
+    /// rustc's recursion shallow for large `n` and rounds no worse than a chain.
+    /// Returns `(negative, id)` with the sum equal to `±id`.
+    fn sum(&mut self, mut terms: Vec<(bool, Id)>) -> (bool, Id) {
+        while terms.len() > 1 {
+            let mut next = Vec::with_capacity(terms.len().div_ceil(2));
+            for pair in terms.chunks(2) {
+                next.push(match *pair {
+                    [(false, a), (false, b)] => (false, self.intern(Node::Add(a, b))),
+                    [(false, a), (true, b)] => (false, self.intern(Node::Sub(a, b))),
+                    [(true, a), (false, b)] => (false, self.intern(Node::Sub(b, a))),
+                    [(true, a), (true, b)] => (true, self.intern(Node::Add(a, b))),
+                    [single] => single,
+                    _ => unreachable!("chunks of two"),
+                });
+            }
+            terms = next;
+        }
+        terms[0]
     }
 
     /// Adds `target = expr;` to the function body.
@@ -164,63 +176,69 @@ impl Graph {
             };
         }
         let mut body = TokenStream::new();
-        let mut angles: Vec<usize> = self
-            .nodes
-            .iter()
-            .enumerate()
-            .filter(|&(id, _)| uses[id] > 0)
-            .filter_map(|(_, n)| match n {
-                Node::Sin(i) | Node::Cos(i) => Some(*i),
-                _ => None,
-            })
+        let used = |node: Node| self.index.get(&node).is_some_and(|&id| uses[id] > 0);
+        let angles: Vec<usize> = (1..=self.max_angle())
+            .filter(|&i| used(Node::Sin(i)) || used(Node::Cos(i)))
             .collect();
-        angles.sort_unstable();
-        angles.dedup();
+        // Arrays, not one `let` per value: thousands of nested `let` scopes
+        // overflow rustc's stack when it writes debug info for large `n`.
+        let len = idx(self.max_angle() + 1);
+        if angles.iter().any(|&i| used(Node::Sin(i))) {
+            body.extend(quote! { let mut s = [0.0f64; #len]; });
+        }
+        if angles.iter().any(|&i| used(Node::Cos(i))) {
+            body.extend(quote! { let mut c = [0.0f64; #len]; });
+        }
         for i in angles {
-            let (s, c) = (format_ident!("s{i}"), format_ident!("c{i}"));
             let at = idx(i);
-            let (sin_used, cos_used) = (
-                self.index.get(&Node::Sin(i)).is_some_and(|&id| uses[id] > 0),
-                self.index.get(&Node::Cos(i)).is_some_and(|&id| uses[id] > 0),
-            );
-            body.extend(match (sin_used, cos_used) {
-                (true, true) => quote! { let (#s, #c) = q[#at].sin_cos(); },
-                (true, false) => quote! { let #s = q[#at].sin(); },
-                _ => quote! { let #c = q[#at].cos(); },
+            body.extend(match (used(Node::Sin(i)), used(Node::Cos(i))) {
+                (true, true) => quote! { (s[#at], c[#at]) = q[#at].sin_cos(); },
+                (true, false) => quote! { s[#at] = q[#at].sin(); },
+                _ => quote! { c[#at] = q[#at].cos(); },
             });
         }
-        let mut temp = 0usize;
-        let mut idents: Vec<Option<proc_macro2::Ident>> = vec![None; self.nodes.len()];
+        let mut slots: Vec<Option<usize>> = vec![None; self.nodes.len()];
+        let mut temps = TokenStream::new();
+        let mut count = 0usize;
         for id in 0..self.nodes.len() {
-            if uses[id] == 0 || !bound[id] {
+            if uses[id] == 0 || !bound[id] || matches!(self.nodes[id], Node::Sin(_) | Node::Cos(_)) {
                 continue;
             }
-            let ident = match &self.names[id] {
-                Some(name) => format_ident!("{}", name),
-                None => {
-                    temp += 1;
-                    format_ident!("t{}", temp)
-                }
-            };
-            if !matches!(self.nodes[id], Node::Sin(_) | Node::Cos(_)) {
-                let value = self.expr(id, &idents, false);
-                body.extend(quote! { let #ident = #value; });
-            }
-            idents[id] = Some(ident);
+            let value = self.expr(id, &slots, false);
+            let at = idx(count);
+            temps.extend(quote! { t[#at] = #value; });
+            slots[id] = Some(count);
+            count += 1;
+        }
+        if count > 0 {
+            let len = idx(count);
+            body.extend(quote! { let mut t = [0.0f64; #len]; #temps });
         }
         for (target, id) in &self.outputs {
-            let value = self.expr(*id, &idents, false);
+            let value = self.expr(*id, &slots, false);
             body.extend(quote! { #target = #value; });
         }
         body
     }
 
+    fn max_angle(&self) -> usize {
+        self.nodes
+            .iter()
+            .filter_map(|n| match n {
+                Node::Sin(i) | Node::Cos(i) => Some(*i),
+                _ => None,
+            })
+            .max()
+            .unwrap_or(0)
+    }
+
     /// The tokens of node `id`; `tight` asks for parentheses around a sum.
-    fn expr(&self, id: Id, idents: &[Option<proc_macro2::Ident>], tight: bool) -> TokenStream {
-        if let Some(ident) = &idents[id] {
-            return quote! { #ident };
+    fn expr(&self, id: Id, slots: &[Option<usize>], tight: bool) -> TokenStream {
+        if let Some(slot) = slots[id] {
+            let at = idx(slot);
+            return quote! { t[#at] };
         }
-        let e = |child: Id, tight: bool| self.expr(child, idents, tight);
+        let e = |child: Id, tight: bool| self.expr(child, slots, tight);
         let sum = match self.nodes[id] {
             Node::Coef(c) => return coef_tokens(c),
             Node::Qd(i) => {
@@ -228,12 +246,12 @@ impl Graph {
                 return quote! { qd[#i] };
             }
             Node::Sin(i) => {
-                let s = format_ident!("s{i}");
-                return quote! { #s };
+                let i = idx(i);
+                return quote! { s[#i] };
             }
             Node::Cos(i) => {
-                let c = format_ident!("c{i}");
-                return quote! { #c };
+                let i = idx(i);
+                return quote! { c[#i] };
             }
             Node::Mul(a, b) => {
                 let (a, b) = (e(a, true), e(b, true));

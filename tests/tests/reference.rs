@@ -1,0 +1,89 @@
+//! Against the shared reference accelerations (exact to the last bit; see
+//! `data/reference/README.md`): the macro-generated models for those sizes, the
+//! checked-in models and `DynamicCable`.
+//!
+//! Tolerances are relative to the largest |q̈| of a file. Free end: 1e-12, a
+//! few hundred ulps of round-off. Fixed end: 1e-6; the 8e8 kg anchor against
+//! ~10 kg links makes the problem ill-conditioned, and the O(n) recursion's
+//! subtraction of the anchor's articulated inertia (8e8 − 8e8 + O(10)) costs about
+//! 8 digits. Measured: ≤ 7e-9 with the recursion, ≤ 5e-7 with the dense solve.
+
+use cable_macros::cable_model;
+use cable_runtime::{CableModel, CableParams, DynamicCable, End, generated};
+use cable_tests::{reference_states, rel_diff};
+
+cable_model!(n = 2, name = Free2);
+cable_model!(n = 3, name = Free3);
+cable_model!(n = 4, name = Free4);
+cable_model!(n = 10, name = Free10);
+cable_model!(n = 60, name = Free60);
+cable_model!(n = 80, name = Free80);
+cable_model!(n = 2, end = fixed, name = Fixed2);
+cable_model!(n = 3, end = fixed, name = Fixed3);
+cable_model!(n = 4, end = fixed, name = Fixed4);
+cable_model!(n = 10, end = fixed, name = Fixed10);
+cable_model!(n = 60, end = fixed, name = Fixed60);
+cable_model!(n = 80, end = fixed, name = Fixed80);
+
+const FREE_TOL: f64 = 1e-12;
+const FIXED_TOL: f64 = 1e-6;
+
+/// Worst error of the O(n) and the dense path over a file, relative to its largest |q̈|.
+fn errors(model: &dyn CableModel, end: End, n: usize) -> (f64, f64) {
+    let states = reference_states(end.name(), n);
+    assert_eq!(states.len(), 10, "reference file for {end} n={n}");
+    let want: Vec<f64> = states.iter().flat_map(|s| s.qdd.clone()).collect();
+    let mut fast = Vec::new();
+    let mut dense = Vec::new();
+    for s in &states {
+        let mut a = vec![0.0; n + 1];
+        model.accelerations(0.0, &s.q, &s.qd, &mut a);
+        fast.extend(&a);
+        model.accelerations_dense(0.0, &s.q, &s.qd, &mut a).unwrap();
+        dense.extend(&a);
+    }
+    (rel_diff(&fast, &want), rel_diff(&dense, &want))
+}
+
+fn check<M: CableModel>(end: End, n: usize) {
+    let p = CableParams::paper(n, end);
+    let tol = match end {
+        End::Free => FREE_TOL,
+        End::Fixed => FIXED_TOL,
+    };
+    let generated = M::new(&p).unwrap();
+    let dynamic = DynamicCable::new(&p).unwrap();
+    for (name, model) in [("generated", &generated as &dyn CableModel), ("dynamic", &dynamic)] {
+        let (fast, dense) = errors(model, end, n);
+        eprintln!("{end} n={n} {name}: O(n) {fast:.2e}, dense {dense:.2e}");
+        assert!(fast <= tol, "{end} n={n} {name}: O(n) error {fast:e} > {tol:e}");
+        if end == End::Free {
+            assert!(dense <= tol, "{end} n={n} {name}: dense error {dense:e} > {tol:e}");
+        } else {
+            // The recursion must not suffer the dense solve's ill-conditioning.
+            assert!(fast <= dense, "{end} n={n} {name}: O(n) {fast:e} worse than dense {dense:e}");
+        }
+    }
+}
+
+#[test]
+fn free_end() {
+    check::<Free2>(End::Free, 2);
+    check::<Free3>(End::Free, 3);
+    check::<Free4>(End::Free, 4);
+    check::<Free10>(End::Free, 10);
+    check::<Free60>(End::Free, 60);
+    check::<Free80>(End::Free, 80);
+    check::<generated::Cable60>(End::Free, 60);
+}
+
+#[test]
+fn fixed_end() {
+    check::<Fixed2>(End::Fixed, 2);
+    check::<Fixed3>(End::Fixed, 3);
+    check::<Fixed4>(End::Fixed, 4);
+    check::<Fixed10>(End::Fixed, 10);
+    check::<Fixed60>(End::Fixed, 60);
+    check::<Fixed80>(End::Fixed, 80);
+    check::<generated::Cable80>(End::Fixed, 80);
+}
