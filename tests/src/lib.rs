@@ -15,7 +15,9 @@ pub struct RefState {
 
 /// Path of a file in `tests/data/`.
 pub fn data(path: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data").join(path)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("data")
+        .join(path)
 }
 
 /// Reads `acc_<end>_n<n>.csv`.
@@ -24,17 +26,32 @@ pub fn reference_states(end: &str, n: usize) -> Vec<RefState> {
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().expect("header").split(',').collect();
-    let col = |name: &str| header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("no column {name}"));
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("no column {name}"))
+    };
     let names = |p: &str, y: &str| {
-        std::iter::once(y.to_string()).chain((1..=n).map(|i| format!("{p}{i}"))).collect::<Vec<_>>()
+        std::iter::once(y.to_string())
+            .chain((1..=n).map(|i| format!("{p}{i}")))
+            .collect::<Vec<_>>()
     };
     let (qn, qdn, qddn) = (names("th", "y"), names("thd", "yd"), names("thdd", "ydd"));
     lines
         .filter(|l| !l.trim().is_empty())
         .map(|line| {
             let f: Vec<&str> = line.split(',').collect();
-            let get = |cols: &[String]| cols.iter().map(|c| f[col(c)].parse::<f64>().expect("number")).collect();
-            RefState { q: get(&qn), qd: get(&qdn), qdd: get(&qddn) }
+            let get = |cols: &[String]| {
+                cols.iter()
+                    .map(|c| f[col(c)].parse::<f64>().expect("number"))
+                    .collect()
+            };
+            RefState {
+                q: get(&qn),
+                qd: get(&qdn),
+                qdd: get(&qddn),
+            }
         })
         .collect()
 }
@@ -97,9 +114,15 @@ pub fn random_params(n: usize, end: End, rng: &mut Rng) -> CableParams {
     let terminal = match end {
         End::Free => {
             let mass = rng.range(0.0, 100.0);
-            Terminal { mass, wet_mass: mass * rng.range(-0.2, 0.9) }
+            Terminal {
+                mass,
+                wet_mass: mass * rng.range(-0.2, 0.9),
+            }
         }
-        End::Fixed => Terminal { mass: cable_runtime::params::ANCHOR_MASS, wet_mass: 0.0 },
+        End::Fixed => Terminal {
+            mass: cable_runtime::params::ANCHOR_MASS,
+            wet_mass: 0.0,
+        },
     };
     CableParams {
         end,
@@ -119,6 +142,9 @@ pub fn random_params(n: usize, end: End, rng: &mut Rng) -> CableParams {
 pub fn rel_diff(got: &[f64], want: &[f64]) -> f64 {
     assert_eq!(got.len(), want.len());
     let scale = want.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let diff = got.iter().zip(want).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    let diff = got
+        .iter()
+        .zip(want)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
     if scale == 0.0 { diff } else { diff / scale }
 }

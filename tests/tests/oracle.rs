@@ -28,7 +28,9 @@ const TERMS_TOL: f64 = 1e-12;
 
 fn mat_vec(m: &[f64], v: &[f64]) -> Vec<f64> {
     let d = v.len();
-    (0..d).map(|i| (0..d).map(|j| m[i * d + j] * v[j]).sum()).collect()
+    (0..d)
+        .map(|i| (0..d).map(|j| m[i * d + j] * v[j]).sum())
+        .collect()
 }
 
 /// Compares every term of `M` with the oracle's; returns the worst acceleration
@@ -39,8 +41,10 @@ fn check<M: CableModel>(n: usize, end: End, seed: u64) -> f64 {
     for s in 0..STATES {
         // A fresh unequal cable every few states: many layouts, many states.
         let p = random_params(n, end, &mut Rng::new(seed * 1000 + (s / 5) as u64));
-        let models: [Box<dyn CableModel>; 2] =
-            [Box::new(M::new(&p).unwrap()), Box::new(DynamicCable::new(&p).unwrap())];
+        let models: [Box<dyn CableModel>; 2] = [
+            Box::new(M::new(&p).unwrap()),
+            Box::new(DynamicCable::new(&p).unwrap()),
+        ];
         let (q, qd) = rng.state(n);
         let o = oracle::terms(&p, &q, &qd);
         let d = n + 1;
@@ -48,7 +52,11 @@ fn check<M: CableModel>(n: usize, end: End, seed: u64) -> f64 {
             let ctx = format!("n={n} {end} state {s} model {which}");
             let mut mat = vec![0.0; d * d];
             m.mass_matrix(&q, &mut mat);
-            assert!(rel_diff(&mat, &o.mass) <= TERMS_TOL, "{ctx}: I(q) {:e}", rel_diff(&mat, &o.mass));
+            assert!(
+                rel_diff(&mat, &o.mass) <= TERMS_TOL,
+                "{ctx}: I(q) {:e}",
+                rel_diff(&mat, &o.mass)
+            );
             m.stiffness(&mut mat);
             let kq = mat_vec(&mat, &q);
             assert!(rel_diff(&kq, &o.stiffness_q) <= TERMS_TOL, "{ctx}: K q");
@@ -57,7 +65,11 @@ fn check<M: CableModel>(n: usize, end: End, seed: u64) -> f64 {
             assert!(rel_diff(&cqd, &o.damping_qd) <= TERMS_TOL, "{ctx}: C q̇");
             let mut v = vec![0.0; d];
             m.coriolis(&q, &qd, &mut v);
-            assert!(rel_diff(&v, &o.coriolis) <= TERMS_TOL, "{ctx}: F {:e}", rel_diff(&v, &o.coriolis));
+            assert!(
+                rel_diff(&v, &o.coriolis) <= TERMS_TOL,
+                "{ctx}: F {:e}",
+                rel_diff(&v, &o.coriolis)
+            );
             m.gravity(&q, &mut v);
             assert!(rel_diff(&v, &o.gravity) <= TERMS_TOL, "{ctx}: G");
             m.drag(&qd, &mut v);

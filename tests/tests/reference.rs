@@ -53,15 +53,27 @@ fn check<M: CableModel>(end: End, n: usize) {
     };
     let generated = M::new(&p).unwrap();
     let dynamic = DynamicCable::new(&p).unwrap();
-    for (name, model) in [("generated", &generated as &dyn CableModel), ("dynamic", &dynamic)] {
+    for (name, model) in [
+        ("generated", &generated as &dyn CableModel),
+        ("dynamic", &dynamic),
+    ] {
         let (fast, dense) = errors(model, end, n);
         eprintln!("{end} n={n} {name}: O(n) {fast:.2e}, dense {dense:.2e}");
-        assert!(fast <= tol, "{end} n={n} {name}: O(n) error {fast:e} > {tol:e}");
+        assert!(
+            fast <= tol,
+            "{end} n={n} {name}: O(n) error {fast:e} > {tol:e}"
+        );
         if end == End::Free {
-            assert!(dense <= tol, "{end} n={n} {name}: dense error {dense:e} > {tol:e}");
+            assert!(
+                dense <= tol,
+                "{end} n={n} {name}: dense error {dense:e} > {tol:e}"
+            );
         } else {
             // The recursion must not suffer the dense solve's ill-conditioning.
-            assert!(fast <= dense, "{end} n={n} {name}: O(n) {fast:e} worse than dense {dense:e}");
+            assert!(
+                fast <= dense,
+                "{end} n={n} {name}: O(n) {fast:e} worse than dense {dense:e}"
+            );
         }
     }
 }
@@ -86,4 +98,78 @@ fn fixed_end() {
     check::<Fixed60>(End::Fixed, 60);
     check::<Fixed80>(End::Fixed, 80);
     check::<generated::Cable80>(End::Fixed, 80);
+}
+
+/// Every term and both acceleration paths of two models at the same states.
+fn agree(a: &dyn CableModel, b: &dyn CableModel, n: usize, seed: u64) {
+    let mut rng = cable_tests::Rng::new(seed);
+    let d = n + 1;
+    let (mut ma, mut mb) = (vec![0.0; d * d], vec![0.0; d * d]);
+    let (mut va, mut vb) = (vec![0.0; d], vec![0.0; d]);
+    for state in 0..50 {
+        let (q, qd) = rng.state(n);
+        let ctx = format!("n={n} state {state}");
+        a.mass_matrix(&q, &mut ma);
+        b.mass_matrix(&q, &mut mb);
+        assert!(rel_diff(&ma, &mb) <= 1e-12, "{ctx}: I(q)");
+        a.damping(&mut ma);
+        b.damping(&mut mb);
+        assert!(rel_diff(&ma, &mb) <= 1e-12, "{ctx}: C");
+        a.stiffness(&mut ma);
+        b.stiffness(&mut mb);
+        assert!(rel_diff(&ma, &mb) <= 1e-12, "{ctx}: K");
+        a.coriolis(&q, &qd, &mut va);
+        b.coriolis(&q, &qd, &mut vb);
+        assert!(rel_diff(&va, &vb) <= 1e-12, "{ctx}: F");
+        a.gravity(&q, &mut va);
+        b.gravity(&q, &mut vb);
+        assert!(rel_diff(&va, &vb) <= 1e-12, "{ctx}: G");
+        a.drag(&qd, &mut va);
+        b.drag(&qd, &mut vb);
+        assert!(rel_diff(&va, &vb) <= 1e-12, "{ctx}: T");
+        a.accelerations(0.0, &q, &qd, &mut va);
+        b.accelerations(0.0, &q, &qd, &mut vb);
+        assert!(
+            rel_diff(&va, &vb) <= 1e-12,
+            "{ctx}: q̈ {:e}",
+            rel_diff(&va, &vb)
+        );
+        let (ea, eb) = (a.energy(&q, &qd), b.energy(&q, &qd));
+        assert!(
+            (ea.total() - eb.total()).abs() <= 1e-12 * ea.total().abs(),
+            "{ctx}: energy"
+        );
+    }
+}
+
+#[test]
+fn macro_checked_in_and_dynamic_agree() {
+    for (end, n) in [(End::Free, 60), (End::Fixed, 80)] {
+        let p = CableParams::paper(n, end);
+        let dynamic = DynamicCable::new(&p).unwrap();
+        let (expanded, checked_in): (Box<dyn CableModel>, Box<dyn CableModel>) = match end {
+            End::Free => (
+                Box::new(Free60::new(&p).unwrap()),
+                Box::new(generated::Cable60::new(&p).unwrap()),
+            ),
+            End::Fixed => (
+                Box::new(Fixed80::new(&p).unwrap()),
+                Box::new(generated::Cable80::new(&p).unwrap()),
+            ),
+        };
+        agree(expanded.as_ref(), checked_in.as_ref(), n, 11);
+        agree(expanded.as_ref(), &dynamic, n, 12);
+        agree(checked_in.as_ref(), &dynamic, n, 13);
+    }
+}
+
+#[test]
+fn wrong_size_or_end_is_an_error() {
+    let e = Free60::new(&CableParams::paper(61, End::Free)).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "this model is compiled for 60 links, but the parameters have 61"
+    );
+    let e = Free60::new(&CableParams::paper(60, End::Fixed)).unwrap_err();
+    assert!(e.to_string().contains("free end"), "{e}");
 }

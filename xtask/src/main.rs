@@ -8,7 +8,8 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use cable_codegen::{EndKind, ModelSpec};
 
-const USAGE: &str = "usage: cargo xtask gen --links N [--end free|fixed] [--name TYPE] [--out PATH] [--check]";
+const USAGE: &str =
+    "usage: cargo xtask gen --links N [--end free|fixed] [--name TYPE] [--out PATH] [--check]";
 
 fn main() -> ExitCode {
     match run(std::env::args().skip(1).collect()) {

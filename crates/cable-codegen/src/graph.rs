@@ -201,7 +201,8 @@ impl Graph {
         let mut temps = TokenStream::new();
         let mut count = 0usize;
         for id in 0..self.nodes.len() {
-            if uses[id] == 0 || !bound[id] || matches!(self.nodes[id], Node::Sin(_) | Node::Cos(_)) {
+            if uses[id] == 0 || !bound[id] || matches!(self.nodes[id], Node::Sin(_) | Node::Cos(_))
+            {
                 continue;
             }
             let value = self.expr(id, &slots, false);
@@ -274,7 +275,11 @@ impl Graph {
                 quote! { #a - #b }
             }
         };
-        if tight { quote! { (#sum) } } else { sum }
+        if tight {
+            quote! { (#sum) }
+        } else {
+            sum
+        }
     }
 }
 

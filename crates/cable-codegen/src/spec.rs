@@ -58,7 +58,7 @@ impl ModelSpec {
     /// own token, all at once.
     pub fn parse(args: TokenStream) -> Result<Self, syn::Error> {
         let parsed = Punctuated::<Arg, Token![,]>::parse_terminated.parse2(args)?;
-        RawSpec::collect(parsed.into_iter().collect())?.validate()
+        validate(parsed.into_iter().collect())
     }
 
     /// Dof, `n + 1`.
@@ -71,14 +71,18 @@ fn check_links(n: usize) -> Result<(), String> {
     if n == 0 {
         Err("`n` must be at least 1: a cable has one link or more".into())
     } else if n > MAX_LINKS {
-        Err(format!(
-            "`n = {n}` is over the supported maximum of {MAX_LINKS}: the generated mass matrix \
-             has (n+1)² entries, so compile time grows quadratically; use \
-             `cable_runtime::DynamicCable` for larger cables"
-        ))
+        Err(over_max(n))
     } else {
         Ok(())
     }
+}
+
+fn over_max(n: impl std::fmt::Display) -> String {
+    format!(
+        "`n = {n}` is over the supported maximum of {MAX_LINKS}: the generated mass matrix \
+         has (n+1)² entries, so source size and compile time grow quadratically; use \
+         `cable_runtime::DynamicCable` for larger cables"
+    )
 }
 
 /// One `key = value` argument, kept as tokens until validation.
@@ -96,14 +100,6 @@ impl Parse for Arg {
     }
 }
 
-/// The arguments by key, before their values are checked.
-struct RawSpec {
-    span: Span,
-    n: Option<Arg>,
-    end: Option<Arg>,
-    name: Option<Arg>,
-}
-
 /// Collects several errors into one, like serde_derive's `Ctxt`.
 #[derive(Default)]
 struct Errors(Option<syn::Error>);
@@ -115,90 +111,96 @@ impl Errors {
             None => self.0 = Some(e),
         }
     }
-    fn finish(self) -> Result<(), syn::Error> {
-        self.0.map_or(Ok(()), Err)
+    /// The value, or `None` with its error kept.
+    fn keep<T>(&mut self, r: Result<T, syn::Error>) -> Option<T> {
+        r.map_err(|e| self.push(e)).ok()
     }
 }
 
-impl RawSpec {
-    fn collect(args: Vec<Arg>) -> Result<Self, syn::Error> {
-        let mut errors = Errors::default();
-        let mut raw = RawSpec {
-            span: Span::call_site(),
-            n: None,
-            end: None,
-            name: None,
-        };
-        for arg in args {
-            let slot = match arg.key.to_string().as_str() {
-                "n" => &mut raw.n,
-                "end" => &mut raw.end,
-                "name" => &mut raw.name,
-                other => {
-                    errors.push(syn::Error::new(
-                        arg.key.span(),
-                        format!("unknown argument `{other}`: expected `n`, `end` or `name`"),
-                    ));
-                    continue;
-                }
-            };
-            if slot.is_some() {
-                errors.push(syn::Error::new(
-                    arg.key.span(),
-                    format!("duplicate argument `{}`", arg.key),
-                ));
-            } else {
-                *slot = Some(arg);
-            }
-        }
-        errors.finish()?;
-        Ok(raw)
-    }
+/// One argument's state: not given, given and valid, or given and bad
+/// (its error already recorded).
+enum Slot<T> {
+    Absent,
+    Given(Option<T>),
+}
 
-    fn validate(self) -> Result<ModelSpec, syn::Error> {
-        let mut errors = Errors::default();
-        let links = match &self.n {
-            None => {
-                errors.push(syn::Error::new(
-                    self.span,
-                    "missing argument `n`: write `cable_model!(n = 60)`",
-                ));
-                None
-            }
-            Some(arg) => match links_value(&arg.value) {
-                Ok(n) => Some(n),
-                Err(e) => {
-                    errors.push(e);
-                    None
-                }
-            },
-        };
-        let end = match &self.end {
-            None => Some(EndKind::Free),
-            Some(arg) => match end_value(&arg.value) {
-                Ok(e) => Some(e),
-                Err(e) => {
-                    errors.push(e);
-                    None
-                }
-            },
-        };
-        let name = match &self.name {
-            None => links.map(|n| format!("Cable{n}")),
-            Some(arg) => match name_value(&arg.value) {
-                Ok(n) => Some(n),
-                Err(e) => {
-                    errors.push(e);
-                    None
-                }
-            },
-        };
-        match (errors.finish(), links, end, name) {
-            (Ok(()), Some(links), Some(end), Some(name)) => Ok(ModelSpec { links, end, name }),
-            (Err(e), ..) => Err(e),
-            _ => Err(syn::Error::new(self.span, "invalid `cable_model!` arguments")),
+impl<T> Slot<T> {
+    /// Records `arg`'s value, or a duplicate-argument error at its key.
+    fn set(
+        &mut self,
+        arg: &Arg,
+        errors: &mut Errors,
+        check: impl FnOnce(&Expr) -> Result<T, syn::Error>,
+    ) {
+        match self {
+            Slot::Given(_) => errors.push(syn::Error::new(
+                arg.key.span(),
+                format!(
+                    "duplicate argument `{}`: each argument may be given only once",
+                    arg.key
+                ),
+            )),
+            Slot::Absent => *self = Slot::Given(errors.keep(check(&arg.value))),
         }
     }
+}
+
+/// Checks every argument, in source order, so that all errors are reported
+/// together, each at its own token.
+fn validate(args: Vec<Arg>) -> Result<ModelSpec, syn::Error> {
+    let mut errors = Errors::default();
+    let mut n = Slot::Absent;
+    let mut end = Slot::Absent;
+    let mut name = Slot::Absent;
+    for arg in &args {
+        match arg.key.to_string().as_str() {
+            "n" => n.set(arg, &mut errors, links_value),
+            "end" => end.set(arg, &mut errors, end_value),
+            "name" => name.set(arg, &mut errors, name_value),
+            other => errors.push(unknown_key(&arg.key, other)),
+        }
+    }
+    let links = match n {
+        Slot::Absent => {
+            errors.push(syn::Error::new(
+                Span::call_site(),
+                "missing argument `n`, the number of links: add e.g. `n = 60`",
+            ));
+            None
+        }
+        Slot::Given(links) => links,
+    };
+    let end = match end {
+        Slot::Absent => Some(EndKind::Free),
+        Slot::Given(end) => end,
+    };
+    let name = match name {
+        Slot::Absent => links.map(|n| format!("Cable{n}")),
+        Slot::Given(name) => name,
+    };
+    match (errors.0, links, end, name) {
+        (Some(e), ..) => Err(e),
+        (None, Some(links), Some(end), Some(name)) => Ok(ModelSpec { links, end, name }),
+        // Unreachable: every `None` above has recorded an error.
+        _ => Err(syn::Error::new(
+            Span::call_site(),
+            "invalid `cable_model!` arguments",
+        )),
+    }
+}
+
+fn unknown_key(key: &Ident, other: &str) -> syn::Error {
+    let hint = match other {
+        "links" | "len" | "length" | "num_links" | "segments" => {
+            "; the number of links is `n`, e.g. `n = 60`"
+        }
+        "fixed" | "free" => "; the end kind is `end`, e.g. `end = fixed`",
+        _ => "",
+    };
+    syn::Error::new(
+        key.span(),
+        format!("unknown argument `{other}`: expected `n`, `end` or `name`{hint}"),
+    )
 }
 
 fn links_value(value: &Expr) -> Result<usize, syn::Error> {
@@ -211,12 +213,9 @@ fn links_value(value: &Expr) -> Result<usize, syn::Error> {
     match value {
         Expr::Lit(lit) => match &lit.lit {
             Lit::Int(int) => {
-                let n: usize = int.base10_parse().map_err(|_| {
-                    syn::Error::new(
-                        int.span(),
-                        format!("`n = {int}` does not fit; the maximum is {MAX_LINKS}"),
-                    )
-                })?;
+                let n: usize = int
+                    .base10_parse()
+                    .map_err(|_| syn::Error::new(int.span(), over_max(int.base10_digits())))?;
                 check_links(n).map_err(|msg| syn::Error::new(int.span(), msg))?;
                 Ok(n)
             }
@@ -252,9 +251,11 @@ fn end_value(value: &Expr) -> Result<EndKind, syn::Error> {
 
 fn name_value(value: &Expr) -> Result<String, syn::Error> {
     match value {
-        Expr::Path(p) if p.path.get_ident().is_some() => {
-            Ok(p.path.get_ident().map(|i| i.to_string()).unwrap_or_default())
-        }
+        Expr::Path(p) if p.path.get_ident().is_some() => Ok(p
+            .path
+            .get_ident()
+            .map(|i| i.to_string())
+            .unwrap_or_default()),
         _ => Err(syn::Error::new_spanned(
             value,
             "`name` must be a type name, e.g. `name = MyCable`",

@@ -142,7 +142,10 @@ impl CableModel for DynamicCable {
             let ae = a.mul(e);
             let d = c.m_l2_third[i] + l * l * dot(nv, an);
             let beta = moment - l * dot(nv, b) + l * l * w * w * dot(nv, ae);
-            let h = [c.m_l_half[i] * nv[0] + l * an[0], c.m_l_half[i] * nv[1] + l * an[1]];
+            let h = [
+                c.m_l_half[i] * nv[0] + l * an[0],
+                c.m_l_half[i] * nv[1] + l * an[1],
+            ];
             let inv_d = 1.0 / d;
             let w2 = w * w;
             b = [
@@ -191,7 +194,10 @@ struct Sym2 {
 
 impl Sym2 {
     fn mul(&self, v: [f64; 2]) -> [f64; 2] {
-        [self.xx * v[0] + self.xd * v[1], self.xd * v[0] + self.dd * v[1]]
+        [
+            self.xx * v[0] + self.xd * v[1],
+            self.xd * v[0] + self.dd * v[1],
+        ]
     }
 }
 

@@ -7,11 +7,12 @@
 extern crate self as cable_runtime;
 
 pub mod coefficients;
-pub mod generated;
 pub mod dense;
 mod dynamic;
+pub mod generated;
 mod model;
 pub mod params;
+pub mod scenario;
 
 pub use coefficients::{Coefficients, FixedCoefficients};
 pub use dynamic::DynamicCable;

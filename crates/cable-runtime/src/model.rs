@@ -112,7 +112,11 @@ pub enum SolveError {
 /// MODEL.md's node positions, shared by every model.
 pub fn node_positions(p: &CableParams, q: &[f64], out: &mut [[f64; 2]]) {
     let n = p.n();
-    assert!(q.len() > n && out.len() > n, "need {} coordinates and nodes", n + 1);
+    assert!(
+        q.len() > n && out.len() > n,
+        "need {} coordinates and nodes",
+        n + 1
+    );
     let (mut x, mut z) = (0.0, -q[0]);
     out[0] = [x, z];
     for (i, link) in p.links.iter().enumerate() {

@@ -170,7 +170,9 @@ pub enum ParamError {
         found: usize,
     },
     /// A model generated for one end kind was given parameters for the other.
-    #[error("this model is generated for a {expected} end, but the parameters are for a {found} end")]
+    #[error(
+        "this model is generated for a {expected} end, but the parameters are for a {found} end"
+    )]
     EndMismatch {
         /// End the model was generated for.
         expected: End,

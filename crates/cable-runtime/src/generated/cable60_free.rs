@@ -30,10 +30,12 @@ impl ::cable_runtime::CableModel for Cable60 {
     fn new(
         params: &::cable_runtime::CableParams,
     ) -> ::core::result::Result<Self, ::cable_runtime::ParamError> {
-        let c = ::cable_runtime::coefficients::for_compiled::<
-            60,
-        >(params, ::cable_runtime::End::Free)?;
-        ::core::result::Result::Ok(Self { params: params.clone(), c })
+        let c =
+            ::cable_runtime::coefficients::for_compiled::<60>(params, ::cable_runtime::End::Free)?;
+        ::core::result::Result::Ok(Self {
+            params: params.clone(),
+            c,
+        })
     }
     fn params(&self) -> &::cable_runtime::CableParams {
         &self.params
@@ -8051,51 +8053,47 @@ impl ::cable_runtime::CableModel for Cable60 {
         t[1827] = s[58] * c[59] - c[58] * s[59];
         t[1828] = s[58] * c[60] - c[58] * s[60];
         t[1829] = s[59] * c[60] - c[59] * s[60];
-        out[0] = -(self.c.alpha_l[0] * c[1] * t[0] + self.c.alpha_l[1] * c[2] * t[1]
+        out[0] = -(self.c.alpha_l[0] * c[1] * t[0]
+            + self.c.alpha_l[1] * c[2] * t[1]
             + (self.c.alpha_l[2] * c[3] * t[2] + self.c.alpha_l[3] * c[4] * t[3])
-            + (self.c.alpha_l[4] * c[5] * t[4] + self.c.alpha_l[5] * c[6] * t[5]
+            + (self.c.alpha_l[4] * c[5] * t[4]
+                + self.c.alpha_l[5] * c[6] * t[5]
                 + (self.c.alpha_l[6] * c[7] * t[6] + self.c.alpha_l[7] * c[8] * t[7]))
-            + (self.c.alpha_l[8] * c[9] * t[8] + self.c.alpha_l[9] * c[10] * t[9]
-                + (self.c.alpha_l[10] * c[11] * t[10]
-                    + self.c.alpha_l[11] * c[12] * t[11])
+            + (self.c.alpha_l[8] * c[9] * t[8]
+                + self.c.alpha_l[9] * c[10] * t[9]
+                + (self.c.alpha_l[10] * c[11] * t[10] + self.c.alpha_l[11] * c[12] * t[11])
                 + (self.c.alpha_l[12] * c[13] * t[12]
                     + self.c.alpha_l[13] * c[14] * t[13]
-                    + (self.c.alpha_l[14] * c[15] * t[14]
-                        + self.c.alpha_l[15] * c[16] * t[15])))
-            + (self.c.alpha_l[16] * c[17] * t[16] + self.c.alpha_l[17] * c[18] * t[17]
-                + (self.c.alpha_l[18] * c[19] * t[18]
-                    + self.c.alpha_l[19] * c[20] * t[19])
+                    + (self.c.alpha_l[14] * c[15] * t[14] + self.c.alpha_l[15] * c[16] * t[15])))
+            + (self.c.alpha_l[16] * c[17] * t[16]
+                + self.c.alpha_l[17] * c[18] * t[17]
+                + (self.c.alpha_l[18] * c[19] * t[18] + self.c.alpha_l[19] * c[20] * t[19])
                 + (self.c.alpha_l[20] * c[21] * t[20]
                     + self.c.alpha_l[21] * c[22] * t[21]
-                    + (self.c.alpha_l[22] * c[23] * t[22]
-                        + self.c.alpha_l[23] * c[24] * t[23]))
+                    + (self.c.alpha_l[22] * c[23] * t[22] + self.c.alpha_l[23] * c[24] * t[23]))
                 + (self.c.alpha_l[24] * c[25] * t[24]
                     + self.c.alpha_l[25] * c[26] * t[25]
-                    + (self.c.alpha_l[26] * c[27] * t[26]
-                        + self.c.alpha_l[27] * c[28] * t[27])
+                    + (self.c.alpha_l[26] * c[27] * t[26] + self.c.alpha_l[27] * c[28] * t[27])
                     + (self.c.alpha_l[28] * c[29] * t[28]
                         + self.c.alpha_l[29] * c[30] * t[29]
                         + (self.c.alpha_l[30] * c[31] * t[30]
                             + self.c.alpha_l[31] * c[32] * t[31]))))
-            + (self.c.alpha_l[32] * c[33] * t[32] + self.c.alpha_l[33] * c[34] * t[33]
-                + (self.c.alpha_l[34] * c[35] * t[34]
-                    + self.c.alpha_l[35] * c[36] * t[35])
+            + (self.c.alpha_l[32] * c[33] * t[32]
+                + self.c.alpha_l[33] * c[34] * t[33]
+                + (self.c.alpha_l[34] * c[35] * t[34] + self.c.alpha_l[35] * c[36] * t[35])
                 + (self.c.alpha_l[36] * c[37] * t[36]
                     + self.c.alpha_l[37] * c[38] * t[37]
-                    + (self.c.alpha_l[38] * c[39] * t[38]
-                        + self.c.alpha_l[39] * c[40] * t[39]))
+                    + (self.c.alpha_l[38] * c[39] * t[38] + self.c.alpha_l[39] * c[40] * t[39]))
                 + (self.c.alpha_l[40] * c[41] * t[40]
                     + self.c.alpha_l[41] * c[42] * t[41]
-                    + (self.c.alpha_l[42] * c[43] * t[42]
-                        + self.c.alpha_l[43] * c[44] * t[43])
+                    + (self.c.alpha_l[42] * c[43] * t[42] + self.c.alpha_l[43] * c[44] * t[43])
                     + (self.c.alpha_l[44] * c[45] * t[44]
                         + self.c.alpha_l[45] * c[46] * t[45]
                         + (self.c.alpha_l[46] * c[47] * t[46]
                             + self.c.alpha_l[47] * c[48] * t[47])))
                 + (self.c.alpha_l[48] * c[49] * t[48]
                     + self.c.alpha_l[49] * c[50] * t[49]
-                    + (self.c.alpha_l[50] * c[51] * t[50]
-                        + self.c.alpha_l[51] * c[52] * t[51])
+                    + (self.c.alpha_l[50] * c[51] * t[50] + self.c.alpha_l[51] * c[52] * t[51])
                     + (self.c.alpha_l[52] * c[53] * t[52]
                         + self.c.alpha_l[53] * c[54] * t[53]
                         + (self.c.alpha_l[54] * c[55] * t[54]
@@ -8106,12 +8104,10 @@ impl ::cable_runtime::CableModel for Cable60 {
                             + self.c.alpha_l[59] * c[60] * t[59])))));
         out[1] = self.c.alpha_ll[0][1] * t[60] * t[1]
             + self.c.alpha_ll[0][2] * t[61] * t[2]
-            + (self.c.alpha_ll[0][3] * t[62] * t[3]
-                + self.c.alpha_ll[0][4] * t[63] * t[4])
+            + (self.c.alpha_ll[0][3] * t[62] * t[3] + self.c.alpha_ll[0][4] * t[63] * t[4])
             + (self.c.alpha_ll[0][5] * t[64] * t[5]
                 + self.c.alpha_ll[0][6] * t[65] * t[6]
-                + (self.c.alpha_ll[0][7] * t[66] * t[7]
-                    + self.c.alpha_ll[0][8] * t[67] * t[8]))
+                + (self.c.alpha_ll[0][7] * t[66] * t[7] + self.c.alpha_ll[0][8] * t[67] * t[8]))
             + (self.c.alpha_ll[0][9] * t[68] * t[9]
                 + self.c.alpha_ll[0][10] * t[69] * t[10]
                 + (self.c.alpha_ll[0][11] * t[70] * t[11]
@@ -8165,12 +8161,10 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[0][59] * t[118] * t[59])));
         out[2] = self.c.alpha_ll[0][1] * -t[60] * t[0]
             + self.c.alpha_ll[1][2] * t[119] * t[2]
-            + (self.c.alpha_ll[1][3] * t[120] * t[3]
-                + self.c.alpha_ll[1][4] * t[121] * t[4])
+            + (self.c.alpha_ll[1][3] * t[120] * t[3] + self.c.alpha_ll[1][4] * t[121] * t[4])
             + (self.c.alpha_ll[1][5] * t[122] * t[5]
                 + self.c.alpha_ll[1][6] * t[123] * t[6]
-                + (self.c.alpha_ll[1][7] * t[124] * t[7]
-                    + self.c.alpha_ll[1][8] * t[125] * t[8]))
+                + (self.c.alpha_ll[1][7] * t[124] * t[7] + self.c.alpha_ll[1][8] * t[125] * t[8]))
             + (self.c.alpha_ll[1][9] * t[126] * t[9]
                 + self.c.alpha_ll[1][10] * t[127] * t[10]
                 + (self.c.alpha_ll[1][11] * t[128] * t[11]
@@ -8224,12 +8218,10 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[1][59] * t[176] * t[59])));
         out[3] = self.c.alpha_ll[0][2] * -t[61] * t[0]
             + self.c.alpha_ll[1][2] * -t[119] * t[1]
-            + (self.c.alpha_ll[2][3] * t[177] * t[3]
-                + self.c.alpha_ll[2][4] * t[178] * t[4])
+            + (self.c.alpha_ll[2][3] * t[177] * t[3] + self.c.alpha_ll[2][4] * t[178] * t[4])
             + (self.c.alpha_ll[2][5] * t[179] * t[5]
                 + self.c.alpha_ll[2][6] * t[180] * t[6]
-                + (self.c.alpha_ll[2][7] * t[181] * t[7]
-                    + self.c.alpha_ll[2][8] * t[182] * t[8]))
+                + (self.c.alpha_ll[2][7] * t[181] * t[7] + self.c.alpha_ll[2][8] * t[182] * t[8]))
             + (self.c.alpha_ll[2][9] * t[183] * t[9]
                 + self.c.alpha_ll[2][10] * t[184] * t[10]
                 + (self.c.alpha_ll[2][11] * t[185] * t[11]
@@ -8283,12 +8275,10 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[2][59] * t[233] * t[59])));
         out[4] = self.c.alpha_ll[0][3] * -t[62] * t[0]
             + self.c.alpha_ll[1][3] * -t[120] * t[1]
-            + (self.c.alpha_ll[2][3] * -t[177] * t[2]
-                + self.c.alpha_ll[3][4] * t[234] * t[4])
+            + (self.c.alpha_ll[2][3] * -t[177] * t[2] + self.c.alpha_ll[3][4] * t[234] * t[4])
             + (self.c.alpha_ll[3][5] * t[235] * t[5]
                 + self.c.alpha_ll[3][6] * t[236] * t[6]
-                + (self.c.alpha_ll[3][7] * t[237] * t[7]
-                    + self.c.alpha_ll[3][8] * t[238] * t[8]))
+                + (self.c.alpha_ll[3][7] * t[237] * t[7] + self.c.alpha_ll[3][8] * t[238] * t[8]))
             + (self.c.alpha_ll[3][9] * t[239] * t[9]
                 + self.c.alpha_ll[3][10] * t[240] * t[10]
                 + (self.c.alpha_ll[3][11] * t[241] * t[11]
@@ -8342,12 +8332,10 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[3][59] * t[289] * t[59])));
         out[5] = self.c.alpha_ll[0][4] * -t[63] * t[0]
             + self.c.alpha_ll[1][4] * -t[121] * t[1]
-            + (self.c.alpha_ll[2][4] * -t[178] * t[2]
-                + self.c.alpha_ll[3][4] * -t[234] * t[3])
+            + (self.c.alpha_ll[2][4] * -t[178] * t[2] + self.c.alpha_ll[3][4] * -t[234] * t[3])
             + (self.c.alpha_ll[4][5] * t[290] * t[5]
                 + self.c.alpha_ll[4][6] * t[291] * t[6]
-                + (self.c.alpha_ll[4][7] * t[292] * t[7]
-                    + self.c.alpha_ll[4][8] * t[293] * t[8]))
+                + (self.c.alpha_ll[4][7] * t[292] * t[7] + self.c.alpha_ll[4][8] * t[293] * t[8]))
             + (self.c.alpha_ll[4][9] * t[294] * t[9]
                 + self.c.alpha_ll[4][10] * t[295] * t[10]
                 + (self.c.alpha_ll[4][11] * t[296] * t[11]
@@ -8401,12 +8389,10 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[4][59] * t[344] * t[59])));
         out[6] = self.c.alpha_ll[0][5] * -t[64] * t[0]
             + self.c.alpha_ll[1][5] * -t[122] * t[1]
-            + (self.c.alpha_ll[2][5] * -t[179] * t[2]
-                + self.c.alpha_ll[3][5] * -t[235] * t[3])
+            + (self.c.alpha_ll[2][5] * -t[179] * t[2] + self.c.alpha_ll[3][5] * -t[235] * t[3])
             + (self.c.alpha_ll[4][5] * -t[290] * t[4]
                 + self.c.alpha_ll[5][6] * t[345] * t[6]
-                + (self.c.alpha_ll[5][7] * t[346] * t[7]
-                    + self.c.alpha_ll[5][8] * t[347] * t[8]))
+                + (self.c.alpha_ll[5][7] * t[346] * t[7] + self.c.alpha_ll[5][8] * t[347] * t[8]))
             + (self.c.alpha_ll[5][9] * t[348] * t[9]
                 + self.c.alpha_ll[5][10] * t[349] * t[10]
                 + (self.c.alpha_ll[5][11] * t[350] * t[11]
@@ -8460,12 +8446,10 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[5][59] * t[398] * t[59])));
         out[7] = self.c.alpha_ll[0][6] * -t[65] * t[0]
             + self.c.alpha_ll[1][6] * -t[123] * t[1]
-            + (self.c.alpha_ll[2][6] * -t[180] * t[2]
-                + self.c.alpha_ll[3][6] * -t[236] * t[3])
+            + (self.c.alpha_ll[2][6] * -t[180] * t[2] + self.c.alpha_ll[3][6] * -t[236] * t[3])
             + (self.c.alpha_ll[4][6] * -t[291] * t[4]
                 + self.c.alpha_ll[5][6] * -t[345] * t[5]
-                + (self.c.alpha_ll[6][7] * t[399] * t[7]
-                    + self.c.alpha_ll[6][8] * t[400] * t[8]))
+                + (self.c.alpha_ll[6][7] * t[399] * t[7] + self.c.alpha_ll[6][8] * t[400] * t[8]))
             + (self.c.alpha_ll[6][9] * t[401] * t[9]
                 + self.c.alpha_ll[6][10] * t[402] * t[10]
                 + (self.c.alpha_ll[6][11] * t[403] * t[11]
@@ -8519,12 +8503,10 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[6][59] * t[451] * t[59])));
         out[8] = self.c.alpha_ll[0][7] * -t[66] * t[0]
             + self.c.alpha_ll[1][7] * -t[124] * t[1]
-            + (self.c.alpha_ll[2][7] * -t[181] * t[2]
-                + self.c.alpha_ll[3][7] * -t[237] * t[3])
+            + (self.c.alpha_ll[2][7] * -t[181] * t[2] + self.c.alpha_ll[3][7] * -t[237] * t[3])
             + (self.c.alpha_ll[4][7] * -t[292] * t[4]
                 + self.c.alpha_ll[5][7] * -t[346] * t[5]
-                + (self.c.alpha_ll[6][7] * -t[399] * t[6]
-                    + self.c.alpha_ll[7][8] * t[452] * t[8]))
+                + (self.c.alpha_ll[6][7] * -t[399] * t[6] + self.c.alpha_ll[7][8] * t[452] * t[8]))
             + (self.c.alpha_ll[7][9] * t[453] * t[9]
                 + self.c.alpha_ll[7][10] * t[454] * t[10]
                 + (self.c.alpha_ll[7][11] * t[455] * t[11]
@@ -8578,8 +8560,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[7][59] * t[503] * t[59])));
         out[9] = self.c.alpha_ll[0][8] * -t[67] * t[0]
             + self.c.alpha_ll[1][8] * -t[125] * t[1]
-            + (self.c.alpha_ll[2][8] * -t[182] * t[2]
-                + self.c.alpha_ll[3][8] * -t[238] * t[3])
+            + (self.c.alpha_ll[2][8] * -t[182] * t[2] + self.c.alpha_ll[3][8] * -t[238] * t[3])
             + (self.c.alpha_ll[4][8] * -t[293] * t[4]
                 + self.c.alpha_ll[5][8] * -t[347] * t[5]
                 + (self.c.alpha_ll[6][8] * -t[400] * t[6]
@@ -8637,8 +8618,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[8][59] * t[554] * t[59])));
         out[10] = self.c.alpha_ll[0][9] * -t[68] * t[0]
             + self.c.alpha_ll[1][9] * -t[126] * t[1]
-            + (self.c.alpha_ll[2][9] * -t[183] * t[2]
-                + self.c.alpha_ll[3][9] * -t[239] * t[3])
+            + (self.c.alpha_ll[2][9] * -t[183] * t[2] + self.c.alpha_ll[3][9] * -t[239] * t[3])
             + (self.c.alpha_ll[4][9] * -t[294] * t[4]
                 + self.c.alpha_ll[5][9] * -t[348] * t[5]
                 + (self.c.alpha_ll[6][9] * -t[401] * t[6]
@@ -8696,8 +8676,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[9][59] * t[604] * t[59])));
         out[11] = self.c.alpha_ll[0][10] * -t[69] * t[0]
             + self.c.alpha_ll[1][10] * -t[127] * t[1]
-            + (self.c.alpha_ll[2][10] * -t[184] * t[2]
-                + self.c.alpha_ll[3][10] * -t[240] * t[3])
+            + (self.c.alpha_ll[2][10] * -t[184] * t[2] + self.c.alpha_ll[3][10] * -t[240] * t[3])
             + (self.c.alpha_ll[4][10] * -t[295] * t[4]
                 + self.c.alpha_ll[5][10] * -t[349] * t[5]
                 + (self.c.alpha_ll[6][10] * -t[402] * t[6]
@@ -8755,8 +8734,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[10][59] * t[653] * t[59])));
         out[12] = self.c.alpha_ll[0][11] * -t[70] * t[0]
             + self.c.alpha_ll[1][11] * -t[128] * t[1]
-            + (self.c.alpha_ll[2][11] * -t[185] * t[2]
-                + self.c.alpha_ll[3][11] * -t[241] * t[3])
+            + (self.c.alpha_ll[2][11] * -t[185] * t[2] + self.c.alpha_ll[3][11] * -t[241] * t[3])
             + (self.c.alpha_ll[4][11] * -t[296] * t[4]
                 + self.c.alpha_ll[5][11] * -t[350] * t[5]
                 + (self.c.alpha_ll[6][11] * -t[403] * t[6]
@@ -8814,8 +8792,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[11][59] * t[701] * t[59])));
         out[13] = self.c.alpha_ll[0][12] * -t[71] * t[0]
             + self.c.alpha_ll[1][12] * -t[129] * t[1]
-            + (self.c.alpha_ll[2][12] * -t[186] * t[2]
-                + self.c.alpha_ll[3][12] * -t[242] * t[3])
+            + (self.c.alpha_ll[2][12] * -t[186] * t[2] + self.c.alpha_ll[3][12] * -t[242] * t[3])
             + (self.c.alpha_ll[4][12] * -t[297] * t[4]
                 + self.c.alpha_ll[5][12] * -t[351] * t[5]
                 + (self.c.alpha_ll[6][12] * -t[404] * t[6]
@@ -8873,8 +8850,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[12][59] * t[748] * t[59])));
         out[14] = self.c.alpha_ll[0][13] * -t[72] * t[0]
             + self.c.alpha_ll[1][13] * -t[130] * t[1]
-            + (self.c.alpha_ll[2][13] * -t[187] * t[2]
-                + self.c.alpha_ll[3][13] * -t[243] * t[3])
+            + (self.c.alpha_ll[2][13] * -t[187] * t[2] + self.c.alpha_ll[3][13] * -t[243] * t[3])
             + (self.c.alpha_ll[4][13] * -t[298] * t[4]
                 + self.c.alpha_ll[5][13] * -t[352] * t[5]
                 + (self.c.alpha_ll[6][13] * -t[405] * t[6]
@@ -8932,8 +8908,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[13][59] * t[794] * t[59])));
         out[15] = self.c.alpha_ll[0][14] * -t[73] * t[0]
             + self.c.alpha_ll[1][14] * -t[131] * t[1]
-            + (self.c.alpha_ll[2][14] * -t[188] * t[2]
-                + self.c.alpha_ll[3][14] * -t[244] * t[3])
+            + (self.c.alpha_ll[2][14] * -t[188] * t[2] + self.c.alpha_ll[3][14] * -t[244] * t[3])
             + (self.c.alpha_ll[4][14] * -t[299] * t[4]
                 + self.c.alpha_ll[5][14] * -t[353] * t[5]
                 + (self.c.alpha_ll[6][14] * -t[406] * t[6]
@@ -8991,8 +8966,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[14][59] * t[839] * t[59])));
         out[16] = self.c.alpha_ll[0][15] * -t[74] * t[0]
             + self.c.alpha_ll[1][15] * -t[132] * t[1]
-            + (self.c.alpha_ll[2][15] * -t[189] * t[2]
-                + self.c.alpha_ll[3][15] * -t[245] * t[3])
+            + (self.c.alpha_ll[2][15] * -t[189] * t[2] + self.c.alpha_ll[3][15] * -t[245] * t[3])
             + (self.c.alpha_ll[4][15] * -t[300] * t[4]
                 + self.c.alpha_ll[5][15] * -t[354] * t[5]
                 + (self.c.alpha_ll[6][15] * -t[407] * t[6]
@@ -9050,8 +9024,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[15][59] * t[883] * t[59])));
         out[17] = self.c.alpha_ll[0][16] * -t[75] * t[0]
             + self.c.alpha_ll[1][16] * -t[133] * t[1]
-            + (self.c.alpha_ll[2][16] * -t[190] * t[2]
-                + self.c.alpha_ll[3][16] * -t[246] * t[3])
+            + (self.c.alpha_ll[2][16] * -t[190] * t[2] + self.c.alpha_ll[3][16] * -t[246] * t[3])
             + (self.c.alpha_ll[4][16] * -t[301] * t[4]
                 + self.c.alpha_ll[5][16] * -t[355] * t[5]
                 + (self.c.alpha_ll[6][16] * -t[408] * t[6]
@@ -9109,8 +9082,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[16][59] * t[926] * t[59])));
         out[18] = self.c.alpha_ll[0][17] * -t[76] * t[0]
             + self.c.alpha_ll[1][17] * -t[134] * t[1]
-            + (self.c.alpha_ll[2][17] * -t[191] * t[2]
-                + self.c.alpha_ll[3][17] * -t[247] * t[3])
+            + (self.c.alpha_ll[2][17] * -t[191] * t[2] + self.c.alpha_ll[3][17] * -t[247] * t[3])
             + (self.c.alpha_ll[4][17] * -t[302] * t[4]
                 + self.c.alpha_ll[5][17] * -t[356] * t[5]
                 + (self.c.alpha_ll[6][17] * -t[409] * t[6]
@@ -9168,8 +9140,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[17][59] * t[968] * t[59])));
         out[19] = self.c.alpha_ll[0][18] * -t[77] * t[0]
             + self.c.alpha_ll[1][18] * -t[135] * t[1]
-            + (self.c.alpha_ll[2][18] * -t[192] * t[2]
-                + self.c.alpha_ll[3][18] * -t[248] * t[3])
+            + (self.c.alpha_ll[2][18] * -t[192] * t[2] + self.c.alpha_ll[3][18] * -t[248] * t[3])
             + (self.c.alpha_ll[4][18] * -t[303] * t[4]
                 + self.c.alpha_ll[5][18] * -t[357] * t[5]
                 + (self.c.alpha_ll[6][18] * -t[410] * t[6]
@@ -9227,8 +9198,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[18][59] * t[1009] * t[59])));
         out[20] = self.c.alpha_ll[0][19] * -t[78] * t[0]
             + self.c.alpha_ll[1][19] * -t[136] * t[1]
-            + (self.c.alpha_ll[2][19] * -t[193] * t[2]
-                + self.c.alpha_ll[3][19] * -t[249] * t[3])
+            + (self.c.alpha_ll[2][19] * -t[193] * t[2] + self.c.alpha_ll[3][19] * -t[249] * t[3])
             + (self.c.alpha_ll[4][19] * -t[304] * t[4]
                 + self.c.alpha_ll[5][19] * -t[358] * t[5]
                 + (self.c.alpha_ll[6][19] * -t[411] * t[6]
@@ -9286,8 +9256,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[19][59] * t[1049] * t[59])));
         out[21] = self.c.alpha_ll[0][20] * -t[79] * t[0]
             + self.c.alpha_ll[1][20] * -t[137] * t[1]
-            + (self.c.alpha_ll[2][20] * -t[194] * t[2]
-                + self.c.alpha_ll[3][20] * -t[250] * t[3])
+            + (self.c.alpha_ll[2][20] * -t[194] * t[2] + self.c.alpha_ll[3][20] * -t[250] * t[3])
             + (self.c.alpha_ll[4][20] * -t[305] * t[4]
                 + self.c.alpha_ll[5][20] * -t[359] * t[5]
                 + (self.c.alpha_ll[6][20] * -t[412] * t[6]
@@ -9345,8 +9314,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[20][59] * t[1088] * t[59])));
         out[22] = self.c.alpha_ll[0][21] * -t[80] * t[0]
             + self.c.alpha_ll[1][21] * -t[138] * t[1]
-            + (self.c.alpha_ll[2][21] * -t[195] * t[2]
-                + self.c.alpha_ll[3][21] * -t[251] * t[3])
+            + (self.c.alpha_ll[2][21] * -t[195] * t[2] + self.c.alpha_ll[3][21] * -t[251] * t[3])
             + (self.c.alpha_ll[4][21] * -t[306] * t[4]
                 + self.c.alpha_ll[5][21] * -t[360] * t[5]
                 + (self.c.alpha_ll[6][21] * -t[413] * t[6]
@@ -9404,8 +9372,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[21][59] * t[1126] * t[59])));
         out[23] = self.c.alpha_ll[0][22] * -t[81] * t[0]
             + self.c.alpha_ll[1][22] * -t[139] * t[1]
-            + (self.c.alpha_ll[2][22] * -t[196] * t[2]
-                + self.c.alpha_ll[3][22] * -t[252] * t[3])
+            + (self.c.alpha_ll[2][22] * -t[196] * t[2] + self.c.alpha_ll[3][22] * -t[252] * t[3])
             + (self.c.alpha_ll[4][22] * -t[307] * t[4]
                 + self.c.alpha_ll[5][22] * -t[361] * t[5]
                 + (self.c.alpha_ll[6][22] * -t[414] * t[6]
@@ -9463,8 +9430,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[22][59] * t[1163] * t[59])));
         out[24] = self.c.alpha_ll[0][23] * -t[82] * t[0]
             + self.c.alpha_ll[1][23] * -t[140] * t[1]
-            + (self.c.alpha_ll[2][23] * -t[197] * t[2]
-                + self.c.alpha_ll[3][23] * -t[253] * t[3])
+            + (self.c.alpha_ll[2][23] * -t[197] * t[2] + self.c.alpha_ll[3][23] * -t[253] * t[3])
             + (self.c.alpha_ll[4][23] * -t[308] * t[4]
                 + self.c.alpha_ll[5][23] * -t[362] * t[5]
                 + (self.c.alpha_ll[6][23] * -t[415] * t[6]
@@ -9522,8 +9488,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[23][59] * t[1199] * t[59])));
         out[25] = self.c.alpha_ll[0][24] * -t[83] * t[0]
             + self.c.alpha_ll[1][24] * -t[141] * t[1]
-            + (self.c.alpha_ll[2][24] * -t[198] * t[2]
-                + self.c.alpha_ll[3][24] * -t[254] * t[3])
+            + (self.c.alpha_ll[2][24] * -t[198] * t[2] + self.c.alpha_ll[3][24] * -t[254] * t[3])
             + (self.c.alpha_ll[4][24] * -t[309] * t[4]
                 + self.c.alpha_ll[5][24] * -t[363] * t[5]
                 + (self.c.alpha_ll[6][24] * -t[416] * t[6]
@@ -9581,8 +9546,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[24][59] * t[1234] * t[59])));
         out[26] = self.c.alpha_ll[0][25] * -t[84] * t[0]
             + self.c.alpha_ll[1][25] * -t[142] * t[1]
-            + (self.c.alpha_ll[2][25] * -t[199] * t[2]
-                + self.c.alpha_ll[3][25] * -t[255] * t[3])
+            + (self.c.alpha_ll[2][25] * -t[199] * t[2] + self.c.alpha_ll[3][25] * -t[255] * t[3])
             + (self.c.alpha_ll[4][25] * -t[310] * t[4]
                 + self.c.alpha_ll[5][25] * -t[364] * t[5]
                 + (self.c.alpha_ll[6][25] * -t[417] * t[6]
@@ -9640,8 +9604,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[25][59] * t[1268] * t[59])));
         out[27] = self.c.alpha_ll[0][26] * -t[85] * t[0]
             + self.c.alpha_ll[1][26] * -t[143] * t[1]
-            + (self.c.alpha_ll[2][26] * -t[200] * t[2]
-                + self.c.alpha_ll[3][26] * -t[256] * t[3])
+            + (self.c.alpha_ll[2][26] * -t[200] * t[2] + self.c.alpha_ll[3][26] * -t[256] * t[3])
             + (self.c.alpha_ll[4][26] * -t[311] * t[4]
                 + self.c.alpha_ll[5][26] * -t[365] * t[5]
                 + (self.c.alpha_ll[6][26] * -t[418] * t[6]
@@ -9699,8 +9662,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[26][59] * t[1301] * t[59])));
         out[28] = self.c.alpha_ll[0][27] * -t[86] * t[0]
             + self.c.alpha_ll[1][27] * -t[144] * t[1]
-            + (self.c.alpha_ll[2][27] * -t[201] * t[2]
-                + self.c.alpha_ll[3][27] * -t[257] * t[3])
+            + (self.c.alpha_ll[2][27] * -t[201] * t[2] + self.c.alpha_ll[3][27] * -t[257] * t[3])
             + (self.c.alpha_ll[4][27] * -t[312] * t[4]
                 + self.c.alpha_ll[5][27] * -t[366] * t[5]
                 + (self.c.alpha_ll[6][27] * -t[419] * t[6]
@@ -9758,8 +9720,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[27][59] * t[1333] * t[59])));
         out[29] = self.c.alpha_ll[0][28] * -t[87] * t[0]
             + self.c.alpha_ll[1][28] * -t[145] * t[1]
-            + (self.c.alpha_ll[2][28] * -t[202] * t[2]
-                + self.c.alpha_ll[3][28] * -t[258] * t[3])
+            + (self.c.alpha_ll[2][28] * -t[202] * t[2] + self.c.alpha_ll[3][28] * -t[258] * t[3])
             + (self.c.alpha_ll[4][28] * -t[313] * t[4]
                 + self.c.alpha_ll[5][28] * -t[367] * t[5]
                 + (self.c.alpha_ll[6][28] * -t[420] * t[6]
@@ -9817,8 +9778,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[28][59] * t[1364] * t[59])));
         out[30] = self.c.alpha_ll[0][29] * -t[88] * t[0]
             + self.c.alpha_ll[1][29] * -t[146] * t[1]
-            + (self.c.alpha_ll[2][29] * -t[203] * t[2]
-                + self.c.alpha_ll[3][29] * -t[259] * t[3])
+            + (self.c.alpha_ll[2][29] * -t[203] * t[2] + self.c.alpha_ll[3][29] * -t[259] * t[3])
             + (self.c.alpha_ll[4][29] * -t[314] * t[4]
                 + self.c.alpha_ll[5][29] * -t[368] * t[5]
                 + (self.c.alpha_ll[6][29] * -t[421] * t[6]
@@ -9876,8 +9836,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[29][59] * t[1394] * t[59])));
         out[31] = self.c.alpha_ll[0][30] * -t[89] * t[0]
             + self.c.alpha_ll[1][30] * -t[147] * t[1]
-            + (self.c.alpha_ll[2][30] * -t[204] * t[2]
-                + self.c.alpha_ll[3][30] * -t[260] * t[3])
+            + (self.c.alpha_ll[2][30] * -t[204] * t[2] + self.c.alpha_ll[3][30] * -t[260] * t[3])
             + (self.c.alpha_ll[4][30] * -t[315] * t[4]
                 + self.c.alpha_ll[5][30] * -t[369] * t[5]
                 + (self.c.alpha_ll[6][30] * -t[422] * t[6]
@@ -9935,8 +9894,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[30][59] * t[1423] * t[59])));
         out[32] = self.c.alpha_ll[0][31] * -t[90] * t[0]
             + self.c.alpha_ll[1][31] * -t[148] * t[1]
-            + (self.c.alpha_ll[2][31] * -t[205] * t[2]
-                + self.c.alpha_ll[3][31] * -t[261] * t[3])
+            + (self.c.alpha_ll[2][31] * -t[205] * t[2] + self.c.alpha_ll[3][31] * -t[261] * t[3])
             + (self.c.alpha_ll[4][31] * -t[316] * t[4]
                 + self.c.alpha_ll[5][31] * -t[370] * t[5]
                 + (self.c.alpha_ll[6][31] * -t[423] * t[6]
@@ -9994,8 +9952,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[31][59] * t[1451] * t[59])));
         out[33] = self.c.alpha_ll[0][32] * -t[91] * t[0]
             + self.c.alpha_ll[1][32] * -t[149] * t[1]
-            + (self.c.alpha_ll[2][32] * -t[206] * t[2]
-                + self.c.alpha_ll[3][32] * -t[262] * t[3])
+            + (self.c.alpha_ll[2][32] * -t[206] * t[2] + self.c.alpha_ll[3][32] * -t[262] * t[3])
             + (self.c.alpha_ll[4][32] * -t[317] * t[4]
                 + self.c.alpha_ll[5][32] * -t[371] * t[5]
                 + (self.c.alpha_ll[6][32] * -t[424] * t[6]
@@ -10053,8 +10010,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[32][59] * t[1478] * t[59])));
         out[34] = self.c.alpha_ll[0][33] * -t[92] * t[0]
             + self.c.alpha_ll[1][33] * -t[150] * t[1]
-            + (self.c.alpha_ll[2][33] * -t[207] * t[2]
-                + self.c.alpha_ll[3][33] * -t[263] * t[3])
+            + (self.c.alpha_ll[2][33] * -t[207] * t[2] + self.c.alpha_ll[3][33] * -t[263] * t[3])
             + (self.c.alpha_ll[4][33] * -t[318] * t[4]
                 + self.c.alpha_ll[5][33] * -t[372] * t[5]
                 + (self.c.alpha_ll[6][33] * -t[425] * t[6]
@@ -10112,8 +10068,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[33][59] * t[1504] * t[59])));
         out[35] = self.c.alpha_ll[0][34] * -t[93] * t[0]
             + self.c.alpha_ll[1][34] * -t[151] * t[1]
-            + (self.c.alpha_ll[2][34] * -t[208] * t[2]
-                + self.c.alpha_ll[3][34] * -t[264] * t[3])
+            + (self.c.alpha_ll[2][34] * -t[208] * t[2] + self.c.alpha_ll[3][34] * -t[264] * t[3])
             + (self.c.alpha_ll[4][34] * -t[319] * t[4]
                 + self.c.alpha_ll[5][34] * -t[373] * t[5]
                 + (self.c.alpha_ll[6][34] * -t[426] * t[6]
@@ -10171,8 +10126,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[34][59] * t[1529] * t[59])));
         out[36] = self.c.alpha_ll[0][35] * -t[94] * t[0]
             + self.c.alpha_ll[1][35] * -t[152] * t[1]
-            + (self.c.alpha_ll[2][35] * -t[209] * t[2]
-                + self.c.alpha_ll[3][35] * -t[265] * t[3])
+            + (self.c.alpha_ll[2][35] * -t[209] * t[2] + self.c.alpha_ll[3][35] * -t[265] * t[3])
             + (self.c.alpha_ll[4][35] * -t[320] * t[4]
                 + self.c.alpha_ll[5][35] * -t[374] * t[5]
                 + (self.c.alpha_ll[6][35] * -t[427] * t[6]
@@ -10230,8 +10184,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[35][59] * t[1553] * t[59])));
         out[37] = self.c.alpha_ll[0][36] * -t[95] * t[0]
             + self.c.alpha_ll[1][36] * -t[153] * t[1]
-            + (self.c.alpha_ll[2][36] * -t[210] * t[2]
-                + self.c.alpha_ll[3][36] * -t[266] * t[3])
+            + (self.c.alpha_ll[2][36] * -t[210] * t[2] + self.c.alpha_ll[3][36] * -t[266] * t[3])
             + (self.c.alpha_ll[4][36] * -t[321] * t[4]
                 + self.c.alpha_ll[5][36] * -t[375] * t[5]
                 + (self.c.alpha_ll[6][36] * -t[428] * t[6]
@@ -10289,8 +10242,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[36][59] * t[1576] * t[59])));
         out[38] = self.c.alpha_ll[0][37] * -t[96] * t[0]
             + self.c.alpha_ll[1][37] * -t[154] * t[1]
-            + (self.c.alpha_ll[2][37] * -t[211] * t[2]
-                + self.c.alpha_ll[3][37] * -t[267] * t[3])
+            + (self.c.alpha_ll[2][37] * -t[211] * t[2] + self.c.alpha_ll[3][37] * -t[267] * t[3])
             + (self.c.alpha_ll[4][37] * -t[322] * t[4]
                 + self.c.alpha_ll[5][37] * -t[376] * t[5]
                 + (self.c.alpha_ll[6][37] * -t[429] * t[6]
@@ -10348,8 +10300,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[37][59] * t[1598] * t[59])));
         out[39] = self.c.alpha_ll[0][38] * -t[97] * t[0]
             + self.c.alpha_ll[1][38] * -t[155] * t[1]
-            + (self.c.alpha_ll[2][38] * -t[212] * t[2]
-                + self.c.alpha_ll[3][38] * -t[268] * t[3])
+            + (self.c.alpha_ll[2][38] * -t[212] * t[2] + self.c.alpha_ll[3][38] * -t[268] * t[3])
             + (self.c.alpha_ll[4][38] * -t[323] * t[4]
                 + self.c.alpha_ll[5][38] * -t[377] * t[5]
                 + (self.c.alpha_ll[6][38] * -t[430] * t[6]
@@ -10407,8 +10358,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[38][59] * t[1619] * t[59])));
         out[40] = self.c.alpha_ll[0][39] * -t[98] * t[0]
             + self.c.alpha_ll[1][39] * -t[156] * t[1]
-            + (self.c.alpha_ll[2][39] * -t[213] * t[2]
-                + self.c.alpha_ll[3][39] * -t[269] * t[3])
+            + (self.c.alpha_ll[2][39] * -t[213] * t[2] + self.c.alpha_ll[3][39] * -t[269] * t[3])
             + (self.c.alpha_ll[4][39] * -t[324] * t[4]
                 + self.c.alpha_ll[5][39] * -t[378] * t[5]
                 + (self.c.alpha_ll[6][39] * -t[431] * t[6]
@@ -10466,8 +10416,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[39][59] * t[1639] * t[59])));
         out[41] = self.c.alpha_ll[0][40] * -t[99] * t[0]
             + self.c.alpha_ll[1][40] * -t[157] * t[1]
-            + (self.c.alpha_ll[2][40] * -t[214] * t[2]
-                + self.c.alpha_ll[3][40] * -t[270] * t[3])
+            + (self.c.alpha_ll[2][40] * -t[214] * t[2] + self.c.alpha_ll[3][40] * -t[270] * t[3])
             + (self.c.alpha_ll[4][40] * -t[325] * t[4]
                 + self.c.alpha_ll[5][40] * -t[379] * t[5]
                 + (self.c.alpha_ll[6][40] * -t[432] * t[6]
@@ -10525,8 +10474,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[40][59] * t[1658] * t[59])));
         out[42] = self.c.alpha_ll[0][41] * -t[100] * t[0]
             + self.c.alpha_ll[1][41] * -t[158] * t[1]
-            + (self.c.alpha_ll[2][41] * -t[215] * t[2]
-                + self.c.alpha_ll[3][41] * -t[271] * t[3])
+            + (self.c.alpha_ll[2][41] * -t[215] * t[2] + self.c.alpha_ll[3][41] * -t[271] * t[3])
             + (self.c.alpha_ll[4][41] * -t[326] * t[4]
                 + self.c.alpha_ll[5][41] * -t[380] * t[5]
                 + (self.c.alpha_ll[6][41] * -t[433] * t[6]
@@ -10584,8 +10532,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[41][59] * t[1676] * t[59])));
         out[43] = self.c.alpha_ll[0][42] * -t[101] * t[0]
             + self.c.alpha_ll[1][42] * -t[159] * t[1]
-            + (self.c.alpha_ll[2][42] * -t[216] * t[2]
-                + self.c.alpha_ll[3][42] * -t[272] * t[3])
+            + (self.c.alpha_ll[2][42] * -t[216] * t[2] + self.c.alpha_ll[3][42] * -t[272] * t[3])
             + (self.c.alpha_ll[4][42] * -t[327] * t[4]
                 + self.c.alpha_ll[5][42] * -t[381] * t[5]
                 + (self.c.alpha_ll[6][42] * -t[434] * t[6]
@@ -10643,8 +10590,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[42][59] * t[1693] * t[59])));
         out[44] = self.c.alpha_ll[0][43] * -t[102] * t[0]
             + self.c.alpha_ll[1][43] * -t[160] * t[1]
-            + (self.c.alpha_ll[2][43] * -t[217] * t[2]
-                + self.c.alpha_ll[3][43] * -t[273] * t[3])
+            + (self.c.alpha_ll[2][43] * -t[217] * t[2] + self.c.alpha_ll[3][43] * -t[273] * t[3])
             + (self.c.alpha_ll[4][43] * -t[328] * t[4]
                 + self.c.alpha_ll[5][43] * -t[382] * t[5]
                 + (self.c.alpha_ll[6][43] * -t[435] * t[6]
@@ -10702,8 +10648,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[43][59] * t[1709] * t[59])));
         out[45] = self.c.alpha_ll[0][44] * -t[103] * t[0]
             + self.c.alpha_ll[1][44] * -t[161] * t[1]
-            + (self.c.alpha_ll[2][44] * -t[218] * t[2]
-                + self.c.alpha_ll[3][44] * -t[274] * t[3])
+            + (self.c.alpha_ll[2][44] * -t[218] * t[2] + self.c.alpha_ll[3][44] * -t[274] * t[3])
             + (self.c.alpha_ll[4][44] * -t[329] * t[4]
                 + self.c.alpha_ll[5][44] * -t[383] * t[5]
                 + (self.c.alpha_ll[6][44] * -t[436] * t[6]
@@ -10761,8 +10706,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[44][59] * t[1724] * t[59])));
         out[46] = self.c.alpha_ll[0][45] * -t[104] * t[0]
             + self.c.alpha_ll[1][45] * -t[162] * t[1]
-            + (self.c.alpha_ll[2][45] * -t[219] * t[2]
-                + self.c.alpha_ll[3][45] * -t[275] * t[3])
+            + (self.c.alpha_ll[2][45] * -t[219] * t[2] + self.c.alpha_ll[3][45] * -t[275] * t[3])
             + (self.c.alpha_ll[4][45] * -t[330] * t[4]
                 + self.c.alpha_ll[5][45] * -t[384] * t[5]
                 + (self.c.alpha_ll[6][45] * -t[437] * t[6]
@@ -10820,8 +10764,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[45][59] * t[1738] * t[59])));
         out[47] = self.c.alpha_ll[0][46] * -t[105] * t[0]
             + self.c.alpha_ll[1][46] * -t[163] * t[1]
-            + (self.c.alpha_ll[2][46] * -t[220] * t[2]
-                + self.c.alpha_ll[3][46] * -t[276] * t[3])
+            + (self.c.alpha_ll[2][46] * -t[220] * t[2] + self.c.alpha_ll[3][46] * -t[276] * t[3])
             + (self.c.alpha_ll[4][46] * -t[331] * t[4]
                 + self.c.alpha_ll[5][46] * -t[385] * t[5]
                 + (self.c.alpha_ll[6][46] * -t[438] * t[6]
@@ -10879,8 +10822,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[46][59] * t[1751] * t[59])));
         out[48] = self.c.alpha_ll[0][47] * -t[106] * t[0]
             + self.c.alpha_ll[1][47] * -t[164] * t[1]
-            + (self.c.alpha_ll[2][47] * -t[221] * t[2]
-                + self.c.alpha_ll[3][47] * -t[277] * t[3])
+            + (self.c.alpha_ll[2][47] * -t[221] * t[2] + self.c.alpha_ll[3][47] * -t[277] * t[3])
             + (self.c.alpha_ll[4][47] * -t[332] * t[4]
                 + self.c.alpha_ll[5][47] * -t[386] * t[5]
                 + (self.c.alpha_ll[6][47] * -t[439] * t[6]
@@ -10938,8 +10880,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[47][59] * t[1763] * t[59])));
         out[49] = self.c.alpha_ll[0][48] * -t[107] * t[0]
             + self.c.alpha_ll[1][48] * -t[165] * t[1]
-            + (self.c.alpha_ll[2][48] * -t[222] * t[2]
-                + self.c.alpha_ll[3][48] * -t[278] * t[3])
+            + (self.c.alpha_ll[2][48] * -t[222] * t[2] + self.c.alpha_ll[3][48] * -t[278] * t[3])
             + (self.c.alpha_ll[4][48] * -t[333] * t[4]
                 + self.c.alpha_ll[5][48] * -t[387] * t[5]
                 + (self.c.alpha_ll[6][48] * -t[440] * t[6]
@@ -10997,8 +10938,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[48][59] * t[1774] * t[59])));
         out[50] = self.c.alpha_ll[0][49] * -t[108] * t[0]
             + self.c.alpha_ll[1][49] * -t[166] * t[1]
-            + (self.c.alpha_ll[2][49] * -t[223] * t[2]
-                + self.c.alpha_ll[3][49] * -t[279] * t[3])
+            + (self.c.alpha_ll[2][49] * -t[223] * t[2] + self.c.alpha_ll[3][49] * -t[279] * t[3])
             + (self.c.alpha_ll[4][49] * -t[334] * t[4]
                 + self.c.alpha_ll[5][49] * -t[388] * t[5]
                 + (self.c.alpha_ll[6][49] * -t[441] * t[6]
@@ -11056,8 +10996,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[49][59] * t[1784] * t[59])));
         out[51] = self.c.alpha_ll[0][50] * -t[109] * t[0]
             + self.c.alpha_ll[1][50] * -t[167] * t[1]
-            + (self.c.alpha_ll[2][50] * -t[224] * t[2]
-                + self.c.alpha_ll[3][50] * -t[280] * t[3])
+            + (self.c.alpha_ll[2][50] * -t[224] * t[2] + self.c.alpha_ll[3][50] * -t[280] * t[3])
             + (self.c.alpha_ll[4][50] * -t[335] * t[4]
                 + self.c.alpha_ll[5][50] * -t[389] * t[5]
                 + (self.c.alpha_ll[6][50] * -t[442] * t[6]
@@ -11115,8 +11054,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[50][59] * t[1793] * t[59])));
         out[52] = self.c.alpha_ll[0][51] * -t[110] * t[0]
             + self.c.alpha_ll[1][51] * -t[168] * t[1]
-            + (self.c.alpha_ll[2][51] * -t[225] * t[2]
-                + self.c.alpha_ll[3][51] * -t[281] * t[3])
+            + (self.c.alpha_ll[2][51] * -t[225] * t[2] + self.c.alpha_ll[3][51] * -t[281] * t[3])
             + (self.c.alpha_ll[4][51] * -t[336] * t[4]
                 + self.c.alpha_ll[5][51] * -t[390] * t[5]
                 + (self.c.alpha_ll[6][51] * -t[443] * t[6]
@@ -11174,8 +11112,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[51][59] * t[1801] * t[59])));
         out[53] = self.c.alpha_ll[0][52] * -t[111] * t[0]
             + self.c.alpha_ll[1][52] * -t[169] * t[1]
-            + (self.c.alpha_ll[2][52] * -t[226] * t[2]
-                + self.c.alpha_ll[3][52] * -t[282] * t[3])
+            + (self.c.alpha_ll[2][52] * -t[226] * t[2] + self.c.alpha_ll[3][52] * -t[282] * t[3])
             + (self.c.alpha_ll[4][52] * -t[337] * t[4]
                 + self.c.alpha_ll[5][52] * -t[391] * t[5]
                 + (self.c.alpha_ll[6][52] * -t[444] * t[6]
@@ -11233,8 +11170,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[52][59] * t[1808] * t[59])));
         out[54] = self.c.alpha_ll[0][53] * -t[112] * t[0]
             + self.c.alpha_ll[1][53] * -t[170] * t[1]
-            + (self.c.alpha_ll[2][53] * -t[227] * t[2]
-                + self.c.alpha_ll[3][53] * -t[283] * t[3])
+            + (self.c.alpha_ll[2][53] * -t[227] * t[2] + self.c.alpha_ll[3][53] * -t[283] * t[3])
             + (self.c.alpha_ll[4][53] * -t[338] * t[4]
                 + self.c.alpha_ll[5][53] * -t[392] * t[5]
                 + (self.c.alpha_ll[6][53] * -t[445] * t[6]
@@ -11292,8 +11228,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[53][59] * t[1814] * t[59])));
         out[55] = self.c.alpha_ll[0][54] * -t[113] * t[0]
             + self.c.alpha_ll[1][54] * -t[171] * t[1]
-            + (self.c.alpha_ll[2][54] * -t[228] * t[2]
-                + self.c.alpha_ll[3][54] * -t[284] * t[3])
+            + (self.c.alpha_ll[2][54] * -t[228] * t[2] + self.c.alpha_ll[3][54] * -t[284] * t[3])
             + (self.c.alpha_ll[4][54] * -t[339] * t[4]
                 + self.c.alpha_ll[5][54] * -t[393] * t[5]
                 + (self.c.alpha_ll[6][54] * -t[446] * t[6]
@@ -11351,8 +11286,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[54][59] * t[1819] * t[59])));
         out[56] = self.c.alpha_ll[0][55] * -t[114] * t[0]
             + self.c.alpha_ll[1][55] * -t[172] * t[1]
-            + (self.c.alpha_ll[2][55] * -t[229] * t[2]
-                + self.c.alpha_ll[3][55] * -t[285] * t[3])
+            + (self.c.alpha_ll[2][55] * -t[229] * t[2] + self.c.alpha_ll[3][55] * -t[285] * t[3])
             + (self.c.alpha_ll[4][55] * -t[340] * t[4]
                 + self.c.alpha_ll[5][55] * -t[394] * t[5]
                 + (self.c.alpha_ll[6][55] * -t[447] * t[6]
@@ -11410,8 +11344,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[55][59] * t[1823] * t[59])));
         out[57] = self.c.alpha_ll[0][56] * -t[115] * t[0]
             + self.c.alpha_ll[1][56] * -t[173] * t[1]
-            + (self.c.alpha_ll[2][56] * -t[230] * t[2]
-                + self.c.alpha_ll[3][56] * -t[286] * t[3])
+            + (self.c.alpha_ll[2][56] * -t[230] * t[2] + self.c.alpha_ll[3][56] * -t[286] * t[3])
             + (self.c.alpha_ll[4][56] * -t[341] * t[4]
                 + self.c.alpha_ll[5][56] * -t[395] * t[5]
                 + (self.c.alpha_ll[6][56] * -t[448] * t[6]
@@ -11469,8 +11402,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[56][59] * t[1826] * t[59])));
         out[58] = self.c.alpha_ll[0][57] * -t[116] * t[0]
             + self.c.alpha_ll[1][57] * -t[174] * t[1]
-            + (self.c.alpha_ll[2][57] * -t[231] * t[2]
-                + self.c.alpha_ll[3][57] * -t[287] * t[3])
+            + (self.c.alpha_ll[2][57] * -t[231] * t[2] + self.c.alpha_ll[3][57] * -t[287] * t[3])
             + (self.c.alpha_ll[4][57] * -t[342] * t[4]
                 + self.c.alpha_ll[5][57] * -t[396] * t[5]
                 + (self.c.alpha_ll[6][57] * -t[449] * t[6]
@@ -11528,8 +11460,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[57][59] * t[1828] * t[59])));
         out[59] = self.c.alpha_ll[0][58] * -t[117] * t[0]
             + self.c.alpha_ll[1][58] * -t[175] * t[1]
-            + (self.c.alpha_ll[2][58] * -t[232] * t[2]
-                + self.c.alpha_ll[3][58] * -t[288] * t[3])
+            + (self.c.alpha_ll[2][58] * -t[232] * t[2] + self.c.alpha_ll[3][58] * -t[288] * t[3])
             + (self.c.alpha_ll[4][58] * -t[343] * t[4]
                 + self.c.alpha_ll[5][58] * -t[397] * t[5]
                 + (self.c.alpha_ll[6][58] * -t[450] * t[6]
@@ -11587,8 +11518,7 @@ impl ::cable_runtime::CableModel for Cable60 {
                         + self.c.alpha_ll[58][59] * t[1829] * t[59])));
         out[60] = self.c.alpha_ll[0][59] * -t[118] * t[0]
             + self.c.alpha_ll[1][59] * -t[176] * t[1]
-            + (self.c.alpha_ll[2][59] * -t[233] * t[2]
-                + self.c.alpha_ll[3][59] * -t[289] * t[3])
+            + (self.c.alpha_ll[2][59] * -t[233] * t[2] + self.c.alpha_ll[3][59] * -t[289] * t[3])
             + (self.c.alpha_ll[4][59] * -t[344] * t[4]
                 + self.c.alpha_ll[5][59] * -t[398] * t[5]
                 + (self.c.alpha_ll[6][59] * -t[451] * t[6]
@@ -12046,12 +11976,13 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[60] + a_dd * c[60];
         l = self.c.l[59];
         half = self.c.m_l_half[59];
-        inv_d[60] = 1.0
-            / (self.c.m_l2_third[59] + l * l * (c[60] * an_x - s[60] * an_d));
+        inv_d[60] = 1.0 / (self.c.m_l2_third[59] + l * l * (c[60] * an_x - s[60] * an_d));
         h_x[60] = half * c[60] + l * an_x;
         h_d[60] = -half * s[60] + l * an_d;
         beta[60] = -self.c.drag[59] * qd[60] * qd[60].abs()
-            - self.c.gravity_l[59] * s[60] - jm[60] - l * (c[60] * b_x - s[60] * b_d)
+            - self.c.gravity_l[59] * s[60]
+            - jm[60]
+            - l * (c[60] * b_x - s[60] * b_d)
             + l * l * w2[60] * (c[60] * ae_x - s[60] * ae_d);
         b_d += h_d[60] * beta[60] * inv_d[60] - w2[60] * (half * c[60] + l * ae_d);
         a_dd += self.c.m[59] - h_d[60] * h_d[60] * inv_d[60];
@@ -12064,12 +11995,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[59] + a_dd * c[59];
         l = self.c.l[58];
         half = self.c.m_l_half[58];
-        inv_d[59] = 1.0
-            / (self.c.m_l2_third[58] + l * l * (c[59] * an_x - s[59] * an_d));
+        inv_d[59] = 1.0 / (self.c.m_l2_third[58] + l * l * (c[59] * an_x - s[59] * an_d));
         h_x[59] = half * c[59] + l * an_x;
         h_d[59] = -half * s[59] + l * an_d;
-        beta[59] = -self.c.drag[58] * qd[59] * qd[59].abs()
-            - self.c.gravity_l[58] * s[59] - jm[59] + jm[60]
+        beta[59] = -self.c.drag[58] * qd[59] * qd[59].abs() - self.c.gravity_l[58] * s[59] - jm[59]
+            + jm[60]
             - l * (c[59] * b_x - s[59] * b_d)
             + l * l * w2[59] * (c[59] * ae_x - s[59] * ae_d);
         b_d += h_d[59] * beta[59] * inv_d[59] - w2[59] * (half * c[59] + l * ae_d);
@@ -12083,12 +12013,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[58] + a_dd * c[58];
         l = self.c.l[57];
         half = self.c.m_l_half[57];
-        inv_d[58] = 1.0
-            / (self.c.m_l2_third[57] + l * l * (c[58] * an_x - s[58] * an_d));
+        inv_d[58] = 1.0 / (self.c.m_l2_third[57] + l * l * (c[58] * an_x - s[58] * an_d));
         h_x[58] = half * c[58] + l * an_x;
         h_d[58] = -half * s[58] + l * an_d;
-        beta[58] = -self.c.drag[57] * qd[58] * qd[58].abs()
-            - self.c.gravity_l[57] * s[58] - jm[58] + jm[59]
+        beta[58] = -self.c.drag[57] * qd[58] * qd[58].abs() - self.c.gravity_l[57] * s[58] - jm[58]
+            + jm[59]
             - l * (c[58] * b_x - s[58] * b_d)
             + l * l * w2[58] * (c[58] * ae_x - s[58] * ae_d);
         b_d += h_d[58] * beta[58] * inv_d[58] - w2[58] * (half * c[58] + l * ae_d);
@@ -12102,12 +12031,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[57] + a_dd * c[57];
         l = self.c.l[56];
         half = self.c.m_l_half[56];
-        inv_d[57] = 1.0
-            / (self.c.m_l2_third[56] + l * l * (c[57] * an_x - s[57] * an_d));
+        inv_d[57] = 1.0 / (self.c.m_l2_third[56] + l * l * (c[57] * an_x - s[57] * an_d));
         h_x[57] = half * c[57] + l * an_x;
         h_d[57] = -half * s[57] + l * an_d;
-        beta[57] = -self.c.drag[56] * qd[57] * qd[57].abs()
-            - self.c.gravity_l[56] * s[57] - jm[57] + jm[58]
+        beta[57] = -self.c.drag[56] * qd[57] * qd[57].abs() - self.c.gravity_l[56] * s[57] - jm[57]
+            + jm[58]
             - l * (c[57] * b_x - s[57] * b_d)
             + l * l * w2[57] * (c[57] * ae_x - s[57] * ae_d);
         b_d += h_d[57] * beta[57] * inv_d[57] - w2[57] * (half * c[57] + l * ae_d);
@@ -12121,12 +12049,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[56] + a_dd * c[56];
         l = self.c.l[55];
         half = self.c.m_l_half[55];
-        inv_d[56] = 1.0
-            / (self.c.m_l2_third[55] + l * l * (c[56] * an_x - s[56] * an_d));
+        inv_d[56] = 1.0 / (self.c.m_l2_third[55] + l * l * (c[56] * an_x - s[56] * an_d));
         h_x[56] = half * c[56] + l * an_x;
         h_d[56] = -half * s[56] + l * an_d;
-        beta[56] = -self.c.drag[55] * qd[56] * qd[56].abs()
-            - self.c.gravity_l[55] * s[56] - jm[56] + jm[57]
+        beta[56] = -self.c.drag[55] * qd[56] * qd[56].abs() - self.c.gravity_l[55] * s[56] - jm[56]
+            + jm[57]
             - l * (c[56] * b_x - s[56] * b_d)
             + l * l * w2[56] * (c[56] * ae_x - s[56] * ae_d);
         b_d += h_d[56] * beta[56] * inv_d[56] - w2[56] * (half * c[56] + l * ae_d);
@@ -12140,12 +12067,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[55] + a_dd * c[55];
         l = self.c.l[54];
         half = self.c.m_l_half[54];
-        inv_d[55] = 1.0
-            / (self.c.m_l2_third[54] + l * l * (c[55] * an_x - s[55] * an_d));
+        inv_d[55] = 1.0 / (self.c.m_l2_third[54] + l * l * (c[55] * an_x - s[55] * an_d));
         h_x[55] = half * c[55] + l * an_x;
         h_d[55] = -half * s[55] + l * an_d;
-        beta[55] = -self.c.drag[54] * qd[55] * qd[55].abs()
-            - self.c.gravity_l[54] * s[55] - jm[55] + jm[56]
+        beta[55] = -self.c.drag[54] * qd[55] * qd[55].abs() - self.c.gravity_l[54] * s[55] - jm[55]
+            + jm[56]
             - l * (c[55] * b_x - s[55] * b_d)
             + l * l * w2[55] * (c[55] * ae_x - s[55] * ae_d);
         b_d += h_d[55] * beta[55] * inv_d[55] - w2[55] * (half * c[55] + l * ae_d);
@@ -12159,12 +12085,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[54] + a_dd * c[54];
         l = self.c.l[53];
         half = self.c.m_l_half[53];
-        inv_d[54] = 1.0
-            / (self.c.m_l2_third[53] + l * l * (c[54] * an_x - s[54] * an_d));
+        inv_d[54] = 1.0 / (self.c.m_l2_third[53] + l * l * (c[54] * an_x - s[54] * an_d));
         h_x[54] = half * c[54] + l * an_x;
         h_d[54] = -half * s[54] + l * an_d;
-        beta[54] = -self.c.drag[53] * qd[54] * qd[54].abs()
-            - self.c.gravity_l[53] * s[54] - jm[54] + jm[55]
+        beta[54] = -self.c.drag[53] * qd[54] * qd[54].abs() - self.c.gravity_l[53] * s[54] - jm[54]
+            + jm[55]
             - l * (c[54] * b_x - s[54] * b_d)
             + l * l * w2[54] * (c[54] * ae_x - s[54] * ae_d);
         b_d += h_d[54] * beta[54] * inv_d[54] - w2[54] * (half * c[54] + l * ae_d);
@@ -12178,12 +12103,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[53] + a_dd * c[53];
         l = self.c.l[52];
         half = self.c.m_l_half[52];
-        inv_d[53] = 1.0
-            / (self.c.m_l2_third[52] + l * l * (c[53] * an_x - s[53] * an_d));
+        inv_d[53] = 1.0 / (self.c.m_l2_third[52] + l * l * (c[53] * an_x - s[53] * an_d));
         h_x[53] = half * c[53] + l * an_x;
         h_d[53] = -half * s[53] + l * an_d;
-        beta[53] = -self.c.drag[52] * qd[53] * qd[53].abs()
-            - self.c.gravity_l[52] * s[53] - jm[53] + jm[54]
+        beta[53] = -self.c.drag[52] * qd[53] * qd[53].abs() - self.c.gravity_l[52] * s[53] - jm[53]
+            + jm[54]
             - l * (c[53] * b_x - s[53] * b_d)
             + l * l * w2[53] * (c[53] * ae_x - s[53] * ae_d);
         b_d += h_d[53] * beta[53] * inv_d[53] - w2[53] * (half * c[53] + l * ae_d);
@@ -12197,12 +12121,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[52] + a_dd * c[52];
         l = self.c.l[51];
         half = self.c.m_l_half[51];
-        inv_d[52] = 1.0
-            / (self.c.m_l2_third[51] + l * l * (c[52] * an_x - s[52] * an_d));
+        inv_d[52] = 1.0 / (self.c.m_l2_third[51] + l * l * (c[52] * an_x - s[52] * an_d));
         h_x[52] = half * c[52] + l * an_x;
         h_d[52] = -half * s[52] + l * an_d;
-        beta[52] = -self.c.drag[51] * qd[52] * qd[52].abs()
-            - self.c.gravity_l[51] * s[52] - jm[52] + jm[53]
+        beta[52] = -self.c.drag[51] * qd[52] * qd[52].abs() - self.c.gravity_l[51] * s[52] - jm[52]
+            + jm[53]
             - l * (c[52] * b_x - s[52] * b_d)
             + l * l * w2[52] * (c[52] * ae_x - s[52] * ae_d);
         b_d += h_d[52] * beta[52] * inv_d[52] - w2[52] * (half * c[52] + l * ae_d);
@@ -12216,12 +12139,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[51] + a_dd * c[51];
         l = self.c.l[50];
         half = self.c.m_l_half[50];
-        inv_d[51] = 1.0
-            / (self.c.m_l2_third[50] + l * l * (c[51] * an_x - s[51] * an_d));
+        inv_d[51] = 1.0 / (self.c.m_l2_third[50] + l * l * (c[51] * an_x - s[51] * an_d));
         h_x[51] = half * c[51] + l * an_x;
         h_d[51] = -half * s[51] + l * an_d;
-        beta[51] = -self.c.drag[50] * qd[51] * qd[51].abs()
-            - self.c.gravity_l[50] * s[51] - jm[51] + jm[52]
+        beta[51] = -self.c.drag[50] * qd[51] * qd[51].abs() - self.c.gravity_l[50] * s[51] - jm[51]
+            + jm[52]
             - l * (c[51] * b_x - s[51] * b_d)
             + l * l * w2[51] * (c[51] * ae_x - s[51] * ae_d);
         b_d += h_d[51] * beta[51] * inv_d[51] - w2[51] * (half * c[51] + l * ae_d);
@@ -12235,12 +12157,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[50] + a_dd * c[50];
         l = self.c.l[49];
         half = self.c.m_l_half[49];
-        inv_d[50] = 1.0
-            / (self.c.m_l2_third[49] + l * l * (c[50] * an_x - s[50] * an_d));
+        inv_d[50] = 1.0 / (self.c.m_l2_third[49] + l * l * (c[50] * an_x - s[50] * an_d));
         h_x[50] = half * c[50] + l * an_x;
         h_d[50] = -half * s[50] + l * an_d;
-        beta[50] = -self.c.drag[49] * qd[50] * qd[50].abs()
-            - self.c.gravity_l[49] * s[50] - jm[50] + jm[51]
+        beta[50] = -self.c.drag[49] * qd[50] * qd[50].abs() - self.c.gravity_l[49] * s[50] - jm[50]
+            + jm[51]
             - l * (c[50] * b_x - s[50] * b_d)
             + l * l * w2[50] * (c[50] * ae_x - s[50] * ae_d);
         b_d += h_d[50] * beta[50] * inv_d[50] - w2[50] * (half * c[50] + l * ae_d);
@@ -12254,12 +12175,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[49] + a_dd * c[49];
         l = self.c.l[48];
         half = self.c.m_l_half[48];
-        inv_d[49] = 1.0
-            / (self.c.m_l2_third[48] + l * l * (c[49] * an_x - s[49] * an_d));
+        inv_d[49] = 1.0 / (self.c.m_l2_third[48] + l * l * (c[49] * an_x - s[49] * an_d));
         h_x[49] = half * c[49] + l * an_x;
         h_d[49] = -half * s[49] + l * an_d;
-        beta[49] = -self.c.drag[48] * qd[49] * qd[49].abs()
-            - self.c.gravity_l[48] * s[49] - jm[49] + jm[50]
+        beta[49] = -self.c.drag[48] * qd[49] * qd[49].abs() - self.c.gravity_l[48] * s[49] - jm[49]
+            + jm[50]
             - l * (c[49] * b_x - s[49] * b_d)
             + l * l * w2[49] * (c[49] * ae_x - s[49] * ae_d);
         b_d += h_d[49] * beta[49] * inv_d[49] - w2[49] * (half * c[49] + l * ae_d);
@@ -12273,12 +12193,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[48] + a_dd * c[48];
         l = self.c.l[47];
         half = self.c.m_l_half[47];
-        inv_d[48] = 1.0
-            / (self.c.m_l2_third[47] + l * l * (c[48] * an_x - s[48] * an_d));
+        inv_d[48] = 1.0 / (self.c.m_l2_third[47] + l * l * (c[48] * an_x - s[48] * an_d));
         h_x[48] = half * c[48] + l * an_x;
         h_d[48] = -half * s[48] + l * an_d;
-        beta[48] = -self.c.drag[47] * qd[48] * qd[48].abs()
-            - self.c.gravity_l[47] * s[48] - jm[48] + jm[49]
+        beta[48] = -self.c.drag[47] * qd[48] * qd[48].abs() - self.c.gravity_l[47] * s[48] - jm[48]
+            + jm[49]
             - l * (c[48] * b_x - s[48] * b_d)
             + l * l * w2[48] * (c[48] * ae_x - s[48] * ae_d);
         b_d += h_d[48] * beta[48] * inv_d[48] - w2[48] * (half * c[48] + l * ae_d);
@@ -12292,12 +12211,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[47] + a_dd * c[47];
         l = self.c.l[46];
         half = self.c.m_l_half[46];
-        inv_d[47] = 1.0
-            / (self.c.m_l2_third[46] + l * l * (c[47] * an_x - s[47] * an_d));
+        inv_d[47] = 1.0 / (self.c.m_l2_third[46] + l * l * (c[47] * an_x - s[47] * an_d));
         h_x[47] = half * c[47] + l * an_x;
         h_d[47] = -half * s[47] + l * an_d;
-        beta[47] = -self.c.drag[46] * qd[47] * qd[47].abs()
-            - self.c.gravity_l[46] * s[47] - jm[47] + jm[48]
+        beta[47] = -self.c.drag[46] * qd[47] * qd[47].abs() - self.c.gravity_l[46] * s[47] - jm[47]
+            + jm[48]
             - l * (c[47] * b_x - s[47] * b_d)
             + l * l * w2[47] * (c[47] * ae_x - s[47] * ae_d);
         b_d += h_d[47] * beta[47] * inv_d[47] - w2[47] * (half * c[47] + l * ae_d);
@@ -12311,12 +12229,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[46] + a_dd * c[46];
         l = self.c.l[45];
         half = self.c.m_l_half[45];
-        inv_d[46] = 1.0
-            / (self.c.m_l2_third[45] + l * l * (c[46] * an_x - s[46] * an_d));
+        inv_d[46] = 1.0 / (self.c.m_l2_third[45] + l * l * (c[46] * an_x - s[46] * an_d));
         h_x[46] = half * c[46] + l * an_x;
         h_d[46] = -half * s[46] + l * an_d;
-        beta[46] = -self.c.drag[45] * qd[46] * qd[46].abs()
-            - self.c.gravity_l[45] * s[46] - jm[46] + jm[47]
+        beta[46] = -self.c.drag[45] * qd[46] * qd[46].abs() - self.c.gravity_l[45] * s[46] - jm[46]
+            + jm[47]
             - l * (c[46] * b_x - s[46] * b_d)
             + l * l * w2[46] * (c[46] * ae_x - s[46] * ae_d);
         b_d += h_d[46] * beta[46] * inv_d[46] - w2[46] * (half * c[46] + l * ae_d);
@@ -12330,12 +12247,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[45] + a_dd * c[45];
         l = self.c.l[44];
         half = self.c.m_l_half[44];
-        inv_d[45] = 1.0
-            / (self.c.m_l2_third[44] + l * l * (c[45] * an_x - s[45] * an_d));
+        inv_d[45] = 1.0 / (self.c.m_l2_third[44] + l * l * (c[45] * an_x - s[45] * an_d));
         h_x[45] = half * c[45] + l * an_x;
         h_d[45] = -half * s[45] + l * an_d;
-        beta[45] = -self.c.drag[44] * qd[45] * qd[45].abs()
-            - self.c.gravity_l[44] * s[45] - jm[45] + jm[46]
+        beta[45] = -self.c.drag[44] * qd[45] * qd[45].abs() - self.c.gravity_l[44] * s[45] - jm[45]
+            + jm[46]
             - l * (c[45] * b_x - s[45] * b_d)
             + l * l * w2[45] * (c[45] * ae_x - s[45] * ae_d);
         b_d += h_d[45] * beta[45] * inv_d[45] - w2[45] * (half * c[45] + l * ae_d);
@@ -12349,12 +12265,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[44] + a_dd * c[44];
         l = self.c.l[43];
         half = self.c.m_l_half[43];
-        inv_d[44] = 1.0
-            / (self.c.m_l2_third[43] + l * l * (c[44] * an_x - s[44] * an_d));
+        inv_d[44] = 1.0 / (self.c.m_l2_third[43] + l * l * (c[44] * an_x - s[44] * an_d));
         h_x[44] = half * c[44] + l * an_x;
         h_d[44] = -half * s[44] + l * an_d;
-        beta[44] = -self.c.drag[43] * qd[44] * qd[44].abs()
-            - self.c.gravity_l[43] * s[44] - jm[44] + jm[45]
+        beta[44] = -self.c.drag[43] * qd[44] * qd[44].abs() - self.c.gravity_l[43] * s[44] - jm[44]
+            + jm[45]
             - l * (c[44] * b_x - s[44] * b_d)
             + l * l * w2[44] * (c[44] * ae_x - s[44] * ae_d);
         b_d += h_d[44] * beta[44] * inv_d[44] - w2[44] * (half * c[44] + l * ae_d);
@@ -12368,12 +12283,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[43] + a_dd * c[43];
         l = self.c.l[42];
         half = self.c.m_l_half[42];
-        inv_d[43] = 1.0
-            / (self.c.m_l2_third[42] + l * l * (c[43] * an_x - s[43] * an_d));
+        inv_d[43] = 1.0 / (self.c.m_l2_third[42] + l * l * (c[43] * an_x - s[43] * an_d));
         h_x[43] = half * c[43] + l * an_x;
         h_d[43] = -half * s[43] + l * an_d;
-        beta[43] = -self.c.drag[42] * qd[43] * qd[43].abs()
-            - self.c.gravity_l[42] * s[43] - jm[43] + jm[44]
+        beta[43] = -self.c.drag[42] * qd[43] * qd[43].abs() - self.c.gravity_l[42] * s[43] - jm[43]
+            + jm[44]
             - l * (c[43] * b_x - s[43] * b_d)
             + l * l * w2[43] * (c[43] * ae_x - s[43] * ae_d);
         b_d += h_d[43] * beta[43] * inv_d[43] - w2[43] * (half * c[43] + l * ae_d);
@@ -12387,12 +12301,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[42] + a_dd * c[42];
         l = self.c.l[41];
         half = self.c.m_l_half[41];
-        inv_d[42] = 1.0
-            / (self.c.m_l2_third[41] + l * l * (c[42] * an_x - s[42] * an_d));
+        inv_d[42] = 1.0 / (self.c.m_l2_third[41] + l * l * (c[42] * an_x - s[42] * an_d));
         h_x[42] = half * c[42] + l * an_x;
         h_d[42] = -half * s[42] + l * an_d;
-        beta[42] = -self.c.drag[41] * qd[42] * qd[42].abs()
-            - self.c.gravity_l[41] * s[42] - jm[42] + jm[43]
+        beta[42] = -self.c.drag[41] * qd[42] * qd[42].abs() - self.c.gravity_l[41] * s[42] - jm[42]
+            + jm[43]
             - l * (c[42] * b_x - s[42] * b_d)
             + l * l * w2[42] * (c[42] * ae_x - s[42] * ae_d);
         b_d += h_d[42] * beta[42] * inv_d[42] - w2[42] * (half * c[42] + l * ae_d);
@@ -12406,12 +12319,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[41] + a_dd * c[41];
         l = self.c.l[40];
         half = self.c.m_l_half[40];
-        inv_d[41] = 1.0
-            / (self.c.m_l2_third[40] + l * l * (c[41] * an_x - s[41] * an_d));
+        inv_d[41] = 1.0 / (self.c.m_l2_third[40] + l * l * (c[41] * an_x - s[41] * an_d));
         h_x[41] = half * c[41] + l * an_x;
         h_d[41] = -half * s[41] + l * an_d;
-        beta[41] = -self.c.drag[40] * qd[41] * qd[41].abs()
-            - self.c.gravity_l[40] * s[41] - jm[41] + jm[42]
+        beta[41] = -self.c.drag[40] * qd[41] * qd[41].abs() - self.c.gravity_l[40] * s[41] - jm[41]
+            + jm[42]
             - l * (c[41] * b_x - s[41] * b_d)
             + l * l * w2[41] * (c[41] * ae_x - s[41] * ae_d);
         b_d += h_d[41] * beta[41] * inv_d[41] - w2[41] * (half * c[41] + l * ae_d);
@@ -12425,12 +12337,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[40] + a_dd * c[40];
         l = self.c.l[39];
         half = self.c.m_l_half[39];
-        inv_d[40] = 1.0
-            / (self.c.m_l2_third[39] + l * l * (c[40] * an_x - s[40] * an_d));
+        inv_d[40] = 1.0 / (self.c.m_l2_third[39] + l * l * (c[40] * an_x - s[40] * an_d));
         h_x[40] = half * c[40] + l * an_x;
         h_d[40] = -half * s[40] + l * an_d;
-        beta[40] = -self.c.drag[39] * qd[40] * qd[40].abs()
-            - self.c.gravity_l[39] * s[40] - jm[40] + jm[41]
+        beta[40] = -self.c.drag[39] * qd[40] * qd[40].abs() - self.c.gravity_l[39] * s[40] - jm[40]
+            + jm[41]
             - l * (c[40] * b_x - s[40] * b_d)
             + l * l * w2[40] * (c[40] * ae_x - s[40] * ae_d);
         b_d += h_d[40] * beta[40] * inv_d[40] - w2[40] * (half * c[40] + l * ae_d);
@@ -12444,12 +12355,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[39] + a_dd * c[39];
         l = self.c.l[38];
         half = self.c.m_l_half[38];
-        inv_d[39] = 1.0
-            / (self.c.m_l2_third[38] + l * l * (c[39] * an_x - s[39] * an_d));
+        inv_d[39] = 1.0 / (self.c.m_l2_third[38] + l * l * (c[39] * an_x - s[39] * an_d));
         h_x[39] = half * c[39] + l * an_x;
         h_d[39] = -half * s[39] + l * an_d;
-        beta[39] = -self.c.drag[38] * qd[39] * qd[39].abs()
-            - self.c.gravity_l[38] * s[39] - jm[39] + jm[40]
+        beta[39] = -self.c.drag[38] * qd[39] * qd[39].abs() - self.c.gravity_l[38] * s[39] - jm[39]
+            + jm[40]
             - l * (c[39] * b_x - s[39] * b_d)
             + l * l * w2[39] * (c[39] * ae_x - s[39] * ae_d);
         b_d += h_d[39] * beta[39] * inv_d[39] - w2[39] * (half * c[39] + l * ae_d);
@@ -12463,12 +12373,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[38] + a_dd * c[38];
         l = self.c.l[37];
         half = self.c.m_l_half[37];
-        inv_d[38] = 1.0
-            / (self.c.m_l2_third[37] + l * l * (c[38] * an_x - s[38] * an_d));
+        inv_d[38] = 1.0 / (self.c.m_l2_third[37] + l * l * (c[38] * an_x - s[38] * an_d));
         h_x[38] = half * c[38] + l * an_x;
         h_d[38] = -half * s[38] + l * an_d;
-        beta[38] = -self.c.drag[37] * qd[38] * qd[38].abs()
-            - self.c.gravity_l[37] * s[38] - jm[38] + jm[39]
+        beta[38] = -self.c.drag[37] * qd[38] * qd[38].abs() - self.c.gravity_l[37] * s[38] - jm[38]
+            + jm[39]
             - l * (c[38] * b_x - s[38] * b_d)
             + l * l * w2[38] * (c[38] * ae_x - s[38] * ae_d);
         b_d += h_d[38] * beta[38] * inv_d[38] - w2[38] * (half * c[38] + l * ae_d);
@@ -12482,12 +12391,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[37] + a_dd * c[37];
         l = self.c.l[36];
         half = self.c.m_l_half[36];
-        inv_d[37] = 1.0
-            / (self.c.m_l2_third[36] + l * l * (c[37] * an_x - s[37] * an_d));
+        inv_d[37] = 1.0 / (self.c.m_l2_third[36] + l * l * (c[37] * an_x - s[37] * an_d));
         h_x[37] = half * c[37] + l * an_x;
         h_d[37] = -half * s[37] + l * an_d;
-        beta[37] = -self.c.drag[36] * qd[37] * qd[37].abs()
-            - self.c.gravity_l[36] * s[37] - jm[37] + jm[38]
+        beta[37] = -self.c.drag[36] * qd[37] * qd[37].abs() - self.c.gravity_l[36] * s[37] - jm[37]
+            + jm[38]
             - l * (c[37] * b_x - s[37] * b_d)
             + l * l * w2[37] * (c[37] * ae_x - s[37] * ae_d);
         b_d += h_d[37] * beta[37] * inv_d[37] - w2[37] * (half * c[37] + l * ae_d);
@@ -12501,12 +12409,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[36] + a_dd * c[36];
         l = self.c.l[35];
         half = self.c.m_l_half[35];
-        inv_d[36] = 1.0
-            / (self.c.m_l2_third[35] + l * l * (c[36] * an_x - s[36] * an_d));
+        inv_d[36] = 1.0 / (self.c.m_l2_third[35] + l * l * (c[36] * an_x - s[36] * an_d));
         h_x[36] = half * c[36] + l * an_x;
         h_d[36] = -half * s[36] + l * an_d;
-        beta[36] = -self.c.drag[35] * qd[36] * qd[36].abs()
-            - self.c.gravity_l[35] * s[36] - jm[36] + jm[37]
+        beta[36] = -self.c.drag[35] * qd[36] * qd[36].abs() - self.c.gravity_l[35] * s[36] - jm[36]
+            + jm[37]
             - l * (c[36] * b_x - s[36] * b_d)
             + l * l * w2[36] * (c[36] * ae_x - s[36] * ae_d);
         b_d += h_d[36] * beta[36] * inv_d[36] - w2[36] * (half * c[36] + l * ae_d);
@@ -12520,12 +12427,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[35] + a_dd * c[35];
         l = self.c.l[34];
         half = self.c.m_l_half[34];
-        inv_d[35] = 1.0
-            / (self.c.m_l2_third[34] + l * l * (c[35] * an_x - s[35] * an_d));
+        inv_d[35] = 1.0 / (self.c.m_l2_third[34] + l * l * (c[35] * an_x - s[35] * an_d));
         h_x[35] = half * c[35] + l * an_x;
         h_d[35] = -half * s[35] + l * an_d;
-        beta[35] = -self.c.drag[34] * qd[35] * qd[35].abs()
-            - self.c.gravity_l[34] * s[35] - jm[35] + jm[36]
+        beta[35] = -self.c.drag[34] * qd[35] * qd[35].abs() - self.c.gravity_l[34] * s[35] - jm[35]
+            + jm[36]
             - l * (c[35] * b_x - s[35] * b_d)
             + l * l * w2[35] * (c[35] * ae_x - s[35] * ae_d);
         b_d += h_d[35] * beta[35] * inv_d[35] - w2[35] * (half * c[35] + l * ae_d);
@@ -12539,12 +12445,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[34] + a_dd * c[34];
         l = self.c.l[33];
         half = self.c.m_l_half[33];
-        inv_d[34] = 1.0
-            / (self.c.m_l2_third[33] + l * l * (c[34] * an_x - s[34] * an_d));
+        inv_d[34] = 1.0 / (self.c.m_l2_third[33] + l * l * (c[34] * an_x - s[34] * an_d));
         h_x[34] = half * c[34] + l * an_x;
         h_d[34] = -half * s[34] + l * an_d;
-        beta[34] = -self.c.drag[33] * qd[34] * qd[34].abs()
-            - self.c.gravity_l[33] * s[34] - jm[34] + jm[35]
+        beta[34] = -self.c.drag[33] * qd[34] * qd[34].abs() - self.c.gravity_l[33] * s[34] - jm[34]
+            + jm[35]
             - l * (c[34] * b_x - s[34] * b_d)
             + l * l * w2[34] * (c[34] * ae_x - s[34] * ae_d);
         b_d += h_d[34] * beta[34] * inv_d[34] - w2[34] * (half * c[34] + l * ae_d);
@@ -12558,12 +12463,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[33] + a_dd * c[33];
         l = self.c.l[32];
         half = self.c.m_l_half[32];
-        inv_d[33] = 1.0
-            / (self.c.m_l2_third[32] + l * l * (c[33] * an_x - s[33] * an_d));
+        inv_d[33] = 1.0 / (self.c.m_l2_third[32] + l * l * (c[33] * an_x - s[33] * an_d));
         h_x[33] = half * c[33] + l * an_x;
         h_d[33] = -half * s[33] + l * an_d;
-        beta[33] = -self.c.drag[32] * qd[33] * qd[33].abs()
-            - self.c.gravity_l[32] * s[33] - jm[33] + jm[34]
+        beta[33] = -self.c.drag[32] * qd[33] * qd[33].abs() - self.c.gravity_l[32] * s[33] - jm[33]
+            + jm[34]
             - l * (c[33] * b_x - s[33] * b_d)
             + l * l * w2[33] * (c[33] * ae_x - s[33] * ae_d);
         b_d += h_d[33] * beta[33] * inv_d[33] - w2[33] * (half * c[33] + l * ae_d);
@@ -12577,12 +12481,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[32] + a_dd * c[32];
         l = self.c.l[31];
         half = self.c.m_l_half[31];
-        inv_d[32] = 1.0
-            / (self.c.m_l2_third[31] + l * l * (c[32] * an_x - s[32] * an_d));
+        inv_d[32] = 1.0 / (self.c.m_l2_third[31] + l * l * (c[32] * an_x - s[32] * an_d));
         h_x[32] = half * c[32] + l * an_x;
         h_d[32] = -half * s[32] + l * an_d;
-        beta[32] = -self.c.drag[31] * qd[32] * qd[32].abs()
-            - self.c.gravity_l[31] * s[32] - jm[32] + jm[33]
+        beta[32] = -self.c.drag[31] * qd[32] * qd[32].abs() - self.c.gravity_l[31] * s[32] - jm[32]
+            + jm[33]
             - l * (c[32] * b_x - s[32] * b_d)
             + l * l * w2[32] * (c[32] * ae_x - s[32] * ae_d);
         b_d += h_d[32] * beta[32] * inv_d[32] - w2[32] * (half * c[32] + l * ae_d);
@@ -12596,12 +12499,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[31] + a_dd * c[31];
         l = self.c.l[30];
         half = self.c.m_l_half[30];
-        inv_d[31] = 1.0
-            / (self.c.m_l2_third[30] + l * l * (c[31] * an_x - s[31] * an_d));
+        inv_d[31] = 1.0 / (self.c.m_l2_third[30] + l * l * (c[31] * an_x - s[31] * an_d));
         h_x[31] = half * c[31] + l * an_x;
         h_d[31] = -half * s[31] + l * an_d;
-        beta[31] = -self.c.drag[30] * qd[31] * qd[31].abs()
-            - self.c.gravity_l[30] * s[31] - jm[31] + jm[32]
+        beta[31] = -self.c.drag[30] * qd[31] * qd[31].abs() - self.c.gravity_l[30] * s[31] - jm[31]
+            + jm[32]
             - l * (c[31] * b_x - s[31] * b_d)
             + l * l * w2[31] * (c[31] * ae_x - s[31] * ae_d);
         b_d += h_d[31] * beta[31] * inv_d[31] - w2[31] * (half * c[31] + l * ae_d);
@@ -12615,12 +12517,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[30] + a_dd * c[30];
         l = self.c.l[29];
         half = self.c.m_l_half[29];
-        inv_d[30] = 1.0
-            / (self.c.m_l2_third[29] + l * l * (c[30] * an_x - s[30] * an_d));
+        inv_d[30] = 1.0 / (self.c.m_l2_third[29] + l * l * (c[30] * an_x - s[30] * an_d));
         h_x[30] = half * c[30] + l * an_x;
         h_d[30] = -half * s[30] + l * an_d;
-        beta[30] = -self.c.drag[29] * qd[30] * qd[30].abs()
-            - self.c.gravity_l[29] * s[30] - jm[30] + jm[31]
+        beta[30] = -self.c.drag[29] * qd[30] * qd[30].abs() - self.c.gravity_l[29] * s[30] - jm[30]
+            + jm[31]
             - l * (c[30] * b_x - s[30] * b_d)
             + l * l * w2[30] * (c[30] * ae_x - s[30] * ae_d);
         b_d += h_d[30] * beta[30] * inv_d[30] - w2[30] * (half * c[30] + l * ae_d);
@@ -12634,12 +12535,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[29] + a_dd * c[29];
         l = self.c.l[28];
         half = self.c.m_l_half[28];
-        inv_d[29] = 1.0
-            / (self.c.m_l2_third[28] + l * l * (c[29] * an_x - s[29] * an_d));
+        inv_d[29] = 1.0 / (self.c.m_l2_third[28] + l * l * (c[29] * an_x - s[29] * an_d));
         h_x[29] = half * c[29] + l * an_x;
         h_d[29] = -half * s[29] + l * an_d;
-        beta[29] = -self.c.drag[28] * qd[29] * qd[29].abs()
-            - self.c.gravity_l[28] * s[29] - jm[29] + jm[30]
+        beta[29] = -self.c.drag[28] * qd[29] * qd[29].abs() - self.c.gravity_l[28] * s[29] - jm[29]
+            + jm[30]
             - l * (c[29] * b_x - s[29] * b_d)
             + l * l * w2[29] * (c[29] * ae_x - s[29] * ae_d);
         b_d += h_d[29] * beta[29] * inv_d[29] - w2[29] * (half * c[29] + l * ae_d);
@@ -12653,12 +12553,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[28] + a_dd * c[28];
         l = self.c.l[27];
         half = self.c.m_l_half[27];
-        inv_d[28] = 1.0
-            / (self.c.m_l2_third[27] + l * l * (c[28] * an_x - s[28] * an_d));
+        inv_d[28] = 1.0 / (self.c.m_l2_third[27] + l * l * (c[28] * an_x - s[28] * an_d));
         h_x[28] = half * c[28] + l * an_x;
         h_d[28] = -half * s[28] + l * an_d;
-        beta[28] = -self.c.drag[27] * qd[28] * qd[28].abs()
-            - self.c.gravity_l[27] * s[28] - jm[28] + jm[29]
+        beta[28] = -self.c.drag[27] * qd[28] * qd[28].abs() - self.c.gravity_l[27] * s[28] - jm[28]
+            + jm[29]
             - l * (c[28] * b_x - s[28] * b_d)
             + l * l * w2[28] * (c[28] * ae_x - s[28] * ae_d);
         b_d += h_d[28] * beta[28] * inv_d[28] - w2[28] * (half * c[28] + l * ae_d);
@@ -12672,12 +12571,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[27] + a_dd * c[27];
         l = self.c.l[26];
         half = self.c.m_l_half[26];
-        inv_d[27] = 1.0
-            / (self.c.m_l2_third[26] + l * l * (c[27] * an_x - s[27] * an_d));
+        inv_d[27] = 1.0 / (self.c.m_l2_third[26] + l * l * (c[27] * an_x - s[27] * an_d));
         h_x[27] = half * c[27] + l * an_x;
         h_d[27] = -half * s[27] + l * an_d;
-        beta[27] = -self.c.drag[26] * qd[27] * qd[27].abs()
-            - self.c.gravity_l[26] * s[27] - jm[27] + jm[28]
+        beta[27] = -self.c.drag[26] * qd[27] * qd[27].abs() - self.c.gravity_l[26] * s[27] - jm[27]
+            + jm[28]
             - l * (c[27] * b_x - s[27] * b_d)
             + l * l * w2[27] * (c[27] * ae_x - s[27] * ae_d);
         b_d += h_d[27] * beta[27] * inv_d[27] - w2[27] * (half * c[27] + l * ae_d);
@@ -12691,12 +12589,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[26] + a_dd * c[26];
         l = self.c.l[25];
         half = self.c.m_l_half[25];
-        inv_d[26] = 1.0
-            / (self.c.m_l2_third[25] + l * l * (c[26] * an_x - s[26] * an_d));
+        inv_d[26] = 1.0 / (self.c.m_l2_third[25] + l * l * (c[26] * an_x - s[26] * an_d));
         h_x[26] = half * c[26] + l * an_x;
         h_d[26] = -half * s[26] + l * an_d;
-        beta[26] = -self.c.drag[25] * qd[26] * qd[26].abs()
-            - self.c.gravity_l[25] * s[26] - jm[26] + jm[27]
+        beta[26] = -self.c.drag[25] * qd[26] * qd[26].abs() - self.c.gravity_l[25] * s[26] - jm[26]
+            + jm[27]
             - l * (c[26] * b_x - s[26] * b_d)
             + l * l * w2[26] * (c[26] * ae_x - s[26] * ae_d);
         b_d += h_d[26] * beta[26] * inv_d[26] - w2[26] * (half * c[26] + l * ae_d);
@@ -12710,12 +12607,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[25] + a_dd * c[25];
         l = self.c.l[24];
         half = self.c.m_l_half[24];
-        inv_d[25] = 1.0
-            / (self.c.m_l2_third[24] + l * l * (c[25] * an_x - s[25] * an_d));
+        inv_d[25] = 1.0 / (self.c.m_l2_third[24] + l * l * (c[25] * an_x - s[25] * an_d));
         h_x[25] = half * c[25] + l * an_x;
         h_d[25] = -half * s[25] + l * an_d;
-        beta[25] = -self.c.drag[24] * qd[25] * qd[25].abs()
-            - self.c.gravity_l[24] * s[25] - jm[25] + jm[26]
+        beta[25] = -self.c.drag[24] * qd[25] * qd[25].abs() - self.c.gravity_l[24] * s[25] - jm[25]
+            + jm[26]
             - l * (c[25] * b_x - s[25] * b_d)
             + l * l * w2[25] * (c[25] * ae_x - s[25] * ae_d);
         b_d += h_d[25] * beta[25] * inv_d[25] - w2[25] * (half * c[25] + l * ae_d);
@@ -12729,12 +12625,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[24] + a_dd * c[24];
         l = self.c.l[23];
         half = self.c.m_l_half[23];
-        inv_d[24] = 1.0
-            / (self.c.m_l2_third[23] + l * l * (c[24] * an_x - s[24] * an_d));
+        inv_d[24] = 1.0 / (self.c.m_l2_third[23] + l * l * (c[24] * an_x - s[24] * an_d));
         h_x[24] = half * c[24] + l * an_x;
         h_d[24] = -half * s[24] + l * an_d;
-        beta[24] = -self.c.drag[23] * qd[24] * qd[24].abs()
-            - self.c.gravity_l[23] * s[24] - jm[24] + jm[25]
+        beta[24] = -self.c.drag[23] * qd[24] * qd[24].abs() - self.c.gravity_l[23] * s[24] - jm[24]
+            + jm[25]
             - l * (c[24] * b_x - s[24] * b_d)
             + l * l * w2[24] * (c[24] * ae_x - s[24] * ae_d);
         b_d += h_d[24] * beta[24] * inv_d[24] - w2[24] * (half * c[24] + l * ae_d);
@@ -12748,12 +12643,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[23] + a_dd * c[23];
         l = self.c.l[22];
         half = self.c.m_l_half[22];
-        inv_d[23] = 1.0
-            / (self.c.m_l2_third[22] + l * l * (c[23] * an_x - s[23] * an_d));
+        inv_d[23] = 1.0 / (self.c.m_l2_third[22] + l * l * (c[23] * an_x - s[23] * an_d));
         h_x[23] = half * c[23] + l * an_x;
         h_d[23] = -half * s[23] + l * an_d;
-        beta[23] = -self.c.drag[22] * qd[23] * qd[23].abs()
-            - self.c.gravity_l[22] * s[23] - jm[23] + jm[24]
+        beta[23] = -self.c.drag[22] * qd[23] * qd[23].abs() - self.c.gravity_l[22] * s[23] - jm[23]
+            + jm[24]
             - l * (c[23] * b_x - s[23] * b_d)
             + l * l * w2[23] * (c[23] * ae_x - s[23] * ae_d);
         b_d += h_d[23] * beta[23] * inv_d[23] - w2[23] * (half * c[23] + l * ae_d);
@@ -12767,12 +12661,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[22] + a_dd * c[22];
         l = self.c.l[21];
         half = self.c.m_l_half[21];
-        inv_d[22] = 1.0
-            / (self.c.m_l2_third[21] + l * l * (c[22] * an_x - s[22] * an_d));
+        inv_d[22] = 1.0 / (self.c.m_l2_third[21] + l * l * (c[22] * an_x - s[22] * an_d));
         h_x[22] = half * c[22] + l * an_x;
         h_d[22] = -half * s[22] + l * an_d;
-        beta[22] = -self.c.drag[21] * qd[22] * qd[22].abs()
-            - self.c.gravity_l[21] * s[22] - jm[22] + jm[23]
+        beta[22] = -self.c.drag[21] * qd[22] * qd[22].abs() - self.c.gravity_l[21] * s[22] - jm[22]
+            + jm[23]
             - l * (c[22] * b_x - s[22] * b_d)
             + l * l * w2[22] * (c[22] * ae_x - s[22] * ae_d);
         b_d += h_d[22] * beta[22] * inv_d[22] - w2[22] * (half * c[22] + l * ae_d);
@@ -12786,12 +12679,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[21] + a_dd * c[21];
         l = self.c.l[20];
         half = self.c.m_l_half[20];
-        inv_d[21] = 1.0
-            / (self.c.m_l2_third[20] + l * l * (c[21] * an_x - s[21] * an_d));
+        inv_d[21] = 1.0 / (self.c.m_l2_third[20] + l * l * (c[21] * an_x - s[21] * an_d));
         h_x[21] = half * c[21] + l * an_x;
         h_d[21] = -half * s[21] + l * an_d;
-        beta[21] = -self.c.drag[20] * qd[21] * qd[21].abs()
-            - self.c.gravity_l[20] * s[21] - jm[21] + jm[22]
+        beta[21] = -self.c.drag[20] * qd[21] * qd[21].abs() - self.c.gravity_l[20] * s[21] - jm[21]
+            + jm[22]
             - l * (c[21] * b_x - s[21] * b_d)
             + l * l * w2[21] * (c[21] * ae_x - s[21] * ae_d);
         b_d += h_d[21] * beta[21] * inv_d[21] - w2[21] * (half * c[21] + l * ae_d);
@@ -12805,12 +12697,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[20] + a_dd * c[20];
         l = self.c.l[19];
         half = self.c.m_l_half[19];
-        inv_d[20] = 1.0
-            / (self.c.m_l2_third[19] + l * l * (c[20] * an_x - s[20] * an_d));
+        inv_d[20] = 1.0 / (self.c.m_l2_third[19] + l * l * (c[20] * an_x - s[20] * an_d));
         h_x[20] = half * c[20] + l * an_x;
         h_d[20] = -half * s[20] + l * an_d;
-        beta[20] = -self.c.drag[19] * qd[20] * qd[20].abs()
-            - self.c.gravity_l[19] * s[20] - jm[20] + jm[21]
+        beta[20] = -self.c.drag[19] * qd[20] * qd[20].abs() - self.c.gravity_l[19] * s[20] - jm[20]
+            + jm[21]
             - l * (c[20] * b_x - s[20] * b_d)
             + l * l * w2[20] * (c[20] * ae_x - s[20] * ae_d);
         b_d += h_d[20] * beta[20] * inv_d[20] - w2[20] * (half * c[20] + l * ae_d);
@@ -12824,12 +12715,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[19] + a_dd * c[19];
         l = self.c.l[18];
         half = self.c.m_l_half[18];
-        inv_d[19] = 1.0
-            / (self.c.m_l2_third[18] + l * l * (c[19] * an_x - s[19] * an_d));
+        inv_d[19] = 1.0 / (self.c.m_l2_third[18] + l * l * (c[19] * an_x - s[19] * an_d));
         h_x[19] = half * c[19] + l * an_x;
         h_d[19] = -half * s[19] + l * an_d;
-        beta[19] = -self.c.drag[18] * qd[19] * qd[19].abs()
-            - self.c.gravity_l[18] * s[19] - jm[19] + jm[20]
+        beta[19] = -self.c.drag[18] * qd[19] * qd[19].abs() - self.c.gravity_l[18] * s[19] - jm[19]
+            + jm[20]
             - l * (c[19] * b_x - s[19] * b_d)
             + l * l * w2[19] * (c[19] * ae_x - s[19] * ae_d);
         b_d += h_d[19] * beta[19] * inv_d[19] - w2[19] * (half * c[19] + l * ae_d);
@@ -12843,12 +12733,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[18] + a_dd * c[18];
         l = self.c.l[17];
         half = self.c.m_l_half[17];
-        inv_d[18] = 1.0
-            / (self.c.m_l2_third[17] + l * l * (c[18] * an_x - s[18] * an_d));
+        inv_d[18] = 1.0 / (self.c.m_l2_third[17] + l * l * (c[18] * an_x - s[18] * an_d));
         h_x[18] = half * c[18] + l * an_x;
         h_d[18] = -half * s[18] + l * an_d;
-        beta[18] = -self.c.drag[17] * qd[18] * qd[18].abs()
-            - self.c.gravity_l[17] * s[18] - jm[18] + jm[19]
+        beta[18] = -self.c.drag[17] * qd[18] * qd[18].abs() - self.c.gravity_l[17] * s[18] - jm[18]
+            + jm[19]
             - l * (c[18] * b_x - s[18] * b_d)
             + l * l * w2[18] * (c[18] * ae_x - s[18] * ae_d);
         b_d += h_d[18] * beta[18] * inv_d[18] - w2[18] * (half * c[18] + l * ae_d);
@@ -12862,12 +12751,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[17] + a_dd * c[17];
         l = self.c.l[16];
         half = self.c.m_l_half[16];
-        inv_d[17] = 1.0
-            / (self.c.m_l2_third[16] + l * l * (c[17] * an_x - s[17] * an_d));
+        inv_d[17] = 1.0 / (self.c.m_l2_third[16] + l * l * (c[17] * an_x - s[17] * an_d));
         h_x[17] = half * c[17] + l * an_x;
         h_d[17] = -half * s[17] + l * an_d;
-        beta[17] = -self.c.drag[16] * qd[17] * qd[17].abs()
-            - self.c.gravity_l[16] * s[17] - jm[17] + jm[18]
+        beta[17] = -self.c.drag[16] * qd[17] * qd[17].abs() - self.c.gravity_l[16] * s[17] - jm[17]
+            + jm[18]
             - l * (c[17] * b_x - s[17] * b_d)
             + l * l * w2[17] * (c[17] * ae_x - s[17] * ae_d);
         b_d += h_d[17] * beta[17] * inv_d[17] - w2[17] * (half * c[17] + l * ae_d);
@@ -12881,12 +12769,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[16] + a_dd * c[16];
         l = self.c.l[15];
         half = self.c.m_l_half[15];
-        inv_d[16] = 1.0
-            / (self.c.m_l2_third[15] + l * l * (c[16] * an_x - s[16] * an_d));
+        inv_d[16] = 1.0 / (self.c.m_l2_third[15] + l * l * (c[16] * an_x - s[16] * an_d));
         h_x[16] = half * c[16] + l * an_x;
         h_d[16] = -half * s[16] + l * an_d;
-        beta[16] = -self.c.drag[15] * qd[16] * qd[16].abs()
-            - self.c.gravity_l[15] * s[16] - jm[16] + jm[17]
+        beta[16] = -self.c.drag[15] * qd[16] * qd[16].abs() - self.c.gravity_l[15] * s[16] - jm[16]
+            + jm[17]
             - l * (c[16] * b_x - s[16] * b_d)
             + l * l * w2[16] * (c[16] * ae_x - s[16] * ae_d);
         b_d += h_d[16] * beta[16] * inv_d[16] - w2[16] * (half * c[16] + l * ae_d);
@@ -12900,12 +12787,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[15] + a_dd * c[15];
         l = self.c.l[14];
         half = self.c.m_l_half[14];
-        inv_d[15] = 1.0
-            / (self.c.m_l2_third[14] + l * l * (c[15] * an_x - s[15] * an_d));
+        inv_d[15] = 1.0 / (self.c.m_l2_third[14] + l * l * (c[15] * an_x - s[15] * an_d));
         h_x[15] = half * c[15] + l * an_x;
         h_d[15] = -half * s[15] + l * an_d;
-        beta[15] = -self.c.drag[14] * qd[15] * qd[15].abs()
-            - self.c.gravity_l[14] * s[15] - jm[15] + jm[16]
+        beta[15] = -self.c.drag[14] * qd[15] * qd[15].abs() - self.c.gravity_l[14] * s[15] - jm[15]
+            + jm[16]
             - l * (c[15] * b_x - s[15] * b_d)
             + l * l * w2[15] * (c[15] * ae_x - s[15] * ae_d);
         b_d += h_d[15] * beta[15] * inv_d[15] - w2[15] * (half * c[15] + l * ae_d);
@@ -12919,12 +12805,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[14] + a_dd * c[14];
         l = self.c.l[13];
         half = self.c.m_l_half[13];
-        inv_d[14] = 1.0
-            / (self.c.m_l2_third[13] + l * l * (c[14] * an_x - s[14] * an_d));
+        inv_d[14] = 1.0 / (self.c.m_l2_third[13] + l * l * (c[14] * an_x - s[14] * an_d));
         h_x[14] = half * c[14] + l * an_x;
         h_d[14] = -half * s[14] + l * an_d;
-        beta[14] = -self.c.drag[13] * qd[14] * qd[14].abs()
-            - self.c.gravity_l[13] * s[14] - jm[14] + jm[15]
+        beta[14] = -self.c.drag[13] * qd[14] * qd[14].abs() - self.c.gravity_l[13] * s[14] - jm[14]
+            + jm[15]
             - l * (c[14] * b_x - s[14] * b_d)
             + l * l * w2[14] * (c[14] * ae_x - s[14] * ae_d);
         b_d += h_d[14] * beta[14] * inv_d[14] - w2[14] * (half * c[14] + l * ae_d);
@@ -12938,12 +12823,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[13] + a_dd * c[13];
         l = self.c.l[12];
         half = self.c.m_l_half[12];
-        inv_d[13] = 1.0
-            / (self.c.m_l2_third[12] + l * l * (c[13] * an_x - s[13] * an_d));
+        inv_d[13] = 1.0 / (self.c.m_l2_third[12] + l * l * (c[13] * an_x - s[13] * an_d));
         h_x[13] = half * c[13] + l * an_x;
         h_d[13] = -half * s[13] + l * an_d;
-        beta[13] = -self.c.drag[12] * qd[13] * qd[13].abs()
-            - self.c.gravity_l[12] * s[13] - jm[13] + jm[14]
+        beta[13] = -self.c.drag[12] * qd[13] * qd[13].abs() - self.c.gravity_l[12] * s[13] - jm[13]
+            + jm[14]
             - l * (c[13] * b_x - s[13] * b_d)
             + l * l * w2[13] * (c[13] * ae_x - s[13] * ae_d);
         b_d += h_d[13] * beta[13] * inv_d[13] - w2[13] * (half * c[13] + l * ae_d);
@@ -12957,12 +12841,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[12] + a_dd * c[12];
         l = self.c.l[11];
         half = self.c.m_l_half[11];
-        inv_d[12] = 1.0
-            / (self.c.m_l2_third[11] + l * l * (c[12] * an_x - s[12] * an_d));
+        inv_d[12] = 1.0 / (self.c.m_l2_third[11] + l * l * (c[12] * an_x - s[12] * an_d));
         h_x[12] = half * c[12] + l * an_x;
         h_d[12] = -half * s[12] + l * an_d;
-        beta[12] = -self.c.drag[11] * qd[12] * qd[12].abs()
-            - self.c.gravity_l[11] * s[12] - jm[12] + jm[13]
+        beta[12] = -self.c.drag[11] * qd[12] * qd[12].abs() - self.c.gravity_l[11] * s[12] - jm[12]
+            + jm[13]
             - l * (c[12] * b_x - s[12] * b_d)
             + l * l * w2[12] * (c[12] * ae_x - s[12] * ae_d);
         b_d += h_d[12] * beta[12] * inv_d[12] - w2[12] * (half * c[12] + l * ae_d);
@@ -12976,12 +12859,11 @@ impl ::cable_runtime::CableModel for Cable60 {
         ae_d = a_xd * s[11] + a_dd * c[11];
         l = self.c.l[10];
         half = self.c.m_l_half[10];
-        inv_d[11] = 1.0
-            / (self.c.m_l2_third[10] + l * l * (c[11] * an_x - s[11] * an_d));
+        inv_d[11] = 1.0 / (self.c.m_l2_third[10] + l * l * (c[11] * an_x - s[11] * an_d));
         h_x[11] = half * c[11] + l * an_x;
         h_d[11] = -half * s[11] + l * an_d;
-        beta[11] = -self.c.drag[10] * qd[11] * qd[11].abs()
-            - self.c.gravity_l[10] * s[11] - jm[11] + jm[12]
+        beta[11] = -self.c.drag[10] * qd[11] * qd[11].abs() - self.c.gravity_l[10] * s[11] - jm[11]
+            + jm[12]
             - l * (c[11] * b_x - s[11] * b_d)
             + l * l * w2[11] * (c[11] * ae_x - s[11] * ae_d);
         b_d += h_d[11] * beta[11] * inv_d[11] - w2[11] * (half * c[11] + l * ae_d);
@@ -12998,8 +12880,9 @@ impl ::cable_runtime::CableModel for Cable60 {
         inv_d[10] = 1.0 / (self.c.m_l2_third[9] + l * l * (c[10] * an_x - s[10] * an_d));
         h_x[10] = half * c[10] + l * an_x;
         h_d[10] = -half * s[10] + l * an_d;
-        beta[10] = -self.c.drag[9] * qd[10] * qd[10].abs() - self.c.gravity_l[9] * s[10]
-            - jm[10] + jm[11] - l * (c[10] * b_x - s[10] * b_d)
+        beta[10] = -self.c.drag[9] * qd[10] * qd[10].abs() - self.c.gravity_l[9] * s[10] - jm[10]
+            + jm[11]
+            - l * (c[10] * b_x - s[10] * b_d)
             + l * l * w2[10] * (c[10] * ae_x - s[10] * ae_d);
         b_d += h_d[10] * beta[10] * inv_d[10] - w2[10] * (half * c[10] + l * ae_d);
         a_dd += self.c.m[9] - h_d[10] * h_d[10] * inv_d[10];
@@ -13015,8 +12898,9 @@ impl ::cable_runtime::CableModel for Cable60 {
         inv_d[9] = 1.0 / (self.c.m_l2_third[8] + l * l * (c[9] * an_x - s[9] * an_d));
         h_x[9] = half * c[9] + l * an_x;
         h_d[9] = -half * s[9] + l * an_d;
-        beta[9] = -self.c.drag[8] * qd[9] * qd[9].abs() - self.c.gravity_l[8] * s[9]
-            - jm[9] + jm[10] - l * (c[9] * b_x - s[9] * b_d)
+        beta[9] = -self.c.drag[8] * qd[9] * qd[9].abs() - self.c.gravity_l[8] * s[9] - jm[9]
+            + jm[10]
+            - l * (c[9] * b_x - s[9] * b_d)
             + l * l * w2[9] * (c[9] * ae_x - s[9] * ae_d);
         b_d += h_d[9] * beta[9] * inv_d[9] - w2[9] * (half * c[9] + l * ae_d);
         a_dd += self.c.m[8] - h_d[9] * h_d[9] * inv_d[9];
@@ -13032,8 +12916,9 @@ impl ::cable_runtime::CableModel for Cable60 {
         inv_d[8] = 1.0 / (self.c.m_l2_third[7] + l * l * (c[8] * an_x - s[8] * an_d));
         h_x[8] = half * c[8] + l * an_x;
         h_d[8] = -half * s[8] + l * an_d;
-        beta[8] = -self.c.drag[7] * qd[8] * qd[8].abs() - self.c.gravity_l[7] * s[8]
-            - jm[8] + jm[9] - l * (c[8] * b_x - s[8] * b_d)
+        beta[8] = -self.c.drag[7] * qd[8] * qd[8].abs() - self.c.gravity_l[7] * s[8] - jm[8]
+            + jm[9]
+            - l * (c[8] * b_x - s[8] * b_d)
             + l * l * w2[8] * (c[8] * ae_x - s[8] * ae_d);
         b_d += h_d[8] * beta[8] * inv_d[8] - w2[8] * (half * c[8] + l * ae_d);
         a_dd += self.c.m[7] - h_d[8] * h_d[8] * inv_d[8];
@@ -13049,8 +12934,9 @@ impl ::cable_runtime::CableModel for Cable60 {
         inv_d[7] = 1.0 / (self.c.m_l2_third[6] + l * l * (c[7] * an_x - s[7] * an_d));
         h_x[7] = half * c[7] + l * an_x;
         h_d[7] = -half * s[7] + l * an_d;
-        beta[7] = -self.c.drag[6] * qd[7] * qd[7].abs() - self.c.gravity_l[6] * s[7]
-            - jm[7] + jm[8] - l * (c[7] * b_x - s[7] * b_d)
+        beta[7] = -self.c.drag[6] * qd[7] * qd[7].abs() - self.c.gravity_l[6] * s[7] - jm[7]
+            + jm[8]
+            - l * (c[7] * b_x - s[7] * b_d)
             + l * l * w2[7] * (c[7] * ae_x - s[7] * ae_d);
         b_d += h_d[7] * beta[7] * inv_d[7] - w2[7] * (half * c[7] + l * ae_d);
         a_dd += self.c.m[6] - h_d[7] * h_d[7] * inv_d[7];
@@ -13066,8 +12952,9 @@ impl ::cable_runtime::CableModel for Cable60 {
         inv_d[6] = 1.0 / (self.c.m_l2_third[5] + l * l * (c[6] * an_x - s[6] * an_d));
         h_x[6] = half * c[6] + l * an_x;
         h_d[6] = -half * s[6] + l * an_d;
-        beta[6] = -self.c.drag[5] * qd[6] * qd[6].abs() - self.c.gravity_l[5] * s[6]
-            - jm[6] + jm[7] - l * (c[6] * b_x - s[6] * b_d)
+        beta[6] = -self.c.drag[5] * qd[6] * qd[6].abs() - self.c.gravity_l[5] * s[6] - jm[6]
+            + jm[7]
+            - l * (c[6] * b_x - s[6] * b_d)
             + l * l * w2[6] * (c[6] * ae_x - s[6] * ae_d);
         b_d += h_d[6] * beta[6] * inv_d[6] - w2[6] * (half * c[6] + l * ae_d);
         a_dd += self.c.m[5] - h_d[6] * h_d[6] * inv_d[6];
@@ -13083,8 +12970,9 @@ impl ::cable_runtime::CableModel for Cable60 {
         inv_d[5] = 1.0 / (self.c.m_l2_third[4] + l * l * (c[5] * an_x - s[5] * an_d));
         h_x[5] = half * c[5] + l * an_x;
         h_d[5] = -half * s[5] + l * an_d;
-        beta[5] = -self.c.drag[4] * qd[5] * qd[5].abs() - self.c.gravity_l[4] * s[5]
-            - jm[5] + jm[6] - l * (c[5] * b_x - s[5] * b_d)
+        beta[5] = -self.c.drag[4] * qd[5] * qd[5].abs() - self.c.gravity_l[4] * s[5] - jm[5]
+            + jm[6]
+            - l * (c[5] * b_x - s[5] * b_d)
             + l * l * w2[5] * (c[5] * ae_x - s[5] * ae_d);
         b_d += h_d[5] * beta[5] * inv_d[5] - w2[5] * (half * c[5] + l * ae_d);
         a_dd += self.c.m[4] - h_d[5] * h_d[5] * inv_d[5];
@@ -13100,8 +12988,9 @@ impl ::cable_runtime::CableModel for Cable60 {
         inv_d[4] = 1.0 / (self.c.m_l2_third[3] + l * l * (c[4] * an_x - s[4] * an_d));
         h_x[4] = half * c[4] + l * an_x;
         h_d[4] = -half * s[4] + l * an_d;
-        beta[4] = -self.c.drag[3] * qd[4] * qd[4].abs() - self.c.gravity_l[3] * s[4]
-            - jm[4] + jm[5] - l * (c[4] * b_x - s[4] * b_d)
+        beta[4] = -self.c.drag[3] * qd[4] * qd[4].abs() - self.c.gravity_l[3] * s[4] - jm[4]
+            + jm[5]
+            - l * (c[4] * b_x - s[4] * b_d)
             + l * l * w2[4] * (c[4] * ae_x - s[4] * ae_d);
         b_d += h_d[4] * beta[4] * inv_d[4] - w2[4] * (half * c[4] + l * ae_d);
         a_dd += self.c.m[3] - h_d[4] * h_d[4] * inv_d[4];
@@ -13117,8 +13006,9 @@ impl ::cable_runtime::CableModel for Cable60 {
         inv_d[3] = 1.0 / (self.c.m_l2_third[2] + l * l * (c[3] * an_x - s[3] * an_d));
         h_x[3] = half * c[3] + l * an_x;
         h_d[3] = -half * s[3] + l * an_d;
-        beta[3] = -self.c.drag[2] * qd[3] * qd[3].abs() - self.c.gravity_l[2] * s[3]
-            - jm[3] + jm[4] - l * (c[3] * b_x - s[3] * b_d)
+        beta[3] = -self.c.drag[2] * qd[3] * qd[3].abs() - self.c.gravity_l[2] * s[3] - jm[3]
+            + jm[4]
+            - l * (c[3] * b_x - s[3] * b_d)
             + l * l * w2[3] * (c[3] * ae_x - s[3] * ae_d);
         b_d += h_d[3] * beta[3] * inv_d[3] - w2[3] * (half * c[3] + l * ae_d);
         a_dd += self.c.m[2] - h_d[3] * h_d[3] * inv_d[3];
@@ -13134,8 +13024,9 @@ impl ::cable_runtime::CableModel for Cable60 {
         inv_d[2] = 1.0 / (self.c.m_l2_third[1] + l * l * (c[2] * an_x - s[2] * an_d));
         h_x[2] = half * c[2] + l * an_x;
         h_d[2] = -half * s[2] + l * an_d;
-        beta[2] = -self.c.drag[1] * qd[2] * qd[2].abs() - self.c.gravity_l[1] * s[2]
-            - jm[2] + jm[3] - l * (c[2] * b_x - s[2] * b_d)
+        beta[2] = -self.c.drag[1] * qd[2] * qd[2].abs() - self.c.gravity_l[1] * s[2] - jm[2]
+            + jm[3]
+            - l * (c[2] * b_x - s[2] * b_d)
             + l * l * w2[2] * (c[2] * ae_x - s[2] * ae_d);
         b_d += h_d[2] * beta[2] * inv_d[2] - w2[2] * (half * c[2] + l * ae_d);
         a_dd += self.c.m[1] - h_d[2] * h_d[2] * inv_d[2];
@@ -13151,13 +13042,13 @@ impl ::cable_runtime::CableModel for Cable60 {
         inv_d[1] = 1.0 / (self.c.m_l2_third[0] + l * l * (c[1] * an_x - s[1] * an_d));
         h_x[1] = half * c[1] + l * an_x;
         h_d[1] = -half * s[1] + l * an_d;
-        beta[1] = -self.c.drag[0] * qd[1] * qd[1].abs() - self.c.gravity_l[0] * s[1]
-            - jm[1] + jm[2] - l * (c[1] * b_x - s[1] * b_d)
+        beta[1] = -self.c.drag[0] * qd[1] * qd[1].abs() - self.c.gravity_l[0] * s[1] - jm[1]
+            + jm[2]
+            - l * (c[1] * b_x - s[1] * b_d)
             + l * l * w2[1] * (c[1] * ae_x - s[1] * ae_d);
         b_d += h_d[1] * beta[1] * inv_d[1] - w2[1] * (half * c[1] + l * ae_d);
         a_dd += self.c.m[0] - h_d[1] * h_d[1] * inv_d[1];
-        let force = self.params.platform.forcing.force(t) - self.c.c_m * qd[0]
-            - self.c.k_m * q[0];
+        let force = self.params.platform.forcing.force(t) - self.c.c_m * qd[0] - self.c.k_m * q[0];
         qdd[0] = (force - b_d) / (self.c.platform_mass + a_dd);
         let mut acc_x = 0.0;
         let mut acc_d = qdd[0];

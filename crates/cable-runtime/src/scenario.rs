@@ -1,0 +1,589 @@
+//! Scenario files: a cable, its surroundings, an initial shape and a run, in SI
+//! units with MODEL.md's names. Unknown keys are errors; every error names the
+//! file, the line and the field.
+
+use std::f64::consts::FRAC_PI_2;
+use std::fmt;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::params::{
+    ANCHOR_MASS, CableBuilder, CableParams, End, Forcing, Platform, STEEL_DENSITY, Segment,
+    Terminal,
+};
+
+/// A whole scenario, as read from TOML.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Name, used for the output directory.
+    pub name: String,
+    /// The cable.
+    pub cable: CableSpec,
+    /// The water.
+    #[serde(default)]
+    pub water: Water,
+    /// The heaving platform.
+    #[serde(default)]
+    pub platform: PlatformSpec,
+    /// The fictitious joints.
+    #[serde(default)]
+    pub joints: Joints,
+    /// Hydrodynamic drag.
+    #[serde(default)]
+    pub drag: Drag,
+    /// The far end.
+    pub end: EndSpec,
+    /// The state at `t = 0`.
+    #[serde(default)]
+    pub initial: Initial,
+    /// Duration, frames and integrator.
+    #[serde(default)]
+    pub simulation: Simulation,
+}
+
+/// A uniform cable.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CableSpec {
+    /// Total length `L`, m.
+    pub length: f64,
+    /// Number of links `n`.
+    pub links: usize,
+    /// Outer radius `r`, m.
+    pub radius: f64,
+    /// Density of the cable `ρ_c`, kg/m³.
+    pub density: f64,
+}
+
+/// Sea water.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Water {
+    /// `ρ_w`, kg/m³.
+    pub density: f64,
+    /// `g`, m/s².
+    pub gravity: f64,
+}
+
+impl Default for Water {
+    fn default() -> Self {
+        Water {
+            density: crate::params::SEA_WATER_DENSITY,
+            gravity: crate::params::GRAVITY,
+        }
+    }
+}
+
+/// The platform's mass-spring-damper and the wave force on it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlatformSpec {
+    /// `M`, kg.
+    pub mass: f64,
+    /// `k_m`, N/m.
+    pub stiffness: f64,
+    /// `c_m`, N s/m.
+    pub damping: f64,
+    /// `T_0(t)`.
+    #[serde(default)]
+    pub forcing: ForcingSpec,
+}
+
+impl Default for PlatformSpec {
+    fn default() -> Self {
+        PlatformSpec {
+            mass: 6000.0,
+            stiffness: 1200.0,
+            damping: 237.6,
+            forcing: ForcingSpec::None,
+        }
+    }
+}
+
+/// The forcing hook: `T_0(t)` on the platform, positive down.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum ForcingSpec {
+    /// No wave force.
+    #[default]
+    None,
+    /// `F_0 sin(ω t + φ)`.
+    Harmonic {
+        /// `F_0`, N.
+        amplitude: f64,
+        /// `ω`, rad/s.
+        omega: f64,
+        /// `φ`, rad.
+        #[serde(default)]
+        phase: f64,
+    },
+}
+
+/// Joint springs and dampers; the hang-off joint (joint 1) on its own.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Joints {
+    /// `k_i`, N m/rad, joints 2..n.
+    pub stiffness: f64,
+    /// `c_i`, N m s/rad, joints 2..n.
+    pub damping: f64,
+    /// `k_1`, N m/rad (0 pins the hang-off).
+    pub hang_off_stiffness: f64,
+    /// `c_1`, N m s/rad.
+    pub hang_off_damping: f64,
+}
+
+impl Default for Joints {
+    fn default() -> Self {
+        Joints {
+            stiffness: 104.7,
+            damping: 2.8,
+            hang_off_stiffness: 104.7,
+            hang_off_damping: 2.8,
+        }
+    }
+}
+
+/// Drag: the paper's Eq. 10.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Drag {
+    /// `"paper"`: `T_i = −γ_i (l_i²/4) θ̇_i |θ̇_i|`.
+    pub model: DragModel,
+    /// `γ_i`.
+    pub gamma: f64,
+}
+
+impl Default for Drag {
+    fn default() -> Self {
+        Drag {
+            model: DragModel::Paper,
+            gamma: 200.0,
+        }
+    }
+}
+
+/// Which drag law.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DragModel {
+    /// Eq. 10 of the paper.
+    Paper,
+}
+
+/// The far end of the cable.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum EndSpec {
+    /// A terminal mass hanging free.
+    Free {
+        /// `m_c`, kg.
+        mass: f64,
+        /// Its density, kg/m³ (sets its upthrust).
+        #[serde(default = "steel")]
+        density: f64,
+    },
+    /// Held at the ground where the initial shape ends (MODEL.md's heavy-mass anchor).
+    Fixed,
+}
+
+fn steel() -> f64 {
+    STEEL_DENSITY
+}
+
+/// The initial state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Initial {
+    /// The initial shape.
+    pub shape: Shape,
+    /// Explicit `θ_i(0)`, rad, for `shape = "angles"`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub angles: Vec<f64>,
+    /// `y(0)`, m (positive down).
+    #[serde(default)]
+    pub y: f64,
+    /// `ẏ(0)`, m/s.
+    #[serde(default)]
+    pub y_rate: f64,
+    /// `θ̇_i(0)` for every link, rad/s.
+    #[serde(default)]
+    pub angle_rate: f64,
+}
+
+impl Default for Initial {
+    fn default() -> Self {
+        Initial {
+            shape: Shape::Horizontal,
+            angles: Vec::new(),
+            y: 0.0,
+            y_rate: 0.0,
+            angle_rate: 0.0,
+        }
+    }
+}
+
+/// An initial shape.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Shape {
+    /// Every `θ_i = π/2`: laid out along the surface.
+    Horizontal,
+    /// Every `θ_i = 0`: hanging straight down.
+    Vertical,
+    /// MODEL.md's L: `π/2` for `i ≤ n/2`, then `0`.
+    L,
+    /// `initial.angles`.
+    Angles,
+}
+
+/// Duration, frames and integrator.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Simulation {
+    /// Simulated time, s.
+    pub duration: f64,
+    /// Interval between frames, s.
+    pub frame_dt: f64,
+    /// `"dopri5"` (adaptive) or `"rk4"` (fixed step).
+    pub integrator: IntegratorKind,
+    /// Relative tolerance (adaptive).
+    pub rtol: f64,
+    /// Absolute tolerance (adaptive).
+    pub atol: f64,
+    /// Step (RK4), s.
+    pub dt: f64,
+}
+
+impl Default for Simulation {
+    fn default() -> Self {
+        Simulation {
+            duration: 30.0,
+            frame_dt: 0.005,
+            integrator: IntegratorKind::Dopri5,
+            rtol: 1e-9,
+            atol: 1e-9,
+            dt: 1e-4,
+        }
+    }
+}
+
+/// Which integrator runs the scenario.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum IntegratorKind {
+    /// Dormand–Prince 5(4), adaptive, with dense output.
+    Dopri5,
+    /// Classic fixed-step Runge–Kutta.
+    Rk4,
+}
+
+/// What is wrong with a scenario, and where.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScenarioError {
+    /// The file (or preset) it came from.
+    pub file: String,
+    /// 1-based line, where it can be told.
+    pub line: Option<usize>,
+    /// The dotted field, e.g. `cable.length`.
+    pub field: Option<String>,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for ScenarioError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file)?;
+        if let Some(line) = self.line {
+            write!(f, ":{line}")?;
+        }
+        if let Some(field) = &self.field {
+            write!(f, ": `{field}`")?;
+        }
+        write!(f, ": {}", self.message)
+    }
+}
+
+impl std::error::Error for ScenarioError {}
+
+/// 1-based line of a byte offset.
+fn line_of(text: &str, offset: usize) -> usize {
+    text[..offset.min(text.len())].matches('\n').count() + 1
+}
+
+/// The line where a dotted key is set, if the file sets it.
+fn locate(text: &str, path: &[&str]) -> Option<usize> {
+    let doc = toml::de::DeTable::parse(text).ok()?;
+    let mut table = doc.get_ref();
+    let mut span = None;
+    for (k, key) in path.iter().enumerate() {
+        let (_, value) = table.iter().find(|(name, _)| name.get_ref() == key)?;
+        span = Some(value.span());
+        match value.get_ref() {
+            toml::de::DeValue::Table(t) => table = t,
+            _ if k + 1 < path.len() => return None,
+            _ => {}
+        }
+    }
+    span.map(|s| line_of(text, s.start))
+}
+
+/// The field named in a serde message such as "unknown field `foo`".
+fn quoted(message: &str) -> Option<String> {
+    let start = message.find('`')? + 1;
+    let len = message[start..].find('`')?;
+    Some(message[start..start + len].to_string())
+}
+
+impl Scenario {
+    /// Parses and validates TOML text; `file` names it in errors.
+    pub fn from_toml(text: &str, file: &str) -> Result<Self, ScenarioError> {
+        let scenario: Scenario = toml::from_str(text).map_err(|e| {
+            let message = e.message().trim().to_string();
+            ScenarioError {
+                file: file.to_string(),
+                line: e.span().map(|s| line_of(text, s.start)),
+                field: quoted(&message),
+                message,
+            }
+        })?;
+        scenario
+            .validate()
+            .map_err(|(path, message)| ScenarioError {
+                file: file.to_string(),
+                line: locate(text, &path.split('.').collect::<Vec<_>>()),
+                field: Some(path),
+                message,
+            })?;
+        Ok(scenario)
+    }
+
+    /// Reads and validates a scenario file.
+    pub fn from_file(path: &Path) -> Result<Self, ScenarioError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
+            file: file.clone(),
+            line: None,
+            field: None,
+            message: format!("cannot read the file: {e}"),
+        })?;
+        Self::from_toml(&text, &file)
+    }
+
+    /// The scenario as TOML, as it will run.
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).unwrap_or_default()
+    }
+
+    /// Physical checks, returning the dotted field and what is wrong.
+    pub fn validate(&self) -> Result<(), (String, String)> {
+        let err = |field: &str, msg: String| Err((field.to_string(), msg));
+        let positive = |field: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                err(field, format!("must be positive and finite, got {v}"))
+            }
+        };
+        let non_negative = |field: &str, v: f64| {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                err(field, format!("must be finite and not negative, got {v}"))
+            }
+        };
+        let finite = |field: &str, v: f64| {
+            if v.is_finite() {
+                Ok(())
+            } else {
+                err(field, format!("must be finite, got {v}"))
+            }
+        };
+        if self.name.trim().is_empty()
+            || self
+                .name
+                .contains(|c: char| c == '/' || c == '\\' || c.is_control())
+        {
+            return err(
+                "name",
+                format!(
+                    "`{}` cannot name an output directory: use letters, digits, `-` or `_`",
+                    self.name
+                ),
+            );
+        }
+        positive("cable.length", self.cable.length)?;
+        if self.cable.links == 0 {
+            return err("cable.links", "must be at least 1, got 0".into());
+        }
+        if self.cable.links > 100_000 {
+            return err(
+                "cable.links",
+                format!(
+                    "{} is more links than this tool supports (100000)",
+                    self.cable.links
+                ),
+            );
+        }
+        positive("cable.radius", self.cable.radius)?;
+        positive("cable.density", self.cable.density)?;
+        non_negative("water.density", self.water.density)?;
+        positive("water.gravity", self.water.gravity)?;
+        positive("platform.mass", self.platform.mass)?;
+        non_negative("platform.stiffness", self.platform.stiffness)?;
+        non_negative("platform.damping", self.platform.damping)?;
+        if let ForcingSpec::Harmonic {
+            amplitude,
+            omega,
+            phase,
+        } = self.platform.forcing
+        {
+            finite("platform.forcing.amplitude", amplitude)?;
+            finite("platform.forcing.omega", omega)?;
+            finite("platform.forcing.phase", phase)?;
+        }
+        non_negative("joints.stiffness", self.joints.stiffness)?;
+        non_negative("joints.damping", self.joints.damping)?;
+        non_negative("joints.hang_off_stiffness", self.joints.hang_off_stiffness)?;
+        non_negative("joints.hang_off_damping", self.joints.hang_off_damping)?;
+        non_negative("drag.gamma", self.drag.gamma)?;
+        if let EndSpec::Free { mass, density } = self.end {
+            non_negative("end.mass", mass)?;
+            positive("end.density", density)?;
+        }
+        finite("initial.y", self.initial.y)?;
+        finite("initial.y_rate", self.initial.y_rate)?;
+        finite("initial.angle_rate", self.initial.angle_rate)?;
+        match self.initial.shape {
+            Shape::Angles if self.initial.angles.len() != self.cable.links => {
+                return err(
+                    "initial.angles",
+                    format!(
+                        "has {} angles, but the cable has {} links",
+                        self.initial.angles.len(),
+                        self.cable.links
+                    ),
+                );
+            }
+            _ if self.initial.angles.iter().any(|a| !a.is_finite()) => {
+                return err("initial.angles", "every angle must be finite".into());
+            }
+            _ => {}
+        }
+        positive("simulation.duration", self.simulation.duration)?;
+        positive("simulation.frame_dt", self.simulation.frame_dt)?;
+        if self.simulation.frame_dt > self.simulation.duration {
+            return err(
+                "simulation.frame_dt",
+                format!(
+                    "{} is longer than the duration {}",
+                    self.simulation.frame_dt, self.simulation.duration
+                ),
+            );
+        }
+        positive("simulation.rtol", self.simulation.rtol)?;
+        positive("simulation.atol", self.simulation.atol)?;
+        positive("simulation.dt", self.simulation.dt)?;
+        Ok(())
+    }
+
+    /// The end kind.
+    pub fn end_kind(&self) -> End {
+        match self.end {
+            EndSpec::Free { .. } => End::Free,
+            EndSpec::Fixed => End::Fixed,
+        }
+    }
+
+    /// The model parameters this scenario describes.
+    pub fn params(&self) -> Result<CableParams, crate::ParamError> {
+        let c = &self.cable;
+        let terminal = match self.end {
+            EndSpec::Free { mass, density } => {
+                Terminal::of_density(mass, density, self.water.density)
+            }
+            EndSpec::Fixed => Terminal {
+                mass: ANCHOR_MASS,
+                wet_mass: 0.0,
+            },
+        };
+        let forcing = match self.platform.forcing {
+            ForcingSpec::None => Forcing::None,
+            ForcingSpec::Harmonic {
+                amplitude,
+                omega,
+                phase,
+            } => Forcing::Harmonic {
+                amplitude,
+                omega,
+                phase,
+            },
+        };
+        CableBuilder::new(self.end_kind())
+            .segment(Segment {
+                length: c.length,
+                links: c.links,
+                radius: c.radius,
+                density: c.density,
+                joint_stiffness: self.joints.stiffness,
+                joint_damping: self.joints.damping,
+                drag: self.drag.gamma,
+            })
+            .hang_off(self.joints.hang_off_stiffness, self.joints.hang_off_damping)
+            .platform(Platform {
+                mass: self.platform.mass,
+                stiffness: self.platform.stiffness,
+                damping: self.platform.damping,
+                forcing,
+            })
+            .terminal(terminal)
+            .water_density(self.water.density)
+            .gravity(self.water.gravity)
+            .build()
+    }
+
+    /// `(q(0), q̇(0))`.
+    pub fn initial_state(&self) -> (Vec<f64>, Vec<f64>) {
+        let n = self.cable.links;
+        let mut q = vec![self.initial.y];
+        q.extend((1..=n).map(|i| match self.initial.shape {
+            Shape::Horizontal => FRAC_PI_2,
+            Shape::Vertical => 0.0,
+            Shape::L if i <= n / 2 => FRAC_PI_2,
+            Shape::L => 0.0,
+            Shape::Angles => self.initial.angles[i - 1],
+        }));
+        let mut qd = vec![self.initial.y_rate];
+        qd.extend(std::iter::repeat_n(self.initial.angle_rate, n));
+        (q, qd)
+    }
+
+    /// A built-in scenario by name.
+    pub fn preset(name: &str) -> Option<Self> {
+        let text = preset_toml(name)?;
+        Self::from_toml(text, name).ok()
+    }
+}
+
+/// Names and one-line descriptions of the built-in scenarios.
+pub const PRESETS: &[(&str, &str)] = &[
+    (
+        "paper-free",
+        "MODEL.md's free end: n = 60, 60 kg steel terminal mass, laid out horizontally, 30 s",
+    ),
+    (
+        "paper-fixed",
+        "MODEL.md's fixed end: n = 80, anchored where the initial L ends, 15 s",
+    ),
+];
+
+/// A preset as a commented TOML file, ready to edit.
+pub fn preset_toml(name: &str) -> Option<&'static str> {
+    match name {
+        "paper-free" => Some(include_str!("presets/paper-free.toml")),
+        "paper-fixed" => Some(include_str!("presets/paper-fixed.toml")),
+        _ => None,
+    }
+}

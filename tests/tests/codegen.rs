@@ -1,0 +1,122 @@
+//! The generator's output: freshness of the checked-in models, no branches in
+//! emitted functions, and snapshots of the equations and of the code.
+
+use cable_codegen::{EndKind, ModelSpec, generate, generate_file, render_equations};
+use proc_macro2::{TokenStream, TokenTree};
+
+fn spec(n: usize, end: EndKind) -> ModelSpec {
+    ModelSpec::new(n, end).unwrap()
+}
+
+/// Fails when regenerating would change a checked-in model, naming the command.
+#[test]
+fn checked_in_models_are_fresh() {
+    let dir = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../crates/cable-runtime/src/generated"
+    );
+    for (n, end) in [(60, EndKind::Free), (80, EndKind::Fixed)] {
+        let s = spec(n, end);
+        let path = format!("{dir}/cable{n}_{}.rs", end.name());
+        let on_disk = std::fs::read_to_string(&path).unwrap_or_default();
+        let fresh = generate_file(&s).unwrap();
+        assert!(
+            on_disk == fresh,
+            "{path} is stale: run `{}`",
+            cable_codegen::gen_command(&s)
+        );
+    }
+}
+
+fn keywords(tokens: TokenStream, found: &mut Vec<String>) {
+    for t in tokens {
+        match t {
+            TokenTree::Ident(i) => {
+                let s = i.to_string();
+                if matches!(s.as_str(), "for" | "while" | "loop" | "if" | "match") {
+                    found.push(s);
+                }
+            }
+            TokenTree::Group(g) => keywords(g.stream(), found),
+            _ => {}
+        }
+    }
+}
+
+/// Emitted functions are straight-line: no loops, no conditionals.
+#[test]
+fn emitted_functions_have_no_branches() {
+    for n in [1, 2, 3, 7, 40] {
+        for end in [EndKind::Free, EndKind::Fixed] {
+            let file: syn::File = syn::parse2(generate(&spec(n, end))).unwrap();
+            let mut functions = 0;
+            for item in &file.items {
+                let syn::Item::Impl(imp) = item else { continue };
+                for it in &imp.items {
+                    if let syn::ImplItem::Fn(f) = it {
+                        functions += 1;
+                        let mut found = Vec::new();
+                        keywords(quote::ToTokens::to_token_stream(&f.block), &mut found);
+                        assert!(
+                            found.is_empty(),
+                            "n={n}: `{}` contains {found:?}",
+                            f.sig.ident
+                        );
+                    }
+                }
+            }
+            assert!(functions >= 11, "n={n}: only {functions} functions scanned");
+        }
+    }
+}
+
+/// The scan itself can fail: a body with a loop is caught.
+#[test]
+fn branch_scan_catches_a_loop() {
+    let mut found = Vec::new();
+    keywords(
+        quote::quote! { { let mut x = 0; for i in 0..3 { x += i; } } },
+        &mut found,
+    );
+    assert_eq!(found, ["for"]);
+}
+
+#[test]
+fn equations_snapshots() {
+    for n in [2, 3, 4] {
+        for end in [EndKind::Free, EndKind::Fixed] {
+            insta::assert_snapshot!(
+                format!("equations_{}_n{n}", end.name()),
+                render_equations(&spec(n, end))
+            );
+        }
+    }
+}
+
+#[test]
+fn generated_code_snapshot() {
+    insta::assert_snapshot!(
+        "code_free_n2",
+        generate_file(&spec(2, EndKind::Free)).unwrap()
+    );
+}
+
+/// MODEL.md's notation, entry by entry, with the lower link's α (misprint 2).
+#[test]
+fn equations_use_models_notation() {
+    let text = render_equations(&spec(4, EndKind::Free));
+    for line in [
+        "I[1][3] = α3·l1·l3·cos(θ1 − θ3)",
+        "I[0][2] = −α2·l2·sin(θ2)",
+        "I[2][2] = (m2/3 + μ2)·l2²",
+        "C[3][4] = −c4",
+        "K[1][1] = k1 + k2",
+        "G[4] = α^w4·g·l4·sin(θ4)",
+        "T[2] = −γ2·l2²/4·θ̇2·|θ̇2|",
+    ] {
+        assert!(
+            text.lines().any(|l| l == line),
+            "missing `{line}` in\n{text}"
+        );
+    }
+}

@@ -1,0 +1,5 @@
+use cable_macros::cable_model;
+
+cable_model!(end = fixed);
+
+fn main() {}
