@@ -716,7 +716,7 @@ where
         }
     };
     let mut t = t0;
-    let mut err_old = 1e-4;
+    let mut err_old: f64 = 1e-4;
     let mut rejected_last = false;
     // The failure behind the latest rejection, if it was a non-finite value.
     let mut nonfinite: Option<(f64, usize)> = None;

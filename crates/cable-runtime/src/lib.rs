@@ -10,6 +10,7 @@ pub mod coefficients;
 pub mod dense;
 mod dynamic;
 pub mod generated;
+pub mod integrate;
 mod model;
 pub mod params;
 pub mod scenario;
