@@ -116,3 +116,51 @@ oracle_tests! {
     fixed_n7: Fixed7, 7, End::Fixed;
     fixed_n8: Fixed8, 8, End::Fixed;
 }
+
+/// `energy`: kinetic is `½ q̇ᵀ I q̇`; the potential's gradient is `K q + G`
+/// (central differences, step 1e-6: truncation ~1e-12, round-off ~1e-10 relative).
+#[test]
+fn energy_matches_the_equations() {
+    let mut rng = Rng::new(99);
+    for n in [1, 3, 8, 25] {
+        for end in [End::Free, End::Fixed] {
+            let p = random_params(n, end, &mut rng);
+            let m = DynamicCable::new(&p).unwrap();
+            let d = n + 1;
+            for _ in 0..10 {
+                let (q, qd) = rng.state(n);
+                let mut mass = vec![0.0; d * d];
+                m.mass_matrix(&q, &mut mass);
+                let quad: f64 = 0.5
+                    * qd.iter()
+                        .zip(mat_vec(&mass, &qd))
+                        .map(|(a, b)| a * b)
+                        .sum::<f64>();
+                let e = m.energy(&q, &qd);
+                assert!(
+                    (e.kinetic - quad).abs() <= 1e-12 * quad.abs(),
+                    "n={n} {end}: kinetic"
+                );
+                let mut k = vec![0.0; d * d];
+                m.stiffness(&mut k);
+                let mut g = vec![0.0; d];
+                m.gravity(&q, &mut g);
+                let want: Vec<f64> = mat_vec(&k, &q).iter().zip(&g).map(|(a, b)| a + b).collect();
+                let h = 1e-6;
+                let grad: Vec<f64> = (0..d)
+                    .map(|i| {
+                        let (mut qp, mut qm) = (q.clone(), q.clone());
+                        qp[i] += h;
+                        qm[i] -= h;
+                        (m.energy(&qp, &qd).potential - m.energy(&qm, &qd).potential) / (2.0 * h)
+                    })
+                    .collect();
+                assert!(
+                    rel_diff(&grad, &want) <= 1e-7,
+                    "n={n} {end}: ∇V {:e}",
+                    rel_diff(&grad, &want)
+                );
+            }
+        }
+    }
+}

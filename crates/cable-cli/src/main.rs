@@ -5,6 +5,7 @@
 //! only wires them together and turns errors into messages and exit codes.
 
 mod accel;
+mod run;
 
 use std::process::ExitCode;
 
@@ -25,6 +26,10 @@ fn cli() -> Command {
         .after_help("Run `cable <COMMAND> --help` for a command's input, output and errors.")
         .subcommand_required(true)
         .arg_required_else_help(true)
+        .subcommand(run::run_command())
+        .subcommand(run::check_command())
+        .subcommand(run::presets_command())
+        .subcommand(run::init_command())
         .subcommand(accel::command())
 }
 
@@ -33,6 +38,10 @@ fn main() -> ExitCode {
     let matches = cli().get_matches();
     let result = match matches.subcommand() {
         Some((accel::NAME, m)) => accel::run(m).map_err(anyhow::Error::from),
+        Some(("run", m)) => run::run(m).map_err(anyhow::Error::from),
+        Some(("check", m)) => run::check(m).map_err(anyhow::Error::from),
+        Some(("presets", _)) => run::presets().map_err(anyhow::Error::from),
+        Some(("init", m)) => run::init(m).map_err(anyhow::Error::from),
         Some((other, _)) => Err(anyhow::anyhow!("unknown subcommand `{other}`")),
         None => Err(anyhow::anyhow!("no subcommand given; see `cable --help`")),
     };
@@ -48,7 +57,10 @@ fn main() -> ExitCode {
 /// The subcommand's own code where it has one (2 for bad input, 1 for output
 /// that cannot be written); 2 for the untyped errors above, which are usage errors.
 fn exit_code(err: &anyhow::Error) -> u8 {
-    match err.downcast_ref::<accel::Error>() {
+    if let Some(e) = err.downcast_ref::<accel::Error>() {
+        return e.exit_code();
+    }
+    match err.downcast_ref::<run::Error>() {
         Some(e) => e.exit_code(),
         None => 2,
     }

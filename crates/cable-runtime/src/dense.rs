@@ -2,8 +2,8 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::coefficients::Coefficients;
 use crate::model::{CableModel, Energy, SolveError};
+use crate::params::CableParams;
 
 /// `T − C q̇ − K q − F − G`: everything but the inertia, moved to the right-hand side.
 pub fn generalized_forces<M: CableModel + ?Sized>(
@@ -60,27 +60,34 @@ pub fn accelerations<M: CableModel + ?Sized>(
     Ok(())
 }
 
-/// `½ q̇ᵀ I q̇` and `½ qᵀ K q + g Σ α^w_i l_i (1 − cos θ_i)`, whose gradient is `K q + G`.
-pub fn energy<M: CableModel + ?Sized>(model: &M, q: &[f64], qd: &[f64]) -> Energy {
-    let d = model.dof();
-    let mut mat = vec![0.0; d * d];
-    model.mass_matrix(q, &mut mat);
-    let kinetic = 0.5 * quadratic_form(&mat, qd);
-    model.stiffness(&mut mat);
-    let springs = 0.5 * quadratic_form(&mat, q);
-    let c = Coefficients::new(model.params());
-    let gravity: f64 = (0..c.n)
-        .map(|i| c.gravity_l[i] * (1.0 - q[i + 1].cos()))
-        .sum();
-    Energy {
-        kinetic,
-        potential: springs + gravity,
+/// Kinetic and potential energy in O(n), from the link velocities:
+/// `½ M ẏ² + Σ ½ m_i |v_Gi|² + ½ (m_i l_i²/12) θ̇_i² + ½ m_c |v_Pn|²`, and
+/// `½ k_m y² + Σ ½ k_i (θ_i − θ_{i−1})² + g Σ α^w_i l_i (1 − cos θ_i)`, whose
+/// gradient is `K q + G` (zero gravity potential hanging straight down).
+pub fn energy(p: &CableParams, q: &[f64], qd: &[f64]) -> Energy {
+    let mut kinetic = 0.5 * p.platform.mass * qd[0] * qd[0];
+    let mut potential = 0.5 * p.platform.stiffness * q[0] * q[0];
+    let (mut vx, mut vd) = (0.0, qd[0]);
+    let (mut theta_up, mut wet_below) = (0.0, p.terminal.wet_mass);
+    let wet_links: f64 = p.links.iter().map(|l| l.wet_mass).sum();
+    wet_below += wet_links;
+    for (i, link) in p.links.iter().enumerate() {
+        let (s, c) = q[i + 1].sin_cos();
+        let w = qd[i + 1];
+        let (dx, dd) = (link.length * c * w, -link.length * s * w);
+        let (gx, gd) = (vx + 0.5 * dx, vd + 0.5 * dd);
+        kinetic += 0.5 * link.mass * (gx * gx + gd * gd);
+        kinetic += link.mass * link.length * link.length * w * w / 24.0;
+        vx += dx;
+        vd += dd;
+        let rel = q[i + 1] - theta_up;
+        potential += 0.5 * link.stiffness * rel * rel;
+        theta_up = q[i + 1];
+        // α^w_i = w_i/2 + (wet mass below link i).
+        wet_below -= link.wet_mass;
+        let alpha_wet = 0.5 * link.wet_mass + wet_below;
+        potential += p.gravity * alpha_wet * link.length * (1.0 - c);
     }
-}
-
-fn quadratic_form(mat: &[f64], v: &[f64]) -> f64 {
-    let d = v.len();
-    (0..d)
-        .map(|i| v[i] * (0..d).map(|j| mat[i * d + j] * v[j]).sum::<f64>())
-        .sum()
+    kinetic += 0.5 * p.terminal.mass * (vx * vx + vd * vd);
+    Energy { kinetic, potential }
 }

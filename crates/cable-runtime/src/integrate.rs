@@ -711,7 +711,15 @@ where
             stats.rhs_evals += 1;
             let f0 = &*sc.f0();
             initial_step(
-                system, t0, &y, f0, &mut y_new, &mut out, opts, Sc::ORDER, h_max,
+                system,
+                t0,
+                &y,
+                f0,
+                &mut y_new,
+                &mut out,
+                opts,
+                Sc::ORDER,
+                h_max,
             )
         }
     };
@@ -758,7 +766,8 @@ where
         }
         let fac11 = err.powf(Sc::EXPONENT);
         if err <= 1.0 {
-            let fac = (fac11 / err_old.powf(Sc::BETA) / SAFETY).clamp(1.0 / Sc::FAC_MAX, 1.0 / Sc::FAC_MIN);
+            let fac = (fac11 / err_old.powf(Sc::BETA) / SAFETY)
+                .clamp(1.0 / Sc::FAC_MAX, 1.0 / Sc::FAC_MIN);
             let mut h_new = (h / fac).min(h_max);
             if rejected_last {
                 h_new = h_new.min(h);

@@ -14,6 +14,7 @@ pub mod integrate;
 mod model;
 pub mod params;
 pub mod scenario;
+pub mod simulate;
 
 pub use coefficients::{Coefficients, FixedCoefficients};
 pub use dynamic::DynamicCable;

@@ -66,9 +66,9 @@ pub trait CableModel {
         node_positions(self.params(), q, out)
     }
 
-    /// Kinetic and potential energy (Eq. 9's conservative part).
+    /// Kinetic and potential energy (Eq. 9's conservative part), in O(n).
     fn energy(&self, q: &[f64], qd: &[f64]) -> Energy {
-        crate::dense::energy(self, q, qd)
+        crate::dense::energy(self.params(), q, qd)
     }
 }
 

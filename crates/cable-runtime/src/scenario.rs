@@ -247,7 +247,7 @@ pub struct Simulation {
     pub duration: f64,
     /// Interval between frames, s.
     pub frame_dt: f64,
-    /// `"dopri5"` (adaptive) or `"rk4"` (fixed step).
+    /// `"dop853"` or `"dopri5"` (adaptive), or `"rk4"` (fixed step).
     pub integrator: IntegratorKind,
     /// Relative tolerance (adaptive).
     pub rtol: f64,
@@ -274,6 +274,8 @@ impl Default for Simulation {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum IntegratorKind {
+    /// Dormand–Prince 8(5,3), adaptive, with 7th-order dense output.
+    Dop853,
     /// Dormand–Prince 5(4), adaptive, with dense output.
     Dopri5,
     /// Classic fixed-step Runge–Kutta.

@@ -1,0 +1,542 @@
+//! `cable run`, `cable check`, `cable presets`, `cable init`: scenarios from
+//! presets or TOML files, simulated into an output directory.
+//!
+//! Outputs are written into a directory beside the target and renamed into
+//! place at the end, so a rerun never leaves a mix of old and new files.
+
+use std::fmt::Write as _;
+use std::fs;
+use std::io::{self, BufWriter, IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use cable_runtime::generated::{Cable60, Cable80};
+use cable_runtime::integrate::{IntegrateError, Stats};
+use cable_runtime::scenario::{PRESETS, Scenario, ScenarioError, preset_toml};
+use cable_runtime::simulate::{self, Frame};
+use cable_runtime::{CableModel, DynamicCable, End};
+use clap::{Arg, ArgAction, ArgMatches, Command};
+
+/// Why a command failed; each kind has its exit code.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The scenario is malformed or non-physical (exit 2, nothing written).
+    #[error("{0}")]
+    Scenario(#[from] ScenarioError),
+    /// A command-line value that is not allowed (exit 2).
+    #[error("{0}")]
+    Usage(String),
+    /// The outputs cannot be written (exit 1).
+    #[error("{path}: {cause}")]
+    Output {
+        /// File or directory.
+        path: String,
+        /// What failed.
+        cause: io::Error,
+    },
+    /// The integration stopped early (exit 1); what was written up to then is kept.
+    #[error("the simulation stopped: {0}; the frames up to then are in {1}")]
+    Integration(String, String),
+}
+
+impl Error {
+    /// 2 for bad input, 1 for a run that could not finish or be written.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Error::Scenario(_) | Error::Usage(_) => 2,
+            Error::Output { .. } | Error::Integration(..) => 1,
+        }
+    }
+}
+
+fn output_error(path: &Path) -> impl FnOnce(io::Error) -> Error + '_ {
+    move |cause| Error::Output {
+        path: path.display().to_string(),
+        cause,
+    }
+}
+
+fn scenario_arg() -> Arg {
+    Arg::new("scenario")
+        .value_name("PRESET|FILE")
+        .required(true)
+        .help("A preset name (see `cable presets`) or a scenario TOML file")
+}
+
+/// `cable run`.
+pub fn run_command() -> Command {
+    Command::new("run")
+        .about("Simulate a scenario and write frames, series and run.json")
+        .long_about(
+            "Simulates a scenario (a preset or a TOML file) and writes into DIR \
+             (default out/<name>):\n  \
+             frames.csv  t,x0,z0,…,xn,zn: every node in metres, x horizontal, z up, \
+             at every frame\n  \
+             series.csv  t,y,yd,tip_x,tip_z,kinetic,potential,dissipated at every frame\n  \
+             run.json    the scenario as run, the model, integrator statistics, \
+             wall times, version\n\
+             The directory is written aside and renamed into place at the end.",
+        )
+        .arg(scenario_arg())
+        .arg(
+            Arg::new("out")
+                .long("out")
+                .value_name("DIR")
+                .help("Output directory [default: out/<name>]"),
+        )
+        .arg(
+            Arg::new("links")
+                .long("links")
+                .value_name("N")
+                .value_parser(clap::value_parser!(usize))
+                .help("Override cable.links"),
+        )
+        .arg(
+            Arg::new("duration")
+                .long("duration")
+                .value_name("S")
+                .value_parser(clap::value_parser!(f64))
+                .help("Override simulation.duration, s"),
+        )
+        .arg(
+            Arg::new("frame-dt")
+                .long("frame-dt")
+                .value_name("S")
+                .value_parser(clap::value_parser!(f64))
+                .help("Override simulation.frame_dt, s"),
+        )
+        .arg(
+            Arg::new("quiet")
+                .long("quiet")
+                .short('q')
+                .action(ArgAction::SetTrue)
+                .help("No progress on stderr"),
+        )
+}
+
+/// `cable check`.
+pub fn check_command() -> Command {
+    Command::new("check")
+        .about("Validate a scenario file without running it")
+        .arg(scenario_arg())
+}
+
+/// `cable presets`.
+pub fn presets_command() -> Command {
+    Command::new("presets").about("List the built-in scenarios")
+}
+
+/// `cable init`.
+pub fn init_command() -> Command {
+    Command::new("init")
+        .about("Print a preset as a commented scenario file to edit")
+        .arg(
+            Arg::new("preset")
+                .value_name("PRESET")
+                .required(true)
+                .help("A preset name (see `cable presets`)"),
+        )
+}
+
+/// A preset by name, else a file.
+pub fn load(arg: &str) -> Result<Scenario, Error> {
+    if let Some(text) = preset_toml(arg) {
+        return Ok(Scenario::from_toml(text, arg)?);
+    }
+    let path = Path::new(arg);
+    if !path.exists() {
+        let names: Vec<&str> = PRESETS.iter().map(|(n, _)| *n).collect();
+        return Err(Error::Usage(format!(
+            "`{arg}` is neither a preset ({}) nor an existing file",
+            names.join(", ")
+        )));
+    }
+    Ok(Scenario::from_file(path)?)
+}
+
+/// Applies command-line overrides, then validates again.
+fn apply_overrides(s: &mut Scenario, m: &ArgMatches, source: &str) -> Result<(), Error> {
+    let mut changed = Vec::new();
+    if let Some(&n) = m.get_one::<usize>("links") {
+        s.cable.links = n;
+        changed.push("--links");
+    }
+    if let Some(&d) = m.get_one::<f64>("duration") {
+        s.simulation.duration = d;
+        changed.push("--duration");
+    }
+    if let Some(&f) = m.get_one::<f64>("frame-dt") {
+        s.simulation.frame_dt = f;
+        changed.push("--frame-dt");
+    }
+    if changed.is_empty() {
+        return Ok(());
+    }
+    s.validate().map_err(|(field, message)| ScenarioError {
+        file: format!("{source} with {}", changed.join(" ")),
+        line: None,
+        field: Some(field),
+        message,
+    })?;
+    Ok(())
+}
+
+/// `cable check`: exit 0 and a one-line summary, or the error.
+pub fn check(m: &ArgMatches) -> Result<(), Error> {
+    let arg = m.get_one::<String>("scenario").expect("required");
+    let s = load(arg)?;
+    println!(
+        "{arg}: ok: `{}`, {} links, {} end, {} s in frames of {} s",
+        s.name,
+        s.cable.links,
+        s.end_kind(),
+        s.simulation.duration,
+        s.simulation.frame_dt
+    );
+    Ok(())
+}
+
+/// `cable presets`.
+pub fn presets() -> Result<(), Error> {
+    for (name, about) in PRESETS {
+        println!("{name:<12} {about}");
+    }
+    Ok(())
+}
+
+/// `cable init`.
+pub fn init(m: &ArgMatches) -> Result<(), Error> {
+    let name = m.get_one::<String>("preset").expect("required");
+    let text = preset_toml(name).ok_or_else(|| {
+        let names: Vec<&str> = PRESETS.iter().map(|(n, _)| *n).collect();
+        Error::Usage(format!(
+            "no preset named `{name}`; presets: {}",
+            names.join(", ")
+        ))
+    })?;
+    print!("{text}");
+    Ok(())
+}
+
+/// `cable run`.
+pub fn run(m: &ArgMatches) -> Result<(), Error> {
+    let arg = m.get_one::<String>("scenario").expect("required");
+    let mut scenario = load(arg)?;
+    apply_overrides(&mut scenario, m, arg)?;
+    let params = scenario.params().map_err(|e| ScenarioError {
+        file: arg.clone(),
+        line: None,
+        field: None,
+        message: e.to_string(),
+    })?;
+    let out = m
+        .get_one::<String>("out")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new("out").join(&scenario.name));
+    let quiet = m.get_flag("quiet");
+    let new_error = |e: cable_runtime::ParamError| Error::Usage(e.to_string());
+    match (scenario.cable.links, scenario.end_kind()) {
+        (60, End::Free) => execute(
+            &Cable60::new(&params).map_err(new_error)?,
+            ModelInfo::generated("Cable60"),
+            &scenario,
+            &out,
+            quiet,
+        ),
+        (80, End::Fixed) => execute(
+            &Cable80::new(&params).map_err(new_error)?,
+            ModelInfo::generated("Cable80"),
+            &scenario,
+            &out,
+            quiet,
+        ),
+        _ => execute(
+            &DynamicCable::new(&params).map_err(new_error)?,
+            ModelInfo {
+                kind: "dynamic",
+                name: "DynamicCable",
+            },
+            &scenario,
+            &out,
+            quiet,
+        ),
+    }
+}
+
+/// Which model ran.
+#[derive(Debug, Clone, Copy)]
+struct ModelInfo {
+    kind: &'static str,
+    name: &'static str,
+}
+
+impl ModelInfo {
+    fn generated(name: &'static str) -> Self {
+        ModelInfo {
+            kind: "generated",
+            name,
+        }
+    }
+}
+
+/// The two CSV files, streamed as frames arrive.
+struct Writers {
+    frames: BufWriter<fs::File>,
+    series: BufWriter<fs::File>,
+    nodes: Vec<[f64; 2]>,
+    line: String,
+    count: usize,
+}
+
+impl Writers {
+    fn create(dir: &Path, n: usize) -> Result<Self, Error> {
+        let open = |name: &str| {
+            let path = dir.join(name);
+            fs::File::create(&path)
+                .map(BufWriter::new)
+                .map_err(output_error(&path))
+        };
+        let mut w = Writers {
+            frames: open("frames.csv")?,
+            series: open("series.csv")?,
+            nodes: vec![[0.0; 2]; n + 1],
+            line: String::new(),
+            count: 0,
+        };
+        let mut header = String::from("t");
+        for i in 0..=n {
+            let _ = write!(header, ",x{i},z{i}");
+        }
+        writeln!(w.frames, "{header}")
+            .and_then(|()| writeln!(w.series, "t,y,yd,tip_x,tip_z,kinetic,potential,dissipated"))
+            .map_err(output_error(dir))?;
+        Ok(w)
+    }
+
+    fn frame<M: CableModel + ?Sized>(&mut self, model: &M, f: &Frame<'_>) -> io::Result<()> {
+        model.node_positions(f.q, &mut self.nodes);
+        self.line.clear();
+        let _ = write!(self.line, "{}", f.t);
+        for [x, z] in &self.nodes {
+            let _ = write!(self.line, ",{x},{z}");
+        }
+        self.line.push('\n');
+        self.frames.write_all(self.line.as_bytes())?;
+        let [tip_x, tip_z] = self.nodes[self.nodes.len() - 1];
+        writeln!(
+            self.series,
+            "{},{},{},{},{},{},{},{}",
+            f.t, f.q[0], f.qd[0], tip_x, tip_z, f.energy.kinetic, f.energy.potential, f.dissipated
+        )?;
+        self.count += 1;
+        Ok(())
+    }
+
+    fn finish(mut self) -> io::Result<usize> {
+        self.frames.flush()?;
+        self.series.flush()?;
+        Ok(self.count)
+    }
+}
+
+/// Progress on stderr: a bar on a terminal, a line every 10 % otherwise.
+struct Progress {
+    bar: Option<indicatif::ProgressBar>,
+    plain: bool,
+    duration: f64,
+    next_tenth: u32,
+}
+
+impl Progress {
+    fn new(duration: f64, quiet: bool) -> Self {
+        let terminal = !quiet && io::stderr().is_terminal();
+        let bar = terminal.then(|| {
+            let bar = indicatif::ProgressBar::new(1000);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "{bar:40} {msg} simulated, {elapsed} elapsed, ~{eta} left",
+                )
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            bar
+        });
+        Progress {
+            bar,
+            plain: !quiet && !terminal,
+            duration,
+            next_tenth: 1,
+        }
+    }
+
+    fn at(&mut self, t: f64) {
+        let fraction = (t / self.duration).clamp(0.0, 1.0);
+        if let Some(bar) = &self.bar {
+            bar.set_position((fraction * 1000.0) as u64);
+            bar.set_message(format!("{t:.2} of {} s", self.duration));
+        } else if self.plain {
+            while self.next_tenth <= 10 && fraction * 10.0 >= f64::from(self.next_tenth) - 1e-9 {
+                eprintln!(
+                    "t = {:.2} s of {} s ({}%)",
+                    t,
+                    self.duration,
+                    self.next_tenth * 10
+                );
+                self.next_tenth += 1;
+            }
+        }
+    }
+
+    fn done(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+/// A sibling of `out` that does not exist yet.
+fn sibling(out: &Path, tag: &str) -> PathBuf {
+    let name = out
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out".into());
+    out.with_file_name(format!(".{name}.{tag}-{}", std::process::id()))
+}
+
+/// Moves the finished directory into place, replacing any old one whole.
+fn publish(staging: &Path, out: &Path) -> Result<(), Error> {
+    if out.exists() {
+        let old = sibling(out, "old");
+        fs::rename(out, &old).map_err(output_error(out))?;
+        fs::rename(staging, out).map_err(output_error(out))?;
+        fs::remove_dir_all(&old).map_err(output_error(&old))?;
+    } else {
+        fs::rename(staging, out).map_err(output_error(out))?;
+    }
+    Ok(())
+}
+
+fn execute<M: CableModel + ?Sized>(
+    model: &M,
+    info: ModelInfo,
+    scenario: &Scenario,
+    out: &Path,
+    quiet: bool,
+) -> Result<(), Error> {
+    let started = Instant::now();
+    if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
+        fs::create_dir_all(parent).map_err(output_error(parent))?;
+    }
+    let staging = sibling(out, "partial");
+    if staging.exists() {
+        fs::remove_dir_all(&staging).map_err(output_error(&staging))?;
+    }
+    fs::create_dir(&staging).map_err(output_error(&staging))?;
+    let result = write_outputs(model, info, scenario, &staging, quiet, started);
+    match result {
+        Ok(()) => publish(&staging, out),
+        Err(Error::Integration(reason, _)) => {
+            publish(&staging, out)?;
+            Err(Error::Integration(reason, out.display().to_string()))
+        }
+        Err(e) => {
+            let _ = fs::remove_dir_all(&staging);
+            Err(e)
+        }
+    }
+}
+
+fn write_outputs<M: CableModel + ?Sized>(
+    model: &M,
+    info: ModelInfo,
+    scenario: &Scenario,
+    dir: &Path,
+    quiet: bool,
+    started: Instant,
+) -> Result<(), Error> {
+    let mut writers = Writers::create(dir, model.links())?;
+    let mut progress = Progress::new(scenario.simulation.duration, quiet);
+    let mut output_time = Duration::ZERO;
+    let sim_start = Instant::now();
+    let outcome = simulate::run(model, scenario, |frame| {
+        let t0 = Instant::now();
+        let r = writers.frame(model, &frame);
+        progress.at(frame.t);
+        output_time += t0.elapsed();
+        r
+    });
+    let integrate_time = sim_start.elapsed();
+    progress.done();
+    let frames = writers.finish().map_err(output_error(dir))?;
+    let (stats, failure) = match outcome {
+        Ok(stats) => (stats, None),
+        Err(IntegrateError::Observer { source, .. }) => return Err(output_error(dir)(source)),
+        Err(e) => (Stats::default(), Some(e.to_string())),
+    };
+    let record = RunRecord {
+        name: &scenario.name,
+        version: env!("CARGO_PKG_VERSION"),
+        status: failure.as_deref().unwrap_or("completed"),
+        model_kind: info.kind,
+        model_name: info.name,
+        frames,
+        stats,
+        simulation_s: integrate_time.saturating_sub(output_time).as_secs_f64(),
+        total_s: started.elapsed().as_secs_f64(),
+        scenario,
+    };
+    let path = dir.join("run.json");
+    fs::write(&path, record.to_json()).map_err(output_error(&path))?;
+    if !quiet {
+        eprintln!(
+            "{}: {} frames, model {} ({}), {} steps ({} rejected), {} evaluations, \
+             simulation {:.3} s, total {:.3} s",
+            scenario.name,
+            frames,
+            info.name,
+            info.kind,
+            stats.accepted,
+            stats.rejected,
+            stats.rhs_evals,
+            record.simulation_s,
+            record.total_s
+        );
+    }
+    match failure {
+        Some(reason) => Err(Error::Integration(reason, dir.display().to_string())),
+        None => Ok(()),
+    }
+}
+
+/// What `run.json` records.
+struct RunRecord<'a> {
+    name: &'a str,
+    version: &'a str,
+    status: &'a str,
+    model_kind: &'a str,
+    model_name: &'a str,
+    frames: usize,
+    stats: Stats,
+    simulation_s: f64,
+    total_s: f64,
+    scenario: &'a Scenario,
+}
+
+impl RunRecord<'_> {
+    fn to_json(&self) -> String {
+        let value = serde_json::json!({
+            "name": self.name,
+            "cable_version": self.version,
+            "status": self.status,
+            "model": { "kind": self.model_kind, "type": self.model_name },
+            "frames": self.frames,
+            "integrator": {
+                "accepted_steps": self.stats.accepted,
+                "rejected_steps": self.stats.rejected,
+                "rhs_evaluations": self.stats.rhs_evals,
+            },
+            "wall_time_s": { "simulation": self.simulation_s, "total": self.total_s },
+            "scenario": self.scenario,
+        });
+        serde_json::to_string_pretty(&value).unwrap_or_default() + "\n"
+    }
+}

@@ -1,0 +1,116 @@
+//! A scenario run: the cable's equations plus the work dissipated, integrated
+//! together so that the energy balance is kept to the integrator's tolerance.
+
+use crate::integrate::{IntegrateError, Integrator, Stats, System};
+use crate::model::{CableModel, Energy};
+use crate::scenario::{IntegratorKind, Scenario};
+
+/// Power taken out of the cable by dampers and drag, less the work the wave
+/// force does on the platform, W: `q̇ᵀ C q̇ − T·q̇`.
+///
+/// `q̇ᵀ C q̇ = c_m ẏ² + Σ c_i (θ̇_i − θ̇_{i−1})²` is twice the Rayleigh function.
+pub fn dissipated_power<M: CableModel + ?Sized>(model: &M, t: f64, qd: &[f64]) -> f64 {
+    let p = model.params();
+    let mut power = p.platform.damping * qd[0] * qd[0] - p.platform.forcing.force(t) * qd[0];
+    let mut above = 0.0;
+    for (i, link) in p.links.iter().enumerate() {
+        let w = qd[i + 1];
+        let rel = w - above;
+        power += link.damping * rel * rel;
+        power += link.drag * link.length * link.length / 4.0 * w * w * w.abs();
+        above = w;
+    }
+    power
+}
+
+/// `y = [q, q̇, W]`, with `W` the work dissipated since `t0`.
+#[derive(Debug)]
+pub struct Dissipating<'a, M: ?Sized> {
+    model: &'a M,
+    dof: usize,
+}
+
+impl<'a, M: CableModel + ?Sized> Dissipating<'a, M> {
+    /// Wraps a model.
+    pub fn new(model: &'a M) -> Self {
+        Dissipating {
+            model,
+            dof: model.dof(),
+        }
+    }
+}
+
+impl<M: CableModel + ?Sized> System for Dissipating<'_, M> {
+    fn dim(&self) -> usize {
+        2 * self.dof + 1
+    }
+
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+        let d = self.dof;
+        let (q, rest) = y.split_at(d);
+        let qd = &rest[..d];
+        dy[..d].copy_from_slice(qd);
+        self.model.accelerations(t, q, qd, &mut dy[d..2 * d]);
+        dy[2 * d] = dissipated_power(self.model, t, qd);
+    }
+}
+
+/// One output frame.
+#[derive(Debug, Clone, Copy)]
+pub struct Frame<'a> {
+    /// Time, s.
+    pub t: f64,
+    /// `q`.
+    pub q: &'a [f64],
+    /// `q̇`.
+    pub qd: &'a [f64],
+    /// Kinetic and potential energy.
+    pub energy: Energy,
+    /// Work dissipated since the start, J.
+    pub dissipated: f64,
+}
+
+/// The integrator a scenario asks for.
+pub fn integrator(s: &Scenario) -> Integrator {
+    let sim = &s.simulation;
+    match sim.integrator {
+        IntegratorKind::Dopri5 => Integrator::dopri5(sim.rtol, sim.atol),
+        IntegratorKind::Dop853 => Integrator::dop853(sim.rtol, sim.atol),
+        IntegratorKind::Rk4 => Integrator::rk4(sim.dt),
+    }
+}
+
+/// Runs `scenario` on `model`, calling `observer` at every frame.
+pub fn run<M, E, O>(
+    model: &M,
+    scenario: &Scenario,
+    mut observer: O,
+) -> Result<Stats, IntegrateError<E>>
+where
+    M: CableModel + ?Sized,
+    O: FnMut(Frame<'_>) -> Result<(), E>,
+{
+    let (q0, qd0) = scenario.initial_state();
+    let d = q0.len();
+    let mut y0 = q0;
+    y0.extend(qd0);
+    y0.push(0.0);
+    let system = Dissipating::new(model);
+    integrator(scenario).integrate(
+        &system,
+        0.0,
+        &y0,
+        scenario.simulation.duration,
+        scenario.simulation.frame_dt,
+        |t, y: &[f64]| {
+            let (q, qd) = (&y[..d], &y[d..2 * d]);
+            observer(Frame {
+                t,
+                q,
+                qd,
+                energy: model.energy(q, qd),
+                dissipated: y[2 * d],
+            })
+        },
+    )
+}
