@@ -21,6 +21,8 @@ cable_model!(n = 5, end = fixed, name = Fixed5);
 cable_model!(n = 6, end = fixed, name = Fixed6);
 cable_model!(n = 7, end = fixed, name = Fixed7);
 cable_model!(n = 8, end = fixed, name = Fixed8);
+cable_model!(n = 5, dense = false, name = FastFree5);
+cable_model!(n = 7, end = fixed, dense = false, name = FastFixed7);
 
 const STATES: usize = 50;
 /// Round-off of O(n²) sums of O(1) terms in double precision, with margin.
@@ -115,6 +117,8 @@ oracle_tests! {
     fixed_n6: Fixed6, 6, End::Fixed;
     fixed_n7: Fixed7, 7, End::Fixed;
     fixed_n8: Fixed8, 8, End::Fixed;
+    fast_free_n5: FastFree5, 5, End::Free;
+    fast_fixed_n7: FastFixed7, 7, End::Fixed;
 }
 
 /// `energy`: kinetic is `½ q̇ᵀ I q̇`; the potential's gradient is `K q + G`

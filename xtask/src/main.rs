@@ -33,6 +33,7 @@ fn parse(args: &[String]) -> Result<Gen> {
     let mut name = None;
     let mut out = None;
     let mut check = false;
+    let mut dense = true;
     let mut it = args.iter();
     while let Some(arg) = it.next() {
         let mut value = || {
@@ -55,13 +56,20 @@ fn parse(args: &[String]) -> Result<Gen> {
                 }
             }
             "--name" => name = Some(value()?.clone()),
+            "--dense" => {
+                dense = match value()?.as_str() {
+                    "true" => true,
+                    "false" => false,
+                    other => bail!("--dense: `{other}` is neither `true` nor `false`"),
+                }
+            }
             "--out" => out = Some(PathBuf::from(value()?)),
             "--check" => check = true,
             other => bail!("unknown option `{other}`\n{USAGE}"),
         }
     }
     let links = links.with_context(|| format!("--links is required\n{USAGE}"))?;
-    let mut spec = ModelSpec::new(links, end).map_err(anyhow::Error::msg)?;
+    let mut spec = ModelSpec::with_dense(links, end, dense).map_err(anyhow::Error::msg)?;
     if let Some(name) = name {
         if syn_ident_ok(&name) {
             spec.name = name;

@@ -90,18 +90,30 @@ pub fn joint_matrices(spec: &ModelSpec) -> TokenStream {
 pub fn vector_terms(spec: &ModelSpec) -> TokenStream {
     let d = spec.dof();
     let dof = idx(d);
-    let f = vector_body(&symbolic::coriolis(spec.links), d);
+    let coriolis = if spec.dense {
+        let f = vector_body(&symbolic::coriolis(spec.links), d);
+        quote! {
+            /// `F(q, q̇)`: centrifugal terms, each `sin(θ_i − θ_j)` shared by `F_i` and `F_j`.
+            #[inline]
+            fn coriolis(&self, q: &[f64], qd: &[f64], out: &mut [f64]) {
+                let q = &q[..#dof];
+                let qd = &qd[..#dof];
+                let out = &mut out[..#dof];
+                #f
+            }
+        }
+    } else {
+        quote! {
+            /// `F(q, q̇)` from `DynamicCable`'s loops (`dense = false`).
+            fn coriolis(&self, q: &[f64], qd: &[f64], out: &mut [f64]) {
+                ::cable_runtime::CableModel::coriolis(&self.dynamic, q, qd, out)
+            }
+        }
+    };
     let g = vector_body(&symbolic::gravity(spec.links), d);
     let t = vector_body(&symbolic::drag(spec.links), d);
     quote! {
-        /// `F(q, q̇)`: centrifugal terms, each `sin(θ_i − θ_j)` shared by `F_i` and `F_j`.
-        #[inline]
-        fn coriolis(&self, q: &[f64], qd: &[f64], out: &mut [f64]) {
-            let q = &q[..#dof];
-            let qd = &qd[..#dof];
-            let out = &mut out[..#dof];
-            #f
-        }
+        #coriolis
 
         /// `G(q)`: wet gravity, `G_i = α^w_i g l_i sin θ_i`.
         #[inline]
@@ -236,12 +248,21 @@ pub fn model_struct(spec: &ModelSpec) -> TokenStream {
         spec.links,
         spec.end.name()
     );
+    let loops = if spec.dense {
+        TokenStream::new()
+    } else {
+        quote! {
+            /// `I(q)` and `F(q, q̇)` by loops: `dense = false` keeps the source O(n).
+            dynamic: ::cable_runtime::DynamicCable,
+        }
+    };
     quote! {
         #[doc = #doc]
         #[derive(Debug, Clone)]
         pub struct #name {
             params: ::cable_runtime::CableParams,
             c: ::cable_runtime::FixedCoefficients<#n>,
+            #loops
         }
 
         impl #name {
@@ -273,7 +294,19 @@ pub fn model_impl(spec: &ModelSpec) -> TokenStream {
     let n = idx(spec.links);
     let dof = idx(spec.dof());
     let end = end_tokens(spec.end);
-    let mass = mass_matrix(spec);
+    let (mass, dynamic) = if spec.dense {
+        (mass_matrix(spec), TokenStream::new())
+    } else {
+        (
+            quote! {
+                /// `I(q)` from `DynamicCable`'s loops (`dense = false`).
+                fn mass_matrix(&self, q: &[f64], out: &mut [f64]) {
+                    ::cable_runtime::CableModel::mass_matrix(&self.dynamic, q, out)
+                }
+            },
+            quote! { dynamic: <::cable_runtime::DynamicCable as ::cable_runtime::CableModel>::new(params)?, },
+        )
+    };
     let joints = joint_matrices(spec);
     let vectors = vector_terms(spec);
     let acc = accelerations(spec);
@@ -282,7 +315,7 @@ pub fn model_impl(spec: &ModelSpec) -> TokenStream {
         impl ::cable_runtime::CableModel for #name {
             fn new(params: &::cable_runtime::CableParams) -> ::core::result::Result<Self, ::cable_runtime::ParamError> {
                 let c = ::cable_runtime::coefficients::for_compiled::<#n>(params, #end)?;
-                ::core::result::Result::Ok(Self { params: params.clone(), c })
+                ::core::result::Result::Ok(Self { params: params.clone(), c, #dynamic })
             }
 
             fn params(&self) -> &::cable_runtime::CableParams {

@@ -9,7 +9,7 @@ mod graph;
 mod spec;
 pub mod symbolic;
 
-pub use spec::{EndKind, MAX_LINKS, ModelSpec};
+pub use spec::{EndKind, MAX_LINKS, MAX_LINKS_FAST, ModelSpec};
 pub use symbolic::render_equations;
 
 use proc_macro2::TokenStream;
@@ -24,6 +24,9 @@ pub fn gen_command(spec: &ModelSpec) -> String {
     let mut cmd = format!("cargo xtask gen --links {}", spec.links);
     if spec.end == EndKind::Fixed {
         cmd.push_str(" --end fixed");
+    }
+    if !spec.dense {
+        cmd.push_str(" --dense false");
     }
     cmd
 }
@@ -52,6 +55,7 @@ pub fn expand(args: TokenStream) -> TokenStream {
                         links: 1,
                         end: EndKind::Free,
                         name,
+                        dense: true,
                     });
                     quote::quote! { #errors #stand_in }
                 }

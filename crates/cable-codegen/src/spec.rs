@@ -6,12 +6,15 @@ use syn::parse::{Parse, ParseStream, Parser};
 use syn::punctuated::Punctuated;
 use syn::{Expr, Ident, Lit, Token};
 
-/// Largest `n` the generator accepts.
+/// Largest `n` the generator accepts with the dense terms unrolled.
 ///
 /// The dense terms (`I(q)`, `F(q, q̇)`) have O(n²) entries, so the emitted source
-/// and rustc's time grow quadratically; past this size a build takes minutes and
-/// `DynamicCable` is the better tool.
+/// and rustc's time grow quadratically; past this size a build takes minutes.
 pub const MAX_LINKS: usize = 400;
+
+/// Largest `n` with `dense = false`: the emitted code is then O(n), but the
+/// model still keeps the `n × n` table `α_max(i,j) l_i l_j` (32 MB at this size).
+pub const MAX_LINKS_FAST: usize = 2000;
 
 /// How the far end is held; mirrors `cable_runtime::End`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -41,16 +44,26 @@ pub struct ModelSpec {
     pub end: EndKind,
     /// Name of the generated struct.
     pub name: String,
+    /// Unroll the O(n²) terms `I(q)` and `F(q, q̇)` too (the default). Without
+    /// them the model takes those two from `DynamicCable`'s loops, and its
+    /// source and compile time grow only linearly with `n`.
+    pub dense: bool,
 }
 
 impl ModelSpec {
     /// A spec with the default name `Cable<n>`, validated.
     pub fn new(links: usize, end: EndKind) -> Result<Self, String> {
-        check_links(links)?;
+        Self::with_dense(links, end, true)
+    }
+
+    /// A spec with the dense terms unrolled or not, validated.
+    pub fn with_dense(links: usize, end: EndKind, dense: bool) -> Result<Self, String> {
+        check_links(links, dense)?;
         Ok(ModelSpec {
             links,
             end,
             name: format!("Cable{links}"),
+            dense,
         })
     }
 
@@ -67,22 +80,32 @@ impl ModelSpec {
     }
 }
 
-fn check_links(n: usize) -> Result<(), String> {
+fn check_links(n: usize, dense: bool) -> Result<(), String> {
     if n == 0 {
         Err("`n` must be at least 1: a cable has one link or more".into())
-    } else if n > MAX_LINKS {
-        Err(over_max(n))
+    } else if dense && n > MAX_LINKS {
+        Err(over_max(n, true))
+    } else if n > MAX_LINKS_FAST {
+        Err(over_max(n, false))
     } else {
         Ok(())
     }
 }
 
-fn over_max(n: impl std::fmt::Display) -> String {
-    format!(
-        "`n = {n}` is over the supported maximum of {MAX_LINKS}: the generated mass matrix \
-         has (n+1)² entries, so source size and compile time grow quadratically; use \
-         `cable_runtime::DynamicCable` for larger cables"
-    )
+fn over_max(n: impl std::fmt::Display, dense: bool) -> String {
+    if dense {
+        format!(
+            "`n = {n}` is over the supported maximum of {MAX_LINKS}: the generated mass matrix \
+             has (n+1)² entries, so source size and compile time grow quadratically; add \
+             `dense = false` (up to {MAX_LINKS_FAST} links) or use \
+             `cable_runtime::DynamicCable` for larger cables"
+        )
+    } else {
+        format!(
+            "`n = {n}` is over the supported maximum of {MAX_LINKS_FAST} with `dense = false`: \
+             the model keeps an n × n coefficient table; use `cable_runtime::DynamicCable`"
+        )
+    }
 }
 
 /// One `key = value` argument, kept as tokens until validation.
@@ -152,11 +175,13 @@ fn validate(args: Vec<Arg>) -> Result<ModelSpec, syn::Error> {
     let mut n = Slot::Absent;
     let mut end = Slot::Absent;
     let mut name = Slot::Absent;
+    let mut dense = Slot::Absent;
     for arg in &args {
         match arg.key.to_string().as_str() {
             "n" => n.set(arg, &mut errors, links_value),
             "end" => end.set(arg, &mut errors, end_value),
             "name" => name.set(arg, &mut errors, name_value),
+            "dense" => dense.set(arg, &mut errors, dense_value),
             other => errors.push(unknown_key(&arg.key, other)),
         }
     }
@@ -170,6 +195,21 @@ fn validate(args: Vec<Arg>) -> Result<ModelSpec, syn::Error> {
         }
         Slot::Given(links) => links,
     };
+    let dense = match dense {
+        Slot::Absent => Some(true),
+        Slot::Given(dense) => dense,
+    };
+    // The maximum depends on `dense`, so it is checked once both are known.
+    let links = match (links, dense) {
+        (Some((n, span)), Some(dense)) => match check_links(n, dense) {
+            Ok(()) => Some(n),
+            Err(msg) => {
+                errors.push(syn::Error::new(span, msg));
+                None
+            }
+        },
+        (links, _) => links.map(|(n, _)| n),
+    };
     let end = match end {
         Slot::Absent => Some(EndKind::Free),
         Slot::Given(end) => end,
@@ -178,9 +218,14 @@ fn validate(args: Vec<Arg>) -> Result<ModelSpec, syn::Error> {
         Slot::Absent => links.map(|n| format!("Cable{n}")),
         Slot::Given(name) => name,
     };
-    match (errors.0, links, end, name) {
+    match (errors.0, links, end, name, dense) {
         (Some(e), ..) => Err(e),
-        (None, Some(links), Some(end), Some(name)) => Ok(ModelSpec { links, end, name }),
+        (None, Some(links), Some(end), Some(name), Some(dense)) => Ok(ModelSpec {
+            links,
+            end,
+            name,
+            dense,
+        }),
         // Unreachable: every `None` above has recorded an error.
         _ => Err(syn::Error::new(
             Span::call_site(),
@@ -199,11 +244,12 @@ fn unknown_key(key: &Ident, other: &str) -> syn::Error {
     };
     syn::Error::new(
         key.span(),
-        format!("unknown argument `{other}`: expected `n`, `end` or `name`{hint}"),
+        format!("unknown argument `{other}`: expected `n`, `end`, `name` or `dense`{hint}"),
     )
 }
 
-fn links_value(value: &Expr) -> Result<usize, syn::Error> {
+/// `n`: a positive integer literal (its maximum is checked with `dense`).
+fn links_value(value: &Expr) -> Result<(usize, Span), syn::Error> {
     let negative = |span| {
         syn::Error::new_spanned(
             span,
@@ -213,11 +259,16 @@ fn links_value(value: &Expr) -> Result<usize, syn::Error> {
     match value {
         Expr::Lit(lit) => match &lit.lit {
             Lit::Int(int) => {
-                let n: usize = int
-                    .base10_parse()
-                    .map_err(|_| syn::Error::new(int.span(), over_max(int.base10_digits())))?;
-                check_links(n).map_err(|msg| syn::Error::new(int.span(), msg))?;
-                Ok(n)
+                let n: usize = int.base10_parse().map_err(|_| {
+                    syn::Error::new(int.span(), over_max(int.base10_digits(), true))
+                })?;
+                if n == 0 {
+                    return Err(syn::Error::new(
+                        int.span(),
+                        "`n` must be at least 1: a cable has one link or more",
+                    ));
+                }
+                Ok((n, int.span()))
             }
             _ => Err(syn::Error::new_spanned(
                 value,
@@ -246,6 +297,19 @@ fn end_value(value: &Expr) -> Result<EndKind, syn::Error> {
             _ => Err(err()),
         },
         _ => Err(err()),
+    }
+}
+
+fn dense_value(value: &Expr) -> Result<bool, syn::Error> {
+    match value {
+        Expr::Lit(syn::ExprLit {
+            lit: Lit::Bool(b), ..
+        }) => Ok(b.value),
+        _ => Err(syn::Error::new_spanned(
+            value,
+            "`dense` must be `true` (unroll I(q) and F too, the default) or `false` \
+             (unroll only the O(n) parts, for large n)",
+        )),
     }
 }
 
