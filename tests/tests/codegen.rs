@@ -43,29 +43,42 @@ fn keywords(tokens: TokenStream, found: &mut Vec<String>) {
     }
 }
 
+/// The bodies of every `fn` in `tokens`, at any depth.
+fn function_bodies(tokens: TokenStream, bodies: &mut Vec<(String, TokenStream)>) {
+    let mut name: Option<String> = None;
+    let mut after_fn = false;
+    for t in tokens {
+        match t {
+            TokenTree::Ident(i) if i == "fn" => after_fn = true,
+            TokenTree::Ident(i) if after_fn => {
+                name = Some(i.to_string());
+                after_fn = false;
+            }
+            TokenTree::Group(g) if g.delimiter() == proc_macro2::Delimiter::Brace => match name.take() {
+                Some(f) => bodies.push((f, g.stream())),
+                None => function_bodies(g.stream(), bodies),
+            },
+            _ => {}
+        }
+    }
+}
+
 /// Emitted functions are straight-line: no loops, no conditionals.
 #[test]
 fn emitted_functions_have_no_branches() {
     for n in [1, 2, 3, 7, 40] {
         for end in [EndKind::Free, EndKind::Fixed] {
-            let file: syn::File = syn::parse2(generate(&spec(n, end))).unwrap();
-            let mut functions = 0;
-            for item in &file.items {
-                let syn::Item::Impl(imp) = item else { continue };
-                for it in &imp.items {
-                    if let syn::ImplItem::Fn(f) = it {
-                        functions += 1;
-                        let mut found = Vec::new();
-                        keywords(quote::ToTokens::to_token_stream(&f.block), &mut found);
-                        assert!(
-                            found.is_empty(),
-                            "n={n}: `{}` contains {found:?}",
-                            f.sig.ident
-                        );
-                    }
-                }
+            let mut bodies = Vec::new();
+            function_bodies(generate(&spec(n, end)), &mut bodies);
+            for (name, body) in &bodies {
+                let mut found = Vec::new();
+                keywords(body.clone(), &mut found);
+                assert!(found.is_empty(), "n={n}: `{name}` contains {found:?}");
             }
-            assert!(functions >= 11, "n={n}: only {functions} functions scanned");
+            let names: Vec<&str> = bodies.iter().map(|(n, _)| n.as_str()).collect();
+            for f in ["new", "mass_matrix", "coriolis", "accelerations", "gravity", "drag"] {
+                assert!(names.contains(&f), "n={n}: `{f}` not scanned; found {names:?}");
+            }
         }
     }
 }
