@@ -5,6 +5,7 @@
 //! only wires them together and turns errors into messages and exit codes.
 
 mod accel;
+mod bench;
 mod run;
 
 use std::process::ExitCode;
@@ -31,6 +32,7 @@ fn cli() -> Command {
         .subcommand(run::presets_command())
         .subcommand(run::init_command())
         .subcommand(accel::command())
+        .subcommand(bench::command())
 }
 
 fn main() -> ExitCode {
@@ -38,6 +40,7 @@ fn main() -> ExitCode {
     let matches = cli().get_matches();
     let result = match matches.subcommand() {
         Some((accel::NAME, m)) => accel::run(m).map_err(anyhow::Error::from),
+        Some((bench::NAME, m)) => bench::run(m),
         Some(("run", m)) => run::run(m).map_err(anyhow::Error::from),
         Some(("check", m)) => run::check(m).map_err(anyhow::Error::from),
         Some(("presets", _)) => run::presets().map_err(anyhow::Error::from),

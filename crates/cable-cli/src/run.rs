@@ -21,7 +21,9 @@ use clap::{Arg, ArgAction, ArgMatches, Command};
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// The scenario is malformed or non-physical (exit 2, nothing written).
-    #[error("{0}")]
+    ///
+    /// Transparent, so that the message is not repeated as its own cause.
+    #[error(transparent)]
     Scenario(#[from] ScenarioError),
     /// A command-line value that is not allowed (exit 2).
     #[error("{0}")]
@@ -96,6 +98,7 @@ pub fn run_command() -> Command {
                 .long("duration")
                 .value_name("S")
                 .value_parser(clap::value_parser!(f64))
+                .allow_negative_numbers(true)
                 .help("Override simulation.duration, s"),
         )
         .arg(
@@ -103,6 +106,7 @@ pub fn run_command() -> Command {
                 .long("frame-dt")
                 .value_name("S")
                 .value_parser(clap::value_parser!(f64))
+                .allow_negative_numbers(true)
                 .help("Override simulation.frame_dt, s"),
         )
         .arg(
@@ -233,6 +237,12 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         .get_one::<String>("out")
         .map(PathBuf::from)
         .unwrap_or_else(|| Path::new("out").join(&scenario.name));
+    if out.file_name().is_none() {
+        return Err(Error::Usage(format!(
+            "--out {}: name a directory to write (not `.`, `..` or a root)",
+            out.display()
+        )));
+    }
     let quiet = m.get_flag("quiet");
     let new_error = |e: cable_runtime::ParamError| Error::Usage(e.to_string());
     match (scenario.cable.links, scenario.end_kind()) {
@@ -402,12 +412,19 @@ fn sibling(out: &Path, tag: &str) -> PathBuf {
     out.with_file_name(format!(".{name}.{tag}-{}", std::process::id()))
 }
 
-/// Moves the finished directory into place, replacing any old one whole.
+/// Moves the finished directory into place, replacing any old one whole. If
+/// it cannot, the old one is left (or put back) where it was.
 fn publish(staging: &Path, out: &Path) -> Result<(), Error> {
     if out.exists() {
         let old = sibling(out, "old");
+        if old.exists() {
+            fs::remove_dir_all(&old).map_err(output_error(&old))?;
+        }
         fs::rename(out, &old).map_err(output_error(out))?;
-        fs::rename(staging, out).map_err(output_error(out))?;
+        if let Err(cause) = fs::rename(staging, out) {
+            let _ = fs::rename(&old, out);
+            return Err(output_error(out)(cause));
+        }
         fs::remove_dir_all(&old).map_err(output_error(&old))?;
     } else {
         fs::rename(staging, out).map_err(output_error(out))?;
@@ -423,6 +440,11 @@ fn execute<M: CableModel + ?Sized>(
     quiet: bool,
 ) -> Result<(), Error> {
     let started = Instant::now();
+    if out.exists() && !out.is_dir() {
+        return Err(output_error(out)(io::Error::other(
+            "exists and is not a directory; not replacing it",
+        )));
+    }
     if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
         fs::create_dir_all(parent).map_err(output_error(parent))?;
     }
@@ -431,18 +453,17 @@ fn execute<M: CableModel + ?Sized>(
         fs::remove_dir_all(&staging).map_err(output_error(&staging))?;
     }
     fs::create_dir(&staging).map_err(output_error(&staging))?;
-    let result = write_outputs(model, info, scenario, &staging, quiet, started);
-    match result {
+    let result = match write_outputs(model, info, scenario, &staging, quiet, started) {
         Ok(()) => publish(&staging, out),
         Err(Error::Integration(reason, _)) => {
-            publish(&staging, out)?;
-            Err(Error::Integration(reason, out.display().to_string()))
+            publish(&staging, out).and(Err(Error::Integration(reason, out.display().to_string())))
         }
-        Err(e) => {
-            let _ = fs::remove_dir_all(&staging);
-            Err(e)
-        }
+        Err(e) => Err(e),
+    };
+    if staging.exists() {
+        let _ = fs::remove_dir_all(&staging);
     }
+    result
 }
 
 fn write_outputs<M: CableModel + ?Sized>(

@@ -175,22 +175,56 @@ pub enum DragModel {
 
 /// The far end of the cable.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+#[serde(tag = "kind", rename_all = "lowercase", try_from = "EndTable")]
 pub enum EndSpec {
     /// A terminal mass hanging free.
     Free {
         /// `m_c`, kg.
         mass: f64,
-        /// Its density, kg/m³ (sets its upthrust).
-        #[serde(default = "steel")]
+        /// Its density, kg/m³ (sets its upthrust; steel if not given).
         density: f64,
     },
     /// Held at the ground where the initial shape ends (MODEL.md's heavy-mass anchor).
     Fixed,
 }
 
-fn steel() -> f64 {
-    STEEL_DENSITY
+/// `[end]` as written, one table for both kinds. An internally tagged enum
+/// buffers its fields, so serde could only point at the table for a wrong
+/// one; read as a struct, each error points at its own key.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct EndTable {
+    kind: EndKind,
+    mass: Option<f64>,
+    density: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum EndKind {
+    Free,
+    Fixed,
+}
+
+impl TryFrom<EndTable> for EndSpec {
+    type Error = String;
+
+    fn try_from(end: EndTable) -> Result<Self, String> {
+        match (end.kind, end.mass, end.density) {
+            (EndKind::Free, Some(mass), density) => Ok(EndSpec::Free {
+                mass,
+                density: density.unwrap_or(STEEL_DENSITY),
+            }),
+            (EndKind::Free, None, _) => Err("missing field `mass`".into()),
+            (EndKind::Fixed, None, None) => Ok(EndSpec::Fixed),
+            (EndKind::Fixed, Some(_), _) => {
+                Err("unknown field `mass`: a fixed end has no terminal mass".into())
+            }
+            (EndKind::Fixed, None, Some(_)) => {
+                Err("unknown field `density`: a fixed end has no terminal mass".into())
+            }
+        }
+    }
 }
 
 /// The initial state.
@@ -315,28 +349,145 @@ fn line_of(text: &str, offset: usize) -> usize {
     text[..offset.min(text.len())].matches('\n').count() + 1
 }
 
-/// The line where a dotted key is set, if the file sets it.
+/// The line where a dotted key is set; if the file does not set it, the line
+/// of the nearest enclosing table it does set (e.g. `[simulation]`).
 fn locate(text: &str, path: &[&str]) -> Option<usize> {
     let doc = toml::de::DeTable::parse(text).ok()?;
     let mut table = doc.get_ref();
     let mut span = None;
-    for (k, key) in path.iter().enumerate() {
-        let (_, value) = table.iter().find(|(name, _)| name.get_ref() == key)?;
+    for key in path {
+        let Some((_, value)) = table.iter().find(|(name, _)| name.get_ref() == key) else {
+            break;
+        };
         span = Some(value.span());
         match value.get_ref() {
             toml::de::DeValue::Table(t) => table = t,
-            _ if k + 1 < path.len() => return None,
-            _ => {}
+            _ => break,
         }
     }
     span.map(|s| line_of(text, s.start))
 }
 
-/// The field named in a serde message such as "unknown field `foo`".
+/// The dotted key a byte offset of `text` belongs to. In well-formed TOML
+/// (serde errors), the innermost key or value whose span holds it; in
+/// malformed TOML (syntax errors), read off the line: the key before its `=`
+/// under the table header above it, or the header itself.
+fn field_at(text: &str, offset: usize) -> Option<String> {
+    match toml::de::DeTable::parse(text) {
+        Ok(doc) => {
+            let mut best = None;
+            innermost(doc.get_ref(), offset, &mut Vec::new(), &mut best);
+            best.map(|(_, path)| path.join("."))
+        }
+        Err(_) => field_on_line(text, offset),
+    }
+}
+
+/// The shortest span holding `offset` among the keys and values of `table`,
+/// as `(length, dotted path)`; on a tie the deeper path.
+fn innermost(
+    table: &toml::de::DeTable<'_>,
+    offset: usize,
+    path: &mut Vec<String>,
+    best: &mut Option<(usize, Vec<String>)>,
+) {
+    fn consider(
+        span: std::ops::Range<usize>,
+        offset: usize,
+        path: &[String],
+        best: &mut Option<(usize, Vec<String>)>,
+    ) {
+        let better = best.as_ref().is_none_or(|(len, p)| {
+            span.len() < *len || (span.len() == *len && path.len() > p.len())
+        });
+        if span.contains(&offset) && better {
+            *best = Some((span.len(), path.to_vec()));
+        }
+    }
+    fn value(
+        v: &toml::Spanned<toml::de::DeValue<'_>>,
+        offset: usize,
+        path: &mut Vec<String>,
+        best: &mut Option<(usize, Vec<String>)>,
+    ) {
+        consider(v.span(), offset, path, best);
+        match v.get_ref() {
+            toml::de::DeValue::Table(t) => innermost(t, offset, path, best),
+            toml::de::DeValue::Array(items) => {
+                for item in items.iter() {
+                    value(item, offset, path, best);
+                }
+            }
+            _ => {}
+        }
+    }
+    for (key, v) in table.iter() {
+        path.push(key.get_ref().to_string());
+        consider(key.span(), offset, path, best);
+        value(v, offset, path, best);
+        path.pop();
+    }
+}
+
+/// The dotted key on the line of `offset`, from the text alone.
+fn field_on_line(text: &str, offset: usize) -> Option<String> {
+    let offset = offset.min(text.len());
+    let start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
+    let end = text[offset..].find('\n').map_or(text.len(), |i| offset + i);
+    let header = |line: &str| {
+        let line = line.trim_start();
+        line.starts_with('[').then(|| {
+            let name = line.trim_start_matches('[');
+            let name = name.split([']', '#']).next().unwrap_or(name);
+            name.trim().to_string()
+        })
+    };
+    let line = &text[start..end];
+    if let Some(name) = header(line) {
+        return (!name.is_empty()).then_some(name);
+    }
+    let (key, _) = line.split_once('=')?;
+    let key: String = key.split('.').map(str::trim).collect::<Vec<_>>().join(".");
+    let bare = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '-' || c == '.';
+    if key.is_empty() || !key.chars().all(bare) {
+        return None;
+    }
+    match text[..start].lines().rev().find_map(header) {
+        Some(table) if !table.is_empty() => Some(format!("{table}.{key}")),
+        _ => Some(key),
+    }
+}
+
+/// The first back-quoted word of a serde message such as "missing field `foo`".
 fn quoted(message: &str) -> Option<String> {
     let start = message.find('`')? + 1;
     let len = message[start..].find('`')?;
     Some(message[start..start + len].to_string())
+}
+
+/// The dotted field a toml/serde error is about, and its line: the key at the
+/// error's span; for a missing or unknown field reported at its table, the
+/// table's path with the field's name appended, on the field's own line if
+/// the file sets it.
+fn serde_location(
+    text: &str,
+    span: Option<std::ops::Range<usize>>,
+    message: &str,
+) -> (Option<usize>, Option<String>) {
+    let line = span.as_ref().map(|s| line_of(text, s.start));
+    let at = span.and_then(|s| field_at(text, s.start));
+    let named = ["missing field ", "unknown field "]
+        .iter()
+        .find_map(|prefix| message.strip_prefix(prefix))
+        .and_then(quoted);
+    match (at, named) {
+        (Some(at), Some(name)) if at != name && !at.ends_with(&format!(".{name}")) => {
+            let field = format!("{at}.{name}");
+            let path: Vec<&str> = field.split('.').collect();
+            (locate(text, &path).or(line), Some(field))
+        }
+        (at, named) => (line, at.or(named)),
+    }
 }
 
 impl Scenario {
@@ -344,10 +495,11 @@ impl Scenario {
     pub fn from_toml(text: &str, file: &str) -> Result<Self, ScenarioError> {
         let scenario: Scenario = toml::from_str(text).map_err(|e| {
             let message = e.message().trim().to_string();
+            let (line, field) = serde_location(text, e.span(), &message);
             ScenarioError {
                 file: file.to_string(),
-                line: e.span().map(|s| line_of(text, s.start)),
-                field: quoted(&message),
+                line,
+                field,
                 message,
             }
         })?;
@@ -404,6 +556,8 @@ impl Scenario {
             }
         };
         if self.name.trim().is_empty()
+            || self.name == "."
+            || self.name == ".."
             || self
                 .name
                 .contains(|c: char| c == '/' || c == '\\' || c.is_control())
