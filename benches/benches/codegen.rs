@@ -7,7 +7,13 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 
 fn generation(c: &mut Criterion) {
     let mut g = c.benchmark_group("generate");
-    for (n, dense) in [(10, true), (40, true), (80, true), (160, true), (320, false)] {
+    for (n, dense) in [
+        (10, true),
+        (40, true),
+        (80, true),
+        (160, true),
+        (320, false),
+    ] {
         let spec = ModelSpec::with_dense(n, EndKind::Free, dense).unwrap();
         let lines = generate_file(&spec).unwrap().lines().count();
         eprintln!("n = {n}, dense = {dense}: {lines} lines");

@@ -58,7 +58,7 @@ pub fn reference_states(end: &str, n: usize) -> Vec<RefState> {
 
 pub mod oracle;
 
-use cable_runtime::{CableParams, End, Forcing, Link, Platform, Terminal};
+use cable_runtime::{CableParams, End, Forcing, Link, Motion, Platform, Terminal};
 
 /// A small deterministic generator (SplitMix64): reproducible states without a dependency.
 #[derive(Debug, Clone)]
@@ -132,6 +132,7 @@ pub fn random_params(n: usize, end: End, rng: &mut Rng) -> CableParams {
             stiffness: rng.range(100.0, 2000.0),
             damping: rng.range(0.0, 500.0),
             forcing: Forcing::None,
+            motion: Motion::Heave,
         },
         terminal,
         gravity: 9.81,

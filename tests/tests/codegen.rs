@@ -54,10 +54,12 @@ fn function_bodies(tokens: TokenStream, bodies: &mut Vec<(String, TokenStream)>)
                 name = Some(i.to_string());
                 after_fn = false;
             }
-            TokenTree::Group(g) if g.delimiter() == proc_macro2::Delimiter::Brace => match name.take() {
-                Some(f) => bodies.push((f, g.stream())),
-                None => function_bodies(g.stream(), bodies),
-            },
+            TokenTree::Group(g) if g.delimiter() == proc_macro2::Delimiter::Brace => {
+                match name.take() {
+                    Some(f) => bodies.push((f, g.stream())),
+                    None => function_bodies(g.stream(), bodies),
+                }
+            }
             _ => {}
         }
     }
@@ -76,8 +78,18 @@ fn emitted_functions_have_no_branches() {
                 assert!(found.is_empty(), "n={n}: `{name}` contains {found:?}");
             }
             let names: Vec<&str> = bodies.iter().map(|(n, _)| n.as_str()).collect();
-            for f in ["new", "mass_matrix", "coriolis", "accelerations", "gravity", "drag"] {
-                assert!(names.contains(&f), "n={n}: `{f}` not scanned; found {names:?}");
+            for f in [
+                "new",
+                "mass_matrix",
+                "coriolis",
+                "accelerations",
+                "gravity",
+                "drag",
+            ] {
+                assert!(
+                    names.contains(&f),
+                    "n={n}: `{f}` not scanned; found {names:?}"
+                );
             }
         }
     }

@@ -168,3 +168,41 @@ fn energy_matches_the_equations() {
         }
     }
 }
+
+/// A held platform (`Motion::Fixed`): `ÿ = 0`, and the recursion matches the
+/// oracle's mass matrix solved for the angles alone.
+#[test]
+fn held_platform() {
+    let mut rng = Rng::new(7);
+    for n in [1, 4, 8] {
+        let mut p = random_params(n, End::Free, &mut rng);
+        p.platform.motion = cable_runtime::Motion::Fixed;
+        let m = DynamicCable::new(&p).unwrap();
+        for _ in 0..10 {
+            let (q, qd) = rng.state(n);
+            let o = oracle::terms(&p, &q, &qd);
+            let d = n + 1;
+            let reduced = nalgebra::DMatrix::from_fn(n, n, |i, j| o.mass[(i + 1) * d + j + 1]);
+            let rhs: Vec<f64> = (1..d)
+                .map(|a| {
+                    o.drag[a] - o.damping_qd[a] - o.stiffness_q[a] - o.coriolis[a] - o.gravity[a]
+                })
+                .collect();
+            let want = reduced
+                .lu()
+                .solve(&nalgebra::DVector::from_vec(rhs))
+                .unwrap();
+            let mut got = vec![1.0; d];
+            m.accelerations(0.0, &q, &qd, &mut got);
+            assert_eq!(got[0], 0.0);
+            assert!(rel_diff(&got[1..], want.as_slice()) <= 1e-11, "n={n}");
+            let mut dense = vec![1.0; d];
+            m.accelerations_dense(0.0, &q, &qd, &mut dense).unwrap();
+            assert_eq!(dense[0], 0.0);
+            assert!(
+                rel_diff(&dense[1..], want.as_slice()) <= 1e-11,
+                "n={n} dense"
+            );
+        }
+    }
+}

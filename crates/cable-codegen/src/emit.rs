@@ -133,94 +133,94 @@ pub fn vector_terms(spec: &ModelSpec) -> TokenStream {
     }
 }
 
-/// `accelerations`: the articulated-body recursion of `DynamicCable`, unrolled.
+/// `accelerations`: the articulated-body recursion of `DynamicCable`, unrolled,
+/// operation for operation in the same order, so the two agree to the last bit.
 ///
 /// Backward from the tip, the chain below node `P_{i−1}` pushes on it with
 /// `A_i a_{i−1} + b_i` (`A` a symmetric 2×2 articulated inertia); forward from
-/// the platform, `ÿ` and then each `θ̈_i`. O(n), with no solve. Values live in
-/// arrays and reassigned locals, not one `let` each (see `Graph::emit`).
+/// the platform, `ÿ` and then each `θ̈_i`. O(n), with no solve. `D_i` is formed
+/// from `A` with coefficients computed off the critical path of the chain.
+/// Values live in arrays and reassigned locals, not one `let` each (see `Graph::emit`).
 pub fn accelerations(spec: &ModelSpec) -> TokenStream {
     let n = spec.links;
     let dof = idx(spec.dof());
     let mut body = quote! {
         let mut s = [0.0f64; #dof];
         let mut c = [0.0f64; #dof];
-        let mut w2 = [0.0f64; #dof];
-        let mut jm = [0.0f64; #dof];
         let mut h_x = [0.0f64; #dof];
         let mut h_d = [0.0f64; #dof];
         let mut beta = [0.0f64; #dof];
         let mut inv_d = [0.0f64; #dof];
-    };
-    for i in 1..=n {
-        let (qi, qu, k) = (idx(i), idx(i - 1), idx(i - 1));
-        body.extend(quote! {
-            (s[#qi], c[#qi]) = q[#qi].sin_cos();
-            w2[#qi] = qd[#qi] * qd[#qi];
-        });
-        body.extend(if i == 1 {
-            quote! { jm[1] = self.c.k[0] * q[1] + self.c.c[0] * qd[1]; }
-        } else {
-            quote! { jm[#qi] = self.c.k[#k] * (q[#qi] - q[#qu]) + self.c.c[#k] * (qd[#qi] - qd[#qu]); }
-        });
-    }
-    body.extend(quote! {
         let mut a_xx = self.c.m_c;
         let mut a_xd = 0.0;
         let mut a_dd = self.c.m_c;
         let mut b_x = 0.0;
         let mut b_d = 0.0;
-        let (mut an_x, mut an_d, mut ae_x, mut ae_d, mut l, mut half);
-    });
+        let mut jm_below = 0.0;
+        let (mut l, mut half, mut w2, mut jm, mut d, mut an_x, mut an_d, mut ae_x, mut ae_d);
+    };
+    // Every `sin_cos` first: a call inside the chain would spill its live values.
+    for i in 1..=n {
+        let qi = idx(i);
+        body.extend(quote! { (s[#qi], c[#qi]) = q[#qi].sin_cos(); });
+    }
     for i in (1..=n).rev() {
         let (qi, k) = (idx(i), idx(i - 1));
-        let below = if i < n {
-            let b = idx(i + 1);
-            quote! { + jm[#b] }
+        let joint = if i == 1 {
+            quote! { jm = self.c.k[0] * q[1] + self.c.c[0] * qd[1]; }
         } else {
-            TokenStream::new()
+            let up = idx(i - 1);
+            quote! { jm = self.c.k[#k] * (q[#qi] - q[#up]) + self.c.c[#k] * (qd[#qi] - qd[#up]); }
         };
         body.extend(quote! {
+            l = self.c.l[#k];
+            half = self.c.m_l_half[#k];
+            w2 = qd[#qi] * qd[#qi];
+            #joint
+            d = (self.c.m_l2_third[#k] + a_xx * (l * l * (c[#qi] * c[#qi])))
+                + (a_xd * (-2.0 * l * l * (c[#qi] * s[#qi])) + a_dd * (l * l * (s[#qi] * s[#qi])));
+            inv_d[#qi] = 1.0 / d;
             an_x = a_xx * c[#qi] - a_xd * s[#qi];
             an_d = a_xd * c[#qi] - a_dd * s[#qi];
             ae_x = a_xx * s[#qi] + a_xd * c[#qi];
             ae_d = a_xd * s[#qi] + a_dd * c[#qi];
-            l = self.c.l[#k];
-            half = self.c.m_l_half[#k];
-            inv_d[#qi] = 1.0 / (self.c.m_l2_third[#k] + l * l * (c[#qi] * an_x - s[#qi] * an_d));
             h_x[#qi] = half * c[#qi] + l * an_x;
             h_d[#qi] = -half * s[#qi] + l * an_d;
             beta[#qi] = -self.c.drag[#k] * qd[#qi] * qd[#qi].abs() - self.c.gravity_l[#k] * s[#qi]
-                - jm[#qi] #below
+                - jm + jm_below
                 - l * (c[#qi] * b_x - s[#qi] * b_d)
-                + l * l * w2[#qi] * (c[#qi] * ae_x - s[#qi] * ae_d);
-            b_d += h_d[#qi] * beta[#qi] * inv_d[#qi] - w2[#qi] * (half * c[#qi] + l * ae_d);
-            a_dd += self.c.m[#k] - h_d[#qi] * h_d[#qi] * inv_d[#qi];
+                + l * l * w2 * (c[#qi] * ae_x - s[#qi] * ae_d);
+            b_d += h_d[#qi] * beta[#qi] * inv_d[#qi] - w2 * (half * c[#qi] + l * ae_d);
+            a_dd = (a_dd + self.c.m[#k]) - h_d[#qi] * h_d[#qi] * inv_d[#qi];
         });
         // The platform moves vertically only: after link 1 just the vertical parts count.
         if i > 1 {
             body.extend(quote! {
-                b_x += h_x[#qi] * beta[#qi] * inv_d[#qi] - w2[#qi] * (half * s[#qi] + l * ae_x);
-                a_xx += self.c.m[#k] - h_x[#qi] * h_x[#qi] * inv_d[#qi];
+                jm_below = jm;
+                b_x += h_x[#qi] * beta[#qi] * inv_d[#qi] - w2 * (half * s[#qi] + l * ae_x);
+                a_xx = (a_xx + self.c.m[#k]) - h_x[#qi] * h_x[#qi] * inv_d[#qi];
                 a_xd -= h_x[#qi] * h_d[#qi] * inv_d[#qi];
             });
         }
     }
     body.extend(quote! {
         let force = self.params.platform.forcing.force(t) - self.c.c_m * qd[0] - self.c.k_m * q[0];
-        qdd[0] = (force - b_d) / (self.c.platform_mass + a_dd);
+        qdd[0] = self.params.platform.heave_acceleration(force, b_d, a_dd);
         let mut acc_x = 0.0;
         let mut acc_d = qdd[0];
+        let mut thdd;
     });
     for i in 1..=n {
         let (qi, k) = (idx(i), idx(i - 1));
         body.extend(quote! {
-            qdd[#qi] = (beta[#qi] - (h_x[#qi] * acc_x + h_d[#qi] * acc_d)) * inv_d[#qi];
+            thdd = (beta[#qi] - (h_x[#qi] * acc_x + h_d[#qi] * acc_d)) * inv_d[#qi];
+            qdd[#qi] = thdd;
         });
         if i < n {
             body.extend(quote! {
-                acc_x += self.c.l[#k] * (qdd[#qi] * c[#qi] - w2[#qi] * s[#qi]);
-                acc_d -= self.c.l[#k] * (qdd[#qi] * s[#qi] + w2[#qi] * c[#qi]);
+                w2 = qd[#qi] * qd[#qi];
+                acc_x += self.c.l[#k] * (thdd * c[#qi] - w2 * s[#qi]);
+                acc_d -= self.c.l[#k] * (thdd * s[#qi] + w2 * c[#qi]);
             });
         }
     }

@@ -3,7 +3,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::model::{CableModel, Energy, SolveError};
-use crate::params::CableParams;
+use crate::params::{CableParams, Motion};
 
 /// `T − C q̇ − K q − F − G`: everything but the inertia, moved to the right-hand side.
 pub fn generalized_forces<M: CableModel + ?Sized>(
@@ -52,11 +52,18 @@ pub fn accelerations<M: CableModel + ?Sized>(
     let mut mass = vec![0.0; d * d];
     model.mass_matrix(q, &mut mass);
     let rhs = generalized_forces(model, t, q, qd);
-    let chol = DMatrix::from_row_slice(d, d, &mass)
+    // A held platform has ÿ = 0: solve for the angles alone.
+    let first = match model.params().platform.motion {
+        Motion::Heave => 0,
+        Motion::Fixed => 1,
+    };
+    let m = d - first;
+    let chol = DMatrix::from_fn(m, m, |i, j| mass[(i + first) * d + j + first])
         .cholesky()
         .ok_or(SolveError::NotPositiveDefinite)?;
-    let sol = chol.solve(&DVector::from_vec(rhs));
-    qdd[..d].copy_from_slice(sol.as_slice());
+    let sol = chol.solve(&DVector::from_column_slice(&rhs[first..]));
+    qdd[..first].fill(0.0);
+    qdd[first..d].copy_from_slice(sol.as_slice());
     Ok(())
 }
 

@@ -108,99 +108,79 @@ impl CableModel for DynamicCable {
     /// it is `A_i a_{i−1} + b_i`, with `A` a symmetric 2×2 articulated inertia.
     /// Forward, from the platform: `ÿ`, then each `θ̈_i` and node acceleration.
     /// Generalised forces other than inertia (springs, dampers, wet gravity, drag)
-    /// act as couples on the links and a force on the platform.
+    /// act as couples on the links and a force on the platform. The generated
+    /// models run the same operations in the same order.
     fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) {
-        let (n, c) = (self.c.n, &self.c);
-        let mut links = Vec::with_capacity(n);
-        for i in 0..n {
-            let (s, co) = q[i + 1].sin_cos();
-            links.push((s, co));
-        }
-        // Joint moments: spring and damper of joint i (θ_0 = 0: the vertical).
-        let joint = |i: usize| {
-            let (th_up, w_up) = if i == 0 { (0.0, 0.0) } else { (q[i], qd[i]) };
-            c.k[i] * (q[i + 1] - th_up) + c.c[i] * (qd[i + 1] - w_up)
-        };
-        let mut below_moment = 0.0;
-        let mut rec = vec![Step::default(); n];
-        let mut a = Sym2 {
-            xx: c.m_c,
-            xd: 0.0,
-            dd: c.m_c,
-        };
-        let mut b = [0.0, 0.0];
-        for i in (0..n).rev() {
-            let (s, co) = links[i];
-            let w = qd[i + 1];
-            let jm = joint(i);
-            let moment = -c.drag[i] * w * w.abs() - c.gravity_l[i] * s - jm + below_moment;
-            below_moment = jm;
-            let l = c.l[i];
-            let e = [s, co];
-            let nv = [co, -s];
-            let an = a.mul(nv);
-            let ae = a.mul(e);
-            let d = c.m_l2_third[i] + l * l * dot(nv, an);
-            let beta = moment - l * dot(nv, b) + l * l * w * w * dot(nv, ae);
-            let h = [
-                c.m_l_half[i] * nv[0] + l * an[0],
-                c.m_l_half[i] * nv[1] + l * an[1],
-            ];
-            let inv_d = 1.0 / d;
-            let w2 = w * w;
-            b = [
-                b[0] + h[0] * beta * inv_d - w2 * (c.m_l_half[i] * e[0] + l * ae[0]),
-                b[1] + h[1] * beta * inv_d - w2 * (c.m_l_half[i] * e[1] + l * ae[1]),
-            ];
-            a = Sym2 {
-                xx: a.xx + c.m[i] - h[0] * h[0] * inv_d,
-                xd: a.xd - h[0] * h[1] * inv_d,
-                dd: a.dd + c.m[i] - h[1] * h[1] * inv_d,
+        let (n, k) = (self.c.n, &self.c);
+        let mut s = vec![0.0; n + 1];
+        let mut c = vec![0.0; n + 1];
+        let mut rec = vec![Step::default(); n + 1];
+        let (mut a_xx, mut a_xd, mut a_dd) = (k.m_c, 0.0, k.m_c);
+        let (mut b_x, mut b_d) = (0.0, 0.0);
+        let mut jm_below = 0.0;
+        (s[n], c[n]) = q[n].sin_cos();
+        for i in (1..=n).rev() {
+            if i > 1 {
+                (s[i - 1], c[i - 1]) = q[i - 1].sin_cos();
+            }
+            let j = i - 1;
+            let (l, half) = (k.l[j], k.m_l_half[j]);
+            let w2 = qd[i] * qd[i];
+            // Joint i's spring and damper; joint 1 acts against the vertical.
+            let jm = if i == 1 {
+                k.k[0] * q[1] + k.c[0] * qd[1]
+            } else {
+                k.k[j] * (q[i] - q[i - 1]) + k.c[j] * (qd[i] - qd[i - 1])
             };
-            rec[i] = Step { h, beta, inv_d };
+            let (si, ci) = (s[i], c[i]);
+            // D = m l²/3 + l² nᵀ A n, n = (cos θ, −sin θ): its coefficients do not
+            // depend on A, which shortens the chain from link to link.
+            let d = (k.m_l2_third[j] + a_xx * (l * l * (ci * ci)))
+                + (a_xd * (-2.0 * l * l * (ci * si)) + a_dd * (l * l * (si * si)));
+            let inv_d = 1.0 / d;
+            let an_x = a_xx * ci - a_xd * si;
+            let an_d = a_xd * ci - a_dd * si;
+            let ae_x = a_xx * si + a_xd * ci;
+            let ae_d = a_xd * si + a_dd * ci;
+            let h_x = half * ci + l * an_x;
+            let h_d = -half * si + l * an_d;
+            let beta = -k.drag[j] * qd[i] * qd[i].abs() - k.gravity_l[j] * si - jm + jm_below
+                - l * (ci * b_x - si * b_d)
+                + l * l * w2 * (ci * ae_x - si * ae_d);
+            b_d += h_d * beta * inv_d - w2 * (half * ci + l * ae_d);
+            a_dd = (a_dd + k.m[j]) - h_d * h_d * inv_d;
+            // The platform moves vertically only: after link 1 just the vertical parts count.
+            if i > 1 {
+                jm_below = jm;
+                b_x += h_x * beta * inv_d - w2 * (half * si + l * ae_x);
+                a_xx = (a_xx + k.m[j]) - h_x * h_x * inv_d;
+                a_xd -= h_x * h_d * inv_d;
+            }
+            rec[i] = Step {
+                h_x,
+                h_d,
+                beta,
+                inv_d,
+            };
         }
-        // Joint 1's moment acts on the platform too, which cannot rotate.
-        let platform = self.params.platform.forcing.force(t) - c.c_m * qd[0] - c.k_m * q[0];
-        let ydd = (platform - b[1]) / (c.platform_mass + a.dd);
-        qdd[0] = ydd;
-        let mut acc = [0.0, ydd];
-        for i in 0..n {
-            let (s, co) = links[i];
-            let Step { h, beta, inv_d } = rec[i];
-            let thdd = (beta - dot(h, acc)) * inv_d;
-            qdd[i + 1] = thdd;
-            let (l, w2) = (c.l[i], qd[i + 1] * qd[i + 1]);
-            acc = [
-                acc[0] + l * (thdd * co - w2 * s),
-                acc[1] + l * (-thdd * s - w2 * co),
-            ];
+        let force = self.params.platform.forcing.force(t) - k.c_m * qd[0] - k.k_m * q[0];
+        qdd[0] = self.params.platform.heave_acceleration(force, b_d, a_dd);
+        let (mut acc_x, mut acc_d) = (0.0, qdd[0]);
+        for i in 1..=n {
+            let r = rec[i];
+            let thdd = (r.beta - (r.h_x * acc_x + r.h_d * acc_d)) * r.inv_d;
+            qdd[i] = thdd;
+            let w2 = qd[i] * qd[i];
+            acc_x += k.l[i - 1] * (thdd * c[i] - w2 * s[i]);
+            acc_d -= k.l[i - 1] * (thdd * s[i] + w2 * c[i]);
         }
     }
 }
 
 #[derive(Debug, Clone, Copy, Default)]
 struct Step {
-    h: [f64; 2],
+    h_x: f64,
+    h_d: f64,
     beta: f64,
     inv_d: f64,
-}
-
-#[derive(Debug, Clone, Copy)]
-struct Sym2 {
-    xx: f64,
-    xd: f64,
-    dd: f64,
-}
-
-impl Sym2 {
-    fn mul(&self, v: [f64; 2]) -> [f64; 2] {
-        [
-            self.xx * v[0] + self.xd * v[1],
-            self.xd * v[0] + self.dd * v[1],
-        ]
-    }
-}
-
-fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
-    a[0] * b[0] + a[1] * b[1]
 }

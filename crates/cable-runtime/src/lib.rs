@@ -20,5 +20,5 @@ pub use coefficients::{Coefficients, FixedCoefficients};
 pub use dynamic::DynamicCable;
 pub use model::{CableModel, CompiledCable, Energy, SolveError, node_positions};
 pub use params::{
-    CableBuilder, CableParams, End, Forcing, Link, ParamError, Platform, Segment, Terminal,
+    CableBuilder, CableParams, End, Forcing, Link, Motion, ParamError, Platform, Segment, Terminal,
 };

@@ -68,6 +68,30 @@ pub struct Platform {
     pub damping: f64,
     /// `T_0 = F_wave(t)`.
     pub forcing: Forcing,
+    /// Whether the platform heaves or is held.
+    pub motion: Motion,
+}
+
+/// How the platform moves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Motion {
+    /// It heaves on its mass-spring-damper (the paper's model).
+    #[default]
+    Heave,
+    /// It is held at `y = y(0)`: `ÿ = 0`, a fixed support for the cable.
+    Fixed,
+}
+
+impl Platform {
+    /// `ÿ` from the platform's equation, given the net external force on it
+    /// (`T_0 − c_m ẏ − k_m y`) and the cable's articulated response at the
+    /// hang-off, `f_D = a_dd ÿ + b_d` (zero when the platform is held).
+    pub fn heave_acceleration(&self, force: f64, b_d: f64, a_dd: f64) -> f64 {
+        match self.motion {
+            Motion::Heave => (force - b_d) / (self.mass + a_dd),
+            Motion::Fixed => 0.0,
+        }
+    }
 }
 
 /// The external vertical force on the platform, `T_0(t)` (positive down, like `y`).
@@ -356,6 +380,7 @@ impl CableBuilder {
                 stiffness: 1200.0,
                 damping: 237.6,
                 forcing: Forcing::None,
+                motion: Motion::Heave,
             },
             hang_off: None,
             terminal: Terminal {

@@ -9,7 +9,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::params::{
-    ANCHOR_MASS, CableBuilder, CableParams, End, Forcing, Platform, STEEL_DENSITY, Segment,
+    ANCHOR_MASS, CableBuilder, CableParams, End, Forcing, Motion, Platform, STEEL_DENSITY, Segment,
     Terminal,
 };
 
@@ -89,6 +89,20 @@ pub struct PlatformSpec {
     /// `T_0(t)`.
     #[serde(default)]
     pub forcing: ForcingSpec,
+    /// `"heave"` (the default) or `"fixed"`: held at `y(0)`, a fixed support.
+    #[serde(default)]
+    pub motion: PlatformMotion,
+}
+
+/// How the platform moves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PlatformMotion {
+    /// On its mass-spring-damper.
+    #[default]
+    Heave,
+    /// Held still.
+    Fixed,
 }
 
 impl Default for PlatformSpec {
@@ -98,6 +112,7 @@ impl Default for PlatformSpec {
             stiffness: 1200.0,
             damping: 237.6,
             forcing: ForcingSpec::None,
+            motion: PlatformMotion::Heave,
         }
     }
 }
@@ -693,6 +708,10 @@ impl Scenario {
                 stiffness: self.platform.stiffness,
                 damping: self.platform.damping,
                 forcing,
+                motion: match self.platform.motion {
+                    PlatformMotion::Heave => Motion::Heave,
+                    PlatformMotion::Fixed => Motion::Fixed,
+                },
             })
             .terminal(terminal)
             .water_density(self.water.density)
