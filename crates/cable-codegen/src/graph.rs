@@ -32,7 +32,8 @@ enum Node {
 pub struct Graph {
     nodes: Vec<Node>,
     index: HashMap<Node, Id>,
-    outputs: Vec<(TokenStream, Id)>,
+    /// Statements: each writes one value to one or more targets.
+    outputs: Vec<(Vec<TokenStream>, Id)>,
 }
 
 impl Graph {
@@ -134,22 +135,21 @@ impl Graph {
     /// Adds `target = expr;` to the function body.
     pub fn assign(&mut self, target: TokenStream, e: &Expr) {
         let id = self.lower(e);
-        self.outputs.push((target, id));
+        self.outputs.push((vec![target], id));
     }
 
     /// Adds `a = b = expr;` for a symmetric pair of matrix entries.
     pub fn assign_pair(&mut self, a: TokenStream, b: TokenStream, e: &Expr) {
         let id = self.lower(e);
-        self.outputs.push((a, id));
-        self.outputs.push((b, id));
+        self.outputs.push((vec![a, b], id));
     }
 
     /// The body: `sin_cos` per angle used, `let` for every shared node, then the
     /// assignments in the order they were added.
     pub fn emit(&self) -> TokenStream {
         let mut uses = vec![0usize; self.nodes.len()];
-        for &(_, id) in &self.outputs {
-            uses[id] += 1;
+        for (_, id) in &self.outputs {
+            uses[*id] += 1;
         }
         for id in (0..self.nodes.len()).rev() {
             if uses[id] == 0 {
@@ -215,9 +215,14 @@ impl Graph {
             let len = idx(count);
             body.extend(quote! { let mut t = [0.0f64; #len]; #temps });
         }
-        for (target, id) in &self.outputs {
+        for (targets, id) in &self.outputs {
             let value = self.expr(*id, &slots, false);
-            body.extend(quote! { #target = #value; });
+            let first = &targets[0];
+            body.extend(quote! { #first = #value; });
+            // A symmetric entry copies its twin: no temporary, one evaluation.
+            for other in &targets[1..] {
+                body.extend(quote! { #other = #first; });
+            }
         }
         body
     }
