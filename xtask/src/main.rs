@@ -106,6 +106,7 @@ fn workspace_root() -> PathBuf {
 fn run(args: Vec<String>) -> Result<ExitCode> {
     match args.first().map(String::as_str) {
         Some("gen") => generate(parse(&args[1..])?),
+        Some("compile-time") => compile_time(parse(&args[1..])?),
         _ => bail!("{USAGE}"),
     }
 }
@@ -150,4 +151,52 @@ fn write_atomic(path: &Path, text: &str) -> Result<()> {
     std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
     std::fs::rename(&tmp, path).with_context(|| format!("renaming onto {}", path.display()))?;
     Ok(())
+}
+
+/// Times a release build of one generated model in a scratch crate under
+/// `target/compile-time/`: dependencies are built first, then the model's own
+/// crate is rebuilt and timed alone.
+fn compile_time(g: Gen) -> Result<ExitCode> {
+    let root = workspace_root();
+    let dir = root.join("target/compile-time").join(format!(
+        "cable{}_{}_{}",
+        g.spec.links,
+        g.spec.end.name(),
+        g.spec.dense
+    ));
+    std::fs::create_dir_all(dir.join("src"))?;
+    let manifest = format!(
+        "[package]\nname = \"compile-time-model\"\nversion = \"0.0.0\"\nedition = \"2024\"\n\
+         [dependencies]\ncable-runtime = {{ path = {:?} }}\n[workspace]\n",
+        root.join("crates/cable-runtime")
+    );
+    write_atomic(&dir.join("Cargo.toml"), &manifest)?;
+    let text = cable_codegen::generate_file(&g.spec)?;
+    write_atomic(&dir.join("src/lib.rs"), &text)?;
+    let target = root.join("target/compile-time/target");
+    let build = || {
+        std::process::Command::new(env!("CARGO"))
+            .args(["build", "--release", "--quiet", "--manifest-path"])
+            .arg(dir.join("Cargo.toml"))
+            .env("CARGO_TARGET_DIR", &target)
+            .status()
+    };
+    if !build()?.success() {
+        bail!("the generated model did not compile");
+    }
+    // Touch the model so that only it is rebuilt and timed.
+    write_atomic(&dir.join("src/lib.rs"), &format!("{text}\n"))?;
+    let start = Instant::now();
+    if !build()?.success() {
+        bail!("the generated model did not compile");
+    }
+    println!(
+        "n = {}, {} end, dense = {}: {} lines, release build {:.2} s",
+        g.spec.links,
+        g.spec.end.name(),
+        g.spec.dense,
+        text.lines().count(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(ExitCode::SUCCESS)
 }
