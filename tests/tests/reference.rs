@@ -173,3 +173,36 @@ fn wrong_size_or_end_is_an_error() {
     let e = Free60::new(&CableParams::paper(60, End::Fixed)).unwrap_err();
     assert!(e.to_string().contains("free end"), "{e}");
 }
+
+cable_model!(n = 160, dense = false, name = Fast160);
+
+/// O(n) recursion and dense Cholesky agree at random states of the free end,
+/// up to n = 160 (the dense solve's own round-off grows with n; measured ≤ 4e-13).
+#[test]
+fn recursion_and_dense_solve_agree_up_to_160() {
+    let mut worst = 0.0f64;
+    for n in [10, 60, 80, 120, 160] {
+        let p = CableParams::paper(n, End::Free);
+        let mut models: Vec<Box<dyn CableModel>> = vec![Box::new(DynamicCable::new(&p).unwrap())];
+        match n {
+            10 => models.push(Box::new(Free10::new(&p).unwrap())),
+            60 => models.push(Box::new(Free60::new(&p).unwrap())),
+            80 => models.push(Box::new(Free80::new(&p).unwrap())),
+            160 => models.push(Box::new(Fast160::new(&p).unwrap())),
+            _ => {}
+        }
+        let mut rng = cable_tests::Rng::new(n as u64);
+        for _ in 0..20 {
+            let (q, qd) = rng.state(n);
+            for m in &models {
+                let (mut fast, mut dense) = (vec![0.0; n + 1], vec![0.0; n + 1]);
+                m.accelerations(0.0, &q, &qd, &mut fast);
+                m.accelerations_dense(0.0, &q, &qd, &mut dense).unwrap();
+                let e = rel_diff(&fast, &dense);
+                worst = worst.max(e);
+                assert!(e <= 1e-12, "n={n}: O(n) vs dense {e:e}");
+            }
+        }
+    }
+    eprintln!("O(n) vs dense, free end, n ≤ 160: worst {worst:.2e}");
+}

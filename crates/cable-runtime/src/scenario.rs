@@ -12,6 +12,7 @@ use crate::params::{
     ANCHOR_MASS, CableBuilder, CableParams, End, Forcing, Motion, Platform, STEEL_DENSITY, Segment,
     Terminal,
 };
+use crate::statics::{Equilibrium, StaticsError};
 
 /// A whole scenario, as read from TOML.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -260,6 +261,11 @@ pub struct Initial {
     /// `θ̇_i(0)` for every link, rad/s.
     #[serde(default)]
     pub angle_rate: f64,
+    /// For `shape = "static"` with a fixed end: where the end is held, `[x, z]`
+    /// in m (`z` up, origin at the platform's equilibrium hang-off point).
+    /// Other shapes are anchored where they end.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub anchor: Option<[f64; 2]>,
 }
 
 impl Default for Initial {
@@ -270,6 +276,7 @@ impl Default for Initial {
             y: 0.0,
             y_rate: 0.0,
             angle_rate: 0.0,
+            anchor: None,
         }
     }
 }
@@ -286,6 +293,9 @@ pub enum Shape {
     L,
     /// `initial.angles`.
     Angles,
+    /// The static equilibrium (`cable static`), with a fixed end held at
+    /// `initial.anchor`; `y(0)` is solved for unless the platform is held.
+    Static,
 }
 
 /// Duration, frames and integrator.
@@ -312,8 +322,8 @@ impl Default for Simulation {
             duration: 30.0,
             frame_dt: 0.005,
             integrator: IntegratorKind::Dopri5,
-            rtol: 1e-9,
-            atol: 1e-9,
+            rtol: 1e-7,
+            atol: 1e-7,
             dt: 1e-4,
         }
     }
@@ -643,6 +653,33 @@ impl Scenario {
             }
             _ => {}
         }
+        match (self.initial.anchor, self.end_kind(), self.initial.shape) {
+            (Some(a), _, _) if !a.iter().all(|v| v.is_finite()) => {
+                return err("initial.anchor", format!("must be finite, got {a:?}"));
+            }
+            (Some(_), End::Free, _) => {
+                return err(
+                    "initial.anchor",
+                    "only a fixed end is held at an anchor".into(),
+                );
+            }
+            (Some(_), End::Fixed, shape) if shape != Shape::Static => {
+                return err(
+                    "initial.anchor",
+                    "applies with shape = \"static\" only; other shapes are anchored where they end"
+                        .into(),
+                );
+            }
+            (None, End::Fixed, Shape::Static) => {
+                return err(
+                    "initial.anchor",
+                    "a fixed end starting from its static shape needs `anchor = [x, z]`, \
+                     the point it is held at (m, z up)"
+                        .into(),
+                );
+            }
+            _ => {}
+        }
         positive("simulation.duration", self.simulation.duration)?;
         positive("simulation.frame_dt", self.simulation.frame_dt)?;
         if self.simulation.frame_dt > self.simulation.duration {
@@ -720,19 +757,63 @@ impl Scenario {
     }
 
     /// `(q(0), q̇(0))`.
+    ///
+    /// # Panics
+    ///
+    /// For `shape = "static"`, if the static solve fails: call
+    /// [`Scenario::try_initial_state`] first (`cable run` does).
     pub fn initial_state(&self) -> (Vec<f64>, Vec<f64>) {
+        self.try_initial_state()
+            .unwrap_or_else(|e| panic!("scenario `{}`: initial.shape = \"static\": {e}", self.name))
+    }
+
+    /// `(q(0), q̇(0))`, or why the static initial shape has no equilibrium.
+    pub fn try_initial_state(&self) -> Result<(Vec<f64>, Vec<f64>), StaticsError> {
+        let n = self.cable.links;
+        let q = match self.initial.shape {
+            Shape::Static => self.equilibrium()?.q,
+            _ => self.geometric_shape(),
+        };
+        let mut qd = vec![self.initial.y_rate];
+        qd.extend(std::iter::repeat_n(self.initial.angle_rate, n));
+        Ok((q, qd))
+    }
+
+    /// `q(0)` of the shapes given by geometry (all but `"static"`).
+    fn geometric_shape(&self) -> Vec<f64> {
         let n = self.cable.links;
         let mut q = vec![self.initial.y];
         q.extend((1..=n).map(|i| match self.initial.shape {
             Shape::Horizontal => FRAC_PI_2,
-            Shape::Vertical => 0.0,
+            Shape::Vertical | Shape::Static => 0.0,
             Shape::L if i <= n / 2 => FRAC_PI_2,
             Shape::L => 0.0,
             Shape::Angles => self.initial.angles[i - 1],
         }));
-        let mut qd = vec![self.initial.y_rate];
-        qd.extend(std::iter::repeat_n(self.initial.angle_rate, n));
-        (q, qd)
+        q
+    }
+
+    /// Where a fixed end is held, `[x, z]` (m, `z` up): `initial.anchor` for
+    /// the static shape, else where the initial shape ends. `None` for a free end.
+    pub fn anchor(&self) -> Option<[f64; 2]> {
+        if self.end_kind() != End::Fixed {
+            return None;
+        }
+        if self.initial.shape == Shape::Static {
+            return self.initial.anchor;
+        }
+        let l = self.cable.length / self.cable.links as f64;
+        let q = self.geometric_shape();
+        let x = q[1..].iter().map(|t| l * t.sin()).sum();
+        let d = q[0] + q[1..].iter().map(|t| l * t.cos()).sum::<f64>();
+        Some([x, -d])
+    }
+
+    /// The static equilibrium of this scenario's cable (see [`crate::statics`]),
+    /// with a fixed end held at [`Scenario::anchor`] and a held platform at `initial.y`.
+    pub fn equilibrium(&self) -> Result<Equilibrium, StaticsError> {
+        let params = self.params()?;
+        crate::statics::solve(&params, self.initial.y, self.anchor())
     }
 
     /// A built-in scenario by name.
