@@ -159,11 +159,9 @@ pub fn accelerations(spec: &ModelSpec) -> TokenStream {
         let mut jm_below = 0.0;
         let (mut l, mut half, mut w2, mut jm, mut d, mut an_x, mut an_d, mut ae_x, mut ae_d);
     };
-    // Every `sin_cos` first: a call inside the chain would spill its live values.
-    for i in 1..=n {
-        let qi = idx(i);
-        body.extend(quote! { (s[#qi], c[#qi]) = q[#qi].sin_cos(); });
-    }
+    // Every angle's sine and cosine first, in one batch (a vectorised kernel
+    // within 1 ulp of libm): a call inside the chain would spill its live values.
+    body.extend(quote! { ::cable_runtime::trig::sin_cos_slice(&q[1..], &mut s[1..], &mut c[1..]); });
     for i in (1..=n).rev() {
         let (qi, k) = (idx(i), idx(i - 1));
         let joint = if i == 1 {

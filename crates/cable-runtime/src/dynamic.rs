@@ -118,11 +118,8 @@ impl CableModel for DynamicCable {
         let (mut a_xx, mut a_xd, mut a_dd) = (k.m_c, 0.0, k.m_c);
         let (mut b_x, mut b_d) = (0.0, 0.0);
         let mut jm_below = 0.0;
-        (s[n], c[n]) = q[n].sin_cos();
+        crate::trig::sin_cos_slice(&q[1..=n], &mut s[1..], &mut c[1..]);
         for i in (1..=n).rev() {
-            if i > 1 {
-                (s[i - 1], c[i - 1]) = q[i - 1].sin_cos();
-            }
             let j = i - 1;
             let (l, half) = (k.l[j], k.m_l_half[j]);
             let w2 = qd[i] * qd[i];

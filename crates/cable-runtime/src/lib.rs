@@ -15,6 +15,7 @@ mod model;
 pub mod params;
 pub mod scenario;
 pub mod simulate;
+pub mod trig;
 
 pub use coefficients::{Coefficients, FixedCoefficients};
 pub use dynamic::DynamicCable;
