@@ -6,7 +6,10 @@
 
 mod accel;
 mod bench;
+mod modes;
+mod plot;
 mod run;
+mod statics;
 
 use std::process::ExitCode;
 
@@ -33,6 +36,9 @@ fn cli() -> Command {
         .subcommand(run::init_command())
         .subcommand(accel::command())
         .subcommand(bench::command())
+        .subcommand(plot::command())
+        .subcommand(statics::command())
+        .subcommand(modes::command())
 }
 
 fn main() -> ExitCode {
@@ -41,6 +47,9 @@ fn main() -> ExitCode {
     let result = match matches.subcommand() {
         Some((accel::NAME, m)) => accel::run(m).map_err(anyhow::Error::from),
         Some((bench::NAME, m)) => bench::run(m),
+        Some((plot::NAME, m)) => plot::run(m).map_err(anyhow::Error::from),
+        Some((statics::NAME, m)) => statics::run(m).map_err(anyhow::Error::from),
+        Some((modes::NAME, m)) => modes::run(m).map_err(anyhow::Error::from),
         Some(("run", m)) => run::run(m).map_err(anyhow::Error::from),
         Some(("check", m)) => run::check(m).map_err(anyhow::Error::from),
         Some(("presets", _)) => run::presets().map_err(anyhow::Error::from),
@@ -61,6 +70,12 @@ fn main() -> ExitCode {
 /// that cannot be written); 2 for the untyped errors above, which are usage errors.
 fn exit_code(err: &anyhow::Error) -> u8 {
     if let Some(e) = err.downcast_ref::<accel::Error>() {
+        return e.exit_code();
+    }
+    if let Some(e) = err.downcast_ref::<cable_plot::PlotError>() {
+        return e.exit_code();
+    }
+    if let Some(e) = err.downcast_ref::<statics::Error>() {
         return e.exit_code();
     }
     match err.downcast_ref::<run::Error>() {

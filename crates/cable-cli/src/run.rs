@@ -74,7 +74,10 @@ pub fn run_command() -> Command {
              (default out/<name>):\n  \
              frames.csv  t,x0,z0,…,xn,zn: every node in metres, x horizontal, z up, \
              at every frame\n  \
-             series.csv  t,y,yd,tip_x,tip_z,kinetic,potential,dissipated at every frame\n  \
+             series.csv  t,y,yd,tip_x,tip_z,kinetic,potential,dissipated,top_tension \
+             (and anchor_tension for a fixed end, N) at every frame\n  \
+             tensions.csv  with --tensions: t,T1..Tn,T_end, the tension at every joint \
+             and at the end node, N, at every frame\n  \
              run.json    the scenario as run, the model, integrator statistics, \
              wall times, version\n\
              The directory is written aside and renamed into place at the end.",
@@ -108,6 +111,12 @@ pub fn run_command() -> Command {
                 .value_parser(clap::value_parser!(f64))
                 .allow_negative_numbers(true)
                 .help("Override simulation.frame_dt, s"),
+        )
+        .arg(
+            Arg::new("tensions")
+                .long("tensions")
+                .action(ArgAction::SetTrue)
+                .help("Also write tensions.csv: the tension at every joint at every frame"),
         )
         .arg(
             Arg::new("quiet")
@@ -243,7 +252,16 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
             out.display()
         )));
     }
+    if scenario.initial.shape == cable_runtime::scenario::Shape::Static {
+        scenario.try_initial_state().map_err(|e| ScenarioError {
+            file: arg.clone(),
+            line: None,
+            field: Some("initial.shape".into()),
+            message: format!("no static initial shape: {e}"),
+        })?;
+    }
     let quiet = m.get_flag("quiet");
+    let tensions = m.get_flag("tensions");
     let new_error = |e: cable_runtime::ParamError| Error::Usage(e.to_string());
     match (scenario.cable.links, scenario.end_kind()) {
         (60, End::Free) => execute(
@@ -252,6 +270,7 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
             &scenario,
             &out,
             quiet,
+            tensions,
         ),
         (80, End::Fixed) => execute(
             &Cable80::new(&params).map_err(new_error)?,
@@ -259,6 +278,7 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
             &scenario,
             &out,
             quiet,
+            tensions,
         ),
         _ => execute(
             &DynamicCable::new(&params).map_err(new_error)?,
@@ -269,6 +289,7 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
             &scenario,
             &out,
             quiet,
+            tensions,
         ),
     }
 }
@@ -289,17 +310,19 @@ impl ModelInfo {
     }
 }
 
-/// The two CSV files, streamed as frames arrive.
+/// The CSV files, streamed as frames arrive.
 struct Writers {
     frames: BufWriter<fs::File>,
     series: BufWriter<fs::File>,
+    tensions: Option<BufWriter<fs::File>>,
+    anchored: bool,
     nodes: Vec<[f64; 2]>,
     line: String,
     count: usize,
 }
 
 impl Writers {
-    fn create(dir: &Path, n: usize) -> Result<Self, Error> {
+    fn create(dir: &Path, n: usize, end: End, tensions: bool) -> Result<Self, Error> {
         let open = |name: &str| {
             let path = dir.join(name);
             fs::File::create(&path)
@@ -309,6 +332,12 @@ impl Writers {
         let mut w = Writers {
             frames: open("frames.csv")?,
             series: open("series.csv")?,
+            tensions: if tensions {
+                Some(open("tensions.csv")?)
+            } else {
+                None
+            },
+            anchored: end == End::Fixed,
             nodes: vec![[0.0; 2]; n + 1],
             line: String::new(),
             count: 0,
@@ -317,9 +346,22 @@ impl Writers {
         for i in 0..=n {
             let _ = write!(header, ",x{i},z{i}");
         }
+        let anchor = if w.anchored { ",anchor_tension" } else { "" };
         writeln!(w.frames, "{header}")
-            .and_then(|()| writeln!(w.series, "t,y,yd,tip_x,tip_z,kinetic,potential,dissipated"))
+            .and_then(|()| {
+                writeln!(
+                    w.series,
+                    "t,y,yd,tip_x,tip_z,kinetic,potential,dissipated,top_tension{anchor}"
+                )
+            })
             .map_err(output_error(dir))?;
+        if let Some(t) = &mut w.tensions {
+            let mut header = String::from("t");
+            for k in 1..=n {
+                let _ = write!(header, ",T{k}");
+            }
+            writeln!(t, "{header},T_end").map_err(output_error(dir))?;
+        }
         Ok(w)
     }
 
@@ -333,11 +375,33 @@ impl Writers {
         self.line.push('\n');
         self.frames.write_all(self.line.as_bytes())?;
         let [tip_x, tip_z] = self.nodes[self.nodes.len() - 1];
-        writeln!(
+        let tensions = cable_runtime::tension::of_state(model, f.t, f.q, f.qd);
+        write!(
             self.series,
-            "{},{},{},{},{},{},{},{}",
-            f.t, f.q[0], f.qd[0], tip_x, tip_z, f.energy.kinetic, f.energy.potential, f.dissipated
+            "{},{},{},{},{},{},{},{},{}",
+            f.t,
+            f.q[0],
+            f.qd[0],
+            tip_x,
+            tip_z,
+            f.energy.kinetic,
+            f.energy.potential,
+            f.dissipated,
+            tensions.top_tension()
         )?;
+        if self.anchored {
+            write!(self.series, ",{}", tensions.end_tension())?;
+        }
+        writeln!(self.series)?;
+        if let Some(out) = &mut self.tensions {
+            self.line.clear();
+            let _ = write!(self.line, "{}", f.t);
+            for t in tensions.magnitudes() {
+                let _ = write!(self.line, ",{t}");
+            }
+            let _ = writeln!(self.line, ",{}", tensions.end_tension());
+            out.write_all(self.line.as_bytes())?;
+        }
         self.count += 1;
         Ok(())
     }
@@ -345,6 +409,9 @@ impl Writers {
     fn finish(mut self) -> io::Result<usize> {
         self.frames.flush()?;
         self.series.flush()?;
+        if let Some(t) = &mut self.tensions {
+            t.flush()?;
+        }
         Ok(self.count)
     }
 }
@@ -438,6 +505,7 @@ fn execute<M: CableModel + ?Sized>(
     scenario: &Scenario,
     out: &Path,
     quiet: bool,
+    tensions: bool,
 ) -> Result<(), Error> {
     let started = Instant::now();
     if out.exists() && !out.is_dir() {
@@ -453,7 +521,7 @@ fn execute<M: CableModel + ?Sized>(
         fs::remove_dir_all(&staging).map_err(output_error(&staging))?;
     }
     fs::create_dir(&staging).map_err(output_error(&staging))?;
-    let result = match write_outputs(model, info, scenario, &staging, quiet, started) {
+    let result = match write_outputs(model, info, scenario, &staging, quiet, tensions, started) {
         Ok(()) => publish(&staging, out),
         Err(Error::Integration(reason, _)) => {
             publish(&staging, out).and(Err(Error::Integration(reason, out.display().to_string())))
@@ -472,9 +540,10 @@ fn write_outputs<M: CableModel + ?Sized>(
     scenario: &Scenario,
     dir: &Path,
     quiet: bool,
+    tensions: bool,
     started: Instant,
 ) -> Result<(), Error> {
-    let mut writers = Writers::create(dir, model.links())?;
+    let mut writers = Writers::create(dir, model.links(), scenario.end_kind(), tensions)?;
     let mut progress = Progress::new(scenario.simulation.duration, quiet);
     let mut output_time = Duration::ZERO;
     let sim_start = Instant::now();

@@ -559,7 +559,8 @@ fn the_series_keep_the_energy_balance() {
             "tip_z",
             "kinetic",
             "potential",
-            "dissipated"
+            "dissipated",
+            "top_tension"
         ]
     );
     assert_eq!(rows.len(), 401, "2 s at 0.005 s");

@@ -161,7 +161,9 @@ pub fn accelerations(spec: &ModelSpec) -> TokenStream {
     };
     // Every angle's sine and cosine first, in one batch (a vectorised kernel
     // within 1 ulp of libm): a call inside the chain would spill its live values.
-    body.extend(quote! { ::cable_runtime::trig::sin_cos_slice(&q[1..], &mut s[1..], &mut c[1..]); });
+    body.extend(
+        quote! { ::cable_runtime::trig::sin_cos_slice(&q[1..], &mut s[1..], &mut c[1..]); },
+    );
     for i in (1..=n).rev() {
         let (qi, k) = (idx(i), idx(i - 1));
         let joint = if i == 1 {

@@ -12,9 +12,12 @@ mod dynamic;
 pub mod generated;
 pub mod integrate;
 mod model;
+pub mod modes;
 pub mod params;
 pub mod scenario;
 pub mod simulate;
+pub mod statics;
+pub mod tension;
 pub mod trig;
 
 pub use coefficients::{Coefficients, FixedCoefficients};

@@ -1,0 +1,161 @@
+//! `cable modes`: natural frequencies and mode shapes about the static
+//! equilibrium of a scenario's cable.
+
+use std::fmt::Write as _;
+
+use cable_runtime::modes::{self, Mode};
+use clap::{Arg, ArgMatches, Command};
+
+use crate::statics::{self, Error, tidy};
+
+/// The subcommand's name.
+pub const NAME: &str = "modes";
+
+/// The clap definition of `cable modes`.
+pub fn command() -> Command {
+    statics::common_args(
+        Command::new(NAME)
+            .about("Natural frequencies and mode shapes about the static equilibrium")
+            .long_about(
+                "Linearises Eq. 9 about the scenario's static equilibrium (see `cable \
+                 static`) and solves K_lin v = ω² I v, K_lin = K + ∂G/∂q (with the \
+                 anchor's curvature for a fixed end, whose end node is held). Prints \
+                 the lowest modes: ω (rad/s), period (s), frequency (Hz) and the main \
+                 participating coordinate (largest share of Σ I_jj v_j²).\n\n\
+                 Writes into DIR (default out/<name>-modes):\n  \
+                 modes.csv        mode,omega,period,frequency,main_dof,share\n  \
+                 mode_shapes.csv  dof,q,mode1..modeK: v in generalised coordinates \
+                 (m for y, rad for θ_i), normalised to vᵀ I v = 1\n  \
+                 mode_nodes.csv   node,x,z,dx1,dz1,..: the static nodes and each mode's \
+                 node displacements, m\n\n\
+                 ERRORS: exit code 2 when there is no static equilibrium to linearise \
+                 about; 1 when the output cannot be written.",
+            ),
+    )
+    .arg(
+        Arg::new("count")
+            .long("count")
+            .short('k')
+            .value_name("K")
+            .default_value("10")
+            .value_parser(clap::value_parser!(u32).range(1..))
+            .help("How many of the lowest modes to print and write"),
+    )
+}
+
+fn csv_dof(i: usize) -> String {
+    if i == 0 {
+        "y".into()
+    } else {
+        format!("theta{i}")
+    }
+}
+
+fn omega_text(mode: &Mode) -> String {
+    if mode.omega2 >= 0.0 {
+        format!("{:>12.6}", mode.omega())
+    } else {
+        format!("{:>12}", format!("ω²={:.2e}", mode.omega2))
+    }
+}
+
+/// `cable modes`.
+pub fn run(m: &ArgMatches) -> Result<(), Error> {
+    let (_, s, params) = statics::load(m)?;
+    let eq = statics::solve(&s, &params)?;
+    let all = modes::natural_modes(&params, &eq).map_err(|cause| Error::Modes {
+        scenario: s.name.clone(),
+        cause,
+    })?;
+    let count = (*m.get_one::<u32>("count").expect("default") as usize).min(all.len());
+    let shown = &all[..count];
+    let out = statics::out_dir(m, &s, "modes")?;
+
+    let mut table = String::from("mode,omega,period,frequency,main_dof,share\n");
+    for (i, mode) in shown.iter().enumerate() {
+        let _ = writeln!(
+            table,
+            "{},{},{},{},{},{}",
+            i + 1,
+            mode.omega(),
+            mode.period(),
+            mode.frequency(),
+            csv_dof(mode.main_dof),
+            mode.share
+        );
+    }
+    statics::write(&out, "modes.csv", &table)?;
+
+    let mut shapes = String::from("dof,q");
+    for i in 1..=count {
+        let _ = write!(shapes, ",mode{i}");
+    }
+    shapes.push('\n');
+    for (j, q) in eq.q.iter().enumerate() {
+        let _ = write!(shapes, "{},{}", csv_dof(j), tidy(*q));
+        for mode in shown {
+            let _ = write!(shapes, ",{}", tidy(mode.shape[j]));
+        }
+        shapes.push('\n');
+    }
+    statics::write(&out, "mode_shapes.csv", &shapes)?;
+
+    let nodes = eq.nodes(&params);
+    let moved: Vec<Vec<[f64; 2]>> = shown
+        .iter()
+        .map(|md| md.node_shape(&params, &eq.q))
+        .collect();
+    let mut node_csv = String::from("node,x,z");
+    for i in 1..=count {
+        let _ = write!(node_csv, ",dx{i},dz{i}");
+    }
+    node_csv.push('\n');
+    for (k, [x, z]) in nodes.iter().enumerate() {
+        let _ = write!(node_csv, "{k},{},{}", tidy(*x), tidy(*z));
+        for shape in &moved {
+            let [dx, dz] = shape[k];
+            let _ = write!(node_csv, ",{},{}", tidy(dx), tidy(dz));
+        }
+        node_csv.push('\n');
+    }
+    statics::write(&out, "mode_nodes.csv", &node_csv)?;
+
+    println!(
+        "{}: {count} of {} natural modes about the static equilibrium ({}; residual {:.1e}{})",
+        s.name,
+        all.len(),
+        statics::describe(&params, &eq),
+        eq.residual,
+        if eq.stable { "" } else { ", UNSTABLE" }
+    );
+    println!(
+        "{:>5} {:>12} {:>12} {:>12}  {:<9} {:>6}",
+        "mode", "ω (rad/s)", "period (s)", "f (Hz)", "main DOF", "share"
+    );
+    for (i, mode) in shown.iter().enumerate() {
+        println!(
+            "{:>5} {} {:>12.4} {:>12.6}  {:<9} {:>5.1}%",
+            i + 1,
+            omega_text(mode),
+            mode.period(),
+            mode.frequency(),
+            mode.main_dof_name(),
+            100.0 * mode.share
+        );
+    }
+    println!(
+        "wrote {}/{{modes.csv,mode_shapes.csv,mode_nodes.csv}}",
+        out.display()
+    );
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_command_line_is_well_formed() {
+        command().debug_assert();
+    }
+}

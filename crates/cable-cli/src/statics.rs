@@ -1,0 +1,338 @@
+//! `cable static`: the static equilibrium of a scenario's cable, its shape,
+//! tensions and residual.
+//!
+//! Nothing is written unless the solve converged.
+
+use std::fmt::Write as _;
+use std::fs;
+use std::io;
+use std::path::{Path, PathBuf};
+
+use cable_runtime::scenario::{Scenario, ScenarioError, Shape};
+use cable_runtime::statics::{Equilibrium, StaticsError};
+use cable_runtime::{CableParams, End, Motion};
+use clap::{Arg, ArgMatches, Command};
+
+use crate::run;
+
+/// The subcommand's name.
+pub const NAME: &str = "static";
+
+/// Everything that can go wrong in `cable static` and `cable modes`.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A bad scenario or argument (exit 2).
+    #[error(transparent)]
+    Input(#[from] run::Error),
+    /// The static solve failed (exit 2); nothing is written.
+    #[error("{scenario}: {cause}; nothing written")]
+    Statics {
+        /// The scenario's name.
+        scenario: String,
+        /// Why.
+        cause: StaticsError,
+    },
+    /// The modes could not be computed (exit 2).
+    #[error("{scenario}: {cause}")]
+    Modes {
+        /// The scenario's name.
+        scenario: String,
+        /// Why.
+        cause: cable_runtime::modes::ModesError,
+    },
+    /// The outputs cannot be written (exit 1).
+    #[error("{path}: {cause}")]
+    Output {
+        /// File or directory.
+        path: String,
+        /// What failed.
+        cause: io::Error,
+    },
+}
+
+impl Error {
+    /// 2 for bad input or no equilibrium, 1 when the output cannot be written.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Error::Input(e) => e.exit_code(),
+            Error::Statics { .. } | Error::Modes { .. } => 2,
+            Error::Output { .. } => 1,
+        }
+    }
+}
+
+/// The scenario argument, `--links` and `--out`, shared with `cable modes`.
+pub fn common_args(cmd: Command) -> Command {
+    cmd.arg(
+        Arg::new("scenario")
+            .value_name("PRESET|FILE")
+            .required(true)
+            .help("A preset name (see `cable presets`) or a scenario TOML file"),
+    )
+    .arg(
+        Arg::new("links")
+            .long("links")
+            .value_name("N")
+            .value_parser(clap::value_parser!(usize))
+            .help("Override cable.links"),
+    )
+    .arg(
+        Arg::new("out")
+            .long("out")
+            .value_name("DIR")
+            .value_parser(clap::value_parser!(PathBuf))
+            .help("Output directory [default: out/<name>-static or out/<name>-modes]"),
+    )
+}
+
+/// The clap definition of `cable static`.
+pub fn command() -> Command {
+    common_args(
+        Command::new(NAME)
+            .about("Solve the static equilibrium: shape, tensions and residual")
+            .long_about(
+                "Solves the static equilibrium K q + G(q) = 0 of a scenario's cable \
+                 (Newton's method with a line search, from the spring-free equilibrium, \
+                 with continuation in the joint springs where needed, or from a taut \
+                 start moving the anchor into place; only stable equilibria are \
+                 followed). A fixed end is \
+                 held exactly at its anchor: initial.anchor for shape = \"static\", \
+                 otherwise where the initial shape ends. A held platform keeps \
+                 y = initial.y; a heaving one is solved for.\n\n\
+                 Writes into DIR (default out/<name>-static):\n  \
+                 shape.csv     node,x,z: the nodes P_0..P_n, m, z up\n  \
+                 tensions.csv  joint,x,z,fx,fz,tension,axial,direction: the force the \
+                 part above node P_(joint-1) exerts on the cable below it, N (axial: \
+                 along the link, positive in tension; direction: rad from the upward \
+                 vertical)\n  \
+                 static.json   residuals, iterations, platform y, top and anchor forces, \
+                 stability, q\n\n\
+                 ERRORS: exit code 2 when the solve cannot converge (for example an \
+                 anchor farther away than the cable is long), with the residual reached; \
+                 nothing is written then. Exit code 1 when the output cannot be written.",
+            ),
+    )
+}
+
+/// A scenario with `--links` applied and validated again.
+pub fn load(m: &ArgMatches) -> Result<(String, Scenario, CableParams), Error> {
+    let arg = m.get_one::<String>("scenario").expect("required");
+    let mut s = run::load(arg)?;
+    if let Some(&n) = m.get_one::<usize>("links") {
+        s.cable.links = n;
+        s.validate().map_err(|(field, message)| {
+            run::Error::Scenario(ScenarioError {
+                file: format!("{arg} with --links"),
+                line: None,
+                field: Some(field),
+                message,
+            })
+        })?;
+    }
+    let params = s.params().map_err(|e| {
+        run::Error::Scenario(ScenarioError {
+            file: arg.clone(),
+            line: None,
+            field: None,
+            message: e.to_string(),
+        })
+    })?;
+    Ok((arg.clone(), s, params))
+}
+
+/// The static equilibrium of a loaded scenario.
+pub fn solve(s: &Scenario, params: &CableParams) -> Result<Equilibrium, Error> {
+    cable_runtime::statics::solve(params, s.initial.y, s.anchor()).map_err(|cause| Error::Statics {
+        scenario: s.name.clone(),
+        cause,
+    })
+}
+
+/// `--out`, or `out/<name>-<tag>`; checked to be a directory or absent.
+pub fn out_dir(m: &ArgMatches, s: &Scenario, tag: &str) -> Result<PathBuf, Error> {
+    let out = m
+        .get_one::<PathBuf>("out")
+        .cloned()
+        .unwrap_or_else(|| Path::new("out").join(format!("{}-{tag}", s.name)));
+    if out.exists() && !out.is_dir() {
+        return Err(Error::Output {
+            path: out.display().to_string(),
+            cause: io::Error::other("exists and is not a directory"),
+        });
+    }
+    fs::create_dir_all(&out).map_err(|cause| Error::Output {
+        path: out.display().to_string(),
+        cause,
+    })?;
+    Ok(out)
+}
+
+/// `v` with `-0` written as `0`.
+pub fn tidy(v: f64) -> f64 {
+    v + 0.0
+}
+
+/// Writes `text` to `dir/name`.
+pub fn write(dir: &Path, name: &str, text: &str) -> Result<(), Error> {
+    let path = dir.join(name);
+    fs::write(&path, text).map_err(|cause| Error::Output {
+        path: path.display().to_string(),
+        cause,
+    })
+}
+
+/// One line on how the cable is held.
+pub fn describe(params: &CableParams, eq: &Equilibrium) -> String {
+    let end = match (params.end, eq.anchor) {
+        (_, Some([x, z])) => format!("{} end held at ({x}, {z}) m", params.end),
+        (End::Free, None) => format!(
+            "free end{}",
+            if params.terminal.mass > 0.0 {
+                format!(" with {} kg", params.terminal.mass)
+            } else {
+                String::new()
+            }
+        ),
+        (End::Fixed, None) => "fixed end".into(),
+    };
+    let platform = match params.platform.motion {
+        Motion::Fixed => "platform held",
+        Motion::Heave => "platform heaves",
+    };
+    format!("{} links, {end}, {platform}", params.n())
+}
+
+/// `cable static`.
+pub fn run(m: &ArgMatches) -> Result<(), Error> {
+    let (_, s, params) = load(m)?;
+    let eq = solve(&s, &params)?;
+    let out = out_dir(m, &s, "static")?;
+    let nodes = eq.nodes(&params);
+    let mut shape = String::from("node,x,z\n");
+    for (i, [x, z]) in nodes.iter().enumerate() {
+        let _ = writeln!(shape, "{i},{},{}", tidy(*x), tidy(*z));
+    }
+    write(&out, "shape.csv", &shape)?;
+    let t = &eq.tensions;
+    let mut csv = String::from("joint,x,z,fx,fz,tension,axial,direction\n");
+    for k in 1..=params.n() {
+        let [x, z] = nodes[k - 1];
+        let [fx, fz] = t.joints[k - 1];
+        let _ = writeln!(
+            csv,
+            "{k},{},{},{},{},{},{},{}",
+            tidy(x),
+            tidy(z),
+            tidy(fx),
+            tidy(fz),
+            t.tension(k),
+            tidy(t.axial(&eq.q, k)),
+            tidy(t.direction(k))
+        );
+    }
+    write(&out, "tensions.csv", &csv)?;
+    let json = serde_json::json!({
+        "name": s.name,
+        "cable_version": env!("CARGO_PKG_VERSION"),
+        "converged": true,
+        "links": params.n(),
+        "end": params.end.name(),
+        "residual": {
+            "scaled": eq.residual,
+            "force_n_m": eq.force_residual,
+            "position_m": eq.position_residual,
+        },
+        "iterations": eq.iterations,
+        "continuation_steps": eq.continuation_steps,
+        "stable": eq.stable,
+        "platform": { "y": eq.q[0], "solved": eq.platform_free },
+        "top_tension": t.top_tension(),
+        "hang_off_force": t.hang_off(),
+        "end_tension": t.end_tension(),
+        "anchor": eq.anchor,
+        "anchor_force": eq.anchor_force,
+        "anchor_tension": eq.anchor_tension(),
+        "q": eq.q,
+        "initial_shape_was_static": s.initial.shape == Shape::Static,
+    });
+    write(
+        &out,
+        "static.json",
+        &(serde_json::to_string_pretty(&json).unwrap_or_default() + "\n"),
+    )?;
+    println!("{}: static equilibrium, {}", s.name, describe(&params, &eq));
+    println!(
+        "  platform y = {:.6} m ({})",
+        eq.q[0],
+        if eq.platform_free { "solved" } else { "held" }
+    );
+    let anchor = eq
+        .anchor_tension()
+        .map(|a| format!(", anchor tension {a:.3} N"))
+        .unwrap_or_default();
+    println!("  top tension {:.3} N{anchor}", t.top_tension());
+    println!(
+        "  residual {:.2e} (scaled; {:.2e} N m, {:.2e} m), {} Newton iterations, \
+         {} continuation step{}, {}",
+        eq.residual,
+        eq.force_residual,
+        eq.position_residual,
+        eq.iterations,
+        eq.continuation_steps,
+        if eq.continuation_steps == 1 { "" } else { "s" },
+        if eq.stable { "stable" } else { "UNSTABLE" }
+    );
+    println!(
+        "  wrote {}/{{shape.csv,tensions.csv,static.json}}",
+        out.display()
+    );
+    if !eq.stable {
+        eprintln!(
+            "warning: {}: this equilibrium is unstable (the stiffness is not positive definite)",
+            s.name
+        );
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn matches(args: &[&str]) -> ArgMatches {
+        command().try_get_matches_from(args).unwrap()
+    }
+
+    #[test]
+    fn the_command_line_is_well_formed() {
+        command().debug_assert();
+    }
+
+    #[test]
+    fn an_unreachable_anchor_is_exit_2_and_writes_nothing() {
+        let dir = std::env::temp_dir().join(format!("cable-static-unit-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        let text = cable_runtime::scenario::preset_toml("paper-fixed")
+            .unwrap()
+            .replace(
+                "shape = \"l\"",
+                "shape = \"static\"\nanchor = [250.0, -10.0]",
+            );
+        let file = dir.join("far.toml");
+        fs::write(&file, text).unwrap();
+        let out = dir.join("out");
+        let err = run(&matches(&[
+            "static",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]))
+        .unwrap_err();
+        assert_eq!(err.exit_code(), 2, "{err}");
+        let msg = err.to_string();
+        assert!(msg.contains("no static equilibrium"), "{msg}");
+        assert!(!out.exists(), "nothing written");
+        fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -1,0 +1,147 @@
+//! `cable plot` end to end: the four pictures of a real (short) run, the
+//! options, and bad input named with exit code 2.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+const BIN: &str = env!("CARGO_BIN_EXE_cable");
+
+fn cable(args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {BIN}: {e}"))
+}
+
+fn arg(path: &Path) -> &str {
+    path.to_str()
+        .unwrap_or_else(|| panic!("{} is not UTF-8", path.display()))
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+fn expect_code(out: &Output, expected: i32, what: &str) {
+    assert_eq!(
+        out.status.code(),
+        Some(expected),
+        "{what}: exit code\n--- stdout\n{}\n--- stderr\n{}",
+        text(&out.stdout),
+        text(&out.stderr)
+    );
+}
+
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(tag: &str) -> Self {
+        static COUNT: AtomicUsize = AtomicUsize::new(0);
+        let n = COUNT.fetch_add(1, Ordering::Relaxed);
+        let dir =
+            std::env::temp_dir().join(format!("cable-cli-plot-{}-{tag}-{n}", std::process::id()));
+        if dir.exists() {
+            fs::remove_dir_all(&dir).unwrap();
+        }
+        fs::create_dir_all(&dir).unwrap();
+        TempDir(dir)
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = fs::remove_dir_all(&self.0);
+    }
+}
+
+/// A short `paper-fixed` run in `dir/out`.
+fn short_run(dir: &TempDir) -> PathBuf {
+    let out = dir.0.join("out");
+    let run = cable(&[
+        "run",
+        "paper-fixed",
+        "--duration",
+        "1",
+        "--out",
+        arg(&out),
+        "--quiet",
+    ]);
+    expect_code(&run, 0, "cable run");
+    out
+}
+
+#[test]
+fn plot_draws_the_four_pictures_of_a_run() {
+    let dir = TempDir::new("four");
+    let out = short_run(&dir);
+    let plot = cable(&["plot", arg(&out), "--speed", "0.5", "--interval", "0.25"]);
+    expect_code(&plot, 0, "cable plot");
+    let stderr = text(&plot.stderr);
+    assert!(
+        stderr.contains("5 configurations every 0.25 s") && stderr.contains("0.5× real time"),
+        "{stderr}"
+    );
+    let magic = |name: &str, bytes: &[u8]| {
+        let data = fs::read(out.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(
+            data.starts_with(bytes),
+            "{name} does not start with {bytes:?}"
+        );
+        data
+    };
+    magic("frames.png", b"\x89PNG\r\n\x1a\n");
+    magic("series.png", b"\x89PNG\r\n\x1a\n");
+    magic("animation.gif", b"GIF89a");
+    let html = text(&magic("viewer.html", b"<!doctype html>"));
+    assert!(html.contains("id=\"frame-count\""));
+    // Nothing but the pictures was added, and no file was left aside.
+    let mut names: Vec<String> = fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "animation.gif",
+            "frames.csv",
+            "frames.png",
+            "run.json",
+            "series.csv",
+            "series.png",
+            "viewer.html"
+        ]
+    );
+
+    let quiet = cable(&["plot", arg(&out), "--quiet"]);
+    expect_code(&quiet, 0, "cable plot --quiet");
+    assert_eq!(text(&quiet.stderr), "");
+}
+
+#[test]
+fn plot_rejects_bad_input_with_exit_code_2() {
+    let dir = TempDir::new("bad");
+    let missing = dir.0.join("missing");
+    let out = cable(&["plot", arg(&missing)]);
+    expect_code(&out, 2, "a missing directory");
+    assert!(text(&out.stderr).contains("is not a directory"));
+
+    let out = cable(&["plot", arg(&dir.0), "--speed", "0"]);
+    expect_code(&out, 2, "--speed 0");
+
+    let run = short_run(&dir);
+    let frames = run.join("frames.csv");
+    let mut text_of = fs::read_to_string(&frames).unwrap();
+    text_of.push_str("9,1,2\n");
+    fs::write(&frames, text_of).unwrap();
+    let out = cable(&["plot", arg(&run)]);
+    expect_code(&out, 2, "a short row in frames.csv");
+    let stderr = text(&out.stderr);
+    assert!(
+        stderr.contains("frames.csv: line 203: 3 fields"),
+        "{stderr}"
+    );
+    assert!(!run.join("frames.png").exists());
+}

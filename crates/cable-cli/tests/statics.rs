@@ -1,0 +1,270 @@
+//! `cable static`, `cable modes` and the tension outputs of `cable run`, end
+//! to end: what they write, and exit code 2 with nothing written when there
+//! is no static equilibrium.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+const BIN: &str = env!("CARGO_BIN_EXE_cable");
+
+fn cable(args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {BIN}: {e}"))
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+fn expect_code(out: &Output, expected: i32, what: &str) {
+    assert_eq!(
+        out.status.code(),
+        Some(expected),
+        "{what}: exit code\n--- stdout\n{}\n--- stderr\n{}",
+        text(&out.stdout),
+        text(&out.stderr)
+    );
+}
+
+/// A fresh directory under the system temp dir, removed on drop.
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(tag: &str) -> Self {
+        static COUNT: AtomicUsize = AtomicUsize::new(0);
+        let n = COUNT.fetch_add(1, Ordering::Relaxed);
+        let dir =
+            std::env::temp_dir().join(format!("cable-cli-static-{}-{tag}-{n}", std::process::id()));
+        if dir.exists() {
+            fs::remove_dir_all(&dir).unwrap();
+        }
+        fs::create_dir_all(&dir).unwrap();
+        TempDir(dir)
+    }
+
+    fn join(&self, name: &str) -> PathBuf {
+        self.0.join(name)
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = fs::remove_dir_all(&self.0);
+    }
+}
+
+fn arg(path: &Path) -> &str {
+    path.to_str().unwrap()
+}
+
+/// Header and rows of numbers (non-numbers as NaN).
+fn csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    (header, rows)
+}
+
+/// The paper's fixed end starting from its static shape, anchored at `anchor`.
+fn static_scenario(dir: &TempDir, anchor: &str) -> PathBuf {
+    let text = cable_runtime::scenario::preset_toml("paper-fixed")
+        .unwrap()
+        .replace(
+            "shape = \"l\" ",
+            &format!("shape = \"static\"\nanchor = {anchor}\n"),
+        )
+        .replace("links = 80 ", "links = 20 ");
+    assert!(text.contains("\"static\""), "the preset's shape line moved");
+    let path = dir.join("static.toml");
+    fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn no_equilibrium_is_exit_2_with_the_reason_and_nothing_written() {
+    let dir = TempDir::new("far");
+    // 250 m from the hang-off horizontally, with 240 m of cable.
+    let file = static_scenario(&dir, "[250.0, -100.0]");
+    for command in ["static", "modes", "run"] {
+        let out = dir.join(command);
+        let run = cable(&[command, arg(&file), "--out", arg(&out)]);
+        expect_code(&run, 2, command);
+        let err = text(&run.stderr);
+        assert!(
+            err.contains("no static equilibrium") && err.contains("only 240"),
+            "{command}: {err}"
+        );
+        assert!(!out.exists(), "{command} wrote {}", out.display());
+        assert!(run.stdout.is_empty(), "{command}: {}", text(&run.stdout));
+    }
+}
+
+#[test]
+fn cable_static_writes_shape_tensions_and_residual() {
+    let dir = TempDir::new("static");
+    let out = dir.join("out");
+    let run = cable(&["static", "paper-fixed", "--out", arg(&out)]);
+    expect_code(&run, 0, "cable static paper-fixed");
+    let stdout = text(&run.stdout);
+    assert!(stdout.contains("top tension 3910.16"), "{stdout}");
+    let (header, shape) = csv(&out.join("shape.csv"));
+    assert_eq!(header, ["node", "x", "z"]);
+    assert_eq!(shape.len(), 81);
+    let last = &shape[80];
+    assert!((last[1] - 120.0).abs() < 1e-9 && (last[2] + 120.0).abs() < 1e-9);
+    let (header, tensions) = csv(&out.join("tensions.csv"));
+    assert_eq!(
+        header,
+        [
+            "joint",
+            "x",
+            "z",
+            "fx",
+            "fz",
+            "tension",
+            "axial",
+            "direction"
+        ]
+    );
+    assert_eq!(tensions.len(), 80);
+    // The horizontal force is the same at every joint of a line at rest.
+    for r in &tensions {
+        assert!((r[3] - tensions[0][3]).abs() <= 1e-9 * tensions[0][5]);
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("static.json")).unwrap()).unwrap();
+    assert_eq!(json["converged"], true);
+    assert_eq!(json["stable"], true);
+    assert!(json["residual"]["scaled"].as_f64().unwrap() <= 1e-11);
+    let top = json["top_tension"].as_f64().unwrap();
+    assert_eq!(top, tensions[0][5]);
+    let anchor = json["anchor_tension"].as_f64().unwrap();
+    assert!((anchor - 1365.2).abs() < 0.1, "{anchor}");
+    assert_eq!(json["q"].as_array().unwrap().len(), 81);
+}
+
+#[test]
+fn cable_modes_prints_the_table_and_writes_the_shapes() {
+    let dir = TempDir::new("modes");
+    let out = dir.join("out");
+    let run = cable(&[
+        "modes",
+        "paper-free",
+        "--links",
+        "10",
+        "--count",
+        "3",
+        "--out",
+        arg(&out),
+    ]);
+    expect_code(&run, 0, "cable modes");
+    let stdout = text(&run.stdout);
+    assert!(stdout.contains("3 of 11 natural modes"), "{stdout}");
+    assert!(stdout.contains("period (s)") && stdout.contains("main DOF"));
+    let (header, modes) = csv(&out.join("modes.csv"));
+    assert_eq!(
+        header,
+        ["mode", "omega", "period", "frequency", "main_dof", "share"]
+    );
+    assert_eq!(modes.len(), 3);
+    for (i, m) in modes.iter().enumerate() {
+        assert_eq!(m[0], (i + 1) as f64);
+        assert!((m[2] * m[1] - std::f64::consts::TAU).abs() < 1e-9);
+        if i > 0 {
+            assert!(m[1] >= modes[i - 1][1]);
+        }
+    }
+    let (header, shapes) = csv(&out.join("mode_shapes.csv"));
+    assert_eq!(header, ["dof", "q", "mode1", "mode2", "mode3"]);
+    assert_eq!(shapes.len(), 11);
+    let (header, nodes) = csv(&out.join("mode_nodes.csv"));
+    assert_eq!(header.len(), 3 + 2 * 3);
+    assert_eq!(nodes.len(), 11);
+    // `--count 0` is a usage error.
+    let bad = cable(&["modes", "paper-free", "--count", "0"]);
+    expect_code(&bad, 2, "--count 0");
+}
+
+#[test]
+fn cable_run_writes_top_and_anchor_tensions_and_per_joint_tensions() {
+    let dir = TempDir::new("run");
+    // From the static shape: the tensions start at the static ones.
+    let file = static_scenario(&dir, "[120.0, -120.0]");
+    let out = dir.join("fixed");
+    let run = cable(&[
+        "run",
+        arg(&file),
+        "--duration",
+        "0.05",
+        "--tensions",
+        "-q",
+        "--out",
+        arg(&out),
+    ]);
+    expect_code(&run, 0, "cable run --tensions");
+    let (header, series) = csv(&out.join("series.csv"));
+    assert_eq!(
+        &header[header.len() - 2..],
+        ["top_tension", "anchor_tension"]
+    );
+    let (header, tensions) = csv(&out.join("tensions.csv"));
+    assert_eq!(header.len(), 1 + 20 + 1);
+    assert_eq!((header[1].as_str(), header[21].as_str()), ("T1", "T_end"));
+    assert_eq!(tensions.len(), series.len());
+    let static_out = dir.join("static");
+    expect_code(
+        &cable(&["static", arg(&file), "--out", arg(&static_out)]),
+        0,
+        "cable static",
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(static_out.join("static.json")).unwrap()).unwrap();
+    let (top, anchor) = (
+        json["top_tension"].as_f64().unwrap(),
+        json["anchor_tension"].as_f64().unwrap(),
+    );
+    for (s, t) in series.iter().zip(&tensions) {
+        let n = s.len();
+        assert_eq!(s[n - 2], t[1], "top_tension is T1");
+        assert_eq!(s[n - 1], t[21], "anchor_tension is T_end");
+        assert!((s[n - 2] / top - 1.0).abs() < 1e-6, "{} vs {top}", s[n - 2]);
+        assert!(
+            (s[n - 1] / anchor - 1.0).abs() < 1e-6,
+            "{} vs {anchor}",
+            s[n - 1]
+        );
+    }
+    // A free end has no anchor column.
+    let out = dir.join("free");
+    let run = cable(&[
+        "run",
+        "paper-free",
+        "--links",
+        "10",
+        "--duration",
+        "0.02",
+        "-q",
+        "--out",
+        arg(&out),
+    ]);
+    expect_code(&run, 0, "cable run paper-free");
+    let (header, _) = csv(&out.join("series.csv"));
+    assert_eq!(header.last().unwrap(), "top_tension");
+    assert!(!out.join("tensions.csv").exists());
+}

@@ -1,0 +1,239 @@
+//! `frames.png`: the configurations at a fixed interval, overlaid and coloured
+//! by time, as in the paper's Figs. 4 and 5.
+
+use plotters::prelude::*;
+
+use crate::chart::{self, Area, Frame, message};
+use crate::data::{End, RunData};
+use crate::style::{self, colour, seconds, time_colour};
+use crate::{FRAMES_PNG, PlotError, PlotOptions, View, raster};
+
+/// At most this many blocks in the colour bar; more times get a gradient.
+const MAX_BLOCKS: usize = 32;
+
+/// The rows nearest `t0, t0 + interval, ...` up to the last row.
+pub fn overlay_rows(run: &RunData, interval: f64) -> Vec<usize> {
+    let t0 = run.t[0];
+    let span = run.t[run.rows() - 1] - t0;
+    let count = (span / interval + 1e-6).floor() as usize;
+    let mut rows: Vec<usize> = (0..=count)
+        .map(|k| run.nearest_row(t0 + k as f64 * interval))
+        .collect();
+    rows.dedup();
+    rows
+}
+
+/// Draws `frames.png`: its bytes, the times shown and the pixel map.
+pub fn render(
+    run: &RunData,
+    interval: f64,
+    opts: &PlotOptions,
+) -> Result<(Vec<u8>, Vec<f64>, View), PlotError> {
+    let rows = overlay_rows(run, interval);
+    let times: Vec<f64> = rows.iter().map(|&i| run.t[i]).collect();
+    let (w, h) = opts.frames_size;
+    let s = style::SUPERSAMPLE;
+    let mut big = vec![255u8; (w * s) as usize * (h * s) as usize * 3];
+    let view =
+        draw(run, &rows, interval, &mut big, (w, h), s).map_err(|message| PlotError::Draw {
+            file: FRAMES_PNG,
+            message,
+        })?;
+    let rgb = raster::downsample(&big, w * s, h * s, s);
+    let png = raster::encode_png(FRAMES_PNG, &rgb, w, h)?;
+    Ok((png, times, view.shrunk(s)))
+}
+
+fn draw(
+    run: &RunData,
+    rows: &[usize],
+    interval: f64,
+    rgb: &mut [u8],
+    (w, h): (u32, u32),
+    s: u32,
+) -> Result<View, String> {
+    let root = BitMapBackend::with_buffer(rgb, (w * s, h * s)).into_drawing_area();
+    root.fill(&WHITE).map_err(message)?;
+    let si = s as i32;
+    let sf = f64::from(s);
+    let (head, body) = root.split_vertically(64 * s);
+    let t_first = run.t[rows[0]];
+    let t_last = run.t[rows[rows.len() - 1]];
+    let end = match run.end {
+        End::Free => "free end",
+        End::Fixed => "fixed end",
+    };
+    head.draw(&Text::new(
+        format!("{}: configurations every {}", run.name, seconds(interval)),
+        (20 * si, 8 * si),
+        style::bold(24.0 * sf),
+    ))
+    .map_err(message)?;
+    head.draw(&Text::new(
+        format!(
+            "{end}, {} links, t = {} to {} ({} configurations); x horizontal, z up, \
+             origin at the hang-off",
+            run.nodes - 1,
+            style::tick(t_first),
+            seconds(t_last),
+            rows.len()
+        ),
+        (20 * si, 40 * si),
+        style::regular(16.0 * sf).color(&RGBColor(80, 80, 80)),
+    ))
+    .map_err(message)?;
+
+    let side_width = 200.min(w / 3) * s;
+    let (plot, side) = body.split_horizontally(w * s - side_width);
+    let b = run.bounds(rows.iter().copied());
+    let x = style::padded(b.0, b.1, 0.04, 1.0);
+    let z = style::padded(b.2, b.3, 0.04, 1.0);
+    let layout = Frame {
+        margin: 15,
+        x_labels: 55,
+        y_labels: 80,
+    }
+    .scaled(s);
+    let (mut chart, view) = chart::equal_aspect(&plot, layout, x, z)?;
+    chart::draw_mesh(&mut chart, "x (m)", "z (m)", 18, (12, 12), s)?;
+
+    let fraction = |t: f64| {
+        if t_last > t_first {
+            (t - t_first) / (t_last - t_first)
+        } else {
+            0.0
+        }
+    };
+    for &i in rows {
+        let c = time_colour(fraction(run.t[i]));
+        chart
+            .draw_series(LineSeries::new(
+                (0..run.nodes).map(|k| run.node(i, k)),
+                c.stroke_width(2 * s),
+            ))
+            .map_err(message)?;
+    }
+    // Markers on top of every line: the platform (a box at the hang-off) and
+    // the terminal mass (a disc), in each configuration's colour.
+    let (bw, bh) = (8 * si, 5 * si);
+    for &i in rows {
+        let c = time_colour(fraction(run.t[i]));
+        let platform = EmptyElement::at(run.node(i, 0))
+            + Rectangle::new([(-bw, -bh), (bw, bh)], c.filled())
+            + Rectangle::new([(-bw, -bh), (bw, bh)], colour::PLATFORM.stroke_width(2 * s));
+        chart.draw_series([platform]).map_err(message)?;
+        if run.end == End::Free {
+            let mass = EmptyElement::at(run.tip(i))
+                + Circle::new((0, 0), 6 * si, c.filled())
+                + Circle::new((0, 0), 6 * si, colour::MASS.stroke_width(2 * s));
+            chart.draw_series([mass]).map_err(message)?;
+        }
+    }
+    if run.end == End::Fixed {
+        let anchor = EmptyElement::at(run.tip(rows[0]))
+            + TriangleMarker::new((0, 0), 10 * si, colour::ANCHOR.filled());
+        chart.draw_series([anchor]).map_err(message)?;
+    }
+
+    draw_side(&side, run.end, &times_of(run, rows), fraction, s)?;
+    root.present().map_err(message)?;
+    Ok(view)
+}
+
+fn times_of(run: &RunData, rows: &[usize]) -> Vec<f64> {
+    rows.iter().map(|&i| run.t[i]).collect()
+}
+
+/// The colour bar of the times shown, and the legend of the markers.
+fn draw_side(
+    side: &Area<'_>,
+    end: End,
+    times: &[f64],
+    fraction: impl Fn(f64) -> f64,
+    s: u32,
+) -> Result<(), String> {
+    let si = s as i32;
+    let (_, h) = side.dim_in_pixel();
+    let h = h as i32 / si;
+    let label = style::regular(16.0 * f64::from(s));
+    // All positions below are in final pixels, scaled when drawn.
+    let at = |(x, y): (i32, i32)| (x * si, y * si);
+    let text = |s: String, p: (i32, i32)| {
+        side.draw(&Text::new(s, at(p), label.clone()))
+            .map_err(message)
+    };
+    let rect = |a: (i32, i32), b: (i32, i32), style: ShapeStyle| {
+        side.draw(&Rectangle::new([at(a), at(b)], style))
+            .map_err(message)
+    };
+    text("time".into(), (20, 14))?;
+    let (top, bottom) = (44, (h - 190).max(120));
+    let (left, right) = (20, 48);
+    let n = times.len();
+    if n <= MAX_BLOCKS {
+        let block = f64::from(bottom - top) / n as f64;
+        let every = n.div_ceil(16);
+        for (k, &t) in times.iter().enumerate() {
+            let y0 = top + (k as f64 * block).round() as i32;
+            let y1 = top + ((k + 1) as f64 * block).round() as i32;
+            rect((left, y0), (right, y1), time_colour(fraction(t)).filled())?;
+            if k % every == 0 || k == n - 1 {
+                text(seconds(t), (right + 8, (y0 + y1) / 2 - 8))?;
+            }
+        }
+    } else {
+        for y in top..bottom {
+            let u = f64::from(y - top) / f64::from(bottom - top - 1).max(1.0);
+            rect((left, y), (right, y + 1), time_colour(u).filled())?;
+        }
+        let (t0, t1) = (times[0], times[n - 1]);
+        for k in 0..=5 {
+            let u = f64::from(k) / 5.0;
+            let y = top + (u * f64::from(bottom - top - 1)).round() as i32;
+            text(seconds(t0 + u * (t1 - t0)), (right + 8, y - 8))?;
+        }
+    }
+    rect((left, top), (right, bottom), BLACK.stroke_width(s))?;
+
+    // The legend.
+    let mut y = bottom + 36;
+    let swatch = time_colour(0.5);
+    side.draw(&PathElement::new(
+        vec![at((left - 6, y)), at((left + 22, y))],
+        swatch.stroke_width(2 * s),
+    ))
+    .map_err(message)?;
+    text("cable".into(), (left + 32, y - 8))?;
+    y += 30;
+    rect((left, y - 5), (left + 16, y + 5), swatch.filled())?;
+    rect(
+        (left, y - 5),
+        (left + 16, y + 5),
+        colour::PLATFORM.stroke_width(2 * s),
+    )?;
+    text("platform".into(), (left + 32, y - 8))?;
+    y += 30;
+    match end {
+        End::Free => {
+            side.draw(&Circle::new(at((left + 8, y)), 6 * si, swatch.filled()))
+                .map_err(message)?;
+            side.draw(&Circle::new(
+                at((left + 8, y)),
+                6 * si,
+                colour::MASS.stroke_width(2 * s),
+            ))
+            .map_err(message)?;
+            text("terminal mass".into(), (left + 32, y - 8))?;
+        }
+        End::Fixed => {
+            side.draw(&TriangleMarker::new(
+                at((left + 8, y)),
+                10 * si,
+                colour::ANCHOR.filled(),
+            ))
+            .map_err(message)?;
+            text("anchor".into(), (left + 32, y - 8))?;
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,437 @@
+//! Pictures of a `cable run` output directory.
+//!
+//! [`render`] reads `frames.csv`, `series.csv` and `run.json` from a run's
+//! output directory and writes four pictures beside them:
+//!
+//! - `frames.png`: the configurations every 2 s (free end) or 1 s (fixed end),
+//!   overlaid as in the paper's Figs. 4 and 5: metres on both axes at equal
+//!   aspect, each configuration coloured by its time with a colour bar, the
+//!   platform and the terminal mass or anchor marked.
+//! - `series.png`: the trajectory and position of the terminal mass (of the
+//!   middle node for a fixed end, whose last node does not move), the platform
+//!   heave, the energies and their sum, and (when `series.csv` has columns
+//!   named `*tension*`) the tensions against time.
+//! - `animation.gif`: the motion at real time by default ([`PlotOptions::speed`]),
+//!   decimated to [`PlotOptions::gif_fps`], with the time on every frame and the
+//!   decimation written under the picture.
+//! - `viewer.html`: one self-contained page (the data embedded as JSON, no
+//!   network) that plays every frame on a canvas, with play/pause, a scrub
+//!   slider, a speed control, the time and the frame number.
+//!
+//! Everything is drawn in Rust (plotters into an RGB buffer, the font embedded,
+//! `png` and `gif` for the files): no system libraries. Each file is written
+//! beside its target and renamed into place, so a reader never sees half of one.
+
+mod anim;
+mod chart;
+mod data;
+mod frames;
+mod raster;
+mod series;
+mod style;
+mod viewer;
+
+use std::fmt;
+use std::io;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+pub use data::{End, RunData};
+
+/// The file names written into the output directory.
+pub const FRAMES_PNG: &str = "frames.png";
+/// See [`FRAMES_PNG`].
+pub const SERIES_PNG: &str = "series.png";
+/// See [`FRAMES_PNG`].
+pub const ANIMATION_GIF: &str = "animation.gif";
+/// See [`FRAMES_PNG`].
+pub const VIEWER_HTML: &str = "viewer.html";
+
+/// What to draw and how big.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlotOptions {
+    /// Simulated seconds per second of animation (`1.0`: real time).
+    pub speed: f64,
+    /// Seconds between the configurations in `frames.png`; `None` for the
+    /// paper's choice, 2 s for a free end and 1 s for a fixed end.
+    pub interval: Option<f64>,
+    /// Frames per second of `animation.gif` (at most; GIF delays are whole
+    /// hundredths of a second, and no frame is shown twice).
+    pub gif_fps: f64,
+    /// The most frames `animation.gif` may have; a longer run is played faster
+    /// (the speed actually used is in [`Animation::speed`] and on the picture).
+    pub max_gif_frames: usize,
+    /// Width and height of `frames.png` in pixels.
+    pub frames_size: (u32, u32),
+    /// Width and height of `series.png` in pixels.
+    pub series_size: (u32, u32),
+    /// Width and height of `animation.gif` in pixels.
+    pub gif_size: (u32, u32),
+}
+
+impl Default for PlotOptions {
+    fn default() -> Self {
+        PlotOptions {
+            speed: 1.0,
+            interval: None,
+            gif_fps: 25.0,
+            max_gif_frames: 3000,
+            frames_size: (1200, 900),
+            series_size: (1400, 1000),
+            gif_size: (640, 480),
+        }
+    }
+}
+
+/// What [`render`] wrote.
+#[derive(Debug, Clone)]
+pub struct Rendered {
+    /// `DIR/frames.png`.
+    pub frames_png: PathBuf,
+    /// `DIR/series.png`.
+    pub series_png: PathBuf,
+    /// `DIR/animation.gif`.
+    pub animation_gif: PathBuf,
+    /// `DIR/viewer.html`.
+    pub viewer_html: PathBuf,
+    /// Rows of `frames.csv` (all of them are in `viewer.html`).
+    pub rows: usize,
+    /// The times of the configurations overlaid in `frames.png`.
+    pub overlay_times: Vec<f64>,
+    /// The seconds between them.
+    pub interval: f64,
+    /// How `animation.gif` was decimated.
+    pub animation: Animation,
+    /// Where metres land in `frames.png`.
+    pub frames_view: View,
+    /// Where metres land in each frame of `animation.gif`.
+    pub animation_view: View,
+    /// Wall time of each part.
+    pub timings: Timings,
+}
+
+/// How `animation.gif` samples the run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Animation {
+    /// Frames in the GIF.
+    pub frames: usize,
+    /// Hundredths of a second each frame is shown.
+    pub delay_cs: u16,
+    /// Frames per second (`100 / delay_cs`).
+    pub fps: f64,
+    /// Simulated seconds between two GIF frames.
+    pub step: f64,
+    /// Simulated seconds per second of animation.
+    pub speed: f64,
+}
+
+/// The map from metres (x right, z up) to pixels of one picture.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct View {
+    /// Metres at the left and right edges of the plotting area.
+    pub x_range: (f64, f64),
+    /// Metres at the bottom and top edges of the plotting area.
+    pub z_range: (f64, f64),
+    /// Pixel column of `x_range.0` and of `x_range.1`.
+    pub px: (f64, f64),
+    /// Pixel row of `z_range.0` (bottom) and of `z_range.1` (top).
+    pub py: (f64, f64),
+}
+
+impl View {
+    /// The pixel (column, row) of the point `(x, z)` in metres.
+    pub fn to_pixel(&self, x: f64, z: f64) -> (f64, f64) {
+        let u = (x - self.x_range.0) / (self.x_range.1 - self.x_range.0);
+        let v = (z - self.z_range.0) / (self.z_range.1 - self.z_range.0);
+        (
+            self.px.0 + u * (self.px.1 - self.px.0),
+            self.py.0 + v * (self.py.1 - self.py.0),
+        )
+    }
+
+    /// The same map in a picture drawn `s` times larger and averaged down:
+    /// the centre of pixel `X` of the large picture is at `(X + 0.5) / s - 0.5`.
+    pub fn shrunk(&self, s: u32) -> View {
+        let s = f64::from(s);
+        let f = |p: f64| (p + 0.5) / s - 0.5;
+        View {
+            px: (f(self.px.0), f(self.px.1)),
+            py: (f(self.py.0), f(self.py.1)),
+            ..*self
+        }
+    }
+
+    /// Metres per pixel horizontally and vertically (equal for an equal aspect).
+    pub fn metres_per_pixel(&self) -> (f64, f64) {
+        (
+            (self.x_range.1 - self.x_range.0) / (self.px.1 - self.px.0).abs(),
+            (self.z_range.1 - self.z_range.0) / (self.py.1 - self.py.0).abs(),
+        )
+    }
+}
+
+/// Wall time of each part of [`render`].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Timings {
+    /// Reading and checking the three input files.
+    pub read: Duration,
+    /// `frames.png`.
+    pub frames_png: Duration,
+    /// `series.png`.
+    pub series_png: Duration,
+    /// `animation.gif`.
+    pub animation_gif: Duration,
+    /// `viewer.html`.
+    pub viewer_html: Duration,
+    /// All of it (the GIF is drawn on a second thread beside the rest).
+    pub total: Duration,
+}
+
+/// What is being rendered, for progress reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// Reading the input files.
+    Read,
+    /// `frames.png`.
+    Frames,
+    /// `series.png`.
+    Series,
+    /// `animation.gif` (reported frame by frame).
+    Animation,
+    /// `viewer.html`.
+    Viewer,
+}
+
+impl fmt::Display for Stage {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Stage::Read => "reading",
+            Stage::Frames => FRAMES_PNG,
+            Stage::Series => SERIES_PNG,
+            Stage::Animation => ANIMATION_GIF,
+            Stage::Viewer => VIEWER_HTML,
+        })
+    }
+}
+
+/// One progress report: `done` of `total` units of `stage`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Progress {
+    /// What is being rendered.
+    pub stage: Stage,
+    /// Units done (GIF frames for [`Stage::Animation`], else 0 or 1).
+    pub done: usize,
+    /// Units in all.
+    pub total: usize,
+}
+
+/// Why the pictures could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    /// An input file is missing, unreadable or malformed (exit code 2).
+    #[error("{path}: {message}")]
+    Input {
+        /// The file.
+        path: String,
+        /// What is wrong, with the line where there is one.
+        message: String,
+    },
+    /// A bad option (exit code 2).
+    #[error("{0}")]
+    Options(String),
+    /// A picture could not be drawn (exit code 1).
+    #[error("drawing {file}: {message}")]
+    Draw {
+        /// The picture.
+        file: &'static str,
+        /// What failed.
+        message: String,
+    },
+    /// A picture could not be written (exit code 1).
+    #[error("{path}: {cause}")]
+    Output {
+        /// The file.
+        path: String,
+        /// What failed.
+        cause: io::Error,
+    },
+}
+
+impl PlotError {
+    /// 2 for bad input or options, 1 for pictures that could not be drawn or written.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            PlotError::Input { .. } | PlotError::Options(_) => 2,
+            PlotError::Draw { .. } | PlotError::Output { .. } => 1,
+        }
+    }
+
+    fn draw(file: &'static str) -> impl Fn(&dyn fmt::Display) -> PlotError {
+        move |e| PlotError::Draw {
+            file,
+            message: e.to_string(),
+        }
+    }
+}
+
+/// Reads the output directory `dir` and writes the four pictures into it.
+pub fn render(dir: &Path, opts: &PlotOptions) -> Result<Rendered, PlotError> {
+    render_with_progress(dir, opts, &|_| {})
+}
+
+/// [`render`], calling `progress` as it goes (from two threads: the GIF is
+/// drawn beside the other pictures).
+pub fn render_with_progress(
+    dir: &Path,
+    opts: &PlotOptions,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<Rendered, PlotError> {
+    check_options(opts)?;
+    let started = Instant::now();
+    progress(Progress {
+        stage: Stage::Read,
+        done: 0,
+        total: 1,
+    });
+    let run = RunData::load(dir)?;
+    progress(Progress {
+        stage: Stage::Read,
+        done: 1,
+        total: 1,
+    });
+    let mut rendered = render_data(&run, dir, opts, progress)?;
+    rendered.timings.read = started.elapsed() - rendered.timings.total;
+    rendered.timings.total = started.elapsed();
+    Ok(rendered)
+}
+
+/// Draws `run` (already read, e.g. with [`RunData::load`]) into `dir`.
+pub fn render_data(
+    run: &RunData,
+    dir: &Path,
+    opts: &PlotOptions,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<Rendered, PlotError> {
+    check_options(opts)?;
+    style::register_fonts();
+    let started = Instant::now();
+    let interval = opts.interval.unwrap_or(match run.end {
+        End::Free => 2.0,
+        End::Fixed => 1.0,
+    });
+    let path = |name: &str| dir.join(name);
+    let timed = |f: &dyn Fn() -> Result<(), PlotError>| -> Result<Duration, PlotError> {
+        let t = Instant::now();
+        f()?;
+        Ok(t.elapsed())
+    };
+    let (rest, gif) = std::thread::scope(|scope| {
+        let gif = scope.spawn(|| {
+            let t = Instant::now();
+            let out = anim::render(run, opts, progress)?;
+            raster::write_atomic(&path(ANIMATION_GIF), &out.bytes)?;
+            Ok::<_, PlotError>((out.animation, out.view, t.elapsed()))
+        });
+        let rest = (|| {
+            let report = |stage, done| {
+                progress(Progress {
+                    stage,
+                    done,
+                    total: 1,
+                })
+            };
+            report(Stage::Frames, 0);
+            let t = Instant::now();
+            let (png, overlay_times, frames_view) = frames::render(run, interval, opts)?;
+            raster::write_atomic(&path(FRAMES_PNG), &png)?;
+            let frames_time = t.elapsed();
+            report(Stage::Frames, 1);
+            report(Stage::Series, 0);
+            let series_time = timed(&|| {
+                let png = series::render(run, opts)?;
+                raster::write_atomic(&path(SERIES_PNG), &png)
+            })?;
+            report(Stage::Series, 1);
+            report(Stage::Viewer, 0);
+            let viewer_time = timed(&|| {
+                let html = viewer::render(run, interval);
+                raster::write_atomic(&path(VIEWER_HTML), html.as_bytes())
+            })?;
+            report(Stage::Viewer, 1);
+            Ok::<_, PlotError>((
+                overlay_times,
+                frames_view,
+                frames_time,
+                series_time,
+                viewer_time,
+            ))
+        })();
+        let gif = gif.join().unwrap_or_else(|_| {
+            Err(PlotError::Draw {
+                file: ANIMATION_GIF,
+                message: "the drawing thread panicked".into(),
+            })
+        });
+        (rest, gif)
+    });
+    let (overlay_times, frames_view, frames_time, series_time, viewer_time) = rest?;
+    let (animation, animation_view, gif_time) = gif?;
+    Ok(Rendered {
+        frames_png: path(FRAMES_PNG),
+        series_png: path(SERIES_PNG),
+        animation_gif: path(ANIMATION_GIF),
+        viewer_html: path(VIEWER_HTML),
+        rows: run.rows(),
+        overlay_times,
+        interval,
+        animation,
+        frames_view,
+        animation_view,
+        timings: Timings {
+            read: Duration::ZERO,
+            frames_png: frames_time,
+            series_png: series_time,
+            animation_gif: gif_time,
+            viewer_html: viewer_time,
+            total: started.elapsed(),
+        },
+    })
+}
+
+fn check_options(opts: &PlotOptions) -> Result<(), PlotError> {
+    let positive = |v: f64| v.is_finite() && v > 0.0;
+    if !positive(opts.speed) {
+        return Err(PlotError::Options(format!(
+            "speed must be a positive number, not {}",
+            opts.speed
+        )));
+    }
+    if let Some(i) = opts.interval.filter(|&i| !positive(i)) {
+        return Err(PlotError::Options(format!(
+            "interval must be a positive number of seconds, not {i}"
+        )));
+    }
+    if !positive(opts.gif_fps) || opts.gif_fps > 50.0 {
+        return Err(PlotError::Options(format!(
+            "gif_fps must be in (0, 50], not {}",
+            opts.gif_fps
+        )));
+    }
+    if opts.max_gif_frames == 0 {
+        return Err(PlotError::Options(
+            "max_gif_frames must be at least 1".into(),
+        ));
+    }
+    for (name, (w, h)) in [
+        ("frames_size", opts.frames_size),
+        ("series_size", opts.series_size),
+        ("gif_size", opts.gif_size),
+    ] {
+        if !(200..=8000).contains(&w) || !(150..=8000).contains(&h) {
+            return Err(PlotError::Options(format!(
+                "{name} must be 200..=8000 by 150..=8000 pixels, not {w}x{h}"
+            )));
+        }
+    }
+    Ok(())
+}

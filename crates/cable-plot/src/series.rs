@@ -1,0 +1,319 @@
+//! `series.png`: the trajectory and position of the terminal mass (the middle
+//! node for a fixed end), the platform heave, the energies and any tensions
+//! (columns named `*tension*`) against time.
+
+use plotters::prelude::*;
+
+use crate::chart::{self, Area, Frame, message};
+use crate::data::{End, RunData};
+use crate::style::{self, colour};
+use crate::{PlotError, PlotOptions, SERIES_PNG, raster};
+
+/// One line of a panel.
+struct Line {
+    label: String,
+    points: Vec<(f64, f64)>,
+}
+
+/// One panel of the grid.
+struct Panel {
+    title: String,
+    x_desc: String,
+    y_desc: String,
+    lines: Vec<Line>,
+    /// Metres against metres: equal aspect, start and end marked.
+    trajectory: bool,
+}
+
+/// Draws `series.png`.
+pub fn render(run: &RunData, opts: &PlotOptions) -> Result<Vec<u8>, PlotError> {
+    let (w, h) = opts.series_size;
+    let s = style::SUPERSAMPLE;
+    let mut big = vec![255u8; (w * s) as usize * (h * s) as usize * 3];
+    draw(run, &panels(run), &mut big, (w, h), s).map_err(|message| PlotError::Draw {
+        file: SERIES_PNG,
+        message,
+    })?;
+    let rgb = raster::downsample(&big, w * s, h * s, s);
+    raster::encode_png(SERIES_PNG, &rgb, w, h)
+}
+
+fn panels(run: &RunData) -> Vec<Panel> {
+    let s = &run.series;
+    let against_t = |values: &[f64], scale: f64| -> Vec<(f64, f64)> {
+        s.t.iter()
+            .zip(values)
+            .map(|(&t, &v)| (t, v / scale))
+            .collect()
+    };
+    // The free end's terminal mass; for a fixed end, whose last node does
+    // not move, the middle node.
+    let (node, whose) = match run.end {
+        End::Free => (run.nodes - 1, "the terminal mass".to_string()),
+        End::Fixed => (run.nodes / 2, format!("mid-cable node {}", run.nodes / 2)),
+    };
+    let path: Vec<(f64, f64)> = (0..run.rows()).map(|i| run.node(i, node)).collect();
+    let mut panels = vec![Panel {
+        title: format!("Trajectory of {whose}"),
+        x_desc: "x (m)".into(),
+        y_desc: "z (m)".into(),
+        lines: vec![Line {
+            label: "path".into(),
+            points: path.clone(),
+        }],
+        trajectory: true,
+    }];
+    let heave = match s.column("y") {
+        Some(y) => against_t(y, 1.0),
+        None => (0..run.rows())
+            .map(|i| (run.t[i], -run.node(i, 0).1))
+            .collect(),
+    };
+    panels.push(Panel {
+        title: "Platform heave".into(),
+        x_desc: "t (s)".into(),
+        y_desc: "y (m, positive down)".into(),
+        lines: vec![Line {
+            label: "y".into(),
+            points: heave,
+        }],
+        trajectory: false,
+    });
+    panels.push(Panel {
+        title: format!("Position of {whose}"),
+        x_desc: "t (s)".into(),
+        y_desc: "m".into(),
+        lines: vec![
+            Line {
+                label: "x".into(),
+                points: run.t.iter().zip(&path).map(|(&t, p)| (t, p.0)).collect(),
+            },
+            Line {
+                label: "z".into(),
+                points: run.t.iter().zip(&path).map(|(&t, p)| (t, p.1)).collect(),
+            },
+        ],
+        trajectory: false,
+    });
+    let energies: Vec<(&str, &[f64])> = ["kinetic", "potential", "dissipated"]
+        .iter()
+        .filter_map(|&name| s.column(name).map(|v| (name, v)))
+        .collect();
+    if !energies.is_empty() {
+        let mut totals = None;
+        if energies.len() == 3 {
+            totals = Some(
+                (0..s.t.len())
+                    .map(|i| energies.iter().map(|(_, v)| v[i]).sum::<f64>())
+                    .collect::<Vec<f64>>(),
+            );
+        }
+        let max = energies
+            .iter()
+            .flat_map(|(_, v)| v.iter())
+            .chain(totals.iter().flatten())
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        let (scale, prefix) = style::si_scale(max);
+        let mut lines: Vec<Line> = energies
+            .iter()
+            .map(|(name, v)| Line {
+                label: (*name).into(),
+                points: against_t(v, scale),
+            })
+            .collect();
+        if let Some(total) = &totals {
+            lines.push(Line {
+                label: "sum".into(),
+                points: against_t(total, scale),
+            });
+        }
+        panels.push(Panel {
+            title: "Energy".into(),
+            x_desc: "t (s)".into(),
+            y_desc: format!("{prefix}J"),
+            lines,
+            trajectory: false,
+        });
+    }
+    let tensions: Vec<(&str, &[f64])> = s
+        .columns
+        .iter()
+        .filter(|(name, _)| name.contains("tension"))
+        .map(|(name, v)| (name.as_str(), v.as_slice()))
+        .collect();
+    if !tensions.is_empty() {
+        let max = tensions
+            .iter()
+            .flat_map(|(_, v)| v.iter())
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        let (scale, prefix) = style::si_scale(max);
+        panels.push(Panel {
+            title: "Tension".into(),
+            x_desc: "t (s)".into(),
+            y_desc: format!("{prefix}N"),
+            lines: tensions
+                .iter()
+                .map(|(name, v)| Line {
+                    label: name.replace('_', " "),
+                    points: against_t(v, scale),
+                })
+                .collect(),
+            trajectory: false,
+        });
+    }
+    panels
+}
+
+fn draw(
+    run: &RunData,
+    panels: &[Panel],
+    rgb: &mut [u8],
+    (w, h): (u32, u32),
+    s: u32,
+) -> Result<(), String> {
+    let root = BitMapBackend::with_buffer(rgb, (w * s, h * s)).into_drawing_area();
+    root.fill(&WHITE).map_err(message)?;
+    let (head, body) = root.split_vertically(50 * s);
+    let end = match run.end {
+        End::Free => "free end",
+        End::Fixed => "fixed end",
+    };
+    head.draw(&Text::new(
+        format!(
+            "{}: time series ({end}, {} links, t = {} to {} s)",
+            run.name,
+            run.nodes - 1,
+            style::tick(run.t[0]),
+            style::tick(run.t[run.rows() - 1])
+        ),
+        (20 * s as i32, 12 * s as i32),
+        style::bold(22.0 * f64::from(s)),
+    ))
+    .map_err(message)?;
+    let cols = 2;
+    let rows = panels.len().div_ceil(cols);
+    let areas = body.split_evenly((rows, cols));
+    for (panel, area) in panels.iter().zip(&areas) {
+        draw_panel(panel, area, s)?;
+    }
+    root.present().map_err(message)
+}
+
+fn range_of<'a>(values: impl Iterator<Item = &'a f64>) -> (f64, f64) {
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+        (lo.min(v), hi.max(v))
+    });
+    if lo.is_finite() { (lo, hi) } else { (0.0, 1.0) }
+}
+
+/// A legend entry drawn in a panel's title row.
+enum Key {
+    Line(RGBColor),
+    Dot(RGBColor),
+}
+
+fn draw_panel(panel: &Panel, area: &Area<'_>, s: u32) -> Result<(), String> {
+    let si = s as i32;
+    let area = area.margin(4 * s, 4 * s, 10 * s, 14 * s);
+    let (head, body) = area.split_vertically(30 * s);
+    let title = style::bold(18.0 * f64::from(s));
+    head.draw(&Text::new(
+        panel.title.clone(),
+        (70 * si, 8 * si),
+        title.clone(),
+    ))
+    .map_err(message)?;
+    // The legend goes in the title row, right of the title, so that it never
+    // hides a line.
+    let mut keys: Vec<(String, Key)> = Vec::new();
+    if panel.lines.len() > 1 {
+        for (k, line) in panel.lines.iter().enumerate() {
+            keys.push((
+                line.label.clone(),
+                Key::Line(colour::LINES[k % colour::LINES.len()]),
+            ));
+        }
+    }
+    if panel.trajectory {
+        keys.push(("start".into(), Key::Dot(colour::LINES[2])));
+        keys.push(("end".into(), Key::Dot(colour::MASS)));
+    }
+    let key_font = style::regular(14.0 * f64::from(s));
+    let (title_w, _) = head
+        .estimate_text_size(&panel.title, &title.clone().into())
+        .map_err(message)?;
+    let mut x = 70 * si + title_w as i32 + 24 * si;
+    let y = 17 * si;
+    for (label, key) in &keys {
+        match key {
+            Key::Line(c) => head
+                .draw(&PathElement::new(
+                    vec![(x, y), (x + 22 * si, y)],
+                    c.stroke_width(2 * s),
+                ))
+                .map_err(message)?,
+            Key::Dot(c) => head
+                .draw(&Circle::new((x + 11 * si, y), 5 * si, c.filled()))
+                .map_err(message)?,
+        }
+        x += 28 * si;
+        head.draw(&Text::new(label.clone(), (x, y - 8 * si), key_font.clone()))
+            .map_err(message)?;
+        let (lw, _) = head
+            .estimate_text_size(label, &key_font.clone().into())
+            .map_err(message)?;
+        x += lw as i32 + 16 * si;
+    }
+
+    let xs = range_of(
+        panel
+            .lines
+            .iter()
+            .flat_map(|l| l.points.iter().map(|p| &p.0)),
+    );
+    let ys = range_of(
+        panel
+            .lines
+            .iter()
+            .flat_map(|l| l.points.iter().map(|p| &p.1)),
+    );
+    let layout = Frame {
+        margin: 8,
+        x_labels: 45,
+        y_labels: 72,
+    }
+    .scaled(s);
+    let mut chart = if panel.trajectory {
+        let x = style::padded(xs.0, xs.1, 0.05, 1.0);
+        let z = style::padded(ys.0, ys.1, 0.05, 1.0);
+        chart::equal_aspect(&body, layout, x, z)?.0
+    } else {
+        let y = style::padded(ys.0, ys.1, 0.05, 1e-9_f64.max(ys.1.abs() * 1e-6));
+        ChartBuilder::on(&body)
+            .margin(layout.margin)
+            .x_label_area_size(layout.x_labels)
+            .y_label_area_size(layout.y_labels)
+            .build_cartesian_2d(xs.0..xs.1, y.0..y.1)
+            .map_err(message)?
+    };
+    chart::draw_mesh(&mut chart, &panel.x_desc, &panel.y_desc, 15, (10, 8), s)?;
+    for (k, line) in panel.lines.iter().enumerate() {
+        let c = colour::LINES[k % colour::LINES.len()];
+        chart
+            .draw_series(LineSeries::new(
+                line.points.iter().copied(),
+                c.stroke_width(2 * s),
+            ))
+            .map_err(message)?;
+    }
+    if panel.trajectory
+        && let (Some(&first), Some(&last)) =
+            (panel.lines[0].points.first(), panel.lines[0].points.last())
+    {
+        let start =
+            EmptyElement::at(first) + Circle::new((0, 0), 6 * si, colour::LINES[2].filled());
+        let end = EmptyElement::at(last) + Circle::new((0, 0), 6 * si, colour::MASS.filled());
+        chart.draw_series([start, end]).map_err(message)?;
+    }
+    Ok(())
+}

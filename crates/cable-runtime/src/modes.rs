@@ -1,0 +1,169 @@
+//! Natural frequencies and mode shapes: Eq. 9 linearised about a static
+//! equilibrium.
+//!
+//! About an equilibrium `q*` at rest, `F` and the drag are of second order in
+//! `q̇` and drop out, and small motions obey `I(q*) δq̈ + C δq̇ + K_lin δq = 0`
+//! with `K_lin = K + ∂G/∂q` (diagonal for `G`). For an end held at an anchor
+//! the motions are those with `J δq = 0` (the end node stays put) and
+//! `K_lin` gains the constraint's curvature, `−Σ λ_k ∂²c_k/∂q²`; the
+//! problem is projected on an orthonormal basis `Z` of those motions. The
+//! terminal mass does not move then, so its (heavy) inertia plays no part.
+//! A held platform removes `y`.
+//!
+//! The undamped modes solve the symmetric generalised eigenproblem
+//! `K_lin v = ω² I v`: with `I = L Lᵀ` (Cholesky), `L⁻¹ K_lin L⁻ᵀ u = ω² u`
+//! (symmetric), `v = L⁻ᵀ u`, so that `vᵀ I v = 1`.
+
+use nalgebra::DMatrix;
+
+use crate::model::CableModel;
+use crate::params::{CableParams, ParamError};
+use crate::statics::{Equilibrium, linearisation};
+use crate::{DynamicCable, Terminal};
+
+/// One natural mode.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mode {
+    /// `ω²`, rad²/s²; negative about an unstable equilibrium.
+    pub omega2: f64,
+    /// `δq = [δy, δθ_1..δθ_n]`, normalised to `δqᵀ I δq = 1` (kg m²); entries
+    /// for held coordinates are 0. The sign makes the largest entry positive.
+    pub shape: Vec<f64>,
+    /// Index into `q` of the coordinate with the largest share (0 for `y`,
+    /// `i` for `θ_i`).
+    pub main_dof: usize,
+    /// That coordinate's share of `Σ I_jj δq_j²`, between 0 and 1.
+    pub share: f64,
+}
+
+impl Mode {
+    /// `ω`, rad/s (NaN for an unstable mode).
+    pub fn omega(&self) -> f64 {
+        self.omega2.sqrt()
+    }
+
+    /// `2π/ω`, s.
+    pub fn period(&self) -> f64 {
+        std::f64::consts::TAU / self.omega()
+    }
+
+    /// `ω/2π`, Hz.
+    pub fn frequency(&self) -> f64 {
+        self.omega() / std::f64::consts::TAU
+    }
+
+    /// The name of [`Mode::main_dof`]: `y` or `θ_i`.
+    pub fn main_dof_name(&self) -> String {
+        dof_name(self.main_dof)
+    }
+
+    /// Node displacements `δP_0..δP_n` in the user frame (`z` up), m, about
+    /// the equilibrium `q` of `params`.
+    pub fn node_shape(&self, params: &CableParams, q: &[f64]) -> Vec<[f64; 2]> {
+        let mut out = Vec::with_capacity(params.n() + 1);
+        let (mut dx, mut dd) = (0.0, self.shape[0]);
+        out.push([dx, -dd]);
+        for (i, link) in params.links.iter().enumerate() {
+            let (s, c) = q[i + 1].sin_cos();
+            dx += link.length * c * self.shape[i + 1];
+            dd -= link.length * s * self.shape[i + 1];
+            out.push([dx, -dd]);
+        }
+        out
+    }
+}
+
+/// `y` for 0, `θ_i` for `i`.
+pub fn dof_name(i: usize) -> String {
+    if i == 0 {
+        "y".to_string()
+    } else {
+        format!("θ_{i}")
+    }
+}
+
+/// Why the modes could not be computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ModesError {
+    /// The inertia matrix is not positive definite on the moving coordinates.
+    #[error("the inertia matrix is not positive definite at the equilibrium")]
+    Inertia,
+    /// The parameters are invalid.
+    #[error(transparent)]
+    Params(#[from] ParamError),
+}
+
+/// Every natural mode about `eq`, an equilibrium of `params` from
+/// [`crate::statics::solve`], in ascending order of `ω²`. O(n³).
+pub fn natural_modes(params: &CableParams, eq: &Equilibrium) -> Result<Vec<Mode>, ModesError> {
+    let lin = linearisation(params, &eq.q, eq.platform_free, eq.reaction);
+    // A held end node does not move: its terminal mass carries no inertia here.
+    let mut inertial = params.clone();
+    if eq.reaction.is_some() {
+        inertial.terminal = Terminal {
+            mass: 0.0,
+            wet_mass: 0.0,
+        };
+    }
+    let model = DynamicCable::new(&inertial)?;
+    let d = model.dof();
+    let mut full = vec![0.0; d * d];
+    model.mass_matrix(&eq.q, &mut full);
+    let dofs = &lin.dofs;
+    let mass = DMatrix::from_fn(dofs.len(), dofs.len(), |i, j| full[dofs[i] * d + dofs[j]]);
+    let (k_r, m_r) = match &lin.basis {
+        Some(z) => (lin.reduced_stiffness(), z.transpose() * &mass * z),
+        None => (lin.stiffness.clone(), mass.clone()),
+    };
+    let size = k_r.nrows();
+    if size == 0 {
+        return Ok(Vec::new());
+    }
+    let chol = m_r.clone().cholesky().ok_or(ModesError::Inertia)?;
+    let l = chol.l();
+    // A = L⁻¹ K L⁻ᵀ.
+    let x = l.solve_lower_triangular(&k_r).ok_or(ModesError::Inertia)?;
+    let a = l
+        .solve_lower_triangular(&x.transpose())
+        .ok_or(ModesError::Inertia)?;
+    let a = (&a + a.transpose()) * 0.5;
+    let eig = a.symmetric_eigen();
+    let mut order: Vec<usize> = (0..size).collect();
+    order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
+    let lt = l.transpose();
+    let mut modes = Vec::with_capacity(size);
+    for &i in &order {
+        let u = eig.eigenvectors.column(i).into_owned();
+        let mut v = lt.solve_upper_triangular(&u).ok_or(ModesError::Inertia)?;
+        if let Some(z) = &lin.basis {
+            v = z * v;
+        }
+        let mut shape = vec![0.0; d];
+        for (k, &dof) in dofs.iter().enumerate() {
+            shape[dof] = v[k];
+        }
+        let big = shape
+            .iter()
+            .copied()
+            .fold(0.0f64, |m, s| if s.abs() > m.abs() { s } else { m });
+        if big < 0.0 {
+            shape.iter_mut().for_each(|s| *s = -*s);
+        }
+        let weights: Vec<f64> = (0..d)
+            .map(|j| full[j * d + j] * shape[j] * shape[j])
+            .collect();
+        let total: f64 = weights.iter().sum();
+        let (main_dof, &top) = weights
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .expect("at least one coordinate");
+        modes.push(Mode {
+            omega2: eig.eigenvalues[i],
+            shape,
+            main_dof,
+            share: if total > 0.0 { top / total } else { 0.0 },
+        });
+    }
+    Ok(modes)
+}

@@ -1,0 +1,158 @@
+//! The forces the joints transmit: tensions along the cable, the hang-off
+//! force on the platform and the reaction at the anchor.
+//!
+//! Given `q`, `q̇` and `q̈`, a backward recursion from the tip sums Newton's
+//! second law over the bodies below each joint. The force the part above node
+//! `P_{k−1}` exerts on the sub-chain below it (links `k..n` and the terminal
+//! body) is
+//!
+//! `f_k = Σ_{j≥k} m_j a_Gj + m_c a_Pn − g (Σ_{j≥k} w_j + w_c) ê_D`:
+//!
+//! dry masses carry inertia, wet masses gravity with upthrust (upthrust acts
+//! at the centres, like gravity). Joint springs and dampers and the paper's
+//! drag act on the links as couples (generalised torques): they change no
+//! resultant, so they do not enter the force balance. In a cable hanging at
+//! rest `f_k` points up with the wet weight below node `P_{k−1}`.
+
+use crate::model::CableModel;
+use crate::params::CableParams;
+
+/// Joint forces at one state, in the user frame (`x` horizontal, `z` up), N.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Tensions {
+    /// `joints[k − 1]` is the force the part above node `P_{k−1}` (the platform
+    /// for `k = 1`, else link `k − 1`) exerts on the sub-chain below it, for
+    /// joints `k = 1..n`.
+    pub joints: Vec<[f64; 2]>,
+    /// The force link `n` exerts on the body at node `P_n`: the terminal mass
+    /// of a free end (zero without one) or, for a fixed end, the pull of the
+    /// cable on the anchor.
+    pub end: [f64; 2],
+}
+
+fn norm([x, z]: [f64; 2]) -> f64 {
+    x.hypot(z)
+}
+
+impl Tensions {
+    /// Number of joints `n`.
+    pub fn len(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// Whether there are no joints (never, for a valid cable).
+    pub fn is_empty(&self) -> bool {
+        self.joints.is_empty()
+    }
+
+    /// `|f_k|`, the tension at joint `k` (1-based, joint 1 at the hang-off), N.
+    pub fn tension(&self, k: usize) -> f64 {
+        norm(self.joints[k - 1])
+    }
+
+    /// The tension at every joint, `1..n`, N.
+    pub fn magnitudes(&self) -> Vec<f64> {
+        self.joints.iter().copied().map(norm).collect()
+    }
+
+    /// The tension at joint `k` as a component along link `k`, positive when
+    /// the link is pulled (it is in tension), negative in compression, N.
+    pub fn axial(&self, q: &[f64], k: usize) -> f64 {
+        let (s, c) = q[k].sin_cos();
+        // −e_k in the user frame: from P_k up the link to P_{k−1}.
+        let [fx, fz] = self.joints[k - 1];
+        -fx * s + fz * c
+    }
+
+    /// Direction of the force at joint `k`, rad from the upward vertical
+    /// toward `+x` (0 for a cable hanging straight down).
+    pub fn direction(&self, k: usize) -> f64 {
+        let [fx, fz] = self.joints[k - 1];
+        fx.atan2(fz)
+    }
+
+    /// The force the cable exerts on the platform at the hang-off, N.
+    pub fn hang_off(&self) -> [f64; 2] {
+        let [fx, fz] = self.joints[0];
+        [-fx, -fz]
+    }
+
+    /// `|f_1|`, the tension at the hang-off, N.
+    pub fn top_tension(&self) -> f64 {
+        norm(self.joints[0])
+    }
+
+    /// `|end|`: the pull on the terminal mass, or on the anchor of a fixed end, N.
+    pub fn end_tension(&self) -> f64 {
+        norm(self.end)
+    }
+}
+
+/// The joint forces at `(q, q̇, q̈)`, where `q̈` satisfies Eq. 9 (see
+/// [`of_state`] to compute it too). O(n).
+///
+/// For a fixed end held by the heavy terminal mass, [`Tensions::end`] is
+/// `m_c a_Pn − w_c g ê_D`, the force that holds the anchor mass; its rounding
+/// error is `m_c` times that of `a_Pn`.
+pub fn from_motion(p: &CableParams, q: &[f64], qd: &[f64], qdd: &[f64]) -> Tensions {
+    let n = p.n();
+    assert!(
+        q.len() > n && qd.len() > n && qdd.len() > n,
+        "need {} coordinates, rates and accelerations",
+        n + 1
+    );
+    // Forward: the acceleration of every node and link centre, in (X, D).
+    let mut centre = vec![[0.0; 2]; n];
+    let mut node = [0.0, qdd[0]];
+    for (i, link) in p.links.iter().enumerate() {
+        let (s, c) = q[i + 1].sin_cos();
+        let (w, wd) = (qd[i + 1], qdd[i + 1]);
+        let step = [
+            link.length * (wd * c - w * w * s),
+            -link.length * (wd * s + w * w * c),
+        ];
+        centre[i] = [node[0] + 0.5 * step[0], node[1] + 0.5 * step[1]];
+        node = [node[0] + step[0], node[1] + step[1]];
+    }
+    let g = p.gravity;
+    let t = &p.terminal;
+    let end = [t.mass * node[0], t.mass * node[1] - g * t.wet_mass];
+    backward(p, end, |i| centre[i])
+}
+
+/// The joint forces of a cable at rest (`q̇ = q̈ = 0`), given the force link `n`
+/// exerts on the body at `P_n` in the (X, D) frame (`D` down): for a free end
+/// `(0, −w_c g)`, for an end held at an anchor minus the anchor's reaction.
+pub fn at_rest(p: &CableParams, end_xd: [f64; 2]) -> Tensions {
+    backward(p, end_xd, |_| [0.0, 0.0])
+}
+
+/// `f_k = f_{k+1} + m_k a_Gk − w_k g ê_D`, from the tip up; `end` and the
+/// accelerations in (X, D), the result in the user frame.
+fn backward(p: &CableParams, end: [f64; 2], centre: impl Fn(usize) -> [f64; 2]) -> Tensions {
+    let n = p.n();
+    let g = p.gravity;
+    let mut joints = vec![[0.0; 2]; n];
+    let mut f = end;
+    for i in (0..n).rev() {
+        let link = &p.links[i];
+        let a = centre(i);
+        f = [
+            f[0] + link.mass * a[0],
+            f[1] + link.mass * a[1] - g * link.wet_mass,
+        ];
+        joints[i] = [f[0], -f[1]];
+    }
+    Tensions {
+        joints,
+        end: [end[0], -end[1]],
+    }
+}
+
+/// The joint forces of `model` at time `t` and state `(q, q̇)`: `q̈` from the
+/// model's O(n) recursion, then [`from_motion`].
+pub fn of_state<M: CableModel + ?Sized>(model: &M, t: f64, q: &[f64], qd: &[f64]) -> Tensions {
+    let mut qdd = vec![0.0; model.dof()];
+    model.accelerations(t, q, qd, &mut qdd);
+    from_motion(model.params(), q, qd, &qdd)
+}
