@@ -7,7 +7,6 @@
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-use cable_runtime::generated::{Cable60, Cable80};
 use cable_runtime::{CableModel, CableParams, DynamicCable, End};
 use clap::{Arg, ArgMatches, Command};
 
@@ -20,7 +19,7 @@ pub fn command() -> Command {
         .about("Time one accelerations call of each model variant")
         .long_about(
             "Times `accelerations` for the paper's cable with N links: the compiled-in \
-             generated model where there is one (60 links free, 80 links fixed), its \
+             generated model where there is one (free end: 10, 20, 40, 60, 80, 100 links; fixed: 20, 40, 60, 80, 100), its \
              dense assembly-plus-Cholesky path, and DynamicCable's O(n) and dense \
              paths. Prints `<variant>: <ns> ns/call`, each the median of 15 timed \
              batches of about 10 ms.",
@@ -104,12 +103,16 @@ pub fn run(m: &ArgMatches) -> anyhow::Result<()> {
         .map_err(anyhow::Error::msg)?;
     let params = CableParams::paper(n, end);
     let mut lines = Vec::new();
-    match (n, end) {
-        (60, End::Free) => variants(&Cable60::new(&params)?, "generated", &mut lines),
-        (80, End::Fixed) => variants(&Cable80::new(&params)?, "generated", &mut lines),
-        _ => eprintln!(
+    match crate::models::compiled(&params) {
+        Some(model) => {
+            let (model, info) = model?;
+            eprintln!("generated: the compiled-in {}", info.name);
+            variants(model.as_ref(), "generated", &mut lines);
+        }
+        None => eprintln!(
             "no generated model is compiled in for {n} links with a {end} end \
-             (there are: 60 free, 80 fixed); timing DynamicCable only"
+             (there are: {}); timing DynamicCable only",
+            crate::models::COMPILED
         ),
     }
     variants(&DynamicCable::new(&params)?, "dynamic", &mut lines);

@@ -6,6 +6,7 @@
 
 mod accel;
 mod bench;
+mod models;
 mod modes;
 mod plot;
 mod run;

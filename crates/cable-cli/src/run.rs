@@ -10,11 +10,10 @@ use std::io::{self, BufWriter, IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use cable_runtime::generated::{Cable60, Cable80};
 use cable_runtime::integrate::{IntegrateError, Stats};
 use cable_runtime::scenario::{PRESETS, Scenario, ScenarioError, preset_toml};
 use cable_runtime::simulate::{self, Frame};
-use cable_runtime::{CableModel, DynamicCable, End};
+use cable_runtime::{CableModel, End};
 use clap::{Arg, ArgAction, ArgMatches, Command};
 
 /// Why a command failed; each kind has its exit code.
@@ -36,6 +35,9 @@ pub enum Error {
         /// What failed.
         cause: io::Error,
     },
+    /// The pictures could not be drawn (exit 1); the run's data was written.
+    #[error("the run's data is written, but its pictures are not: {0}")]
+    Pictures(String),
     /// The integration stopped early (exit 1); what was written up to then is kept.
     #[error("the simulation stopped: {0}; the frames up to then are in {1}")]
     Integration(String, String),
@@ -46,7 +48,7 @@ impl Error {
     pub fn exit_code(&self) -> u8 {
         match self {
             Error::Scenario(_) | Error::Usage(_) => 2,
-            Error::Output { .. } | Error::Integration(..) => 1,
+            Error::Output { .. } | Error::Integration(..) | Error::Pictures(_) => 1,
         }
     }
 }
@@ -83,6 +85,13 @@ pub fn run_command() -> Command {
              The directory is written aside and renamed into place at the end.",
         )
         .arg(scenario_arg())
+        .args(crate::plot::picture_args())
+        .arg(
+            Arg::new("no-pictures")
+                .long("no-pictures")
+                .action(ArgAction::SetTrue)
+                .help("Do not draw frames.png, series.png, animation.gif and viewer.html"),
+        )
         .arg(
             Arg::new("out")
                 .long("out")
@@ -261,54 +270,24 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         })?;
     }
     let quiet = m.get_flag("quiet");
-    let tensions = m.get_flag("tensions");
-    let new_error = |e: cable_runtime::ParamError| Error::Usage(e.to_string());
-    match (scenario.cable.links, scenario.end_kind()) {
-        (60, End::Free) => execute(
-            &Cable60::new(&params).map_err(new_error)?,
-            ModelInfo::generated("Cable60"),
-            &scenario,
-            &out,
-            quiet,
-            tensions,
-        ),
-        (80, End::Fixed) => execute(
-            &Cable80::new(&params).map_err(new_error)?,
-            ModelInfo::generated("Cable80"),
-            &scenario,
-            &out,
-            quiet,
-            tensions,
-        ),
-        _ => execute(
-            &DynamicCable::new(&params).map_err(new_error)?,
-            ModelInfo {
-                kind: "dynamic",
-                name: "DynamicCable",
-            },
-            &scenario,
-            &out,
-            quiet,
-            tensions,
-        ),
-    }
+    let options = RunOptions {
+        quiet,
+        tensions: m.get_flag("tensions"),
+        pictures: (!m.get_flag("no-pictures")).then(|| crate::plot::options(m)),
+    };
+    let (model, info) = crate::models::best(&params).map_err(|e| Error::Usage(e.to_string()))?;
+    execute(model.as_ref(), info, &scenario, &out, &options)
 }
 
-/// Which model ran.
-#[derive(Debug, Clone, Copy)]
-struct ModelInfo {
-    kind: &'static str,
-    name: &'static str,
+/// What `cable run` writes besides frames, series and run.json.
+struct RunOptions {
+    quiet: bool,
+    tensions: bool,
+    /// `None` with `--no-pictures`.
+    pictures: Option<cable_plot::PlotOptions>,
 }
 
-impl ModelInfo {
-    fn generated(name: &'static str) -> Self {
-        ModelInfo {
-            kind: "generated",
-            name,
-        }
-    }
-}
+use crate::models::ModelInfo;
 
 /// The CSV files, streamed as frames arrive.
 struct Writers {
@@ -504,10 +483,10 @@ fn execute<M: CableModel + ?Sized>(
     info: ModelInfo,
     scenario: &Scenario,
     out: &Path,
-    quiet: bool,
-    tensions: bool,
+    options: &RunOptions,
 ) -> Result<(), Error> {
     let started = Instant::now();
+    let (quiet, tensions) = (options.quiet, options.tensions);
     if out.exists() && !out.is_dir() {
         return Err(output_error(out)(io::Error::other(
             "exists and is not a directory; not replacing it",
@@ -522,7 +501,18 @@ fn execute<M: CableModel + ?Sized>(
     }
     fs::create_dir(&staging).map_err(output_error(&staging))?;
     let result = match write_outputs(model, info, scenario, &staging, quiet, tensions, started) {
-        Ok(()) => publish(&staging, out),
+        Ok(()) => {
+            // Pictures are drawn before publishing, so the directory appears whole;
+            // if they fail, the run's data is still published and the error reported.
+            let pictures = options
+                .pictures
+                .as_ref()
+                .map(|opts| crate::plot::render_pictures(&staging, opts, quiet));
+            publish(&staging, out).and(match pictures {
+                Some(Err(e)) => Err(Error::Pictures(e.to_string())),
+                _ => Ok(()),
+            })
+        }
         Err(Error::Integration(reason, _)) => {
             publish(&staging, out).and(Err(Error::Integration(reason, out.display().to_string())))
         }

@@ -67,8 +67,12 @@ fn short_run(dir: &TempDir) -> PathBuf {
         "--out",
         arg(&out),
         "--quiet",
+        "--no-pictures",
     ]);
     expect_code(&run, 0, "cable run");
+    for picture in ["frames.png", "series.png", "animation.gif", "viewer.html"] {
+        assert!(!out.join(picture).exists(), "--no-pictures drew {picture}");
+    }
     out
 }
 
@@ -144,4 +148,28 @@ fn plot_rejects_bad_input_with_exit_code_2() {
         "{stderr}"
     );
     assert!(!run.join("frames.png").exists());
+}
+
+/// `cable run` draws the four pictures by default, inside the published directory.
+#[test]
+fn run_draws_the_pictures_by_default() {
+    let dir = TempDir::new("run-pictures");
+    let out = dir.0.join("out");
+    let run = cable(&[
+        "run",
+        "paper-free",
+        "--links",
+        "8",
+        "--duration",
+        "0.5",
+        "--out",
+        arg(&out),
+        "--quiet",
+    ]);
+    expect_code(&run, 0, "cable run");
+    for picture in ["frames.png", "series.png", "animation.gif", "viewer.html"] {
+        let bytes = fs::read(out.join(picture)).unwrap_or_default();
+        assert!(bytes.len() > 100, "{picture} missing or empty");
+    }
+    assert_eq!(&fs::read(out.join("frames.png")).unwrap()[..4], b"\x89PNG");
 }

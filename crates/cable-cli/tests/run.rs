@@ -375,7 +375,7 @@ fn bad_overrides_are_rejected_naming_the_field() {
 fn run_ok(out: &Path, args: &[&str]) {
     let mut all: Vec<&str> = vec!["run", "paper-free"];
     all.extend(args);
-    all.extend(["--out", arg(out), "--quiet"]);
+    all.extend(["--out", arg(out), "--quiet", "--no-pictures"]);
     let run = cable(&all);
     expect_code(&run, 0, &format!("cable run paper-free {args:?}"));
     assert!(
@@ -591,10 +591,12 @@ fn the_series_keep_the_energy_balance() {
 fn run_json_names_the_model_that_ran() {
     let dir = TempDir::new("models");
     for (preset, links, model, kind) in [
-        ("paper-free", "10", "DynamicCable", "dynamic"),
+        ("paper-free", "10", "Free10", "generated"),
+        ("paper-free", "60", "Cable60", "generated"),
         ("paper-free", "61", "DynamicCable", "dynamic"),
         ("paper-fixed", "80", "Cable80", "generated"),
-        ("paper-fixed", "60", "DynamicCable", "dynamic"),
+        ("paper-fixed", "60", "Fixed60", "generated"),
+        ("paper-fixed", "70", "DynamicCable", "dynamic"),
     ] {
         let out = dir.join(&format!("{preset}-{links}"));
         let run = cable(&[
@@ -607,6 +609,7 @@ fn run_json_names_the_model_that_ran() {
             "--out",
             arg(&out),
             "--quiet",
+            "--no-pictures",
         ]);
         expect_code(&run, 0, &format!("{preset} --links {links}"));
         let record = run_json(&out);
