@@ -29,10 +29,10 @@ pub struct ModelInfo {
     pub name: &'static str,
 }
 
-fn generated<M: CableModel + 'static>(
-    p: &CableParams,
-    name: &'static str,
-) -> Result<(Box<dyn CableModel>, ModelInfo), ParamError> {
+/// A model ready to run, and which one it is.
+pub type Chosen = Result<(Box<dyn CableModel>, ModelInfo), ParamError>;
+
+fn generated<M: CableModel + 'static>(p: &CableParams, name: &'static str) -> Chosen {
     Ok((
         Box::new(M::new(p)?),
         ModelInfo {
@@ -43,7 +43,7 @@ fn generated<M: CableModel + 'static>(
 }
 
 /// The compiled-in generated model for these parameters, if there is one.
-pub fn compiled(p: &CableParams) -> Option<Result<(Box<dyn CableModel>, ModelInfo), ParamError>> {
+pub fn compiled(p: &CableParams) -> Option<Chosen> {
     Some(match (p.n(), p.end) {
         (10, End::Free) => generated::<Free10>(p, "Free10"),
         (20, End::Free) => generated::<Free20>(p, "Free20"),
@@ -61,7 +61,7 @@ pub fn compiled(p: &CableParams) -> Option<Result<(Box<dyn CableModel>, ModelInf
 }
 
 /// The compiled-in model where there is one, else `DynamicCable`.
-pub fn best(p: &CableParams) -> Result<(Box<dyn CableModel>, ModelInfo), ParamError> {
+pub fn best(p: &CableParams) -> Chosen {
     compiled(p).unwrap_or_else(|| {
         Ok((
             Box::new(DynamicCable::new(p)?),
