@@ -272,8 +272,9 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     let quiet = m.get_flag("quiet");
     let options = RunOptions {
         quiet,
-        tensions: m.get_flag("tensions"),
-        pictures: (!m.get_flag("no-pictures")).then(|| crate::plot::options(m)),
+        tensions: m.get_flag("tensions") || scenario.output.tensions,
+        pictures: (scenario.output.pictures && !m.get_flag("no-pictures"))
+            .then(|| crate::plot::options(m)),
     };
     let (model, info) = crate::models::best(&params).map_err(|e| Error::Usage(e.to_string()))?;
     execute(model.as_ref(), info, &scenario, &out, &options)

@@ -668,3 +668,29 @@ fn presets_are_listed_and_init_prints_a_commented_valid_file() {
     assert!(text(&unknown.stderr).contains("paper-free"));
     assert!(unknown.stdout.is_empty());
 }
+
+/// `[output]` in the scenario chooses the optional outputs; flags can add to it.
+#[test]
+fn the_output_section_chooses_tensions_and_pictures() {
+    let dir = TempDir::new("output-section");
+    let (edited, _) = with_line("output", "tensions", "tensions = true");
+    let (edited, _) = {
+        let line = line_of(&edited, "output", "pictures");
+        (replace_line(&edited, line, "pictures = false"), line)
+    };
+    let file = dir.0.join("scenario.toml");
+    fs::write(
+        &file,
+        edited
+            .replace("links = 60", "links = 6")
+            .replace("duration = 30.0", "duration = 0.1"),
+    )
+    .unwrap();
+    let out = dir.0.join("out");
+    let run = cable(&["run", arg(&file), "--out", arg(&out), "--quiet"]);
+    expect_code(&run, 0, "cable run with [output]");
+    assert_eq!(
+        names(&out),
+        ["frames.csv", "run.json", "series.csv", "tensions.csv"]
+    );
+}

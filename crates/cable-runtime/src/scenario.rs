@@ -42,6 +42,34 @@ pub struct Scenario {
     /// Duration, frames and integrator.
     #[serde(default)]
     pub simulation: Simulation,
+    /// What `cable run` writes besides `frames.csv`, `series.csv` and `run.json`.
+    #[serde(default)]
+    pub output: Output,
+}
+
+/// Optional outputs of a run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Output {
+    /// `tensions.csv`: the tension at every joint at every frame.
+    #[serde(default)]
+    pub tensions: bool,
+    /// `frames.png`, `series.png`, `animation.gif` and `viewer.html`.
+    #[serde(default = "yes")]
+    pub pictures: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Output {
+            tensions: false,
+            pictures: true,
+        }
+    }
 }
 
 /// A uniform cable.
