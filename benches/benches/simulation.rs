@@ -12,7 +12,8 @@ use criterion::{Criterion, criterion_group, criterion_main};
 
 fn run<M: CableModel>(model: &M, s: &Scenario) -> f64 {
     let mut last = 0.0;
-    simulate::run(model, s, |f| {
+    let (q0, qd0) = s.initial_state().unwrap();
+    simulate::run(model, s, &q0, &qd0, |f| {
         last = f.q[0];
         Ok::<(), Infallible>(())
     })

@@ -27,7 +27,8 @@ fn tip_error(scenario: &Scenario) -> f64 {
     let mut nodes = vec![[0.0; 2]; 61];
     let mut worst = 0.0f64;
     let mut next = 0;
-    simulate::run(&model, scenario, |f| {
+    let (q0, qd0) = scenario.initial_state().unwrap();
+    simulate::run(&model, scenario, &q0, &qd0, |f| {
         if let Some(r) = reference.get(next).filter(|r| (r[0] - f.t).abs() < 1e-9) {
             model.node_positions(f.q, &mut nodes);
             let [x, z] = nodes[60];
@@ -69,7 +70,7 @@ fn ten_links() -> (DynamicCable, Vec<f64>) {
     s.cable.links = 10;
     s.drag.gamma = 0.0;
     let model = DynamicCable::new(&s.params().unwrap()).unwrap();
-    let (mut y, qd) = s.initial_state();
+    let (mut y, qd) = s.initial_state().unwrap();
     y.extend(qd);
     y.push(0.0);
     (model, y)
@@ -137,7 +138,8 @@ fn energy_balance_with_dissipation() {
     let mut first = None;
     let mut worst = 0.0f64;
     let mut dissipated = 0.0;
-    simulate::run(&model, &s, |f| {
+    let (q0, qd0) = s.initial_state().unwrap();
+    simulate::run(&model, &s, &q0, &qd0, |f| {
         let total = f.energy.total() + f.dissipated;
         let e0 = *first.get_or_insert(total);
         worst = worst.max((total - e0).abs() / e0.abs());

@@ -356,7 +356,8 @@ fn a_solve_that_stops_short_reports_its_residual() {
 /// Runs `s` on `model` and returns the last frame's `q` and kinetic energy.
 fn last_frame<M: CableModel>(model: &M, s: &Scenario) -> (Vec<f64>, f64) {
     let mut last = (Vec::new(), 0.0);
-    simulate::run(model, s, |f| {
+    let (q0, qd0) = s.initial_state().unwrap();
+    simulate::run(model, s, &q0, &qd0, |f| {
         last = (f.q.to_vec(), f.energy.kinetic);
         Ok::<(), Infallible>(())
     })
@@ -435,7 +436,7 @@ fn a_run_from_the_static_shape_stays_there() {
     s.simulation.frame_dt = 0.5;
     let p = s.params().unwrap();
     let model = cable_runtime::generated::Cable80::new(&p).unwrap();
-    let (q0, qd0) = s.try_initial_state().unwrap();
+    let (q0, qd0) = s.initial_state().unwrap();
     assert!(qd0.iter().all(|&v| v == 0.0));
     assert_eq!(q0, s.equilibrium().unwrap().q);
     let (q, kinetic) = last_frame(&model, &s);
@@ -456,7 +457,7 @@ fn a_run_from_the_static_shape_stays_there() {
     let mut far = s.clone();
     far.initial.anchor = Some([300.0, -120.0]);
     assert!(matches!(
-        far.try_initial_state(),
+        far.initial_state(),
         Err(StaticsError::Unreachable { .. })
     ));
 }

@@ -220,7 +220,8 @@ fn the_fixed_end_forces_balance_the_links_in_a_moving_paper_cable() {
     s.simulation.duration = 0.5;
     s.simulation.frame_dt = 0.5;
     let mut state = None;
-    cable_runtime::simulate::run(&model, &s, |f| {
+    let (q0, qd0) = s.initial_state().unwrap();
+    cable_runtime::simulate::run(&model, &s, &q0, &qd0, |f| {
         state = Some((f.q.to_vec(), f.qd.to_vec()));
         Ok::<(), std::convert::Infallible>(())
     })

@@ -261,16 +261,17 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
             out.display()
         )));
     }
-    if scenario.initial.shape == cable_runtime::scenario::Shape::Static {
-        scenario.try_initial_state().map_err(|e| ScenarioError {
-            file: arg.clone(),
-            line: None,
-            field: Some("initial.shape".into()),
-            message: format!("no static initial shape: {e}"),
-        })?;
-    }
+    // Solved once, here, so that a static shape that has no equilibrium is bad
+    // input (exit 2, nothing written).
+    let initial = scenario.initial_state().map_err(|e| ScenarioError {
+        file: arg.clone(),
+        line: None,
+        field: Some("initial.shape".into()),
+        message: format!("no static initial shape: {e}"),
+    })?;
     let quiet = m.get_flag("quiet");
     let options = RunOptions {
+        initial,
         quiet,
         tensions: m.get_flag("tensions") || scenario.output.tensions,
         pictures: (scenario.output.pictures && !m.get_flag("no-pictures"))
@@ -280,8 +281,10 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     execute(model.as_ref(), info, &scenario, &out, &options)
 }
 
-/// What `cable run` writes besides frames, series and run.json.
+/// The run's start and what `cable run` writes besides frames, series and run.json.
 struct RunOptions {
+    /// `(q(0), q̇(0))`.
+    initial: (Vec<f64>, Vec<f64>),
     quiet: bool,
     tensions: bool,
     /// `None` with `--no-pictures`.
@@ -487,7 +490,7 @@ fn execute<M: CableModel + ?Sized>(
     options: &RunOptions,
 ) -> Result<(), Error> {
     let started = Instant::now();
-    let (quiet, tensions) = (options.quiet, options.tensions);
+    let quiet = options.quiet;
     if out.exists() && !out.is_dir() {
         return Err(output_error(out)(io::Error::other(
             "exists and is not a directory; not replacing it",
@@ -501,7 +504,7 @@ fn execute<M: CableModel + ?Sized>(
         fs::remove_dir_all(&staging).map_err(output_error(&staging))?;
     }
     fs::create_dir(&staging).map_err(output_error(&staging))?;
-    let result = match write_outputs(model, info, scenario, &staging, quiet, tensions, started) {
+    let result = match write_outputs(model, info, scenario, &staging, options, started) {
         Ok(()) => {
             // Pictures are drawn before publishing, so the directory appears whole;
             // if they fail, the run's data is still published and the error reported.
@@ -530,15 +533,16 @@ fn write_outputs<M: CableModel + ?Sized>(
     info: ModelInfo,
     scenario: &Scenario,
     dir: &Path,
-    quiet: bool,
-    tensions: bool,
+    options: &RunOptions,
     started: Instant,
 ) -> Result<(), Error> {
+    let (quiet, tensions) = (options.quiet, options.tensions);
+    let (q0, qd0) = &options.initial;
     let mut writers = Writers::create(dir, model.links(), scenario.end_kind(), tensions)?;
     let mut progress = Progress::new(scenario.simulation.duration, quiet);
     let mut output_time = Duration::ZERO;
     let sim_start = Instant::now();
-    let outcome = simulate::run(model, scenario, |frame| {
+    let outcome = simulate::run(model, scenario, q0, qd0, |frame| {
         let t0 = Instant::now();
         let r = writers.frame(model, &frame);
         progress.at(frame.t);

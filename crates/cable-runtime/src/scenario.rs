@@ -784,19 +784,8 @@ impl Scenario {
             .build()
     }
 
-    /// `(q(0), q̇(0))`.
-    ///
-    /// # Panics
-    ///
-    /// For `shape = "static"`, if the static solve fails: call
-    /// [`Scenario::try_initial_state`] first (`cable run` does).
-    pub fn initial_state(&self) -> (Vec<f64>, Vec<f64>) {
-        self.try_initial_state()
-            .unwrap_or_else(|e| panic!("scenario `{}`: initial.shape = \"static\": {e}", self.name))
-    }
-
     /// `(q(0), q̇(0))`, or why the static initial shape has no equilibrium.
-    pub fn try_initial_state(&self) -> Result<(Vec<f64>, Vec<f64>), StaticsError> {
+    pub fn initial_state(&self) -> Result<(Vec<f64>, Vec<f64>), StaticsError> {
         let n = self.cable.links;
         let q = match self.initial.shape {
             Shape::Static => self.equilibrium()?.q,

@@ -80,19 +80,21 @@ pub fn integrator(s: &Scenario) -> Integrator {
     }
 }
 
-/// Runs `scenario` on `model`, calling `observer` at every frame.
+/// Runs `scenario` on `model` from `(q0, qd0)` (see
+/// [`Scenario::initial_state`]), calling `observer` at every frame.
 pub fn run<M, E, O>(
     model: &M,
     scenario: &Scenario,
+    q0: &[f64],
+    qd0: &[f64],
     mut observer: O,
 ) -> Result<Stats, IntegrateError<E>>
 where
     M: CableModel + ?Sized,
     O: FnMut(Frame<'_>) -> Result<(), E>,
 {
-    let (q0, qd0) = scenario.initial_state();
     let d = q0.len();
-    let mut y0 = q0;
+    let mut y0 = q0.to_vec();
     y0.extend(qd0);
     y0.push(0.0);
     let system = Dissipating::new(model);
