@@ -9,6 +9,7 @@ mod bench;
 mod models;
 mod modes;
 mod plot;
+mod progress;
 mod run;
 mod statics;
 

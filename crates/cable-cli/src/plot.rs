@@ -5,7 +5,6 @@
 //! progress on stderr and the closing summary. [`render_pictures`],
 //! [`picture_args`] and [`options`] are there for `cable run` to share.
 
-use std::io::{self, IsTerminal};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -128,33 +127,23 @@ pub fn render_pictures(dir: &Path, opts: &PlotOptions, quiet: bool) -> Result<Re
 
 /// Progress from the drawing threads.
 struct Reporter {
-    bar: Option<indicatif::ProgressBar>,
-    plain: bool,
-    next_tenth: Mutex<usize>,
+    shown: Mutex<crate::progress::Progress>,
 }
 
 impl Reporter {
     fn new(quiet: bool) -> Self {
-        let terminal = !quiet && io::stderr().is_terminal();
-        let bar = terminal.then(|| {
-            let bar = indicatif::ProgressBar::new(1);
-            bar.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "{bar:40} {pos}/{len} GIF frames, {msg}, {elapsed} elapsed, ~{eta} left",
-                )
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-            );
-            bar
-        });
         Reporter {
-            bar,
-            plain: !quiet && !terminal,
-            next_tenth: Mutex::new(1),
+            shown: Mutex::new(crate::progress::Progress::new(
+                "{bar:40} {pos}/{len} GIF frames, {msg}, {elapsed} elapsed, ~{eta} left",
+                1,
+                quiet,
+            )),
         }
     }
 
     fn report(&self, p: Progress) {
-        if let Some(bar) = &self.bar {
+        let mut shown = self.shown.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(bar) = &shown.bar {
             match p.stage {
                 Stage::Animation => {
                     bar.set_length(p.total as u64);
@@ -163,23 +152,18 @@ impl Reporter {
                 stage if p.done < p.total => bar.set_message(format!("drawing {stage}")),
                 stage => bar.set_message(format!("{stage} done")),
             }
-        } else if self.plain && p.stage == Stage::Animation && p.total > 0 {
-            let mut next = self.next_tenth.lock().unwrap_or_else(|e| e.into_inner());
-            while *next <= 10 && p.done * 10 >= *next * p.total {
-                eprintln!(
-                    "animation.gif: {} of {} frames ({}%)",
-                    p.done,
-                    p.total,
-                    *next * 10
-                );
-                *next += 1;
-            }
+        }
+        if p.stage == Stage::Animation && p.total > 0 {
+            shown.tenths(p.done as f64 / p.total as f64, |percent| {
+                format!(
+                    "animation.gif: {} of {} frames ({percent}%)",
+                    p.done, p.total
+                )
+            });
         }
     }
 
     fn done(&self) {
-        if let Some(bar) = &self.bar {
-            bar.finish_and_clear();
-        }
+        self.shown.lock().unwrap_or_else(|e| e.into_inner()).done();
     }
 }

@@ -6,7 +6,7 @@
 
 use std::fmt::Write as _;
 use std::fs;
-use std::io::{self, BufWriter, IsTerminal, Write};
+use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -399,57 +399,38 @@ impl Writers {
     }
 }
 
-/// Progress on stderr: a bar on a terminal, a line every 10 % otherwise.
+/// Simulated time against the duration.
 struct Progress {
-    bar: Option<indicatif::ProgressBar>,
-    plain: bool,
+    shown: crate::progress::Progress,
     duration: f64,
-    next_tenth: u32,
 }
 
 impl Progress {
     fn new(duration: f64, quiet: bool) -> Self {
-        let terminal = !quiet && io::stderr().is_terminal();
-        let bar = terminal.then(|| {
-            let bar = indicatif::ProgressBar::new(1000);
-            bar.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "{bar:40} {msg} simulated, {elapsed} elapsed, ~{eta} left",
-                )
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-            );
-            bar
-        });
         Progress {
-            bar,
-            plain: !quiet && !terminal,
+            shown: crate::progress::Progress::new(
+                "{bar:40} {msg} simulated, {elapsed} elapsed, ~{eta} left",
+                1000,
+                quiet,
+            ),
             duration,
-            next_tenth: 1,
         }
     }
 
     fn at(&mut self, t: f64) {
         let fraction = (t / self.duration).clamp(0.0, 1.0);
-        if let Some(bar) = &self.bar {
+        if let Some(bar) = &self.shown.bar {
             bar.set_position((fraction * 1000.0) as u64);
             bar.set_message(format!("{t:.2} of {} s", self.duration));
-        } else if self.plain {
-            while self.next_tenth <= 10 && fraction * 10.0 >= f64::from(self.next_tenth) - 1e-9 {
-                eprintln!(
-                    "t = {:.2} s of {} s ({}%)",
-                    t,
-                    self.duration,
-                    self.next_tenth * 10
-                );
-                self.next_tenth += 1;
-            }
         }
+        let duration = self.duration;
+        self.shown.tenths(fraction, |percent| {
+            format!("t = {t:.2} s of {duration} s ({percent}%)")
+        });
     }
 
     fn done(&self) {
-        if let Some(bar) = &self.bar {
-            bar.finish_and_clear();
-        }
+        self.shown.done();
     }
 }
 
