@@ -58,7 +58,9 @@ pub fn reference_states(end: &str, n: usize) -> Vec<RefState> {
 
 pub mod oracle;
 
-use cable_runtime::{CableParams, End, Forcing, Link, Motion, Platform, Terminal};
+use cable_runtime::{
+    CableParams, Current, DragLaw, End, Forcing, Hydro, Link, Motion, Platform, Terminal,
+};
 
 /// A small deterministic generator (SplitMix64): reproducible states without a dependency.
 #[derive(Debug, Clone)]
@@ -108,6 +110,8 @@ pub fn random_params(n: usize, end: End, rng: &mut Rng) -> CableParams {
                 stiffness: rng.range(0.0, 200.0),
                 damping: rng.range(0.0, 5.0),
                 drag: rng.range(0.0, 300.0),
+                added_mass: 0.0,
+                diameter: 0.02,
             }
         })
         .collect();
@@ -117,11 +121,12 @@ pub fn random_params(n: usize, end: End, rng: &mut Rng) -> CableParams {
             Terminal {
                 mass,
                 wet_mass: mass * rng.range(-0.2, 0.9),
+                ..Terminal::default()
             }
         }
         End::Fixed => Terminal {
             mass: cable_runtime::params::ANCHOR_MASS,
-            wet_mass: 0.0,
+            ..Terminal::default()
         },
     };
     CableParams {
@@ -136,7 +141,35 @@ pub fn random_params(n: usize, end: End, rng: &mut Rng) -> CableParams {
         },
         terminal,
         gravity: 9.81,
+        hydro: Hydro::default(),
     }
+}
+
+/// [`random_params`] with ocean physics on top: random added mass on every
+/// link (up to twice its own mass) and on a free terminal body, diameters,
+/// Morison drag coefficients, a terminal drag area and a sheared current.
+pub fn random_ocean_params(n: usize, end: End, rng: &mut Rng) -> CableParams {
+    let mut p = random_params(n, end, rng);
+    for link in &mut p.links {
+        link.added_mass = link.mass * rng.range(0.0, 2.0);
+        link.diameter = rng.range(0.005, 0.3);
+    }
+    if end == End::Free {
+        p.terminal.added_mass = p.terminal.mass * rng.range(0.0, 1.0);
+        p.terminal.drag_area = rng.range(0.0, 1.0);
+    }
+    p.hydro = Hydro {
+        water_density: rng.range(1000.0, 1030.0),
+        drag: DragLaw::Morison {
+            normal: rng.range(0.5, 2.0),
+            tangential: rng.range(0.0, 0.05),
+        },
+        current: Current {
+            surface: rng.range(-2.0, 2.0),
+            shear: rng.range(-0.01, 0.01),
+        },
+    };
+    p
 }
 
 /// Largest absolute difference relative to the largest `|want|` (or 1 if all zero).

@@ -3,9 +3,9 @@
 //! differentiated automatically with hyper-dual numbers. Nothing here shares code
 //! or formulas with the generator or `DynamicCable`.
 
-use cable_runtime::CableParams;
+use cable_runtime::{CableParams, DragLaw};
 use nalgebra::{DMatrix, DVector};
-use num_dual::{DualNum, HyperDual64};
+use num_dual::{Dual64, DualNum, HyperDual64};
 
 /// Kinetic energy: platform, each link's centre of mass and rotation, terminal mass.
 fn kinetic<D: DualNum<Primitive = f64> + Copy>(p: &CableParams, q: &[D], qd: &[D]) -> D {
@@ -21,10 +21,117 @@ fn kinetic<D: DualNum<Primitive = f64> + Copy>(p: &CableParams, q: &[D], qd: &[D
         let (gx, gd) = (vx + dx * 0.5, vd + dd * 0.5);
         t += half * (gx * gx + gd * gd) * link.mass;
         t += half * w * w * (link.mass * link.length * link.length / 12.0);
+        // Added mass: the water moving with the link normal to it, along the
+        // whole length (strip theory): its centre's normal speed and rotation.
+        let vn = gx * c - gd * s;
+        t += half * vn * vn * link.added_mass;
+        t += half * w * w * (link.added_mass * link.length * link.length / 12.0);
         vx += dx;
         vd += dd;
     }
-    t + half * (vx * vx + vd * vd) * p.terminal.mass
+    t + half * (vx * vx + vd * vd) * (p.terminal.mass + p.terminal.added_mass)
+}
+
+/// Positions `(x, D)` of every link centre and of the end node.
+fn centres<D: DualNum<Primitive = f64> + Copy>(p: &CableParams, q: &[D]) -> Vec<(D, D)> {
+    let (mut x, mut d) = (D::from(0.0), q[0]);
+    let mut out = Vec::with_capacity(p.n() + 1);
+    for (i, link) in p.links.iter().enumerate() {
+        let (s, c) = q[i + 1].sin_cos();
+        out.push((x + s * (0.5 * link.length), d + c * (0.5 * link.length)));
+        x += s * link.length;
+        d += c * link.length;
+    }
+    out.push((x, d));
+    out
+}
+
+/// The physical drag forces of the Morison law, each at its point: from the
+/// positions' Jacobian (hyper-duals are not needed: one derivative), the
+/// velocities relative to the current, and each link's direction.
+/// Returns `(forces, velocities, jacobian)`, the Jacobian as `[point][k] = ∂r/∂q_k`.
+#[allow(clippy::type_complexity)]
+pub fn morison_forces(
+    p: &CableParams,
+    q: &[f64],
+    qd: &[f64],
+) -> (Vec<[f64; 2]>, Vec<[f64; 2]>, Vec<Vec<[f64; 2]>>) {
+    let DragLaw::Morison { normal, tangential } = p.hydro.drag else {
+        panic!("morison_forces needs Morison drag");
+    };
+    let d = q.len();
+    let points = p.n() + 1;
+    let mut jac = vec![vec![[0.0; 2]; d]; points];
+    for k in 0..d {
+        let dq: Vec<Dual64> = (0..d)
+            .map(|j| {
+                let mut x = Dual64::from_re(q[j]);
+                if j == k {
+                    x.eps = 1.0;
+                }
+                x
+            })
+            .collect();
+        for (i, (x, dd)) in centres(p, &dq).into_iter().enumerate() {
+            jac[i][k] = [x.eps, dd.eps];
+        }
+    }
+    let pos = centres(p, q);
+    let rho = p.hydro.water_density;
+    let mut forces = Vec::with_capacity(points);
+    let mut vels = Vec::with_capacity(points);
+    for i in 0..points {
+        let v = (0..d).fold([0.0, 0.0], |a, k| {
+            [a[0] + jac[i][k][0] * qd[k], a[1] + jac[i][k][1] * qd[k]]
+        });
+        let u = p.hydro.current.surface + p.hydro.current.shear * pos[i].1;
+        let w = [v[0] - u, v[1]];
+        let f = if i < p.n() {
+            let link = &p.links[i];
+            let e = [q[i + 1].sin(), q[i + 1].cos()];
+            let wt = w[0] * e[0] + w[1] * e[1];
+            let wn = [w[0] - wt * e[0], w[1] - wt * e[1]];
+            let wn_abs = wn[0].hypot(wn[1]);
+            let kn = 0.5 * rho * normal * link.diameter * link.length;
+            let kt = 0.5 * rho * tangential * std::f64::consts::PI * link.diameter * link.length;
+            [
+                -kn * wn_abs * wn[0] - kt * wt.abs() * wt * e[0],
+                -kn * wn_abs * wn[1] - kt * wt.abs() * wt * e[1],
+            ]
+        } else {
+            let k = 0.5 * rho * p.terminal.drag_area * w[0].hypot(w[1]);
+            [-k * w[0], -k * w[1]]
+        };
+        forces.push(f);
+        vels.push(v);
+    }
+    (forces, vels, jac)
+}
+
+/// The drag as generalised forces, straight from each law's definition.
+fn drag(p: &CableParams, q: &[f64], qd: &[f64]) -> Vec<f64> {
+    let d = q.len();
+    let mut out = vec![0.0; d];
+    match p.hydro.drag {
+        DragLaw::Paper => {
+            for (i, link) in p.links.iter().enumerate() {
+                let w = qd[i + 1];
+                out[i + 1] = -link.drag * link.length * link.length / 4.0 * w * w.abs();
+            }
+        }
+        DragLaw::Morison { .. } => {
+            // Virtual work: Q_k = Σ_points F · ∂r/∂q_k.
+            let (forces, _, jac) = morison_forces(p, q, qd);
+            for (k, o) in out.iter_mut().enumerate() {
+                *o = forces
+                    .iter()
+                    .zip(&jac)
+                    .map(|(f, j)| f[0] * j[k][0] + f[1] * j[k][1])
+                    .sum();
+            }
+        }
+    }
+    out
 }
 
 /// Spring potential: platform spring and joint springs (joint 1 against the vertical).
@@ -101,7 +208,7 @@ pub struct Terms {
     pub stiffness_q: Vec<f64>,
     /// `∂R/∂q̇ = C q̇`.
     pub damping_qd: Vec<f64>,
-    /// The paper's drag, Eq. 10, straight from its definition.
+    /// The drag law's generalised forces, straight from its definition.
     pub drag: Vec<f64>,
     /// `q̈` solving `M q̈ = drag − C q̇ − K q − F − G` (LU, for an independent route).
     pub accelerations: Vec<f64>,
@@ -134,11 +241,7 @@ pub fn terms(p: &CableParams, q: &[f64], qd: &[f64]) -> Terms {
         let (_, hqd) = seeded(q, qd, Var::Qd(a), Var::Qd(a));
         damping_qd[a] = rayleigh(p, &hqd).eps1;
     }
-    let mut drag = vec![0.0; d];
-    for (i, link) in p.links.iter().enumerate() {
-        let w = qd[i + 1];
-        drag[i + 1] = -link.drag * link.length * link.length / 4.0 * w * w.abs();
-    }
+    let drag = drag(p, q, qd);
     let rhs: Vec<f64> = (0..d)
         .map(|a| drag[a] - damping_qd[a] - stiffness_q[a] - coriolis[a] - gravity[a])
         .collect();

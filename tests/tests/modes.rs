@@ -43,6 +43,7 @@ fn hanging_chain(n: usize) -> CableParams {
         .terminal(Terminal {
             mass: 0.0,
             wet_mass: 0.0,
+            ..Terminal::default()
         })
         .build()
         .unwrap()
@@ -103,47 +104,60 @@ fn the_hanging_chain_has_the_bessel_frequencies() {
     eprintln!("exact: {exact:?}");
 }
 
+/// With added mass `m^a_1` on the link (strip theory: its centre's normal
+/// motion and its rotation, `m^a l²/3` about the hang-off) and `m^a_c` on the
+/// terminal body: `ω² = (k_1 + g α^w_1 l) / ((m_1/3 + m^a_1/3 + m_c + m^a_c) l²)`.
 #[test]
 fn a_single_link_is_a_compound_pendulum_exactly() {
     let (m1, w1, l1) = (30.0, 26.0, 4.0);
-    for (m_c, w_c, k1) in [(60.0, 52.0, 0.0), (0.0, 0.0, 0.0), (12.0, 9.0, 250.0)] {
-        for motion in [Motion::Fixed, Motion::Heave] {
-            let p = CableParams {
-                end: End::Free,
-                links: vec![Link {
-                    length: l1,
-                    mass: m1,
-                    wet_mass: w1,
-                    stiffness: k1,
-                    damping: 0.0,
-                    drag: 0.0,
-                }],
-                platform: platform(motion),
-                terminal: Terminal {
-                    mass: m_c,
-                    wet_mass: w_c,
-                },
-                gravity: 9.81,
-            };
-            let alpha_w = w1 / 2.0 + w_c;
-            let want = (k1 + 9.81 * alpha_w * l1) / ((m1 / 3.0 + m_c) * l1 * l1);
-            let modes = modes_of(&p, None);
-            let pendulum = modes
-                .iter()
-                .find(|m| m.main_dof == 1)
-                .expect("the pendulum mode");
-            let err = (pendulum.omega2 / want - 1.0).abs();
-            eprintln!(
-                "n = 1, m_c = {m_c}, k_1 = {k1}, {motion:?}: ω² = {} (want {want}), error {err:.1e}",
-                pendulum.omega2
-            );
-            assert!(err <= 1e-10, "{err:e}");
-            if motion == Motion::Heave {
-                // Hanging straight, the link does not couple to the heave.
-                let heave = modes.iter().find(|m| m.main_dof == 0).unwrap();
-                let want = 1200.0 / (6000.0 + m1 + m_c);
-                assert!((heave.omega2 / want - 1.0).abs() <= 1e-10);
-                assert_eq!(modes.len(), 2);
+    for (a1, a_c) in [(0.0, 0.0), (45.0, 0.0), (45.0, 20.0)] {
+        for (m_c, w_c, k1) in [(60.0, 52.0, 0.0), (0.0, 0.0, 0.0), (12.0, 9.0, 250.0)] {
+            for motion in [Motion::Fixed, Motion::Heave] {
+                let p = CableParams {
+                    end: End::Free,
+                    links: vec![Link {
+                        length: l1,
+                        mass: m1,
+                        wet_mass: w1,
+                        stiffness: k1,
+                        damping: 0.0,
+                        drag: 0.0,
+                        added_mass: a1,
+                        diameter: 0.02,
+                    }],
+                    platform: platform(motion.clone()),
+                    terminal: Terminal {
+                        mass: m_c,
+                        wet_mass: w_c,
+                        added_mass: a_c,
+                        ..Terminal::default()
+                    },
+                    gravity: 9.81,
+                    hydro: cable_runtime::Hydro::default(),
+                };
+                let alpha_w = w1 / 2.0 + w_c;
+                let inertia = (m1 / 3.0 + a1 / 3.0 + m_c + a_c) * l1 * l1;
+                let want = (k1 + 9.81 * alpha_w * l1) / inertia;
+                let modes = modes_of(&p, None);
+                let pendulum = modes
+                    .iter()
+                    .find(|m| m.main_dof == 1)
+                    .expect("the pendulum mode");
+                let err = (pendulum.omega2 / want - 1.0).abs();
+                eprintln!(
+                    "n = 1, m^a = {a1}, m^a_c = {a_c}, m_c = {m_c}, k_1 = {k1}, {motion:?}: \
+                     ω² = {} (want {want}), error {err:.1e}",
+                    pendulum.omega2
+                );
+                assert!(err <= 1e-10, "{err:e}");
+                if motion == Motion::Heave {
+                    // Hanging straight, the link does not couple to the heave,
+                    // and its added mass (normal to it) does not heave either.
+                    let heave = modes.iter().find(|m| m.main_dof == 0).unwrap();
+                    let want = 1200.0 / (6000.0 + m1 + m_c + a_c);
+                    assert!((heave.omega2 / want - 1.0).abs() <= 1e-10);
+                    assert_eq!(modes.len(), 2);
+                }
             }
         }
     }

@@ -74,7 +74,7 @@ fn check<M: CableModel>(n: usize, end: End, seed: u64) -> f64 {
             );
             m.gravity(&q, &mut v);
             assert!(rel_diff(&v, &o.gravity) <= TERMS_TOL, "{ctx}: G");
-            m.drag(&qd, &mut v);
+            m.drag(&q, &qd, &mut v);
             assert!(rel_diff(&v, &o.drag) <= TERMS_TOL, "{ctx}: T");
             m.accelerations(0.0, &q, &qd, &mut v);
             let e = rel_diff(&v, &o.accelerations);

@@ -124,8 +124,8 @@ fn agree(a: &dyn CableModel, b: &dyn CableModel, n: usize, seed: u64) {
         a.gravity(&q, &mut va);
         b.gravity(&q, &mut vb);
         assert!(rel_diff(&va, &vb) <= 1e-12, "{ctx}: G");
-        a.drag(&qd, &mut va);
-        b.drag(&qd, &mut vb);
+        a.drag(&q, &qd, &mut va);
+        b.drag(&q, &qd, &mut vb);
         assert!(rel_diff(&va, &vb) <= 1e-12, "{ctx}: T");
         a.accelerations(0.0, &q, &qd, &mut va);
         b.accelerations(0.0, &q, &qd, &mut vb);

@@ -26,6 +26,7 @@ fn anchored(n: usize, k: f64, motion: Motion) -> CableParams {
         .terminal(Terminal {
             mass: ANCHOR_MASS,
             wet_mass: 0.0,
+            ..Terminal::default()
         })
         .build()
         .unwrap()
@@ -235,6 +236,7 @@ fn the_paper_fixed_equilibrium_balances_the_models_own_forces() {
         .terminal(Terminal {
             mass: ANCHOR_MASS,
             wet_mass: 0.0,
+            ..Terminal::default()
         })
         .build()
         .unwrap();
@@ -261,9 +263,9 @@ fn the_paper_fixed_equilibrium_balances_the_models_own_forces() {
 fn a_free_end_hangs_straight_down() {
     for motion in [Motion::Heave, Motion::Fixed] {
         let mut p = CableParams::paper(60, End::Free);
+        let want_y = if motion == Motion::Fixed { 0.5 } else { 0.0 };
         p.platform.motion = motion;
         let eq = statics::solve(&p, 0.5, None).unwrap();
-        let want_y = if motion == Motion::Fixed { 0.5 } else { 0.0 };
         assert_eq!(eq.q[0], want_y);
         assert!(eq.q[1..].iter().all(|&t| t == 0.0));
         assert_eq!(eq.residual, 0.0);

@@ -58,6 +58,7 @@ fn no_terminal(n: usize, motion: Motion) -> CableParams {
         .terminal(Terminal {
             mass: 0.0,
             wet_mass: 0.0,
+            ..Terminal::default()
         })
         .build()
         .unwrap()
@@ -123,7 +124,7 @@ fn moment_residual<M: CableModel>(
     let (n, d) = (p.n(), model.dof());
     let mut mat = vec![0.0; d * d];
     let mut couple = vec![0.0; d];
-    model.drag(qd, &mut couple);
+    model.drag(q, qd, &mut couple);
     model.stiffness(&mut mat);
     for i in 0..d {
         couple[i] -= (0..d).map(|j| mat[i * d + j] * q[j]).sum::<f64>();

@@ -1,4 +1,4 @@
-//! `cargo xtask gen --links N [--end free|fixed] [--name TYPE] [--out PATH] [--check]`:
+//! `cargo xtask gen --links N [--end free|fixed] [--dense true|false] [--ocean] [--name TYPE] [--out PATH] [--check]`:
 //! writes a generated cable model, formatted, into the repository.
 
 use std::path::{Path, PathBuf};
@@ -8,8 +8,7 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use cable_codegen::{EndKind, ModelSpec};
 
-const USAGE: &str =
-    "usage: cargo xtask gen --links N [--end free|fixed] [--name TYPE] [--out PATH] [--check]";
+const USAGE: &str = "usage: cargo xtask gen --links N [--end free|fixed] [--dense true|false] [--ocean] [--name TYPE] [--out PATH] [--check]";
 
 fn main() -> ExitCode {
     match run(std::env::args().skip(1).collect()) {
@@ -34,6 +33,7 @@ fn parse(args: &[String]) -> Result<Gen> {
     let mut out = None;
     let mut check = false;
     let mut dense = true;
+    let mut ocean = false;
     let mut it = args.iter();
     while let Some(arg) = it.next() {
         let mut value = || {
@@ -63,13 +63,16 @@ fn parse(args: &[String]) -> Result<Gen> {
                     other => bail!("--dense: `{other}` is neither `true` nor `false`"),
                 }
             }
+            "--ocean" => ocean = true,
             "--out" => out = Some(PathBuf::from(value()?)),
             "--check" => check = true,
             other => bail!("unknown option `{other}`\n{USAGE}"),
         }
     }
     let links = links.with_context(|| format!("--links is required\n{USAGE}"))?;
-    let mut spec = ModelSpec::with_dense(links, end, dense).map_err(anyhow::Error::msg)?;
+    let mut spec = ModelSpec::with_dense(links, end, dense)
+        .map_err(anyhow::Error::msg)?
+        .with_ocean(ocean);
     if let Some(name) = name {
         if syn_ident_ok(&name) {
             spec.name = name;
@@ -93,7 +96,12 @@ fn syn_ident_ok(name: &str) -> bool {
 fn default_path(spec: &ModelSpec) -> PathBuf {
     workspace_root()
         .join("crates/cable-runtime/src/generated")
-        .join(format!("cable{}_{}.rs", spec.links, spec.end.name()))
+        .join(format!(
+            "cable{}_{}{}.rs",
+            spec.links,
+            spec.end.name(),
+            if spec.ocean { "_ocean" } else { "" }
+        ))
 }
 
 fn workspace_root() -> PathBuf {

@@ -51,7 +51,7 @@ pub fn mass_matrix(spec: &ModelSpec) -> TokenStream {
     let d = spec.dof();
     let len = idx(d * d);
     let dof = idx(d);
-    let body = matrix_body(&symbolic::mass_matrix(spec.links), d);
+    let body = matrix_body(&symbolic::mass_matrix(spec.links, spec.ocean), d);
     quote! {
         /// `I(q)`: MODEL.md's table, each `cos(θ_i − θ_j)` from one `sin_cos` per angle.
         #[inline]
@@ -92,6 +92,16 @@ pub fn vector_terms(spec: &ModelSpec) -> TokenStream {
     let dof = idx(d);
     let coriolis = if spec.dense {
         let f = vector_body(&symbolic::coriolis(spec.links), d);
+        let added = if spec.ocean {
+            quote! {
+                let mut sa = [0.0f64; #dof];
+                let mut ca = [0.0f64; #dof];
+                ::cable_runtime::trig::sin_cos_slice(&q[1..], &mut sa[1..], &mut ca[1..]);
+                self.hydro.added_mass_coriolis(&sa, &ca, qd, out);
+            }
+        } else {
+            TokenStream::new()
+        };
         quote! {
             /// `F(q, q̇)`: centrifugal terms, each `sin(θ_i − θ_j)` shared by `F_i` and `F_j`.
             #[inline]
@@ -100,6 +110,7 @@ pub fn vector_terms(spec: &ModelSpec) -> TokenStream {
                 let qd = &qd[..#dof];
                 let out = &mut out[..#dof];
                 #f
+                #added
             }
         }
     } else {
@@ -111,7 +122,28 @@ pub fn vector_terms(spec: &ModelSpec) -> TokenStream {
         }
     };
     let g = vector_body(&symbolic::gravity(spec.links), d);
-    let t = vector_body(&symbolic::drag(spec.links), d);
+    let drag = if spec.ocean {
+        quote! {
+            /// The drag law chosen at run time: Morison drag in a current, or Eq. 10.
+            fn drag(&self, q: &[f64], qd: &[f64], out: &mut [f64]) {
+                let mut s = [0.0f64; #dof];
+                let mut c = [0.0f64; #dof];
+                ::cable_runtime::trig::sin_cos_slice(&q[1..#dof], &mut s[1..], &mut c[1..]);
+                self.hydro.drag(q[0], &s, &c, qd, out);
+            }
+        }
+    } else {
+        let t = vector_body(&symbolic::drag(spec.links), d);
+        quote! {
+            /// Paper drag, Eq. 10.
+            #[inline]
+            fn drag(&self, _q: &[f64], qd: &[f64], out: &mut [f64]) {
+                let qd = &qd[..#dof];
+                let out = &mut out[..#dof];
+                #t
+            }
+        }
+    };
     quote! {
         #coriolis
 
@@ -123,13 +155,7 @@ pub fn vector_terms(spec: &ModelSpec) -> TokenStream {
             #g
         }
 
-        /// Paper drag, Eq. 10.
-        #[inline]
-        fn drag(&self, qd: &[f64], out: &mut [f64]) {
-            let qd = &qd[..#dof];
-            let out = &mut out[..#dof];
-            #t
-        }
+        #drag
     }
 }
 
@@ -143,6 +169,7 @@ pub fn vector_terms(spec: &ModelSpec) -> TokenStream {
 /// Values live in arrays and reassigned locals, not one `let` each (see `Graph::emit`).
 pub fn accelerations(spec: &ModelSpec) -> TokenStream {
     let n = spec.links;
+    let ocean = spec.ocean;
     let dof = idx(spec.dof());
     let mut body = quote! {
         let mut s = [0.0f64; #dof];
@@ -164,6 +191,15 @@ pub fn accelerations(spec: &ModelSpec) -> TokenStream {
     body.extend(
         quote! { ::cable_runtime::trig::sin_cos_slice(&q[1..], &mut s[1..], &mut c[1..]); },
     );
+    if ocean {
+        // Drag and the added mass's velocity terms, as generalised forces.
+        body.extend(quote! {
+            let mut tq = [0.0f64; #dof];
+            let (mut half_n, mut ma);
+            self.hydro.drag(q[0], &s, &c, qd, &mut tq);
+            self.hydro.added_mass_bias(&s, &c, qd, &mut tq);
+        });
+    }
     for i in (1..=n).rev() {
         let (qi, k) = (idx(i), idx(i - 1));
         let joint = if i == 1 {
@@ -172,6 +208,30 @@ pub fn accelerations(spec: &ModelSpec) -> TokenStream {
             let up = idx(i - 1);
             quote! { jm = self.c.k[#k] * (q[#qi] - q[#up]) + self.c.c[#k] * (qd[#qi] - qd[#up]); }
         };
+        // With ocean physics the link's inertia is the tensor m I + m^a n nᵀ.
+        let (normal, applied, link_dd, link_xx, link_xd) = if ocean {
+            (
+                quote! { half_n },
+                quote! { tq[#qi] },
+                quote! { (self.c.m[#k] + ma * (s[#qi] * s[#qi])) },
+                quote! { (self.c.m[#k] + ma * (c[#qi] * c[#qi])) },
+                quote! { a_xd = (a_xd - ma * (c[#qi] * s[#qi])) - h_x[#qi] * h_d[#qi] * inv_d[#qi]; },
+            )
+        } else {
+            (
+                quote! { half },
+                quote! { -self.c.drag[#k] * qd[#qi] * qd[#qi].abs() },
+                quote! { self.c.m[#k] },
+                quote! { self.c.m[#k] },
+                quote! { a_xd -= h_x[#qi] * h_d[#qi] * inv_d[#qi]; },
+            )
+        };
+        if ocean {
+            body.extend(quote! {
+                half_n = self.c.inertia_l_half[#k];
+                ma = self.c.added[#k];
+            });
+        }
         body.extend(quote! {
             l = self.c.l[#k];
             half = self.c.m_l_half[#k];
@@ -184,28 +244,33 @@ pub fn accelerations(spec: &ModelSpec) -> TokenStream {
             an_d = a_xd * c[#qi] - a_dd * s[#qi];
             ae_x = a_xx * s[#qi] + a_xd * c[#qi];
             ae_d = a_xd * s[#qi] + a_dd * c[#qi];
-            h_x[#qi] = half * c[#qi] + l * an_x;
-            h_d[#qi] = -half * s[#qi] + l * an_d;
-            beta[#qi] = -self.c.drag[#k] * qd[#qi] * qd[#qi].abs() - self.c.gravity_l[#k] * s[#qi]
+            h_x[#qi] = #normal * c[#qi] + l * an_x;
+            h_d[#qi] = -#normal * s[#qi] + l * an_d;
+            beta[#qi] = #applied - self.c.gravity_l[#k] * s[#qi]
                 - jm + jm_below
                 - l * (c[#qi] * b_x - s[#qi] * b_d)
                 + l * l * w2 * (c[#qi] * ae_x - s[#qi] * ae_d);
             b_d += h_d[#qi] * beta[#qi] * inv_d[#qi] - w2 * (half * c[#qi] + l * ae_d);
-            a_dd = (a_dd + self.c.m[#k]) - h_d[#qi] * h_d[#qi] * inv_d[#qi];
+            a_dd = (a_dd + #link_dd) - h_d[#qi] * h_d[#qi] * inv_d[#qi];
         });
         // The platform moves vertically only: after link 1 just the vertical parts count.
         if i > 1 {
             body.extend(quote! {
                 jm_below = jm;
                 b_x += h_x[#qi] * beta[#qi] * inv_d[#qi] - w2 * (half * s[#qi] + l * ae_x);
-                a_xx = (a_xx + self.c.m[#k]) - h_x[#qi] * h_x[#qi] * inv_d[#qi];
-                a_xd -= h_x[#qi] * h_d[#qi] * inv_d[#qi];
+                a_xx = (a_xx + #link_xx) - h_x[#qi] * h_x[#qi] * inv_d[#qi];
+                #link_xd
             });
         }
     }
+    let forcing = if ocean {
+        quote! { (self.params.platform.forcing.force(t) + tq[0]) }
+    } else {
+        quote! { self.params.platform.forcing.force(t) }
+    };
     body.extend(quote! {
-        let force = self.params.platform.forcing.force(t) - self.c.c_m * qd[0] - self.c.k_m * q[0];
-        qdd[0] = self.params.platform.heave_acceleration(force, b_d, a_dd);
+        let force = #forcing - self.c.c_m * qd[0] - self.c.k_m * q[0];
+        qdd[0] = self.params.platform.heave_acceleration(t, force, b_d, a_dd);
         let mut acc_x = 0.0;
         let mut acc_d = qdd[0];
         let mut thdd;
@@ -244,11 +309,17 @@ pub fn model_struct(spec: &ModelSpec) -> TokenStream {
     let end = end_tokens(spec.end);
     let doc = format!(
         " The cable model for {} links with a {} end, generated by `cable-codegen`: \
-         unrolled, branch-free terms of Eq. 9 and an O(n) recursion for `q̈`.",
+         unrolled, branch-free terms of Eq. 9 and an O(n) recursion for `q̈`{}.",
         spec.links,
-        spec.end.name()
+        spec.end.name(),
+        if spec.ocean {
+            "; with added mass, and the drag law (Morison in a current, or the paper's) \
+             chosen at run time"
+        } else {
+            ""
+        }
     );
-    let loops = if spec.dense {
+    let mut loops = if spec.dense {
         TokenStream::new()
     } else {
         quote! {
@@ -256,6 +327,12 @@ pub fn model_struct(spec: &ModelSpec) -> TokenStream {
             dynamic: ::cable_runtime::DynamicCable,
         }
     };
+    if spec.ocean {
+        loops.extend(quote! {
+            /// Drag law, current and the added mass's velocity terms, in O(n).
+            hydro: ::cable_runtime::Hydrodynamics,
+        });
+    }
     quote! {
         #[doc = #doc]
         #[derive(Debug, Clone)]
@@ -294,7 +371,7 @@ pub fn model_impl(spec: &ModelSpec) -> TokenStream {
     let n = idx(spec.links);
     let dof = idx(spec.dof());
     let end = end_tokens(spec.end);
-    let (mass, dynamic) = if spec.dense {
+    let (mass, mut dynamic) = if spec.dense {
         (mass_matrix(spec), TokenStream::new())
     } else {
         (
@@ -307,6 +384,10 @@ pub fn model_impl(spec: &ModelSpec) -> TokenStream {
             quote! { dynamic: <::cable_runtime::DynamicCable as ::cable_runtime::CableModel>::new(params)?, },
         )
     };
+    if spec.ocean {
+        dynamic.extend(quote! { hydro: ::cable_runtime::Hydrodynamics::new(params), });
+    }
+    let ocean = spec.ocean;
     let joints = joint_matrices(spec);
     let vectors = vector_terms(spec);
     let acc = accelerations(spec);
@@ -314,7 +395,7 @@ pub fn model_impl(spec: &ModelSpec) -> TokenStream {
         #[automatically_derived]
         impl ::cable_runtime::CableModel for #name {
             fn new(params: &::cable_runtime::CableParams) -> ::core::result::Result<Self, ::cable_runtime::ParamError> {
-                let c = ::cable_runtime::coefficients::for_compiled::<#n>(params, #end)?;
+                let c = ::cable_runtime::coefficients::for_compiled::<#n>(params, #end, #ocean)?;
                 ::core::result::Result::Ok(Self { params: params.clone(), c, #dynamic })
             }
 

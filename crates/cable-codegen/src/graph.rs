@@ -81,6 +81,45 @@ impl Graph {
                 let a = self.intern(Node::Abs(w));
                 self.intern(Node::Mul(w, a))
             }
+            Expr::Cos2(i) => {
+                let cc = self.lower(&Expr::Mul(vec![Expr::Cos(*i), Expr::Cos(*i)]));
+                let ss = self.lower(&Expr::Mul(vec![Expr::Sin(*i), Expr::Sin(*i)]));
+                self.intern(Node::Sub(cc, ss))
+            }
+            Expr::Sin2(i) => {
+                let sc = self.lower(&Expr::Mul(vec![Expr::Sin(*i), Expr::Cos(*i)]));
+                self.intern(Node::Add(sc, sc))
+            }
+            Expr::CosSum(i, j) => {
+                let (a, b) = ((*i).min(*j), (*i).max(*j));
+                let cc = self.lower(&Expr::Mul(vec![Expr::Cos(a), Expr::Cos(b)]));
+                let ss = self.lower(&Expr::Mul(vec![Expr::Sin(a), Expr::Sin(b)]));
+                self.intern(Node::Sub(cc, ss))
+            }
+            Expr::SinSum(i, j) => {
+                let (a, b) = ((*i).min(*j), (*i).max(*j));
+                let sc = self.lower(&Expr::Mul(vec![Expr::Sin(a), Expr::Cos(b)]));
+                let cs = self.lower(&Expr::Mul(vec![Expr::Cos(a), Expr::Sin(b)]));
+                self.intern(Node::Add(sc, cs))
+            }
+            // A chain from the tip, so each P_k is one more term than P_{k+1}.
+            Expr::SuffixCos2 { k, n } | Expr::SuffixSin2 { k, n } => {
+                let cos = matches!(e, Expr::SuffixCos2 { .. });
+                let i = k + 1;
+                let double = if cos { Expr::Cos2(i) } else { Expr::Sin2(i) };
+                let term = self.lower(&Expr::Mul(vec![Expr::Coef(Coef::Added(i)), double]));
+                if i == *n {
+                    term
+                } else {
+                    let below = if cos {
+                        Expr::SuffixCos2 { k: i, n: *n }
+                    } else {
+                        Expr::SuffixSin2 { k: i, n: *n }
+                    };
+                    let below = self.lower(&below);
+                    self.intern(Node::Add(below, term))
+                }
+            }
             Expr::Mul(fs) => {
                 let mut acc = self.lower(&fs[0]);
                 for f in &fs[1..] {
@@ -335,6 +374,24 @@ fn coef_tokens(c: Coef) -> TokenStream {
         Coef::K(i) => {
             let i = at(i);
             quote! { self.c.k[#i] }
+        }
+        Coef::Half => quote! { 0.5 },
+        Coef::L(i) => {
+            let i = at(i);
+            quote! { self.c.l[#i] }
+        }
+        Coef::Added(i) => {
+            let i = at(i);
+            quote! { self.c.added[#i] }
+        }
+        Coef::AddedFrom(i) => {
+            let i = at(i);
+            quote! { self.c.added_from[#i] }
+        }
+        Coef::AddedI00 => quote! { self.c.added_i00 },
+        Coef::AddedDiag(i) => {
+            let i = at(i);
+            quote! { self.c.added_diag[#i] }
         }
     }
 }

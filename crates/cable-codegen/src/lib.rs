@@ -28,6 +28,9 @@ pub fn gen_command(spec: &ModelSpec) -> String {
     if !spec.dense {
         cmd.push_str(" --dense false");
     }
+    if spec.ocean {
+        cmd.push_str(" --ocean");
+    }
     cmd
 }
 
@@ -56,6 +59,7 @@ pub fn expand(args: TokenStream) -> TokenStream {
                         end: EndKind::Free,
                         name,
                         dense: true,
+                        ocean: false,
                     });
                     quote::quote! { #errors #stand_in }
                 }

@@ -48,6 +48,11 @@ pub struct ModelSpec {
     /// them the model takes those two from `DynamicCable`'s loops, and its
     /// source and compile time grow only linearly with `n`.
     pub dense: bool,
+    /// Ocean physics beyond the paper: the links' added mass in `I(q)`, `F` and
+    /// the recursion, and the drag law chosen at run time (Morison drag in a
+    /// current, or the paper's). Without it (the default) the model is the
+    /// paper's literal one and refuses parameters that need more.
+    pub ocean: bool,
 }
 
 impl ModelSpec {
@@ -64,7 +69,14 @@ impl ModelSpec {
             end,
             name: format!("Cable{links}"),
             dense,
+            ocean: false,
         })
+    }
+
+    /// The same spec with ocean physics on or off.
+    pub fn with_ocean(mut self, ocean: bool) -> Self {
+        self.ocean = ocean;
+        self
     }
 
     /// Parses and validates macro arguments, reporting every bad argument at its
@@ -176,12 +188,14 @@ fn validate(args: Vec<Arg>) -> Result<ModelSpec, syn::Error> {
     let mut end = Slot::Absent;
     let mut name = Slot::Absent;
     let mut dense = Slot::Absent;
+    let mut ocean = Slot::Absent;
     for arg in &args {
         match arg.key.to_string().as_str() {
             "n" => n.set(arg, &mut errors, links_value),
             "end" => end.set(arg, &mut errors, end_value),
             "name" => name.set(arg, &mut errors, name_value),
             "dense" => dense.set(arg, &mut errors, dense_value),
+            "ocean" => ocean.set(arg, &mut errors, ocean_value),
             other => errors.push(unknown_key(&arg.key, other)),
         }
     }
@@ -218,13 +232,18 @@ fn validate(args: Vec<Arg>) -> Result<ModelSpec, syn::Error> {
         Slot::Absent => links.map(|n| format!("Cable{n}")),
         Slot::Given(name) => name,
     };
-    match (errors.0, links, end, name, dense) {
+    let ocean = match ocean {
+        Slot::Absent => Some(false),
+        Slot::Given(ocean) => ocean,
+    };
+    match (errors.0, links, end, name, dense, ocean) {
         (Some(e), ..) => Err(e),
-        (None, Some(links), Some(end), Some(name), Some(dense)) => Ok(ModelSpec {
+        (None, Some(links), Some(end), Some(name), Some(dense), Some(ocean)) => Ok(ModelSpec {
             links,
             end,
             name,
             dense,
+            ocean,
         }),
         // Unreachable: every `None` above has recorded an error.
         _ => Err(syn::Error::new(
@@ -240,11 +259,16 @@ fn unknown_key(key: &Ident, other: &str) -> syn::Error {
             "; the number of links is `n`, e.g. `n = 60`"
         }
         "fixed" | "free" => "; the end kind is `end`, e.g. `end = fixed`",
+        "added_mass" | "morison" | "current" | "hydro" => {
+            "; added mass and Morison drag come with `ocean = true`"
+        }
         _ => "",
     };
     syn::Error::new(
         key.span(),
-        format!("unknown argument `{other}`: expected `n`, `end`, `name` or `dense`{hint}"),
+        format!(
+            "unknown argument `{other}`: expected `n`, `end`, `name`, `dense` or `ocean`{hint}"
+        ),
     )
 }
 
@@ -309,6 +333,19 @@ fn dense_value(value: &Expr) -> Result<bool, syn::Error> {
             value,
             "`dense` must be `true` (unroll I(q) and F too, the default) or `false` \
              (unroll only the O(n) parts, for large n)",
+        )),
+    }
+}
+
+fn ocean_value(value: &Expr) -> Result<bool, syn::Error> {
+    match value {
+        Expr::Lit(syn::ExprLit {
+            lit: Lit::Bool(b), ..
+        }) => Ok(b.value),
+        _ => Err(syn::Error::new_spanned(
+            value,
+            "`ocean` must be `true` (added mass, Morison drag and current) or `false` \
+             (the paper's literal model, the default)",
         )),
     }
 }

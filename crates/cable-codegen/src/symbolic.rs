@@ -27,6 +27,19 @@ pub enum Coef {
     C(usize),
     /// Joint spring `k_i`.
     K(usize),
+    /// `½`.
+    Half,
+    /// `l_i`.
+    L(usize),
+    /// `m^a_i`, the added mass of link `i`.
+    Added(usize),
+    /// `B_k = Σ_{i≥k} m^a_i`.
+    AddedFrom(usize),
+    /// `I_00 + B_1/2`: the constant part of `I_00` with added mass.
+    AddedI00,
+    /// `(A_k/2 + m^a_k/3) l_k²` with `A_k = B_{k+1}`: the constant part of the
+    /// added mass in `I_kk`.
+    AddedDiag(usize),
 }
 
 /// An expression over the state and the coefficients.
@@ -46,6 +59,28 @@ pub enum Expr {
     RateSq(usize),
     /// `θ̇_i |θ̇_i|`.
     RateAbs(usize),
+    /// `cos 2θ_i = c_i² − s_i²`.
+    Cos2(usize),
+    /// `sin 2θ_i = 2 s_i c_i`.
+    Sin2(usize),
+    /// `cos(θ_i + θ_j) = c_i c_j − s_i s_j`.
+    CosSum(usize, usize),
+    /// `sin(θ_i + θ_j) = s_i c_j + c_i s_j`.
+    SinSum(usize, usize),
+    /// `P_k = Σ_{k<i≤n} m^a_i cos 2θ_i`, built as a chain from the tip.
+    SuffixCos2 {
+        /// `k`, below `n`.
+        k: usize,
+        /// `n`.
+        n: usize,
+    },
+    /// `R_k = Σ_{k<i≤n} m^a_i sin 2θ_i`.
+    SuffixSin2 {
+        /// `k`, below `n`.
+        k: usize,
+        /// `n`.
+        n: usize,
+    },
     /// A product.
     Mul(Vec<Expr>),
     /// A sum.
@@ -98,29 +133,82 @@ fn component(row: usize, expr: Expr) -> Entry {
     }
 }
 
-/// `I(q)`: MODEL.md's table, upper triangle.
-pub fn mass_matrix(n: usize) -> Term {
-    let mut entries = vec![entry(0, 0, Expr::Coef(Coef::I00))];
+/// `I(q)`: MODEL.md's table, upper triangle; with `ocean`, plus the links'
+/// added mass `Σ_i m^a_i J_i J_iᵀ + diag(m^a_i l_i²/12)` (`J_i` the Jacobian of
+/// `v_Gi·n_i`), summed in closed form through `B_k`, `P_k` and `R_k` so that each
+/// entry stays O(1). The terminal's isotropic added mass is inside `m_c`.
+pub fn mass_matrix(n: usize, ocean: bool) -> Term {
+    let c = |c: Coef| Expr::Coef(c);
+    let half = || c(Coef::Half);
+    // P_k and R_k vanish at the tip.
+    let p = |k: usize| (k < n).then_some(Expr::SuffixCos2 { k, n });
+    let r = |k: usize| (k < n).then_some(Expr::SuffixSin2 { k, n });
+    let i00 = if ocean {
+        Expr::Add(vec![
+            c(Coef::AddedI00),
+            Expr::Mul(vec![half(), Expr::SuffixCos2 { k: 0, n }]).neg(),
+        ])
+    } else {
+        c(Coef::I00)
+    };
+    let mut entries = vec![entry(0, 0, i00)];
     for i in 1..=n {
-        entries.push(entry(
-            0,
-            i,
-            Expr::Mul(vec![Expr::Coef(Coef::AlphaL(i)), Expr::Sin(i)]).neg(),
-        ));
+        let paper = Expr::Mul(vec![c(Coef::AlphaL(i)), Expr::Sin(i)]).neg();
+        let e = if ocean {
+            let mut inner = vec![Expr::Mul(vec![c(Coef::AddedFrom(i)), Expr::Sin(i)])];
+            if let (Some(p), Some(r)) = (p(i), r(i)) {
+                inner.push(Expr::Mul(vec![r, Expr::Cos(i)]));
+                inner.push(Expr::Mul(vec![p, Expr::Sin(i)]).neg());
+            }
+            let added = Expr::Mul(vec![half(), c(Coef::L(i)), Expr::Add(inner)]).neg();
+            Expr::Add(vec![paper, added])
+        } else {
+            paper
+        };
+        entries.push(entry(0, i, e));
     }
     for i in 1..=n {
-        entries.push(entry(i, i, Expr::Coef(Coef::Diag(i))));
+        let diag = if ocean {
+            let mut terms = vec![c(Coef::Diag(i)), c(Coef::AddedDiag(i))];
+            if let (Some(p), Some(r)) = (p(i), r(i)) {
+                terms.push(Expr::Mul(vec![
+                    half(),
+                    c(Coef::L(i)),
+                    c(Coef::L(i)),
+                    Expr::Add(vec![
+                        Expr::Mul(vec![p, Expr::Cos2(i)]),
+                        Expr::Mul(vec![r, Expr::Sin2(i)]),
+                    ]),
+                ]));
+            }
+            Expr::Add(terms)
+        } else {
+            c(Coef::Diag(i))
+        };
+        entries.push(entry(i, i, diag));
         for j in i + 1..=n {
-            entries.push(entry(
-                i,
-                j,
-                Expr::Mul(vec![Expr::Coef(Coef::AlphaLL(i, j)), Expr::CosDiff(i, j)]),
-            ));
+            let paper = Expr::Mul(vec![c(Coef::AlphaLL(i, j)), Expr::CosDiff(i, j)]);
+            let e = if ocean {
+                let mut inner = vec![Expr::Mul(vec![c(Coef::AddedFrom(j)), Expr::CosDiff(i, j)])];
+                if let (Some(p), Some(r)) = (p(j), r(j)) {
+                    inner.push(Expr::Mul(vec![p, Expr::CosSum(i, j)]));
+                    inner.push(Expr::Mul(vec![r, Expr::SinSum(i, j)]));
+                }
+                let added = Expr::Mul(vec![half(), c(Coef::L(i)), c(Coef::L(j)), Expr::Add(inner)]);
+                Expr::Add(vec![paper, added])
+            } else {
+                paper
+            };
+            entries.push(entry(i, j, e));
         }
     }
     Term {
         symbol: "I",
-        title: "inertia matrix I(q)",
+        title: if ocean {
+            "inertia matrix I(q), with added mass"
+        } else {
+            "inertia matrix I(q)"
+        },
         entries,
     }
 }
@@ -230,9 +318,9 @@ pub fn drag(n: usize) -> Term {
 }
 
 /// Every term of Eq. 9, in MODEL.md's order.
-pub fn terms(n: usize) -> Vec<Term> {
+pub fn terms(n: usize, ocean: bool) -> Vec<Term> {
     vec![
-        mass_matrix(n),
+        mass_matrix(n, ocean),
         damping(n),
         stiffness(n),
         coriolis(n),
@@ -254,6 +342,12 @@ impl fmt::Display for Coef {
             Coef::Km => write!(f, "k_m"),
             Coef::C(i) => write!(f, "c{i}"),
             Coef::K(i) => write!(f, "k{i}"),
+            Coef::Half => write!(f, "½"),
+            Coef::L(i) => write!(f, "l{i}"),
+            Coef::Added(i) => write!(f, "m^a{i}"),
+            Coef::AddedFrom(i) => write!(f, "B{i}"),
+            Coef::AddedI00 => write!(f, "(M + m_c + Σ_k mk + B1/2)"),
+            Coef::AddedDiag(i) => write!(f, "(B{}/2 + m^a{i}/3)·l{i}²", i + 1),
         }
     }
 }
@@ -268,6 +362,12 @@ impl fmt::Display for Expr {
             Expr::CosDiff(i, j) => write!(f, "cos(θ{i} − θ{j})"),
             Expr::RateSq(i) => write!(f, "θ̇{i}²"),
             Expr::RateAbs(i) => write!(f, "θ̇{i}·|θ̇{i}|"),
+            Expr::Cos2(i) => write!(f, "cos(2θ{i})"),
+            Expr::Sin2(i) => write!(f, "sin(2θ{i})"),
+            Expr::CosSum(i, j) => write!(f, "cos(θ{i} + θ{j})"),
+            Expr::SinSum(i, j) => write!(f, "sin(θ{i} + θ{j})"),
+            Expr::SuffixCos2 { k, .. } => write!(f, "P{k}"),
+            Expr::SuffixSin2 { k, .. } => write!(f, "R{k}"),
             Expr::Mul(fs) => {
                 for (k, x) in fs.iter().enumerate() {
                     if k > 0 {
@@ -327,7 +427,14 @@ pub fn render_equations(spec: &crate::ModelSpec) -> String {
             );
         }
     }
-    for term in terms(n) {
+    if spec.ocean {
+        let _ = writeln!(
+            out,
+            "# ocean: m^a_i added mass of link i (normal to it), m_c includes the terminal's; \
+             Bk = Σ_(i≥k) m^a_i, Pk = Σ_(i>k) m^a_i·cos(2θi), Rk = Σ_(i>k) m^a_i·sin(2θi)"
+        );
+    }
+    for term in terms(n, spec.ocean) {
         let _ = writeln!(out, "\n## {}", term.title);
         for e in &term.entries {
             let _ = match e.col {
@@ -335,6 +442,22 @@ pub fn render_equations(spec: &crate::ModelSpec) -> String {
                 None => writeln!(out, "{}[{}] = {}", term.symbol, e.row, e.expr),
             };
         }
+    }
+    if spec.ocean {
+        let _ = writeln!(
+            out,
+            "\nF += F^a(q, q̇), the added mass's velocity terms, O(n) (cable_runtime::hydro): \
+             with v_Gi the centre's velocity, n_i = (cos θi, −sin θi), e_i = (sin θi, cos θi), \
+             vn = v_Gi·n_i, vt = v_Gi·e_i, c_Gi the centre's centripetal acceleration, \
+             g_i = m^a_i·((c_Gi·n_i − θ̇i·vt)·n_i − θ̇i·vn·e_i), \
+             F^a[0] = Σ_i g_i,D and F^a[k] = lk·n_k·(g_k/2 + Σ_(i>k) g_i) + m^a_k·vn_k·vt_k."
+        );
+        let _ = writeln!(
+            out,
+            "T is the drag chosen at run time: the paper's above, or Morison drag at each link \
+             centre on its velocity relative to the current, normal ½·ρw·C_dn·d·l·|vn|·vn and \
+             tangential ½·ρw·C_dt·π·d·l·|vt|·vt, mapped by virtual work."
+        );
     }
     let _ = writeln!(
         out,

@@ -38,15 +38,24 @@ pub struct Coefficients {
     pub c: Vec<f64>,
     /// `m_i l_i / 2`: first moment of link `i` about its upper node (recursion).
     pub m_l_half: Vec<f64>,
-    /// `m_i l_i² / 3`: inertia of link `i` about its upper node (recursion).
+    /// `(m_i + m^a_i) l_i / 2`: the same for motion normal to the link, which
+    /// carries the added mass too.
+    pub inertia_l_half: Vec<f64>,
+    /// `(m_i + m^a_i) l_i² / 3`: inertia of link `i` about its upper node,
+    /// added mass included (recursion).
     pub m_l2_third: Vec<f64>,
+    /// Added mass `m^a_i`.
+    pub added: Vec<f64>,
+    /// `A_k = Σ_{i>k} m^a_i` for `k = 0..n` (`n + 1` entries).
+    pub added_below: Vec<f64>,
     /// `M`.
     pub platform_mass: f64,
     /// `k_m`.
     pub k_m: f64,
     /// `c_m`.
     pub c_m: f64,
-    /// `m_c`.
+    /// `m_c + m^a_c`: the terminal body's inertia, added mass included
+    /// (isotropic, so it acts as more mass everywhere but in gravity).
     pub m_c: f64,
     /// `g`.
     pub g: f64,
@@ -61,7 +70,8 @@ impl Coefficients {
         let l: Vec<f64> = p.links.iter().map(|l| l.length).collect();
         let mut mu = vec![0.0; n];
         let mut mu_wet = vec![0.0; n];
-        let (mut below, mut below_wet) = (p.terminal.mass, p.terminal.wet_mass);
+        let m_c = p.terminal.mass + p.terminal.added_mass;
+        let (mut below, mut below_wet) = (m_c, p.terminal.wet_mass);
         for k in (0..n).rev() {
             mu[k] = below;
             mu_wet[k] = below_wet;
@@ -75,6 +85,11 @@ impl Coefficients {
             for j in 0..n {
                 alpha_ll[i * n + j] = alpha[i.max(j)] * l[i] * l[j];
             }
+        }
+        let added: Vec<f64> = p.links.iter().map(|l| l.added_mass).collect();
+        let mut added_below = vec![0.0; n + 1];
+        for k in (0..n).rev() {
+            added_below[k] = added_below[k + 1] + added[k];
         }
         Coefficients {
             n,
@@ -91,11 +106,16 @@ impl Coefficients {
             k: p.links.iter().map(|l| l.stiffness).collect(),
             c: p.links.iter().map(|l| l.damping).collect(),
             m_l_half: (0..n).map(|i| m[i] * l[i] / 2.0).collect(),
-            m_l2_third: (0..n).map(|i| m[i] * l[i] * l[i] / 3.0).collect(),
+            inertia_l_half: (0..n).map(|i| (m[i] + added[i]) * l[i] / 2.0).collect(),
+            m_l2_third: (0..n)
+                .map(|i| (m[i] + added[i]) * l[i] * l[i] / 3.0)
+                .collect(),
+            added,
+            added_below,
             platform_mass: p.platform.mass,
             k_m: p.platform.stiffness,
             c_m: p.platform.damping,
-            m_c: p.terminal.mass,
+            m_c,
             g: p.gravity,
             mu,
             alpha,
@@ -130,8 +150,18 @@ pub struct FixedCoefficients<const N: usize> {
     pub c: [f64; N],
     /// `m_i l_i / 2`.
     pub m_l_half: [f64; N],
-    /// `m_i l_i² / 3`.
+    /// `(m_i + m^a_i) l_i / 2`.
+    pub inertia_l_half: [f64; N],
+    /// `(m_i + m^a_i) l_i² / 3`.
     pub m_l2_third: [f64; N],
+    /// `m^a_i`.
+    pub added: [f64; N],
+    /// `B_k = Σ_{i≥k} m^a_i` (index `k − 1`).
+    pub added_from: [f64; N],
+    /// `(A_k/2 + m^a_k/3) l_k²`, `A_k = Σ_{i>k} m^a_i`: constant part of `I_kk`'s added mass.
+    pub added_diag: [f64; N],
+    /// `I_00 + B_1/2`: constant part of `I_00` with added mass.
+    pub added_i00: f64,
     /// `m_i`.
     pub m: [f64; N],
     /// `M`.
@@ -140,7 +170,7 @@ pub struct FixedCoefficients<const N: usize> {
     pub k_m: f64,
     /// `c_m`.
     pub c_m: f64,
-    /// `m_c`.
+    /// `m_c + m^a_c`.
     pub m_c: f64,
 }
 
@@ -170,7 +200,14 @@ impl<const N: usize> FixedCoefficients<N> {
             k: array(&c.k),
             c: array(&c.c),
             m_l_half: array(&c.m_l_half),
+            inertia_l_half: array(&c.inertia_l_half),
             m_l2_third: array(&c.m_l2_third),
+            added: array(&c.added),
+            added_from: array(&c.added_below[..N]),
+            added_diag: std::array::from_fn(|k| {
+                (c.added_below[k + 1] / 2.0 + c.added[k] / 3.0) * c.l[k] * c.l[k]
+            }),
+            added_i00: c.i00 + c.added_below[0] / 2.0,
             m: array(&c.m),
             platform_mass: c.platform_mass,
             k_m: c.k_m,
@@ -181,12 +218,17 @@ impl<const N: usize> FixedCoefficients<N> {
 }
 
 /// What a generated model's `new` calls: validates `params`, checks they are for
-/// `N` links and the model's end kind, and lays the coefficients out in arrays.
+/// `N` links, the model's end kind and, for a model generated without `ocean`,
+/// the paper's literal physics; then lays the coefficients out in arrays.
 pub fn for_compiled<const N: usize>(
     params: &CableParams,
     end: crate::End,
+    ocean: bool,
 ) -> Result<FixedCoefficients<N>, crate::ParamError> {
     params.validate()?;
+    if let (false, Some(feature)) = (ocean, params.needs_ocean()) {
+        return Err(crate::ParamError::Unsupported { feature });
+    }
     if params.n() != N {
         return Err(crate::ParamError::LinkCount {
             expected: N,

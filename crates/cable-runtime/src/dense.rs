@@ -3,7 +3,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::model::{CableModel, Energy, SolveError};
-use crate::params::{CableParams, Motion};
+use crate::params::CableParams;
 
 /// `T − C q̇ − K q − F − G`: everything but the inertia, moved to the right-hand side.
 pub fn generalized_forces<M: CableModel + ?Sized>(
@@ -16,7 +16,7 @@ pub fn generalized_forces<M: CableModel + ?Sized>(
     let mut mat = vec![0.0; d * d];
     let mut rhs = vec![0.0; d];
     let mut tmp = vec![0.0; d];
-    model.drag(qd, &mut rhs);
+    model.drag(q, qd, &mut rhs);
     rhs[0] += model.params().platform.forcing.force(t);
     model.damping(&mut mat);
     sub_mat_vec(&mut rhs, &mat, qd);
@@ -52,23 +52,27 @@ pub fn accelerations<M: CableModel + ?Sized>(
     let mut mass = vec![0.0; d * d];
     model.mass_matrix(q, &mut mass);
     let rhs = generalized_forces(model, t, q, qd);
-    // A held platform has ÿ = 0: solve for the angles alone.
-    let first = match model.params().platform.motion {
-        Motion::Heave => 0,
-        Motion::Fixed => 1,
-    };
+    // A held or prescribed platform has ÿ given: solve for the angles alone,
+    // with the inertial force of the given ÿ moved to the right-hand side.
+    let motion = &model.params().platform.motion;
+    let first = usize::from(motion.is_kinematic());
+    let ydd = motion.acceleration(t);
     let m = d - first;
     let chol = DMatrix::from_fn(m, m, |i, j| mass[(i + first) * d + j + first])
         .cholesky()
         .ok_or(SolveError::NotPositiveDefinite)?;
-    let sol = chol.solve(&DVector::from_column_slice(&rhs[first..]));
-    qdd[..first].fill(0.0);
+    let rhs: Vec<f64> = (first..d)
+        .map(|i| rhs[i] - first as f64 * mass[i * d] * ydd)
+        .collect();
+    let sol = chol.solve(&DVector::from_column_slice(&rhs));
+    qdd[..first].fill(ydd);
     qdd[first..d].copy_from_slice(sol.as_slice());
     Ok(())
 }
 
 /// Kinetic and potential energy in O(n), from the link velocities:
-/// `½ M ẏ² + Σ ½ m_i |v_Gi|² + ½ (m_i l_i²/12) θ̇_i² + ½ m_c |v_Pn|²`, and
+/// `½ M ẏ² + Σ ½ m_i |v_Gi|² + ½ (m_i l_i²/12) θ̇_i² + ½ m_c |v_Pn|²`, plus the
+/// added mass's `Σ ½ m^a_i (v_Gi·n_i)² + ½ (m^a_i l_i²/12) θ̇_i² + ½ m^a_c |v_Pn|²`, and
 /// `½ k_m y² + Σ ½ k_i (θ_i − θ_{i−1})² + g Σ α^w_i l_i (1 − cos θ_i)`, whose
 /// gradient is `K q + G` (zero gravity potential hanging straight down).
 pub fn energy(p: &CableParams, q: &[f64], qd: &[f64]) -> Energy {
@@ -85,6 +89,11 @@ pub fn energy(p: &CableParams, q: &[f64], qd: &[f64]) -> Energy {
         let (gx, gd) = (vx + 0.5 * dx, vd + 0.5 * dd);
         kinetic += 0.5 * link.mass * (gx * gx + gd * gd);
         kinetic += link.mass * link.length * link.length * w * w / 24.0;
+        if link.added_mass != 0.0 {
+            let vn = gx * c - gd * s;
+            kinetic += 0.5 * link.added_mass * vn * vn;
+            kinetic += link.added_mass * link.length * link.length * w * w / 24.0;
+        }
         vx += dx;
         vd += dd;
         let rel = q[i + 1] - theta_up;
@@ -95,6 +104,6 @@ pub fn energy(p: &CableParams, q: &[f64], qd: &[f64]) -> Energy {
         let alpha_wet = 0.5 * link.wet_mass + wet_below;
         potential += p.gravity * alpha_wet * link.length * (1.0 - c);
     }
-    kinetic += 0.5 * p.terminal.mass * (vx * vx + vd * vd);
+    kinetic += 0.5 * (p.terminal.mass + p.terminal.added_mass) * (vx * vx + vd * vd);
     Energy { kinetic, potential }
 }

@@ -1,15 +1,26 @@
 //! MODEL.md's algorithms as loops, for an `n` chosen at run time.
 
 use crate::coefficients::Coefficients;
+use crate::hydro::Hydrodynamics;
 use crate::model::CableModel;
 use crate::params::{CableParams, ParamError};
 
 /// A cable model for any number of links: the fallback for sizes not compiled
-/// in, and the baseline the generated models are measured against.
+/// in, and the baseline the generated models are measured against. It has
+/// all the physics: added mass, Morison drag and current included.
 #[derive(Debug, Clone)]
 pub struct DynamicCable {
     params: CableParams,
     c: Coefficients,
+    hydro: Hydrodynamics,
+}
+
+/// `sin θ_i`, `cos θ_i` at index `i` (index 0 unused), as [`crate::hydro`] takes them.
+fn sin_cos(q: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let mut s = vec![0.0; q.len()];
+    let mut c = vec![0.0; q.len()];
+    crate::trig::sin_cos_slice(&q[1..], &mut s[1..], &mut c[1..]);
+    (s, c)
 }
 
 impl DynamicCable {
@@ -42,6 +53,7 @@ impl CableModel for DynamicCable {
         Ok(DynamicCable {
             params: params.clone(),
             c: Coefficients::new(params),
+            hydro: Hydrodynamics::new(params),
         })
     }
 
@@ -65,6 +77,10 @@ impl CableModel for DynamicCable {
                 out[j * d + i] = v;
             }
         }
+        if self.hydro.has_added_mass() {
+            let (s, c) = sin_cos(q);
+            self.hydro.added_mass_matrix(&s, &c, out);
+        }
     }
 
     fn damping(&self, out: &mut [f64]) {
@@ -86,6 +102,10 @@ impl CableModel for DynamicCable {
                 .map(|j| c.alpha_ll[(i - 1) * n + j - 1] * (q[i] - q[j]).sin() * qd[j] * qd[j])
                 .sum();
         }
+        if self.hydro.has_added_mass() {
+            let (s, c) = sin_cos(q);
+            self.hydro.added_mass_coriolis(&s, &c, qd, out);
+        }
     }
 
     fn gravity(&self, q: &[f64], out: &mut [f64]) {
@@ -95,11 +115,9 @@ impl CableModel for DynamicCable {
         }
     }
 
-    fn drag(&self, qd: &[f64], out: &mut [f64]) {
-        out[0] = 0.0;
-        for i in 1..=self.c.n {
-            out[i] = -self.c.drag[i - 1] * qd[i] * qd[i].abs();
-        }
+    fn drag(&self, q: &[f64], qd: &[f64], out: &mut [f64]) {
+        let (s, c) = sin_cos(q);
+        self.hydro.drag(q[0], &s, &c, qd, out);
     }
 
     /// The articulated-body recursion for a planar chain on a heaving base.
@@ -108,20 +126,25 @@ impl CableModel for DynamicCable {
     /// it is `A_i a_{i−1} + b_i`, with `A` a symmetric 2×2 articulated inertia.
     /// Forward, from the platform: `ÿ`, then each `θ̈_i` and node acceleration.
     /// Generalised forces other than inertia (springs, dampers, wet gravity, drag)
-    /// act as couples on the links and a force on the platform. The generated
-    /// models run the same operations in the same order.
+    /// act as couples on the links and a force on the platform. A link's added
+    /// mass makes its inertia the tensor `m I + m^a n nᵀ`; the rest of the added
+    /// mass's velocity terms arrive as generalised forces. The generated models
+    /// run the same operations in the same order.
     fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) {
         let (n, k) = (self.c.n, &self.c);
         let mut s = vec![0.0; n + 1];
         let mut c = vec![0.0; n + 1];
+        let mut tq = vec![0.0; n + 1];
         let mut rec = vec![Step::default(); n + 1];
         let (mut a_xx, mut a_xd, mut a_dd) = (k.m_c, 0.0, k.m_c);
         let (mut b_x, mut b_d) = (0.0, 0.0);
         let mut jm_below = 0.0;
         crate::trig::sin_cos_slice(&q[1..=n], &mut s[1..], &mut c[1..]);
+        self.hydro.drag(q[0], &s, &c, qd, &mut tq);
+        self.hydro.added_mass_bias(&s, &c, qd, &mut tq);
         for i in (1..=n).rev() {
             let j = i - 1;
-            let (l, half) = (k.l[j], k.m_l_half[j]);
+            let (l, half, half_n, ma) = (k.l[j], k.m_l_half[j], k.inertia_l_half[j], k.added[j]);
             let w2 = qd[i] * qd[i];
             // Joint i's spring and damper; joint 1 acts against the vertical.
             let jm = if i == 1 {
@@ -139,19 +162,19 @@ impl CableModel for DynamicCable {
             let an_d = a_xd * ci - a_dd * si;
             let ae_x = a_xx * si + a_xd * ci;
             let ae_d = a_xd * si + a_dd * ci;
-            let h_x = half * ci + l * an_x;
-            let h_d = -half * si + l * an_d;
-            let beta = -k.drag[j] * qd[i] * qd[i].abs() - k.gravity_l[j] * si - jm + jm_below
-                - l * (ci * b_x - si * b_d)
+            let h_x = half_n * ci + l * an_x;
+            let h_d = -half_n * si + l * an_d;
+            let beta = tq[i] - k.gravity_l[j] * si - jm + jm_below - l * (ci * b_x - si * b_d)
                 + l * l * w2 * (ci * ae_x - si * ae_d);
             b_d += h_d * beta * inv_d - w2 * (half * ci + l * ae_d);
-            a_dd = (a_dd + k.m[j]) - h_d * h_d * inv_d;
+            // The link's own inertia tensor: m I + m^a n nᵀ.
+            a_dd = (a_dd + (k.m[j] + ma * (si * si))) - h_d * h_d * inv_d;
             // The platform moves vertically only: after link 1 just the vertical parts count.
             if i > 1 {
                 jm_below = jm;
                 b_x += h_x * beta * inv_d - w2 * (half * si + l * ae_x);
-                a_xx = (a_xx + k.m[j]) - h_x * h_x * inv_d;
-                a_xd -= h_x * h_d * inv_d;
+                a_xx = (a_xx + (k.m[j] + ma * (ci * ci))) - h_x * h_x * inv_d;
+                a_xd = (a_xd - ma * (ci * si)) - h_x * h_d * inv_d;
             }
             rec[i] = Step {
                 h_x,
@@ -160,8 +183,8 @@ impl CableModel for DynamicCable {
                 inv_d,
             };
         }
-        let force = self.params.platform.forcing.force(t) - k.c_m * qd[0] - k.k_m * q[0];
-        qdd[0] = self.params.platform.heave_acceleration(force, b_d, a_dd);
+        let force = (self.params.platform.forcing.force(t) + tq[0]) - k.c_m * qd[0] - k.k_m * q[0];
+        qdd[0] = self.params.platform.heave_acceleration(t, force, b_d, a_dd);
         let (mut acc_x, mut acc_d) = (0.0, qdd[0]);
         for i in 1..=n {
             let r = rec[i];

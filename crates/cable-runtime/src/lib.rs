@@ -10,11 +10,13 @@ pub mod coefficients;
 pub mod dense;
 mod dynamic;
 pub mod generated;
+pub mod hydro;
 pub mod integrate;
 mod model;
 pub mod modes;
 pub mod params;
 pub mod scenario;
+pub mod sea;
 pub mod simulate;
 pub mod statics;
 pub mod tension;
@@ -22,7 +24,10 @@ pub mod trig;
 
 pub use coefficients::{Coefficients, FixedCoefficients};
 pub use dynamic::DynamicCable;
+pub use hydro::Hydrodynamics;
 pub use model::{CableModel, CompiledCable, Energy, SolveError, node_positions};
 pub use params::{
-    CableBuilder, CableParams, End, Forcing, Link, Motion, ParamError, Platform, Segment, Terminal,
+    CableBuilder, CableParams, Current, DragLaw, End, Forcing, Hydro, Link, Motion, ParamError,
+    Platform, Segment, Terminal,
 };
+pub use sea::{Jonswap, Wave, Waves};

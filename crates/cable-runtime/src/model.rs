@@ -36,14 +36,16 @@ pub trait CableModel {
     /// `K`, the constant stiffness matrix (platform and joint springs).
     fn stiffness(&self, out: &mut [f64]);
 
-    /// `F(q, q̇)`, the centrifugal terms.
+    /// `F(q, q̇)`, the centrifugal terms (with added mass, also its Munk terms).
     fn coriolis(&self, q: &[f64], qd: &[f64], out: &mut [f64]);
 
     /// `G(q)`, wet gravity with upthrust (`G_0 = 0`: `y` is measured from equilibrium).
     fn gravity(&self, q: &[f64], out: &mut [f64]);
 
-    /// The paper's drag (Eq. 10), `T_i = −γ_i (l_i²/4) θ̇_i |θ̇_i|`; `T_0 = 0`.
-    fn drag(&self, qd: &[f64], out: &mut [f64]);
+    /// The drag `T(q, q̇)` as generalised forces: the paper's Eq. 10,
+    /// `T_i = −γ_i (l_i²/4) θ̇_i |θ̇_i|` with `T_0 = 0`, or Morison drag in a
+    /// current (see [`crate::hydro`]). The platform forcing `F_wave(t)` is not in it.
+    fn drag(&self, q: &[f64], qd: &[f64], out: &mut [f64]);
 
     /// `q̈` from Eq. 9 at time `t`, by an O(n) recursion along the chain.
     fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]);

@@ -100,10 +100,7 @@ pub fn natural_modes(params: &CableParams, eq: &Equilibrium) -> Result<Vec<Mode>
     // A held end node does not move: its terminal mass carries no inertia here.
     let mut inertial = params.clone();
     if eq.reaction.is_some() {
-        inertial.terminal = Terminal {
-            mass: 0.0,
-            wet_mass: 0.0,
-        };
+        inertial.terminal = Terminal::default();
     }
     let model = DynamicCable::new(&inertial)?;
     let d = model.dof();

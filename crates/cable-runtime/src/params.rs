@@ -3,6 +3,8 @@
 use std::f64::consts::PI;
 use std::fmt;
 
+pub use crate::sea::{Jonswap, Wave, Waves};
+
 /// How the far end of the cable is held.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum End {
@@ -55,10 +57,15 @@ pub struct Link {
     pub damping: f64,
     /// Paper drag coefficient `γ_i` (Eq. 10), kg.
     pub drag: f64,
+    /// Added mass `m^a_i = C_a ρ_w V_i`, kg: the water carried along by motion
+    /// normal to the link. It adds inertia, not weight.
+    pub added_mass: f64,
+    /// Hydrodynamic diameter `d_i`, m (Morison drag).
+    pub diameter: f64,
 }
 
 /// The heaving platform: `M ÿ + c_m ẏ + k_m y = T_0`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Platform {
     /// `M`, kg.
     pub mass: f64,
@@ -73,29 +80,48 @@ pub struct Platform {
 }
 
 /// How the platform moves.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub enum Motion {
     /// It heaves on its mass-spring-damper (the paper's model).
     #[default]
     Heave,
     /// It is held at `y = y(0)`: `ÿ = 0`, a fixed support for the cable.
     Fixed,
+    /// It follows a prescribed heave `y(t)` whatever the cable does: a moving
+    /// support (a large ship in waves). `y(0)` and `ẏ(0)` must be the signal's.
+    Prescribed(Waves),
+}
+
+impl Motion {
+    /// Whether `ÿ` is given rather than solved for.
+    pub fn is_kinematic(&self) -> bool {
+        !matches!(self, Motion::Heave)
+    }
+
+    /// The prescribed `ÿ(t)` of a kinematic platform (0 when held).
+    pub fn acceleration(&self, t: f64) -> f64 {
+        match self {
+            Motion::Prescribed(w) => w.acceleration(t),
+            _ => 0.0,
+        }
+    }
 }
 
 impl Platform {
     /// `ÿ` from the platform's equation, given the net external force on it
     /// (`T_0 − c_m ẏ − k_m y`) and the cable's articulated response at the
     /// hang-off, `f_D = a_dd ÿ + b_d` (zero when the platform is held).
-    pub fn heave_acceleration(&self, force: f64, b_d: f64, a_dd: f64) -> f64 {
-        match self.motion {
+    pub fn heave_acceleration(&self, t: f64, force: f64, b_d: f64, a_dd: f64) -> f64 {
+        match &self.motion {
             Motion::Heave => (force - b_d) / (self.mass + a_dd),
             Motion::Fixed => 0.0,
+            Motion::Prescribed(w) => w.acceleration(t),
         }
     }
 }
 
 /// The external vertical force on the platform, `T_0(t)` (positive down, like `y`).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub enum Forcing {
     /// No wave force (the paper's two runs).
     #[default]
@@ -109,29 +135,93 @@ pub enum Forcing {
         /// `φ`, rad.
         phase: f64,
     },
+    /// A sum of sinusoids in N, e.g. an irregular sea from [`Waves::jonswap`]
+    /// scaled by the heave excitation per metre of wave elevation.
+    Waves(Waves),
 }
 
 impl Forcing {
     /// `T_0(t)`, N.
     pub fn force(&self, t: f64) -> f64 {
-        match *self {
+        match self {
             Forcing::None => 0.0,
             Forcing::Harmonic {
                 amplitude,
                 omega,
                 phase,
             } => amplitude * (omega * t + phase).sin(),
+            Forcing::Waves(w) => w.value(t),
         }
     }
 }
 
 /// The body at node `P_n`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Terminal {
     /// Dry mass `m_c`, kg (0 for none).
     pub mass: f64,
     /// Wet mass `w_c`, kg.
     pub wet_mass: f64,
+    /// Added mass `m^a_c = C_a ρ_w V_c`, kg, the same in every direction.
+    pub added_mass: f64,
+    /// Drag area `C_d A`, m² (Morison drag): `F = −½ ρ_w C_d A |v| v`.
+    pub drag_area: f64,
+}
+
+/// The hydrodynamic model: water, drag law and current.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hydro {
+    /// `ρ_w`, kg/m³.
+    pub water_density: f64,
+    /// Which drag law acts on the links.
+    pub drag: DragLaw,
+    /// The current, horizontal, in the cable's plane.
+    pub current: Current,
+}
+
+impl Default for Hydro {
+    /// Sea water, the paper's drag, still water.
+    fn default() -> Self {
+        Hydro {
+            water_density: SEA_WATER_DENSITY,
+            drag: DragLaw::Paper,
+            current: Current::default(),
+        }
+    }
+}
+
+/// The drag law on the links.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum DragLaw {
+    /// Eq. 10: `T_i = −γ_i (l_i²/4) θ̇_i |θ̇_i|`, still water, own rotation only.
+    #[default]
+    Paper,
+    /// Morison drag at each link centre on the velocity relative to the water:
+    /// normal `½ ρ_w C_dn d l |v_n| v_n`, tangential `½ ρ_w C_dt π d l |v_t| v_t`.
+    Morison {
+        /// `C_dn`.
+        normal: f64,
+        /// `C_dt`.
+        tangential: f64,
+    },
+}
+
+/// A horizontal current along `+x`, sheared linearly with depth:
+/// `U(D) = surface + shear · D` (`D` positive down).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Current {
+    /// `U(0)`, m/s.
+    pub surface: f64,
+    /// `dU/dD`, 1/s.
+    pub shear: f64,
+}
+
+impl Current {
+    /// `U` at depth `d`, m/s.
+    #[inline]
+    pub fn at(&self, d: f64) -> f64 {
+        self.surface + self.shear * d
+    }
 }
 
 /// Everything a model needs at run time: per link, so non-uniform cables work.
@@ -147,6 +237,8 @@ pub struct CableParams {
     pub terminal: Terminal,
     /// `g`, m/s².
     pub gravity: f64,
+    /// Water, drag law and current.
+    pub hydro: Hydro,
 }
 
 /// A parameter that no physical cable can have.
@@ -206,6 +298,15 @@ pub enum ParamError {
     /// Segment or link counts that do not add up.
     #[error("{0}")]
     Layout(String),
+    /// Physics a generated model was not generated with.
+    #[error(
+        "this model is generated without {feature}, which the parameters use; \
+         generate it with `ocean = true` or use DynamicCable"
+    )]
+    Unsupported {
+        /// What is missing, e.g. "added mass".
+        feature: &'static str,
+    },
 }
 
 fn at_link(link: Option<usize>) -> String {
@@ -258,7 +359,7 @@ impl CableParams {
             End::Free => Terminal::of_density(60.0, STEEL_DENSITY, SEA_WATER_DENSITY),
             End::Fixed => Terminal {
                 mass: ANCHOR_MASS,
-                wet_mass: 0.0,
+                ..Terminal::default()
             },
         };
         CableBuilder::new(end)
@@ -291,24 +392,62 @@ impl CableParams {
             non_negative("stiffness", at, l.stiffness)?;
             non_negative("damping", at, l.damping)?;
             non_negative("drag", at, l.drag)?;
+            non_negative("added_mass", at, l.added_mass)?;
+            non_negative("diameter", at, l.diameter)?;
         }
         positive("platform.mass", None, self.platform.mass)?;
         non_negative("platform.stiffness", None, self.platform.stiffness)?;
         non_negative("platform.damping", None, self.platform.damping)?;
-        if let Forcing::Harmonic {
-            amplitude,
-            omega,
-            phase,
-        } = self.platform.forcing
-        {
-            finite("platform.forcing.amplitude", None, amplitude)?;
-            finite("platform.forcing.omega", None, omega)?;
-            finite("platform.forcing.phase", None, phase)?;
+        match &self.platform.forcing {
+            Forcing::None => {}
+            Forcing::Harmonic {
+                amplitude,
+                omega,
+                phase,
+            } => {
+                finite("platform.forcing.amplitude", None, *amplitude)?;
+                finite("platform.forcing.omega", None, *omega)?;
+                finite("platform.forcing.phase", None, *phase)?;
+            }
+            Forcing::Waves(w) => w.validate("platform.forcing")?,
+        }
+        if let Motion::Prescribed(w) = &self.platform.motion {
+            w.validate("platform.heave")?;
         }
         non_negative("terminal.mass", None, self.terminal.mass)?;
         finite("terminal.wet_mass", None, self.terminal.wet_mass)?;
+        non_negative("terminal.added_mass", None, self.terminal.added_mass)?;
+        non_negative("terminal.drag_area", None, self.terminal.drag_area)?;
         positive("gravity", None, self.gravity)?;
+        let h = &self.hydro;
+        non_negative("water_density", None, h.water_density)?;
+        if let DragLaw::Morison { normal, tangential } = h.drag {
+            non_negative("drag.normal", None, normal)?;
+            non_negative("drag.tangential", None, tangential)?;
+        }
+        finite("current.surface", None, h.current.surface)?;
+        finite("current.shear", None, h.current.shear)?;
         Ok(())
+    }
+
+    /// Whether any link or the terminal carries added mass.
+    pub fn has_added_mass(&self) -> bool {
+        self.terminal.added_mass != 0.0 || self.links.iter().any(|l| l.added_mass != 0.0)
+    }
+
+    /// Whether the parameters need more than the paper's literal model: added
+    /// mass, Morison drag or a current. A model generated without `ocean`
+    /// refuses them.
+    pub fn needs_ocean(&self) -> Option<&'static str> {
+        if self.has_added_mass() {
+            Some("added mass")
+        } else if matches!(self.hydro.drag, DragLaw::Morison { .. }) {
+            Some("Morison drag")
+        } else if self.hydro.current != Current::default() {
+            Some("a current")
+        } else {
+            None
+        }
     }
 }
 
@@ -318,6 +457,7 @@ impl Terminal {
         Terminal {
             mass,
             wet_mass: mass * (1.0 - rho_w / density),
+            ..Terminal::default()
         }
     }
 }
@@ -339,6 +479,8 @@ pub struct Segment {
     pub joint_damping: f64,
     /// Paper drag `γ_i`.
     pub drag: f64,
+    /// Added-mass coefficient `C_a` (0 for none): `m^a_i = C_a ρ_w π r² l_i`.
+    pub added_mass_coefficient: f64,
 }
 
 impl Segment {
@@ -352,6 +494,7 @@ impl Segment {
             joint_stiffness: 104.7,
             joint_damping: 2.8,
             drag: 200.0,
+            added_mass_coefficient: 0.0,
         }
     }
 }
@@ -365,7 +508,7 @@ pub struct CableBuilder {
     platform: Platform,
     hang_off: Option<(f64, f64)>,
     terminal: Terminal,
-    water_density: f64,
+    hydro: Hydro,
     gravity: f64,
 }
 
@@ -383,11 +526,8 @@ impl CableBuilder {
                 motion: Motion::Heave,
             },
             hang_off: None,
-            terminal: Terminal {
-                mass: 0.0,
-                wet_mass: 0.0,
-            },
-            water_density: SEA_WATER_DENSITY,
+            terminal: Terminal::default(),
+            hydro: Hydro::default(),
             gravity: GRAVITY,
         }
     }
@@ -419,7 +559,19 @@ impl CableBuilder {
 
     /// `ρ_w`, kg/m³.
     pub fn water_density(mut self, rho_w: f64) -> Self {
-        self.water_density = rho_w;
+        self.hydro.water_density = rho_w;
+        self
+    }
+
+    /// The drag law on the links.
+    pub fn drag(mut self, drag: DragLaw) -> Self {
+        self.hydro.drag = drag;
+        self
+    }
+
+    /// The current.
+    pub fn current(mut self, current: Current) -> Self {
+        self.hydro.current = current;
         self
     }
 
@@ -431,7 +583,8 @@ impl CableBuilder {
 
     /// Splits the segments into links and validates the result.
     pub fn build(self) -> Result<CableParams, ParamError> {
-        non_negative("water_density", None, self.water_density)?;
+        let rho_w = self.hydro.water_density;
+        non_negative("water_density", None, rho_w)?;
         let mut links = Vec::new();
         for (s, seg) in self.segments.iter().enumerate() {
             if seg.links == 0 {
@@ -443,16 +596,23 @@ impl CableBuilder {
             positive("segment.length", None, seg.length)?;
             positive("segment.radius", None, seg.radius)?;
             positive("segment.density", None, seg.density)?;
+            non_negative(
+                "segment.added_mass_coefficient",
+                None,
+                seg.added_mass_coefficient,
+            )?;
             let l = seg.length / seg.links as f64;
             let area = PI * seg.radius * seg.radius;
             for _ in 0..seg.links {
                 links.push(Link {
                     length: l,
                     mass: seg.density * area * l,
-                    wet_mass: (seg.density - self.water_density) * area * l,
+                    wet_mass: (seg.density - rho_w) * area * l,
                     stiffness: seg.joint_stiffness,
                     damping: seg.joint_damping,
                     drag: seg.drag,
+                    added_mass: seg.added_mass_coefficient * rho_w * area * l,
+                    diameter: 2.0 * seg.radius,
                 });
             }
         }
@@ -466,6 +626,7 @@ impl CableBuilder {
             platform: self.platform,
             terminal: self.terminal,
             gravity: self.gravity,
+            hydro: self.hydro,
         };
         params.validate()?;
         Ok(params)

@@ -9,9 +9,10 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::params::{
-    ANCHOR_MASS, CableBuilder, CableParams, End, Forcing, Motion, Platform, STEEL_DENSITY, Segment,
-    Terminal,
+    ANCHOR_MASS, CableBuilder, CableParams, Current, DragLaw, End, Forcing, Motion, Platform,
+    STEEL_DENSITY, Segment, Terminal,
 };
+use crate::sea::{Jonswap, Waves};
 use crate::statics::{Equilibrium, StaticsError};
 
 /// A whole scenario, as read from TOML.
@@ -84,6 +85,14 @@ pub struct CableSpec {
     pub radius: f64,
     /// Density of the cable `ρ_c`, kg/m³.
     pub density: f64,
+    /// Added-mass coefficient `C_a` (0, the default, for none): each link
+    /// carries `C_a ρ_w π r² l` of water normal to itself.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub added_mass_coefficient: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 /// Sea water.
@@ -94,6 +103,13 @@ pub struct Water {
     pub density: f64,
     /// `g`, m/s².
     pub gravity: f64,
+    /// Current at the surface, m/s, horizontal along `+x` (0 for still water).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub current: f64,
+    /// Its shear `dU/dD`, 1/s: `U(D) = current + current_shear · D`, `D` the depth
+    /// below the platform's hang-off point. Drag sees it only with `drag.model = "morison"`.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub current_shear: f64,
 }
 
 impl Default for Water {
@@ -101,6 +117,8 @@ impl Default for Water {
         Water {
             density: crate::params::SEA_WATER_DENSITY,
             gravity: crate::params::GRAVITY,
+            current: 0.0,
+            current_shear: 0.0,
         }
     }
 }
@@ -118,9 +136,13 @@ pub struct PlatformSpec {
     /// `T_0(t)`.
     #[serde(default)]
     pub forcing: ForcingSpec,
-    /// `"heave"` (the default) or `"fixed"`: held at `y(0)`, a fixed support.
+    /// `"heave"` (the default), `"fixed"`: held at `y(0)`, a fixed support, or
+    /// `"prescribed"`: it follows `heave` whatever the cable does.
     #[serde(default)]
     pub motion: PlatformMotion,
+    /// The prescribed heave `y(t)`, m (positive down), for `motion = "prescribed"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heave: Option<HeaveSpec>,
 }
 
 /// How the platform moves.
@@ -132,6 +154,8 @@ pub enum PlatformMotion {
     Heave,
     /// Held still.
     Fixed,
+    /// Moved as `platform.heave` prescribes.
+    Prescribed,
 }
 
 impl Default for PlatformSpec {
@@ -142,6 +166,7 @@ impl Default for PlatformSpec {
             damping: 237.6,
             forcing: ForcingSpec::None,
             motion: PlatformMotion::Heave,
+            heave: None,
         }
     }
 }
@@ -163,6 +188,93 @@ pub enum ForcingSpec {
         #[serde(default)]
         phase: f64,
     },
+    /// An irregular sea: the wave elevation `η(t)` synthesised from a JONSWAP
+    /// spectrum, times `gain` (N/m; the platform's hydrostatic stiffness by
+    /// default, the long-wave Froude–Krylov force `k_m η`).
+    Jonswap {
+        /// Significant wave height `Hs`, m.
+        hs: f64,
+        /// Peak period `Tp`, s.
+        tp: f64,
+        /// Peak enhancement `γ`.
+        #[serde(default = "jonswap_gamma")]
+        gamma: f64,
+        /// Seed: the same seed, the same sea.
+        #[serde(default)]
+        seed: u64,
+        /// Number of sinusoids.
+        #[serde(default = "jonswap_components")]
+        components: usize,
+        /// N per m of elevation; `platform.stiffness` if not given.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        gain: Option<f64>,
+    },
+}
+
+fn jonswap_gamma() -> f64 {
+    3.3
+}
+
+fn jonswap_components() -> usize {
+    200
+}
+
+/// A prescribed heave `y(t)`, m, positive down.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum HeaveSpec {
+    /// `a sin(ω t + φ)`.
+    Harmonic {
+        /// `a`, m.
+        amplitude: f64,
+        /// `ω`, rad/s.
+        omega: f64,
+        /// `φ`, rad.
+        #[serde(default)]
+        phase: f64,
+    },
+    /// The sea surface of a JONSWAP spectrum: a platform that follows the waves.
+    Jonswap {
+        /// `Hs`, m.
+        hs: f64,
+        /// `Tp`, s.
+        tp: f64,
+        /// `γ`.
+        #[serde(default = "jonswap_gamma")]
+        gamma: f64,
+        /// Seed.
+        #[serde(default)]
+        seed: u64,
+        /// Number of sinusoids.
+        #[serde(default = "jonswap_components")]
+        components: usize,
+    },
+}
+
+impl HeaveSpec {
+    /// The signal `y(t)`.
+    pub fn waves(&self) -> Result<Waves, crate::ParamError> {
+        match *self {
+            HeaveSpec::Harmonic {
+                amplitude,
+                omega,
+                phase,
+            } => Ok(Waves::regular(amplitude, omega, phase)),
+            HeaveSpec::Jonswap {
+                hs,
+                tp,
+                gamma,
+                seed,
+                components,
+            } => Waves::jonswap(&Jonswap {
+                hs,
+                tp,
+                gamma,
+                seed,
+                components,
+            }),
+        }
+    }
 }
 
 /// Joint springs and dampers; the hang-off joint (joint 1) on its own.
@@ -190,21 +302,47 @@ impl Default for Joints {
     }
 }
 
-/// Drag: the paper's Eq. 10.
+/// Drag: the paper's Eq. 10, or Morison drag on the velocity relative to the water.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Drag {
-    /// `"paper"`: `T_i = −γ_i (l_i²/4) θ̇_i |θ̇_i|`.
+    /// `"paper"`: `T_i = −γ_i (l_i²/4) θ̇_i |θ̇_i|`; `"morison"`: normal and
+    /// tangential drag at each link centre, in the current.
     pub model: DragModel,
-    /// `γ_i`.
+    /// `γ_i` (paper drag).
+    #[serde(default = "paper_gamma")]
     pub gamma: f64,
+    /// `C_dn`, normal drag coefficient (Morison).
+    #[serde(default = "morison_normal")]
+    pub normal: f64,
+    /// `C_dt`, tangential (skin friction) coefficient (Morison).
+    #[serde(default = "morison_tangential")]
+    pub tangential: f64,
+    /// Hydrodynamic diameter `d`, m (Morison); `2 × cable.radius` if not given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diameter: Option<f64>,
+}
+
+fn paper_gamma() -> f64 {
+    200.0
+}
+
+fn morison_normal() -> f64 {
+    1.2
+}
+
+fn morison_tangential() -> f64 {
+    0.008
 }
 
 impl Default for Drag {
     fn default() -> Self {
         Drag {
             model: DragModel::Paper,
-            gamma: 200.0,
+            gamma: paper_gamma(),
+            normal: morison_normal(),
+            tangential: morison_tangential(),
+            diameter: None,
         }
     }
 }
@@ -215,6 +353,8 @@ impl Default for Drag {
 pub enum DragModel {
     /// Eq. 10 of the paper.
     Paper,
+    /// Morison drag in the current.
+    Morison,
 }
 
 /// The far end of the cable.
@@ -227,6 +367,12 @@ pub enum EndSpec {
         mass: f64,
         /// Its density, kg/m³ (sets its upthrust; steel if not given).
         density: f64,
+        /// Its added mass `m^a_c`, kg, the same in every direction.
+        #[serde(default, skip_serializing_if = "is_zero")]
+        added_mass: f64,
+        /// Its drag area `C_d A`, m² (Morison drag only).
+        #[serde(default, skip_serializing_if = "is_zero")]
+        drag_area: f64,
     },
     /// Held at the ground where the initial shape ends (MODEL.md's heavy-mass anchor).
     Fixed,
@@ -241,6 +387,8 @@ struct EndTable {
     kind: EndKind,
     mass: Option<f64>,
     density: Option<f64>,
+    added_mass: Option<f64>,
+    drag_area: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -254,10 +402,17 @@ impl TryFrom<EndTable> for EndSpec {
     type Error = String;
 
     fn try_from(end: EndTable) -> Result<Self, String> {
+        if let (EndKind::Fixed, Some(_), _) | (EndKind::Fixed, _, Some(_)) =
+            (&end.kind, end.added_mass, end.drag_area)
+        {
+            return Err("a fixed end is held still: it has no `added_mass` or `drag_area`".into());
+        }
         match (end.kind, end.mass, end.density) {
             (EndKind::Free, Some(mass), density) => Ok(EndSpec::Free {
                 mass,
                 density: density.unwrap_or(STEEL_DENSITY),
+                added_mass: end.added_mass.unwrap_or(0.0),
+                drag_area: end.drag_area.unwrap_or(0.0),
             }),
             (EndKind::Free, None, _) => Err("missing field `mass`".into()),
             (EndKind::Fixed, None, None) => Ok(EndSpec::Fixed),
@@ -643,24 +798,122 @@ impl Scenario {
         positive("platform.mass", self.platform.mass)?;
         non_negative("platform.stiffness", self.platform.stiffness)?;
         non_negative("platform.damping", self.platform.damping)?;
-        if let ForcingSpec::Harmonic {
-            amplitude,
-            omega,
-            phase,
-        } = self.platform.forcing
-        {
-            finite("platform.forcing.amplitude", amplitude)?;
-            finite("platform.forcing.omega", omega)?;
-            finite("platform.forcing.phase", phase)?;
+        non_negative(
+            "cable.added_mass_coefficient",
+            self.cable.added_mass_coefficient,
+        )?;
+        finite("water.current", self.water.current)?;
+        finite("water.current_shear", self.water.current_shear)?;
+        let jonswap = |at: &str, hs: f64, tp: f64, gamma: f64, components: usize| {
+            positive(&format!("{at}.hs"), hs)?;
+            positive(&format!("{at}.tp"), tp)?;
+            if !(gamma.is_finite() && (1.0..=7.0).contains(&gamma)) {
+                return err(
+                    &format!("{at}.gamma"),
+                    format!(
+                        "must be between 1 and 7 (the range JONSWAP is fitted for), got {gamma}"
+                    ),
+                );
+            }
+            if components == 0 {
+                return err(
+                    &format!("{at}.components"),
+                    "must be at least 1, got 0".into(),
+                );
+            }
+            Ok(())
+        };
+        match self.platform.forcing {
+            ForcingSpec::None => {}
+            ForcingSpec::Harmonic {
+                amplitude,
+                omega,
+                phase,
+            } => {
+                finite("platform.forcing.amplitude", amplitude)?;
+                finite("platform.forcing.omega", omega)?;
+                finite("platform.forcing.phase", phase)?;
+            }
+            ForcingSpec::Jonswap {
+                hs,
+                tp,
+                gamma,
+                components,
+                gain,
+                ..
+            } => {
+                jonswap("platform.forcing", hs, tp, gamma, components)?;
+                if let Some(gain) = gain {
+                    finite("platform.forcing.gain", gain)?;
+                }
+            }
+        }
+        match (self.platform.motion, self.platform.heave) {
+            (PlatformMotion::Prescribed, None) => {
+                return err(
+                    "platform.heave",
+                    "`motion = \"prescribed\"` needs `heave = { kind = \"harmonic\", amplitude, omega }` \
+                     or `{ kind = \"jonswap\", hs, tp }`"
+                        .into(),
+                );
+            }
+            (PlatformMotion::Prescribed, Some(h)) => {
+                match h {
+                    HeaveSpec::Harmonic {
+                        amplitude,
+                        omega,
+                        phase,
+                    } => {
+                        finite("platform.heave.amplitude", amplitude)?;
+                        finite("platform.heave.omega", omega)?;
+                        finite("platform.heave.phase", phase)?;
+                    }
+                    HeaveSpec::Jonswap {
+                        hs,
+                        tp,
+                        gamma,
+                        components,
+                        ..
+                    } => jonswap("platform.heave", hs, tp, gamma, components)?,
+                }
+                if self.initial.y != 0.0 || self.initial.y_rate != 0.0 {
+                    return err(
+                        "initial.y",
+                        "a prescribed heave sets y(0) and ẏ(0) itself: leave `initial.y` and \
+                         `initial.y_rate` out"
+                            .into(),
+                    );
+                }
+            }
+            (_, Some(_)) => {
+                return err(
+                    "platform.heave",
+                    "applies with `motion = \"prescribed\"` only".into(),
+                );
+            }
+            (_, None) => {}
         }
         non_negative("joints.stiffness", self.joints.stiffness)?;
         non_negative("joints.damping", self.joints.damping)?;
         non_negative("joints.hang_off_stiffness", self.joints.hang_off_stiffness)?;
         non_negative("joints.hang_off_damping", self.joints.hang_off_damping)?;
         non_negative("drag.gamma", self.drag.gamma)?;
-        if let EndSpec::Free { mass, density } = self.end {
+        non_negative("drag.normal", self.drag.normal)?;
+        non_negative("drag.tangential", self.drag.tangential)?;
+        if let Some(d) = self.drag.diameter {
+            positive("drag.diameter", d)?;
+        }
+        if let EndSpec::Free {
+            mass,
+            density,
+            added_mass,
+            drag_area,
+        } = self.end
+        {
             non_negative("end.mass", mass)?;
             positive("end.density", density)?;
+            non_negative("end.added_mass", added_mass)?;
+            non_negative("end.drag_area", drag_area)?;
         }
         finite("initial.y", self.initial.y)?;
         finite("initial.y_rate", self.initial.y_rate)?;
@@ -737,12 +990,19 @@ impl Scenario {
     pub fn params(&self) -> Result<CableParams, crate::ParamError> {
         let c = &self.cable;
         let terminal = match self.end {
-            EndSpec::Free { mass, density } => {
-                Terminal::of_density(mass, density, self.water.density)
-            }
+            EndSpec::Free {
+                mass,
+                density,
+                added_mass,
+                drag_area,
+            } => Terminal {
+                added_mass,
+                drag_area,
+                ..Terminal::of_density(mass, density, self.water.density)
+            },
             EndSpec::Fixed => Terminal {
                 mass: ANCHOR_MASS,
-                wet_mass: 0.0,
+                ..Terminal::default()
             },
         };
         let forcing = match self.platform.forcing {
@@ -756,6 +1016,40 @@ impl Scenario {
                 omega,
                 phase,
             },
+            ForcingSpec::Jonswap {
+                hs,
+                tp,
+                gamma,
+                seed,
+                components,
+                gain,
+            } => Forcing::Waves(
+                Waves::jonswap(&Jonswap {
+                    hs,
+                    tp,
+                    gamma,
+                    seed,
+                    components,
+                })?
+                .scaled(gain.unwrap_or(self.platform.stiffness)),
+            ),
+        };
+        let motion = match (self.platform.motion, &self.platform.heave) {
+            (PlatformMotion::Heave, _) => Motion::Heave,
+            (PlatformMotion::Fixed, _) => Motion::Fixed,
+            (PlatformMotion::Prescribed, Some(h)) => Motion::Prescribed(h.waves()?),
+            (PlatformMotion::Prescribed, None) => {
+                return Err(crate::ParamError::Layout(
+                    "a prescribed platform motion needs `platform.heave`".into(),
+                ));
+            }
+        };
+        let drag = match self.drag.model {
+            DragModel::Paper => DragLaw::Paper,
+            DragModel::Morison => DragLaw::Morison {
+                normal: self.drag.normal,
+                tangential: self.drag.tangential,
+            },
         };
         CableBuilder::new(self.end_kind())
             .segment(Segment {
@@ -766,6 +1060,7 @@ impl Scenario {
                 joint_stiffness: self.joints.stiffness,
                 joint_damping: self.joints.damping,
                 drag: self.drag.gamma,
+                added_mass_coefficient: self.cable.added_mass_coefficient,
             })
             .hang_off(self.joints.hang_off_stiffness, self.joints.hang_off_damping)
             .platform(Platform {
@@ -773,15 +1068,23 @@ impl Scenario {
                 stiffness: self.platform.stiffness,
                 damping: self.platform.damping,
                 forcing,
-                motion: match self.platform.motion {
-                    PlatformMotion::Heave => Motion::Heave,
-                    PlatformMotion::Fixed => Motion::Fixed,
-                },
+                motion,
             })
             .terminal(terminal)
             .water_density(self.water.density)
+            .drag(drag)
+            .current(Current {
+                surface: self.water.current,
+                shear: self.water.current_shear,
+            })
             .gravity(self.water.gravity)
             .build()
+            .map(|mut p| {
+                if let Some(d) = self.drag.diameter {
+                    p.links.iter_mut().for_each(|l| l.diameter = d);
+                }
+                p
+            })
     }
 
     /// `(q(0), q̇(0))`, or why the static initial shape has no equilibrium.
@@ -791,8 +1094,16 @@ impl Scenario {
             Shape::Static => self.equilibrium()?.q,
             _ => self.geometric_shape(),
         };
+        let mut q = q;
         let mut qd = vec![self.initial.y_rate];
         qd.extend(std::iter::repeat_n(self.initial.angle_rate, n));
+        // A prescribed heave starts where and as fast as its signal does.
+        if let (PlatformMotion::Prescribed, Some(h)) = (self.platform.motion, &self.platform.heave)
+        {
+            let w = h.waves()?;
+            q[0] = w.value(0.0);
+            qd[0] = w.rate(0.0);
+        }
         Ok((q, qd))
     }
 

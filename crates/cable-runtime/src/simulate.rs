@@ -6,10 +6,12 @@ use crate::model::{CableModel, Energy};
 use crate::scenario::{IntegratorKind, Scenario};
 
 /// Power taken out of the cable by dampers and drag, less the work the wave
-/// force does on the platform, W: `q̇ᵀ C q̇ − T·q̇`.
+/// force does on the platform, W: `q̇ᵀ C q̇ − T·q̇`. In a current the drag can
+/// put energy in, and so can a prescribed heave, whose support force is not
+/// counted here.
 ///
 /// `q̇ᵀ C q̇ = c_m ẏ² + Σ c_i (θ̇_i − θ̇_{i−1})²` is twice the Rayleigh function.
-pub fn dissipated_power<M: CableModel + ?Sized>(model: &M, t: f64, qd: &[f64]) -> f64 {
+pub fn dissipated_power<M: CableModel + ?Sized>(model: &M, t: f64, q: &[f64], qd: &[f64]) -> f64 {
     let p = model.params();
     let mut power = p.platform.damping * qd[0] * qd[0] - p.platform.forcing.force(t) * qd[0];
     let mut above = 0.0;
@@ -17,10 +19,11 @@ pub fn dissipated_power<M: CableModel + ?Sized>(model: &M, t: f64, qd: &[f64]) -
         let w = qd[i + 1];
         let rel = w - above;
         power += link.damping * rel * rel;
-        power += link.drag * link.length * link.length / 4.0 * w * w * w.abs();
         above = w;
     }
-    power
+    let mut drag = vec![0.0; qd.len()];
+    model.drag(q, qd, &mut drag);
+    power - drag.iter().zip(qd).map(|(f, v)| f * v).sum::<f64>()
 }
 
 /// `y = [q, q̇, W]`, with `W` the work dissipated since `t0`.
@@ -51,7 +54,7 @@ impl<M: CableModel + ?Sized> System for Dissipating<'_, M> {
         let qd = &rest[..d];
         dy[..d].copy_from_slice(qd);
         self.model.accelerations(t, q, qd, &mut dy[d..2 * d]);
-        dy[2 * d] = dissipated_power(self.model, t, qd);
+        dy[2 * d] = dissipated_power(self.model, t, q, qd);
     }
 }
 

@@ -47,7 +47,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::coefficients::Coefficients;
-use crate::params::{CableParams, Motion, ParamError};
+use crate::params::{CableParams, ParamError};
 use crate::tension::{self, Tensions};
 
 /// Tolerances and limits of the solver.
@@ -321,7 +321,7 @@ struct Problem<'a> {
 impl<'a> Problem<'a> {
     fn new(p: &'a CableParams, y0: f64, anchor: Option<[f64; 2]>) -> Self {
         let c = Coefficients::new(p);
-        let heave = p.platform.motion == Motion::Heave;
+        let heave = !p.platform.motion.is_kinematic();
         // A heaving platform without stiffness and without an anchor has no
         // preferred y: it stays where it is.
         let y_free = heave && (c.k_m > 0.0 || anchor.is_some());

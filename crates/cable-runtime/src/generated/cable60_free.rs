@@ -32,7 +32,7 @@ impl ::cable_runtime::CableModel for Cable60 {
     ) -> ::core::result::Result<Self, ::cable_runtime::ParamError> {
         let c = ::cable_runtime::coefficients::for_compiled::<
             60,
-        >(params, ::cable_runtime::End::Free)?;
+        >(params, ::cable_runtime::End::Free, false)?;
         ::core::result::Result::Ok(Self { params: params.clone(), c })
     }
     fn params(&self) -> &::cable_runtime::CableParams {
@@ -9824,7 +9824,7 @@ impl ::cable_runtime::CableModel for Cable60 {
     }
     /// Paper drag, Eq. 10.
     #[inline]
-    fn drag(&self, qd: &[f64], out: &mut [f64]) {
+    fn drag(&self, _q: &[f64], qd: &[f64], out: &mut [f64]) {
         let qd = &qd[..61];
         let out = &mut out[..61];
         out[0] = 0.0;
@@ -11338,7 +11338,7 @@ impl ::cable_runtime::CableModel for Cable60 {
         a_dd = (a_dd + self.c.m[0]) - h_d[1] * h_d[1] * inv_d[1];
         let force = self.params.platform.forcing.force(t) - self.c.c_m * qd[0]
             - self.c.k_m * q[0];
-        qdd[0] = self.params.platform.heave_acceleration(force, b_d, a_dd);
+        qdd[0] = self.params.platform.heave_acceleration(t, force, b_d, a_dd);
         let mut acc_x = 0.0;
         let mut acc_d = qdd[0];
         let mut thdd;

@@ -35,7 +35,7 @@ impl ::cable_runtime::CableModel for Cable80 {
     ) -> ::core::result::Result<Self, ::cable_runtime::ParamError> {
         let c = ::cable_runtime::coefficients::for_compiled::<
             80,
-        >(params, ::cable_runtime::End::Fixed)?;
+        >(params, ::cable_runtime::End::Fixed, false)?;
         ::core::result::Result::Ok(Self { params: params.clone(), c })
     }
     fn params(&self) -> &::cable_runtime::CableParams {
@@ -17076,7 +17076,7 @@ impl ::cable_runtime::CableModel for Cable80 {
     }
     /// Paper drag, Eq. 10.
     #[inline]
-    fn drag(&self, qd: &[f64], out: &mut [f64]) {
+    fn drag(&self, _q: &[f64], qd: &[f64], out: &mut [f64]) {
         let qd = &qd[..81];
         let out = &mut out[..81];
         out[0] = 0.0;
@@ -19090,7 +19090,7 @@ impl ::cable_runtime::CableModel for Cable80 {
         a_dd = (a_dd + self.c.m[0]) - h_d[1] * h_d[1] * inv_d[1];
         let force = self.params.platform.forcing.force(t) - self.c.c_m * qd[0]
             - self.c.k_m * q[0];
-        qdd[0] = self.params.platform.heave_acceleration(force, b_d, a_dd);
+        qdd[0] = self.params.platform.heave_acceleration(t, force, b_d, a_dd);
         let mut acc_x = 0.0;
         let mut acc_d = qdd[0];
         let mut thdd;

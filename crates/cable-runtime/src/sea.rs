@@ -1,0 +1,236 @@
+//! Sea states for the platform: sums of sinusoids, regular or synthesised from
+//! a JONSWAP spectrum, reproducible from a seed.
+
+use std::f64::consts::{PI, TAU};
+use std::sync::Arc;
+
+use crate::params::ParamError;
+
+/// One sinusoid `a sin(ω t + φ)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Wave {
+    /// `a`, in the unit of the signal (m of heave, or N of force).
+    pub amplitude: f64,
+    /// `ω`, rad/s.
+    pub omega: f64,
+    /// `φ`, rad.
+    pub phase: f64,
+}
+
+/// `s(t) = Σ a_k sin(ω_k t + φ_k)`, with exact derivatives: a platform force,
+/// or a prescribed heave `y(t)` with its velocity and acceleration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Waves {
+    components: Arc<[Wave]>,
+}
+
+impl Waves {
+    /// A signal from its components.
+    pub fn new(components: Vec<Wave>) -> Self {
+        Waves {
+            components: components.into(),
+        }
+    }
+
+    /// One regular wave, `a sin(ω t + φ)`.
+    pub fn regular(amplitude: f64, omega: f64, phase: f64) -> Self {
+        Self::new(vec![Wave {
+            amplitude,
+            omega,
+            phase,
+        }])
+    }
+
+    /// The components.
+    pub fn components(&self) -> &[Wave] {
+        &self.components
+    }
+
+    /// The same signal times `k` (e.g. wave elevation to heave force).
+    pub fn scaled(&self, k: f64) -> Self {
+        Self::new(
+            self.components
+                .iter()
+                .map(|w| Wave {
+                    amplitude: w.amplitude * k,
+                    ..*w
+                })
+                .collect(),
+        )
+    }
+
+    /// `s(t)`.
+    pub fn value(&self, t: f64) -> f64 {
+        self.components
+            .iter()
+            .map(|w| w.amplitude * (w.omega * t + w.phase).sin())
+            .sum()
+    }
+
+    /// `ṡ(t)`.
+    pub fn rate(&self, t: f64) -> f64 {
+        self.components
+            .iter()
+            .map(|w| w.amplitude * w.omega * (w.omega * t + w.phase).cos())
+            .sum()
+    }
+
+    /// `s̈(t)`.
+    pub fn acceleration(&self, t: f64) -> f64 {
+        -self
+            .components
+            .iter()
+            .map(|w| w.amplitude * w.omega * w.omega * (w.omega * t + w.phase).sin())
+            .sum::<f64>()
+    }
+
+    /// The significant height `4 √m₀` of the signal, `m₀ = Σ a²/2`.
+    pub fn significant_height(&self) -> f64 {
+        4.0 * (self
+            .components
+            .iter()
+            .map(|w| 0.5 * w.amplitude * w.amplitude))
+        .sum::<f64>()
+        .sqrt()
+    }
+
+    /// Every component finite; `field` names the signal in the error.
+    pub fn validate(&self, field: &'static str) -> Result<(), ParamError> {
+        for w in self.components.iter() {
+            for v in [w.amplitude, w.omega, w.phase] {
+                if !v.is_finite() {
+                    return Err(ParamError::NotFinite {
+                        field,
+                        link: None,
+                        value: v,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// A wave elevation (m) synthesised from `spec`: see [`Jonswap`].
+    pub fn jonswap(spec: &Jonswap) -> Result<Self, ParamError> {
+        spec.validate()?;
+        let wp = TAU / spec.tp;
+        // From 0.25 ωp to 5 ωp the spectrum holds all but ~1e-6 of its energy.
+        let (lo, hi) = (0.25 * wp, 5.0 * wp);
+        let n = spec.components;
+        let dw = (hi - lo) / n as f64;
+        let mut rng = SplitMix(spec.seed);
+        let mut waves: Vec<Wave> = (0..n)
+            .map(|k| {
+                // A random frequency within each bin: the sea does not repeat
+                // with period 2π/Δω.
+                let omega = lo + (k as f64 + rng.unit()) * dw;
+                Wave {
+                    amplitude: (2.0 * spec.density(omega) * dw).sqrt(),
+                    omega,
+                    phase: TAU * rng.unit(),
+                }
+            })
+            .collect();
+        // Scale to the requested Hs exactly (the discretised spectrum holds
+        // m₀ to within a percent or so).
+        let hs = 4.0
+            * waves
+                .iter()
+                .map(|w| 0.5 * w.amplitude * w.amplitude)
+                .sum::<f64>()
+                .sqrt();
+        let k = spec.hs / hs;
+        for w in &mut waves {
+            w.amplitude *= k;
+        }
+        Ok(Self::new(waves))
+    }
+}
+
+/// An irregular sea: the JONSWAP spectrum (DNV-RP-C205 §3.5.5)
+/// `S(ω) = A_γ (5/16) Hs² ωp⁴ ω⁻⁵ exp(−5/4 (ωp/ω)⁴) γ^r`,
+/// `r = exp(−(ω − ωp)² / (2 σ² ωp²))`, `σ = 0.07` below `ωp` and `0.09` above,
+/// `A_γ = 1 − 0.287 ln γ`, synthesised as `components` sinusoids with random
+/// phases and frequencies from `seed`, then scaled to `Hs` exactly.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Jonswap {
+    /// Significant wave height `Hs`, m.
+    pub hs: f64,
+    /// Peak period `Tp`, s.
+    pub tp: f64,
+    /// Peak enhancement `γ` (3.3 for the North Sea; 1 gives Pierson–Moskowitz).
+    pub gamma: f64,
+    /// Seed of the phases and frequencies: the same seed gives the same sea.
+    pub seed: u64,
+    /// Number of sinusoids.
+    pub components: usize,
+}
+
+impl Jonswap {
+    /// `S(ω)`, m² s.
+    pub fn density(&self, omega: f64) -> f64 {
+        if omega <= 0.0 {
+            return 0.0;
+        }
+        let wp = TAU / self.tp;
+        let sigma = if omega <= wp { 0.07 } else { 0.09 };
+        let r = (-(omega - wp).powi(2) / (2.0 * sigma * sigma * wp * wp)).exp();
+        let a_gamma = 1.0 - 0.287 * self.gamma.ln();
+        a_gamma * 5.0 / 16.0 * self.hs * self.hs * wp.powi(4) / omega.powi(5)
+            * (-1.25 * (wp / omega).powi(4)).exp()
+            * self.gamma.powf(r)
+    }
+
+    /// `Hs > 0`, `Tp > 0`, `1 ≤ γ ≤ 7` (the range the fit holds for), at least
+    /// one component.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let positive = |field, value: f64| {
+            if value.is_finite() && value > 0.0 {
+                Ok(())
+            } else {
+                Err(ParamError::NotPositive {
+                    field,
+                    link: None,
+                    value,
+                })
+            }
+        };
+        positive("jonswap.hs", self.hs)?;
+        positive("jonswap.tp", self.tp)?;
+        if !(self.gamma.is_finite() && (1.0..=7.0).contains(&self.gamma)) {
+            return Err(ParamError::Layout(format!(
+                "jonswap.gamma must be between 1 and 7, got {}",
+                self.gamma
+            )));
+        }
+        if self.components == 0 {
+            return Err(ParamError::Layout(
+                "jonswap.components must be at least 1, got 0".into(),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The peak frequency `ωp = 2π/Tp`, rad/s.
+    pub fn peak_omega(&self) -> f64 {
+        2.0 * PI / self.tp
+    }
+}
+
+/// SplitMix64: a tiny, fixed generator, so a seed means the same sea everywhere.
+struct SplitMix(u64);
+
+impl SplitMix {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in `[0, 1)`.
+    fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
