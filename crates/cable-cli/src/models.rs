@@ -1,7 +1,9 @@
 //! The models compiled into `cable`: the checked-in generated models of the
 //! paper's runs, and a few common sizes generated here with `dense = false`
 //! (only their O(n) parts unrolled, so each costs rustc about a second).
-//! Any other size runs on `DynamicCable`.
+//! Any other size runs on `DynamicCable`. Parameters that need more than the
+//! paper's literal model (added mass, Morison drag, a current) run on the
+//! `ocean = true` models or on `DynamicCable`.
 
 use cable_macros::cable_model;
 use cable_runtime::generated::{Cable60, Cable80};
@@ -16,9 +18,12 @@ cable_model!(n = 20, end = fixed, dense = false, name = Fixed20);
 cable_model!(n = 40, end = fixed, dense = false, name = Fixed40);
 cable_model!(n = 60, end = fixed, dense = false, name = Fixed60);
 cable_model!(n = 100, end = fixed, dense = false, name = Fixed100);
+cable_model!(n = 50, dense = false, ocean = true, name = OceanFree50);
+cable_model!(n = 100, dense = false, ocean = true, name = OceanFree100);
 
 /// The sizes with a compiled-in model, for messages.
-pub const COMPILED: &str = "free: 10, 20, 40, 60, 80, 100; fixed: 20, 40, 60, 80, 100";
+pub const COMPILED: &str =
+    "free: 10, 20, 40, 60, 80, 100; fixed: 20, 40, 60, 80, 100; ocean physics, free: 50, 100";
 
 /// Which model ran: `kind` is `generated` or `dynamic`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -44,6 +49,13 @@ fn generated<M: CableModel + 'static>(p: &CableParams, name: &'static str) -> Ch
 
 /// The compiled-in generated model for these parameters, if there is one.
 pub fn compiled(p: &CableParams) -> Option<Chosen> {
+    if p.needs_ocean().is_some() {
+        return Some(match (p.n(), p.end) {
+            (50, End::Free) => generated::<OceanFree50>(p, "OceanFree50"),
+            (100, End::Free) => generated::<OceanFree100>(p, "OceanFree100"),
+            _ => return None,
+        });
+    }
     Some(match (p.n(), p.end) {
         (10, End::Free) => generated::<Free10>(p, "Free10"),
         (20, End::Free) => generated::<Free20>(p, "Free20"),

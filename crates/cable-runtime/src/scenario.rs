@@ -1161,6 +1161,10 @@ pub const PRESETS: &[(&str, &str)] = &[
         "paper-fixed",
         "MODEL.md's fixed end: n = 80, anchored where the initial L ends, 15 s",
     ),
+    (
+        "tether-current",
+        "a 100 m ROV tether with a 200 kg vehicle in a 1 m/s current: Morison drag, added mass, 60 s",
+    ),
 ];
 
 /// A preset as a commented TOML file, ready to edit.
@@ -1168,6 +1172,7 @@ pub fn preset_toml(name: &str) -> Option<&'static str> {
     match name {
         "paper-free" => Some(include_str!("presets/paper-free.toml")),
         "paper-fixed" => Some(include_str!("presets/paper-fixed.toml")),
+        "tether-current" => Some(include_str!("presets/tether-current.toml")),
         _ => None,
     }
 }
