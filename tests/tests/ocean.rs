@@ -577,3 +577,73 @@ fn tether_current_preset_runs_downstream() {
     assert!(nodes[1..].iter().all(|n| n[0] > 0.0), "{nodes:?}");
     assert!(nodes[50][0] > 5.0, "tip at {:?}", nodes[50]);
 }
+
+/// The (X, D) components of a user-frame force.
+fn xd([x, z]: [f64; 2]) -> [f64; 2] {
+    [x, -z]
+}
+
+/// With drag, current and added mass the joint forces still satisfy each
+/// link's moment balance about its centre, `(m + m^a) l²/12 θ̈ = −(l/2)(f_k +
+/// f_{k+1})·n_k + τ_k − m^a v_n v_t` (drag and the added mass's force act at
+/// the centre; the Munk moment is a couple), and the platform's own equation
+/// `M ÿ + c_m ẏ + k_m y − T_0 = −(f_1,D + g W)`, which the recursion does not use.
+#[test]
+fn joint_forces_balance_with_ocean_physics() {
+    let mut rng = Rng::new(77);
+    let (mut moments, mut platform) = (0.0f64, 0.0f64);
+    for n in [1, 2, 5, 12] {
+        for _ in 0..20 {
+            let p = random_ocean_params(n, End::Free, &mut rng);
+            let model = DynamicCable::new(&p).unwrap();
+            let (q, qd) = rng.state(n);
+            let d = n + 1;
+            let mut qdd = vec![0.0; d];
+            model.accelerations(0.0, &q, &qd, &mut qdd);
+            let t = cable_runtime::tension::from_motion(&p, &q, &qd, &qdd);
+            // Joint couples: −K q − C q̇ (no drag: Morison drag is a force).
+            let mut mat = vec![0.0; d * d];
+            let mut couple = vec![0.0; d];
+            model.stiffness(&mut mat);
+            for i in 0..d {
+                couple[i] -= (0..d).map(|j| mat[i * d + j] * q[j]).sum::<f64>();
+            }
+            model.damping(&mut mat);
+            for i in 0..d {
+                couple[i] -= (0..d).map(|j| mat[i * d + j] * qd[j]).sum::<f64>();
+            }
+            let mut v = [0.0, qd[0]];
+            for k in 1..=n {
+                let link = &p.links[k - 1];
+                let (s, c) = q[k].sin_cos();
+                let (l, w) = (link.length, qd[k]);
+                let g = [v[0] + 0.5 * l * w * c, v[1] - 0.5 * l * w * s];
+                let (vt, vn) = (g[0] * s + g[1] * c, g[0] * c - g[1] * s);
+                v = [v[0] + l * w * c, v[1] - l * w * s];
+                let top = xd(t.joints[k - 1]);
+                let bottom = if k < n { xd(t.joints[k]) } else { xd(t.end) };
+                let arm = |f: [f64; 2]| -0.5 * l * (f[0] * c - f[1] * s);
+                let inertia = (link.mass + link.added_mass) * l * l / 12.0 * qdd[k];
+                let munk = -link.added_mass * vn * vt;
+                let terms = [inertia, arm(top), arm(bottom), couple[k], munk];
+                let scale = terms.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                let r = inertia - arm(top) - arm(bottom) - couple[k] - munk;
+                moments = moments.max(r.abs() / scale);
+            }
+            let pl = &p.platform;
+            let wet: f64 = p.links.iter().map(|l| l.wet_mass).sum::<f64>() + p.terminal.wet_mass;
+            let pull = xd(t.joints[0])[1] + p.gravity * wet;
+            let terms = [
+                pl.mass * qdd[0],
+                pl.damping * qd[0],
+                pl.stiffness * q[0],
+                pull,
+            ];
+            let scale = terms.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            platform = platform.max(terms.iter().sum::<f64>().abs() / scale);
+        }
+    }
+    eprintln!("ocean joint forces: link moments {moments:.1e}, platform {platform:.1e}");
+    assert!(moments <= 1e-9, "{moments:e}");
+    assert!(platform <= 1e-9, "{platform:e}");
+}

@@ -95,6 +95,71 @@ impl Hydrodynamics {
         }
     }
 
+    /// Morison drag on link `i` (1-based) with centre velocity `(gx, gd)` at
+    /// depth `depth`, direction `e = (s, c)` and normal `n = (c, −s)`: `(f_x, f_D)`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn link_drag(
+        &self,
+        normal: &[f64],
+        tangential: &[f64],
+        i: usize,
+        gx: f64,
+        gd: f64,
+        depth: f64,
+        s: f64,
+        c: f64,
+    ) -> (f64, f64) {
+        let (ex, ed, nx, nd) = (s, c, c, -s);
+        let (wx, wd) = (gx - self.current.at(depth), gd);
+        let (wt, wn) = (wx * ex + wd * ed, wx * nx + wd * nd);
+        let (ft, fn_) = (
+            -tangential[i - 1] * wt * wt.abs(),
+            -normal[i - 1] * wn * wn.abs(),
+        );
+        (ft * ex + fn_ * nx, ft * ed + fn_ * nd)
+    }
+
+    /// The physical drag forces in `(x, D)`: one per link centre, then the
+    /// terminal body's; all zero for the paper's drag, whose `T_i` are couples.
+    /// O(n), allocating: for tensions and checks, not the integrator's loop.
+    pub fn point_forces(&self, y: f64, s: &[f64], c: &[f64], qd: &[f64]) -> Vec<[f64; 2]> {
+        let n = self.n;
+        let mut out = vec![[0.0; 2]; n + 1];
+        let Law::Morison {
+            normal,
+            tangential,
+            terminal,
+        } = &self.law
+        else {
+            return out;
+        };
+        let (mut vx, mut vd, mut depth) = (0.0, qd[0], y);
+        for i in 1..=n {
+            let (l, w) = (self.l[i - 1], qd[i]);
+            let (gx, gd) = (vx + 0.5 * l * w * c[i], vd - 0.5 * l * w * s[i]);
+            out[i - 1] = self
+                .link_drag(
+                    normal,
+                    tangential,
+                    i,
+                    gx,
+                    gd,
+                    depth + 0.5 * l * c[i],
+                    s[i],
+                    c[i],
+                )
+                .into();
+            vx += l * w * c[i];
+            vd -= l * w * s[i];
+            depth += l * c[i];
+        }
+        let (wx, wd) = (vx - self.current.at(depth), vd);
+        let k = terminal * wx.hypot(wd);
+        out[n] = [-k * wx, -k * wd];
+        out
+    }
+
     #[allow(clippy::too_many_arguments)]
     fn morison(
         &self,
@@ -122,19 +187,22 @@ impl Hydrodynamics {
         let (mut sx, mut sd) = (-k * wx, -k * wd);
         for i in (1..=n).rev() {
             let (l, w) = (self.l[i - 1], qd[i]);
-            let (ex, ed, nx, nd) = (s[i], c[i], c[i], -s[i]);
+            let (nx, nd) = (c[i], -s[i]);
             // Back up to the link's upper node, then to its centre.
             vx -= l * w * nx;
             vd -= l * w * nd;
             depth -= l * c[i];
             let (gx, gd) = (vx + 0.5 * l * w * nx, vd + 0.5 * l * w * nd);
-            let (wx, wd) = (gx - self.current.at(depth + 0.5 * l * c[i]), gd);
-            let (wt, wn) = (wx * ex + wd * ed, wx * nx + wd * nd);
-            let (ft, fn_) = (
-                -tangential[i - 1] * wt * wt.abs(),
-                -normal[i - 1] * wn * wn.abs(),
+            let (fx, fd) = self.link_drag(
+                normal,
+                tangential,
+                i,
+                gx,
+                gd,
+                depth + 0.5 * l * c[i],
+                s[i],
+                c[i],
             );
-            let (fx, fd) = (ft * ex + fn_ * nx, ft * ed + fn_ * nd);
             out[i] = l * (nx * (0.5 * fx + sx) + nd * (0.5 * fd + sd));
             sx += fx;
             sd += fd;

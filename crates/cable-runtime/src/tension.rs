@@ -13,6 +13,12 @@
 //! drag act on the links as couples (generalised torques): they change no
 //! resultant, so they do not enter the force balance. In a cable hanging at
 //! rest `f_k` points up with the wet weight below node `P_{k−1}`.
+//!
+//! With ocean physics two more forces act at each centre: Morison drag `F_j`
+//! (subtracted: the water pushes), and the added mass's reaction, whose
+//! opposite `m^a_j [(a_Gj·n_j − θ̇_j v_t) n_j − θ̇_j v_n e_j]` is the rate of
+//! change of the entrained water's momentum `m^a_j v_n n_j` (its Munk moment is a
+//! couple). The terminal body's added mass is inertia like its own mass.
 
 use crate::model::CableModel;
 use crate::params::CableParams;
@@ -101,45 +107,73 @@ pub fn from_motion(p: &CableParams, q: &[f64], qd: &[f64], qdd: &[f64]) -> Tensi
         "need {} coordinates, rates and accelerations",
         n + 1
     );
-    // Forward: the acceleration of every node and link centre, in (X, D).
+    // Forward: the acceleration of every node and link centre, in (X, D), and
+    // the hydrodynamic forces at each centre.
+    let mut s = vec![0.0; n + 1];
+    let mut c = vec![0.0; n + 1];
+    crate::trig::sin_cos_slice(&q[1..=n], &mut s[1..], &mut c[1..]);
+    let drag = crate::hydro::Hydrodynamics::new(p).point_forces(q[0], &s, &c, qd);
     let mut centre = vec![[0.0; 2]; n];
+    let mut hydro = vec![[0.0; 2]; n];
     let mut node = [0.0, qdd[0]];
+    let mut vel = [0.0, qd[0]];
     for (i, link) in p.links.iter().enumerate() {
-        let (s, c) = q[i + 1].sin_cos();
+        let (s, c) = (s[i + 1], c[i + 1]);
         let (w, wd) = (qd[i + 1], qdd[i + 1]);
-        let step = [
-            link.length * (wd * c - w * w * s),
-            -link.length * (wd * s + w * w * c),
+        let l = link.length;
+        let step = [l * (wd * c - w * w * s), -l * (wd * s + w * w * c)];
+        let a = [node[0] + 0.5 * step[0], node[1] + 0.5 * step[1]];
+        let v = [vel[0] + 0.5 * l * w * c, vel[1] - 0.5 * l * w * s];
+        centre[i] = a;
+        // −(force of the water on the link) = d/dt (m^a v_n n) − F_drag.
+        let (e, nrm) = ([s, c], [c, -s]);
+        let (vt, vn) = (v[0] * e[0] + v[1] * e[1], v[0] * nrm[0] + v[1] * nrm[1]);
+        let an = a[0] * nrm[0] + a[1] * nrm[1];
+        let ma = link.added_mass;
+        let along_n = ma * (an - w * vt);
+        let along_e = -ma * w * vn;
+        hydro[i] = [
+            along_n * nrm[0] + along_e * e[0] - drag[i][0],
+            along_n * nrm[1] + along_e * e[1] - drag[i][1],
         ];
-        centre[i] = [node[0] + 0.5 * step[0], node[1] + 0.5 * step[1]];
         node = [node[0] + step[0], node[1] + step[1]];
+        vel = [vel[0] + l * w * c, vel[1] - l * w * s];
     }
     let g = p.gravity;
     let t = &p.terminal;
-    let end = [t.mass * node[0], t.mass * node[1] - g * t.wet_mass];
-    backward(p, end, |i| centre[i])
+    let m_c = t.mass + t.added_mass;
+    let end = [
+        m_c * node[0] - drag[n][0],
+        m_c * node[1] - g * t.wet_mass - drag[n][1],
+    ];
+    backward(p, end, |i| (centre[i], hydro[i]))
 }
 
 /// The joint forces of a cable at rest (`q̇ = q̈ = 0`), given the force link `n`
 /// exerts on the body at `P_n` in the (X, D) frame (`D` down): for a free end
 /// `(0, −w_c g)`, for an end held at an anchor minus the anchor's reaction.
 pub fn at_rest(p: &CableParams, end_xd: [f64; 2]) -> Tensions {
-    backward(p, end_xd, |_| [0.0, 0.0])
+    backward(p, end_xd, |_| ([0.0, 0.0], [0.0, 0.0]))
 }
 
-/// `f_k = f_{k+1} + m_k a_Gk − w_k g ê_D`, from the tip up; `end` and the
-/// accelerations in (X, D), the result in the user frame.
-fn backward(p: &CableParams, end: [f64; 2], centre: impl Fn(usize) -> [f64; 2]) -> Tensions {
+/// `f_k = f_{k+1} + m_k a_Gk + h_k − w_k g ê_D`, from the tip up, with `h_k`
+/// minus the water's force on link `k`; `end`, the accelerations and `h` in
+/// (X, D), the result in the user frame.
+fn backward(
+    p: &CableParams,
+    end: [f64; 2],
+    centre: impl Fn(usize) -> ([f64; 2], [f64; 2]),
+) -> Tensions {
     let n = p.n();
     let g = p.gravity;
     let mut joints = vec![[0.0; 2]; n];
     let mut f = end;
     for i in (0..n).rev() {
         let link = &p.links[i];
-        let a = centre(i);
+        let (a, h) = centre(i);
         f = [
-            f[0] + link.mass * a[0],
-            f[1] + link.mass * a[1] - g * link.wet_mass,
+            f[0] + link.mass * a[0] + h[0],
+            f[1] + link.mass * a[1] + h[1] - g * link.wet_mass,
         ];
         joints[i] = [f[0], -f[1]];
     }
