@@ -65,13 +65,19 @@ fn function_bodies(tokens: TokenStream, bodies: &mut Vec<(String, TokenStream)>)
     }
 }
 
-/// Emitted functions are straight-line: no loops, no conditionals.
+/// Emitted functions are straight-line: no loops, no conditionals, with and
+/// without ocean physics (whose drag law is picked at run time, in the runtime).
 #[test]
 fn emitted_functions_have_no_branches() {
     for n in [1, 2, 3, 7, 40] {
-        for end in [EndKind::Free, EndKind::Fixed] {
+        for (end, ocean) in [
+            (EndKind::Free, false),
+            (EndKind::Fixed, false),
+            (EndKind::Free, true),
+            (EndKind::Fixed, true),
+        ] {
             let mut bodies = Vec::new();
-            function_bodies(generate(&spec(n, end)), &mut bodies);
+            function_bodies(generate(&spec(n, end).with_ocean(ocean)), &mut bodies);
             for (name, body) in &bodies {
                 let mut found = Vec::new();
                 keywords(body.clone(), &mut found);
@@ -118,6 +124,25 @@ fn equations_snapshots() {
     }
 }
 
+/// The added mass's entries of `I(q)`, for review.
+#[test]
+fn ocean_equations_snapshot() {
+    insta::assert_snapshot!(
+        "equations_ocean_free_n3",
+        render_equations(&spec(3, EndKind::Free).with_ocean(true))
+    );
+}
+
+/// The ocean model's code, for review: added mass in the recursion, the drag
+/// law and the added mass's velocity terms from the runtime.
+#[test]
+fn generated_ocean_code_snapshot() {
+    insta::assert_snapshot!(
+        "code_ocean_free_n2",
+        generate_file(&spec(2, EndKind::Free).with_ocean(true)).unwrap()
+    );
+}
+
 #[test]
 fn generated_code_snapshot() {
     insta::assert_snapshot!(
@@ -138,6 +163,24 @@ fn equations_use_models_notation() {
         "K[1][1] = k1 + k2",
         "G[4] = α^w4·g·l4·sin(θ4)",
         "T[2] = −γ2·l2²/4·θ̇2·|θ̇2|",
+    ] {
+        assert!(
+            text.lines().any(|l| l == line),
+            "missing `{line}` in\n{text}"
+        );
+    }
+}
+
+/// With ocean physics the paper's entries stay and the added mass's join them.
+#[test]
+fn ocean_equations_add_the_added_mass() {
+    let text = render_equations(&spec(4, EndKind::Free).with_ocean(true));
+    for line in [
+        "I[0][0] = (M + m_c + Σ_k mk + B1/2) − ½·P0",
+        "I[0][2] = −α2·l2·sin(θ2) − ½·l2·(B2·sin(θ2) + R2·cos(θ2) − P2·sin(θ2))",
+        "I[1][3] = α3·l1·l3·cos(θ1 − θ3) + ½·l1·l3·(B3·cos(θ1 − θ3) + P3·cos(θ1 + θ3) + R3·sin(θ1 + θ3))",
+        "I[4][4] = (m4/3 + μ4)·l4² + (B5/2 + m^a4/3)·l4²",
+        "K[1][1] = k1 + k2",
     ] {
         assert!(
             text.lines().any(|l| l == line),
