@@ -539,6 +539,10 @@ fn run_json_names_the_model_that_ran() {
         ("paper-fixed", "80", "Cable80", "generated"),
         ("paper-fixed", "60", "Fixed60", "generated"),
         ("paper-fixed", "70", "DynamicCable", "dynamic"),
+        // Ocean physics: the paper's models refuse it; the ocean ones take it.
+        ("tether-current", "50", "OceanFree50", "generated"),
+        ("tether-current", "60", "DynamicCable", "dynamic"),
+        ("tether-current", "100", "OceanFree100", "generated"),
     ] {
         let out = dir.join(&format!("{preset}-{links}"));
         let run = cable(&[
@@ -572,9 +576,10 @@ fn presets_are_listed_and_init_prints_a_commented_valid_file() {
         .collect();
     assert!(names.iter().any(|n| n == "paper-free"), "{names:?}");
     assert!(names.iter().any(|n| n == "paper-fixed"), "{names:?}");
+    assert!(names.iter().any(|n| n == "tether-current"), "{names:?}");
 
     let dir = TempDir::new("init");
-    for preset in ["paper-free", "paper-fixed"] {
+    for preset in ["paper-free", "paper-fixed", "tether-current"] {
         let init = cable(&["init", preset]);
         expect_code(&init, 0, &format!("cable init {preset}"));
         let toml = text(&init.stdout);
