@@ -63,9 +63,11 @@ pub fn morison_forces(
     let points = p.n() + 1;
     let mut jac = vec![vec![[0.0; 2]; d]; points];
     for k in 0..d {
-        let dq: Vec<Dual64> = (0..d)
-            .map(|j| {
-                let mut x = Dual64::from_re(q[j]);
+        let dq: Vec<Dual64> = q
+            .iter()
+            .enumerate()
+            .map(|(j, &v)| {
+                let mut x = Dual64::from_re(v);
                 if j == k {
                     x.eps = 1.0;
                 }
