@@ -61,23 +61,29 @@ pub fn morison_forces(
     };
     let d = q.len();
     let points = p.n() + 1;
-    let mut jac = vec![vec![[0.0; 2]; d]; points];
-    for k in 0..d {
-        let dq: Vec<Dual64> = q
-            .iter()
-            .enumerate()
-            .map(|(j, &v)| {
-                let mut x = Dual64::from_re(v);
-                if j == k {
-                    x.eps = 1.0;
-                }
-                x
-            })
-            .collect();
-        for (i, (x, dd)) in centres(p, &dq).into_iter().enumerate() {
-            jac[i][k] = [x.eps, dd.eps];
-        }
-    }
+    // Column k: every point's ∂r/∂q_k, from one dual seed.
+    let columns: Vec<Vec<[f64; 2]>> = (0..d)
+        .map(|k| {
+            let dq: Vec<Dual64> = q
+                .iter()
+                .enumerate()
+                .map(|(j, &v)| {
+                    let mut x = Dual64::from_re(v);
+                    if j == k {
+                        x.eps = 1.0;
+                    }
+                    x
+                })
+                .collect();
+            centres(p, &dq)
+                .into_iter()
+                .map(|(x, dd)| [x.eps, dd.eps])
+                .collect()
+        })
+        .collect();
+    let jac: Vec<Vec<[f64; 2]>> = (0..points)
+        .map(|i| columns.iter().map(|col| col[i]).collect())
+        .collect();
     let pos = centres(p, q);
     let rho = p.hydro.water_density;
     let mut forces = Vec::with_capacity(points);
