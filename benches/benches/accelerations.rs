@@ -16,6 +16,7 @@ cable_model!(n = 80, name = G80);
 cable_model!(n = 80, end = fixed, name = G80Fixed);
 cable_model!(n = 160, dense = false, name = G160);
 cable_model!(n = 320, dense = false, name = G320);
+cable_model!(n = 50, dense = false, ocean = true, name = G50Ocean);
 
 /// A reproducible state: θ in [−π, π], rates in [−1, 1].
 fn state(n: usize) -> (Vec<f64>, Vec<f64>) {
@@ -32,9 +33,13 @@ fn state(n: usize) -> (Vec<f64>, Vec<f64>) {
 }
 
 fn variants<M: CableModel>(c: &mut Criterion, label: &str, n: usize, end: End) {
-    let p = CableParams::paper(n, end);
-    let generated = M::new(&p).unwrap();
-    let dynamic = DynamicCable::new(&p).unwrap();
+    with_params::<M>(c, label, &CableParams::paper(n, end));
+}
+
+fn with_params<M: CableModel>(c: &mut Criterion, label: &str, p: &CableParams) {
+    let n = p.n();
+    let generated = M::new(p).unwrap();
+    let dynamic = DynamicCable::new(p).unwrap();
     let (q, qd) = state(n);
     let mut qdd = vec![0.0; n + 1];
     let mut g = c.benchmark_group(format!("accelerations/{label}"));
@@ -65,6 +70,12 @@ fn accelerations(c: &mut Criterion) {
     variants::<G80Fixed>(c, "fixed", 80, End::Fixed);
     variants::<G160>(c, "free", 160, End::Free);
     variants::<G320>(c, "free", 320, End::Free);
+    // Ocean physics: Morison drag in a current, added mass (tether-current).
+    let tether = cable_runtime::scenario::Scenario::preset("tether-current")
+        .unwrap()
+        .params()
+        .unwrap();
+    with_params::<G50Ocean>(c, "ocean", &tether);
 }
 
 criterion_group! {

@@ -15,8 +15,9 @@ fn end_tokens(end: EndKind) -> TokenStream {
     }
 }
 
-/// The statements that write a symmetric matrix term's entries into `out`.
-fn matrix_body(term: &Term, dof: usize) -> TokenStream {
+/// The statements that write a symmetric matrix term's entries into `out`;
+/// without `trig`, `s` and `c` are given.
+fn matrix_body(term: &Term, dof: usize, trig: bool) -> TokenStream {
     let mut g = Graph::new();
     for e in &term.entries {
         let col = e.col.unwrap_or(e.row);
@@ -28,47 +29,140 @@ fn matrix_body(term: &Term, dof: usize) -> TokenStream {
             g.assign_pair(quote! { out[#a] }, quote! { out[#b] }, &e.expr);
         }
     }
-    g.emit()
+    if trig { g.emit() } else { g.emit_given_trig() }
 }
 
-/// The statements that write a vector term into `out`, zero where it has no entry.
-fn vector_body(term: &Term, dof: usize) -> TokenStream {
+/// The statements that write a vector term into `out`, zero where it has no
+/// entry (over `rows`); without `trig`, `s` and `c` are given.
+fn vector_body(term: &Term, rows: std::ops::Range<usize>, trig: bool) -> TokenStream {
     let mut g = Graph::new();
     let mut zeros = TokenStream::new();
-    for row in 0..dof {
+    for row in rows {
         let at = idx(row);
         match term.entries.iter().find(|e| e.row == row) {
             Some(e) => g.assign(quote! { out[#at] }, &e.expr),
             None => zeros.extend(quote! { out[#at] = 0.0; }),
         }
     }
-    let body = g.emit();
+    let body = if trig { g.emit() } else { g.emit_given_trig() };
     quote! { #zeros #body }
 }
 
-/// `mass_matrix`: every entry of `I(q)`.
-pub fn mass_matrix(spec: &ModelSpec) -> TokenStream {
+/// Entries per helper function when a dense term is split. LLVM's SLP
+/// vectoriser costs more than linearly in the size of a function body, so one
+/// body of thousands of entries builds far slower than the same entries in
+/// bodies of a few hundred.
+const CHUNK_ENTRIES: usize = 40;
+
+/// Splits `term`'s entries into runs of whole rows of about [`CHUNK_ENTRIES`].
+fn chunks(term: &Term) -> Vec<Term> {
+    let mut out: Vec<Term> = Vec::new();
+    let mut row = usize::MAX;
+    for e in &term.entries {
+        let full = out.last().is_none_or(|t| t.entries.len() >= CHUNK_ENTRIES);
+        if e.row != row && full {
+            out.push(Term {
+                symbol: term.symbol,
+                title: term.title,
+                entries: Vec::new(),
+            });
+        }
+        row = e.row;
+        out.last_mut().expect("a chunk").entries.push(e.clone());
+    }
+    out
+}
+
+/// A dense term's body: inline when it is small; otherwise the sines and
+/// cosines once, then one `#[inline(never)]` helper per chunk of rows, whose
+/// items are returned second (for the model's inherent impl).
+fn split_body(
+    spec: &ModelSpec,
+    term: &Term,
+    method: &str,
+    with_rates: bool,
+    body: impl Fn(&Term, bool) -> TokenStream,
+) -> (TokenStream, TokenStream) {
+    let parts = chunks(term);
+    if parts.len() <= 1 {
+        return (body(term, true), TokenStream::new());
+    }
+    let dof = idx(spec.dof());
+    let mut calls = quote! {
+        let mut s = [0.0f64; #dof];
+        let mut c = [0.0f64; #dof];
+    };
+    for i in 1..=spec.links {
+        let at = idx(i);
+        calls.extend(quote! { (s[#at], c[#at]) = q[#at].sin_cos(); });
+    }
+    let mut helpers = TokenStream::new();
+    for (k, part) in parts.iter().enumerate() {
+        let f = format_ident!("{method}_part{k}");
+        let inner = body(part, false);
+        let doc = format!(
+            " Rows {}..={} of `{method}`.",
+            part.entries[0].row,
+            part.entries.last().map_or(0, |e| e.row)
+        );
+        if with_rates {
+            calls.extend(quote! { self.#f(&s, &c, qd, out); });
+            helpers.extend(quote! {
+                #[doc = #doc]
+                #[inline(never)]
+                fn #f(&self, s: &[f64; #dof], c: &[f64; #dof], qd: &[f64], out: &mut [f64]) {
+                    let _ = (s, c);
+                    #inner
+                }
+            });
+        } else {
+            calls.extend(quote! { self.#f(&s, &c, out); });
+            helpers.extend(quote! {
+                #[doc = #doc]
+                #[inline(never)]
+                fn #f(&self, s: &[f64; #dof], c: &[f64; #dof], out: &mut [f64]) {
+                    let _ = (s, c);
+                    #inner
+                }
+            });
+        }
+    }
+    (calls, helpers)
+}
+
+/// `mass_matrix`: every entry of `I(q)`; and its helpers, if split.
+pub fn mass_matrix(spec: &ModelSpec) -> (TokenStream, TokenStream) {
     let d = spec.dof();
     let len = idx(d * d);
     let dof = idx(d);
-    let body = matrix_body(&symbolic::mass_matrix(spec.links, spec.ocean), d);
-    quote! {
-        /// `I(q)`: MODEL.md's table, each `cos(θ_i − θ_j)` from one `sin_cos` per angle.
-        #[inline]
-        fn mass_matrix(&self, q: &[f64], out: &mut [f64]) {
-            let q = &q[..#dof];
-            let out = &mut out[..#len];
-            #body
+    let term = symbolic::mass_matrix(spec.links, spec.ocean);
+    let (body, helpers) = split_body(spec, &term, "mass_matrix", false, |t, trig| {
+        let inner = matrix_body(t, d, trig);
+        if trig {
+            inner
+        } else {
+            quote! { let out = &mut out[..#len]; #inner }
         }
-    }
+    });
+    (
+        quote! {
+            /// `I(q)`: MODEL.md's table, each `cos(θ_i − θ_j)` from one `sin_cos` per angle.
+            fn mass_matrix(&self, q: &[f64], out: &mut [f64]) {
+                let q = &q[..#dof];
+                let out = &mut out[..#len];
+                #body
+            }
+        },
+        helpers,
+    )
 }
 
 /// `damping` and `stiffness`: the constant tridiagonal matrices.
 pub fn joint_matrices(spec: &ModelSpec) -> TokenStream {
     let d = spec.dof();
     let len = idx(d * d);
-    let c = matrix_body(&symbolic::damping(spec.links), d);
-    let k = matrix_body(&symbolic::stiffness(spec.links), d);
+    let c = matrix_body(&symbolic::damping(spec.links), d, true);
+    let k = matrix_body(&symbolic::stiffness(spec.links), d, true);
     quote! {
         /// `C`: platform damper `c_m` and joint dampers.
         fn damping(&self, out: &mut [f64]) {
@@ -86,12 +180,24 @@ pub fn joint_matrices(spec: &ModelSpec) -> TokenStream {
     }
 }
 
-/// `coriolis`, `gravity` and `drag`: the vector terms.
-pub fn vector_terms(spec: &ModelSpec) -> TokenStream {
+/// `coriolis`, `gravity` and `drag`: the vector terms; and `coriolis`'s helpers, if split.
+pub fn vector_terms(spec: &ModelSpec) -> (TokenStream, TokenStream) {
     let d = spec.dof();
     let dof = idx(d);
+    let mut helpers = TokenStream::new();
     let coriolis = if spec.dense {
-        let f = vector_body(&symbolic::coriolis(spec.links), d);
+        let term = symbolic::coriolis(spec.links);
+        let (f, h) = split_body(spec, &term, "coriolis", true, |t, trig| {
+            if trig {
+                vector_body(t, 0..d, true)
+            } else {
+                let first = t.entries[0].row;
+                let last = t.entries.last().map_or(first, |e| e.row);
+                let inner = vector_body(t, first..last + 1, false);
+                quote! { let qd = &qd[..#dof]; let out = &mut out[..#dof]; #inner }
+            }
+        });
+        helpers = h;
         let added = if spec.ocean {
             quote! {
                 let mut sa = [0.0f64; #dof];
@@ -104,7 +210,6 @@ pub fn vector_terms(spec: &ModelSpec) -> TokenStream {
         };
         quote! {
             /// `F(q, q̇)`: centrifugal terms, each `sin(θ_i − θ_j)` shared by `F_i` and `F_j`.
-            #[inline]
             fn coriolis(&self, q: &[f64], qd: &[f64], out: &mut [f64]) {
                 let q = &q[..#dof];
                 let qd = &qd[..#dof];
@@ -121,7 +226,7 @@ pub fn vector_terms(spec: &ModelSpec) -> TokenStream {
             }
         }
     };
-    let g = vector_body(&symbolic::gravity(spec.links), d);
+    let g = vector_body(&symbolic::gravity(spec.links), 0..d, true);
     let drag = if spec.ocean {
         quote! {
             /// The drag law chosen at run time: Morison drag in a current, or Eq. 10.
@@ -133,7 +238,7 @@ pub fn vector_terms(spec: &ModelSpec) -> TokenStream {
             }
         }
     } else {
-        let t = vector_body(&symbolic::drag(spec.links), d);
+        let t = vector_body(&symbolic::drag(spec.links), 0..d, true);
         quote! {
             /// Paper drag, Eq. 10.
             #[inline]
@@ -144,7 +249,7 @@ pub fn vector_terms(spec: &ModelSpec) -> TokenStream {
             }
         }
     };
-    quote! {
+    let tokens = quote! {
         #coriolis
 
         /// `G(q)`: wet gravity, `G_i = α^w_i g l_i sin θ_i`.
@@ -156,7 +261,8 @@ pub fn vector_terms(spec: &ModelSpec) -> TokenStream {
         }
 
         #drag
-    }
+    };
+    (tokens, helpers)
 }
 
 /// `accelerations`: the articulated-body recursion of `DynamicCable`, unrolled,
@@ -291,7 +397,8 @@ pub fn accelerations(spec: &ModelSpec) -> TokenStream {
     }
     quote! {
         /// `q̈` from Eq. 9 by the articulated-body recursion: O(n), unrolled.
-        #[inline]
+        /// Not `#[inline]`: its MIR would be encoded into the crate's metadata and
+        /// built again by every caller, which for large `n` costs seconds.
         fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) {
             let q = &q[..#dof];
             let qd = &qd[..#dof];
@@ -371,16 +478,19 @@ pub fn model_impl(spec: &ModelSpec) -> TokenStream {
     let n = idx(spec.links);
     let dof = idx(spec.dof());
     let end = end_tokens(spec.end);
-    let (mass, mut dynamic) = if spec.dense {
+    let ((mass, mass_helpers), mut dynamic) = if spec.dense {
         (mass_matrix(spec), TokenStream::new())
     } else {
         (
-            quote! {
-                /// `I(q)` from `DynamicCable`'s loops (`dense = false`).
-                fn mass_matrix(&self, q: &[f64], out: &mut [f64]) {
-                    ::cable_runtime::CableModel::mass_matrix(&self.dynamic, q, out)
-                }
-            },
+            (
+                quote! {
+                    /// `I(q)` from `DynamicCable`'s loops (`dense = false`).
+                    fn mass_matrix(&self, q: &[f64], out: &mut [f64]) {
+                        ::cable_runtime::CableModel::mass_matrix(&self.dynamic, q, out)
+                    }
+                },
+                TokenStream::new(),
+            ),
             quote! { dynamic: <::cable_runtime::DynamicCable as ::cable_runtime::CableModel>::new(params)?, },
         )
     };
@@ -389,9 +499,23 @@ pub fn model_impl(spec: &ModelSpec) -> TokenStream {
     }
     let ocean = spec.ocean;
     let joints = joint_matrices(spec);
-    let vectors = vector_terms(spec);
+    let (vectors, vector_helpers) = vector_terms(spec);
+    let helpers = if mass_helpers.is_empty() && vector_helpers.is_empty() {
+        TokenStream::new()
+    } else {
+        quote! {
+            /// The dense terms in parts, so that each function body stays small
+            /// enough for LLVM to build quickly.
+            impl #name {
+                #mass_helpers
+                #vector_helpers
+            }
+        }
+    };
     let acc = accelerations(spec);
     quote! {
+        #helpers
+
         #[automatically_derived]
         impl ::cable_runtime::CableModel for #name {
             fn new(params: &::cable_runtime::CableParams) -> ::core::result::Result<Self, ::cable_runtime::ParamError> {

@@ -186,6 +186,15 @@ impl Graph {
     /// The body: `sin_cos` per angle used, `let` for every shared node, then the
     /// assignments in the order they were added.
     pub fn emit(&self) -> TokenStream {
+        self.emit_body(true)
+    }
+
+    /// The same without the `sin_cos` calls: the caller has `s` and `c` in scope.
+    pub fn emit_given_trig(&self) -> TokenStream {
+        self.emit_body(false)
+    }
+
+    fn emit_body(&self, trig: bool) -> TokenStream {
         let mut uses = vec![0usize; self.nodes.len()];
         for (_, id) in &self.outputs {
             uses[*id] += 1;
@@ -222,6 +231,24 @@ impl Graph {
         // Arrays, not one `let` per value: thousands of nested `let` scopes
         // overflow rustc's stack when it writes debug info for large `n`.
         let len = idx(self.max_angle() + 1);
+        // Without `trig`, `s` and `c` are the caller's.
+        let angles = if trig { angles } else { Vec::new() };
+        // Each coefficient field used, bound once.
+        let mut fields: Vec<&str> = self
+            .nodes
+            .iter()
+            .enumerate()
+            .filter(|&(id, _)| uses[id] > 0)
+            .filter_map(|(_, n)| match n {
+                Node::Coef(c) => coef_field(*c).map(|(f, _)| f),
+                _ => None,
+            })
+            .collect();
+        fields.sort_unstable();
+        fields.dedup();
+        for f in fields {
+            body.extend(coef_binding(f));
+        }
         if angles.iter().any(|&i| used(Node::Sin(i))) {
             body.extend(quote! { let mut s = [0.0f64; #len]; });
         }
@@ -340,58 +367,63 @@ pub(crate) fn idx(i: usize) -> proc_macro2::Literal {
     proc_macro2::Literal::usize_unsuffixed(i)
 }
 
-/// The model's field holding a coefficient (`self.c`, 0-based arrays).
+/// The field of `self.c` holding a coefficient, and its index (0-based arrays;
+/// `None` for a scalar). `Half` is a literal and has no field.
+fn coef_field(c: Coef) -> Option<(&'static str, Option<usize>)> {
+    let at = |i: usize| Some(i - 1);
+    Some(match c {
+        Coef::I00 => ("i00", None),
+        Coef::AlphaL(i) => ("alpha_l", at(i)),
+        Coef::Diag(i) => ("diag", at(i)),
+        Coef::AlphaLL(..) => ("alpha_ll", None),
+        Coef::GravityL(i) => ("gravity_l", at(i)),
+        Coef::Drag(i) => ("drag", at(i)),
+        Coef::Cm => ("c_m", None),
+        Coef::Km => ("k_m", None),
+        Coef::C(i) => ("c", at(i)),
+        Coef::K(i) => ("k", at(i)),
+        Coef::Half => return None,
+        Coef::L(i) => ("l", at(i)),
+        Coef::Added(i) => ("added", at(i)),
+        Coef::AddedFrom(i) => ("added_from", at(i)),
+        Coef::AddedI00 => ("added_i00", None),
+        Coef::AddedDiag(i) => ("added_diag", at(i)),
+    })
+}
+
+/// The local that a body binds to a coefficient field once, `p_<field>`:
+/// reading `self.c.<field>[i]` thousands of times costs rustc's type checker
+/// seconds at large `n` (each access goes through the generic struct).
+fn coef_local(field: &str) -> proc_macro2::Ident {
+    quote::format_ident!("p_{field}")
+}
+
+/// The `let` that binds a coefficient field for a body.
+fn coef_binding(field: &str) -> TokenStream {
+    let local = coef_local(field);
+    let f = quote::format_ident!("{field}");
+    match field {
+        "alpha_ll" => quote! { let #local = &*self.c.#f; },
+        "i00" | "c_m" | "k_m" | "added_i00" => quote! { let #local = self.c.#f; },
+        _ => quote! { let #local = &self.c.#f; },
+    }
+}
+
+/// A coefficient's tokens, through its local.
 fn coef_tokens(c: Coef) -> TokenStream {
-    let at = |i: usize| idx(i - 1);
-    match c {
-        Coef::I00 => quote! { self.c.i00 },
-        Coef::AlphaL(i) => {
-            let i = at(i);
-            quote! { self.c.alpha_l[#i] }
+    match (c, coef_field(c)) {
+        (Coef::AlphaLL(i, j), _) => {
+            let (i, j) = (idx(i - 1), idx(j - 1));
+            quote! { p_alpha_ll[#i][#j] }
         }
-        Coef::Diag(i) => {
-            let i = at(i);
-            quote! { self.c.diag[#i] }
+        (_, None) => quote! { 0.5 },
+        (_, Some((field, None))) => {
+            let local = coef_local(field);
+            quote! { #local }
         }
-        Coef::AlphaLL(i, j) => {
-            let (i, j) = (at(i), at(j));
-            quote! { self.c.alpha_ll[#i][#j] }
-        }
-        Coef::GravityL(i) => {
-            let i = at(i);
-            quote! { self.c.gravity_l[#i] }
-        }
-        Coef::Drag(i) => {
-            let i = at(i);
-            quote! { self.c.drag[#i] }
-        }
-        Coef::Cm => quote! { self.c.c_m },
-        Coef::Km => quote! { self.c.k_m },
-        Coef::C(i) => {
-            let i = at(i);
-            quote! { self.c.c[#i] }
-        }
-        Coef::K(i) => {
-            let i = at(i);
-            quote! { self.c.k[#i] }
-        }
-        Coef::Half => quote! { 0.5 },
-        Coef::L(i) => {
-            let i = at(i);
-            quote! { self.c.l[#i] }
-        }
-        Coef::Added(i) => {
-            let i = at(i);
-            quote! { self.c.added[#i] }
-        }
-        Coef::AddedFrom(i) => {
-            let i = at(i);
-            quote! { self.c.added_from[#i] }
-        }
-        Coef::AddedI00 => quote! { self.c.added_i00 },
-        Coef::AddedDiag(i) => {
-            let i = at(i);
-            quote! { self.c.added_diag[#i] }
+        (_, Some((field, Some(i)))) => {
+            let (local, i) = (coef_local(field), idx(i));
+            quote! { #local[#i] }
         }
     }
 }
