@@ -80,7 +80,6 @@ fn split_body(
     spec: &ModelSpec,
     term: &Term,
     method: &str,
-    with_rates: bool,
     body: impl Fn(&Term, bool) -> TokenStream,
 ) -> (TokenStream, TokenStream) {
     let parts = chunks(term);
@@ -105,27 +104,15 @@ fn split_body(
             part.entries[0].row,
             part.entries.last().map_or(0, |e| e.row)
         );
-        if with_rates {
-            calls.extend(quote! { self.#f(&s, &c, qd, out); });
-            helpers.extend(quote! {
-                #[doc = #doc]
-                #[inline(never)]
-                fn #f(&self, s: &[f64; #dof], c: &[f64; #dof], qd: &[f64], out: &mut [f64]) {
-                    let _ = (s, c);
-                    #inner
-                }
-            });
-        } else {
-            calls.extend(quote! { self.#f(&s, &c, out); });
-            helpers.extend(quote! {
-                #[doc = #doc]
-                #[inline(never)]
-                fn #f(&self, s: &[f64; #dof], c: &[f64; #dof], out: &mut [f64]) {
-                    let _ = (s, c);
-                    #inner
-                }
-            });
-        }
+        calls.extend(quote! { self.#f(&s, &c, out); });
+        helpers.extend(quote! {
+            #[doc = #doc]
+            #[inline(never)]
+            fn #f(&self, s: &[f64; #dof], c: &[f64; #dof], out: &mut [f64]) {
+                let _ = (s, c);
+                #inner
+            }
+        });
     }
     (calls, helpers)
 }
@@ -136,7 +123,7 @@ pub fn mass_matrix(spec: &ModelSpec) -> (TokenStream, TokenStream) {
     let len = idx(d * d);
     let dof = idx(d);
     let term = symbolic::mass_matrix(spec.links, spec.ocean);
-    let (body, helpers) = split_body(spec, &term, "mass_matrix", false, |t, trig| {
+    let (body, helpers) = split_body(spec, &term, "mass_matrix", |t, trig| {
         let inner = matrix_body(t, d, trig);
         if trig {
             inner
@@ -180,24 +167,78 @@ pub fn joint_matrices(spec: &ModelSpec) -> TokenStream {
     }
 }
 
-/// `coriolis`, `gravity` and `drag`: the vector terms; and `coriolis`'s helpers, if split.
-pub fn vector_terms(spec: &ModelSpec) -> (TokenStream, TokenStream) {
+/// MODEL.md's `F` in O(n) straight-line code. With `sin(θ_i − θ_j) = s_i c_j − c_i s_j`
+/// and `α_max(i,j)` the lower link's `α`,
+/// `F_i = l_i [s_i (α_i A_i + B_i) − c_i (α_i C_i + D_i)]`, where
+/// `A_i = Σ_{j<i} l_j c_j θ̇_j²`, `C_i = Σ_{j<i} l_j s_j θ̇_j²` (prefix sums),
+/// `B_i = Σ_{j>i} α_j l_j c_j θ̇_j²`, `D_i = Σ_{j>i} α_j l_j s_j θ̇_j²` (suffix sums),
+/// and `F_0 = −B_0`. The n² terms of the table become 4n sums: the source, the
+/// build and the evaluation are all linear in `n`.
+fn coriolis_linear(spec: &ModelSpec) -> TokenStream {
+    let n = spec.links;
+    let dof = idx(spec.dof());
+    let mut body = quote! {
+        let p_l = &self.c.l;
+        let p_alpha_l = &self.c.alpha_l;
+        let p_alpha = &self.c.alpha;
+        let mut s = [0.0f64; #dof];
+        let mut c = [0.0f64; #dof];
+        let mut uc = [0.0f64; #dof];
+        let mut us = [0.0f64; #dof];
+        let mut vc = [0.0f64; #dof];
+        let mut vs = [0.0f64; #dof];
+        let mut w2;
+    };
+    for j in 1..=n {
+        let (at, k) = (idx(j), idx(j - 1));
+        body.extend(quote! {
+            (s[#at], c[#at]) = q[#at].sin_cos();
+            w2 = qd[#at] * qd[#at];
+            uc[#at] = p_l[#k] * w2 * c[#at];
+            us[#at] = p_l[#k] * w2 * s[#at];
+            vc[#at] = p_alpha_l[#k] * w2 * c[#at];
+            vs[#at] = p_alpha_l[#k] * w2 * s[#at];
+        });
+    }
+    // Prefix sums A, C (over j < i) and suffix sums B, D (over j > i).
+    body.extend(quote! {
+        let mut pa = [0.0f64; #dof];
+        let mut pc = [0.0f64; #dof];
+        let mut sb = [0.0f64; #dof];
+        let mut sd = [0.0f64; #dof];
+    });
+    for i in 2..=n {
+        let (at, before) = (idx(i), idx(i - 1));
+        body.extend(quote! {
+            pa[#at] = pa[#before] + uc[#before];
+            pc[#at] = pc[#before] + us[#before];
+        });
+    }
+    for i in (0..n).rev() {
+        let (at, after) = (idx(i), idx(i + 1));
+        body.extend(quote! {
+            sb[#at] = sb[#after] + vc[#after];
+            sd[#at] = sd[#after] + vs[#after];
+        });
+    }
+    body.extend(quote! { out[0] = -sb[0]; });
+    for i in 1..=n {
+        let (at, k) = (idx(i), idx(i - 1));
+        body.extend(quote! {
+            out[#at] = p_l[#k]
+                * (s[#at] * (p_alpha[#k] * pa[#at] + sb[#at])
+                    - c[#at] * (p_alpha[#k] * pc[#at] + sd[#at]));
+        });
+    }
+    body
+}
+
+/// `coriolis`, `gravity` and `drag`: the vector terms.
+pub fn vector_terms(spec: &ModelSpec) -> TokenStream {
     let d = spec.dof();
     let dof = idx(d);
-    let mut helpers = TokenStream::new();
     let coriolis = if spec.dense {
-        let term = symbolic::coriolis(spec.links);
-        let (f, h) = split_body(spec, &term, "coriolis", true, |t, trig| {
-            if trig {
-                vector_body(t, 0..d, true)
-            } else {
-                let first = t.entries[0].row;
-                let last = t.entries.last().map_or(first, |e| e.row);
-                let inner = vector_body(t, first..last + 1, false);
-                quote! { let qd = &qd[..#dof]; let out = &mut out[..#dof]; #inner }
-            }
-        });
-        helpers = h;
+        let f = coriolis_linear(spec);
         let added = if spec.ocean {
             quote! {
                 let mut sa = [0.0f64; #dof];
@@ -209,7 +250,8 @@ pub fn vector_terms(spec: &ModelSpec) -> (TokenStream, TokenStream) {
             TokenStream::new()
         };
         quote! {
-            /// `F(q, q̇)`: centrifugal terms, each `sin(θ_i − θ_j)` shared by `F_i` and `F_j`.
+            /// `F(q, q̇)`: MODEL.md's centrifugal terms in O(n), through prefix and
+            /// suffix sums (see `coriolis_linear` in the generator).
             fn coriolis(&self, q: &[f64], qd: &[f64], out: &mut [f64]) {
                 let q = &q[..#dof];
                 let qd = &qd[..#dof];
@@ -262,7 +304,7 @@ pub fn vector_terms(spec: &ModelSpec) -> (TokenStream, TokenStream) {
 
         #drag
     };
-    (tokens, helpers)
+    tokens
 }
 
 /// `accelerations`: the articulated-body recursion of `DynamicCable`, unrolled,
@@ -499,16 +541,15 @@ pub fn model_impl(spec: &ModelSpec) -> TokenStream {
     }
     let ocean = spec.ocean;
     let joints = joint_matrices(spec);
-    let (vectors, vector_helpers) = vector_terms(spec);
-    let helpers = if mass_helpers.is_empty() && vector_helpers.is_empty() {
+    let vectors = vector_terms(spec);
+    let helpers = if mass_helpers.is_empty() {
         TokenStream::new()
     } else {
         quote! {
-            /// The dense terms in parts, so that each function body stays small
-            /// enough for LLVM to build quickly.
+            /// `I(q)` in parts, so that each function body stays small enough
+            /// for LLVM to build quickly.
             impl #name {
                 #mass_helpers
-                #vector_helpers
             }
         }
     };

@@ -132,6 +132,8 @@ impl Coefficients {
 pub struct FixedCoefficients<const N: usize> {
     /// `I_00`.
     pub i00: f64,
+    /// `α_i`.
+    pub alpha: [f64; N],
     /// `α_i l_i`.
     pub alpha_l: [f64; N],
     /// `(m_i/3 + μ_i) l_i²`.
@@ -191,6 +193,7 @@ impl<const N: usize> FixedCoefficients<N> {
             .expect("N rows of N coefficients");
         FixedCoefficients {
             i00: c.i00,
+            alpha: array(&c.alpha),
             alpha_l: array(&c.alpha_l),
             diag: array(&c.diag),
             alpha_ll,
