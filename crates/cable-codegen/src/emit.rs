@@ -48,10 +48,10 @@ fn vector_body(term: &Term, rows: std::ops::Range<usize>, trig: bool) -> TokenSt
     quote! { #zeros #body }
 }
 
-/// Entries per helper function when a dense term is split. LLVM's SLP
-/// vectoriser costs more than linearly in the size of a function body, so one
-/// body of thousands of entries builds far slower than the same entries in
-/// bodies of a few hundred.
+/// Entries of `I(q)` per helper function. rustc and LLVM cost more than
+/// linearly in the size of a function body: at n = 80 the 3321 entries built
+/// in 22 s as one body and in 13 s as bodies of 40 (measured before `F`
+/// became O(n)).
 const CHUNK_ENTRIES: usize = 40;
 
 /// Splits `term`'s entries into runs of whole rows of about [`CHUNK_ENTRIES`].
