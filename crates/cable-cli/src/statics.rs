@@ -203,9 +203,25 @@ pub fn describe(params: &CableParams, eq: &Equilibrium) -> String {
     format!("{} links, {end}, {platform}", params.n())
 }
 
+/// A note for scenarios in a current: the static problem here is the
+/// still-water one (no drag at rest without a current; with one, the steady
+/// deflected shape is not solved for).
+pub fn still_water_note(s: &Scenario, params: &CableParams) -> Option<String> {
+    (params.hydro.current != cable_runtime::Current::default()).then(|| {
+        format!(
+            "note: `{}` has a current, which this solves without: the shape is the still-water \
+             equilibrium (run the scenario to see the cable settle in the current)",
+            s.name
+        )
+    })
+}
+
 /// `cable static`.
 pub fn run(m: &ArgMatches) -> Result<(), Error> {
     let (_, s, params) = load(m)?;
+    if let Some(note) = still_water_note(&s, &params) {
+        eprintln!("{note}");
+    }
     let eq = solve(&s, &params)?;
     let out = out_dir(m, &s, "static")?;
     let nodes = eq.nodes(&params);
