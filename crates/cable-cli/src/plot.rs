@@ -26,8 +26,8 @@ pub fn command() -> Command {
              or anchor marked\n  \
              series.png     tip trajectory, platform heave, tip position, energies \
              (and tensions, when series.csv has them) against time\n  \
-             animation.gif  the motion at --speed (real time by default), 25 frames \
-             per second at most, the time on every frame\n  \
+             animation.gif  the motion at --speed (real time by default), 12.5 \
+             frames per second at most, the time on every frame\n  \
              viewer.html    a self-contained page (no network) that plays every frame, \
              with play/pause, a scrub slider, a speed control, the time and the frame number\n\
              Each file is written aside and renamed into place.\n\n\

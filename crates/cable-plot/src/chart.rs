@@ -36,6 +36,22 @@ impl Frame {
     }
 }
 
+/// What one drawing pass of a supersampled picture draws.
+///
+/// Plotters draws a line wider than a pixel as a polygon, a scan line at a
+/// time, which makes the grid of a picture drawn at twice its size cost more
+/// than everything else in it. So the axes, grid and tick labels are drawn at
+/// the final size (lines a pixel wide), each pixel then doubled into the large
+/// picture ([`crate::raster::upsample_in_place`]), and the rest drawn over
+/// them at twice the size: averaged down, the grid comes back as drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Pass {
+    /// Axes, grid and tick labels, at the final size.
+    Mesh,
+    /// Everything else, at the large size.
+    Rest,
+}
+
 /// Any drawing error as text.
 pub fn message<E: std::fmt::Display>(e: E) -> String {
     e.to_string()

@@ -1,6 +1,7 @@
 //! Reading an output directory: `frames.csv`, `series.csv` and `run.json`.
 
 use std::fs;
+use std::io::{self, Read, Seek, SeekFrom};
 use std::path::Path;
 
 use crate::PlotError;
@@ -57,23 +58,46 @@ impl Series {
 
 impl RunData {
     /// Reads `dir/frames.csv`, `dir/series.csv` and `dir/run.json`.
+    ///
+    /// Errors come as [`RunData::parse`] of the three texts would give them
+    /// (a file that cannot be read first), but `frames.csv`, megabytes long,
+    /// is read in pieces, its two halves at once, without being held whole.
     pub fn load(dir: &Path) -> Result<RunData, PlotError> {
-        let read = |name: &str| {
-            let path = dir.join(name);
-            fs::read_to_string(&path).map_err(|e| PlotError::Input {
-                path: path.display().to_string(),
-                message: format!("cannot read it: {e}"),
-            })
-        };
-        let run_json = read("run.json")?;
-        let frames = read("frames.csv")?;
-        let series = read("series.csv")?;
         let shown = |name: &str| dir.join(name).display().to_string();
-        RunData::parse(
-            (&shown("run.json"), &run_json),
-            (&shown("frames.csv"), &frames),
-            (&shown("series.csv"), &series),
-        )
+        let read_error = |name: &'static str| {
+            move |e: io::Error| PlotError::Input {
+                path: shown(name),
+                message: format!("cannot read it: {e}"),
+            }
+        };
+        let read =
+            |name: &'static str| fs::read_to_string(dir.join(name)).map_err(read_error(name));
+        let run_json = read("run.json")?;
+        let series_text = read("series.csv");
+        let frames_path = shown("frames.csv");
+        let (frames, series) = std::thread::scope(|scope| {
+            let parsed = series_text.as_ref().ok().map(|text| {
+                let path = shown("series.csv");
+                scope.spawn(move || parse_series(&path, text))
+            });
+            let frames = read_frames(&frames_path, &dir.join("frames.csv"));
+            (frames, parsed.map(|p| p.join()))
+        });
+        let frames = frames.map_err(read_error("frames.csv"))?;
+        series_text?;
+        let (name, end, status, frame_dt_recorded) = parse_run_json(&shown("run.json"), &run_json)?;
+        let (t, nodes, positions) = frames?;
+        let series = series_result(series)?;
+        Ok(RunData {
+            name,
+            end,
+            status,
+            frame_dt_recorded,
+            t,
+            nodes,
+            positions,
+            series,
+        })
     }
 
     /// Parses the three files' texts, each given with the name its errors use.
@@ -83,8 +107,15 @@ impl RunData {
         series: (&str, &str),
     ) -> Result<RunData, PlotError> {
         let (name, end, status, frame_dt_recorded) = parse_run_json(run_json.0, run_json.1)?;
-        let (t, nodes, positions) = parse_frames(frames.0, frames.1)?;
-        let series = parse_series(series.0, series.1)?;
+        // `series.csv` beside the first half of `frames.csv` (parse_frames),
+        // on a second thread; errors in file order.
+        let (frames, series) = std::thread::scope(|scope| {
+            let series = scope.spawn(|| parse_series(series.0, series.1));
+            let frames = parse_frames(frames.0, frames.1);
+            (frames, Some(series.join()))
+        });
+        let (t, nodes, positions) = frames?;
+        let series = series_result(series)?;
         Ok(RunData {
             name,
             end,
@@ -174,6 +205,18 @@ fn input_error(path: &str, message: impl Into<String>) -> PlotError {
 
 type RunJson = (String, End, Option<String>, Option<f64>);
 
+/// `frames.csv` read: the times, the nodes a row, the positions.
+type Table = (Vec<f64>, usize, Vec<f64>);
+
+/// The result of parsing `series.csv` on its thread (`None`: not read).
+fn series_result(
+    series: Option<std::thread::Result<Result<Series, PlotError>>>,
+) -> Result<Series, PlotError> {
+    series
+        .expect("series.csv was read")
+        .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+}
+
 fn parse_run_json(path: &str, text: &str) -> Result<RunJson, PlotError> {
     let json: serde_json::Value =
         serde_json::from_str(text).map_err(|e| input_error(path, format!("not JSON: {e}")))?;
@@ -208,58 +251,68 @@ fn parse_run_json(path: &str, text: &str) -> Result<RunJson, PlotError> {
     Ok((name, end, status, frame_dt))
 }
 
-/// The data lines of a CSV text after its header, with their 1-based line
-/// numbers; blank lines are skipped.
-fn data_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
+/// The lines of `text`, the first being line `first` of its file, with their
+/// line numbers; blank lines are skipped.
+fn numbered_lines(text: &str, first: usize) -> impl Iterator<Item = (usize, &str)> {
     text.lines()
         .enumerate()
-        .skip(1)
-        .map(|(i, l)| (i + 1, l.trim_end_matches('\r')))
+        .map(move |(i, l)| (first + i, l.trim_end_matches('\r')))
         .filter(|(_, l)| !l.trim().is_empty())
 }
 
-/// Parses one row of `width` numbers into `out`.
-fn parse_row(
-    path: &str,
-    header: &[&str],
-    line_no: usize,
-    line: &str,
-    out: &mut Vec<f64>,
-) -> Result<(), PlotError> {
+/// The header line of a CSV text and the rest after it.
+fn split_header(text: &str) -> (&str, &str) {
+    let (header, rest) = text.split_once('\n').unwrap_or((text, ""));
+    (header.trim_end_matches('\r'), rest)
+}
+
+/// The index of the first `,` in `bytes` from `start` on, or its length
+/// (eight bytes at a time: a zero byte of `word ^ ",,,,,,,,"` is a comma).
+fn comma(bytes: &[u8], start: usize) -> usize {
+    const COMMAS: u64 = 0x2c2c_2c2c_2c2c_2c2c;
+    const LOW: u64 = 0x0101_0101_0101_0101;
+    const HIGH: u64 = 0x8080_8080_8080_8080;
+    let mut i = start;
+    while i + 8 <= bytes.len() {
+        let w = u64::from_le_bytes(bytes[i..i + 8].try_into().expect("8 bytes")) ^ COMMAS;
+        let zero = w.wrapping_sub(LOW) & !w & HIGH;
+        if zero != 0 {
+            return i + (zero.trailing_zeros() / 8) as usize;
+        }
+        i += 8;
+    }
+    bytes[i..]
+        .iter()
+        .position(|&b| b == b',')
+        .map_or(bytes.len(), |p| i + p)
+}
+
+/// Parses one row of numbers, a field for each name of `header`, into
+/// `out`; an error is what follows `line N` in its message.
+fn parse_row(header: &[&str], line: &str, out: &mut Vec<f64>) -> Result<(), String> {
     let mut count = 0;
-    for field in line.split(',') {
+    let mut start = 0;
+    let bytes = line.as_bytes();
+    while start <= bytes.len() {
+        let end = comma(bytes, start);
+        let field = &line[start..end];
+        start = end + 1;
         let Some(column) = header.get(count) else {
-            return Err(input_error(
-                path,
-                format!(
-                    "line {line_no}: more than the header's {} fields",
-                    header.len()
-                ),
-            ));
+            return Err(format!(": more than the header's {} fields", header.len()));
         };
-        let value: f64 = field.trim().parse().map_err(|_| {
-            input_error(
-                path,
-                format!("line {line_no}, column `{column}`: `{field}` is not a number"),
-            )
-        })?;
+        // Most fields have no spaces around them: trimmed only if need be.
+        let value = field
+            .parse::<f64>()
+            .or_else(|_| field.trim().parse::<f64>())
+            .map_err(|_| format!(", column `{column}`: `{field}` is not a number"))?;
         if !value.is_finite() {
-            return Err(input_error(
-                path,
-                format!("line {line_no}, column `{column}`: `{field}` is not finite"),
-            ));
+            return Err(format!(", column `{column}`: `{field}` is not finite"));
         }
         out.push(value);
         count += 1;
     }
     if count != header.len() {
-        return Err(input_error(
-            path,
-            format!(
-                "line {line_no}: {count} fields, the header has {}",
-                header.len()
-            ),
-        ));
+        return Err(format!(": {count} fields, the header has {}", header.len()));
     }
     Ok(())
 }
@@ -279,9 +332,10 @@ fn check_times(path: &str, t: &[f64]) -> Result<(), PlotError> {
     Ok(())
 }
 
-fn parse_frames(path: &str, text: &str) -> Result<(Vec<f64>, usize, Vec<f64>), PlotError> {
-    let header_line = text.lines().next().unwrap_or("").trim_end_matches('\r');
-    let header: Vec<&str> = header_line.split(',').map(str::trim).collect();
+/// The names of the columns of `frames.csv` from its first line, and the
+/// nodes, if they are `t,x0,z0,...,xn,zn`.
+fn frames_header<'a>(path: &str, line: &'a str) -> Result<(Vec<&'a str>, usize), PlotError> {
+    let header: Vec<&str> = line.split(',').map(str::trim).collect();
     let nodes = (header.len().saturating_sub(1)) / 2;
     let expected = |k: usize| [format!("x{k}"), format!("z{k}")];
     let well_formed = header.first() == Some(&"t")
@@ -297,25 +351,243 @@ fn parse_frames(path: &str, text: &str) -> Result<(Vec<f64>, usize, Vec<f64>), P
             "line 1: the header must be `t,x0,z0,x1,z1,...,xn,zn` with n >= 1",
         ));
     }
-    let width = header.len();
-    let mut t = Vec::new();
-    let mut positions = Vec::with_capacity(text.len() / 18);
-    let mut row = Vec::with_capacity(width);
-    for (line_no, line) in data_lines(text) {
-        row.clear();
-        parse_row(path, &header, line_no, line, &mut row)?;
-        t.push(row[0]);
-        positions.extend_from_slice(&row[1..]);
+    Ok((header, nodes))
+}
+
+/// `frames.csv` from its text.
+fn parse_frames(path: &str, text: &str) -> Result<Table, PlotError> {
+    let (header_line, body) = split_header(text);
+    let (header, nodes) = frames_header(path, header_line)?;
+    // A large file is read in two halves, the first on a second thread.
+    let half = if body.len() > SPLIT {
+        body[body.len() / 2..]
+            .find('\n')
+            .map_or(body.len(), |i| body.len() / 2 + i + 1)
+    } else {
+        0
+    };
+    let (first, second) = body.as_bytes().split_at(half);
+    let parts = parse_parts(&header, (first, first.len()), second, body.len());
+    let parts = parts.map_err(|e| input_error(path, format!("cannot read it: {e}")))?;
+    frames_from(path, nodes, parts)
+}
+
+/// Reads and parses the file `file` (`frames.csv`, named `path` in
+/// errors): the outer error is a read error (the file cannot be opened or
+/// is not UTF-8), the inner one what is wrong with its content.
+fn read_frames(path: &str, file: &Path) -> io::Result<Result<Table, PlotError>> {
+    let mut f = fs::File::open(file)?;
+    let length = f.metadata()?.len();
+    // The first line.
+    let mut start = Vec::new();
+    let header_end = loop {
+        let from = start.len();
+        start.resize(from + (64 << 10), 0);
+        let n = read_some(&mut f, &mut start[from..])?;
+        start.truncate(from + n);
+        if let Some(i) = start.iter().position(|&b| b == b'\n') {
+            break i;
+        }
+        if n == 0 {
+            break start.len();
+        }
+    };
+    let header_line = std::str::from_utf8(&start[..header_end]).map_err(|_| not_utf8())?;
+    let body_start = (header_end + 1).min(start.len()) as u64;
+    let body_length = length.saturating_sub(body_start) as usize;
+    let header_line = header_line.trim_end_matches('\r');
+    let (header, nodes) = match frames_header(path, header_line) {
+        Ok(h) => h,
+        Err(e) => {
+            // The whole file must still be UTF-8 (a read error comes first).
+            f.seek(SeekFrom::Start(body_start))?;
+            if let Err(PartError::Read(read)) = parse_part(&[], f, 0) {
+                return Err(read);
+            }
+            return Ok(Err(e));
+        }
+    };
+    // Where the second half starts: after the line break nearest the middle.
+    let middle = body_start + body_length as u64 / 2;
+    let mut half = length;
+    if body_length > SPLIT {
+        f.seek(SeekFrom::Start(middle))?;
+        let mut probe = vec![0; 64 << 10];
+        let n = read_some(&mut f, &mut probe)?;
+        if let Some(i) = probe[..n].iter().position(|&b| b == b'\n') {
+            half = middle + i as u64 + 1;
+        }
     }
-    if t.is_empty() {
+    f.seek(SeekFrom::Start(body_start))?;
+    let mut second = fs::File::open(file)?;
+    second.seek(SeekFrom::Start(half))?;
+    let first_length = (half - body_start) as usize;
+    let parts = parse_parts(
+        &header,
+        (f.take(first_length as u64), first_length),
+        second,
+        body_length,
+    )?;
+    Ok(frames_from(path, nodes, parts))
+}
+
+/// Reads into `buf` until it is full or the input ends: the bytes read.
+fn read_some(source: &mut impl Read, buf: &mut [u8]) -> io::Result<usize> {
+    let mut n = 0;
+    while n < buf.len() {
+        match source.read(&mut buf[n..]) {
+            Ok(0) => break,
+            Ok(k) => n += k,
+            Err(e) if e.kind() == io::ErrorKind::Interrupted => {}
+            Err(e) => return Err(e),
+        }
+    }
+    Ok(n)
+}
+
+/// What `read_to_string` says of a file that is not UTF-8.
+fn not_utf8() -> io::Error {
+    io::Error::new(
+        io::ErrorKind::InvalidData,
+        "stream did not contain valid UTF-8",
+    )
+}
+
+/// Files larger than this are read in two halves at once.
+const SPLIT: usize = 1 << 20;
+
+/// The two parts of `frames.csv`, parsed.
+type Parts = (Result<Part, PartError>, Result<Part, PartError>);
+
+/// The rows of `frames.csv` after its header, in two parts (the first
+/// `first.1` bytes long) parsed at once, the first on a second thread.
+/// `room`: the length of both, to size the vectors for the whole.
+fn parse_parts(
+    header: &[&str],
+    first: (impl Read + Send, usize),
+    second: impl Read,
+    room: usize,
+) -> io::Result<Parts> {
+    let (a, b) = std::thread::scope(|scope| {
+        let a = scope.spawn(|| parse_part(header, first.0, room));
+        let b = parse_part(header, second, room - first.1);
+        (a.join(), b)
+    });
+    let a = a.unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+    // A read error in either part comes before any row's.
+    for part in [&a, &b] {
+        if let Err(PartError::Read(e)) = part {
+            return Err(io::Error::new(e.kind(), e.to_string()));
+        }
+    }
+    Ok((a, b))
+}
+
+/// The table of `frames.csv` from its two parts, or the first error in it.
+fn frames_from(path: &str, nodes: usize, (a, b): Parts) -> Result<Table, PlotError> {
+    let row_error = |first: usize, e: PartError| match e {
+        PartError::Row { line, detail } => {
+            input_error(path, format!("line {}{detail}", first + line))
+        }
+        PartError::Read(e) => input_error(path, format!("cannot read it: {e}")),
+    };
+    let mut a = a.map_err(|e| row_error(2, e))?;
+    let b = b.map_err(|e| row_error(2 + a.lines, e))?;
+    a.t.extend_from_slice(&b.t);
+    a.positions.extend_from_slice(&b.positions);
+    if a.t.is_empty() {
         return Err(input_error(path, "has no data rows"));
     }
-    check_times(path, &t)?;
-    Ok((t, nodes, positions))
+    check_times(path, &a.t)?;
+    Ok((a.t, nodes, a.positions))
+}
+
+/// Rows parsed from a part of `frames.csv`.
+struct Part {
+    t: Vec<f64>,
+    positions: Vec<f64>,
+    /// The lines of the part (blank ones too).
+    lines: usize,
+}
+
+/// Why a part of `frames.csv` could not be parsed.
+enum PartError {
+    /// It cannot be read, or is not UTF-8.
+    Read(io::Error),
+    /// Its line `line` (from 0) is wrong: `detail` follows `line N`.
+    Row { line: usize, detail: String },
+}
+
+impl From<io::Error> for PartError {
+    fn from(e: io::Error) -> PartError {
+        PartError::Read(e)
+    }
+}
+
+/// Parses the rows of `source`, which starts at the start of a line, a
+/// piece at a time; `room`: about how many bytes of rows the vectors are
+/// for. An empty `header` only checks that it is UTF-8. After a bad row
+/// the rest is still read: a read error comes first.
+fn parse_part(header: &[&str], mut source: impl Read, room: usize) -> Result<Part, PartError> {
+    const PIECE: usize = 256 << 10;
+    let width = header.len().max(1);
+    let mut part = Part {
+        t: Vec::with_capacity(room / (width * 16) + 1),
+        positions: Vec::with_capacity(room / 16),
+        lines: 0,
+    };
+    let mut failed = None;
+    let mut row = Vec::with_capacity(width);
+    let mut buf = Vec::with_capacity(PIECE + (8 << 10));
+    loop {
+        let from = buf.len();
+        buf.resize(from + PIECE, 0);
+        let n = read_some(&mut source, &mut buf[from..])?;
+        buf.truncate(from + n);
+        let end = n == 0;
+        // The whole lines read so far (all of it at the end).
+        let whole = if end {
+            buf.len()
+        } else {
+            match buf.iter().rposition(|&b| b == b'\n') {
+                Some(i) => i + 1,
+                None => continue,
+            }
+        };
+        let text = std::str::from_utf8(&buf[..whole]).map_err(|_| not_utf8())?;
+        if failed.is_none() && !header.is_empty() {
+            for line in text.lines() {
+                let line_no = part.lines;
+                part.lines += 1;
+                let line = line.trim_end_matches('\r');
+                if line.trim().is_empty() {
+                    continue;
+                }
+                row.clear();
+                if let Err(detail) = parse_row(header, line, &mut row) {
+                    failed = Some(PartError::Row {
+                        line: line_no,
+                        detail,
+                    });
+                    break;
+                }
+                part.t.push(row[0]);
+                part.positions.extend_from_slice(&row[1..]);
+            }
+        }
+        buf.drain(..whole);
+        if end {
+            break;
+        }
+    }
+    match failed {
+        Some(e) => Err(e),
+        None => Ok(part),
+    }
 }
 
 fn parse_series(path: &str, text: &str) -> Result<Series, PlotError> {
-    let header_line = text.lines().next().unwrap_or("").trim_end_matches('\r');
+    let (header_line, body) = split_header(text);
     let header: Vec<&str> = header_line.split(',').map(str::trim).collect();
     if header.first() != Some(&"t") || header.iter().any(|h| h.is_empty()) {
         return Err(input_error(
@@ -325,9 +597,10 @@ fn parse_series(path: &str, text: &str) -> Result<Series, PlotError> {
     }
     let mut columns: Vec<Vec<f64>> = vec![Vec::new(); header.len()];
     let mut row = Vec::with_capacity(header.len());
-    for (line_no, line) in data_lines(text) {
+    for (line_no, line) in numbered_lines(body, 2) {
         row.clear();
-        parse_row(path, &header, line_no, line, &mut row)?;
+        parse_row(&header, line, &mut row)
+            .map_err(|detail| input_error(path, format!("line {line_no}{detail}")))?;
         for (c, v) in columns.iter_mut().zip(&row) {
             c.push(*v);
         }
@@ -401,6 +674,141 @@ mod tests {
         assert!(err.to_string().contains("do not increase"), "{err}");
         let err = parse(FRAMES, "t,y\n0,inf\n").unwrap_err();
         assert!(err.to_string().contains("not finite"), "{err}");
+    }
+
+    #[test]
+    fn a_large_file_read_in_halves_is_read_whole_and_errors_keep_their_lines() {
+        let mut frames = String::from("t,x0,z0,x1,z1\n");
+        for i in 0..60_000 {
+            frames.push_str(&format!("{i},0,-0.125,1.5,-{i}.25\n"));
+        }
+        assert!(frames.len() > 1 << 20);
+        let run = parse(&frames, SERIES).unwrap();
+        assert_eq!(run.rows(), 60_000);
+        assert_eq!(run.positions.len(), 60_000 * 4);
+        for i in [0, 29_999, 30_000, 59_999] {
+            assert_eq!(run.t[i], i as f64);
+            assert_eq!(run.tip(i), (1.5, -(i as f64) - 0.25));
+        }
+        // Line 50 002 is data row 50 001, in the second half.
+        let bad = frames.replace("\n50000,0,", "\n50000,oops,");
+        let err = parse(&bad, SERIES).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "frames.csv: line 50002, column `x0`: `oops` is not a number"
+        );
+        // An error in each half: the first is named.
+        let bad = bad.replace("\n10000,0,", "\n10000,0,0,");
+        let err = parse(&bad, SERIES).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "frames.csv: line 10002: more than the header's 5 fields"
+        );
+        // Spaces around a number are allowed, and named if it is bad.
+        let spaced = frames.replace("\n40000,0,", "\n40000, 0 ,");
+        assert_eq!(parse(&spaced, SERIES).unwrap().rows(), 60_000);
+        let err = parse(&frames.replace("\n40000,0,", "\n40000, x ,"), SERIES).unwrap_err();
+        assert!(
+            err.to_string()
+                .contains("line 40002, column `x0`: ` x ` is not"),
+            "{err}"
+        );
+    }
+
+    /// A fresh directory holding the three files.
+    fn write_dir(tag: &str, frames: &[u8], series: &str) -> std::path::PathBuf {
+        let dir =
+            std::env::temp_dir().join(format!("cable-plot-data-{}-{tag}", std::process::id()));
+        fs::create_dir_all(&dir).unwrap();
+        fs::write(dir.join("run.json"), RUN).unwrap();
+        fs::write(dir.join("frames.csv"), frames).unwrap();
+        fs::write(dir.join("series.csv"), series).unwrap();
+        dir
+    }
+
+    #[test]
+    fn loading_a_directory_is_parsing_its_texts() {
+        let mut large = String::from("t,x0,z0,x1,z1\r\n");
+        for i in 0..60_000 {
+            large.push_str(&format!("{i},0,-0.125,1.5,-{i}.25\r\n"));
+            if i % 7_000 == 0 {
+                large.push_str("\n  \n");
+            }
+        }
+        let no_last_break = "t,x0,z0,x1,z1\n0,0,0,1,0\n1,0,0,0,-1";
+        for (k, frames) in [FRAMES, &large, no_last_break].into_iter().enumerate() {
+            let dir = write_dir(&format!("same-{k}"), frames.as_bytes(), SERIES);
+            let loaded = RunData::load(&dir).unwrap();
+            let parsed = parse(frames, SERIES).unwrap();
+            assert_eq!(
+                loaded,
+                RunData {
+                    name: parsed.name.clone(),
+                    ..parsed
+                },
+                "case {k}"
+            );
+            fs::remove_dir_all(&dir).unwrap();
+        }
+        // Errors, with the line numbers of the whole file.
+        let shown = |dir: &Path| dir.join("frames.csv").display().to_string();
+        let bad = large.replace("\n50000,0,", "\n50000,oops,");
+        let dir = write_dir("bad", bad.as_bytes(), SERIES);
+        let err = RunData::load(&dir).unwrap_err().to_string();
+        let line = 2 + bad[..bad.find("50000,oops").unwrap()].matches('\n').count() - 1;
+        assert_eq!(
+            err,
+            format!(
+                "{}: line {line}, column `x0`: `oops` is not a number",
+                shown(&dir)
+            )
+        );
+        fs::remove_dir_all(&dir).unwrap();
+        // A file that is not UTF-8 cannot be read, wherever that is and
+        // whatever else is wrong with it.
+        for header in ["t,x0,z0,x1,z1", "wrong"] {
+            let mut bytes = format!("{header}\n").into_bytes();
+            bytes.extend_from_slice(&large.as_bytes()[16..]);
+            let at = bytes.len() - 100;
+            bytes[10_000] = b'x';
+            bytes[at] = 0xff;
+            let dir = write_dir("utf8", &bytes, SERIES);
+            let err = RunData::load(&dir).unwrap_err().to_string();
+            assert_eq!(
+                err,
+                format!(
+                    "{}: cannot read it: stream did not contain valid UTF-8",
+                    shown(&dir)
+                )
+            );
+            fs::remove_dir_all(&dir).unwrap();
+        }
+        // A missing file is named.
+        let dir = write_dir("missing", b"", SERIES);
+        fs::remove_file(dir.join("frames.csv")).unwrap();
+        let err = RunData::load(&dir).unwrap_err().to_string();
+        assert!(
+            err.starts_with(&format!("{}: cannot read it: ", shown(&dir))),
+            "{err}"
+        );
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn commas_are_found_at_every_offset() {
+        for len in 0..40 {
+            for at in 0..=len {
+                let mut bytes = vec![b'7'; len];
+                if at < len {
+                    bytes[at] = b',';
+                }
+                for start in 0..=at.min(len) {
+                    assert_eq!(comma(&bytes, start), at, "{len} {at} {start}");
+                }
+            }
+        }
+        // Bytes next to a comma's value (0x2b, 0x2d) and high bytes are not commas.
+        assert_eq!(comma(b"+-\xff\x80+-.-0,1", 0), 9);
     }
 
     #[test]

@@ -3,7 +3,7 @@
 
 use plotters::prelude::*;
 
-use crate::chart::{self, Area, Frame, message};
+use crate::chart::{self, Area, Frame, Pass, message};
 use crate::data::{End, RunData};
 use crate::style::{self, colour, seconds, time_colour};
 use crate::{FRAMES_PNG, PlotError, PlotOptions, View, raster};
@@ -23,27 +23,47 @@ pub fn overlay_rows(run: &RunData, interval: f64) -> Vec<usize> {
     rows
 }
 
-/// Draws `frames.png`: its bytes, the times shown and the pixel map.
+/// Draws `frames.png`: its bytes, the times shown and the pixel map. `big`
+/// is room for the picture at [`style::SUPERSAMPLE`] times its size (kept
+/// from one picture to the next: a fresh one costs page faults).
 pub fn render(
     run: &RunData,
     interval: f64,
     opts: &PlotOptions,
+    big: &mut Vec<u8>,
 ) -> Result<(Vec<u8>, Vec<f64>, View), PlotError> {
     let rows = overlay_rows(run, interval);
     let times: Vec<f64> = rows.iter().map(|&i| run.t[i]).collect();
     let (w, h) = opts.frames_size;
     let s = style::SUPERSAMPLE;
-    let mut big = vec![255u8; (w * s) as usize * (h * s) as usize * 3];
-    let view =
-        draw(run, &rows, interval, &mut big, (w, h), s).map_err(|message| PlotError::Draw {
-            file: FRAMES_PNG,
-            message,
-        })?;
-    let rgb = raster::downsample(&big, w * s, h * s, s);
-    let png = raster::encode_png(FRAMES_PNG, &rgb, w, h)?;
+    let small = w as usize * h as usize * 3;
+    let big = raster::sized(big, small * (s * s) as usize, small);
+    let draw_error = |message| PlotError::Draw {
+        file: FRAMES_PNG,
+        message,
+    };
+    // The mesh at the final size in the end of `big`, doubled into all of
+    // it, then the rest at the large size (see `chart::Pass`).
+    let tail = big.len() - small;
+    draw(
+        run,
+        &rows,
+        interval,
+        &mut big[tail..],
+        (w, h),
+        1,
+        Pass::Mesh,
+    )
+    .map_err(draw_error)?;
+    raster::upsample_in_place(big, w, h, s);
+    let view = draw(run, &rows, interval, big, (w, h), s, Pass::Rest).map_err(draw_error)?;
+    let rgb = raster::shrink(big, w * s, h * s, s);
+    let png = raster::encode_png(FRAMES_PNG, rgb, w, h)?;
     Ok((png, times, view.shrunk(s)))
 }
 
+/// Draws one pass of the picture, `w × h` pixels drawn `s` times larger, on
+/// `rgb` (white, or the mesh for [`Pass::Rest`]).
 fn draw(
     run: &RunData,
     rows: &[usize],
@@ -51,37 +71,15 @@ fn draw(
     rgb: &mut [u8],
     (w, h): (u32, u32),
     s: u32,
+    pass: Pass,
 ) -> Result<View, String> {
     let root = BitMapBackend::with_buffer(rgb, (w * s, h * s)).into_drawing_area();
-    root.fill(&WHITE).map_err(message)?;
     let si = s as i32;
-    let sf = f64::from(s);
     let (head, body) = root.split_vertically(64 * s);
-    let t_first = run.t[rows[0]];
-    let t_last = run.t[rows[rows.len() - 1]];
-    let end = match run.end {
-        End::Free => "free end",
-        End::Fixed => "fixed end",
-    };
-    head.draw(&Text::new(
-        format!("{}: configurations every {}", run.name, seconds(interval)),
-        (20 * si, 8 * si),
-        style::bold(24.0 * sf),
-    ))
-    .map_err(message)?;
-    head.draw(&Text::new(
-        format!(
-            "{end}, {} links, t = {} to {} ({} configurations); x horizontal, z up, \
-             origin at the hang-off",
-            run.nodes - 1,
-            style::tick(t_first),
-            seconds(t_last),
-            rows.len()
-        ),
-        (20 * si, 40 * si),
-        style::regular(16.0 * sf).color(&RGBColor(80, 80, 80)),
-    ))
-    .map_err(message)?;
+    let (t_first, t_last) = (run.t[rows[0]], run.t[rows[rows.len() - 1]]);
+    if pass == Pass::Rest {
+        draw_head(run, rows, interval, &head, s)?;
+    }
 
     let side_width = 200.min(w / 3) * s;
     let (plot, side) = body.split_horizontally(w * s - side_width);
@@ -95,7 +93,11 @@ fn draw(
     }
     .scaled(s);
     let (mut chart, view) = chart::equal_aspect(&plot, layout, x, z)?;
-    chart::draw_mesh(&mut chart, "x (m)", "z (m)", 18, (12, 12), s)?;
+    if pass == Pass::Mesh {
+        chart::draw_mesh(&mut chart, "x (m)", "z (m)", 18, (12, 12), s)?;
+        root.present().map_err(message)?;
+        return Ok(view);
+    }
 
     let fraction = |t: f64| {
         if t_last > t_first {
@@ -138,6 +140,41 @@ fn draw(
     draw_side(&side, run.end, &times_of(run, rows), fraction, s)?;
     root.present().map_err(message)?;
     Ok(view)
+}
+
+/// The title and the line under it.
+fn draw_head(
+    run: &RunData,
+    rows: &[usize],
+    interval: f64,
+    head: &Area<'_>,
+    s: u32,
+) -> Result<(), String> {
+    let (si, sf) = (s as i32, f64::from(s));
+    let (t_first, t_last) = (run.t[rows[0]], run.t[rows[rows.len() - 1]]);
+    let end = match run.end {
+        End::Free => "free end",
+        End::Fixed => "fixed end",
+    };
+    head.draw(&Text::new(
+        format!("{}: configurations every {}", run.name, seconds(interval)),
+        (20 * si, 8 * si),
+        style::bold(24.0 * sf),
+    ))
+    .map_err(message)?;
+    head.draw(&Text::new(
+        format!(
+            "{end}, {} links, t = {} to {} ({} configurations); x horizontal, z up, \
+             origin at the hang-off",
+            run.nodes - 1,
+            style::tick(t_first),
+            seconds(t_last),
+            rows.len()
+        ),
+        (20 * si, 40 * si),
+        style::regular(16.0 * sf).color(&RGBColor(80, 80, 80)),
+    ))
+    .map_err(message)
 }
 
 fn times_of(run: &RunData, rows: &[usize]) -> Vec<f64> {

@@ -26,6 +26,7 @@ mod anim;
 mod chart;
 mod data;
 mod frames;
+mod lzw;
 mod raster;
 mod series;
 mod style;
@@ -56,7 +57,9 @@ pub struct PlotOptions {
     /// paper's choice, 2 s for a free end and 1 s for a fixed end.
     pub interval: Option<f64>,
     /// Frames per second of `animation.gif` (at most; GIF delays are whole
-    /// hundredths of a second, and no frame is shown twice).
+    /// hundredths of a second, and no frame is shown twice). 12.5 by default:
+    /// smooth enough for the slow motion of a cable, and each frame costs
+    /// time to draw and compress.
     pub gif_fps: f64,
     /// The most frames `animation.gif` may have; a longer run is played faster
     /// (the speed actually used is in [`Animation::speed`] and on the picture).
@@ -74,7 +77,7 @@ impl Default for PlotOptions {
         PlotOptions {
             speed: 1.0,
             interval: None,
-            gif_fps: 25.0,
+            gif_fps: 12.5,
             max_gif_frames: 3000,
             frames_size: (1200, 900),
             series_size: (1400, 1000),
@@ -183,7 +186,8 @@ pub struct Timings {
     pub animation_gif: Duration,
     /// `viewer.html`.
     pub viewer_html: Duration,
-    /// All of it (the GIF is drawn on a second thread beside the rest).
+    /// All of it (the GIF, the page and the PNG files are made on three
+    /// threads at once).
     pub total: Duration,
 }
 
@@ -279,8 +283,8 @@ pub fn render(dir: &Path, opts: &PlotOptions) -> Result<Rendered, PlotError> {
     render_with_progress(dir, opts, &|_| {})
 }
 
-/// [`render`], calling `progress` as it goes (from two threads: the GIF is
-/// drawn beside the other pictures).
+/// [`render`], calling `progress` as it goes (from three threads: the GIF
+/// and the page are made beside the PNG files).
 pub fn render_with_progress(
     dir: &Path,
     opts: &PlotOptions,
@@ -325,57 +329,64 @@ pub fn render_data(
         f()?;
         Ok(t.elapsed())
     };
-    let (rest, gif) = std::thread::scope(|scope| {
+    let report = |stage, done| {
+        progress(Progress {
+            stage,
+            done,
+            total: 1,
+        })
+    };
+    let panicked = |file| PlotError::Draw {
+        file,
+        message: "the drawing thread panicked".into(),
+    };
+    // Three threads (the GIF, the page, the two PNG files), which the two
+    // cores share out.
+    let (pngs, gif, viewer_time) = std::thread::scope(|scope| {
         let gif = scope.spawn(|| {
             let t = Instant::now();
             let out = anim::render(run, opts, progress)?;
             raster::write_atomic(&path(ANIMATION_GIF), &out.bytes)?;
             Ok::<_, PlotError>((out.animation, out.view, t.elapsed()))
         });
-        let rest = (|| {
-            let report = |stage, done| {
-                progress(Progress {
-                    stage,
-                    done,
-                    total: 1,
+        let viewer = scope.spawn(|| {
+            report(Stage::Viewer, 0);
+            let viewer_time = timed(&|| {
+                raster::write_atomic_with(&path(VIEWER_HTML), |file| {
+                    viewer::write(run, interval, file)
                 })
-            };
+            })?;
+            report(Stage::Viewer, 1);
+            Ok::<_, PlotError>(viewer_time)
+        });
+        let pngs = (|| {
+            // Room for either picture at twice its size, drawn one after the
+            // other (allocated once: fresh memory costs a page fault a page).
+            let s = style::SUPERSAMPLE as usize;
+            let pixels = |(w, h): (u32, u32)| w as usize * h as usize * s * s * 3;
+            let mut big =
+                Vec::with_capacity(pixels(opts.frames_size).max(pixels(opts.series_size)));
             report(Stage::Frames, 0);
             let t = Instant::now();
-            let (png, overlay_times, frames_view) = frames::render(run, interval, opts)?;
+            let (png, overlay_times, frames_view) = frames::render(run, interval, opts, &mut big)?;
             raster::write_atomic(&path(FRAMES_PNG), &png)?;
             let frames_time = t.elapsed();
             report(Stage::Frames, 1);
             report(Stage::Series, 0);
-            let series_time = timed(&|| {
-                let png = series::render(run, opts)?;
-                raster::write_atomic(&path(SERIES_PNG), &png)
-            })?;
+            let t = Instant::now();
+            let png = series::render(run, opts, &mut big)?;
+            raster::write_atomic(&path(SERIES_PNG), &png)?;
+            let series_time = t.elapsed();
             report(Stage::Series, 1);
-            report(Stage::Viewer, 0);
-            let viewer_time = timed(&|| {
-                let html = viewer::render(run, interval);
-                raster::write_atomic(&path(VIEWER_HTML), html.as_bytes())
-            })?;
-            report(Stage::Viewer, 1);
-            Ok::<_, PlotError>((
-                overlay_times,
-                frames_view,
-                frames_time,
-                series_time,
-                viewer_time,
-            ))
+            Ok::<_, PlotError>((overlay_times, frames_view, frames_time, series_time))
         })();
-        let gif = gif.join().unwrap_or_else(|_| {
-            Err(PlotError::Draw {
-                file: ANIMATION_GIF,
-                message: "the drawing thread panicked".into(),
-            })
-        });
-        (rest, gif)
+        let gif = gif.join().unwrap_or_else(|_| Err(panicked(ANIMATION_GIF)));
+        let viewer = viewer.join().unwrap_or_else(|_| Err(panicked(VIEWER_HTML)));
+        (pngs, gif, viewer)
     });
-    let (overlay_times, frames_view, frames_time, series_time, viewer_time) = rest?;
+    let (overlay_times, frames_view, frames_time, series_time) = pngs?;
     let (animation, animation_view, gif_time) = gif?;
+    let viewer_time = viewer_time?;
     Ok(Rendered {
         frames_png: path(FRAMES_PNG),
         series_png: path(SERIES_PNG),

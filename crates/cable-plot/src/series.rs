@@ -4,7 +4,7 @@
 
 use plotters::prelude::*;
 
-use crate::chart::{self, Area, Frame, message};
+use crate::chart::{self, Area, Frame, Pass, message};
 use crate::data::{End, RunData};
 use crate::style::{self, colour};
 use crate::{PlotError, PlotOptions, SERIES_PNG, raster};
@@ -25,17 +25,24 @@ struct Panel {
     trajectory: bool,
 }
 
-/// Draws `series.png`.
-pub fn render(run: &RunData, opts: &PlotOptions) -> Result<Vec<u8>, PlotError> {
+/// Draws `series.png`, in `big` (as for `frames::render`).
+pub fn render(run: &RunData, opts: &PlotOptions, big: &mut Vec<u8>) -> Result<Vec<u8>, PlotError> {
     let (w, h) = opts.series_size;
     let s = style::SUPERSAMPLE;
-    let mut big = vec![255u8; (w * s) as usize * (h * s) as usize * 3];
-    draw(run, &panels(run), &mut big, (w, h), s).map_err(|message| PlotError::Draw {
+    let small = w as usize * h as usize * 3;
+    let big = raster::sized(big, small * (s * s) as usize, small);
+    let draw_error = |message| PlotError::Draw {
         file: SERIES_PNG,
         message,
-    })?;
-    let rgb = raster::downsample(&big, w * s, h * s, s);
-    raster::encode_png(SERIES_PNG, &rgb, w, h)
+    };
+    // As for frames.png: the mesh at the final size, doubled, then the rest.
+    let panels = panels(run);
+    let tail = big.len() - small;
+    draw(run, &panels, &mut big[tail..], (w, h), 1, Pass::Mesh).map_err(draw_error)?;
+    raster::upsample_in_place(big, w, h, s);
+    draw(run, &panels, big, (w, h), s, Pass::Rest).map_err(draw_error)?;
+    let rgb = raster::shrink(big, w * s, h * s, s);
+    raster::encode_png(SERIES_PNG, rgb, w, h)
 }
 
 fn panels(run: &RunData) -> Vec<Panel> {
@@ -164,21 +171,23 @@ fn panels(run: &RunData) -> Vec<Panel> {
     panels
 }
 
+/// Draws one pass of the picture, `w × h` pixels drawn `s` times larger, on
+/// `rgb` (white, or the mesh for [`Pass::Rest`]).
 fn draw(
     run: &RunData,
     panels: &[Panel],
     rgb: &mut [u8],
     (w, h): (u32, u32),
     s: u32,
+    pass: Pass,
 ) -> Result<(), String> {
     let root = BitMapBackend::with_buffer(rgb, (w * s, h * s)).into_drawing_area();
-    root.fill(&WHITE).map_err(message)?;
     let (head, body) = root.split_vertically(50 * s);
     let end = match run.end {
         End::Free => "free end",
         End::Fixed => "fixed end",
     };
-    head.draw(&Text::new(
+    let title = Text::new(
         format!(
             "{}: time series ({end}, {} links, t = {} to {} s)",
             run.name,
@@ -188,13 +197,15 @@ fn draw(
         ),
         (20 * s as i32, 12 * s as i32),
         style::bold(22.0 * f64::from(s)),
-    ))
-    .map_err(message)?;
+    );
+    if pass == Pass::Rest {
+        head.draw(&title).map_err(message)?;
+    }
     let cols = 2;
     let rows = panels.len().div_ceil(cols);
     let areas = body.split_evenly((rows, cols));
     for (panel, area) in panels.iter().zip(&areas) {
-        draw_panel(panel, area, s)?;
+        draw_panel(panel, area, s, pass)?;
     }
     root.present().map_err(message)
 }
@@ -212,10 +223,72 @@ enum Key {
     Dot(RGBColor),
 }
 
-fn draw_panel(panel: &Panel, area: &Area<'_>, s: u32) -> Result<(), String> {
+fn draw_panel(panel: &Panel, area: &Area<'_>, s: u32, pass: Pass) -> Result<(), String> {
     let si = s as i32;
     let area = area.margin(4 * s, 4 * s, 10 * s, 14 * s);
     let (head, body) = area.split_vertically(30 * s);
+    if pass == Pass::Rest {
+        draw_key(panel, &head, s)?;
+    }
+
+    let xs = range_of(
+        panel
+            .lines
+            .iter()
+            .flat_map(|l| l.points.iter().map(|p| &p.0)),
+    );
+    let ys = range_of(
+        panel
+            .lines
+            .iter()
+            .flat_map(|l| l.points.iter().map(|p| &p.1)),
+    );
+    let layout = Frame {
+        margin: 8,
+        x_labels: 45,
+        y_labels: 72,
+    }
+    .scaled(s);
+    let mut chart = if panel.trajectory {
+        let x = style::padded(xs.0, xs.1, 0.05, 1.0);
+        let z = style::padded(ys.0, ys.1, 0.05, 1.0);
+        chart::equal_aspect(&body, layout, x, z)?.0
+    } else {
+        let y = style::padded(ys.0, ys.1, 0.05, 1e-9_f64.max(ys.1.abs() * 1e-6));
+        ChartBuilder::on(&body)
+            .margin(layout.margin)
+            .x_label_area_size(layout.x_labels)
+            .y_label_area_size(layout.y_labels)
+            .build_cartesian_2d(xs.0..xs.1, y.0..y.1)
+            .map_err(message)?
+    };
+    if pass == Pass::Mesh {
+        return chart::draw_mesh(&mut chart, &panel.x_desc, &panel.y_desc, 15, (10, 8), s);
+    }
+    for (k, line) in panel.lines.iter().enumerate() {
+        let c = colour::LINES[k % colour::LINES.len()];
+        chart
+            .draw_series(LineSeries::new(
+                line.points.iter().copied(),
+                c.stroke_width(2 * s),
+            ))
+            .map_err(message)?;
+    }
+    if panel.trajectory
+        && let (Some(&first), Some(&last)) =
+            (panel.lines[0].points.first(), panel.lines[0].points.last())
+    {
+        let start =
+            EmptyElement::at(first) + Circle::new((0, 0), 6 * si, colour::LINES[2].filled());
+        let end = EmptyElement::at(last) + Circle::new((0, 0), 6 * si, colour::MASS.filled());
+        chart.draw_series([start, end]).map_err(message)?;
+    }
+    Ok(())
+}
+
+/// A panel's title, and the legend beside it.
+fn draw_key(panel: &Panel, head: &Area<'_>, s: u32) -> Result<(), String> {
+    let si = s as i32;
     let title = style::bold(18.0 * f64::from(s));
     head.draw(&Text::new(
         panel.title.clone(),
@@ -265,55 +338,5 @@ fn draw_panel(panel: &Panel, area: &Area<'_>, s: u32) -> Result<(), String> {
         x += lw as i32 + 16 * si;
     }
 
-    let xs = range_of(
-        panel
-            .lines
-            .iter()
-            .flat_map(|l| l.points.iter().map(|p| &p.0)),
-    );
-    let ys = range_of(
-        panel
-            .lines
-            .iter()
-            .flat_map(|l| l.points.iter().map(|p| &p.1)),
-    );
-    let layout = Frame {
-        margin: 8,
-        x_labels: 45,
-        y_labels: 72,
-    }
-    .scaled(s);
-    let mut chart = if panel.trajectory {
-        let x = style::padded(xs.0, xs.1, 0.05, 1.0);
-        let z = style::padded(ys.0, ys.1, 0.05, 1.0);
-        chart::equal_aspect(&body, layout, x, z)?.0
-    } else {
-        let y = style::padded(ys.0, ys.1, 0.05, 1e-9_f64.max(ys.1.abs() * 1e-6));
-        ChartBuilder::on(&body)
-            .margin(layout.margin)
-            .x_label_area_size(layout.x_labels)
-            .y_label_area_size(layout.y_labels)
-            .build_cartesian_2d(xs.0..xs.1, y.0..y.1)
-            .map_err(message)?
-    };
-    chart::draw_mesh(&mut chart, &panel.x_desc, &panel.y_desc, 15, (10, 8), s)?;
-    for (k, line) in panel.lines.iter().enumerate() {
-        let c = colour::LINES[k % colour::LINES.len()];
-        chart
-            .draw_series(LineSeries::new(
-                line.points.iter().copied(),
-                c.stroke_width(2 * s),
-            ))
-            .map_err(message)?;
-    }
-    if panel.trajectory
-        && let (Some(&first), Some(&last)) =
-            (panel.lines[0].points.first(), panel.lines[0].points.last())
-    {
-        let start =
-            EmptyElement::at(first) + Circle::new((0, 0), 6 * si, colour::LINES[2].filled());
-        let end = EmptyElement::at(last) + Circle::new((0, 0), 6 * si, colour::MASS.filled());
-        chart.draw_series([start, end]).map_err(message)?;
-    }
     Ok(())
 }

@@ -4,24 +4,30 @@
 //! element: the times, and every node of every frame in whole millimetres (a
 //! third of the text of full precision, and far below a pixel).
 
-use std::fmt::Write as _;
+use std::io::Write;
 
 use crate::data::{End, RunData};
 
 const TEMPLATE: &str = include_str!("viewer.html");
 
 /// The page for `run`, with `interval` seconds between the overlaid frames.
+#[cfg(test)]
 pub fn render(run: &RunData, interval: f64) -> String {
-    let data = data_json(run, interval);
+    let mut page = Vec::new();
+    write(run, interval, &mut page).expect("writing to memory");
+    String::from_utf8(page).expect("the page is UTF-8")
+}
+
+/// Writes the page for `run` to `out` (a few megabytes: written as it is
+/// made rather than held whole).
+pub fn write(run: &RunData, interval: f64, out: &mut dyn Write) -> std::io::Result<()> {
     let title = html_escape(&run.name);
-    let mut page = String::with_capacity(TEMPLATE.len() + data.len() + title.len());
     let (head, rest) = TEMPLATE
         .split_once("__DATA__")
         .expect("the template has a data slot");
-    page.push_str(&head.replace("__TITLE__", &title));
-    page.push_str(&data);
-    page.push_str(rest);
-    page
+    out.write_all(head.replace("__TITLE__", &title).as_bytes())?;
+    data_json(run, interval, out)?;
+    out.write_all(rest.as_bytes())
 }
 
 /// A JSON string safe inside a `<script>` element.
@@ -41,65 +47,170 @@ fn html_escape(s: &str) -> String {
 }
 
 /// A finite number as JSON (shortest form that reads back).
-fn number(out: &mut String, v: f64) {
+fn number(out: &mut dyn Write, v: f64) -> std::io::Result<()> {
     if v.is_finite() {
-        let _ = write!(out, "{v}");
+        write!(out, "{v}")
     } else {
-        out.push('0');
+        out.write_all(b"0")
     }
 }
 
-fn data_json(run: &RunData, interval: f64) -> String {
-    let mut s = String::with_capacity(run.positions.len() * 7 + run.rows() * 12 + 256);
+/// `v` in decimal, as `write!(out, "{v}")` writes it but without the
+/// formatting machinery (the page holds a number for every coordinate of
+/// every frame), at the start of `out`: the number of bytes written.
+fn integer(out: &mut [u8], v: i64) -> usize {
+    const PAIRS: &[u8; 200] = b"0001020304050607080910111213141516171819\
+        2021222324252627282930313233343536373839\
+        4041424344454647484950515253545556575859\
+        6061626364656667686970717273747576777879\
+        8081828384858687888990919293949596979899";
+    let sign = usize::from(v < 0);
+    let mut n = v.unsigned_abs();
+    let len = sign + (n.checked_ilog10().unwrap_or(0) + 1) as usize;
+    out[0] = b'-';
+    let mut i = len;
+    while n >= 100 {
+        let pair = 2 * (n % 100) as usize;
+        n /= 100;
+        i -= 2;
+        out[i..i + 2].copy_from_slice(&PAIRS[pair..pair + 2]);
+    }
+    if n >= 10 {
+        out[i - 2..i].copy_from_slice(&PAIRS[2 * n as usize..2 * n as usize + 2]);
+    } else {
+        out[i - 1] = b'0' + n as u8;
+    }
+    len
+}
+
+/// Metres as whole millimetres, rounded half away from zero (as
+/// `f64::round`, without a call to it).
+fn millimetres(v: f64) -> i64 {
+    let mm = v * 1000.0;
+    if mm.abs() >= 1e15 {
+        return mm.round() as i64;
+    }
+    let whole = mm as i64;
+    let rest = mm - whole as f64;
+    // Without branches: which way a coordinate rounds is a coin toss.
+    whole + i64::from(rest >= 0.5) - i64::from(rest <= -0.5)
+}
+
+/// Writes the data of the page to `out`: a JSON object.
+fn data_json(run: &RunData, interval: f64, out: &mut dyn Write) -> std::io::Result<()> {
     let b = run.bounds(0..run.rows());
     let end = match run.end {
         End::Free => "free",
         End::Fixed => "fixed",
     };
-    let _ = write!(
-        s,
+    write!(
+        out,
         "{{\"name\":{},\"end\":\"{end}\",\"links\":{},\"frame_dt\":",
         json_string(&run.name),
         run.nodes - 1
-    );
-    number(&mut s, run.frame_dt());
-    s.push_str(",\"interval\":");
-    number(&mut s, interval);
-    s.push_str(",\"bounds\":[");
+    )?;
+    number(out, run.frame_dt())?;
+    out.write_all(b",\"interval\":")?;
+    number(out, interval)?;
+    out.write_all(b",\"bounds\":[")?;
     for (k, v) in [b.0, b.1, b.2, b.3].into_iter().enumerate() {
         if k > 0 {
-            s.push(',');
+            out.write_all(b",")?;
         }
-        number(&mut s, v);
+        number(out, v)?;
     }
-    s.push_str("],\"t\":[");
+    out.write_all(b"],\"t\":[")?;
     for (k, &t) in run.t.iter().enumerate() {
         if k > 0 {
-            s.push(',');
+            out.write_all(b",")?;
         }
-        number(&mut s, t);
+        number(out, t)?;
     }
-    s.push_str("],\"xz\":[");
+    out.write_all(b"],\"xz\":[")?;
+    // Most of the page: a row at a time into a small buffer (room for a
+    // comma and the longest integer for each number, and the brackets).
+    let mut line = vec![0u8; run.nodes * 2 * 21 + 3];
     for i in 0..run.rows() {
+        let mut n = 0;
         if i > 0 {
-            s.push(',');
+            line[n] = b',';
+            n += 1;
         }
-        s.push('[');
+        line[n] = b'[';
+        n += 1;
         for (k, &v) in run.frame(i).iter().enumerate() {
             if k > 0 {
-                s.push(',');
+                line[n] = b',';
+                n += 1;
             }
-            let _ = write!(s, "{}", (v * 1000.0).round() as i64);
+            n += integer(&mut line[n..], millimetres(v));
         }
-        s.push(']');
+        line[n] = b']';
+        out.write_all(&line[..n + 1])?;
     }
-    s.push_str("]}");
-    s
+    out.write_all(b"]}")
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn millimetres_round_as_f64_round() {
+        for v in [
+            0.0,
+            -0.0,
+            0.0004,
+            0.0005,
+            -0.0005,
+            0.0015,
+            -0.0025,
+            1.2345,
+            -239.9999995,
+            240.0,
+            1e9,
+            -1e14,
+            0.1 + 0.2,
+            2.5e-4,
+            -2.5e-4,
+        ] {
+            assert_eq!(millimetres(v), (v * 1000.0).round() as i64, "{v}");
+        }
+        let mut x = 0.123_456_789_f64;
+        for _ in 0..10_000 {
+            x = (x * 9_301.0 + 0.492_83).fract() * 600.0 - 300.0;
+            assert_eq!(millimetres(x), (x * 1000.0).round() as i64, "{x}");
+            let half = (x * 1000.0).trunc() / 1000.0 + 0.0005;
+            assert_eq!(millimetres(half), (half * 1000.0).round() as i64, "{half}");
+        }
+    }
+
+    #[test]
+    fn integers_are_written_as_by_format() {
+        for v in [
+            0,
+            7,
+            -7,
+            9,
+            10,
+            -10,
+            99,
+            100,
+            101,
+            999,
+            1000,
+            1234,
+            -98765,
+            100_000,
+            i64::MAX,
+            i64::MIN,
+        ] {
+            let mut s = [b'x'; 22];
+            let n = integer(&mut s, v);
+            assert_eq!(&s[..n], v.to_string().as_bytes());
+            assert_eq!(s[n], b'x', "{v}: nothing written after the number");
+        }
+    }
 
     #[test]
     fn the_data_is_json_and_cannot_close_the_script() {
@@ -115,7 +226,9 @@ mod tests {
             ("series.csv", "t,y\n0,0\n"),
         )
         .unwrap();
-        let json = data_json(&run, 2.0);
+        let mut json = Vec::new();
+        data_json(&run, 2.0, &mut json).unwrap();
+        let json = String::from_utf8(json).unwrap();
         assert!(!json.contains('<'));
         let v: serde_json::Value = serde_json::from_str(&json).unwrap();
         assert_eq!(v["name"], "a</script><b>");

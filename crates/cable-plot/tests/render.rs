@@ -110,20 +110,20 @@ fn animation_gif_shows_the_cable_of_each_frame_and_clears_the_last() {
     let (_dir, r) = render("gif", "fixed", &opts);
     let gif = common::read_gif(&r.animation_gif);
     assert_eq!((gif.width, gif.height), opts.gif_size);
-    // 2 s at real time and 25 fps: every second row of the 0.02 s frames.
-    assert_eq!(r.animation.frames, 51);
-    assert_eq!(r.animation.delay_cs, 4);
-    assert_eq!(r.animation.fps, 25.0);
-    assert!((r.animation.step - 0.04).abs() < 1e-12);
-    assert_eq!(gif.frames.len(), 51);
-    assert!(gif.delays.iter().all(|&d| d == 4), "{:?}", gif.delays);
+    // 2 s at real time and 12.5 fps: every fourth row of the 0.02 s frames.
+    assert_eq!(r.animation.frames, 26);
+    assert_eq!(r.animation.delay_cs, 8);
+    assert_eq!(r.animation.fps, 12.5);
+    assert!((r.animation.step - 0.08).abs() < 1e-12);
+    assert_eq!(gif.frames.len(), 26);
+    assert!(gif.delays.iter().all(|&d| d == 8), "{:?}", gif.delays);
 
     let cable = [0u8, 51, 153];
     let near_cable = |c: [u8; 3]| -(distance(c, cable) as i64);
     let view = r.animation_view;
     let (mx, mz) = view.metres_per_pixel();
     assert!((mx / mz - 1.0).abs() < 0.01, "{mx} vs {mz} m per pixel");
-    for (frame, t) in [(0usize, 0.0), (25, 1.0), (50, 2.0)] {
+    for (frame, t) in [(0usize, 0.0), (12, 0.96), (25, 2.0)] {
         let image = &gif.frames[frame];
         for &other in &[0.0, 1.0, 2.0] {
             let angle = angle_at(other);
@@ -163,13 +163,13 @@ fn series_png_decodes_at_its_size() {
 #[test]
 fn a_slower_animation_shows_no_frame_twice() {
     let opts = PlotOptions {
-        speed: 0.25,
+        speed: 0.125,
         ..PlotOptions::default()
     };
     let (_dir, r) = render("slow", "free", &opts);
-    // 0.25 s per second at 25 fps would be 0.01 s per frame, finer than the
-    // run's 0.02 s: the frame rate drops to 12.5 fps instead.
-    assert_eq!(r.animation.delay_cs, 8);
+    // 0.125 s per second at 12.5 fps would be 0.01 s per frame, finer than
+    // the run's 0.02 s: the frame rate drops to 6.25 fps instead.
+    assert_eq!(r.animation.delay_cs, 16);
     assert!((r.animation.step - 0.02).abs() < 1e-12);
     assert_eq!(r.animation.frames, common::ROWS);
     assert_eq!(
@@ -187,7 +187,8 @@ fn a_long_run_is_played_faster_to_stay_within_max_gif_frames() {
     let (_dir, r) = render("cap", "free", &opts);
     assert_eq!(r.animation.frames, 11);
     assert!((r.animation.step - 0.2).abs() < 1e-12);
-    assert!((r.animation.speed - 5.0).abs() < 1e-9);
+    // 0.2 s of the run every 0.08 s.
+    assert!((r.animation.speed - 2.5).abs() < 1e-9);
 }
 
 #[test]
