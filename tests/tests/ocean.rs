@@ -647,3 +647,39 @@ fn joint_forces_balance_with_ocean_physics() {
     assert!(moments <= 1e-9, "{moments:e}");
     assert!(platform <= 1e-9, "{platform:e}");
 }
+
+/// `drag = "morison"` is short for a `[drag]` table with the default
+/// coefficients; a wrong law or key is named at its line either way.
+#[test]
+fn the_drag_law_may_be_given_alone() {
+    let paper = cable_runtime::scenario::preset_toml("paper-free").unwrap();
+    let start = paper.find("[drag]").unwrap();
+    let end = start + paper[start..].find("\n\n").unwrap();
+    let short = format!("{}{}", &paper[..start], &paper[end + 2..]);
+    let short = short.replacen(
+        "name = \"paper-free\"",
+        "name = \"short\"\ndrag = \"morison\"",
+        1,
+    );
+    let s = Scenario::from_toml(&short, "short.toml").unwrap();
+    let p = s.params().unwrap();
+    assert_eq!(
+        p.hydro.drag,
+        DragLaw::Morison {
+            normal: 1.2,
+            tangential: 0.008
+        }
+    );
+    // It reads back from its own TOML, as the table.
+    assert_eq!(Scenario::from_toml(&s.to_toml(), "again.toml").unwrap(), s);
+    let bad = short.replacen("drag = \"morison\"", "drag = \"stokes\"", 1);
+    let e = Scenario::from_toml(&bad, "bad.toml").unwrap_err();
+    assert_eq!(e.field.as_deref(), Some("drag"), "{e}");
+    assert_eq!(e.line, Some(4), "{e}");
+    assert!(e.message.contains("stokes"), "{e}");
+    let table = paper.replacen("gamma = 200.0", "gamma = 200.0\ncolour = 1", 1);
+    let e = Scenario::from_toml(&table, "t.toml").unwrap_err();
+    assert_eq!(e.field.as_deref(), Some("drag.colour"), "{e}");
+    let line = table.lines().position(|l| l.starts_with("colour")).unwrap() + 1;
+    assert_eq!(e.line, Some(line), "{e}");
+}

@@ -303,8 +303,10 @@ impl Default for Joints {
 }
 
 /// Drag: the paper's Eq. 10, or Morison drag on the velocity relative to the water.
+/// Written as a `[drag]` table, or as just the law, `drag = "morison"`, with
+/// the default coefficients.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, remote = "Self")]
 pub struct Drag {
     /// `"paper"`: `T_i = −γ_i (l_i²/4) θ̇_i |θ̇_i|`; `"morison"`: normal and
     /// tangential drag at each link centre, in the current.
@@ -321,6 +323,36 @@ pub struct Drag {
     /// Hydrodynamic diameter `d`, m (Morison); `2 × cable.radius` if not given.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub diameter: Option<f64>,
+}
+
+impl Serialize for Drag {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        Drag::serialize(self, s)
+    }
+}
+
+impl<'de> Deserialize<'de> for Drag {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::{self, IntoDeserializer};
+        struct Either;
+        impl<'de> de::Visitor<'de> for Either {
+            type Value = Drag;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a `[drag]` table or a drag law, \"paper\" or \"morison\"")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<Drag, E> {
+                let model = DragModel::deserialize(v.into_deserializer())?;
+                Ok(Drag {
+                    model,
+                    ..Drag::default()
+                })
+            }
+            fn visit_map<A: de::MapAccess<'de>>(self, map: A) -> Result<Drag, A::Error> {
+                Drag::deserialize(de::value::MapAccessDeserializer::new(map))
+            }
+        }
+        d.deserialize_any(Either)
+    }
 }
 
 fn paper_gamma() -> f64 {
