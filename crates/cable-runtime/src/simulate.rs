@@ -12,6 +12,18 @@ use crate::scenario::{IntegratorKind, Scenario};
 ///
 /// `q̇ᵀ C q̇ = c_m ẏ² + Σ c_i (θ̇_i − θ̇_{i−1})²` is twice the Rayleigh function.
 pub fn dissipated_power<M: CableModel + ?Sized>(model: &M, t: f64, q: &[f64], qd: &[f64]) -> f64 {
+    dissipated_power_into(model, t, q, qd, &mut vec![0.0; qd.len()])
+}
+
+/// [`dissipated_power`] with the caller's buffer for the drag (`dof` long), so
+/// that the integrator's right-hand side allocates nothing.
+fn dissipated_power_into<M: CableModel + ?Sized>(
+    model: &M,
+    t: f64,
+    q: &[f64],
+    qd: &[f64],
+    drag: &mut [f64],
+) -> f64 {
     let p = model.params();
     let mut power = p.platform.damping * qd[0] * qd[0] - p.platform.forcing.force(t) * qd[0];
     let mut above = 0.0;
@@ -21,8 +33,7 @@ pub fn dissipated_power<M: CableModel + ?Sized>(model: &M, t: f64, q: &[f64], qd
         power += link.damping * rel * rel;
         above = w;
     }
-    let mut drag = vec![0.0; qd.len()];
-    model.drag(q, qd, &mut drag);
+    model.drag(q, qd, drag);
     power - drag.iter().zip(qd).map(|(f, v)| f * v).sum::<f64>()
 }
 
@@ -31,6 +42,8 @@ pub fn dissipated_power<M: CableModel + ?Sized>(model: &M, t: f64, q: &[f64], qd
 pub struct Dissipating<'a, M: ?Sized> {
     model: &'a M,
     dof: usize,
+    /// The drag, for the dissipated power.
+    drag: std::cell::RefCell<Vec<f64>>,
 }
 
 impl<'a, M: CableModel + ?Sized> Dissipating<'a, M> {
@@ -39,6 +52,7 @@ impl<'a, M: CableModel + ?Sized> Dissipating<'a, M> {
         Dissipating {
             model,
             dof: model.dof(),
+            drag: std::cell::RefCell::new(vec![0.0; model.dof()]),
         }
     }
 }
@@ -54,7 +68,7 @@ impl<M: CableModel + ?Sized> System for Dissipating<'_, M> {
         let qd = &rest[..d];
         dy[..d].copy_from_slice(qd);
         self.model.accelerations(t, q, qd, &mut dy[d..2 * d]);
-        dy[2 * d] = dissipated_power(self.model, t, q, qd);
+        dy[2 * d] = dissipated_power_into(self.model, t, q, qd, &mut self.drag.borrow_mut());
     }
 }
 
