@@ -182,3 +182,32 @@ pub fn rel_diff(got: &[f64], want: &[f64]) -> f64 {
         .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
     if scale == 0.0 { diff } else { diff / scale }
 }
+
+/// The (X, D) components of a user-frame force (`z` up → `D` down).
+pub fn xd([x, z]: [f64; 2]) -> [f64; 2] {
+    [x, -z]
+}
+
+/// The platform's own equation: `M ÿ + c_m ẏ + k_m y − T_0 = −(f_1,D + g W)`,
+/// the cable's pull less its constant static part (`y` is measured from
+/// equilibrium), with the joint forces `t` of the tension recursion. Returns
+/// the residual relative to the largest term.
+pub fn platform_residual(
+    p: &CableParams,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    t: &cable_runtime::tension::Tensions,
+) -> f64 {
+    let pl = &p.platform;
+    let wet: f64 = p.links.iter().map(|l| l.wet_mass).sum::<f64>() + p.terminal.wet_mass;
+    let pull = xd(t.joints[0])[1] + p.gravity * wet;
+    let terms = [
+        pl.mass * qdd[0],
+        pl.damping * qd[0],
+        pl.stiffness * q[0],
+        pull,
+    ];
+    let scale = terms.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    (terms[0] + terms[1] + terms[2] + pull).abs() / scale
+}

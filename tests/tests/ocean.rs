@@ -14,7 +14,7 @@ use cable_runtime::{
     CableBuilder, CableModel, CableParams, Current, DragLaw, DynamicCable, End, Forcing, Jonswap,
     Motion, ParamError, Platform, Segment, Terminal, Waves,
 };
-use cable_tests::{Rng, oracle, random_ocean_params, rel_diff};
+use cable_tests::{Rng, oracle, platform_residual, random_ocean_params, rel_diff, xd};
 
 cable_model!(n = 1, ocean = true, name = Ocean1);
 cable_model!(n = 2, ocean = true, name = Ocean2);
@@ -578,11 +578,6 @@ fn tether_current_preset_runs_downstream() {
     assert!(nodes[50][0] > 5.0, "tip at {:?}", nodes[50]);
 }
 
-/// The (X, D) components of a user-frame force.
-fn xd([x, z]: [f64; 2]) -> [f64; 2] {
-    [x, -z]
-}
-
 /// With drag, current and added mass the joint forces still satisfy each
 /// link's moment balance about its centre, `(m + m^a) l²/12 θ̈ = −(l/2)(f_k +
 /// f_{k+1})·n_k + τ_k − m^a v_n v_t` (drag and the added mass's force act at
@@ -630,17 +625,7 @@ fn joint_forces_balance_with_ocean_physics() {
                 let r = inertia - arm(top) - arm(bottom) - couple[k] - munk;
                 moments = moments.max(r.abs() / scale);
             }
-            let pl = &p.platform;
-            let wet: f64 = p.links.iter().map(|l| l.wet_mass).sum::<f64>() + p.terminal.wet_mass;
-            let pull = xd(t.joints[0])[1] + p.gravity * wet;
-            let terms = [
-                pl.mass * qdd[0],
-                pl.damping * qd[0],
-                pl.stiffness * q[0],
-                pull,
-            ];
-            let scale = terms.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            platform = platform.max(terms.iter().sum::<f64>().abs() / scale);
+            platform = platform.max(platform_residual(&p, &q, &qd, &qdd, &t));
         }
     }
     eprintln!("ocean joint forces: link moments {moments:.1e}, platform {platform:.1e}");

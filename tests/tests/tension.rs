@@ -6,7 +6,7 @@ use cable_runtime::generated::{Cable60, Cable80};
 use cable_runtime::params::{CableBuilder, Platform, Segment, Terminal};
 use cable_runtime::tension::{self, Tensions};
 use cable_runtime::{CableModel, CableParams, DynamicCable, End, Forcing, Motion};
-use cable_tests::{Rng, random_params};
+use cable_tests::{Rng, platform_residual, random_params, xd};
 
 /// `g (Σ_{j≥k} w_j + w_c)`, the wet weight below node `P_{k−1}`, for `k = 1..n`.
 fn wet_weight_below(p: &CableParams) -> Vec<f64> {
@@ -104,11 +104,6 @@ fn a_vertical_cable_at_rest_carries_the_wet_weight_below() {
     assert!((t.top_tension() - want).abs() <= 1e-10 * want);
 }
 
-/// The (X, D) components of a user-frame force.
-fn xd([x, z]: [f64; 2]) -> [f64; 2] {
-    [x, -z]
-}
-
 /// Each link's moment balance about its centre, with the joint forces from
 /// the recursion: `(m l²/12) θ̈ = −(l/2) (f_k + f_{k+1})·n_k + τ_k`, where
 /// `n_k = (cos θ_k, −sin θ_k)` and `τ_k` are the couples (springs, dampers,
@@ -147,23 +142,6 @@ fn moment_residual<M: CableModel>(
         worst = worst.max(r.abs() / scale);
     }
     worst
-}
-
-/// The platform's own equation: `M ÿ + c_m ẏ + k_m y − T_0 = −(f_1,D + g W)`,
-/// the cable's pull less its constant static part (`y` is measured from
-/// equilibrium). Returns the residual relative to the largest term.
-fn platform_residual(p: &CableParams, q: &[f64], qd: &[f64], qdd: &[f64], t: &Tensions) -> f64 {
-    let pl = &p.platform;
-    let wet: f64 = p.links.iter().map(|l| l.wet_mass).sum::<f64>() + p.terminal.wet_mass;
-    let pull = xd(t.joints[0])[1] + p.gravity * wet;
-    let terms = [
-        pl.mass * qdd[0],
-        pl.damping * qd[0],
-        pl.stiffness * q[0],
-        pull,
-    ];
-    let scale = terms.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    (terms[0] + terms[1] + terms[2] + pull).abs() / scale
 }
 
 #[test]
