@@ -116,8 +116,7 @@ impl CableModel for DynamicCable {
     }
 
     fn drag(&self, q: &[f64], qd: &[f64], out: &mut [f64]) {
-        let (s, c) = sin_cos(q);
-        self.hydro.drag(q[0], &s, &c, qd, out);
+        self.hydro.drag_at(q, qd, out);
     }
 
     /// The articulated-body recursion for a planar chain on a heaving base.

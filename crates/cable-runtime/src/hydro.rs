@@ -160,6 +160,20 @@ impl Hydrodynamics {
         out
     }
 
+    /// [`Hydrodynamics::drag`] from `q` itself: the angles' sines and cosines
+    /// are computed (and allocated) only for Morison drag, which needs them.
+    pub fn drag_at(&self, q: &[f64], qd: &[f64], out: &mut [f64]) {
+        match self.law {
+            Law::Paper(_) => self.drag(q[0], &[], &[], qd, out),
+            Law::Morison { .. } => {
+                let mut s = vec![0.0; self.n + 1];
+                let mut c = vec![0.0; self.n + 1];
+                crate::trig::sin_cos_slice(&q[1..=self.n], &mut s[1..], &mut c[1..]);
+                self.drag(q[0], &s, &c, qd, out);
+            }
+        }
+    }
+
     #[allow(clippy::too_many_arguments)]
     fn morison(
         &self,
