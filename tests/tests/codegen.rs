@@ -1,7 +1,10 @@
 //! The generator's output: freshness of the checked-in models, no branches in
 //! emitted functions, and snapshots of the equations and of the code.
 
-use cable_codegen::{EndKind, ModelSpec, generate, generate_file, render_equations};
+use cable_codegen::{
+    BLOCK_LINKS, EndKind, FULL_UNROLL_MAX, ModelSpec, Unroll, generate, generate_file,
+    render_equations,
+};
 use proc_macro2::{TokenStream, TokenTree};
 
 fn spec(n: usize, end: EndKind) -> ModelSpec {
@@ -99,6 +102,65 @@ fn emitted_functions_have_no_branches() {
             }
         }
     }
+}
+
+/// Past [`FULL_UNROLL_MAX`] links the recursion is a loop over blocks of
+/// written-out links: two counted loops (the backward and the forward sweep)
+/// and no other branch, in `accelerations` only, and code that no longer grows
+/// with `n` (160 and 320 links leave the same remainder of 14 over blocks of 16).
+#[test]
+fn large_models_loop_over_blocks_of_links() {
+    let tokens = |n: usize, unroll: Unroll| {
+        let s = ModelSpec::with_dense(n, EndKind::Free, false)
+            .unwrap()
+            .with_unroll(unroll);
+        let mut bodies = Vec::new();
+        function_bodies(generate(&s), &mut bodies);
+        bodies
+    };
+    let size = |body: &TokenStream| body.to_string().len();
+    let accelerations = |bodies: &[(String, TokenStream)]| {
+        bodies
+            .iter()
+            .find(|(f, _)| f == "accelerations")
+            .map(|(_, b)| b.clone())
+            .expect("accelerations")
+    };
+    assert_eq!(
+        ModelSpec::with_dense(FULL_UNROLL_MAX, EndKind::Free, false)
+            .unwrap()
+            .recursion_block(),
+        None
+    );
+    let mut sizes = Vec::new();
+    for n in [160, 320] {
+        assert_eq!(
+            ModelSpec::with_dense(n, EndKind::Free, false)
+                .unwrap()
+                .recursion_block(),
+            Some(BLOCK_LINKS)
+        );
+        let bodies = tokens(n, Unroll::Auto);
+        for (name, body) in &bodies {
+            let mut found = Vec::new();
+            keywords(body.clone(), &mut found);
+            let want: &[&str] = if name == "accelerations" {
+                &["for", "for"]
+            } else {
+                &[]
+            };
+            assert_eq!(found, want, "n={n}: `{name}`");
+        }
+        sizes.push(size(&accelerations(&bodies)));
+    }
+    // The constants differ (block counts, the remainder's indices), not the statements.
+    let (s160, s320) = (sizes[0] as f64, sizes[1] as f64);
+    assert!((s320 / s160 - 1.0).abs() < 0.02, "{s160} → {s320}");
+    let full = size(&accelerations(&tokens(320, Unroll::Full)));
+    assert!(
+        s320 * 8.0 < full as f64,
+        "blocked {s320} against fully unrolled {full}"
+    );
 }
 
 /// The scan itself can fail: a body with a loop is caught.

@@ -1,4 +1,4 @@
-//! `cargo xtask gen --links N [--end free|fixed] [--dense true|false] [--ocean] [--name TYPE] [--out PATH] [--check]`:
+//! `cargo xtask gen --links N [--end free|fixed] [--dense true|false] [--ocean] [--unroll full|N] [--name TYPE] [--out PATH] [--check]`:
 //! writes a generated cable model, formatted, into the repository.
 
 use std::path::{Path, PathBuf};
@@ -6,9 +6,9 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
-use cable_codegen::{EndKind, ModelSpec};
+use cable_codegen::{EndKind, ModelSpec, Unroll};
 
-const USAGE: &str = "usage: cargo xtask gen --links N [--end free|fixed] [--dense true|false] [--ocean] [--name TYPE] [--out PATH] [--check]";
+const USAGE: &str = "usage: cargo xtask gen --links N [--end free|fixed] [--dense true|false] [--ocean] [--unroll full|N] [--name TYPE] [--out PATH] [--check]";
 
 fn main() -> ExitCode {
     match run(std::env::args().skip(1).collect()) {
@@ -34,6 +34,7 @@ fn parse(args: &[String]) -> Result<Gen> {
     let mut check = false;
     let mut dense = true;
     let mut ocean = false;
+    let mut unroll = Unroll::Auto;
     let mut it = args.iter();
     while let Some(arg) = it.next() {
         let mut value = || {
@@ -64,6 +65,17 @@ fn parse(args: &[String]) -> Result<Gen> {
                 }
             }
             "--ocean" => ocean = true,
+            "--unroll" => {
+                unroll = match value()?.as_str() {
+                    "full" => Unroll::Full,
+                    v => match v.parse::<usize>() {
+                        Ok(b) if b >= 1 => Unroll::Blocks(b),
+                        _ => bail!(
+                            "--unroll: `{v}` is neither `full` nor a positive number of links per block"
+                        ),
+                    },
+                }
+            }
             "--out" => out = Some(PathBuf::from(value()?)),
             "--check" => check = true,
             other => bail!("unknown option `{other}`\n{USAGE}"),
@@ -72,7 +84,8 @@ fn parse(args: &[String]) -> Result<Gen> {
     let links = links.with_context(|| format!("--links is required\n{USAGE}"))?;
     let mut spec = ModelSpec::with_dense(links, end, dense)
         .map_err(anyhow::Error::msg)?
-        .with_ocean(ocean);
+        .with_ocean(ocean)
+        .with_unroll(unroll);
     if let Some(name) = name {
         if syn_ident_ok(&name) {
             spec.name = name;

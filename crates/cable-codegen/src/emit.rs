@@ -315,10 +315,135 @@ pub fn vector_terms(spec: &ModelSpec) -> TokenStream {
 /// the platform, `ÿ` and then each `θ̈_i`. O(n), with no solve. `D_i` is formed
 /// from `A` with coefficients computed off the critical path of the chain.
 /// Values live in arrays and reassigned locals, not one `let` each (see `Graph::emit`).
+/// Where one link's statements find their indices: literals when the recursion
+/// is unrolled link by link, `o + j` for link `j` of a block of the loop.
+#[derive(Clone, Copy)]
+enum At {
+    Link(usize),
+    InBlock(usize),
+}
+
+impl At {
+    /// Link `i`'s index into the dof arrays (`q`, `s`, ...) and `i - 1`, its
+    /// index into the coefficients (and the joint's upper neighbour in `q`).
+    fn indices(self) -> (TokenStream, TokenStream) {
+        match self {
+            At::Link(i) => {
+                let (qi, k) = (idx(i), idx(i - 1));
+                (quote! { #qi }, quote! { #k })
+            }
+            At::InBlock(0) => (quote! { o }, quote! { (o - 1) }),
+            At::InBlock(j) => {
+                let (j, jk) = (idx(j), idx(j - 1));
+                (quote! { (o + #j) }, quote! { (o + #jk) })
+            }
+        }
+    }
+}
+
+/// The backward sweep's statements for one link: its articulated inertia and
+/// bias, folded into the running `a_*`, `b_*` of everything below it. Link 1
+/// (`top`) hangs from the platform, which moves vertically only.
+fn backward_link(at: At, top: bool, ocean: bool) -> TokenStream {
+    let (qi, k) = at.indices();
+    let joint = if top {
+        quote! { jm = self.c.k[0] * q[1] + self.c.c[0] * qd[1]; }
+    } else {
+        quote! { jm = self.c.k[#k] * (q[#qi] - q[#k]) + self.c.c[#k] * (qd[#qi] - qd[#k]); }
+    };
+    // With ocean physics the link's inertia is the tensor m I + m^a n nᵀ.
+    let (normal, applied, link_dd, link_xx, link_xd) = if ocean {
+        (
+            quote! { half_n },
+            quote! { tq[#qi] },
+            quote! { (self.c.m[#k] + ma * (s[#qi] * s[#qi])) },
+            quote! { (self.c.m[#k] + ma * (c[#qi] * c[#qi])) },
+            quote! { a_xd = (a_xd - ma * (c[#qi] * s[#qi])) - h_x[#qi] * h_d[#qi] * inv_d[#qi]; },
+        )
+    } else {
+        (
+            quote! { half },
+            quote! { -self.c.drag[#k] * qd[#qi] * qd[#qi].abs() },
+            quote! { self.c.m[#k] },
+            quote! { self.c.m[#k] },
+            quote! { a_xd -= h_x[#qi] * h_d[#qi] * inv_d[#qi]; },
+        )
+    };
+    let mut body = TokenStream::new();
+    if ocean {
+        body.extend(quote! {
+            half_n = self.c.inertia_l_half[#k];
+            ma = self.c.added[#k];
+        });
+    }
+    body.extend(quote! {
+        l = self.c.l[#k];
+        half = self.c.m_l_half[#k];
+        w2 = qd[#qi] * qd[#qi];
+        #joint
+        d = (self.c.m_l2_third[#k] + a_xx * (l * l * (c[#qi] * c[#qi])))
+            + (a_xd * (-2.0 * l * l * (c[#qi] * s[#qi])) + a_dd * (l * l * (s[#qi] * s[#qi])));
+        inv_d[#qi] = 1.0 / d;
+        an_x = a_xx * c[#qi] - a_xd * s[#qi];
+        an_d = a_xd * c[#qi] - a_dd * s[#qi];
+        ae_x = a_xx * s[#qi] + a_xd * c[#qi];
+        ae_d = a_xd * s[#qi] + a_dd * c[#qi];
+        h_x[#qi] = #normal * c[#qi] + l * an_x;
+        h_d[#qi] = -#normal * s[#qi] + l * an_d;
+        beta[#qi] = #applied - self.c.gravity_l[#k] * s[#qi]
+            - jm + jm_below
+            - l * (c[#qi] * b_x - s[#qi] * b_d)
+            + l * l * w2 * (c[#qi] * ae_x - s[#qi] * ae_d);
+        b_d += h_d[#qi] * beta[#qi] * inv_d[#qi] - w2 * (half * c[#qi] + l * ae_d);
+        a_dd = (a_dd + #link_dd) - h_d[#qi] * h_d[#qi] * inv_d[#qi];
+    });
+    if !top {
+        body.extend(quote! {
+            jm_below = jm;
+            b_x += h_x[#qi] * beta[#qi] * inv_d[#qi] - w2 * (half * s[#qi] + l * ae_x);
+            a_xx = (a_xx + #link_xx) - h_x[#qi] * h_x[#qi] * inv_d[#qi];
+            #link_xd
+        });
+    }
+    body
+}
+
+/// The forward sweep's statements for one link: its `θ̈` from the acceleration
+/// of its upper end, then (unless it is the last link) that of its lower end.
+fn forward_link(at: At, last: bool) -> TokenStream {
+    let (qi, k) = at.indices();
+    let mut body = quote! {
+        thdd = (beta[#qi] - (h_x[#qi] * acc_x + h_d[#qi] * acc_d)) * inv_d[#qi];
+        qdd[#qi] = thdd;
+    };
+    if !last {
+        body.extend(quote! {
+            w2 = qd[#qi] * qd[#qi];
+            acc_x += self.c.l[#k] * (thdd * c[#qi] - w2 * s[#qi]);
+            acc_d -= self.c.l[#k] * (thdd * s[#qi] + w2 * c[#qi]);
+        });
+    }
+    body
+}
+
+/// How many blocks of `b` links the recursion loops over: links 2 to
+/// `1 + blocks·b`. Link 1 (it hangs from the platform) and link `n` (it ends
+/// the forward sweep) stay unrolled outside, with the remainder.
+fn loop_blocks(n: usize, b: Option<usize>) -> usize {
+    match b {
+        Some(b) => n.saturating_sub(2) / b,
+        None => 0,
+    }
+}
+
 pub fn accelerations(spec: &ModelSpec) -> TokenStream {
     let n = spec.links;
     let ocean = spec.ocean;
     let dof = idx(spec.dof());
+    let block = spec.recursion_block();
+    let blocks = loop_blocks(n, block);
+    let b = block.unwrap_or(0);
+    let first = 2;
     let mut body = quote! {
         let mut s = [0.0f64; #dof];
         let mut c = [0.0f64; #dof];
@@ -348,68 +473,24 @@ pub fn accelerations(spec: &ModelSpec) -> TokenStream {
             self.hydro.added_mass_bias(&s, &c, qd, &mut tq);
         });
     }
-    for i in (1..=n).rev() {
-        let (qi, k) = (idx(i), idx(i - 1));
-        let joint = if i == 1 {
-            quote! { jm = self.c.k[0] * q[1] + self.c.c[0] * qd[1]; }
-        } else {
-            let up = idx(i - 1);
-            quote! { jm = self.c.k[#k] * (q[#qi] - q[#up]) + self.c.c[#k] * (qd[#qi] - qd[#up]); }
-        };
-        // With ocean physics the link's inertia is the tensor m I + m^a n nᵀ.
-        let (normal, applied, link_dd, link_xx, link_xd) = if ocean {
-            (
-                quote! { half_n },
-                quote! { tq[#qi] },
-                quote! { (self.c.m[#k] + ma * (s[#qi] * s[#qi])) },
-                quote! { (self.c.m[#k] + ma * (c[#qi] * c[#qi])) },
-                quote! { a_xd = (a_xd - ma * (c[#qi] * s[#qi])) - h_x[#qi] * h_d[#qi] * inv_d[#qi]; },
-            )
-        } else {
-            (
-                quote! { half },
-                quote! { -self.c.drag[#k] * qd[#qi] * qd[#qi].abs() },
-                quote! { self.c.m[#k] },
-                quote! { self.c.m[#k] },
-                quote! { a_xd -= h_x[#qi] * h_d[#qi] * inv_d[#qi]; },
-            )
-        };
-        if ocean {
-            body.extend(quote! {
-                half_n = self.c.inertia_l_half[#k];
-                ma = self.c.added[#k];
-            });
-        }
+    let looped = first..first + blocks * b;
+    for i in (looped.end..=n).rev() {
+        body.extend(backward_link(At::Link(i), i == 1, ocean));
+    }
+    if blocks > 0 {
+        let links = (0..b)
+            .rev()
+            .map(|j| backward_link(At::InBlock(j), false, ocean));
+        let (first, blocks, b) = (idx(first), idx(blocks), idx(b));
         body.extend(quote! {
-            l = self.c.l[#k];
-            half = self.c.m_l_half[#k];
-            w2 = qd[#qi] * qd[#qi];
-            #joint
-            d = (self.c.m_l2_third[#k] + a_xx * (l * l * (c[#qi] * c[#qi])))
-                + (a_xd * (-2.0 * l * l * (c[#qi] * s[#qi])) + a_dd * (l * l * (s[#qi] * s[#qi])));
-            inv_d[#qi] = 1.0 / d;
-            an_x = a_xx * c[#qi] - a_xd * s[#qi];
-            an_d = a_xd * c[#qi] - a_dd * s[#qi];
-            ae_x = a_xx * s[#qi] + a_xd * c[#qi];
-            ae_d = a_xd * s[#qi] + a_dd * c[#qi];
-            h_x[#qi] = #normal * c[#qi] + l * an_x;
-            h_d[#qi] = -#normal * s[#qi] + l * an_d;
-            beta[#qi] = #applied - self.c.gravity_l[#k] * s[#qi]
-                - jm + jm_below
-                - l * (c[#qi] * b_x - s[#qi] * b_d)
-                + l * l * w2 * (c[#qi] * ae_x - s[#qi] * ae_d);
-            b_d += h_d[#qi] * beta[#qi] * inv_d[#qi] - w2 * (half * c[#qi] + l * ae_d);
-            a_dd = (a_dd + #link_dd) - h_d[#qi] * h_d[#qi] * inv_d[#qi];
+            for block in (0..#blocks).rev() {
+                let o = #first + block * #b;
+                #(#links)*
+            }
         });
-        // The platform moves vertically only: after link 1 just the vertical parts count.
-        if i > 1 {
-            body.extend(quote! {
-                jm_below = jm;
-                b_x += h_x[#qi] * beta[#qi] * inv_d[#qi] - w2 * (half * s[#qi] + l * ae_x);
-                a_xx = (a_xx + #link_xx) - h_x[#qi] * h_x[#qi] * inv_d[#qi];
-                #link_xd
-            });
-        }
+    }
+    for i in (1..looped.start).rev() {
+        body.extend(backward_link(At::Link(i), i == 1, ocean));
     }
     let forcing = if ocean {
         quote! { (self.params.platform.forcing.force(t) + tq[0]) }
@@ -423,28 +504,54 @@ pub fn accelerations(spec: &ModelSpec) -> TokenStream {
         let mut acc_d = qdd[0];
         let mut thdd;
     });
-    for i in 1..=n {
-        let (qi, k) = (idx(i), idx(i - 1));
-        body.extend(quote! {
-            thdd = (beta[#qi] - (h_x[#qi] * acc_x + h_d[#qi] * acc_d)) * inv_d[#qi];
-            qdd[#qi] = thdd;
-        });
-        if i < n {
-            body.extend(quote! {
-                w2 = qd[#qi] * qd[#qi];
-                acc_x += self.c.l[#k] * (thdd * c[#qi] - w2 * s[#qi]);
-                acc_d -= self.c.l[#k] * (thdd * s[#qi] + w2 * c[#qi]);
-            });
-        }
+    for i in 1..looped.start {
+        body.extend(forward_link(At::Link(i), i == n));
     }
-    quote! {
-        /// `q̈` from Eq. 9 by the articulated-body recursion: O(n), unrolled.
-        /// Not `#[inline]`: its MIR would be encoded into the crate's metadata and
-        /// built again by every caller, which for large `n` costs seconds.
-        fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) {
+    if blocks > 0 {
+        let links = (0..b).map(|j| forward_link(At::InBlock(j), false));
+        let (first, blocks, b) = (idx(first), idx(blocks), idx(b));
+        body.extend(quote! {
+            for block in 0..#blocks {
+                let o = #first + block * #b;
+                #(#links)*
+            }
+        });
+    }
+    for i in looped.end..=n {
+        body.extend(forward_link(At::Link(i), i == n));
+    }
+    let doc = match block {
+        None => quote! {
+            /// `q̈` from Eq. 9 by the articulated-body recursion: O(n), unrolled.
+        },
+        Some(b) => {
+            let doc = format!(
+                " `q̈` from Eq. 9 by the articulated-body recursion: O(n), unrolled {b} links \
+                 at a time in a loop, so that the code stays in the instruction caches."
+            );
+            quote! { #[doc = #doc] }
+        }
+    };
+    // Fixed-size arrays: the loop's indices are then checked at compile time.
+    let arrays = if blocks > 0 {
+        quote! {
+            let q: &[f64; #dof] = q[..#dof].try_into().expect("q has n + 1 entries");
+            let qd: &[f64; #dof] = qd[..#dof].try_into().expect("q̇ has n + 1 entries");
+            let qdd: &mut [f64; #dof] = (&mut qdd[..#dof]).try_into().expect("q̈ has n + 1 entries");
+        }
+    } else {
+        quote! {
             let q = &q[..#dof];
             let qd = &qd[..#dof];
             let qdd = &mut qdd[..#dof];
+        }
+    };
+    quote! {
+        #doc
+        /// Not `#[inline]`: its MIR would be encoded into the crate's metadata and
+        /// built again by every caller, which for large `n` costs seconds.
+        fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) {
+            #arrays
             #body
         }
     }

@@ -9,7 +9,9 @@ mod graph;
 mod spec;
 pub mod symbolic;
 
-pub use spec::{EndKind, MAX_LINKS, MAX_LINKS_FAST, ModelSpec};
+pub use spec::{
+    BLOCK_LINKS, EndKind, FULL_UNROLL_MAX, MAX_LINKS, MAX_LINKS_FAST, ModelSpec, Unroll,
+};
 pub use symbolic::render_equations;
 
 use proc_macro2::TokenStream;
@@ -30,6 +32,11 @@ pub fn gen_command(spec: &ModelSpec) -> String {
     }
     if spec.ocean {
         cmd.push_str(" --ocean");
+    }
+    match spec.unroll {
+        Unroll::Auto => {}
+        Unroll::Full => cmd.push_str(" --unroll full"),
+        Unroll::Blocks(b) => cmd.push_str(&format!(" --unroll {b}")),
     }
     cmd
 }
@@ -60,6 +67,7 @@ pub fn expand(args: TokenStream) -> TokenStream {
                         name,
                         dense: true,
                         ocean: false,
+                        unroll: Unroll::Auto,
                     });
                     quote::quote! { #errors #stand_in }
                 }

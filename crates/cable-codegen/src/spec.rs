@@ -16,6 +16,31 @@ pub const MAX_LINKS: usize = 400;
 /// model still keeps the `n × n` table `α_max(i,j) l_i l_j` (32 MB at this size).
 pub const MAX_LINKS_FAST: usize = 2000;
 
+/// Past this many links the O(n) recursion is emitted as a loop over blocks
+/// (see [`Unroll::Auto`]).
+pub const FULL_UNROLL_MAX: usize = 80;
+
+/// Links per block of the recursion's loop by default.
+pub const BLOCK_LINKS: usize = 16;
+
+/// How the O(n) recursion of `accelerations` is laid out.
+///
+/// Written out link by link it is straight-line code of about 0.8 KB per link:
+/// up to about 80 links that fits the instruction cache and beats a loop, but
+/// past it every call streams the code from L2 and the time per link grows.
+/// A loop over blocks of links, each block written out, keeps the per-link
+/// work the same (the same operations in the same order: bit-identical
+/// results) in code of constant size.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Unroll {
+    /// Link by link up to [`FULL_UNROLL_MAX`] links, else blocks of [`BLOCK_LINKS`].
+    Auto,
+    /// Every link's statements written out.
+    Full,
+    /// A loop over blocks of this many links, each block written out.
+    Blocks(usize),
+}
+
 /// How the far end is held; mirrors `cable_runtime::End`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum EndKind {
@@ -53,6 +78,8 @@ pub struct ModelSpec {
     /// current, or the paper's). Without it (the default) the model is the
     /// paper's literal one and refuses parameters that need more.
     pub ocean: bool,
+    /// How the recursion is unrolled.
+    pub unroll: Unroll,
 }
 
 impl ModelSpec {
@@ -70,6 +97,7 @@ impl ModelSpec {
             name: format!("Cable{links}"),
             dense,
             ocean: false,
+            unroll: Unroll::Auto,
         })
     }
 
@@ -84,6 +112,21 @@ impl ModelSpec {
     pub fn parse(args: TokenStream) -> Result<Self, syn::Error> {
         let parsed = Punctuated::<Arg, Token![,]>::parse_terminated.parse2(args)?;
         validate(parsed.into_iter().collect())
+    }
+
+    /// The same spec with the recursion laid out as `unroll` says.
+    pub fn with_unroll(mut self, unroll: Unroll) -> Self {
+        self.unroll = unroll;
+        self
+    }
+
+    /// Links per block of the recursion's loop, or `None` for no loop.
+    pub fn recursion_block(&self) -> Option<usize> {
+        match self.unroll {
+            Unroll::Auto if self.links > FULL_UNROLL_MAX => Some(BLOCK_LINKS),
+            Unroll::Auto | Unroll::Full => None,
+            Unroll::Blocks(b) => Some(b),
+        }
     }
 
     /// Dof, `n + 1`.
@@ -189,6 +232,7 @@ fn validate(args: Vec<Arg>) -> Result<ModelSpec, syn::Error> {
     let mut name = Slot::Absent;
     let mut dense = Slot::Absent;
     let mut ocean = Slot::Absent;
+    let mut unroll = Slot::Absent;
     for arg in &args {
         match arg.key.to_string().as_str() {
             "n" => n.set(arg, &mut errors, links_value),
@@ -196,6 +240,7 @@ fn validate(args: Vec<Arg>) -> Result<ModelSpec, syn::Error> {
             "name" => name.set(arg, &mut errors, name_value),
             "dense" => dense.set(arg, &mut errors, dense_value),
             "ocean" => ocean.set(arg, &mut errors, ocean_value),
+            "unroll" => unroll.set(arg, &mut errors, unroll_value),
             other => errors.push(unknown_key(&arg.key, other)),
         }
     }
@@ -236,15 +281,22 @@ fn validate(args: Vec<Arg>) -> Result<ModelSpec, syn::Error> {
         Slot::Absent => Some(false),
         Slot::Given(ocean) => ocean,
     };
-    match (errors.0, links, end, name, dense, ocean) {
+    let unroll = match unroll {
+        Slot::Absent => Some(Unroll::Auto),
+        Slot::Given(unroll) => unroll,
+    };
+    match (errors.0, links, end, name, dense, ocean, unroll) {
         (Some(e), ..) => Err(e),
-        (None, Some(links), Some(end), Some(name), Some(dense), Some(ocean)) => Ok(ModelSpec {
-            links,
-            end,
-            name,
-            dense,
-            ocean,
-        }),
+        (None, Some(links), Some(end), Some(name), Some(dense), Some(ocean), Some(unroll)) => {
+            Ok(ModelSpec {
+                links,
+                end,
+                name,
+                dense,
+                ocean,
+                unroll,
+            })
+        }
         // Unreachable: every `None` above has recorded an error.
         _ => Err(syn::Error::new(
             Span::call_site(),
@@ -267,7 +319,8 @@ fn unknown_key(key: &Ident, other: &str) -> syn::Error {
     syn::Error::new(
         key.span(),
         format!(
-            "unknown argument `{other}`: expected `n`, `end`, `name`, `dense` or `ocean`{hint}"
+            "unknown argument `{other}`: expected `n`, `end`, `name`, `dense`, `ocean` or \
+             `unroll`{hint}"
         ),
     )
 }
@@ -347,6 +400,31 @@ fn ocean_value(value: &Expr) -> Result<bool, syn::Error> {
             "`ocean` must be `true` (added mass, Morison drag and current) or `false` \
              (the paper's literal model, the default)",
         )),
+    }
+}
+
+/// `unroll`: `full`, or a positive integer, the links per block of the loop.
+fn unroll_value(value: &Expr) -> Result<Unroll, syn::Error> {
+    let err = || {
+        syn::Error::new_spanned(
+            value,
+            format!(
+                "`unroll` must be `full` (every link written out) or the links per block of \
+                 the recursion's loop, a positive integer such as `unroll = {BLOCK_LINKS}`; \
+                 without it the recursion is unrolled fully up to {FULL_UNROLL_MAX} links \
+                 and in blocks of {BLOCK_LINKS} above"
+            ),
+        )
+    };
+    match value {
+        Expr::Path(p) if p.path.is_ident("full") => Ok(Unroll::Full),
+        Expr::Lit(syn::ExprLit {
+            lit: Lit::Int(int), ..
+        }) => match int.base10_parse::<usize>() {
+            Ok(b) if b >= 1 => Ok(Unroll::Blocks(b)),
+            _ => Err(err()),
+        },
+        _ => Err(err()),
     }
 }
 
