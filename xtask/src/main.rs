@@ -211,11 +211,17 @@ fn compile_time(g: Gen) -> Result<ExitCode> {
     if !build()?.success() {
         bail!("the generated model did not compile");
     }
+    let recursion = match g.spec.recursion_block() {
+        Some(b) => format!("loop over blocks of {b}"),
+        None => "fully unrolled".into(),
+    };
     println!(
-        "n = {}, {} end, dense = {}: {} lines, release build {:.2} s",
+        "n = {}, {} end, dense = {}, ocean = {}, recursion {}: {} lines, release build {:.2} s",
         g.spec.links,
         g.spec.end.name(),
         g.spec.dense,
+        g.spec.ocean,
+        recursion,
         text.lines().count(),
         start.elapsed().as_secs_f64()
     );

@@ -325,17 +325,25 @@ enum At {
 
 impl At {
     /// Link `i`'s index into the dof arrays (`q`, `s`, ...) and `i - 1`, its
-    /// index into the coefficients (and the joint's upper neighbour in `q`).
+    /// index into the coefficients (and the joint's upper neighbour in `q`);
+    /// used only inside `[...]`, so never parenthesised.
     fn indices(self) -> (TokenStream, TokenStream) {
         match self {
             At::Link(i) => {
                 let (qi, k) = (idx(i), idx(i - 1));
                 (quote! { #qi }, quote! { #k })
             }
-            At::InBlock(0) => (quote! { o }, quote! { (o - 1) }),
             At::InBlock(j) => {
-                let (j, jk) = (idx(j), idx(j - 1));
-                (quote! { (o + #j) }, quote! { (o + #jk) })
+                // `o + j` and `o + j - 1`, without `o + 0` (clippy's identity_op).
+                let offset = |j: usize| match j {
+                    0 => quote! { o - 1 },
+                    1 => quote! { o },
+                    j => {
+                        let j = idx(j - 1);
+                        quote! { o + #j }
+                    }
+                };
+                (offset(j + 1), offset(j))
             }
         }
     }
