@@ -2,22 +2,33 @@
 
 use std::hint::black_box;
 
-use cable_codegen::{EndKind, ModelSpec, generate_file};
+use cable_codegen::{EndKind, ModelSpec, Unroll, generate_file};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 
 fn generation(c: &mut Criterion) {
     let mut g = c.benchmark_group("generate");
-    for (n, dense) in [
-        (10, true),
-        (40, true),
-        (80, true),
-        (160, true),
-        (320, false),
+    // The default layout of the recursion (blocks past 80 links), and the
+    // fully unrolled one at 320 for comparison.
+    for (n, dense, unroll) in [
+        (10, true, Unroll::Auto),
+        (40, true, Unroll::Auto),
+        (80, true, Unroll::Auto),
+        (160, true, Unroll::Auto),
+        (80, false, Unroll::Auto),
+        (160, false, Unroll::Auto),
+        (320, false, Unroll::Auto),
+        (320, false, Unroll::Full),
     ] {
-        let spec = ModelSpec::with_dense(n, EndKind::Free, dense).unwrap();
+        let spec = ModelSpec::with_dense(n, EndKind::Free, dense)
+            .unwrap()
+            .with_unroll(unroll);
         let lines = generate_file(&spec).unwrap().lines().count();
-        eprintln!("n = {n}, dense = {dense}: {lines} lines");
-        let id = if dense { "dense" } else { "fast-only" };
+        eprintln!("n = {n}, dense = {dense}, {unroll:?}: {lines} lines");
+        let id = match (dense, unroll) {
+            (true, _) => "dense",
+            (false, Unroll::Full) => "fast-only-full-unroll",
+            (false, _) => "fast-only",
+        };
         g.bench_function(BenchmarkId::new(id, n), |b| {
             b.iter(|| generate_file(black_box(&spec)).unwrap())
         });

@@ -17,7 +17,8 @@ pub const MAX_LINKS: usize = 400;
 pub const MAX_LINKS_FAST: usize = 2000;
 
 /// Past this many links the O(n) recursion is emitted as a loop over blocks
-/// (see [`Unroll::Auto`]).
+/// (see [`Unroll::Auto`]). Measured (BENCHMARKS.md, `--bench layouts`): at 80
+/// links writing every link out is 2–4 % faster than blocks, at 96 15 % slower.
 pub const FULL_UNROLL_MAX: usize = 80;
 
 /// Links per block of the recursion's loop by default.
@@ -26,8 +27,8 @@ pub const BLOCK_LINKS: usize = 16;
 /// How the O(n) recursion of `accelerations` is laid out.
 ///
 /// Written out link by link it is straight-line code of about 0.8 KB per link:
-/// up to about 80 links that fits the instruction cache and beats a loop, but
-/// past it every call streams the code from L2 and the time per link grows.
+/// up to about 80 links that fits a 64 KB instruction cache and beats a loop,
+/// but past it every call streams the code from L2 and the time per link grows.
 /// A loop over blocks of links, each block written out, keeps the per-link
 /// work the same (the same operations in the same order: bit-identical
 /// results) in code of constant size.
