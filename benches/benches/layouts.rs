@@ -34,11 +34,10 @@ fn state(n: usize) -> (Vec<f64>, Vec<f64>) {
     (q, qd)
 }
 
-fn group(
-    c: &mut Criterion,
-    n: usize,
-    layouts: &[(&str, &dyn Fn(&CableParams) -> Box<dyn CableModel>)],
-) {
+/// A layout's name and how to build it.
+type Layout<'a> = (&'a str, &'a dyn Fn(&CableParams) -> Box<dyn CableModel>);
+
+fn group(c: &mut Criterion, n: usize, layouts: &[Layout<'_>]) {
     let p = CableParams::paper(n, End::Free);
     let (q, qd) = state(n);
     let mut qdd = vec![0.0; n + 1];
