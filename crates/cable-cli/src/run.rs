@@ -302,10 +302,63 @@ struct Writers {
     nodes: Vec<[f64; 2]>,
     line: String,
     count: usize,
+    /// Decimals that print every frame time on its grid exactly.
+    decimals: Option<usize>,
+}
+
+/// The fewest decimals (up to 9) in which the frame interval and the duration
+/// are exact, so that frame `k` prints as `k·dt` and not as the double nearest
+/// to the sum (`19.99`, not `19.990000000000002`); `None` for an interval with
+/// no short decimal form (then the shortest round-trip form is printed).
+pub(crate) fn frame_decimals(frame_dt: f64, duration: f64) -> Option<usize> {
+    (0..=9).find(|&d| {
+        let scale = 10f64.powi(d as i32);
+        [frame_dt, duration].iter().all(|&v| {
+            let scaled = v * scale;
+            (scaled - scaled.round()).abs() <= 1e-6f64.max(scaled.abs() * 1e-12)
+        })
+    })
+}
+
+/// A value in the shortest form that reads back to the same double: plain
+/// decimals in the usual range, exponent form for the very small and very
+/// large (Rust's `Display` would write `1e-300` with 300 zeros).
+struct Num(f64);
+
+impl std::fmt::Display for Num {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let a = self.0.abs();
+        if a == 0.0 || !a.is_finite() || (1e-5..1e16).contains(&a) {
+            write!(f, "{}", self.0)
+        } else {
+            write!(f, "{:e}", self.0)
+        }
+    }
+}
+
+/// `t` in `decimals` decimals without trailing zeros (`0.2`, `19.99`, `0`).
+pub(crate) fn frame_time(t: f64, decimals: Option<usize>) -> String {
+    match decimals {
+        Some(d) => {
+            let mut s = format!("{t:.d$}");
+            if s.contains('.') {
+                let kept = s.trim_end_matches('0').trim_end_matches('.').len();
+                s.truncate(kept);
+            }
+            if s == "-0" { "0".into() } else { s }
+        }
+        None => t.to_string(),
+    }
 }
 
 impl Writers {
-    fn create(dir: &Path, n: usize, end: End, tensions: bool) -> Result<Self, Error> {
+    fn create(
+        dir: &Path,
+        n: usize,
+        end: End,
+        tensions: bool,
+        decimals: Option<usize>,
+    ) -> Result<Self, Error> {
         let open = |name: &str| {
             let path = dir.join(name);
             fs::File::create(&path)
@@ -324,6 +377,7 @@ impl Writers {
             nodes: vec![[0.0; 2]; n + 1],
             line: String::new(),
             count: 0,
+            decimals,
         };
         let mut header = String::from("t");
         for i in 0..=n {
@@ -350,10 +404,11 @@ impl Writers {
 
     fn frame<M: CableModel + ?Sized>(&mut self, model: &M, f: &Frame<'_>) -> io::Result<()> {
         model.node_positions(f.q, &mut self.nodes);
+        let time = frame_time(f.t, self.decimals);
         self.line.clear();
-        let _ = write!(self.line, "{}", f.t);
+        let _ = write!(self.line, "{time}");
         for [x, z] in &self.nodes {
-            let _ = write!(self.line, ",{x},{z}");
+            let _ = write!(self.line, ",{},{}", Num(*x), Num(*z));
         }
         self.line.push('\n');
         self.frames.write_all(self.line.as_bytes())?;
@@ -361,28 +416,27 @@ impl Writers {
         let tensions = cable_runtime::tension::of_state(model, f.t, f.q, f.qd);
         write!(
             self.series,
-            "{},{},{},{},{},{},{},{},{}",
-            f.t,
-            f.q[0],
-            f.qd[0],
-            tip_x,
-            tip_z,
-            f.energy.kinetic,
-            f.energy.potential,
-            f.dissipated,
-            tensions.top_tension()
+            "{time},{},{},{},{},{},{},{},{}",
+            Num(f.q[0]),
+            Num(f.qd[0]),
+            Num(tip_x),
+            Num(tip_z),
+            Num(f.energy.kinetic),
+            Num(f.energy.potential),
+            Num(f.dissipated),
+            Num(tensions.top_tension())
         )?;
         if self.anchored {
-            write!(self.series, ",{}", tensions.end_tension())?;
+            write!(self.series, ",{}", Num(tensions.end_tension()))?;
         }
         writeln!(self.series)?;
         if let Some(out) = &mut self.tensions {
             self.line.clear();
-            let _ = write!(self.line, "{}", f.t);
+            let _ = write!(self.line, "{time}");
             for t in tensions.magnitudes() {
-                let _ = write!(self.line, ",{t}");
+                let _ = write!(self.line, ",{}", Num(t));
             }
-            let _ = writeln!(self.line, ",{}", tensions.end_tension());
+            let _ = writeln!(self.line, ",{}", Num(tensions.end_tension()));
             out.write_all(self.line.as_bytes())?;
         }
         self.count += 1;
@@ -519,7 +573,14 @@ fn write_outputs<M: CableModel + ?Sized>(
 ) -> Result<(), Error> {
     let (quiet, tensions) = (options.quiet, options.tensions);
     let (q0, qd0) = &options.initial;
-    let mut writers = Writers::create(dir, model.links(), scenario.end_kind(), tensions)?;
+    let sim = &scenario.simulation;
+    let mut writers = Writers::create(
+        dir,
+        model.links(),
+        scenario.end_kind(),
+        tensions,
+        frame_decimals(sim.frame_dt, sim.duration),
+    )?;
     let mut progress = Progress::new(scenario.simulation.duration, quiet);
     let mut output_time = Duration::ZERO;
     let sim_start = Instant::now();
@@ -604,5 +665,49 @@ impl RunRecord<'_> {
             "scenario": self.scenario,
         });
         serde_json::to_string_pretty(&value).unwrap_or_default() + "\n"
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{frame_decimals, frame_time};
+
+    #[test]
+    fn frame_times_print_on_their_grid() {
+        assert_eq!(frame_decimals(0.005, 30.0), Some(3));
+        assert_eq!(frame_decimals(0.01, 60.0), Some(2));
+        assert_eq!(frame_decimals(0.5, 15.0), Some(1));
+        assert_eq!(frame_decimals(2.0, 10.0), Some(0));
+        // The duration needs more decimals than the interval.
+        assert_eq!(frame_decimals(0.1, 12.25), Some(2));
+        assert_eq!(frame_decimals(1.0 / 3.0, 10.0), None);
+        // The frame time the sum gives, printed on the grid.
+        let t = 1999.0 * 0.01;
+        assert_eq!(t.to_string(), "19.990000000000002");
+        assert_eq!(frame_time(t, frame_decimals(0.01, 20.0)), "19.99");
+        assert_eq!(frame_time(0.0, Some(3)), "0");
+        assert_eq!(frame_time(40.0 * 0.005, Some(3)), "0.2");
+        assert_eq!(frame_time(10.0, Some(2)), "10");
+        assert_eq!(frame_time(0.005, Some(3)), "0.005");
+        assert_eq!(frame_time(1.0 / 3.0, None), (1.0f64 / 3.0).to_string());
+    }
+
+    #[test]
+    fn values_print_short_and_read_back_exactly() {
+        use super::Num;
+        for (x, text) in [
+            (0.0, "0"),
+            (-0.0, "-0"),
+            (240.0, "240"),
+            (-14.686720549674089, "-14.686720549674089"),
+            (-1.4695761589768224e-14, "-1.4695761589768224e-14"),
+            (1e-300, "1e-300"),
+            (2.5e17, "2.5e17"),
+            (1e-5, "0.00001"),
+        ] {
+            let s = Num(x).to_string();
+            assert_eq!(s, text);
+            assert_eq!(s.parse::<f64>().unwrap().to_bits(), x.to_bits());
+        }
     }
 }
