@@ -62,10 +62,10 @@ fn omega_text(mode: &Mode) -> String {
 /// `cable modes`.
 pub fn run(m: &ArgMatches) -> Result<(), Error> {
     let (_, s, params) = statics::load(m)?;
-    if let Some(note) = statics::still_water_note(&s, &params) {
+    if let Some(note) = statics::still_water_note(&s, &params, true) {
         eprintln!("{note}");
     }
-    let eq = statics::solve(&s, &params)?;
+    let eq = statics::solve(&s, &params, false)?;
     let all = modes::natural_modes(&params, &eq).map_err(|cause| Error::Modes {
         scenario: s.name.clone(),
         cause,

@@ -140,11 +140,18 @@ pub fn load(m: &ArgMatches) -> Result<(String, Scenario, CableParams), Error> {
     Ok((arg.clone(), s, params))
 }
 
-/// The static equilibrium of a loaded scenario.
-pub fn solve(s: &Scenario, params: &CableParams) -> Result<Equilibrium, Error> {
-    cable_runtime::statics::solve(params, s.initial.y, s.anchor()).map_err(|cause| Error::Statics {
-        scenario: s.name.clone(),
-        cause,
+/// The static equilibrium of a loaded scenario: in its current (the steady
+/// deflected shape) or, without `current`, in still water.
+pub fn solve(s: &Scenario, params: &CableParams, current: bool) -> Result<Equilibrium, Error> {
+    let options = cable_runtime::statics::Options {
+        current,
+        ..Default::default()
+    };
+    cable_runtime::statics::solve_with(params, s.initial.y, s.anchor(), &options).map_err(|cause| {
+        Error::Statics {
+            scenario: s.name.clone(),
+            cause,
+        }
     })
 }
 
@@ -203,26 +210,38 @@ pub fn describe(params: &CableParams, eq: &Equilibrium) -> String {
     format!("{} links, {end}, {platform}", params.n())
 }
 
-/// A note for scenarios in a current: the static problem here is the
-/// still-water one (no drag at rest without a current; with one, the steady
-/// deflected shape is not solved for).
-pub fn still_water_note(s: &Scenario, params: &CableParams) -> Option<String> {
-    (params.hydro.current != cable_runtime::Current::default()).then(|| {
-        format!(
-            "note: `{}` has a current, which this solves without: the shape is the still-water \
-             equilibrium (run the scenario to see the cable settle in the current)",
+/// A note for scenarios in a current where the answer is the still-water
+/// one: for `cable modes` (`what` = "the modes"), which are about the
+/// still-water equilibrium, and for `cable static` with the paper's drag law,
+/// which acts on the joint rates only and has no force on a cable at rest.
+pub fn still_water_note(s: &Scenario, params: &CableParams, modes: bool) -> Option<String> {
+    if params.hydro.current == cable_runtime::Current::default() {
+        return None;
+    }
+    let morison = matches!(params.hydro.drag, cable_runtime::DragLaw::Morison { .. });
+    match (modes, morison) {
+        (true, _) => Some(format!(
+            "note: `{}` has a current; the modes are about the still-water equilibrium \
+             (`cable static` solves the steady shape in the current)",
             s.name
-        )
-    })
+        )),
+        (false, false) => Some(format!(
+            "note: `{}` has a current, but its drag law is the paper's, which acts on the \
+             joint rates only: at rest the current exerts no force, and the shape is the \
+             still-water one (use `[drag] model = \"morison\"` for drag in the current)",
+            s.name
+        )),
+        (false, true) => None,
+    }
 }
 
 /// `cable static`.
 pub fn run(m: &ArgMatches) -> Result<(), Error> {
     let (_, s, params) = load(m)?;
-    if let Some(note) = still_water_note(&s, &params) {
+    if let Some(note) = still_water_note(&s, &params, false) {
         eprintln!("{note}");
     }
-    let eq = solve(&s, &params)?;
+    let eq = solve(&s, &params, true)?;
     let out = out_dir(m, &s, "static")?;
     let nodes = eq.nodes(&params);
     let mut shape = String::from("node,x,z\n");
@@ -270,6 +289,10 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         "anchor_force": eq.anchor_force,
         "anchor_tension": eq.anchor_tension(),
         "q": eq.q,
+        "current": {
+            "surface_m_s": params.hydro.current.surface,
+            "shear_per_s": params.hydro.current.shear,
+        },
         "initial_shape_was_static": s.initial.shape == Shape::Static,
     });
     write(
@@ -288,6 +311,23 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         .map(|a| format!(", anchor tension {a:.3} N"))
         .unwrap_or_default();
     println!("  top tension {:.3} N{anchor}", t.top_tension());
+    let current = params.hydro.current;
+    if current != cable_runtime::Current::default()
+        && matches!(params.hydro.drag, cable_runtime::DragLaw::Morison { .. })
+    {
+        let shear = if current.shear != 0.0 {
+            format!(" + {}·D", current.shear)
+        } else {
+            String::new()
+        };
+        let [x, z] = nodes[params.n()];
+        println!(
+            "  in the current U = {}{shear} m/s: end node at ({:.3}, {:.3}) m",
+            current.surface,
+            tidy(x),
+            tidy(z)
+        );
+    }
     println!(
         "  residual {:.2e} (scaled; {:.2e} N m, {:.2e} m), {} Newton iterations, \
          {} continuation step{}, {}",

@@ -215,3 +215,67 @@ fn cable_run_writes_top_and_anchor_tensions_and_per_joint_tensions() {
     assert_eq!(header.last().unwrap(), "top_tension");
     assert!(!out.join("tensions.csv").exists());
 }
+
+/// In a current with Morison drag, `cable static` solves the steady deflected
+/// shape (and a run from `shape = "static"` starts there); `cable modes` says
+/// its modes are about the still-water equilibrium.
+#[test]
+fn cable_static_solves_the_steady_shape_in_a_current() {
+    let dir = TempDir::new("current");
+    let out = dir.join("static");
+    let run = cable(&["static", "tether-current", "--out", arg(&out)]);
+    expect_code(&run, 0, "cable static tether-current");
+    let stdout = text(&run.stdout);
+    assert!(
+        stdout.contains("in the current U = 1 m/s: end node at ("),
+        "{stdout}"
+    );
+    assert!(text(&run.stderr).is_empty(), "{}", text(&run.stderr));
+    let (_, shape) = csv(&out.join("shape.csv"));
+    let tip = &shape[50];
+    // 100 m of tether blown 71 m downstream (the solver's own tests check
+    // the balance; this checks the command runs it).
+    assert!(
+        tip[1] > 60.0 && tip[2] > -80.0,
+        "tip at ({}, {})",
+        tip[1],
+        tip[2]
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("static.json")).unwrap()).unwrap();
+    assert_eq!(json["current"]["surface_m_s"], 1.0);
+    assert_eq!(json["stable"], true);
+
+    let scenario = dir.join("steady.toml");
+    let toml = cable_runtime::scenario::preset_toml("tether-current")
+        .unwrap()
+        .replace("shape = \"vertical\"", "shape = \"static\"");
+    assert!(toml.contains("\"static\""), "the preset's shape line moved");
+    fs::write(&scenario, toml).unwrap();
+    let frames = dir.join("run");
+    let run = cable(&[
+        "run",
+        arg(&scenario),
+        "--out",
+        arg(&frames),
+        "--duration",
+        "0.1",
+        "--no-pictures",
+        "--quiet",
+    ]);
+    expect_code(&run, 0, "cable run steady.toml");
+    let (_, rows) = csv(&frames.join("frames.csv"));
+    let (x, z) = (rows[0][1 + 2 * 50], rows[0][2 + 2 * 50]);
+    assert!(
+        (x - tip[1]).abs() < 1e-9 && (z - tip[2]).abs() < 1e-9,
+        "run starts at ({x}, {z})"
+    );
+
+    let run = cable(&["modes", "tether-current", "--out", arg(&dir.join("modes"))]);
+    expect_code(&run, 0, "cable modes tether-current");
+    assert!(
+        text(&run.stderr).contains("the modes are about the still-water equilibrium"),
+        "{}",
+        text(&run.stderr)
+    );
+}

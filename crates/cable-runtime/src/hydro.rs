@@ -78,6 +78,15 @@ impl Hydrodynamics {
         }
     }
 
+    /// The same coefficients in the current scaled by `t` (the static solver
+    /// switches the current on by continuation).
+    pub fn with_current_scaled(&self, t: f64) -> Self {
+        let mut h = self.clone();
+        h.current.surface *= t;
+        h.current.shear *= t;
+        h
+    }
+
     /// The drag `T` (generalised forces) at `y = q[0]`, angles `(s, c)`, rates `q̇`.
     pub fn drag(&self, y: f64, s: &[f64], c: &[f64], qd: &[f64], out: &mut [f64]) {
         match &self.law {

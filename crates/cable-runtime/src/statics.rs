@@ -33,13 +33,21 @@
 //!    anchor, whose end lies elsewhere, and moves the anchor into place as
 //!    the springs are switched on.
 //!
+//! 4. **A current.** With Morison drag in a current, the drag on the cable at
+//!    rest, `T_drag(q, 0)`, joins the equations (`K q + G − T_drag − Jᵀλ =
+//!    0`): from the still-water solution the current is switched on by
+//!    continuation in its speed, the drag's Jacobian by central differences.
+//!    (`Options::current = false` keeps the still-water problem.)
+//!
 //! Every continuation step must land on a stable equilibrium (the stiffness
-//! restricted to the motions the anchor allows is positive definite), so the
+//! restricted to the motions the anchor allows is positive definite; in a
+//! current, no eigenvalue of `M⁻¹K` there has a negative real part), so the
 //! solver follows the stable branch it starts from and does not return a
 //! buckled or inverted shape that merely balances.
 //!
 //! Convergence is judged on the residual scaled to dimensionless form (each
-//! moment row by `F l_k`, `F` the cable's wet weight plus `|λ|`, the platform
+//! moment row by `F l_k`, `F` the cable's wet weight plus `|λ|` (plus, in a
+//! current, the drag on the cable hanging straight down), the platform
 //! row by `F`, the constraints by `L`). A solve that does not reach the
 //! tolerance is an error carrying the residual it reached: no shape is
 //! returned that is not an equilibrium.
@@ -47,7 +55,10 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::coefficients::Coefficients;
-use crate::params::{CableParams, ParamError};
+use crate::dynamic::DynamicCable;
+use crate::hydro::Hydrodynamics;
+use crate::model::CableModel;
+use crate::params::{CableParams, Current, DragLaw, ParamError};
 use crate::tension::{self, Tensions};
 
 /// Tolerances and limits of the solver.
@@ -59,6 +70,10 @@ pub struct Options {
     pub max_iterations: usize,
     /// The smallest continuation step in the springs' scale before giving up.
     pub min_step: f64,
+    /// Include the drag of a steady current (Morison drag on the cable at rest
+    /// in the flow), for the steady deflected shape; `false` for the
+    /// still-water problem whatever the parameters say.
+    pub current: bool,
 }
 
 impl Default for Options {
@@ -67,6 +82,7 @@ impl Default for Options {
             tolerance: 1e-11,
             max_iterations: 60,
             min_step: 1.0 / 4096.0,
+            current: true,
         }
     }
 }
@@ -163,7 +179,9 @@ pub struct Equilibrium {
     /// Whether the equilibrium is stable: the stiffness `K + ∂G/∂q − Σ λ ∂²c`,
     /// restricted to the motions the constraints allow, is positive definite.
     /// [`solve`] follows stable branches only, so what it returns is stable;
-    /// the flag is checked again on the final state.
+    /// the flag is checked again on the final state. In a current the drag's
+    /// `−∂T/∂q` joins the stiffness, which is then not symmetric: stable means
+    /// every eigenvalue has a positive real part (no static divergence).
     pub stable: bool,
     /// `λ` in (X, D): the anchor's reaction on the cable end.
     pub(crate) reaction: Option<[f64; 2]>,
@@ -213,7 +231,7 @@ pub fn solve_with(
     {
         return Err(StaticsError::BadAnchor(x, z));
     }
-    let problem = Problem::new(params, y0, anchor.map(|[x, z]| [x, -z]));
+    let problem = Problem::new(params, y0, anchor.map(|[x, z]| [x, -z]), options.current);
     problem.check_reachable()?;
     let mut count = Count::default();
     // 1. The flexible start, then the springs switched on.
@@ -230,9 +248,10 @@ pub fn solve_with(
             let path = |t: f64| Stage {
                 springs: t,
                 anchor: problem.anchor,
+                current: 0.0,
             };
             match problem.continuation(z, path, options, &mut count) {
-                Ok(z) => return Ok(problem.finish(&z, count)),
+                Ok(z) => return problem.in_current(z, options, count),
                 Err(e) => e,
             }
         }
@@ -257,9 +276,10 @@ pub fn solve_with(
                 from[0] + t * (target[0] - from[0]),
                 from[1] + t * (target[1] - from[1]),
             ]),
+            current: 0.0,
         };
         match problem.continuation(z, path, options, &mut count) {
-            Ok(z) => return Ok(problem.finish(&z, count)),
+            Ok(z) => return problem.in_current(z, options, count),
             Err(e) => {
                 failure = Failure {
                     residual: first.residual.min(e.residual),
@@ -299,11 +319,13 @@ struct Failure {
     stage: String,
 }
 
-/// A point on a continuation path: the springs' scale and the anchor (X, D).
+/// A point on a continuation path: the springs' scale, the anchor (X, D) and
+/// the current's scale.
 #[derive(Debug, Clone, Copy)]
 struct Stage {
     springs: f64,
     anchor: Option<[f64; 2]>,
+    current: f64,
 }
 
 /// The equations at a given spring scale, with unknowns
@@ -316,10 +338,13 @@ struct Problem<'a> {
     /// In (X, D).
     anchor: Option<[f64; 2]>,
     force_scale: f64,
+    /// The drag at rest in the current, where there is any (Morison drag in a
+    /// non-zero current; the paper's drag acts on the joint rates only).
+    hydro: Option<Hydrodynamics>,
 }
 
 impl<'a> Problem<'a> {
-    fn new(p: &'a CableParams, y0: f64, anchor: Option<[f64; 2]>) -> Self {
+    fn new(p: &'a CableParams, y0: f64, anchor: Option<[f64; 2]>, current: bool) -> Self {
         let c = Coefficients::new(p);
         let heave = !p.platform.motion.is_kinematic();
         // A heaving platform without stiffness and without an anchor has no
@@ -332,13 +357,74 @@ impl<'a> Problem<'a> {
             .iter()
             .map(|l| l.stiffness / l.length)
             .fold(0.0, f64::max);
-        Problem {
+        let hydro = (current
+            && matches!(p.hydro.drag, DragLaw::Morison { .. })
+            && p.hydro.current != Current::default())
+        .then(|| Hydrodynamics::new(p));
+        let mut problem = Problem {
             p,
             c,
             y0,
             y_free,
             anchor,
             force_scale: (weight + springs).max(f64::MIN_POSITIVE),
+            hydro,
+        };
+        // The drag on the cable hanging straight down in the whole current
+        // joins the force scale: it may far exceed the weight.
+        let hanging = problem.hanging();
+        if let Some(forces) = problem.rest_forces(&hanging, 1.0) {
+            problem.force_scale += forces.iter().map(|f| f[0].hypot(f[1])).sum::<f64>();
+        }
+        problem
+    }
+
+    /// The drag's generalised forces on the cable at rest at `q` in the
+    /// current scaled by `t`, or `None` without a current.
+    fn rest_drag(&self, q: &[f64], t: f64) -> Option<Vec<f64>> {
+        let hydro = self.hydro.as_ref().filter(|_| t != 0.0)?;
+        let hydro = hydro.with_current_scaled(t);
+        let mut out = vec![0.0; q.len()];
+        hydro.drag_at(q, &vec![0.0; q.len()], &mut out);
+        Some(out)
+    }
+
+    /// The drag forces at rest (each link's, then the terminal body's) in
+    /// (X, D), as [`Hydrodynamics::point_forces`], or `None` without a current.
+    fn rest_forces(&self, q: &[f64], t: f64) -> Option<Vec<[f64; 2]>> {
+        let hydro = self.hydro.as_ref().filter(|_| t != 0.0)?;
+        let hydro = hydro.with_current_scaled(t);
+        let (mut sn, mut cs) = (vec![0.0; q.len()], vec![0.0; q.len()]);
+        for i in 1..q.len() {
+            (sn[i], cs[i]) = q[i].sin_cos();
+        }
+        Some(hydro.point_forces(q[0], &sn, &cs, &vec![0.0; q.len()]))
+    }
+
+    /// From a still-water equilibrium `z`, the current switched on by
+    /// continuation in its scale (nothing to do without one), then the result.
+    fn in_current(
+        &self,
+        z: Vec<f64>,
+        o: &Options,
+        mut count: Count,
+    ) -> Result<Equilibrium, StaticsError> {
+        if self.hydro.is_none() {
+            return Ok(self.finish(&z, count));
+        }
+        let path = |t: f64| Stage {
+            springs: 1.0,
+            anchor: self.anchor,
+            current: t,
+        };
+        match self.continuation(z, path, o, &mut count) {
+            Ok(z) => Ok(self.finish(&z, count)),
+            Err(e) => Err(StaticsError::NotConverged {
+                residual: e.residual,
+                tolerance: o.tolerance,
+                iterations: count.iterations,
+                stage: e.stage,
+            }),
         }
     }
 
@@ -500,14 +586,43 @@ impl<'a> Problem<'a> {
         }
     }
 
-    /// Whether `z` is a stable equilibrium at spring scale `springs`.
-    fn stable_at(&self, z: &[f64], springs: f64) -> bool {
+    /// Whether `z` is a stable equilibrium at `stage`. In still water: the
+    /// stiffness on the allowed motions is positive definite. In a current
+    /// the drag's `−∂T/∂q` joins the stiffness, which is then not symmetric
+    /// (the drag is no potential's): stable there means no static divergence,
+    /// every eigenvalue of `M⁻¹K` on the allowed motions with a positive real
+    /// part (a cable bowed against the flow has a negative one).
+    fn stable_at(&self, z: &[f64], stage: Stage) -> bool {
         let mut p = self.p.clone();
         for link in &mut p.links {
-            link.stiffness *= springs;
+            link.stiffness *= stage.springs;
         }
         let (q, lam) = self.unpack(z);
-        linearisation(&p, &q, self.y_free, self.anchor.map(|_| lam)).is_stable()
+        let mut lin = linearisation(&p, &q, self.y_free, self.anchor.map(|_| lam));
+        if self.hydro.is_none() || stage.current == 0.0 {
+            return lin.is_stable();
+        }
+        self.drag_jacobian(&q, stage.current, &mut lin.stiffness);
+        let d = q.len();
+        let mut full = vec![0.0; d * d];
+        let Ok(model) = DynamicCable::new(&p) else {
+            return false;
+        };
+        model.mass_matrix(&q, &mut full);
+        let skip = 1 - self.off();
+        let m = d - skip;
+        let mass = DMatrix::from_fn(m, m, |i, j| full[(i + skip) * d + j + skip]);
+        let (mass, stiffness) = match &lin.basis {
+            Some(b) => (b.transpose() * mass * b, lin.reduced_stiffness()),
+            None => (mass, lin.stiffness),
+        };
+        if stiffness.nrows() == 0 {
+            return true;
+        }
+        let Some(a) = mass.cholesky().map(|c| c.solve(&stiffness)) else {
+            return false;
+        };
+        a.complex_eigenvalues().iter().all(|e| e.re > 0.0)
     }
 
     /// Follows `path(t)`, `t = 0 → 1`, from `z` (a stable solution at `t = 0`)
@@ -529,7 +644,7 @@ impl<'a> Problem<'a> {
             count.steps += 1;
             let stage = path(next);
             let result = match self.newton(&z, stage, o) {
-                Ok((solution, its)) if !self.stable_at(&solution, stage.springs) => {
+                Ok((solution, its)) if !self.stable_at(&solution, stage) => {
                     unstable = true;
                     Err((f64::INFINITY, its))
                 }
@@ -551,13 +666,19 @@ impl<'a> Problem<'a> {
                     dt /= 2.0;
                     if dt < o.min_step {
                         let moving = path(0.0).anchor != path(1.0).anchor;
+                        let what = if path(1.0).current != path(0.0).current {
+                            format!("with the current at {:.1} % of its speed", 100.0 * t)
+                        } else {
+                            format!(
+                                "with the joint springs at {:.1} % of their stiffness",
+                                100.0 * t
+                            )
+                        };
                         return Err(self.stalled(
                             best,
                             count.iterations,
                             &format!(
-                                "with the joint springs at {:.1} % of their stiffness{} \
-                                 (continuation step {dt:.1e} too small{})",
-                                100.0 * t,
+                                "{what}{} (continuation step {dt:.1e} too small{})",
                                 if moving {
                                     format!(" and the anchor {:.1} % of the way", 100.0 * t)
                                 } else {
@@ -693,6 +814,14 @@ impl<'a> Problem<'a> {
         if self.y_free {
             r[0] = c.k_m * q[0] - lam[1];
         }
+        if let Some(drag) = self.rest_drag(&q, stage.current) {
+            if self.y_free {
+                r[0] -= drag[0];
+            }
+            for k in 0..n {
+                r[off + k] -= drag[k + 1];
+            }
+        }
         if let Some([xa, da]) = stage.anchor {
             r[off + n] = x - xa;
             r[off + n + 1] = d - da;
@@ -715,7 +844,8 @@ impl<'a> Problem<'a> {
         (r, scaled)
     }
 
-    fn jacobian(&self, z: &[f64], s: f64) -> DMatrix<f64> {
+    fn jacobian(&self, z: &[f64], stage: Stage) -> DMatrix<f64> {
+        let s = stage.springs;
         let (n, off) = (self.n(), self.off());
         let (q, lam) = self.unpack(z);
         let c = &self.c;
@@ -748,7 +878,37 @@ impl<'a> Problem<'a> {
                 jac[(off + n + 1, 0)] = 1.0;
             }
         }
+        self.drag_jacobian(&q, stage.current, &mut jac);
         jac
+    }
+
+    /// Subtracts `∂T_drag/∂q` from the moment (and platform) rows, by central
+    /// differences: O(n²) in all, and Newton needs no more than its accuracy
+    /// (about 1e-10 relative) to converge on the exact residual.
+    fn drag_jacobian(&self, q: &[f64], t: f64, jac: &mut DMatrix<f64>) {
+        if self.hydro.is_none() || t == 0.0 {
+            return;
+        }
+        let (n, off) = (self.n(), self.off());
+        let mut q = q.to_vec();
+        // Columns: y (if solved for), then θ_1..θ_n; rows alike.
+        let columns = (1 - off..=n).map(|i| (i, if i == 0 { 0 } else { off + i - 1 }));
+        for (i, col) in columns {
+            let h = 1e-6 * (1.0 + q[i].abs());
+            let q_i = q[i];
+            q[i] = q_i + h;
+            let plus = self.rest_drag(&q, t).unwrap_or_default();
+            q[i] = q_i - h;
+            let minus = self.rest_drag(&q, t).unwrap_or_default();
+            q[i] = q_i;
+            for (j, (a, b)) in plus.iter().zip(&minus).enumerate() {
+                if j == 0 && !self.y_free {
+                    continue;
+                }
+                let row = if j == 0 { 0 } else { off + j - 1 };
+                jac[(row, col)] -= (a - b) / (2.0 * h);
+            }
+        }
     }
 
     /// Newton's method with a backtracking line search on `½|r_scaled|²`, at
@@ -760,7 +920,6 @@ impl<'a> Problem<'a> {
         stage: Stage,
         o: &Options,
     ) -> Result<(Vec<f64>, usize), (f64, usize)> {
-        let s = stage.springs;
         let mut z = z0.to_vec();
         let (mut r, mut rs) = self.residual(&z, stage);
         let mut best = f64::INFINITY;
@@ -773,7 +932,7 @@ impl<'a> Problem<'a> {
             if it == o.max_iterations || !norm.is_finite() {
                 return Err((best, it));
             }
-            let jac = self.jacobian(&z, s);
+            let jac = self.jacobian(&z, stage);
             let rhs = DVector::from_iterator(r.len(), r.iter().map(|v| -v));
             let Some(dz) = jac
                 .lu()
@@ -813,6 +972,7 @@ impl<'a> Problem<'a> {
             Stage {
                 springs: 1.0,
                 anchor: self.anchor,
+                current: 1.0,
             },
         );
         let (q, lam) = self.unpack(z);
@@ -825,12 +985,24 @@ impl<'a> Problem<'a> {
         };
         let g = self.p.gravity;
         let w_c = self.p.terminal.wet_mass;
-        let tensions = match self.anchor {
-            // Link n holds the terminal body, which the anchor holds with λ.
-            Some(_) => tension::at_rest(self.p, [-lam[0], -lam[1] - g * w_c]),
-            None => tension::at_rest(self.p, [0.0, -g * w_c]),
+        // Link n holds the terminal body, which the anchor holds with λ (zero
+        // for a free end) and the water pushes with its drag.
+        let tensions = match self.rest_forces(&q, 1.0) {
+            Some(forces) => {
+                let f_c = forces[n];
+                let end = [-lam[0] - f_c[0], -lam[1] - f_c[1] - g * w_c];
+                tension::at_rest_in_flow(self.p, end, &forces[..n])
+            }
+            None => tension::at_rest(self.p, [-lam[0], -lam[1] - g * w_c]),
         };
-        let stable = linearisation(self.p, &q, self.y_free, self.anchor.map(|_| lam)).is_stable();
+        let stable = self.stable_at(
+            z,
+            Stage {
+                springs: 1.0,
+                anchor: self.anchor,
+                current: 1.0,
+            },
+        );
         Equilibrium {
             q,
             platform_free: self.y_free,

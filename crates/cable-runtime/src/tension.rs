@@ -156,6 +156,12 @@ pub fn at_rest(p: &CableParams, end_xd: [f64; 2]) -> Tensions {
     backward(p, end_xd, |_| ([0.0, 0.0], [0.0, 0.0]))
 }
 
+/// [`at_rest`] in a steady flow: `forces[k]` is the water's force on link `k`
+/// (at its centre, (X, D)), and `end_xd` includes the terminal body's drag.
+pub fn at_rest_in_flow(p: &CableParams, end_xd: [f64; 2], forces: &[[f64; 2]]) -> Tensions {
+    backward(p, end_xd, |i| ([0.0, 0.0], [-forces[i][0], -forces[i][1]]))
+}
+
 /// `f_k = f_{k+1} + m_k a_Gk + h_k − w_k g ê_D`, from the tip up, with `h_k`
 /// minus the water's force on link `k`; `end`, the accelerations and `h` in
 /// (X, D), the result in the user frame.
