@@ -19,7 +19,7 @@ pub fn command() -> Command {
         .about("Time one accelerations call of each model variant")
         .long_about(
             "Times `accelerations` for the paper's cable with N links: the compiled-in \
-             generated model where there is one (free end: 10, 20, 40, 60, 80, 100 links; fixed: 20, 40, 60, 80, 100), its \
+             generated model where there is one (free end: 10, 20, 40, 60, 80, 100, 160, 320 links; fixed: 20, 40, 60, 80, 100, 160, 320), its \
              dense assembly-plus-Cholesky path, and DynamicCable's O(n) and dense \
              paths. Prints `<variant>: <ns> ns/call`, each the median of 15 timed \
              batches of about 10 ms.",

@@ -14,16 +14,20 @@ cable_model!(n = 20, dense = false, name = Free20);
 cable_model!(n = 40, dense = false, name = Free40);
 cable_model!(n = 80, dense = false, name = Free80);
 cable_model!(n = 100, dense = false, name = Free100);
+cable_model!(n = 160, dense = false, name = Free160);
+cable_model!(n = 320, dense = false, name = Free320);
 cable_model!(n = 20, end = fixed, dense = false, name = Fixed20);
 cable_model!(n = 40, end = fixed, dense = false, name = Fixed40);
 cable_model!(n = 60, end = fixed, dense = false, name = Fixed60);
 cable_model!(n = 100, end = fixed, dense = false, name = Fixed100);
+cable_model!(n = 160, end = fixed, dense = false, name = Fixed160);
+cable_model!(n = 320, end = fixed, dense = false, name = Fixed320);
 cable_model!(n = 50, dense = false, ocean = true, name = OceanFree50);
 cable_model!(n = 100, dense = false, ocean = true, name = OceanFree100);
 
 /// The sizes with a compiled-in model, for messages.
-pub const COMPILED: &str =
-    "free: 10, 20, 40, 60, 80, 100; fixed: 20, 40, 60, 80, 100; ocean physics, free: 50, 100";
+pub const COMPILED: &str = "free: 10, 20, 40, 60, 80, 100, 160, 320; fixed: 20, 40, 60, 80, 100, 160, 320; \
+     ocean physics, free: 50, 100";
 
 /// Which model ran: `kind` is `generated` or `dynamic`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -63,11 +67,15 @@ pub fn compiled(p: &CableParams) -> Option<Chosen> {
         (60, End::Free) => generated::<Cable60>(p, "Cable60"),
         (80, End::Free) => generated::<Free80>(p, "Free80"),
         (100, End::Free) => generated::<Free100>(p, "Free100"),
+        (160, End::Free) => generated::<Free160>(p, "Free160"),
+        (320, End::Free) => generated::<Free320>(p, "Free320"),
         (20, End::Fixed) => generated::<Fixed20>(p, "Fixed20"),
         (40, End::Fixed) => generated::<Fixed40>(p, "Fixed40"),
         (60, End::Fixed) => generated::<Fixed60>(p, "Fixed60"),
         (80, End::Fixed) => generated::<Cable80>(p, "Cable80"),
         (100, End::Fixed) => generated::<Fixed100>(p, "Fixed100"),
+        (160, End::Fixed) => generated::<Fixed160>(p, "Fixed160"),
+        (320, End::Fixed) => generated::<Fixed320>(p, "Fixed320"),
         _ => return None,
     })
 }
