@@ -1,5 +1,7 @@
 //! MODEL.md's algorithms as loops, for an `n` chosen at run time.
 
+use std::cell::RefCell;
+
 use crate::coefficients::Coefficients;
 use crate::hydro::Hydrodynamics;
 use crate::model::CableModel;
@@ -130,17 +132,39 @@ impl CableModel for DynamicCable {
     /// mass's velocity terms arrive as generalised forces. The generated models
     /// run the same operations in the same order.
     fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) {
+        SCRATCH.with_borrow_mut(|scratch| self.recursion(t, q, qd, qdd, scratch));
+    }
+}
+
+thread_local! {
+    /// The recursion's scratch (`sin θ`, `cos θ`, `T`, and the backward
+    /// sweep's four values per link), kept per thread and grown to the largest
+    /// cable seen, so that an integrator's loop allocates nothing.
+    static SCRATCH: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
+}
+
+impl DynamicCable {
+    /// [`CableModel::accelerations`] with its scratch; every entry it reads is
+    /// written first in the same call.
+    fn recursion(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64], scratch: &mut Vec<f64>) {
         let (n, k) = (self.c.n, &self.c);
-        let mut s = vec![0.0; n + 1];
-        let mut c = vec![0.0; n + 1];
-        let mut tq = vec![0.0; n + 1];
-        let mut rec = vec![Step::default(); n + 1];
+        let d = n + 1;
+        if scratch.len() < 7 * d {
+            scratch.resize(7 * d, 0.0);
+        }
+        let (s, rest) = scratch.split_at_mut(d);
+        let (c, rest) = rest.split_at_mut(d);
+        let (tq, rest) = rest.split_at_mut(d);
+        let (rec_hx, rest) = rest.split_at_mut(d);
+        let (rec_hd, rest) = rest.split_at_mut(d);
+        let (rec_beta, rest) = rest.split_at_mut(d);
+        let rec_inv_d = &mut rest[..d];
         let (mut a_xx, mut a_xd, mut a_dd) = (k.m_c, 0.0, k.m_c);
         let (mut b_x, mut b_d) = (0.0, 0.0);
         let mut jm_below = 0.0;
         crate::trig::sin_cos_slice(&q[1..=n], &mut s[1..], &mut c[1..]);
-        self.hydro.drag(q[0], &s, &c, qd, &mut tq);
-        self.hydro.added_mass_bias(&s, &c, qd, &mut tq);
+        self.hydro.drag(q[0], s, c, qd, tq);
+        self.hydro.added_mass_bias(s, c, qd, tq);
         for i in (1..=n).rev() {
             let j = i - 1;
             let (l, half, half_n, ma) = (k.l[j], k.m_l_half[j], k.inertia_l_half[j], k.added[j]);
@@ -175,31 +199,17 @@ impl CableModel for DynamicCable {
                 a_xx = (a_xx + (k.m[j] + ma * (ci * ci))) - h_x * h_x * inv_d;
                 a_xd = (a_xd - ma * (ci * si)) - h_x * h_d * inv_d;
             }
-            rec[i] = Step {
-                h_x,
-                h_d,
-                beta,
-                inv_d,
-            };
+            (rec_hx[i], rec_hd[i], rec_beta[i], rec_inv_d[i]) = (h_x, h_d, beta, inv_d);
         }
         let force = (self.params.platform.forcing.force(t) + tq[0]) - k.c_m * qd[0] - k.k_m * q[0];
         qdd[0] = self.params.platform.heave_acceleration(t, force, b_d, a_dd);
         let (mut acc_x, mut acc_d) = (0.0, qdd[0]);
         for i in 1..=n {
-            let r = rec[i];
-            let thdd = (r.beta - (r.h_x * acc_x + r.h_d * acc_d)) * r.inv_d;
+            let thdd = (rec_beta[i] - (rec_hx[i] * acc_x + rec_hd[i] * acc_d)) * rec_inv_d[i];
             qdd[i] = thdd;
             let w2 = qd[i] * qd[i];
             acc_x += k.l[i - 1] * (thdd * c[i] - w2 * s[i]);
             acc_d -= k.l[i - 1] * (thdd * s[i] + w2 * c[i]);
         }
     }
-}
-
-#[derive(Debug, Clone, Copy, Default)]
-struct Step {
-    h_x: f64,
-    h_d: f64,
-    beta: f64,
-    inv_d: f64,
 }
