@@ -203,13 +203,18 @@ fn free_tether_in_a_current_is_in_equilibrium() {
     assert!(accel <= 1e-8, "{accel:e} rad/s²");
 }
 
-/// A tether anchored downstream and one anchored upstream, in a sheared
-/// current: the end sits on the anchor and every link balances.
+/// Tethers anchored downstream and upstream, in a sheared current: the end
+/// sits on the anchor, every link balances, and no joint is bent by more than
+/// half a turn (from still water, the curl with which the slack line comes up
+/// into its anchor at (60, −70) would be carried round to a joint wound by two
+/// turns at 0.5 m/s, were it not unwound).
 #[test]
 fn anchored_tether_in_a_current_is_in_equilibrium() {
     let mut moments = 0.0f64;
     for (anchor, u) in [
         ([60.0, -70.0], 1.0),
+        ([60.0, -70.0], 0.5),
+        ([60.0, -70.0], 0.3),
         ([-40.0, -85.0], 0.8),
         ([30.0, -90.0], -1.2),
     ] {
@@ -219,6 +224,14 @@ fn anchored_tether_in_a_current_is_in_equilibrium() {
         assert!(eq.position_residual <= 1e-9, "{}", eq.position_residual);
         let (m, _) = balances(&p, &eq);
         moments = moments.max(m);
+        let bend = eq.q[1..]
+            .windows(2)
+            .map(|w| (w[1] - w[0]).abs())
+            .fold(eq.q[1].abs(), f64::max);
+        assert!(
+            bend <= std::f64::consts::PI,
+            "anchor {anchor:?}, U = {u}: a joint bent {bend} rad"
+        );
         let end = eq.nodes(&p)[40];
         assert!((end[0] - anchor[0]).abs() < 1e-8 && (end[1] - anchor[1]).abs() < 1e-8);
         // The anchor takes the drag: its horizontal pull is downstream.

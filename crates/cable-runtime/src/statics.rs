@@ -37,6 +37,8 @@
 //!    rest, `T_drag(q, 0)`, joins the equations (`K q + G − T_drag − Jᵀλ =
 //!    0`): from the still-water solution the current is switched on by
 //!    continuation in its speed, the drag's Jacobian by central differences.
+//!    A joint the continuation has wound by more than half a turn is unwound
+//!    and the solve restarted there (kept if it converges, stable).
 //!    (`Options::current = false` keeps the still-water problem.)
 //!
 //! Every continuation step must land on a stable equilibrium (the stiffness
@@ -51,6 +53,8 @@
 //! row by `F`, the constraints by `L`). A solve that does not reach the
 //! tolerance is an error carrying the residual it reached: no shape is
 //! returned that is not an equilibrium.
+
+use std::f64::consts::PI;
 
 use nalgebra::{DMatrix, DVector};
 
@@ -401,6 +405,58 @@ impl<'a> Problem<'a> {
         Some(hydro.point_forces(q[0], &sn, &cs, &vec![0.0; q.len()]))
     }
 
+    /// `z`, or the equilibrium next to it with no joint bent by more than half
+    /// a turn. Following the current from still water, a slack line's end
+    /// that curls up into its anchor can be carried round until a joint is
+    /// wound by a turn or more: a balance of the fictitious springs, but a
+    /// link folded through its neighbour. Each joint's bend is wrapped into
+    /// (−π, π] and Newton's method restarted there; the result is kept if
+    /// it converges to a stable equilibrium.
+    fn unwound(&self, z: Vec<f64>, stage: Stage, o: &Options, count: &mut Count) -> Vec<f64> {
+        let off = self.off();
+        let mut trial = z.clone();
+        // Rebuilt from the wrapped bends: each angle moves by whole turns,
+        // so the shape is the same.
+        let (mut above, mut above_new) = (0.0, 0.0);
+        let mut wound = false;
+        for th in &mut trial[off..off + self.n()] {
+            let mut bend = *th - above;
+            above = *th;
+            if bend.abs() > PI {
+                bend -= 2.0 * PI * (bend / (2.0 * PI)).round();
+                wound = true;
+            }
+            *th = above_new + bend;
+            above_new = *th;
+        }
+        if !wound {
+            return z;
+        }
+        match self.newton(&trial, stage, o) {
+            Ok((solution, its)) => {
+                count.iterations += its;
+                let (q, _) = self.unpack(&solution);
+                let bent = q[1..]
+                    .iter()
+                    .scan(0.0, |above, &th| {
+                        let bend = th - *above;
+                        *above = th;
+                        Some(bend.abs())
+                    })
+                    .fold(0.0f64, f64::max);
+                if bent <= PI && self.stable_at(&solution, stage) {
+                    solution
+                } else {
+                    z
+                }
+            }
+            Err((_, its)) => {
+                count.iterations += its;
+                z
+            }
+        }
+    }
+
     /// From a still-water equilibrium `z`, the current switched on by
     /// continuation in its scale (nothing to do without one), then the result.
     fn in_current(
@@ -418,7 +474,10 @@ impl<'a> Problem<'a> {
             current: t,
         };
         match self.continuation(z, path, o, &mut count) {
-            Ok(z) => Ok(self.finish(&z, count)),
+            Ok(z) => {
+                let z = self.unwound(z, path(1.0), o, &mut count);
+                Ok(self.finish(&z, count))
+            }
             Err(e) => Err(StaticsError::NotConverged {
                 residual: e.residual,
                 tolerance: o.tolerance,
