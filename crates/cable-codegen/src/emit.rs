@@ -452,13 +452,24 @@ pub fn accelerations(spec: &ModelSpec) -> TokenStream {
     let blocks = loop_blocks(n, block);
     let b = block.unwrap_or(0);
     let first = 2;
+    // The per-link arrays live in the thread's scratch (not zeroed: every
+    // entry is written before it is read), as fixed-size arrays.
+    let mut names = vec![
+        format_ident!("s"),
+        format_ident!("c"),
+        format_ident!("h_x"),
+        format_ident!("h_d"),
+        format_ident!("beta"),
+        format_ident!("inv_d"),
+    ];
+    if ocean {
+        names.push(format_ident!("tq"));
+    }
+    let arrays = names.len();
+    let last = names.pop();
     let mut body = quote! {
-        let mut s = [0.0f64; #dof];
-        let mut c = [0.0f64; #dof];
-        let mut h_x = [0.0f64; #dof];
-        let mut h_d = [0.0f64; #dof];
-        let mut beta = [0.0f64; #dof];
-        let mut inv_d = [0.0f64; #dof];
+        #(let (#names, scratch) = scratch.split_first_chunk_mut::<#dof>().expect("n + 1 values per array");)*
+        let (#last, _) = scratch.split_first_chunk_mut::<#dof>().expect("n + 1 values per array");
         let mut a_xx = self.c.m_c;
         let mut a_xd = 0.0;
         let mut a_dd = self.c.m_c;
@@ -475,10 +486,9 @@ pub fn accelerations(spec: &ModelSpec) -> TokenStream {
     if ocean {
         // Drag and the added mass's velocity terms, as generalised forces.
         body.extend(quote! {
-            let mut tq = [0.0f64; #dof];
             let (mut half_n, mut ma);
-            self.hydro.drag(q[0], &s, &c, qd, &mut tq);
-            self.hydro.added_mass_bias(&s, &c, qd, &mut tq);
+            self.hydro.drag(q[0], s, c, qd, tq);
+            self.hydro.added_mass_bias(s, c, qd, tq);
         });
     }
     let looped = first..first + blocks * b;
@@ -541,7 +551,8 @@ pub fn accelerations(spec: &ModelSpec) -> TokenStream {
         }
     };
     // Fixed-size arrays: the loop's indices are then checked at compile time.
-    let arrays = if blocks > 0 {
+    let scratch_len = idx(arrays * spec.dof());
+    let slices = if blocks > 0 {
         quote! {
             let q: &[f64; #dof] = q[..#dof].try_into().expect("q has n + 1 entries");
             let qd: &[f64; #dof] = qd[..#dof].try_into().expect("q̇ has n + 1 entries");
@@ -559,8 +570,10 @@ pub fn accelerations(spec: &ModelSpec) -> TokenStream {
         /// Not `#[inline]`: its MIR would be encoded into the crate's metadata and
         /// built again by every caller, which for large `n` costs seconds.
         fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) {
-            #arrays
-            #body
+            #slices
+            ::cable_runtime::scratch::with(#scratch_len, |scratch| {
+                #body
+            });
         }
     }
 }

@@ -1,7 +1,5 @@
 //! MODEL.md's algorithms as loops, for an `n` chosen at run time.
 
-use std::cell::RefCell;
-
 use crate::coefficients::Coefficients;
 use crate::hydro::Hydrodynamics;
 use crate::model::CableModel;
@@ -132,26 +130,18 @@ impl CableModel for DynamicCable {
     /// mass's velocity terms arrive as generalised forces. The generated models
     /// run the same operations in the same order.
     fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) {
-        SCRATCH.with_borrow_mut(|scratch| self.recursion(t, q, qd, qdd, scratch));
+        crate::scratch::with(7 * (self.c.n + 1), |scratch| {
+            self.recursion(t, q, qd, qdd, scratch)
+        });
     }
-}
-
-thread_local! {
-    /// The recursion's scratch (`sin θ`, `cos θ`, `T`, and the backward
-    /// sweep's four values per link), kept per thread and grown to the largest
-    /// cable seen, so that an integrator's loop allocates nothing.
-    static SCRATCH: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
 }
 
 impl DynamicCable {
     /// [`CableModel::accelerations`] with its scratch; every entry it reads is
     /// written first in the same call.
-    fn recursion(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64], scratch: &mut Vec<f64>) {
+    fn recursion(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64], scratch: &mut [f64]) {
         let (n, k) = (self.c.n, &self.c);
         let d = n + 1;
-        if scratch.len() < 7 * d {
-            scratch.resize(7 * d, 0.0);
-        }
         let (s, rest) = scratch.split_at_mut(d);
         let (c, rest) = rest.split_at_mut(d);
         let (tq, rest) = rest.split_at_mut(d);

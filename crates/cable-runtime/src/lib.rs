@@ -16,6 +16,7 @@ mod model;
 pub mod modes;
 pub mod params;
 pub mod scenario;
+pub mod scratch;
 pub mod sea;
 pub mod simulate;
 pub mod statics;
