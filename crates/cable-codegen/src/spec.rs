@@ -18,7 +18,7 @@ pub const MAX_LINKS_FAST: usize = 2000;
 
 /// Past this many links the O(n) recursion is emitted as a loop over blocks
 /// (see [`Unroll::Auto`]). Measured (BENCHMARKS.md, `--bench layouts`): at 80
-/// links writing every link out is 2–4 % faster than blocks, at 96 15 % slower.
+/// links writing every link out is level with blocks, at 96 10–20 % slower.
 pub const FULL_UNROLL_MAX: usize = 80;
 
 /// Links per block of the recursion's loop by default.
