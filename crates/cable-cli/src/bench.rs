@@ -1,8 +1,10 @@
 //! `cable bench --links N [--end free|fixed]`: how fast the model is on this
 //! machine, one line per variant, `<variant>: <ns> ns/call`.
 //!
-//! Each figure is the median over repeated timed batches; a batch is sized to
-//! take about 10 ms so that the clock's resolution does not matter.
+//! Each figure is the median over 15 rounds; a round times a batch of every
+//! variant in turn, each batch sized to take about 10 ms so that the clock's
+//! resolution does not matter, and interleaved so that other load on the
+//! machine falls on all variants alike.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -21,8 +23,8 @@ pub fn command() -> Command {
             "Times `accelerations` for the paper's cable with N links: the compiled-in \
              generated model where there is one (free end: 10, 20, 40, 60, 80, 100, 160, 320 links; fixed: 20, 40, 60, 80, 100, 160, 320), its \
              dense assembly-plus-Cholesky path, and DynamicCable's O(n) and dense \
-             paths. Prints `<variant>: <ns> ns/call`, each the median of 15 timed \
-             batches of about 10 ms.",
+             paths. Prints `<variant>: <ns> ns/call`, each the median of 15 rounds that \
+             time a batch of about 10 ms of every variant in turn.",
         )
         .arg(
             Arg::new("links")
@@ -42,26 +44,43 @@ pub fn command() -> Command {
         )
 }
 
-/// Median ns per call of `f` over 15 batches.
-fn time(mut f: impl FnMut()) -> f64 {
-    let start = Instant::now();
-    let mut calls = 0u64;
-    while start.elapsed() < Duration::from_millis(10) {
-        f();
-        calls += 1;
-    }
-    let batch = calls.max(1);
-    let mut samples: Vec<f64> = (0..15)
-        .map(|_| {
-            let t = Instant::now();
-            for _ in 0..batch {
+/// A variant to time: its name and one call.
+type Variant<'a> = (String, Box<dyn FnMut() + 'a>);
+
+/// Median ns per call of each variant over 15 rounds. A round times one
+/// batch of each variant in turn (a batch is sized to about 10 ms), so that
+/// a burst of other load on the machine falls on every variant alike and the
+/// ratios between them hold.
+fn time(variants: &mut [Variant<'_>]) -> Vec<f64> {
+    let batches: Vec<u64> = variants
+        .iter_mut()
+        .map(|(_, f)| {
+            let start = Instant::now();
+            let mut calls = 0u64;
+            while start.elapsed() < Duration::from_millis(10) {
                 f();
+                calls += 1;
             }
-            t.elapsed().as_secs_f64() * 1e9 / batch as f64
+            calls.max(1)
         })
         .collect();
-    samples.sort_by(f64::total_cmp);
-    samples[samples.len() / 2]
+    let mut samples = vec![Vec::with_capacity(15); variants.len()];
+    for _ in 0..15 {
+        for ((_, f), (batch, out)) in variants.iter_mut().zip(batches.iter().zip(&mut samples)) {
+            let t = Instant::now();
+            for _ in 0..*batch {
+                f();
+            }
+            out.push(t.elapsed().as_secs_f64() * 1e9 / *batch as f64);
+        }
+    }
+    samples
+        .into_iter()
+        .map(|mut s| {
+            s.sort_by(f64::total_cmp);
+            s[s.len() / 2]
+        })
+        .collect()
 }
 
 /// A fixed, reproducible state: every angle 1 rad off the vertical in turn, rates 0.5.
@@ -75,19 +94,21 @@ fn state(n: usize) -> (Vec<f64>, Vec<f64>) {
     (q, qd)
 }
 
-fn variants(model: &dyn CableModel, prefix: &str, lines: &mut Vec<(String, f64)>) {
+/// The O(n) and dense accelerations of `model` as variants.
+fn variants<'a>(model: &'a dyn CableModel, prefix: &str, out: &mut Vec<Variant<'a>>) {
     let n = model.links();
     let (q, qd) = state(n);
     let mut qdd = vec![0.0; n + 1];
-    lines.push((
+    let (q2, qd2, mut qdd2) = (q.clone(), qd.clone(), qdd.clone());
+    out.push((
         prefix.to_string(),
-        time(|| model.accelerations(0.0, black_box(&q), black_box(&qd), &mut qdd)),
+        Box::new(move || model.accelerations(0.0, black_box(&q), black_box(&qd), &mut qdd)),
     ));
     if n <= 400 {
-        lines.push((
+        out.push((
             format!("{prefix}-dense"),
-            time(|| {
-                let _ = model.accelerations_dense(0.0, black_box(&q), black_box(&qd), &mut qdd);
+            Box::new(move || {
+                let _ = model.accelerations_dense(0.0, black_box(&q2), black_box(&qd2), &mut qdd2);
             }),
         ));
     }
@@ -102,21 +123,29 @@ pub fn run(m: &ArgMatches) -> anyhow::Result<()> {
         .parse()
         .map_err(anyhow::Error::msg)?;
     let params = CableParams::paper(n, end);
-    let mut lines = Vec::new();
-    match crate::models::compiled(&params) {
+    let generated = match crate::models::compiled(&params) {
         Some(model) => {
             let (model, info) = model?;
             eprintln!("generated: the compiled-in {}", info.name);
-            variants(model.as_ref(), "generated", &mut lines);
+            Some(model)
         }
-        None => eprintln!(
-            "no generated model is compiled in for {n} links with a {end} end \
-             (there are: {}); timing DynamicCable only",
-            crate::models::COMPILED
-        ),
+        None => {
+            eprintln!(
+                "no generated model is compiled in for {n} links with a {end} end \
+                 (there are: {}); timing DynamicCable only",
+                crate::models::COMPILED
+            );
+            None
+        }
+    };
+    let dynamic = DynamicCable::new(&params)?;
+    let mut list = Vec::new();
+    if let Some(model) = &generated {
+        variants(model.as_ref(), "generated", &mut list);
     }
-    variants(&DynamicCable::new(&params)?, "dynamic", &mut lines);
-    for (variant, ns) in lines {
+    variants(&dynamic, "dynamic", &mut list);
+    let ns = time(&mut list);
+    for ((variant, _), ns) in list.iter().zip(ns) {
         println!("{variant}: {ns:.1} ns/call");
     }
     Ok(())
