@@ -206,3 +206,34 @@ fn recursion_and_dense_solve_agree_up_to_160() {
     }
     eprintln!("O(n) vs dense, free end, n ≤ 160: worst {worst:.2e}");
 }
+
+/// `DynamicCable`'s `F(q, q̇)` is the generated models' O(n) form, operation
+/// for operation: the same bits; its `I(q)` agrees to round-off.
+#[test]
+fn dynamic_terms_match_the_generated_ones() {
+    let mut rng = cable_tests::Rng::new(5);
+    for (n, end) in [(10, End::Free), (10, End::Fixed), (60, End::Free)] {
+        let p = CableParams::paper(n, end);
+        let generated: Box<dyn CableModel> = match (n, end) {
+            (10, End::Free) => Box::new(Free10::new(&p).unwrap()),
+            (10, End::Fixed) => Box::new(Fixed10::new(&p).unwrap()),
+            _ => Box::new(Free60::new(&p).unwrap()),
+        };
+        let dynamic = DynamicCable::new(&p).unwrap();
+        let d = n + 1;
+        for _ in 0..10 {
+            let (q, qd) = rng.state(n);
+            let (mut a, mut b) = (vec![0.0; d], vec![0.0; d]);
+            generated.coriolis(&q, &qd, &mut a);
+            dynamic.coriolis(&q, &qd, &mut b);
+            for (x, y) in a.iter().zip(&b) {
+                assert_eq!(x.to_bits(), y.to_bits(), "n = {n}: F {x:e} against {y:e}");
+            }
+            let (mut a, mut b) = (vec![0.0; d * d], vec![0.0; d * d]);
+            generated.mass_matrix(&q, &mut a);
+            dynamic.mass_matrix(&q, &mut b);
+            let e = rel_diff(&a, &b);
+            assert!(e <= 1e-14, "n = {n}: I(q) differs by {e:e}");
+        }
+    }
+}

@@ -64,15 +64,19 @@ impl CableModel for DynamicCable {
     fn mass_matrix(&self, q: &[f64], out: &mut [f64]) {
         let (n, c) = (self.c.n, &self.c);
         let d = n + 1;
+        // Each angle's sine and cosine once, not once per entry.
+        let (mut sn, mut cs) = (vec![0.0; d], vec![0.0; d]);
+        for i in 1..=n {
+            (sn[i], cs[i]) = q[i].sin_cos();
+        }
         out[0] = c.i00;
         for i in 1..=n {
-            let (si, ci) = q[i].sin_cos();
+            let (si, ci) = (sn[i], cs[i]);
             out[i] = -c.alpha_l[i - 1] * si;
             out[i * d] = out[i];
             out[i * d + i] = c.diag[i - 1];
             for j in i + 1..=n {
-                let (sj, cj) = q[j].sin_cos();
-                let v = c.alpha_ll[(i - 1) * n + j - 1] * (ci * cj + si * sj);
+                let v = c.alpha_ll[(i - 1) * n + j - 1] * (ci * cs[j] + si * sn[j]);
                 out[i * d + j] = v;
                 out[j * d + i] = v;
             }
@@ -91,16 +95,40 @@ impl CableModel for DynamicCable {
         joint_matrix(self.c.k_m, &self.c.k, out)
     }
 
+    /// `F(q, q̇)` in O(n), as the generated models emit it: with
+    /// `α_max(i,j) = α_i` for `j < i` and `α_j` for `j > i`, the sum
+    /// `F_i = l_i Σ_j α_max(i,j) l_j sin(θ_i − θ_j) θ̇_j²` splits into prefix
+    /// sums over `j < i` and suffix sums over `j > i` of `l_j θ̇_j² (cos θ_j, sin θ_j)`.
     fn coriolis(&self, q: &[f64], qd: &[f64], out: &mut [f64]) {
-        let (n, c) = (self.c.n, &self.c);
-        out[0] = -(1..=n)
-            .map(|k| c.alpha_l[k - 1] * q[k].cos() * qd[k] * qd[k])
-            .sum::<f64>();
+        let (n, k) = (self.c.n, &self.c);
+        let d = n + 1;
+        let (mut s, mut c) = (vec![0.0; d], vec![0.0; d]);
+        let (mut uc, mut us, mut vc, mut vs) =
+            (vec![0.0; d], vec![0.0; d], vec![0.0; d], vec![0.0; d]);
+        for j in 1..=n {
+            (s[j], c[j]) = q[j].sin_cos();
+            let w2 = qd[j] * qd[j];
+            uc[j] = k.l[j - 1] * w2 * c[j];
+            us[j] = k.l[j - 1] * w2 * s[j];
+            vc[j] = k.alpha_l[j - 1] * w2 * c[j];
+            vs[j] = k.alpha_l[j - 1] * w2 * s[j];
+        }
+        // Prefix sums over j < i, suffix sums over j > i.
+        let (mut pa, mut pc) = (vec![0.0; d], vec![0.0; d]);
+        for i in 2..=n {
+            pa[i] = pa[i - 1] + uc[i - 1];
+            pc[i] = pc[i - 1] + us[i - 1];
+        }
+        let (mut sb, mut sd) = (vec![0.0; d], vec![0.0; d]);
+        for i in (0..n).rev() {
+            sb[i] = sb[i + 1] + vc[i + 1];
+            sd[i] = sd[i + 1] + vs[i + 1];
+        }
+        out[0] = -sb[0];
         for i in 1..=n {
-            out[i] = (1..=n)
-                .filter(|&j| j != i)
-                .map(|j| c.alpha_ll[(i - 1) * n + j - 1] * (q[i] - q[j]).sin() * qd[j] * qd[j])
-                .sum();
+            out[i] = k.l[i - 1]
+                * (s[i] * (k.alpha[i - 1] * pa[i] + sb[i])
+                    - c[i] * (k.alpha[i - 1] * pc[i] + sd[i]));
         }
         if self.hydro.has_added_mass() {
             let (s, c) = sin_cos(q);
