@@ -668,3 +668,37 @@ fn the_drag_law_may_be_given_alone() {
     let line = table.lines().position(|l| l.starts_with("colour")).unwrap() + 1;
     assert_eq!(e.line, Some(line), "{e}");
 }
+
+/// The recursion's one-sweep drag and added-mass terms are the two separate
+/// calls' operations, bit for bit, for both drag laws.
+#[test]
+fn the_fused_hydrodynamic_sweep_gives_the_same_bits() {
+    let mut rng = Rng::new(31);
+    for n in [1, 2, 7, 30] {
+        for paper in [false, true] {
+            let mut p = random_ocean_params(n, End::Free, &mut rng);
+            if paper {
+                p.hydro.drag = DragLaw::Paper;
+            }
+            let h = cable_runtime::Hydrodynamics::new(&p);
+            for _ in 0..10 {
+                let (q, qd) = rng.state(n);
+                let (mut s, mut c) = (vec![0.0; n + 1], vec![0.0; n + 1]);
+                for i in 1..=n {
+                    (s[i], c[i]) = q[i].sin_cos();
+                }
+                let (mut fused, mut apart) = (vec![0.0; n + 1], vec![0.0; n + 1]);
+                h.applied(q[0], &s, &c, &qd, &mut fused);
+                h.drag(q[0], &s, &c, &qd, &mut apart);
+                h.added_mass_bias(&s, &c, &qd, &mut apart);
+                for (i, (a, b)) in fused.iter().zip(&apart).enumerate() {
+                    assert_eq!(
+                        a.to_bits(),
+                        b.to_bits(),
+                        "n = {n}, paper {paper}, T[{i}]: {a:e} against {b:e}"
+                    );
+                }
+            }
+        }
+    }
+}

@@ -487,8 +487,7 @@ pub fn accelerations(spec: &ModelSpec) -> TokenStream {
         // Drag and the added mass's velocity terms, as generalised forces.
         body.extend(quote! {
             let (mut half_n, mut ma);
-            self.hydro.drag(q[0], s, c, qd, tq);
-            self.hydro.added_mass_bias(s, c, qd, tq);
+            self.hydro.applied(q[0], s, c, qd, tq);
         });
     }
     let looped = first..first + blocks * b;

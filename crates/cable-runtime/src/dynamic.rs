@@ -181,8 +181,7 @@ impl DynamicCable {
         let (mut b_x, mut b_d) = (0.0, 0.0);
         let mut jm_below = 0.0;
         crate::trig::sin_cos_slice(&q[1..=n], &mut s[1..], &mut c[1..]);
-        self.hydro.drag(q[0], s, c, qd, tq);
-        self.hydro.added_mass_bias(s, c, qd, tq);
+        self.hydro.applied(q[0], s, c, qd, tq);
         for i in (1..=n).rev() {
             let j = i - 1;
             let (l, half, half_n, ma) = (k.l[j], k.m_l_half[j], k.inertia_l_half[j], k.added[j]);

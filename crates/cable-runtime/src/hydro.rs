@@ -100,7 +100,28 @@ impl Hydrodynamics {
                 normal,
                 tangential,
                 terminal,
-            } => self.morison(normal, tangential, *terminal, y, s, c, qd, out),
+            } => self.morison::<false>(normal, tangential, *terminal, y, s, c, qd, out),
+        }
+    }
+
+    /// What the O(n) recursion takes as applied generalised forces: the drag
+    /// ([`Hydrodynamics::drag`]) plus the added mass's velocity terms
+    /// ([`Hydrodynamics::added_mass_bias`]), into `out`. With Morison drag
+    /// both come from one sweep: the same operations as the two calls, in
+    /// the same order (the same bits), with the link velocities summed once.
+    pub fn applied(&self, y: f64, s: &[f64], c: &[f64], qd: &[f64], out: &mut [f64]) {
+        match &self.law {
+            Law::Morison {
+                normal,
+                tangential,
+                terminal,
+            } if self.any_added => {
+                self.morison::<true>(normal, tangential, *terminal, y, s, c, qd, out)
+            }
+            _ => {
+                self.drag(y, s, c, qd, out);
+                self.added_mass_bias(s, c, qd, out);
+            }
         }
     }
 
@@ -183,8 +204,10 @@ impl Hydrodynamics {
         }
     }
 
+    /// Morison drag's generalised forces; with `BIAS`, plus the added mass's
+    /// velocity terms as [`Hydrodynamics::added_mass_bias`] computes them.
     #[allow(clippy::too_many_arguments)]
-    fn morison(
+    fn morison<const BIAS: bool>(
         &self,
         normal: &[f64],
         tangential: &[f64],
@@ -208,6 +231,8 @@ impl Hydrodynamics {
         let (wx, wd) = (vx - self.current.at(depth), vd);
         let k = terminal * wx.hypot(wd);
         let (mut sx, mut sd) = (-k * wx, -k * wd);
+        // The added mass's suffix sums (with `BIAS`).
+        let (mut bx, mut bd) = (0.0, 0.0);
         for i in (1..=n).rev() {
             let (l, w) = (self.l[i - 1], qd[i]);
             let (nx, nd) = (c[i], -s[i]);
@@ -229,8 +254,22 @@ impl Hydrodynamics {
             out[i] = l * (nx * (0.5 * fx + sx) + nd * (0.5 * fd + sd));
             sx += fx;
             sd += fd;
+            if BIAS {
+                // As in `added_mass_terms` without `dense`.
+                let (a, ex, ed) = (self.added[i - 1], s[i], c[i]);
+                let (vt, vn) = (gx * ex + gd * ed, gx * nx + gd * nd);
+                let (along_n, along_e) = (a * w * vt, a * w * vn);
+                let (fx, fd) = (along_n * nx + along_e * ex, along_n * nd + along_e * ed);
+                let couple = -a * vn * vt;
+                out[i] += l * (nx * (0.5 * fx + bx) + nd * (0.5 * fd + bd)) + couple;
+                bx += fx;
+                bd += fd;
+            }
         }
         out[0] = sd;
+        if BIAS {
+            out[0] += bd;
+        }
     }
 
     /// Whether any link carries added mass (its velocity terms are then non-zero).
