@@ -15,14 +15,6 @@ pub struct DynamicCable {
     hydro: Hydrodynamics,
 }
 
-/// `sin θ_i`, `cos θ_i` at index `i` (index 0 unused), as [`crate::hydro`] takes them.
-fn sin_cos(q: &[f64]) -> (Vec<f64>, Vec<f64>) {
-    let mut s = vec![0.0; q.len()];
-    let mut c = vec![0.0; q.len()];
-    crate::trig::sin_cos_slice(&q[1..], &mut s[1..], &mut c[1..]);
-    (s, c)
-}
-
 impl DynamicCable {
     /// The coefficients in use.
     pub fn coefficients(&self) -> &Coefficients {
@@ -82,7 +74,7 @@ impl CableModel for DynamicCable {
             }
         }
         if self.hydro.has_added_mass() {
-            let (s, c) = sin_cos(q);
+            let (s, c) = crate::trig::angles(q, n);
             self.hydro.added_mass_matrix(&s, &c, out);
         }
     }
@@ -131,7 +123,7 @@ impl CableModel for DynamicCable {
                     - c[i] * (k.alpha[i - 1] * pc[i] + sd[i]));
         }
         if self.hydro.has_added_mass() {
-            let (s, c) = sin_cos(q);
+            let (s, c) = crate::trig::angles(q, n);
             self.hydro.added_mass_coriolis(&s, &c, qd, out);
         }
     }

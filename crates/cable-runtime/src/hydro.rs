@@ -196,9 +196,7 @@ impl Hydrodynamics {
         match self.law {
             Law::Paper(_) => self.drag(q[0], &[], &[], qd, out),
             Law::Morison { .. } => {
-                let mut s = vec![0.0; self.n + 1];
-                let mut c = vec![0.0; self.n + 1];
-                crate::trig::sin_cos_slice(&q[1..=self.n], &mut s[1..], &mut c[1..]);
+                let (s, c) = crate::trig::angles(q, self.n);
                 self.drag(q[0], &s, &c, qd, out);
             }
         }

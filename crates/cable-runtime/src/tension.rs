@@ -109,9 +109,7 @@ pub fn from_motion(p: &CableParams, q: &[f64], qd: &[f64], qdd: &[f64]) -> Tensi
     );
     // Forward: the acceleration of every node and link centre, in (X, D), and
     // the hydrodynamic forces at each centre.
-    let mut s = vec![0.0; n + 1];
-    let mut c = vec![0.0; n + 1];
-    crate::trig::sin_cos_slice(&q[1..=n], &mut s[1..], &mut c[1..]);
+    let (s, c) = crate::trig::angles(q, n);
     let drag = crate::hydro::Hydrodynamics::new(p).point_forces(q[0], &s, &c, qd);
     let mut centre = vec![[0.0; 2]; n];
     let mut hydro = vec![[0.0; 2]; n];

@@ -103,6 +103,16 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     }
 }
 
+/// `sin θ_i`, `cos θ_i` of the `n` angles of `q = [y, θ_1..θ_n]` at index `i`
+/// (index 0 unused), by [`sin_cos_slice`]: the layout the hydrodynamic sweeps
+/// and the tension recursion take.
+pub fn angles(q: &[f64], n: usize) -> (Vec<f64>, Vec<f64>) {
+    let mut s = vec![0.0; n + 1];
+    let mut c = vec![0.0; n + 1];
+    sin_cos_slice(&q[1..=n], &mut s[1..], &mut c[1..]);
+    (s, c)
+}
+
 /// `(s[i], c[i]) = (sin x[i], cos x[i])` for every `i`, as [`sin_cos`] computes
 /// them, but in a loop that vectorises.
 ///
