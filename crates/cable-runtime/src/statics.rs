@@ -383,26 +383,28 @@ impl<'a> Problem<'a> {
         problem
     }
 
-    /// The drag's generalised forces on the cable at rest at `q` in the
-    /// current scaled by `t`, or `None` without a current.
-    fn rest_drag(&self, q: &[f64], t: f64) -> Option<Vec<f64>> {
+    /// The drag model in the current scaled by `t`, or `None` without a
+    /// current (or at `t = 0`). Built once per residual or Jacobian.
+    fn flow(&self, t: f64) -> Option<Hydrodynamics> {
         let hydro = self.hydro.as_ref().filter(|_| t != 0.0)?;
-        let hydro = hydro.with_current_scaled(t);
+        Some(hydro.with_current_scaled(t))
+    }
+
+    /// The drag's generalised forces on the cable at rest (`rest`, all zeros)
+    /// at `q` in `flow`.
+    fn rest_drag(flow: &Hydrodynamics, q: &[f64], rest: &[f64]) -> Vec<f64> {
         let mut out = vec![0.0; q.len()];
-        hydro.drag_at(q, &vec![0.0; q.len()], &mut out);
-        Some(out)
+        flow.drag_at(q, rest, &mut out);
+        out
     }
 
     /// The drag forces at rest (each link's, then the terminal body's) in
-    /// (X, D), as [`Hydrodynamics::point_forces`], or `None` without a current.
+    /// (X, D), as [`Hydrodynamics::point_forces`], or `None` without a current;
+    /// from the same angles as the residual's drag.
     fn rest_forces(&self, q: &[f64], t: f64) -> Option<Vec<[f64; 2]>> {
-        let hydro = self.hydro.as_ref().filter(|_| t != 0.0)?;
-        let hydro = hydro.with_current_scaled(t);
-        let (mut sn, mut cs) = (vec![0.0; q.len()], vec![0.0; q.len()]);
-        for i in 1..q.len() {
-            (sn[i], cs[i]) = q[i].sin_cos();
-        }
-        Some(hydro.point_forces(q[0], &sn, &cs, &vec![0.0; q.len()]))
+        let flow = self.flow(t)?;
+        let (sn, cs) = crate::trig::angles(q, self.n());
+        Some(flow.point_forces(q[0], &sn, &cs, &vec![0.0; q.len()]))
     }
 
     /// `z`, or the equilibrium next to it with no joint bent by more than half
@@ -873,7 +875,8 @@ impl<'a> Problem<'a> {
         if self.y_free {
             r[0] = c.k_m * q[0] - lam[1];
         }
-        if let Some(drag) = self.rest_drag(&q, stage.current) {
+        if let Some(flow) = self.flow(stage.current) {
+            let drag = Self::rest_drag(&flow, &q, &vec![0.0; q.len()]);
             if self.y_free {
                 r[0] -= drag[0];
             }
@@ -945,20 +948,21 @@ impl<'a> Problem<'a> {
     /// differences: O(n²) in all, and Newton needs no more than its accuracy
     /// (about 1e-10 relative) to converge on the exact residual.
     fn drag_jacobian(&self, q: &[f64], t: f64, jac: &mut DMatrix<f64>) {
-        if self.hydro.is_none() || t == 0.0 {
+        let Some(flow) = self.flow(t) else {
             return;
-        }
+        };
         let (n, off) = (self.n(), self.off());
         let mut q = q.to_vec();
+        let rest = vec![0.0; q.len()];
         // Columns: y (if solved for), then θ_1..θ_n; rows alike.
         let columns = (1 - off..=n).map(|i| (i, if i == 0 { 0 } else { off + i - 1 }));
         for (i, col) in columns {
             let h = 1e-6 * (1.0 + q[i].abs());
             let q_i = q[i];
             q[i] = q_i + h;
-            let plus = self.rest_drag(&q, t).unwrap_or_default();
+            let plus = Self::rest_drag(&flow, &q, &rest);
             q[i] = q_i - h;
-            let minus = self.rest_drag(&q, t).unwrap_or_default();
+            let minus = Self::rest_drag(&flow, &q, &rest);
             q[i] = q_i;
             for (j, (a, b)) in plus.iter().zip(&minus).enumerate() {
                 if j == 0 && !self.y_free {
