@@ -256,9 +256,7 @@ impl Hydrodynamics {
                 // As in `added_mass_terms` without `dense`.
                 let (a, ex, ed) = (self.added[i - 1], s[i], c[i]);
                 let (vt, vn) = (gx * ex + gd * ed, gx * nx + gd * nd);
-                let (along_n, along_e) = (a * w * vt, a * w * vn);
-                let (fx, fd) = (along_n * nx + along_e * ex, along_n * nd + along_e * ed);
-                let couple = -a * vn * vt;
+                let (fx, fd, couple) = bias_at(a, w, vt, vn, [ex, ed], [nx, nd]);
                 out[i] += l * (nx * (0.5 * fx + bx) + nd * (0.5 * fd + bd)) + couple;
                 bx += fx;
                 bd += fd;
@@ -328,12 +326,7 @@ impl Hydrodynamics {
                     a * vn * vt,
                 )
             } else {
-                let (along_n, along_e) = (a * w * vt, a * w * vn);
-                (
-                    along_n * nx + along_e * ex,
-                    along_n * nd + along_e * ed,
-                    -a * vn * vt,
-                )
+                bias_at(a, w, vt, vn, [ex, ed], [nx, nd])
             };
             out[i] += l * (nx * (0.5 * fx + sx) + nd * (0.5 * fd + sd)) + couple;
             sx += fx;
@@ -380,4 +373,19 @@ impl Hydrodynamics {
             }
         }
     }
+}
+
+/// The added mass's velocity force at a link centre without its centripetal
+/// part, `m^a θ̇ (v_t n + v_n e)`, and the Munk couple `−m^a v_n v_t`: what
+/// [`Hydrodynamics::added_mass_bias`] and the fused sweep of
+/// [`Hydrodynamics::applied`] both add, for the link's mass `a`, rate `w`,
+/// centre velocity `(v_t, v_n)` along `e` and `n`.
+#[inline]
+fn bias_at(a: f64, w: f64, vt: f64, vn: f64, e: [f64; 2], n: [f64; 2]) -> (f64, f64, f64) {
+    let (along_n, along_e) = (a * w * vt, a * w * vn);
+    (
+        along_n * n[0] + along_e * e[0],
+        along_n * n[1] + along_e * e[1],
+        -a * vn * vt,
+    )
 }
