@@ -549,20 +549,12 @@ pub fn accelerations(spec: &ModelSpec) -> TokenStream {
             quote! { #[doc = #doc] }
         }
     };
-    // Fixed-size arrays: the loop's indices are then checked at compile time.
+    // Fixed-size arrays: every index, the loop's too, is checked at compile time.
     let scratch_len = idx(arrays * spec.dof());
-    let slices = if blocks > 0 {
-        quote! {
-            let q: &[f64; #dof] = q[..#dof].try_into().expect("q has n + 1 entries");
-            let qd: &[f64; #dof] = qd[..#dof].try_into().expect("q̇ has n + 1 entries");
-            let qdd: &mut [f64; #dof] = (&mut qdd[..#dof]).try_into().expect("q̈ has n + 1 entries");
-        }
-    } else {
-        quote! {
-            let q = &q[..#dof];
-            let qd = &qd[..#dof];
-            let qdd = &mut qdd[..#dof];
-        }
+    let slices = quote! {
+        let q: &[f64; #dof] = q[..#dof].try_into().expect("q has n + 1 entries");
+        let qd: &[f64; #dof] = qd[..#dof].try_into().expect("q̇ has n + 1 entries");
+        let qdd: &mut [f64; #dof] = (&mut qdd[..#dof]).try_into().expect("q̈ has n + 1 entries");
     };
     quote! {
         #doc

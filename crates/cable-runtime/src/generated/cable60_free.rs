@@ -5542,9 +5542,11 @@ impl ::cable_runtime::CableModel for Cable60 {
     /// Not `#[inline]`: its MIR would be encoded into the crate's metadata and
     /// built again by every caller, which for large `n` costs seconds.
     fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) {
-        let q = &q[..61];
-        let qd = &qd[..61];
-        let qdd = &mut qdd[..61];
+        let q: &[f64; 61] = q[..61].try_into().expect("q has n + 1 entries");
+        let qd: &[f64; 61] = qd[..61].try_into().expect("q̇ has n + 1 entries");
+        let qdd: &mut [f64; 61] = (&mut qdd[..61])
+            .try_into()
+            .expect("q̈ has n + 1 entries");
         ::cable_runtime::scratch::with(
             366,
             |scratch| {

@@ -9025,9 +9025,11 @@ impl ::cable_runtime::CableModel for Cable80 {
     /// Not `#[inline]`: its MIR would be encoded into the crate's metadata and
     /// built again by every caller, which for large `n` costs seconds.
     fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) {
-        let q = &q[..81];
-        let qd = &qd[..81];
-        let qdd = &mut qdd[..81];
+        let q: &[f64; 81] = q[..81].try_into().expect("q has n + 1 entries");
+        let qd: &[f64; 81] = qd[..81].try_into().expect("q̇ has n + 1 entries");
+        let qdd: &mut [f64; 81] = (&mut qdd[..81])
+            .try_into()
+            .expect("q̈ has n + 1 entries");
         ::cable_runtime::scratch::with(
             486,
             |scratch| {
