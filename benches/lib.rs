@@ -1,2 +1,17 @@
 //! Benchmarks of `cable` (run with `cargo bench -p cable-bench`): kept out of
 //! the test build, since the generated models here take minutes to optimise.
+
+/// A reproducible state of the reference files' distribution: θ in [−π, π],
+/// rates in [−1, 1] (xorshift, so that every bench times the same state).
+pub fn state(n: usize) -> (Vec<f64>, Vec<f64>) {
+    let mut x = 0x2545_f491_4f6c_dd1du64;
+    let mut next = || {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    let q = (0..=n).map(|_| next() * std::f64::consts::PI).collect();
+    let qd = (0..=n).map(|_| next()).collect();
+    (q, qd)
+}

@@ -4,6 +4,7 @@
 
 use std::hint::black_box;
 
+use cable_bench::state;
 use cable_macros::cable_model;
 use cable_runtime::{CableModel, CableParams, DynamicCable, End};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
@@ -17,20 +18,6 @@ cable_model!(n = 80, end = fixed, name = G80Fixed);
 cable_model!(n = 160, dense = false, name = G160);
 cable_model!(n = 320, dense = false, name = G320);
 cable_model!(n = 50, dense = false, ocean = true, name = G50Ocean);
-
-/// A reproducible state: θ in [−π, π], rates in [−1, 1].
-fn state(n: usize) -> (Vec<f64>, Vec<f64>) {
-    let mut x = 0x2545_f491_4f6c_dd1du64;
-    let mut next = || {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    };
-    let q = (0..=n).map(|_| next() * std::f64::consts::PI).collect();
-    let qd = (0..=n).map(|_| next()).collect();
-    (q, qd)
-}
 
 fn variants<M: CableModel>(c: &mut Criterion, label: &str, n: usize, end: End) {
     with_params::<M>(c, label, &CableParams::paper(n, end));

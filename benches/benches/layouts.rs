@@ -5,6 +5,7 @@
 
 use std::hint::black_box;
 
+use cable_bench::state;
 use cable_macros::cable_model;
 use cable_runtime::{CableModel, CableParams, DynamicCable, End};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
@@ -19,20 +20,6 @@ cable_model!(n = 320, dense = false, unroll = full, name = Full320);
 cable_model!(n = 320, dense = false, unroll = 8, name = Blocks320x8);
 cable_model!(n = 320, dense = false, unroll = 16, name = Blocks320x16);
 cable_model!(n = 320, dense = false, unroll = 32, name = Blocks320x32);
-
-/// The state of the accelerations bench: θ in [−π, π], rates in [−1, 1].
-fn state(n: usize) -> (Vec<f64>, Vec<f64>) {
-    let mut x = 0x2545_f491_4f6c_dd1du64;
-    let mut next = || {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    };
-    let q = (0..=n).map(|_| next() * std::f64::consts::PI).collect();
-    let qd = (0..=n).map(|_| next()).collect();
-    (q, qd)
-}
 
 /// A layout's name and how to build it.
 type Layout<'a> = (&'a str, &'a dyn Fn(&CableParams) -> Box<dyn CableModel>);
