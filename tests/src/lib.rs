@@ -59,7 +59,8 @@ pub fn reference_states(end: &str, n: usize) -> Vec<RefState> {
 pub mod oracle;
 
 use cable_runtime::{
-    CableParams, Current, DragLaw, End, Forcing, Hydro, Link, Motion, Platform, Terminal,
+    CableBuilder, CableModel, CableParams, Current, DragLaw, End, Forcing, Hydro, Link, Motion,
+    Platform, Segment, Terminal,
 };
 
 /// A small deterministic generator (SplitMix64): reproducible states without a dependency.
@@ -210,4 +211,79 @@ pub fn platform_residual(
     ];
     let scale = terms.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     (terms[0] + terms[1] + terms[2] + pull).abs() / scale
+}
+
+/// One 10 m link (radius 25 mm, 2 500 kg/m³, no joint spring) in a uniform
+/// current `u`, Morison drag `C_dn = 1.2` and `C_dt = c_dt`, added-mass
+/// coefficient `c_a`, below the paper's platform moving as `motion`; and the
+/// angle where it comes to rest, where the normal drag's moment balances the
+/// wet weight's, `½ρC_dn d l (U cos θ)²·l/2 = α^w g l sin θ` (tangential drag
+/// acts through the pivot), by bisection, downstream.
+pub fn one_link_in_current(u: f64, c_dt: f64, c_a: f64, motion: Motion) -> (CableParams, f64) {
+    let (l, r, rho_c, c_dn) = (10.0, 0.025, 2500.0, 1.2);
+    let p = CableBuilder::new(End::Free)
+        .segment(Segment {
+            length: l,
+            links: 1,
+            radius: r,
+            density: rho_c,
+            joint_stiffness: 0.0,
+            joint_damping: 400.0,
+            drag: 0.0,
+            added_mass_coefficient: c_a,
+        })
+        .platform(Platform {
+            mass: 6000.0,
+            stiffness: 1200.0,
+            damping: 237.6,
+            forcing: Forcing::None,
+            motion,
+        })
+        .terminal(Terminal::default())
+        .drag(DragLaw::Morison {
+            normal: c_dn,
+            tangential: c_dt,
+        })
+        .current(Current {
+            surface: u,
+            shear: 0.0,
+        })
+        .build()
+        .unwrap();
+    let (d, alpha_w) = (2.0 * r, p.links[0].wet_mass / 2.0);
+    let rho_w = p.hydro.water_density;
+    let moment = |t: f64| {
+        0.5 * rho_w * c_dn * d * l * (u * t.cos()).powi(2) * l / 2.0
+            - alpha_w * p.gravity * l * t.sin()
+    };
+    let (mut lo, mut hi) = (0.0, std::f64::consts::FRAC_PI_2);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if moment(mid) > 0.0 {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    let want = 0.5 * (lo + hi) * u.signum();
+    (p, want)
+}
+
+/// Subtracts the joints' couples `K q + C q̇` from `couple`.
+pub fn subtract_joint_couples<M: CableModel + ?Sized>(
+    model: &M,
+    q: &[f64],
+    qd: &[f64],
+    couple: &mut [f64],
+) {
+    let d = model.dof();
+    let mut mat = vec![0.0; d * d];
+    model.stiffness(&mut mat);
+    for i in 0..d {
+        couple[i] -= (0..d).map(|j| mat[i * d + j] * q[j]).sum::<f64>();
+    }
+    model.damping(&mut mat);
+    for i in 0..d {
+        couple[i] -= (0..d).map(|j| mat[i * d + j] * qd[j]).sum::<f64>();
+    }
 }

@@ -11,10 +11,13 @@ use cable_runtime::integrate::Integrator;
 use cable_runtime::scenario::Scenario;
 use cable_runtime::simulate::Dissipating;
 use cable_runtime::{
-    CableBuilder, CableModel, CableParams, Current, DragLaw, DynamicCable, End, Forcing, Jonswap,
-    Motion, ParamError, Platform, Segment, Terminal, Waves,
+    CableModel, CableParams, DragLaw, DynamicCable, End, Forcing, Jonswap, Motion, ParamError,
+    Waves,
 };
-use cable_tests::{Rng, oracle, platform_residual, random_ocean_params, rel_diff, xd};
+use cable_tests::{
+    Rng, one_link_in_current, oracle, platform_residual, random_ocean_params, rel_diff,
+    subtract_joint_couples, xd,
+};
 
 cable_model!(n = 1, ocean = true, name = Ocean1);
 cable_model!(n = 2, ocean = true, name = Ocean2);
@@ -178,16 +181,6 @@ fn morison_drag_does_the_work_of_the_physical_forces() {
     eprintln!("virtual work: worst |Q·q̇ − ΣF·v| / Σ|F·v| = {worst:.1e}");
 }
 
-fn held(mass: f64) -> Platform {
-    Platform {
-        mass,
-        stiffness: 1200.0,
-        damping: 237.6,
-        forcing: Forcing::None,
-        motion: Motion::Fixed,
-    }
-}
-
 /// Integrates `model` from `(q0, q̇0)` to `t_end` and returns every frame's `q`.
 fn frames<M: CableModel>(
     model: &M,
@@ -230,47 +223,7 @@ fn one_link_settles_at_the_angle_where_current_balances_gravity() {
         (0.6, 0.05, 1.0),
         (-0.4, 0.0, 0.0),
     ] {
-        let (l, r, rho_c, c_dn) = (10.0, 0.025, 2500.0, 1.2);
-        let p = CableBuilder::new(End::Free)
-            .segment(Segment {
-                length: l,
-                links: 1,
-                radius: r,
-                density: rho_c,
-                joint_stiffness: 0.0,
-                joint_damping: 400.0,
-                drag: 0.0,
-                added_mass_coefficient: added,
-            })
-            .platform(held(6000.0))
-            .terminal(Terminal::default())
-            .drag(DragLaw::Morison {
-                normal: c_dn,
-                tangential: c_dt,
-            })
-            .current(Current {
-                surface: u,
-                shear: 0.0,
-            })
-            .build()
-            .unwrap();
-        let rho_w = p.hydro.water_density;
-        let (d, alpha_w) = (2.0 * r, p.links[0].wet_mass / 2.0);
-        let moment = |t: f64| {
-            0.5 * rho_w * c_dn * d * l * (u * t.cos()).powi(2) * l / 2.0
-                - alpha_w * 9.81 * l * t.sin()
-        };
-        // Downstream: the sign of U. Bisect on [0, π/2) in |θ|.
-        let (mut lo, mut hi) = (0.0, std::f64::consts::FRAC_PI_2);
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if moment(mid) > 0.0 {
-                lo = mid
-            } else {
-                hi = mid
-            }
-        }
-        let want = 0.5 * (lo + hi) * u.signum();
+        let (p, want) = one_link_in_current(u, c_dt, added, Motion::Fixed);
         let model = Ocean1::new(&p).unwrap();
         let run = frames(&model, &[0.0, 0.0], &[0.0, 0.0], 120.0, 1.0, 1e-10);
         let (_, q) = run.last().unwrap();
@@ -597,16 +550,8 @@ fn joint_forces_balance_with_ocean_physics() {
             model.accelerations(0.0, &q, &qd, &mut qdd);
             let t = cable_runtime::tension::from_motion(&p, &q, &qd, &qdd);
             // Joint couples: −K q − C q̇ (no drag: Morison drag is a force).
-            let mut mat = vec![0.0; d * d];
             let mut couple = vec![0.0; d];
-            model.stiffness(&mut mat);
-            for i in 0..d {
-                couple[i] -= (0..d).map(|j| mat[i * d + j] * q[j]).sum::<f64>();
-            }
-            model.damping(&mut mat);
-            for i in 0..d {
-                couple[i] -= (0..d).map(|j| mat[i * d + j] * qd[j]).sum::<f64>();
-            }
+            subtract_joint_couples(&model, &q, &qd, &mut couple);
             let mut v = [0.0, qd[0]];
             for k in 1..=n {
                 let link = &p.links[k - 1];

@@ -13,7 +13,7 @@ use cable_runtime::{
     CableBuilder, CableModel, CableParams, Current, DragLaw, DynamicCable, End, Forcing, Motion,
     Platform, Segment, Terminal,
 };
-use cable_tests::{platform_residual, xd};
+use cable_tests::{one_link_in_current, platform_residual, subtract_joint_couples, xd};
 
 /// A tether: `n` links over `length`, heaving platform, Morison drag, the
 /// current `U(D) = u + shear·D`, a terminal body with drag area.
@@ -63,8 +63,9 @@ fn balances(p: &CableParams, eq: &Equilibrium) -> (f64, f64) {
     let (q, n) = (&eq.q, p.n());
     let d = n + 1;
     let model = DynamicCable::new(p).unwrap();
-    let mut k = vec![0.0; d * d];
-    model.stiffness(&mut k);
+    let zero = vec![0.0; d];
+    let mut couples = vec![0.0; d];
+    subtract_joint_couples(&model, q, &zero, &mut couples);
     let mut worst = 0.0f64;
     for i in 1..=n {
         let (s, c) = q[i].sin_cos();
@@ -76,12 +77,10 @@ fn balances(p: &CableParams, eq: &Equilibrium) -> (f64, f64) {
             xd(eq.tensions.end)
         };
         let arm = |f: [f64; 2]| -0.5 * l * (f[0] * c - f[1] * s);
-        let couple = -(0..d).map(|j| k[i * d + j] * q[j]).sum::<f64>();
-        let terms = [arm(top), arm(bottom), couple];
+        let terms = [arm(top), arm(bottom), couples[i]];
         let scale = terms.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         worst = worst.max((terms[0] + terms[1] + terms[2]).abs() / scale);
     }
-    let zero = vec![0.0; d];
     let platform = if eq.platform_free {
         platform_residual(p, q, &zero, &zero, &eq.tensions)
     } else {
@@ -96,45 +95,7 @@ fn balances(p: &CableParams, eq: &Equilibrium) -> (f64, f64) {
 #[test]
 fn one_link_matches_the_analytic_balance() {
     for (u, c_dt) in [(0.3, 0.0), (0.8, 0.05), (-0.5, 0.0), (2.0, 0.01)] {
-        let (l, r, rho_c, c_dn) = (10.0, 0.025, 2500.0, 1.2);
-        let p = CableBuilder::new(End::Free)
-            .segment(Segment {
-                length: l,
-                links: 1,
-                radius: r,
-                density: rho_c,
-                joint_stiffness: 0.0,
-                joint_damping: 400.0,
-                drag: 0.0,
-                added_mass_coefficient: 0.0,
-            })
-            .terminal(Terminal::default())
-            .drag(DragLaw::Morison {
-                normal: c_dn,
-                tangential: c_dt,
-            })
-            .current(Current {
-                surface: u,
-                shear: 0.0,
-            })
-            .build()
-            .unwrap();
-        let (d, alpha_w) = (2.0 * r, p.links[0].wet_mass / 2.0);
-        let rho_w = p.hydro.water_density;
-        let moment = |t: f64| {
-            0.5 * rho_w * c_dn * d * l * (u * t.cos()).powi(2) * l / 2.0
-                - alpha_w * p.gravity * l * t.sin()
-        };
-        let (mut lo, mut hi) = (0.0, std::f64::consts::FRAC_PI_2);
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if moment(mid) > 0.0 {
-                lo = mid
-            } else {
-                hi = mid
-            }
-        }
-        let want = 0.5 * (lo + hi) * u.signum();
+        let (p, want) = one_link_in_current(u, c_dt, 0.0, Motion::Heave);
         let eq = statics::solve(&p, 0.0, None).unwrap();
         let err = (eq.q[1] - want).abs();
         eprintln!(

@@ -6,7 +6,7 @@ use cable_runtime::generated::{Cable60, Cable80};
 use cable_runtime::params::{CableBuilder, Platform, Segment, Terminal};
 use cable_runtime::tension::{self, Tensions};
 use cable_runtime::{CableModel, CableParams, DynamicCable, End, Forcing, Motion};
-use cable_tests::{Rng, platform_residual, random_params, xd};
+use cable_tests::{Rng, platform_residual, random_params, subtract_joint_couples, xd};
 
 /// `g (Σ_{j≥k} w_j + w_c)`, the wet weight below node `P_{k−1}`, for `k = 1..n`.
 fn wet_weight_below(p: &CableParams) -> Vec<f64> {
@@ -117,17 +117,9 @@ fn moment_residual<M: CableModel>(
 ) -> f64 {
     let p = model.params();
     let (n, d) = (p.n(), model.dof());
-    let mut mat = vec![0.0; d * d];
     let mut couple = vec![0.0; d];
     model.drag(q, qd, &mut couple);
-    model.stiffness(&mut mat);
-    for i in 0..d {
-        couple[i] -= (0..d).map(|j| mat[i * d + j] * q[j]).sum::<f64>();
-    }
-    model.damping(&mut mat);
-    for i in 0..d {
-        couple[i] -= (0..d).map(|j| mat[i * d + j] * qd[j]).sum::<f64>();
-    }
+    subtract_joint_couples(model, q, qd, &mut couple);
     let mut worst = 0.0f64;
     for k in 1..=n {
         let link = &p.links[k - 1];
