@@ -378,30 +378,30 @@ fn end_value(value: &Expr) -> Result<EndKind, syn::Error> {
     }
 }
 
-fn dense_value(value: &Expr) -> Result<bool, syn::Error> {
+/// A boolean literal, or `message` at the value.
+fn bool_value(value: &Expr, message: &str) -> Result<bool, syn::Error> {
     match value {
         Expr::Lit(syn::ExprLit {
             lit: Lit::Bool(b), ..
         }) => Ok(b.value),
-        _ => Err(syn::Error::new_spanned(
-            value,
-            "`dense` must be `true` (unroll I(q) and F too, the default) or `false` \
-             (unroll only the O(n) parts, for large n)",
-        )),
+        _ => Err(syn::Error::new_spanned(value, message)),
     }
 }
 
+fn dense_value(value: &Expr) -> Result<bool, syn::Error> {
+    bool_value(
+        value,
+        "`dense` must be `true` (unroll I(q) and F too, the default) or `false` \
+         (unroll only the O(n) parts, for large n)",
+    )
+}
+
 fn ocean_value(value: &Expr) -> Result<bool, syn::Error> {
-    match value {
-        Expr::Lit(syn::ExprLit {
-            lit: Lit::Bool(b), ..
-        }) => Ok(b.value),
-        _ => Err(syn::Error::new_spanned(
-            value,
-            "`ocean` must be `true` (added mass, Morison drag and current) or `false` \
-             (the paper's literal model, the default)",
-        )),
-    }
+    bool_value(
+        value,
+        "`ocean` must be `true` (added mass, Morison drag and current) or `false` \
+         (the paper's literal model, the default)",
+    )
 }
 
 /// `unroll`: `full`, or a positive integer, the links per block of the loop.
