@@ -58,7 +58,7 @@ fn accelerations(c: &mut Criterion) {
     variants::<G160>(c, "free", 160, End::Free);
     variants::<G320>(c, "free", 320, End::Free);
     // Ocean physics: Morison drag in a current, added mass (tether-current).
-    let tether = cable_runtime::scenario::Scenario::preset("tether-current")
+    let tether = cable_scenario::Scenario::preset("tether-current")
         .unwrap()
         .params()
         .unwrap();

@@ -6,14 +6,14 @@ use std::hint::black_box;
 
 use cable_runtime::CableModel;
 use cable_runtime::generated::{Cable60, Cable80};
-use cable_runtime::scenario::Scenario;
 use cable_runtime::simulate;
+use cable_scenario::Scenario;
 use criterion::{Criterion, criterion_group, criterion_main};
 
 fn run<M: CableModel>(model: &M, s: &Scenario) -> f64 {
     let mut last = 0.0;
     let (q0, qd0) = s.initial_state().unwrap();
-    simulate::run(model, s, &q0, &qd0, |f| {
+    simulate::run(model, &s.integrator(), s.schedule(), &q0, &qd0, |f| {
         last = f.q[0];
         Ok::<(), Infallible>(())
     })

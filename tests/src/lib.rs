@@ -126,7 +126,7 @@ pub fn random_params(n: usize, end: End, rng: &mut Rng) -> CableParams {
             }
         }
         End::Fixed => Terminal {
-            mass: cable_runtime::params::ANCHOR_MASS,
+            mass: cable_runtime::model::params::ANCHOR_MASS,
             ..Terminal::default()
         },
     };
@@ -198,7 +198,7 @@ pub fn platform_residual(
     q: &[f64],
     qd: &[f64],
     qdd: &[f64],
-    t: &cable_runtime::tension::Tensions,
+    t: &cable_runtime::physics::tension::Tensions,
 ) -> f64 {
     let pl = &p.platform;
     let wet: f64 = p.links.iter().map(|l| l.wet_mass).sum::<f64>() + p.terminal.wet_mass;

@@ -3,11 +3,11 @@
 //! against finite differences of the models' own accelerations (the heavy
 //! anchor mass included).
 
-use cable_runtime::modes::{self, Mode};
-use cable_runtime::params::{CableBuilder, Platform, Segment, Terminal};
-use cable_runtime::scenario::Scenario;
-use cable_runtime::statics;
+use cable_runtime::analysis::modes::{self, Mode};
+use cable_runtime::analysis::statics;
+use cable_runtime::model::params::{CableBuilder, Platform, Segment, Terminal};
 use cable_runtime::{CableModel, CableParams, DynamicCable, End, Forcing, Link, Motion};
+use cable_scenario::Scenario;
 use nalgebra::DMatrix;
 
 /// The first zeros of J₀.

@@ -8,12 +8,12 @@ use std::convert::Infallible;
 use cable_macros::cable_model;
 use cable_runtime::generated::Cable60;
 use cable_runtime::integrate::Integrator;
-use cable_runtime::scenario::Scenario;
 use cable_runtime::simulate::Dissipating;
 use cable_runtime::{
     CableModel, CableParams, DragLaw, DynamicCable, End, Forcing, Jonswap, Motion, ParamError,
     Waves,
 };
+use cable_scenario::Scenario;
 use cable_tests::{
     Rng, one_link_in_current, oracle, platform_residual, random_ocean_params, rel_diff,
     subtract_joint_couples, xd,
@@ -427,7 +427,7 @@ fn paper_models_refuse_ocean_parameters() {
 /// Bad ocean input names the field and its line.
 #[test]
 fn bad_ocean_input_names_the_field() {
-    let base = cable_runtime::scenario::preset_toml("tether-current").unwrap();
+    let base = cable_scenario::preset_toml("tether-current").unwrap();
     let cases = [
         (
             "normal = 1.2 ",
@@ -548,7 +548,7 @@ fn joint_forces_balance_with_ocean_physics() {
             let d = n + 1;
             let mut qdd = vec![0.0; d];
             model.accelerations(0.0, &q, &qd, &mut qdd);
-            let t = cable_runtime::tension::from_motion(&p, &q, &qd, &qdd);
+            let t = cable_runtime::physics::tension::from_motion(&p, &q, &qd, &qdd);
             // Joint couples: −K q − C q̇ (no drag: Morison drag is a force).
             let mut couple = vec![0.0; d];
             subtract_joint_couples(&model, &q, &qd, &mut couple);
@@ -582,7 +582,7 @@ fn joint_forces_balance_with_ocean_physics() {
 /// coefficients; a wrong law or key is named at its line either way.
 #[test]
 fn the_drag_law_may_be_given_alone() {
-    let paper = cable_runtime::scenario::preset_toml("paper-free").unwrap();
+    let paper = cable_scenario::preset_toml("paper-free").unwrap();
     let start = paper.find("[drag]").unwrap();
     let end = start + paper[start..].find("\n\n").unwrap();
     let short = format!("{}{}", &paper[..start], &paper[end + 2..]);

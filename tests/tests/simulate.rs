@@ -3,9 +3,9 @@
 
 use cable_runtime::generated::Cable60;
 use cable_runtime::integrate::Integrator;
-use cable_runtime::scenario::{IntegratorKind, Scenario};
 use cable_runtime::simulate::{self, Dissipating};
 use cable_runtime::{CableModel, DynamicCable};
+use cable_scenario::{IntegratorKind, Scenario};
 use std::convert::Infallible;
 
 /// `(t, y, tip_x, tip_z)` every 0.1 s from `traj_free60.csv`.
@@ -28,15 +28,22 @@ fn tip_error(scenario: &Scenario) -> f64 {
     let mut worst = 0.0f64;
     let mut next = 0;
     let (q0, qd0) = scenario.initial_state().unwrap();
-    simulate::run(&model, scenario, &q0, &qd0, |f| {
-        if let Some(r) = reference.get(next).filter(|r| (r[0] - f.t).abs() < 1e-9) {
-            model.node_positions(f.q, &mut nodes);
-            let [x, z] = nodes[60];
-            worst = worst.max(((x - r[2]).powi(2) + (z - r[3]).powi(2)).sqrt());
-            next += 1;
-        }
-        Ok::<(), Infallible>(())
-    })
+    simulate::run(
+        &model,
+        &scenario.integrator(),
+        scenario.schedule(),
+        &q0,
+        &qd0,
+        |f| {
+            if let Some(r) = reference.get(next).filter(|r| (r[0] - f.t).abs() < 1e-9) {
+                model.node_positions(f.q, &mut nodes);
+                let [x, z] = nodes[60];
+                worst = worst.max(((x - r[2]).powi(2) + (z - r[3]).powi(2)).sqrt());
+                next += 1;
+            }
+            Ok::<(), Infallible>(())
+        },
+    )
     .unwrap();
     assert_eq!(next, reference.len(), "every reference time was compared");
     worst
@@ -139,7 +146,7 @@ fn energy_balance_with_dissipation() {
     let mut worst = 0.0f64;
     let mut dissipated = 0.0;
     let (q0, qd0) = s.initial_state().unwrap();
-    simulate::run(&model, &s, &q0, &qd0, |f| {
+    simulate::run(&model, &s.integrator(), s.schedule(), &q0, &qd0, |f| {
         let total = f.energy.total() + f.dissipated;
         let e0 = *first.get_or_insert(total);
         worst = worst.max((total - e0).abs() / e0.abs());

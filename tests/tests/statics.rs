@@ -4,10 +4,10 @@
 
 use std::convert::Infallible;
 
-use cable_runtime::params::{ANCHOR_MASS, CableBuilder, Platform, Segment, Terminal};
-use cable_runtime::scenario::{Scenario, Shape};
-use cable_runtime::statics::{self, Equilibrium, Options, StaticsError};
+use cable_runtime::analysis::statics::{self, Equilibrium, Options, StaticsError};
+use cable_runtime::model::params::{ANCHOR_MASS, CableBuilder, Platform, Segment, Terminal};
 use cable_runtime::{CableModel, CableParams, DynamicCable, End, Forcing, Motion, simulate};
+use cable_scenario::{Scenario, Shape};
 
 /// The paper's cable, `n` links, anchored, with joint stiffness `k`.
 fn anchored(n: usize, k: f64, motion: Motion) -> CableParams {
@@ -285,7 +285,7 @@ fn an_unreachable_anchor_is_an_error_not_a_shape() {
     // fixed end laid out horizontally).
     let mut s = Scenario::preset("paper-fixed").unwrap();
     s.cable.links = 20;
-    s.platform.motion = cable_runtime::scenario::PlatformMotion::Fixed;
+    s.platform.motion = cable_scenario::PlatformMotion::Fixed;
     s.initial.shape = Shape::Horizontal;
     assert!(matches!(
         s.equilibrium(),
@@ -359,7 +359,7 @@ fn a_solve_that_stops_short_reports_its_residual() {
 fn last_frame<M: CableModel>(model: &M, s: &Scenario) -> (Vec<f64>, f64) {
     let mut last = (Vec::new(), 0.0);
     let (q0, qd0) = s.initial_state().unwrap();
-    simulate::run(model, s, &q0, &qd0, |f| {
+    simulate::run(model, &s.integrator(), s.schedule(), &q0, &qd0, |f| {
         last = (f.q.to_vec(), f.energy.kinetic);
         Ok::<(), Infallible>(())
     })
@@ -406,7 +406,7 @@ fn damped_dynamics_settle_onto_the_static_shape() {
     let here = statics::solve(&p, 0.0, Some(nodes[20])).unwrap();
     let settled = node_distance(&p, &q, &here.q);
     let nominal = node_distance(&p, &q, &eq.q);
-    let t = cable_runtime::tension::of_state(&model, 240.0, &q, &[0.0; 21]);
+    let t = cable_runtime::physics::tension::of_state(&model, 240.0, &q, &[0.0; 21]);
     let top = t.top_tension() / here.tensions.top_tension() - 1.0;
     let anchor = t.end_tension() / here.anchor_tension().unwrap() - 1.0;
     eprintln!(

@@ -6,9 +6,9 @@
 
 use std::convert::Infallible;
 
+use cable_runtime::analysis::statics::{self, Equilibrium, Options};
 use cable_runtime::integrate::Integrator;
 use cable_runtime::simulate::Dissipating;
-use cable_runtime::statics::{self, Equilibrium, Options};
 use cable_runtime::{
     CableBuilder, CableModel, CableParams, Current, DragLaw, DynamicCable, End, Forcing, Motion,
     Platform, Segment, Terminal,

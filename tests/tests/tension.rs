@@ -3,8 +3,8 @@
 //! balance and the platform's force balance, which the recursion does not use).
 
 use cable_runtime::generated::{Cable60, Cable80};
-use cable_runtime::params::{CableBuilder, Platform, Segment, Terminal};
-use cable_runtime::tension::{self, Tensions};
+use cable_runtime::model::params::{CableBuilder, Platform, Segment, Terminal};
+use cable_runtime::physics::tension::{self, Tensions};
 use cable_runtime::{CableModel, CableParams, DynamicCable, End, Forcing, Motion};
 use cable_tests::{Rng, platform_residual, random_params, subtract_joint_couples, xd};
 
@@ -187,12 +187,12 @@ fn the_fixed_end_forces_balance_the_links_in_a_moving_paper_cable() {
     // the dense solve of Eq. 9, good to ~1e-6, the residual is of order 1.)
     let p = CableParams::paper(80, End::Fixed);
     let model = Cable80::new(&p).unwrap();
-    let mut s = cable_runtime::scenario::Scenario::preset("paper-fixed").unwrap();
+    let mut s = cable_scenario::Scenario::preset("paper-fixed").unwrap();
     s.simulation.duration = 0.5;
     s.simulation.frame_dt = 0.5;
     let mut state = None;
     let (q0, qd0) = s.initial_state().unwrap();
-    cable_runtime::simulate::run(&model, &s, &q0, &qd0, |f| {
+    cable_runtime::simulate::run(&model, &s.integrator(), s.schedule(), &q0, &qd0, |f| {
         state = Some((f.q.to_vec(), f.qd.to_vec()));
         Ok::<(), std::convert::Infallible>(())
     })

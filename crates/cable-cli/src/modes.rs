@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use cable_runtime::modes::{self, Mode};
+use cable_runtime::analysis::modes::{self, Mode};
 use clap::{Arg, ArgMatches, Command};
 
 use crate::statics::{self, Error, tidy};

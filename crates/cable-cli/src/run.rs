@@ -11,9 +11,9 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use cable_runtime::integrate::{IntegrateError, Stats};
-use cable_runtime::scenario::{PRESETS, Scenario, ScenarioError, preset_toml};
 use cable_runtime::simulate::{self, Frame};
 use cable_runtime::{CableModel, End};
+use cable_scenario::{PRESETS, Scenario, ScenarioError, preset_toml};
 use clap::{Arg, ArgAction, ArgMatches, Command};
 
 /// Why a command failed; each kind has its exit code.
@@ -413,7 +413,7 @@ impl Writers {
         self.line.push('\n');
         self.frames.write_all(self.line.as_bytes())?;
         let [tip_x, tip_z] = self.nodes[self.nodes.len() - 1];
-        let tensions = cable_runtime::tension::of_state(model, f.t, f.q, f.qd);
+        let tensions = cable_runtime::physics::tension::of_state(model, f.t, f.q, f.qd);
         write!(
             self.series,
             "{time},{},{},{},{},{},{},{},{}",
@@ -584,13 +584,20 @@ fn write_outputs<M: CableModel + ?Sized>(
     let mut progress = Progress::new(scenario.simulation.duration, quiet);
     let mut output_time = Duration::ZERO;
     let sim_start = Instant::now();
-    let outcome = simulate::run(model, scenario, q0, qd0, |frame| {
-        let t0 = Instant::now();
-        let r = writers.frame(model, &frame);
-        progress.at(frame.t);
-        output_time += t0.elapsed();
-        r
-    });
+    let outcome = simulate::run(
+        model,
+        &scenario.integrator(),
+        scenario.schedule(),
+        q0,
+        qd0,
+        |frame| {
+            let t0 = Instant::now();
+            let r = writers.frame(model, &frame);
+            progress.at(frame.t);
+            output_time += t0.elapsed();
+            r
+        },
+    );
     let integrate_time = sim_start.elapsed();
     progress.done();
     let frames = writers.finish().map_err(output_error(dir))?;

@@ -8,9 +8,9 @@ use std::fs;
 use std::io;
 use std::path::{Path, PathBuf};
 
-use cable_runtime::scenario::{Scenario, ScenarioError, Shape};
-use cable_runtime::statics::{Equilibrium, StaticsError};
+use cable_runtime::analysis::statics::{Equilibrium, StaticsError};
 use cable_runtime::{CableParams, End, Motion};
+use cable_scenario::{Scenario, ScenarioError, Shape};
 use clap::{Arg, ArgMatches, Command};
 
 use crate::run;
@@ -38,7 +38,7 @@ pub enum Error {
         /// The scenario's name.
         scenario: String,
         /// Why.
-        cause: cable_runtime::modes::ModesError,
+        cause: cable_runtime::analysis::modes::ModesError,
     },
     /// The outputs cannot be written (exit 1).
     #[error("{path}: {cause}")]
@@ -143,16 +143,16 @@ pub fn load(m: &ArgMatches) -> Result<(String, Scenario, CableParams), Error> {
 /// The static equilibrium of a loaded scenario: in its current (the steady
 /// deflected shape) or, without `current`, in still water.
 pub fn solve(s: &Scenario, params: &CableParams, current: bool) -> Result<Equilibrium, Error> {
-    let options = cable_runtime::statics::Options {
+    let options = cable_runtime::analysis::statics::Options {
         current,
         ..Default::default()
     };
-    cable_runtime::statics::solve_with(params, s.initial.y, s.anchor(), &options).map_err(|cause| {
-        Error::Statics {
+    cable_runtime::analysis::statics::solve_with(params, s.initial.y, s.anchor(), &options).map_err(
+        |cause| Error::Statics {
             scenario: s.name.clone(),
             cause,
-        }
-    })
+        },
+    )
 }
 
 /// `--out`, or `out/<name>-<tag>`; checked to be a directory or absent.
@@ -370,12 +370,10 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("cable-static-unit-{}", std::process::id()));
         let _ = fs::remove_dir_all(&dir);
         fs::create_dir_all(&dir).unwrap();
-        let text = cable_runtime::scenario::preset_toml("paper-fixed")
-            .unwrap()
-            .replace(
-                "shape = \"l\"",
-                "shape = \"static\"\nanchor = [250.0, -10.0]",
-            );
+        let text = cable_scenario::preset_toml("paper-fixed").unwrap().replace(
+            "shape = \"l\"",
+            "shape = \"static\"\nanchor = [250.0, -10.0]",
+        );
         let file = dir.join("far.toml");
         fs::write(&file, text).unwrap();
         let out = dir.join("out");

@@ -30,7 +30,7 @@ fn csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
 
 /// The paper's fixed end starting from its static shape, anchored at `anchor`.
 fn static_scenario(dir: &TempDir, anchor: &str) -> PathBuf {
-    let text = cable_runtime::scenario::preset_toml("paper-fixed")
+    let text = cable_scenario::preset_toml("paper-fixed")
         .unwrap()
         .replace(
             "shape = \"l\" ",
@@ -247,7 +247,7 @@ fn cable_static_solves_the_steady_shape_in_a_current() {
     assert_eq!(json["stable"], true);
 
     let scenario = dir.join("steady.toml");
-    let toml = cable_runtime::scenario::preset_toml("tether-current")
+    let toml = cable_scenario::preset_toml("tether-current")
         .unwrap()
         .replace("shape = \"vertical\"", "shape = \"static\"");
     assert!(toml.contains("\"static\""), "the preset's shape line moved");

@@ -10,8 +10,8 @@ use crate::symbolic::{self, Term};
 
 fn end_tokens(end: EndKind) -> TokenStream {
     match end {
-        EndKind::Free => quote! { ::cable_runtime::End::Free },
-        EndKind::Fixed => quote! { ::cable_runtime::End::Fixed },
+        EndKind::Free => quote! { ::cable_runtime::__private::End::Free },
+        EndKind::Fixed => quote! { ::cable_runtime::__private::End::Fixed },
     }
 }
 
@@ -243,7 +243,7 @@ pub fn vector_terms(spec: &ModelSpec) -> TokenStream {
             quote! {
                 let mut sa = [0.0f64; #dof];
                 let mut ca = [0.0f64; #dof];
-                ::cable_runtime::trig::sin_cos_slice(&q[1..], &mut sa[1..], &mut ca[1..]);
+                ::cable_runtime::__private::trig::sin_cos_slice(&q[1..], &mut sa[1..], &mut ca[1..]);
                 self.hydro.added_mass_coriolis(&sa, &ca, qd, out);
             }
         } else {
@@ -264,7 +264,7 @@ pub fn vector_terms(spec: &ModelSpec) -> TokenStream {
         quote! {
             /// `F(q, q̇)` from `DynamicCable`'s loops (`dense = false`).
             fn coriolis(&self, q: &[f64], qd: &[f64], out: &mut [f64]) {
-                ::cable_runtime::CableModel::coriolis(&self.dynamic, q, qd, out)
+                ::cable_runtime::__private::CableModel::coriolis(&self.dynamic, q, qd, out)
             }
         }
     };
@@ -275,7 +275,7 @@ pub fn vector_terms(spec: &ModelSpec) -> TokenStream {
             fn drag(&self, q: &[f64], qd: &[f64], out: &mut [f64]) {
                 let mut s = [0.0f64; #dof];
                 let mut c = [0.0f64; #dof];
-                ::cable_runtime::trig::sin_cos_slice(&q[1..#dof], &mut s[1..], &mut c[1..]);
+                ::cable_runtime::__private::trig::sin_cos_slice(&q[1..#dof], &mut s[1..], &mut c[1..]);
                 self.hydro.drag(q[0], &s, &c, qd, out);
             }
         }
@@ -481,7 +481,7 @@ pub fn accelerations(spec: &ModelSpec) -> TokenStream {
     // Every angle's sine and cosine first, in one batch (a vectorised kernel
     // within 1 ulp of libm): a call inside the chain would spill its live values.
     body.extend(
-        quote! { ::cable_runtime::trig::sin_cos_slice(&q[1..], &mut s[1..], &mut c[1..]); },
+        quote! { ::cable_runtime::__private::trig::sin_cos_slice(&q[1..], &mut s[1..], &mut c[1..]); },
     );
     if ocean {
         // Drag and the added mass's velocity terms, as generalised forces.
@@ -562,7 +562,7 @@ pub fn accelerations(spec: &ModelSpec) -> TokenStream {
         /// built again by every caller, which for large `n` costs seconds.
         fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) {
             #slices
-            ::cable_runtime::scratch::with(#scratch_len, |scratch| {
+            ::cable_runtime::__private::scratch::with(#scratch_len, |scratch| {
                 #body
             });
         }
@@ -592,21 +592,21 @@ pub fn model_struct(spec: &ModelSpec) -> TokenStream {
     } else {
         quote! {
             /// `I(q)` and `F(q, q̇)` by loops: `dense = false` keeps the source O(n).
-            dynamic: ::cable_runtime::DynamicCable,
+            dynamic: ::cable_runtime::__private::DynamicCable,
         }
     };
     if spec.ocean {
         loops.extend(quote! {
             /// Drag law, current and the added mass's velocity terms, in O(n).
-            hydro: ::cable_runtime::Hydrodynamics,
+            hydro: ::cable_runtime::__private::Hydrodynamics,
         });
     }
     quote! {
         #[doc = #doc]
         #[derive(Debug, Clone)]
         pub struct #name {
-            params: ::cable_runtime::CableParams,
-            c: ::cable_runtime::FixedCoefficients<#n>,
+            params: ::cable_runtime::__private::CableParams,
+            c: ::cable_runtime::__private::FixedCoefficients<#n>,
             #loops
         }
 
@@ -618,17 +618,17 @@ pub fn model_struct(spec: &ModelSpec) -> TokenStream {
 
             /// The model with the paper's parameters (MODEL.md) for this size and end.
             pub fn paper() -> Self {
-                let params = ::cable_runtime::CableParams::paper(#n, #end);
-                <Self as ::cable_runtime::CableModel>::new(&params)
+                let params = ::cable_runtime::__private::CableParams::paper(#n, #end);
+                <Self as ::cable_runtime::__private::CableModel>::new(&params)
                     .expect("the paper's parameters fit the model they were made for")
             }
         }
 
         #[automatically_derived]
-        impl ::cable_runtime::CompiledCable for #name {
+        impl ::cable_runtime::__private::CompiledCable for #name {
             const LINKS: usize = #n;
             const DOF: usize = #dof;
-            const END: ::cable_runtime::End = #end;
+            const END: ::cable_runtime::__private::End = #end;
         }
     }
 }
@@ -647,16 +647,16 @@ pub fn model_impl(spec: &ModelSpec) -> TokenStream {
                 quote! {
                     /// `I(q)` from `DynamicCable`'s loops (`dense = false`).
                     fn mass_matrix(&self, q: &[f64], out: &mut [f64]) {
-                        ::cable_runtime::CableModel::mass_matrix(&self.dynamic, q, out)
+                        ::cable_runtime::__private::CableModel::mass_matrix(&self.dynamic, q, out)
                     }
                 },
                 TokenStream::new(),
             ),
-            quote! { dynamic: <::cable_runtime::DynamicCable as ::cable_runtime::CableModel>::new(params)?, },
+            quote! { dynamic: <::cable_runtime::__private::DynamicCable as ::cable_runtime::__private::CableModel>::new(params)?, },
         )
     };
     if spec.ocean {
-        dynamic.extend(quote! { hydro: ::cable_runtime::Hydrodynamics::new(params), });
+        dynamic.extend(quote! { hydro: ::cable_runtime::__private::Hydrodynamics::new(params), });
     }
     let ocean = spec.ocean;
     let joints = joint_matrices(spec);
@@ -677,13 +677,13 @@ pub fn model_impl(spec: &ModelSpec) -> TokenStream {
         #helpers
 
         #[automatically_derived]
-        impl ::cable_runtime::CableModel for #name {
-            fn new(params: &::cable_runtime::CableParams) -> ::core::result::Result<Self, ::cable_runtime::ParamError> {
-                let c = ::cable_runtime::coefficients::for_compiled::<#n>(params, #end, #ocean)?;
+        impl ::cable_runtime::__private::CableModel for #name {
+            fn new(params: &::cable_runtime::__private::CableParams) -> ::core::result::Result<Self, ::cable_runtime::__private::ParamError> {
+                let c = ::cable_runtime::__private::for_compiled::<#n>(params, #end, #ocean)?;
                 ::core::result::Result::Ok(Self { params: params.clone(), c, #dynamic })
             }
 
-            fn params(&self) -> &::cable_runtime::CableParams {
+            fn params(&self) -> &::cable_runtime::__private::CableParams {
                 &self.params
             }
 

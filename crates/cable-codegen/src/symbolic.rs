@@ -446,7 +446,7 @@ pub fn render_equations(spec: &crate::ModelSpec) -> String {
     if spec.ocean {
         let _ = writeln!(
             out,
-            "\nF += F^a(q, q̇), the added mass's velocity terms, O(n) (cable_runtime::hydro): \
+            "\nF += F^a(q, q̇), the added mass's velocity terms, O(n) (cable_runtime::physics::hydro): \
              with v_Gi the centre's velocity, n_i = (cos θi, −sin θi), e_i = (sin θi, cos θi), \
              vn = v_Gi·n_i, vt = v_Gi·e_i, c_Gi the centre's centripetal acceleration, \
              g_i = m^a_i·((c_Gi·n_i − θ̇i·vt)·n_i − θ̇i·vn·e_i), \

@@ -1,34 +1,43 @@
-//! Run-time side of `cable`: parameters, the [`CableModel`] trait that generated
-//! models implement, and [`DynamicCable`], the same physics for any `n`.
+//! Run-time side of `cable`: the cable's equations of motion (docs/model.md,
+//! Eq. 9: `I(q) q̈ + C q̇ + K q + F(q, q̇) + G(q) = T`), what is computed from
+//! them, and their integration in time.
 //!
-//! The physics is MODEL.md's Eq. 9: `I(q) q̈ + C q̇ + K q + F(q, q̇) + G(q) = T`.
+//! - [`model`]: the [`CableModel`] trait that generated models implement, the
+//!   [`CableParams`] they are built from, and [`DynamicCable`], the same
+//!   physics for any `n`.
+//! - [`physics`]: hydrodynamics, the sea, tensions, energy.
+//! - [`analysis`]: dense terms, statics, modes.
+//! - [`integrate`]: RK4, DOPRI5, DOP853 with dense output.
+//! - [`simulate`]: a run of a model, with its energy balance, frame by frame.
+//! - [`generated`]: the checked-in generated models.
 
 // Generated code names `::cable_runtime`, also when it is compiled in here.
 extern crate self as cable_runtime;
 
-pub mod coefficients;
-pub mod dense;
-mod dynamic;
+pub mod analysis;
 pub mod generated;
-pub mod hydro;
 pub mod integrate;
-mod model;
-pub mod modes;
-pub mod params;
-pub mod scenario;
-pub mod scratch;
-pub mod sea;
+mod kernel;
+pub mod model;
+pub mod physics;
 pub mod simulate;
-pub mod statics;
-pub mod tension;
-pub mod trig;
 
-pub use coefficients::{Coefficients, FixedCoefficients};
-pub use dynamic::DynamicCable;
-pub use hydro::Hydrodynamics;
-pub use model::{CableModel, CompiledCable, Energy, SolveError, node_positions};
-pub use params::{
-    CableBuilder, CableParams, Current, DragLaw, End, Forcing, Hydro, Link, Motion, ParamError,
-    Platform, Segment, Terminal,
+pub use model::{
+    CableBuilder, CableModel, CableParams, Coefficients, CompiledCable, Current, DragLaw,
+    DynamicCable, End, Energy, FixedCoefficients, Forcing, Hydro, Link, Motion, ParamError,
+    Platform, Segment, SolveError, Terminal, node_positions,
 };
-pub use sea::{Jonswap, Wave, Waves};
+pub use physics::{Hydrodynamics, Jonswap, Wave, Waves};
+
+/// Everything the generated code names, and nothing else names from outside:
+/// emitted models reach the runtime only through this module, so the runtime's
+/// layout can change without regenerating them. Not a stable API.
+#[doc(hidden)]
+pub mod __private {
+    pub use crate::kernel::{scratch, trig};
+    pub use crate::model::coefficients::for_compiled;
+    pub use crate::model::{
+        CableModel, CableParams, CompiledCable, DynamicCable, End, FixedCoefficients, ParamError,
+    };
+    pub use crate::physics::Hydrodynamics;
+}

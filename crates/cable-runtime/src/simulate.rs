@@ -1,9 +1,8 @@
-//! A scenario run: the cable's equations plus the work dissipated, integrated
+//! A run of a model: the cable's equations plus the work dissipated, integrated
 //! together so that the energy balance is kept to the integrator's tolerance.
 
 use crate::integrate::{IntegrateError, Integrator, Stats, System};
 use crate::model::{CableModel, Energy};
-use crate::scenario::{IntegratorKind, Scenario};
 
 /// Power taken out of the cable by dampers and drag, less the work the wave
 /// force does on the platform, W: `q̇ᵀ C q̇ − T·q̇`. In a current the drag can
@@ -87,21 +86,21 @@ pub struct Frame<'a> {
     pub dissipated: f64,
 }
 
-/// The integrator a scenario asks for.
-pub fn integrator(s: &Scenario) -> Integrator {
-    let sim = &s.simulation;
-    match sim.integrator {
-        IntegratorKind::Dopri5 => Integrator::dopri5(sim.rtol, sim.atol),
-        IntegratorKind::Dop853 => Integrator::dop853(sim.rtol, sim.atol),
-        IntegratorKind::Rk4 => Integrator::rk4(sim.dt),
-    }
+/// How long a run lasts and how often it reports.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Schedule {
+    /// The end time, s (the run starts at 0).
+    pub duration: f64,
+    /// The interval between frames, s.
+    pub frame_dt: f64,
 }
 
-/// Runs `scenario` on `model` from `(q0, qd0)` (see
-/// [`Scenario::initial_state`]), calling `observer` at every frame.
+/// Runs `model` from `(q0, qd0)` with `integrator` over `schedule`, calling
+/// `observer` at every frame.
 pub fn run<M, E, O>(
     model: &M,
-    scenario: &Scenario,
+    integrator: &Integrator,
+    schedule: Schedule,
     q0: &[f64],
     qd0: &[f64],
     mut observer: O,
@@ -115,12 +114,12 @@ where
     y0.extend(qd0);
     y0.push(0.0);
     let system = Dissipating::new(model);
-    integrator(scenario).integrate(
+    integrator.integrate(
         &system,
         0.0,
         &y0,
-        scenario.simulation.duration,
-        scenario.simulation.frame_dt,
+        schedule.duration,
+        schedule.frame_dt,
         |t, y: &[f64]| {
             let (q, qd) = (&y[..d], &y[d..2 * d]);
             observer(Frame {

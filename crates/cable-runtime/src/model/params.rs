@@ -3,7 +3,7 @@
 use std::f64::consts::PI;
 use std::fmt;
 
-pub use crate::sea::{Jonswap, Wave, Waves};
+pub use crate::physics::sea::{Jonswap, Wave, Waves};
 
 /// How the far end of the cable is held.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -3,7 +3,7 @@
 //! Both the generated models and [`crate::DynamicCable`] read these, so each
 //! named sum of MODEL.md (`μ_k`, `α_k`, `α^w_k`) is written exactly once.
 
-use crate::params::CableParams;
+use crate::model::params::CableParams;
 
 /// Named sums and products of MODEL.md, 0-based: index `i` is link `i + 1`.
 #[derive(Debug, Clone, PartialEq)]

@@ -8,12 +8,14 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::{
+use cable_runtime::analysis::statics::{Equilibrium, StaticsError};
+use cable_runtime::integrate::Integrator;
+use cable_runtime::model::params::{
     ANCHOR_MASS, CableBuilder, CableParams, Current, DragLaw, End, Forcing, Motion, Platform,
     STEEL_DENSITY, Segment, Terminal,
 };
-use crate::sea::{Jonswap, Waves};
-use crate::statics::{Equilibrium, StaticsError};
+use cable_runtime::physics::sea::{Jonswap, Waves};
+use cable_runtime::simulate::Schedule;
 
 /// A whole scenario, as read from TOML.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -115,8 +117,8 @@ pub struct Water {
 impl Default for Water {
     fn default() -> Self {
         Water {
-            density: crate::params::SEA_WATER_DENSITY,
-            gravity: crate::params::GRAVITY,
+            density: cable_runtime::model::params::SEA_WATER_DENSITY,
+            gravity: cable_runtime::model::params::GRAVITY,
             current: 0.0,
             current_shear: 0.0,
         }
@@ -253,7 +255,7 @@ pub enum HeaveSpec {
 
 impl HeaveSpec {
     /// The signal `y(t)`.
-    pub fn waves(&self) -> Result<Waves, crate::ParamError> {
+    pub fn waves(&self) -> Result<Waves, cable_runtime::ParamError> {
         match *self {
             HeaveSpec::Harmonic {
                 amplitude,
@@ -1010,6 +1012,24 @@ impl Scenario {
         Ok(())
     }
 
+    /// The integrator the scenario asks for.
+    pub fn integrator(&self) -> Integrator {
+        let sim = &self.simulation;
+        match sim.integrator {
+            IntegratorKind::Dopri5 => Integrator::dopri5(sim.rtol, sim.atol),
+            IntegratorKind::Dop853 => Integrator::dop853(sim.rtol, sim.atol),
+            IntegratorKind::Rk4 => Integrator::rk4(sim.dt),
+        }
+    }
+
+    /// The run's duration and frame interval.
+    pub fn schedule(&self) -> Schedule {
+        Schedule {
+            duration: self.simulation.duration,
+            frame_dt: self.simulation.frame_dt,
+        }
+    }
+
     /// The end kind.
     pub fn end_kind(&self) -> End {
         match self.end {
@@ -1019,7 +1039,7 @@ impl Scenario {
     }
 
     /// The model parameters this scenario describes.
-    pub fn params(&self) -> Result<CableParams, crate::ParamError> {
+    pub fn params(&self) -> Result<CableParams, cable_runtime::ParamError> {
         let c = &self.cable;
         let terminal = match self.end {
             EndSpec::Free {
@@ -1071,7 +1091,7 @@ impl Scenario {
             (PlatformMotion::Fixed, _) => Motion::Fixed,
             (PlatformMotion::Prescribed, Some(h)) => Motion::Prescribed(h.waves()?),
             (PlatformMotion::Prescribed, None) => {
-                return Err(crate::ParamError::Layout(
+                return Err(cable_runtime::ParamError::Layout(
                     "a prescribed platform motion needs `platform.heave`".into(),
                 ));
             }
@@ -1169,11 +1189,11 @@ impl Scenario {
         Some([x, -d])
     }
 
-    /// The static equilibrium of this scenario's cable (see [`crate::statics`]),
+    /// The static equilibrium of this scenario's cable (see [`cable_runtime::analysis::statics`]),
     /// with a fixed end held at [`Scenario::anchor`] and a held platform at `initial.y`.
     pub fn equilibrium(&self) -> Result<Equilibrium, StaticsError> {
         let params = self.params()?;
-        crate::statics::solve(&params, self.initial.y, self.anchor())
+        cable_runtime::analysis::statics::solve(&params, self.initial.y, self.anchor())
     }
 
     /// A built-in scenario by name.
@@ -1202,9 +1222,9 @@ pub const PRESETS: &[(&str, &str)] = &[
 /// A preset as a commented TOML file, ready to edit.
 pub fn preset_toml(name: &str) -> Option<&'static str> {
     match name {
-        "paper-free" => Some(include_str!("presets/paper-free.toml")),
-        "paper-fixed" => Some(include_str!("presets/paper-fixed.toml")),
-        "tether-current" => Some(include_str!("presets/tether-current.toml")),
+        "paper-free" => Some(include_str!("../presets/paper-free.toml")),
+        "paper-fixed" => Some(include_str!("../presets/paper-fixed.toml")),
+        "tether-current" => Some(include_str!("../presets/tether-current.toml")),
         _ => None,
     }
 }

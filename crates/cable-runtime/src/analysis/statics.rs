@@ -58,12 +58,12 @@ use std::f64::consts::PI;
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::coefficients::Coefficients;
-use crate::dynamic::DynamicCable;
-use crate::hydro::Hydrodynamics;
 use crate::model::CableModel;
-use crate::params::{CableParams, Current, DragLaw, ParamError};
-use crate::tension::{self, Tensions};
+use crate::model::DynamicCable;
+use crate::model::coefficients::Coefficients;
+use crate::model::params::{CableParams, Current, DragLaw, ParamError};
+use crate::physics::hydro::Hydrodynamics;
+use crate::physics::tension::{self, Tensions};
 
 /// Tolerances and limits of the solver.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -403,7 +403,7 @@ impl<'a> Problem<'a> {
     /// from the same angles as the residual's drag.
     fn rest_forces(&self, q: &[f64], t: f64) -> Option<Vec<[f64; 2]>> {
         let flow = self.flow(t)?;
-        let (sn, cs) = crate::trig::angles(q, self.n());
+        let (sn, cs) = crate::kernel::trig::angles(q, self.n());
         Some(flow.point_forces(q[0], &sn, &cs, &vec![0.0; q.len()]))
     }
 

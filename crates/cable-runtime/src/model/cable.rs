@@ -1,6 +1,6 @@
 //! The trait every cable model implements: generated ones and [`crate::DynamicCable`].
 
-use crate::params::{CableParams, ParamError};
+use crate::model::params::{CableParams, ParamError};
 
 /// Matrices are `dof × dof`, row-major, in a flat slice; vectors have `dof`
 /// entries, index 0 for `y` and `i` for `θ_i`.
@@ -44,7 +44,7 @@ pub trait CableModel {
 
     /// The drag `T(q, q̇)` as generalised forces: the paper's Eq. 10,
     /// `T_i = −γ_i (l_i²/4) θ̇_i |θ̇_i|` with `T_0 = 0`, or Morison drag in a
-    /// current (see [`crate::hydro`]). The platform forcing `F_wave(t)` is not in it.
+    /// current (see [`crate::physics::hydro`]). The platform forcing `F_wave(t)` is not in it.
     fn drag(&self, q: &[f64], qd: &[f64], out: &mut [f64]);
 
     /// `q̈` from Eq. 9 at time `t`, by an O(n) recursion along the chain.
@@ -59,7 +59,7 @@ pub trait CableModel {
         qd: &[f64],
         qdd: &mut [f64],
     ) -> Result<(), SolveError> {
-        crate::dense::accelerations(self, t, q, qd, qdd)
+        crate::analysis::dense::accelerations(self, t, q, qd, qdd)
     }
 
     /// Nodes `P_0..P_n` in the user frame: `x` horizontal, `z = −D` up, origin at
@@ -70,7 +70,7 @@ pub trait CableModel {
 
     /// Kinetic and potential energy (Eq. 9's conservative part), in O(n).
     fn energy(&self, q: &[f64], qd: &[f64]) -> Energy {
-        crate::dense::energy(self.params(), q, qd)
+        crate::physics::energy::energy(self.params(), q, qd)
     }
 }
 

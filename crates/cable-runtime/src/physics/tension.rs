@@ -21,7 +21,7 @@
 //! couple). The terminal body's added mass is inertia like its own mass.
 
 use crate::model::CableModel;
-use crate::params::CableParams;
+use crate::model::params::CableParams;
 
 /// Joint forces at one state, in the user frame (`x` horizontal, `z` up), N.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -109,8 +109,8 @@ pub fn from_motion(p: &CableParams, q: &[f64], qd: &[f64], qdd: &[f64]) -> Tensi
     );
     // Forward: the acceleration of every node and link centre, in (X, D), and
     // the hydrodynamic forces at each centre.
-    let (s, c) = crate::trig::angles(q, n);
-    let drag = crate::hydro::Hydrodynamics::new(p).point_forces(q[0], &s, &c, qd);
+    let (s, c) = crate::kernel::trig::angles(q, n);
+    let drag = crate::physics::hydro::Hydrodynamics::new(p).point_forces(q[0], &s, &c, qd);
     let mut centre = vec![[0.0; 2]; n];
     let mut hydro = vec![[0.0; 2]; n];
     let mut node = [0.0, qdd[0]];

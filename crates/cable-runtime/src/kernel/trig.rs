@@ -37,7 +37,7 @@
 //! single angles that must match the slice version bit for bit, not for speed.
 //!
 //! ```
-//! use cable_runtime::trig::{sin_cos, sin_cos_slice};
+//! use cable_runtime::__private::trig::{sin_cos, sin_cos_slice};
 //!
 //! let q = [0.0, -0.5, 1.0, 3.0];
 //! let (mut s, mut c) = ([0.0; 4], [0.0; 4]);

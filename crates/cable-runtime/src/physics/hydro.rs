@@ -14,7 +14,7 @@
 
 use std::f64::consts::PI;
 
-use crate::params::{CableParams, Current, DragLaw};
+use crate::model::params::{CableParams, Current, DragLaw};
 
 /// The hydrodynamic coefficients of one cable, computed once per model.
 #[derive(Debug, Clone, PartialEq)]
@@ -196,7 +196,7 @@ impl Hydrodynamics {
         match self.law {
             Law::Paper(_) => self.drag(q[0], &[], &[], qd, out),
             Law::Morison { .. } => {
-                let (s, c) = crate::trig::angles(q, self.n);
+                let (s, c) = crate::kernel::trig::angles(q, self.n);
                 self.drag(q[0], &s, &c, qd, out);
             }
         }

@@ -1,9 +1,9 @@
 //! MODEL.md's algorithms as loops, for an `n` chosen at run time.
 
-use crate::coefficients::Coefficients;
-use crate::hydro::Hydrodynamics;
 use crate::model::CableModel;
-use crate::params::{CableParams, ParamError};
+use crate::model::coefficients::Coefficients;
+use crate::model::params::{CableParams, ParamError};
+use crate::physics::hydro::Hydrodynamics;
 
 /// A cable model for any number of links: the fallback for sizes not compiled
 /// in, and the baseline the generated models are measured against. It has
@@ -74,7 +74,7 @@ impl CableModel for DynamicCable {
             }
         }
         if self.hydro.has_added_mass() {
-            let (s, c) = crate::trig::angles(q, n);
+            let (s, c) = crate::kernel::trig::angles(q, n);
             self.hydro.added_mass_matrix(&s, &c, out);
         }
     }
@@ -123,7 +123,7 @@ impl CableModel for DynamicCable {
                     - c[i] * (k.alpha[i - 1] * pc[i] + sd[i]));
         }
         if self.hydro.has_added_mass() {
-            let (s, c) = crate::trig::angles(q, n);
+            let (s, c) = crate::kernel::trig::angles(q, n);
             self.hydro.added_mass_coriolis(&s, &c, qd, out);
         }
     }
@@ -150,7 +150,7 @@ impl CableModel for DynamicCable {
     /// mass's velocity terms arrive as generalised forces. The generated models
     /// run the same operations in the same order.
     fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) {
-        crate::scratch::with(7 * (self.c.n + 1), |scratch| {
+        crate::kernel::scratch::with(7 * (self.c.n + 1), |scratch| {
             self.recursion(t, q, qd, qdd, scratch)
         });
     }
@@ -172,7 +172,7 @@ impl DynamicCable {
         let (mut a_xx, mut a_xd, mut a_dd) = (k.m_c, 0.0, k.m_c);
         let (mut b_x, mut b_d) = (0.0, 0.0);
         let mut jm_below = 0.0;
-        crate::trig::sin_cos_slice(&q[1..=n], &mut s[1..], &mut c[1..]);
+        crate::kernel::trig::sin_cos_slice(&q[1..=n], &mut s[1..], &mut c[1..]);
         self.hydro.applied(q[0], s, c, qd, tq);
         for i in (1..=n).rev() {
             let j = i - 1;

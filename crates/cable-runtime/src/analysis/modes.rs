@@ -16,9 +16,9 @@
 
 use nalgebra::DMatrix;
 
+use crate::analysis::statics::{Equilibrium, linearisation};
 use crate::model::CableModel;
-use crate::params::{CableParams, ParamError};
-use crate::statics::{Equilibrium, linearisation};
+use crate::model::params::{CableParams, ParamError};
 use crate::{DynamicCable, Terminal};
 
 /// One natural mode.
@@ -94,7 +94,7 @@ pub enum ModesError {
 }
 
 /// Every natural mode about `eq`, an equilibrium of `params` from
-/// [`crate::statics::solve`], in ascending order of `ω²`. O(n³).
+/// [`crate::analysis::statics::solve`], in ascending order of `ω²`. O(n³).
 pub fn natural_modes(params: &CableParams, eq: &Equilibrium) -> Result<Vec<Mode>, ModesError> {
     let lin = linearisation(params, &eq.q, eq.platform_free, eq.reaction);
     // A held end node does not move: its terminal mass carries no inertia here.

@@ -1,0 +1,42 @@
+//! The energy of a state, in O(n): the conservative part of Eq. 9, whose
+//! balance with the dissipated work is every run's check (docs/model.md).
+
+use crate::model::{CableParams, Energy};
+
+/// Kinetic and potential energy in O(n), from the link velocities:
+/// `½ M ẏ² + Σ ½ m_i |v_Gi|² + ½ (m_i l_i²/12) θ̇_i² + ½ m_c |v_Pn|²`, plus the
+/// added mass's `Σ ½ m^a_i (v_Gi·n_i)² + ½ (m^a_i l_i²/12) θ̇_i² + ½ m^a_c |v_Pn|²`, and
+/// `½ k_m y² + Σ ½ k_i (θ_i − θ_{i−1})² + g Σ α^w_i l_i (1 − cos θ_i)`, whose
+/// gradient is `K q + G` (zero gravity potential hanging straight down).
+pub fn energy(p: &CableParams, q: &[f64], qd: &[f64]) -> Energy {
+    let mut kinetic = 0.5 * p.platform.mass * qd[0] * qd[0];
+    let mut potential = 0.5 * p.platform.stiffness * q[0] * q[0];
+    let (mut vx, mut vd) = (0.0, qd[0]);
+    let (mut theta_up, mut wet_below) = (0.0, p.terminal.wet_mass);
+    let wet_links: f64 = p.links.iter().map(|l| l.wet_mass).sum();
+    wet_below += wet_links;
+    for (i, link) in p.links.iter().enumerate() {
+        let (s, c) = q[i + 1].sin_cos();
+        let w = qd[i + 1];
+        let (dx, dd) = (link.length * c * w, -link.length * s * w);
+        let (gx, gd) = (vx + 0.5 * dx, vd + 0.5 * dd);
+        kinetic += 0.5 * link.mass * (gx * gx + gd * gd);
+        kinetic += link.mass * link.length * link.length * w * w / 24.0;
+        if link.added_mass != 0.0 {
+            let vn = gx * c - gd * s;
+            kinetic += 0.5 * link.added_mass * vn * vn;
+            kinetic += link.added_mass * link.length * link.length * w * w / 24.0;
+        }
+        vx += dx;
+        vd += dd;
+        let rel = q[i + 1] - theta_up;
+        potential += 0.5 * link.stiffness * rel * rel;
+        theta_up = q[i + 1];
+        // α^w_i = w_i/2 + (wet mass below link i).
+        wet_below -= link.wet_mass;
+        let alpha_wet = 0.5 * link.wet_mass + wet_below;
+        potential += p.gravity * alpha_wet * link.length * (1.0 - c);
+    }
+    kinetic += 0.5 * (p.terminal.mass + p.terminal.added_mass) * (vx * vx + vd * vd);
+    Energy { kinetic, potential }
+}
