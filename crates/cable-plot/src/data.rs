@@ -85,19 +85,8 @@ impl RunData {
         });
         let frames = frames.map_err(read_error("frames.csv"))?;
         series_text?;
-        let (name, end, status, frame_dt_recorded) = parse_run_json(&shown("run.json"), &run_json)?;
-        let (t, nodes, positions) = frames?;
-        let series = series_result(series)?;
-        Ok(RunData {
-            name,
-            end,
-            status,
-            frame_dt_recorded,
-            t,
-            nodes,
-            positions,
-            series,
-        })
+        let run_json = parse_run_json(&shown("run.json"), &run_json)?;
+        RunData::assemble(run_json, frames, series)
     }
 
     /// Parses the three files' texts, each given with the name its errors use.
@@ -106,7 +95,7 @@ impl RunData {
         frames: (&str, &str),
         series: (&str, &str),
     ) -> Result<RunData, PlotError> {
-        let (name, end, status, frame_dt_recorded) = parse_run_json(run_json.0, run_json.1)?;
+        let run_json = parse_run_json(run_json.0, run_json.1)?;
         // `series.csv` beside the first half of `frames.csv` (parse_frames),
         // on a second thread; errors in file order.
         let (frames, series) = std::thread::scope(|scope| {
@@ -114,6 +103,17 @@ impl RunData {
             let frames = parse_frames(frames.0, frames.1);
             (frames, Some(series.join()))
         });
+        RunData::assemble(run_json, frames, series)
+    }
+
+    /// The run from `run.json` (parsed) and `frames.csv` and `series.csv`
+    /// (parsed, or why not): the error of `frames.csv` before that of
+    /// `series.csv`.
+    fn assemble(
+        (name, end, status, frame_dt_recorded): RunJson,
+        frames: Result<Table, PlotError>,
+        series: Option<std::thread::Result<Result<Series, PlotError>>>,
+    ) -> Result<RunData, PlotError> {
         let (t, nodes, positions) = frames?;
         let series = series_result(series)?;
         Ok(RunData {
