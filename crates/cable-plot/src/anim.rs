@@ -58,7 +58,9 @@ pub fn plan(run: &RunData, opts: &PlotOptions) -> (Animation, Vec<usize>) {
         delay_cs = ((dt / speed * 100.0 - 1e-9).ceil() as u16).max(2);
     }
     let mut step = speed * f64::from(delay_cs) / 100.0;
-    let mut frames = (span / step + 1e-6).floor() as usize + 1;
+    // Saturating: at a speed of 1e-300 the frames would be more than a usize
+    // holds (and are capped next).
+    let mut frames = ((span / step + 1e-6).floor() as usize).saturating_add(1);
     if frames > opts.max_gif_frames {
         frames = opts.max_gif_frames;
         step = if frames > 1 {
@@ -555,6 +557,7 @@ fn chart_on<'a, 'b>(
     x: (f64, f64),
     z: (f64, f64),
 ) -> Result<Chart<'a, 'b>, String> {
+    chart::drawable(x, z)?;
     ChartBuilder::on(plot)
         .margin(LAYOUT.margin)
         .x_label_area_size(LAYOUT.x_labels)

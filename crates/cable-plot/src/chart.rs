@@ -57,6 +57,19 @@ pub fn message<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
 }
 
+/// An error unless the axis ranges `x` and `z` are finite, in order and of
+/// a finite span: plotters asserts on a NaN range (and ±1e308 make one, as
+/// their span is infinite). The data are checked before anything is drawn
+/// (`RunData::check`), so this is the last line, not the first.
+pub fn drawable(x: (f64, f64), z: (f64, f64)) -> Result<(), String> {
+    for (name, (lo, hi)) in [("x", x), ("y", z)] {
+        if !(lo.is_finite() && hi.is_finite() && lo <= hi && (hi - lo).is_finite()) {
+            return Err(format!("the {name} axis from {lo} to {hi} cannot be drawn"));
+        }
+    }
+    Ok(())
+}
+
 /// Builds a chart on `area` whose ranges hold `x` and `z` and are grown so
 /// that a metre is as many pixels across as up. Nothing is drawn yet.
 pub fn equal_aspect<'a, 'b>(
@@ -79,6 +92,7 @@ pub fn equal_aspect<'a, 'b>(
         .plotting_area()
         .dim_in_pixel();
     let (x, z) = style::equal_aspect(x, z, pixels);
+    drawable(x, z)?;
     let chart = build(x, z)?;
     let view = view_of(&chart, x, z);
     Ok((chart, view))
@@ -125,4 +139,26 @@ pub fn draw_mesh(
         .light_line_style(style::colour::GRID.mix(0.6).stroke_width(s))
         .draw()
         .map_err(message)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_that_overflow_are_refused_before_plotters_sees_them() {
+        // ±1e308 padded: the span is infinite, and so are the ends.
+        let x = style::padded(-1e308, 1e308, 0.04, 1.0);
+        assert!(x.0.is_infinite() && x.1.is_infinite(), "{x:?}");
+        let err = drawable(x, (0.0, 1.0)).unwrap_err();
+        assert!(err.contains("x axis"), "{err}");
+        // Finite ends whose span overflows.
+        let err = drawable((0.0, 1.0), (-f64::MAX, f64::MAX)).unwrap_err();
+        assert!(err.contains("y axis"), "{err}");
+        for bad in [(f64::NAN, 1.0), (0.0, f64::INFINITY), (1.0, 0.0)] {
+            assert!(drawable(bad, (0.0, 1.0)).is_err(), "{bad:?}");
+        }
+        // A zero span is drawn (plotters maps it to the middle).
+        drawable((2.0, 2.0), (-1e12, 1e12)).unwrap();
+    }
 }

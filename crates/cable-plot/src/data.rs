@@ -128,6 +128,88 @@ impl RunData {
         })
     }
 
+    /// Checks what the pictures rely on, for a run that need not have been
+    /// read from files (its fields are public): at least one row and one
+    /// node, a position for each node of each row, the times increasing,
+    /// every number finite and within [`MAX_MAGNITUDE`], and each column of
+    /// `series` as long as its times. Errors name `dir/frames.csv` or
+    /// `dir/series.csv` and the data row (from 1). A run that [`load`] or
+    /// [`parse`] gave passes.
+    ///
+    /// [`load`]: RunData::load
+    /// [`parse`]: RunData::parse
+    pub fn check(&self, dir: &Path) -> Result<(), PlotError> {
+        let frames = dir.join("frames.csv").display().to_string();
+        let series = dir.join("series.csv").display().to_string();
+        let number = |path: &str, row: usize, column: &dyn std::fmt::Display, v: f64| {
+            if within_limit(v) {
+                return Ok(());
+            }
+            let what = if v.is_finite() {
+                BEYOND_LIMIT
+            } else {
+                "is not finite"
+            };
+            Err(input_error(
+                path,
+                format!("data row {}, column `{column}`: {v} {what}", row + 1),
+            ))
+        };
+        if self.t.is_empty() {
+            return Err(input_error(&frames, "has no data rows"));
+        }
+        if self.nodes == 0 {
+            return Err(input_error(
+                &frames,
+                "has no nodes: a row needs one at least",
+            ));
+        }
+        let expected = self.nodes.checked_mul(2 * self.t.len());
+        if expected != Some(self.positions.len()) {
+            return Err(input_error(
+                &frames,
+                format!(
+                    "{} positions for {} rows of {} nodes, not {}",
+                    self.positions.len(),
+                    self.t.len(),
+                    self.nodes,
+                    2 * self.nodes as u128 * self.t.len() as u128
+                ),
+            ));
+        }
+        for (i, &t) in self.t.iter().enumerate() {
+            number(&frames, i, &"t", t)?;
+        }
+        check_times(&frames, &self.t)?;
+        for (j, &v) in self.positions.iter().enumerate() {
+            if !within_limit(v) {
+                let (row, k) = (j / (2 * self.nodes), j % (2 * self.nodes));
+                let column = format!("{}{}", if k % 2 == 0 { 'x' } else { 'z' }, k / 2);
+                number(&frames, row, &column, v)?;
+            }
+        }
+        for (i, &t) in self.series.t.iter().enumerate() {
+            number(&series, i, &"t", t)?;
+        }
+        check_times(&series, &self.series.t)?;
+        for (name, values) in &self.series.columns {
+            if values.len() != self.series.t.len() {
+                return Err(input_error(
+                    &series,
+                    format!(
+                        "column `{name}` has {} values for {} times",
+                        values.len(),
+                        self.series.t.len()
+                    ),
+                ));
+            }
+            for (i, &v) in values.iter().enumerate() {
+                number(&series, i, name, v)?;
+            }
+        }
+        Ok(())
+    }
+
     /// Rows of `frames.csv`.
     pub fn rows(&self) -> usize {
         self.t.len()
@@ -196,6 +278,20 @@ impl RunData {
     }
 }
 
+/// The largest magnitude of a number the pictures take (metres, seconds,
+/// joules, newtons). Within it every range, span and sum drawn is finite
+/// and wide enough to tell its ends apart, and millimetres fit the viewer's
+/// integers; beyond it a number is not a cable's.
+pub const MAX_MAGNITUDE: f64 = 1e12;
+
+/// What follows a number beyond [`MAX_MAGNITUDE`] in an error.
+const BEYOND_LIMIT: &str = "is beyond ±1e12, too large to draw";
+
+/// Whether `v` is a number within [`MAX_MAGNITUDE`] (NaN is not).
+fn within_limit(v: f64) -> bool {
+    v.abs() <= MAX_MAGNITUDE
+}
+
 fn input_error(path: &str, message: impl Into<String>) -> PlotError {
     PlotError::Input {
         path: path.to_string(),
@@ -247,7 +343,7 @@ fn parse_run_json(path: &str, text: &str) -> Result<RunJson, PlotError> {
     let frame_dt = json
         .pointer("/scenario/simulation/frame_dt")
         .and_then(|v| v.as_f64())
-        .filter(|dt| dt.is_finite() && *dt > 0.0);
+        .filter(|&dt| within_limit(dt) && dt > 0.0);
     Ok((name, end, status, frame_dt))
 }
 
@@ -307,6 +403,9 @@ fn parse_row(header: &[&str], line: &str, out: &mut Vec<f64>) -> Result<(), Stri
             .map_err(|_| format!(", column `{column}`: `{field}` is not a number"))?;
         if !value.is_finite() {
             return Err(format!(", column `{column}`: `{field}` is not finite"));
+        }
+        if !within_limit(value) {
+            return Err(format!(", column `{column}`: `{field}` {BEYOND_LIMIT}"));
         }
         out.push(value);
         count += 1;

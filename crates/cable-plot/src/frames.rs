@@ -11,28 +11,44 @@ use crate::{FRAMES_PNG, PlotError, PlotOptions, View, raster};
 /// At most this many blocks in the colour bar; more times get a gradient.
 const MAX_BLOCKS: usize = 32;
 
-/// The rows nearest `t0, t0 + interval, ...` up to the last row.
-pub fn overlay_rows(run: &RunData, interval: f64) -> Vec<usize> {
+/// The most configurations `frames.png` overlays (and the times it looks
+/// a row up for): far more than can be told apart.
+pub const MAX_OVERLAY: usize = 100_000;
+
+/// The rows nearest `t0, t0 + interval, ...` up to the last row; an error
+/// (naming `frames`, the path of `frames.csv`) if there would be more than
+/// [`MAX_OVERLAY`] of those times.
+pub fn overlay_rows(run: &RunData, interval: f64, frames: &str) -> Result<Vec<usize>, PlotError> {
     let t0 = run.t[0];
-    let span = run.t[run.rows() - 1] - t0;
-    let count = (span / interval + 1e-6).floor() as usize;
+    let t1 = run.t[run.rows() - 1];
+    let times = (t1 - t0) / interval + 1e-6;
+    if times.is_nan() || times >= MAX_OVERLAY as f64 {
+        return Err(PlotError::Options(format!(
+            "an interval of {} over t = {t0} s (data row 1) to {t1} s (data row {}) of {frames} \
+             is more than {MAX_OVERLAY} configurations for {FRAMES_PNG}: choose a longer interval",
+            seconds(interval),
+            run.rows()
+        )));
+    }
+    let count = times.floor() as usize;
     let mut rows: Vec<usize> = (0..=count)
         .map(|k| run.nearest_row(t0 + k as f64 * interval))
         .collect();
     rows.dedup();
-    rows
+    Ok(rows)
 }
 
-/// Draws `frames.png`: its bytes, the times shown and the pixel map. `big`
-/// is room for the picture at [`style::SUPERSAMPLE`] times its size (kept
-/// from one picture to the next: a fresh one costs page faults).
+/// Draws `frames.png` of the rows `rows` ([`overlay_rows`]): its bytes, the
+/// times shown and the pixel map. `big` is room for the picture at
+/// [`style::SUPERSAMPLE`] times its size (kept from one picture to the
+/// next: a fresh one costs page faults).
 pub fn render(
     run: &RunData,
+    rows: &[usize],
     interval: f64,
     opts: &PlotOptions,
     big: &mut Vec<u8>,
 ) -> Result<(Vec<u8>, Vec<f64>, View), PlotError> {
-    let rows = overlay_rows(run, interval);
     let times: Vec<f64> = rows.iter().map(|&i| run.t[i]).collect();
     let (w, h) = opts.frames_size;
     let s = style::SUPERSAMPLE;
@@ -45,18 +61,9 @@ pub fn render(
     // The mesh at the final size in the end of `big`, doubled into all of
     // it, then the rest at the large size (see `chart::Pass`).
     let tail = big.len() - small;
-    draw(
-        run,
-        &rows,
-        interval,
-        &mut big[tail..],
-        (w, h),
-        1,
-        Pass::Mesh,
-    )
-    .map_err(draw_error)?;
+    draw(run, rows, interval, &mut big[tail..], (w, h), 1, Pass::Mesh).map_err(draw_error)?;
     raster::upsample_in_place(big, w, h, s);
-    let view = draw(run, &rows, interval, big, (w, h), s, Pass::Rest).map_err(draw_error)?;
+    let view = draw(run, rows, interval, big, (w, h), s, Pass::Rest).map_err(draw_error)?;
     let rgb = raster::shrink(big, w * s, h * s, s);
     let png = raster::encode_png(FRAMES_PNG, rgb, w, h)?;
     Ok((png, times, view.shrunk(s)))

@@ -37,7 +37,7 @@ use std::io;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-pub use data::{End, RunData};
+pub use data::{End, MAX_MAGNITUDE, RunData, Series};
 
 /// The file names written into the output directory.
 pub const FRAMES_PNG: &str = "frames.png";
@@ -309,7 +309,10 @@ pub fn render_with_progress(
     Ok(rendered)
 }
 
-/// Draws `run` (already read, e.g. with [`RunData::load`]) into `dir`.
+/// Draws `run` (already read, e.g. with [`RunData::load`]) into `dir`, once
+/// [`RunData::check`] has passed it: a number beyond [`MAX_MAGNITUDE`], a
+/// NaN or an infinity is an error naming the file and the row, never a
+/// panic in the drawing.
 pub fn render_data(
     run: &RunData,
     dir: &Path,
@@ -317,6 +320,7 @@ pub fn render_data(
     progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<Rendered, PlotError> {
     check_options(opts)?;
+    run.check(dir)?;
     style::register_fonts();
     let started = Instant::now();
     let interval = opts.interval.unwrap_or(match run.end {
@@ -324,6 +328,7 @@ pub fn render_data(
         End::Fixed => 1.0,
     });
     let path = |name: &str| dir.join(name);
+    let overlay = frames::overlay_rows(run, interval, &path("frames.csv").display().to_string())?;
     let timed = |f: &dyn Fn() -> Result<(), PlotError>| -> Result<Duration, PlotError> {
         let t = Instant::now();
         f()?;
@@ -368,7 +373,8 @@ pub fn render_data(
                 Vec::with_capacity(pixels(opts.frames_size).max(pixels(opts.series_size)));
             report(Stage::Frames, 0);
             let t = Instant::now();
-            let (png, overlay_times, frames_view) = frames::render(run, interval, opts, &mut big)?;
+            let (png, overlay_times, frames_view) =
+                frames::render(run, &overlay, interval, opts, &mut big)?;
             raster::write_atomic(&path(FRAMES_PNG), &png)?;
             let frames_time = t.elapsed();
             report(Stage::Frames, 1);

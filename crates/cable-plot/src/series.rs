@@ -255,6 +255,7 @@ fn draw_panel(panel: &Panel, area: &Area<'_>, s: u32, pass: Pass) -> Result<(), 
         chart::equal_aspect(&body, layout, x, z)?.0
     } else {
         let y = style::padded(ys.0, ys.1, 0.05, 1e-9_f64.max(ys.1.abs() * 1e-6));
+        chart::drawable(xs, y)?;
         ChartBuilder::on(&body)
             .margin(layout.margin)
             .x_label_area_size(layout.x_labels)
