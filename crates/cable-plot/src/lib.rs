@@ -20,9 +20,14 @@
 //!
 //! Everything is drawn in Rust (plotters into an RGB buffer, the font embedded,
 //! `png` and `gif` for the files): no system libraries. Each file is written
-//! beside its target and renamed into place, so a reader never sees half of one.
+//! beside its target (`.frames.png.tmp-PID`, ...) and all four are renamed
+//! into place only once every one of them has been drawn and written: a
+//! reader never sees half of one, and a render that fails (bad data, a full
+//! disk) leaves the previous pictures, or none, never some new ones beside
+//! old ones, and no temporary file.
 
 mod anim;
+mod aside;
 mod chart;
 mod data;
 mod frames;
@@ -329,11 +334,6 @@ pub fn render_data(
     });
     let path = |name: &str| dir.join(name);
     let overlay = frames::overlay_rows(run, interval, &path("frames.csv").display().to_string())?;
-    let timed = |f: &dyn Fn() -> Result<(), PlotError>| -> Result<Duration, PlotError> {
-        let t = Instant::now();
-        f()?;
-        Ok(t.elapsed())
-    };
     let report = |stage, done| {
         progress(Progress {
             stage,
@@ -347,22 +347,22 @@ pub fn render_data(
     };
     // Three threads (the GIF, the page, the two PNG files), which the two
     // cores share out.
-    let (pngs, gif, viewer_time) = std::thread::scope(|scope| {
+    let (pngs, gif, viewer) = std::thread::scope(|scope| {
         let gif = scope.spawn(|| {
             let t = Instant::now();
             let out = anim::render(run, opts, progress)?;
-            raster::write_atomic(&path(ANIMATION_GIF), &out.bytes)?;
-            Ok::<_, PlotError>((out.animation, out.view, t.elapsed()))
+            let file = aside::write(&path(ANIMATION_GIF), &out.bytes)?;
+            Ok::<_, PlotError>((out.animation, out.view, t.elapsed(), file))
         });
         let viewer = scope.spawn(|| {
             report(Stage::Viewer, 0);
-            let viewer_time = timed(&|| {
-                raster::write_atomic_with(&path(VIEWER_HTML), |file| {
-                    viewer::write(run, interval, file)
-                })
+            let t = Instant::now();
+            let file = aside::write_with(&path(VIEWER_HTML), |file| {
+                viewer::write(run, interval, file)
             })?;
+            let viewer_time = t.elapsed();
             report(Stage::Viewer, 1);
-            Ok::<_, PlotError>(viewer_time)
+            Ok::<_, PlotError>((viewer_time, file))
         });
         let pngs = (|| {
             // Room for either picture at twice its size, drawn one after the
@@ -375,24 +375,33 @@ pub fn render_data(
             let t = Instant::now();
             let (png, overlay_times, frames_view) =
                 frames::render(run, &overlay, interval, opts, &mut big)?;
-            raster::write_atomic(&path(FRAMES_PNG), &png)?;
+            let frames_file = aside::write(&path(FRAMES_PNG), &png)?;
             let frames_time = t.elapsed();
             report(Stage::Frames, 1);
             report(Stage::Series, 0);
             let t = Instant::now();
             let png = series::render(run, opts, &mut big)?;
-            raster::write_atomic(&path(SERIES_PNG), &png)?;
+            let series_file = aside::write(&path(SERIES_PNG), &png)?;
             let series_time = t.elapsed();
             report(Stage::Series, 1);
-            Ok::<_, PlotError>((overlay_times, frames_view, frames_time, series_time))
+            Ok::<_, PlotError>((
+                overlay_times,
+                frames_view,
+                (frames_time, series_time),
+                [frames_file, series_file],
+            ))
         })();
         let gif = gif.join().unwrap_or_else(|_| Err(panicked(ANIMATION_GIF)));
         let viewer = viewer.join().unwrap_or_else(|_| Err(panicked(VIEWER_HTML)));
         (pngs, gif, viewer)
     });
-    let (overlay_times, frames_view, frames_time, series_time) = pngs?;
-    let (animation, animation_view, gif_time) = gif?;
-    let viewer_time = viewer_time?;
+    // The first error, the files written aside dropped (and removed) with
+    // it; else all four put into place at once.
+    let (overlay_times, frames_view, (frames_time, series_time), [frames_file, series_file]) =
+        pngs?;
+    let (animation, animation_view, gif_time, gif_file) = gif?;
+    let (viewer_time, viewer_file) = viewer?;
+    aside::place_all(vec![frames_file, series_file, gif_file, viewer_file])?;
     Ok(Rendered {
         frames_png: path(FRAMES_PNG),
         series_png: path(SERIES_PNG),

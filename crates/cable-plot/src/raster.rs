@@ -1,8 +1,4 @@
-//! PNG encoding of an RGB buffer, and writing a file whole.
-
-use std::fs;
-use std::io::Write;
-use std::path::Path;
+//! PNG encoding of an RGB buffer, and resampling it.
 
 use crate::PlotError;
 
@@ -139,40 +135,6 @@ fn halve(rgb: &mut [u8], w: usize, h: usize) -> usize {
         }
     }
     ow * oh * 3
-}
-
-/// Writes `bytes` to a hidden sibling of `path` and renames it into place, so
-/// that `path` is never seen half-written. The sibling is removed on failure.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
-    write_atomic_with(path, |file| file.write_all(bytes))
-}
-
-/// [`write_atomic`], the bytes written by `write` (through a buffer), for a
-/// file that need not be held in memory whole.
-pub fn write_atomic_with(
-    path: &Path,
-    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
-) -> Result<(), PlotError> {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "picture".into());
-    let aside = path.with_file_name(format!(".{name}.partial-{}", std::process::id()));
-    let output_error = |cause| PlotError::Output {
-        path: path.display().to_string(),
-        cause,
-    };
-    let written = (|| {
-        let mut file = std::io::BufWriter::with_capacity(1 << 16, fs::File::create(&aside)?);
-        write(&mut file)?;
-        file.into_inner().map_err(|e| e.into_error())?;
-        fs::rename(&aside, path)
-    })();
-    if let Err(cause) = written {
-        let _ = fs::remove_file(&aside);
-        return Err(output_error(cause));
-    }
-    Ok(())
 }
 
 #[cfg(test)]

@@ -276,3 +276,66 @@ fn a_run_of_one_frame_still_gets_its_pictures() {
     assert!(saturation(c) > 60, "{c:?}");
     common::read_png(&r.series_png);
 }
+
+/// The names in `dir`, sorted.
+fn listing(dir: &std::path::Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn a_render_that_fails_part_way_leaves_the_previous_pictures_and_nothing_aside() {
+    const PICTURES: [&str; 4] = ["animation.gif", "frames.png", "series.png", "viewer.html"];
+    let dir = TempDir::new("aside");
+    let opts = PlotOptions::default();
+    common::write_known_run(dir.path(), "free");
+    cable_plot::render(dir.path(), &opts).unwrap();
+    let read = |name: &str| std::fs::read(dir.path().join(name)).unwrap();
+    let previous: Vec<Vec<u8>> = PICTURES.iter().map(|n| read(n)).collect();
+    let inputs_and_pictures = listing(dir.path());
+    // Another run, whose pictures differ.
+    common::write_known_run(dir.path(), "fixed");
+
+    // The GIF cannot be written (its name aside is taken by a directory)
+    // while the PNG files and the page are drawn and written.
+    let blocker = format!(".animation.gif.tmp-{}", std::process::id());
+    std::fs::create_dir(dir.path().join(&blocker)).unwrap();
+    let err = cable_plot::render(dir.path(), &opts).unwrap_err();
+    assert!(matches!(err, PlotError::Output { .. }), "{err:?}");
+    assert!(err.to_string().contains("animation.gif"), "{err}");
+    for (name, bytes) in PICTURES.iter().zip(&previous) {
+        assert!(read(name) == *bytes, "{name} was replaced");
+    }
+    let mut expected = inputs_and_pictures.clone();
+    expected.push(blocker.clone());
+    expected.sort();
+    assert_eq!(listing(dir.path()), expected, "a file left aside");
+    std::fs::remove_dir(dir.path().join(&blocker)).unwrap();
+
+    // viewer.html cannot be put into place: it is a directory now.
+    std::fs::remove_file(dir.path().join("viewer.html")).unwrap();
+    std::fs::create_dir(dir.path().join("viewer.html")).unwrap();
+    let err = cable_plot::render(dir.path(), &opts).unwrap_err();
+    assert!(err.to_string().contains("viewer.html"), "{err}");
+    for (name, bytes) in PICTURES.iter().zip(&previous).take(3) {
+        assert!(read(name) == *bytes, "{name} was replaced");
+    }
+    assert!(dir.path().join("viewer.html").is_dir());
+    assert_eq!(
+        listing(dir.path()),
+        inputs_and_pictures,
+        "a file left aside"
+    );
+
+    // Nothing in the way: all four replaced.
+    std::fs::remove_dir(dir.path().join("viewer.html")).unwrap();
+    cable_plot::render(dir.path(), &opts).unwrap();
+    for (name, bytes) in PICTURES.iter().zip(&previous) {
+        assert!(read(name) != *bytes, "{name} was not replaced");
+    }
+    assert_eq!(listing(dir.path()), inputs_and_pictures);
+}
