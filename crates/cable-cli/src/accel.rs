@@ -17,8 +17,8 @@ use clap::{Arg, ArgAction, ArgMatches, Command};
 /// The subcommand's name.
 pub const NAME: &str = "accel";
 
-/// The most links `--links` accepts: the dynamic model keeps an `n × n` table.
-pub const MAX_LINKS: usize = 5000;
+/// The most links `--links` accepts: the runtime's one limit.
+pub use cable_runtime::model::params::MAX_LINKS;
 
 /// The clap definition of `cable accel`.
 pub fn command() -> Command {

@@ -10,6 +10,7 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use cable_runtime::{CableModel, CableParams, DynamicCable, End};
+use cable_runtime::model::params::MAX_LINKS;
 use clap::{Arg, ArgMatches, Command};
 
 /// The subcommand's name.
@@ -31,8 +32,8 @@ pub fn command() -> Command {
                 .long("links")
                 .value_name("N")
                 .required(true)
-                .value_parser(clap::value_parser!(u32).range(1..=2000))
-                .help("Number of links, 1 to 2000"),
+                .value_parser(clap::value_parser!(u32).range(1..=MAX_LINKS as i64))
+                .help(format!("Number of links, 1 to {MAX_LINKS}")),
         )
         .arg(
             Arg::new("end")

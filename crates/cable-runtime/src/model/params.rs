@@ -241,6 +241,13 @@ pub struct CableParams {
     pub hydro: Hydro,
 }
 
+/// The most links a cable may have, everywhere: scenarios, `DynamicCable`
+/// and every command. Memory is O(n) in the model and its integration, but a
+/// cable's joint springs make the equations stiffer with every link (the
+/// explicit step shrinks like 1/n), so longer chains are not practical to
+/// integrate; the dense analyses have their own, smaller memory cap.
+pub const MAX_LINKS: usize = 5000;
+
 /// A parameter that no physical cable can have.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ParamError {
@@ -253,6 +260,12 @@ pub enum ParamError {
         link: Option<usize>,
         /// The rejected value.
         value: f64,
+    },
+    /// More links than [`MAX_LINKS`].
+    #[error("{links} links are more than the {MAX_LINKS} supported")]
+    TooManyLinks {
+        /// The number asked for.
+        links: usize,
     },
     /// A value must be finite and not negative.
     #[error("{field}{} must be finite and not negative, got {value}", at_link(*.link))]
@@ -383,6 +396,11 @@ impl CableParams {
     pub fn validate(&self) -> Result<(), ParamError> {
         if self.links.is_empty() {
             return Err(ParamError::NoLinks);
+        }
+        if self.links.len() > MAX_LINKS {
+            return Err(ParamError::TooManyLinks {
+                links: self.links.len(),
+            });
         }
         for (i, l) in self.links.iter().enumerate() {
             let at = Some(i + 1);
