@@ -11,24 +11,28 @@ fn spec(n: usize, end: EndKind) -> ModelSpec {
     ModelSpec::new(n, end).unwrap()
 }
 
-/// Fails when regenerating would change a checked-in model, naming the command.
+/// Fails when regenerating would change a file made from the registry (the
+/// checked-in models, their `mod.rs`, the CLI's compiled-in models), naming
+/// the file and the command to run.
 #[test]
-fn checked_in_models_are_fresh() {
-    let dir = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../crates/cable-runtime/src/generated"
+fn files_made_from_the_registry_are_fresh() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+    let files = cable_codegen::registry::files().unwrap();
+    assert!(
+        files.len() >= 4,
+        "the checked-in models, mod.rs and the CLI's list"
     );
-    for (n, end) in [(60, EndKind::Free), (80, EndKind::Fixed)] {
-        let s = spec(n, end);
-        let path = format!("{dir}/cable{n}_{}.rs", end.name());
-        let on_disk = std::fs::read_to_string(&path).unwrap_or_default();
-        let fresh = generate_file(&s).unwrap();
-        assert!(
-            on_disk == fresh,
-            "{path} is stale: run `{}`",
-            cable_codegen::gen_command(&s)
-        );
-    }
+    let stale: Vec<String> = files
+        .iter()
+        .filter(|f| {
+            std::fs::read_to_string(format!("{root}/{}", f.path))
+                .ok()
+                .as_deref()
+                != Some(f.text.as_str())
+        })
+        .map(|f| format!("{} is stale: run `{}`", f.path, f.command))
+        .collect();
+    assert!(stale.is_empty(), "{}", stale.join("\n"));
 }
 
 fn keywords(tokens: TokenStream, found: &mut Vec<String>) {

@@ -1,120 +1,167 @@
-//! `cargo xtask gen --links N [--end free|fixed] [--dense true|false] [--ocean] [--unroll full|N] [--name TYPE] [--out PATH] [--check]`:
-//! writes a generated cable model, formatted, into the repository.
+//! `cargo xtask`: the workspace's chores.
+//!
+//! - `gen`: writes generated models, formatted, into the repository: one
+//!   (`--links N …`) or every file made from cable-codegen's registry
+//!   (`--all`); `--check` fails naming each stale file instead.
+//! - `compile-time`: times a release build of one generated model.
+//! - `test`: the whole test suite, with the set-up a fresh machine lacks.
+
+mod setup;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
+use cable_codegen::registry::{self, GeneratedFile};
 use cable_codegen::{EndKind, ModelSpec, Unroll};
+use clap::{Arg, ArgAction, ArgMatches, Command};
 
-const USAGE: &str = "usage: cargo xtask gen --links N [--end free|fixed] [--dense true|false] [--ocean] [--unroll full|N] [--name TYPE] [--out PATH] [--check]";
+fn cli() -> Command {
+    let model_args = [
+        Arg::new("links")
+            .long("links")
+            .value_name("N")
+            .value_parser(clap::value_parser!(usize))
+            .help("Number of links n"),
+        Arg::new("end")
+            .long("end")
+            .value_name("END")
+            .value_parser(["free", "fixed"])
+            .default_value("free")
+            .help("How the far end is held"),
+        Arg::new("dense")
+            .long("dense")
+            .value_name("BOOL")
+            .value_parser(clap::value_parser!(bool))
+            .default_value("true")
+            .help("Unroll the dense terms I(q) and F too"),
+        Arg::new("ocean")
+            .long("ocean")
+            .action(ArgAction::SetTrue)
+            .help("Ocean physics: added mass, Morison drag in a current"),
+        Arg::new("unroll")
+            .long("unroll")
+            .value_name("full|N")
+            .value_parser(parse_unroll)
+            .help("The recursion's layout: every link written out, or blocks of N"),
+        Arg::new("name")
+            .long("name")
+            .value_name("TYPE")
+            .value_parser(parse_name)
+            .help("The struct's name [default: Cable<N>]"),
+    ];
+    Command::new("xtask")
+        .about("The workspace's chores")
+        .subcommand_required(true)
+        .subcommand(
+            Command::new("gen")
+                .about("Write generated models into the repository")
+                .args(model_args.clone())
+                .arg(
+                    Arg::new("all")
+                        .long("all")
+                        .action(ArgAction::SetTrue)
+                        .conflicts_with_all(["links", "name", "out"])
+                        .help("Every file made from the registry of models"),
+                )
+                .arg(
+                    Arg::new("out")
+                        .long("out")
+                        .value_name("PATH")
+                        .help("Where to write [default: the checked-in models' folder]"),
+                )
+                .arg(
+                    Arg::new("check")
+                        .long("check")
+                        .action(ArgAction::SetTrue)
+                        .help("Write nothing; fail naming each file that is stale"),
+                ),
+        )
+        .subcommand(
+            Command::new("compile-time")
+                .about("Time a release build of one generated model")
+                .args(model_args),
+        )
+        .subcommand(
+            Command::new("test")
+                .about("Run the whole test suite, installing what a fresh machine lacks")
+                .arg(
+                    Arg::new("cargo-args")
+                        .num_args(0..)
+                        .trailing_var_arg(true)
+                        .allow_hyphen_values(true)
+                        .help("Passed on to `cargo test --workspace`"),
+                ),
+        )
+}
 
-fn main() -> ExitCode {
-    match run(std::env::args().skip(1).collect()) {
-        Ok(code) => code,
-        Err(e) => {
-            eprintln!("error: {e:#}");
-            ExitCode::from(2)
-        }
+fn parse_unroll(v: &str) -> Result<Unroll, String> {
+    match v {
+        "full" => Ok(Unroll::Full),
+        v => match v.parse::<usize>() {
+            Ok(b) if b >= 1 => Ok(Unroll::Blocks(b)),
+            _ => Err(format!(
+                "`{v}` is neither `full` nor a positive number of links per block"
+            )),
+        },
     }
 }
 
-struct Gen {
-    spec: ModelSpec,
-    out: PathBuf,
-    check: bool,
-}
-
-fn parse(args: &[String]) -> Result<Gen> {
-    let mut links = None;
-    let mut end = EndKind::Free;
-    let mut name = None;
-    let mut out = None;
-    let mut check = false;
-    let mut dense = true;
-    let mut ocean = false;
-    let mut unroll = Unroll::Auto;
-    let mut it = args.iter();
-    while let Some(arg) = it.next() {
-        let mut value = || {
-            it.next()
-                .with_context(|| format!("`{arg}` needs a value\n{USAGE}"))
-        };
-        match arg.as_str() {
-            "--links" => {
-                let v = value()?;
-                links = Some(
-                    v.parse::<usize>()
-                        .with_context(|| format!("--links: `{v}` is not a whole number"))?,
-                );
-            }
-            "--end" => {
-                end = match value()?.as_str() {
-                    "free" => EndKind::Free,
-                    "fixed" => EndKind::Fixed,
-                    other => bail!("--end: `{other}` is neither `free` nor `fixed`"),
-                }
-            }
-            "--name" => name = Some(value()?.clone()),
-            "--dense" => {
-                dense = match value()?.as_str() {
-                    "true" => true,
-                    "false" => false,
-                    other => bail!("--dense: `{other}` is neither `true` nor `false`"),
-                }
-            }
-            "--ocean" => ocean = true,
-            "--unroll" => {
-                unroll = match value()?.as_str() {
-                    "full" => Unroll::Full,
-                    v => match v.parse::<usize>() {
-                        Ok(b) if b >= 1 => Unroll::Blocks(b),
-                        _ => bail!(
-                            "--unroll: `{v}` is neither `full` nor a positive number of links per block"
-                        ),
-                    },
-                }
-            }
-            "--out" => out = Some(PathBuf::from(value()?)),
-            "--check" => check = true,
-            other => bail!("unknown option `{other}`\n{USAGE}"),
-        }
-    }
-    let links = links.with_context(|| format!("--links is required\n{USAGE}"))?;
-    let mut spec = ModelSpec::with_dense(links, end, dense)
-        .map_err(anyhow::Error::msg)?
-        .with_ocean(ocean)
-        .with_unroll(unroll);
-    if let Some(name) = name {
-        if syn_ident_ok(&name) {
-            spec.name = name;
-        } else {
-            bail!("--name: `{name}` is not a Rust type name");
-        }
-    }
-    let out = out.unwrap_or_else(|| default_path(&spec));
-    Ok(Gen { spec, out, check })
-}
-
-fn syn_ident_ok(name: &str) -> bool {
+fn parse_name(name: &str) -> Result<String, String> {
     let mut chars = name.chars();
-    chars
+    let ok = chars
         .next()
         .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_');
+    if ok {
+        Ok(name.to_string())
+    } else {
+        Err(format!("`{name}` is not a Rust type name"))
+    }
 }
 
-/// Where the checked-in models live: `crates/cable-runtime/src/generated/`.
-fn default_path(spec: &ModelSpec) -> PathBuf {
-    workspace_root()
-        .join("crates/cable-runtime/src/generated")
-        .join(format!(
-            "cable{}_{}{}.rs",
-            spec.links,
-            spec.end.name(),
-            if spec.ocean { "_ocean" } else { "" }
-        ))
+/// The spec the arguments describe (the generator validates the size).
+fn spec(m: &ArgMatches) -> Result<ModelSpec> {
+    let links = *m.get_one::<usize>("links").context("--links is required")?;
+    let end = match m.get_one::<String>("end").map(String::as_str) {
+        Some("fixed") => EndKind::Fixed,
+        _ => EndKind::Free,
+    };
+    let dense = *m.get_one::<bool>("dense").unwrap_or(&true);
+    let mut spec = ModelSpec::with_dense(links, end, dense)
+        .map_err(anyhow::Error::msg)?
+        .with_ocean(m.get_flag("ocean"))
+        .with_unroll(
+            m.get_one::<Unroll>("unroll")
+                .copied()
+                .unwrap_or(Unroll::Auto),
+        );
+    if let Some(name) = m.get_one::<String>("name") {
+        spec.name = name.clone();
+    }
+    Ok(spec)
+}
+
+fn main() -> ExitCode {
+    let matches = cli().get_matches();
+    let result = match matches.subcommand() {
+        Some(("gen", m)) => generate(m),
+        Some(("compile-time", m)) => spec(m).and_then(|s| compile_time(&s)),
+        Some(("test", m)) => setup::test(
+            &workspace_root(),
+            m.get_many::<String>("cargo-args")
+                .into_iter()
+                .flatten()
+                .cloned()
+                .collect(),
+        ),
+        _ => Ok(ExitCode::from(2)),
+    };
+    result.unwrap_or_else(|e| {
+        eprintln!("error: {e:#}");
+        ExitCode::from(2)
+    })
 }
 
 fn workspace_root() -> PathBuf {
@@ -124,43 +171,51 @@ fn workspace_root() -> PathBuf {
         .to_path_buf()
 }
 
-fn run(args: Vec<String>) -> Result<ExitCode> {
-    match args.first().map(String::as_str) {
-        Some("gen") => generate(parse(&args[1..])?),
-        Some("compile-time") => compile_time(parse(&args[1..])?),
-        _ => bail!("{USAGE}"),
-    }
-}
-
-fn generate(g: Gen) -> Result<ExitCode> {
-    let start = Instant::now();
-    let text = cable_codegen::generate_file(&g.spec).context("formatting the generated model")?;
-    let elapsed = start.elapsed();
-    let old = std::fs::read_to_string(&g.out).ok();
-    let lines = text.lines().count();
-    if g.check {
-        if old.as_deref() == Some(text.as_str()) {
-            eprintln!("{} is up to date", g.out.display());
-            return Ok(ExitCode::SUCCESS);
-        }
+fn generate(m: &ArgMatches) -> Result<ExitCode> {
+    let root = workspace_root();
+    let check = m.get_flag("check");
+    let files = if m.get_flag("all") {
+        registry::files().context("formatting the registry's files")?
+    } else {
+        let spec = spec(m)?;
+        let start = Instant::now();
+        let text = cable_codegen::generate_file(&spec).context("formatting the generated model")?;
         eprintln!(
-            "{} is out of date: run `{}`",
-            g.out.display(),
-            cable_codegen::gen_command(&g.spec)
+            "{} links, {} end: {} lines, generated in {:.1} ms",
+            spec.links,
+            spec.end.name(),
+            text.lines().count(),
+            start.elapsed().as_secs_f64() * 1e3
         );
-        return Ok(ExitCode::FAILURE);
+        let path = match m.get_one::<String>("out") {
+            Some(out) => out.clone(),
+            None => format!("{}/{}", registry::GENERATED_DIR, registry::file_name(&spec)),
+        };
+        vec![GeneratedFile {
+            path,
+            text,
+            command: cable_codegen::gen_command(&spec),
+        }]
+    };
+    let mut stale = 0;
+    for file in &files {
+        let path = root.join(&file.path);
+        let old = std::fs::read_to_string(&path).ok();
+        if old.as_deref() == Some(file.text.as_str()) {
+            eprintln!("{}: up to date", file.path);
+        } else if check {
+            eprintln!("{}: out of date: run `{}`", file.path, file.command);
+            stale += 1;
+        } else {
+            write_atomic(&path, &file.text)?;
+            eprintln!("{}: written", file.path);
+        }
     }
-    if old.as_deref() != Some(text.as_str()) {
-        write_atomic(&g.out, &text)?;
-    }
-    eprintln!(
-        "{}: {} links, {} end, {lines} lines, generated in {:.1} ms",
-        g.out.display(),
-        g.spec.links,
-        g.spec.end.name(),
-        elapsed.as_secs_f64() * 1e3
-    );
-    Ok(ExitCode::SUCCESS)
+    Ok(if stale == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    })
 }
 
 /// Writes beside the target, then renames: never a half-written file.
@@ -168,22 +223,32 @@ fn write_atomic(path: &Path, text: &str) -> Result<()> {
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     }
-    let tmp = path.with_extension("rs.tmp");
-    std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("renaming onto {}", path.display()))?;
-    Ok(())
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
+    let written = std::fs::write(&tmp, text)
+        .with_context(|| format!("writing {}", tmp.display()))
+        .and_then(|()| {
+            std::fs::rename(&tmp, path).with_context(|| format!("renaming onto {}", path.display()))
+        });
+    if written.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    written
 }
 
 /// Times a release build of one generated model in a scratch crate under
 /// `target/compile-time/`: dependencies are built first, then the model's own
 /// crate is rebuilt and timed alone.
-fn compile_time(g: Gen) -> Result<ExitCode> {
+fn compile_time(spec: &ModelSpec) -> Result<ExitCode> {
     let root = workspace_root();
     let dir = root.join("target/compile-time").join(format!(
         "cable{}_{}_{}",
-        g.spec.links,
-        g.spec.end.name(),
-        g.spec.dense
+        spec.links,
+        spec.end.name(),
+        spec.dense
     ));
     std::fs::create_dir_all(dir.join("src"))?;
     let manifest = format!(
@@ -192,7 +257,7 @@ fn compile_time(g: Gen) -> Result<ExitCode> {
         root.join("crates/cable-runtime")
     );
     write_atomic(&dir.join("Cargo.toml"), &manifest)?;
-    let text = cable_codegen::generate_file(&g.spec)?;
+    let text = cable_codegen::generate_file(spec)?;
     write_atomic(&dir.join("src/lib.rs"), &text)?;
     let target = root.join("target/compile-time/target");
     let build = || {
@@ -211,19 +276,27 @@ fn compile_time(g: Gen) -> Result<ExitCode> {
     if !build()?.success() {
         bail!("the generated model did not compile");
     }
-    let recursion = match g.spec.recursion_block() {
+    let recursion = match spec.recursion_block() {
         Some(b) => format!("loop over blocks of {b}"),
         None => "fully unrolled".into(),
     };
     println!(
         "n = {}, {} end, dense = {}, ocean = {}, recursion {}: {} lines, release build {:.2} s",
-        g.spec.links,
-        g.spec.end.name(),
-        g.spec.dense,
-        g.spec.ocean,
+        spec.links,
+        spec.end.name(),
+        spec.dense,
+        spec.ocean,
         recursion,
         text.lines().count(),
         start.elapsed().as_secs_f64()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_command_line_is_well_formed() {
+        super::cli().debug_assert();
+    }
 }

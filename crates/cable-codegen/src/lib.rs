@@ -6,6 +6,7 @@
 
 mod emit;
 mod graph;
+pub mod registry;
 mod spec;
 pub mod symbolic;
 
@@ -49,6 +50,12 @@ pub fn generate_file(spec: &ModelSpec) -> Result<String, syn::Error> {
         gen_command(spec),
         prettyplease::unparse(&file)
     ))
+}
+
+/// Items as a formatted source file's body (prettyplease).
+pub fn render_file(items: TokenStream) -> Result<String, syn::Error> {
+    let file: syn::File = syn::parse2(items)?;
+    Ok(prettyplease::unparse(&file))
 }
 
 /// `cable_model!`'s whole expansion: the model, or every argument error at its

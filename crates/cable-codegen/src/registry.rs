@@ -1,0 +1,310 @@
+//! The one list of models the workspace generates ahead of time, and the
+//! files made from it: the checked-in models and their `mod.rs` in
+//! `cable-runtime`, and the CLI's compiled-in models with their dispatch.
+//!
+//! `cargo xtask gen --all` writes these files, `--all --check` and a test
+//! fail when one is stale. Everything that lists models reads [`MODELS`].
+
+use proc_macro2::{Ident, Span, TokenStream};
+use quote::quote;
+
+use crate::{EndKind, ModelSpec, generate_file, render_file};
+
+/// Where a registered model is compiled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Home {
+    /// A file in `crates/cable-runtime/src/generated/`, written by the xtask,
+    /// so that the runtime's users have it without the generator.
+    CheckedIn,
+    /// A `cable_model!` call compiled into the `cable` binary.
+    Cli,
+}
+
+/// A model generated ahead of time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Registered {
+    /// The type's name.
+    pub name: &'static str,
+    /// Number of links `n`.
+    pub links: usize,
+    /// How the far end is held.
+    pub end: EndKind,
+    /// The dense terms unrolled too ([`ModelSpec::dense`]).
+    pub dense: bool,
+    /// Ocean physics ([`ModelSpec::ocean`]).
+    pub ocean: bool,
+    /// Where it is compiled.
+    pub home: Home,
+}
+
+const fn model(name: &'static str, links: usize, end: EndKind, home: Home) -> Registered {
+    Registered {
+        name,
+        links,
+        end,
+        dense: matches!(home, Home::CheckedIn),
+        ocean: false,
+        home,
+    }
+}
+
+const fn ocean(name: &'static str, links: usize) -> Registered {
+    Registered {
+        ocean: true,
+        ..model(name, links, EndKind::Free, Home::Cli)
+    }
+}
+
+use EndKind::{Fixed, Free};
+use Home::{CheckedIn, Cli};
+
+/// Every model generated ahead of time. The checked-in ones are the paper's
+/// two runs with every term unrolled; the CLI's are common sizes with only
+/// their O(n) parts unrolled (`dense = false`, about a second of rustc each).
+pub const MODELS: &[Registered] = &[
+    model("Cable60", 60, Free, CheckedIn),
+    model("Cable80", 80, Fixed, CheckedIn),
+    model("Free10", 10, Free, Cli),
+    model("Free20", 20, Free, Cli),
+    model("Free40", 40, Free, Cli),
+    model("Free80", 80, Free, Cli),
+    model("Free100", 100, Free, Cli),
+    model("Free160", 160, Free, Cli),
+    model("Free320", 320, Free, Cli),
+    model("Fixed20", 20, Fixed, Cli),
+    model("Fixed40", 40, Fixed, Cli),
+    model("Fixed60", 60, Fixed, Cli),
+    model("Fixed100", 100, Fixed, Cli),
+    model("Fixed160", 160, Fixed, Cli),
+    model("Fixed320", 320, Fixed, Cli),
+    ocean("OceanFree50", 50),
+    ocean("OceanFree100", 100),
+];
+
+impl Registered {
+    /// The spec the generator takes.
+    pub fn spec(&self) -> ModelSpec {
+        let mut spec = ModelSpec::with_dense(self.links, self.end, self.dense)
+            .expect("registered models are within the generator's limits")
+            .with_ocean(self.ocean);
+        spec.name = self.name.to_string();
+        spec
+    }
+
+    /// The checked-in file's path from the workspace root.
+    pub fn checked_in_path(&self) -> String {
+        let spec = self.spec();
+        format!("{GENERATED_DIR}/{}", file_name(&spec))
+    }
+
+    /// The `cable_model!` call that compiles it.
+    fn macro_call(&self) -> TokenStream {
+        let n = proc_macro2::Literal::usize_unsuffixed(self.links);
+        let name = Ident::new(self.name, Span::call_site());
+        let end = (self.end == Fixed).then(|| quote! { end = fixed, });
+        let dense = (!self.dense).then(|| quote! { dense = false, });
+        let ocean = self.ocean.then(|| quote! { ocean = true, });
+        quote! { cable_model!(n = #n, #end #dense #ocean name = #name); }
+    }
+}
+
+/// Where the checked-in models live, from the workspace root.
+pub const GENERATED_DIR: &str = "crates/cable-runtime/src/generated";
+
+/// The CLI's list of compiled-in models, from the workspace root.
+pub const CLI_MODELS: &str = "crates/cable-cli/src/models/compiled.rs";
+
+/// A checked-in model's file name: `cable<n>_<end>[_ocean].rs`.
+pub fn file_name(spec: &ModelSpec) -> String {
+    format!(
+        "cable{}_{}{}.rs",
+        spec.links,
+        spec.end.name(),
+        if spec.ocean { "_ocean" } else { "" }
+    )
+}
+
+/// A file the registry makes: its path from the workspace root, the text it
+/// must hold, and the command that writes it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct GeneratedFile {
+    /// Path from the workspace root.
+    pub path: String,
+    /// The whole text.
+    pub text: String,
+    /// The command that regenerates it.
+    pub command: String,
+}
+
+/// Every file made from [`MODELS`]: each checked-in model, the `mod.rs` that
+/// lists them, and the CLI's compiled-in models.
+pub fn files() -> Result<Vec<GeneratedFile>, syn::Error> {
+    let mut out = Vec::new();
+    for m in MODELS.iter().filter(|m| m.home == CheckedIn) {
+        let spec = m.spec();
+        out.push(GeneratedFile {
+            path: m.checked_in_path(),
+            text: generate_file(&spec)?,
+            command: crate::gen_command(&spec),
+        });
+    }
+    out.push(GeneratedFile {
+        path: format!("{GENERATED_DIR}/mod.rs"),
+        text: generated_mod()?,
+        command: ALL.into(),
+    });
+    out.push(GeneratedFile {
+        path: CLI_MODELS.into(),
+        text: cli_models()?,
+        command: ALL.into(),
+    });
+    Ok(out)
+}
+
+const ALL: &str = "cargo xtask gen --all";
+
+fn header(what: &str) -> String {
+    format!("// @generated by `{ALL}` from cable-codegen's registry, do not edit.\n//! {what}\n")
+}
+
+/// `generated/mod.rs`: one module per checked-in model, its type re-exported.
+fn generated_mod() -> Result<String, syn::Error> {
+    let mut items = TokenStream::new();
+    for m in MODELS.iter().filter(|m| m.home == CheckedIn) {
+        let module = Ident::new(
+            file_name(&m.spec()).trim_end_matches(".rs"),
+            Span::call_site(),
+        );
+        let name = Ident::new(m.name, Span::call_site());
+        items.extend(quote! {
+            #[rustfmt::skip]
+            mod #module;
+            pub use #module::#name;
+        });
+    }
+    Ok(header(
+        "Models generated ahead of time and checked in, so that nothing here needs the\n\
+         //! generator at run time. They are formatted by prettyplease; `rustfmt::skip`\n\
+         //! keeps `cargo fmt` off them.\n",
+    ) + &render_file(items)?)
+}
+
+/// The CLI's compiled-in models: the `cable_model!` calls, a summary for
+/// messages, and the dispatch from parameters to a model.
+fn cli_models() -> Result<String, syn::Error> {
+    let calls: TokenStream = MODELS
+        .iter()
+        .filter(|m| m.home == Cli)
+        .map(Registered::macro_call)
+        .collect();
+    let checked_in: Vec<Ident> = MODELS
+        .iter()
+        .filter(|m| m.home == CheckedIn)
+        .map(|m| Ident::new(m.name, Span::call_site()))
+        .collect();
+    let arms = MODELS.iter().map(|m| {
+        let n = proc_macro2::Literal::usize_unsuffixed(m.links);
+        let end = match m.end {
+            Free => quote! { End::Free },
+            Fixed => quote! { End::Fixed },
+        };
+        let ocean = m.ocean;
+        let name = Ident::new(m.name, Span::call_site());
+        let text = m.name;
+        quote! { (#n, #end, #ocean) => generated::<#name>(p, #text), }
+    });
+    let summary = summary();
+    let items = quote! {
+        use cable_macros::cable_model;
+        use cable_runtime::generated::{#(#checked_in),*};
+        use cable_runtime::{CableParams, End};
+
+        use super::{Chosen, generated};
+
+        #calls
+
+        /// The sizes with a compiled-in model, for messages.
+        pub const COMPILED: &str = #summary;
+
+        /// The compiled-in generated model for these parameters, if there is
+        /// one: an ocean model for parameters that need ocean physics, a
+        /// paper model otherwise.
+        pub fn compiled(p: &CableParams) -> Option<Chosen> {
+            Some(match (p.n(), p.end, p.needs_ocean().is_some()) {
+                #(#arms)*
+                _ => return None,
+            })
+        }
+    };
+    Ok(
+        header("The models compiled into `cable`: every entry of the registry.\n")
+            + &render_file(items)?,
+    )
+}
+
+/// `free: 10, 20, …; fixed: …; ocean physics, free: …`.
+fn summary() -> String {
+    let sizes = |end: EndKind, ocean: bool| {
+        let mut n: Vec<usize> = MODELS
+            .iter()
+            .filter(|m| m.end == end && m.ocean == ocean)
+            .map(|m| m.links)
+            .collect();
+        n.sort_unstable();
+        n.iter()
+            .map(usize::to_string)
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut parts = Vec::new();
+    for (end, ocean, label) in [
+        (Free, false, "free"),
+        (Fixed, false, "fixed"),
+        (Free, true, "ocean physics, free"),
+        (Fixed, true, "ocean physics, fixed"),
+    ] {
+        let s = sizes(end, ocean);
+        if !s.is_empty() {
+            parts.push(format!("{label}: {s}"));
+        }
+    }
+    parts.join("; ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_and_shapes_are_unique() {
+        for (i, a) in MODELS.iter().enumerate() {
+            for b in &MODELS[i + 1..] {
+                assert_ne!(a.name, b.name);
+                assert!(
+                    (a.links, a.end, a.ocean) != (b.links, b.end, b.ocean),
+                    "{} and {} are the same model",
+                    a.name,
+                    b.name
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_summary_lists_every_size() {
+        assert_eq!(
+            summary(),
+            "free: 10, 20, 40, 60, 80, 100, 160, 320; fixed: 20, 40, 60, 80, 100, 160, 320; \
+             ocean physics, free: 50, 100"
+        );
+    }
+
+    #[test]
+    fn macro_calls_spell_the_arguments() {
+        let m = ocean("OceanFree50", 50);
+        assert_eq!(
+            m.macro_call().to_string(),
+            "cable_model ! (n = 50 , dense = false , ocean = true , name = OceanFree50) ;"
+        );
+    }
+}

@@ -1,0 +1,81 @@
+//! `cargo xtask test`: the README's one test command. It installs what the
+//! suite needs and a fresh Debian machine lacks, then runs the whole suite.
+//!
+//! Needed beyond Rust: headless Chromium, which tests `viewer.html`
+//! (Debian's `chromium` package, installed with apt-get when missing).
+
+use std::path::Path;
+use std::process::{Command, ExitCode};
+
+use anyhow::{Context, Result, bail};
+
+/// Installs what is missing, then runs `cargo test --workspace` with `args`.
+pub fn test(root: &Path, args: Vec<String>) -> Result<ExitCode> {
+    ensure_chromium()?;
+    let status = Command::new(env!("CARGO"))
+        .current_dir(root)
+        .args(["test", "--workspace"])
+        .args(&args)
+        .status()
+        .context("running cargo test")?;
+    Ok(if status.success() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    })
+}
+
+/// `true` when `program` runs with `--version`.
+fn runs(program: &str) -> bool {
+    Command::new(program)
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+/// Chromium for the viewer's browser test, from Debian's packages.
+fn ensure_chromium() -> Result<()> {
+    if runs("chromium") {
+        return Ok(());
+    }
+    eprintln!("xtask test: chromium is missing; installing Debian's package");
+    apt_install(&["chromium"])?;
+    if !runs("chromium") {
+        bail!("chromium was installed but does not run");
+    }
+    Ok(())
+}
+
+/// `apt-get install -y PACKAGES`, as root or through `sudo -n`.
+fn apt_install(packages: &[&str]) -> Result<()> {
+    let root = Command::new("id")
+        .arg("-u")
+        .output()
+        .is_ok_and(|o| o.stdout.trim_ascii() == b"0");
+    let run = |args: &[&str]| -> Result<()> {
+        let mut cmd = if root {
+            Command::new("apt-get")
+        } else {
+            let mut c = Command::new("sudo");
+            c.args(["-n", "apt-get"]);
+            c
+        };
+        let status = cmd
+            .args(args)
+            .env("DEBIAN_FRONTEND", "noninteractive")
+            .status()
+            .context("running apt-get (is this a Debian machine?)")?;
+        if !status.success() {
+            bail!(
+                "`apt-get {}` failed; install {} by hand and rerun",
+                args.join(" "),
+                packages.join(", ")
+            );
+        }
+        Ok(())
+    };
+    run(&["update"])?;
+    let mut args = vec!["install", "-y"];
+    args.extend_from_slice(packages);
+    run(&args)
+}
