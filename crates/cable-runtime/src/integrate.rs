@@ -249,8 +249,48 @@ impl Integrator {
         y0: &[f64],
         t_end: f64,
         frame_dt: f64,
-        mut observer: O,
+        observer: O,
     ) -> Result<Stats, IntegrateError<E>>
+    where
+        S: System + ?Sized,
+        O: FnMut(f64, &[f64]) -> Result<(), E>,
+    {
+        self.integrate_counted(system, t0, y0, t_end, frame_dt, observer)
+            .map_err(|stopped| stopped.error)
+    }
+
+    /// [`Integrator::integrate`], whose error also tells the work done up to it.
+    pub fn integrate_counted<S, E, O>(
+        &self,
+        system: &S,
+        t0: f64,
+        y0: &[f64],
+        t_end: f64,
+        frame_dt: f64,
+        mut observer: O,
+    ) -> Result<Stats, Stopped<E>>
+    where
+        S: System + ?Sized,
+        O: FnMut(f64, &[f64]) -> Result<(), E>,
+    {
+        let mut stats = Stats::default();
+        match self.integrate_into(system, t0, y0, t_end, frame_dt, &mut observer, &mut stats) {
+            Ok(()) => Ok(stats),
+            Err(error) => Err(Stopped { error, stats }),
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn integrate_into<S, E, O>(
+        &self,
+        system: &S,
+        t0: f64,
+        y0: &[f64],
+        t_end: f64,
+        frame_dt: f64,
+        observer: &mut O,
+        stats: &mut Stats,
+    ) -> Result<(), IntegrateError<E>>
     where
         S: System + ?Sized,
         O: FnMut(f64, &[f64]) -> Result<(), E>,
@@ -270,30 +310,18 @@ impl Integrator {
         match self {
             Integrator::Rk4 { dt } => {
                 finite("dt", *dt, dt.is_finite() && *dt > 0.0)?;
-                rk4(system, t0, y0, t_end, frame_dt, *dt, &mut observer)
+                rk4(system, t0, y0, t_end, frame_dt, *dt, observer, stats)
             }
             Integrator::Dopri5(opts) => {
                 opts.validate()?;
                 adaptive::<dopri5::Dopri5, _, _, _>(
-                    opts,
-                    system,
-                    t0,
-                    y0,
-                    t_end,
-                    frame_dt,
-                    &mut observer,
+                    opts, system, t0, y0, t_end, frame_dt, observer, stats,
                 )
             }
             Integrator::Dop853(opts) => {
                 opts.validate()?;
                 adaptive::<dop853::Dop853, _, _, _>(
-                    opts,
-                    system,
-                    t0,
-                    y0,
-                    t_end,
-                    frame_dt,
-                    &mut observer,
+                    opts, system, t0, y0, t_end, frame_dt, observer, stats,
                 )
             }
         }
@@ -387,6 +415,17 @@ pub enum IntegrateError<E = Infallible> {
         /// `y0.len()`.
         found: usize,
     },
+}
+
+/// An [`IntegrateError`] with the work done up to it
+/// ([`Integrator::integrate_counted`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{error}")]
+pub struct Stopped<E = Infallible> {
+    /// Why the integration stopped.
+    pub error: IntegrateError<E>,
+    /// Steps and evaluations up to then.
+    pub stats: Stats,
 }
 
 /// An observer that keeps every frame, for tests and small runs.
@@ -519,6 +558,7 @@ fn combine(out: &mut [f64], y: &[f64], h: f64, a: &[f64], k: &[f64]) {
     }
 }
 
+#[allow(clippy::too_many_arguments)]
 fn rk4<S, E, O>(
     system: &S,
     t0: f64,
@@ -527,7 +567,8 @@ fn rk4<S, E, O>(
     frame_dt: f64,
     dt: f64,
     observer: &mut O,
-) -> Result<Stats, IntegrateError<E>>
+    stats: &mut Stats,
+) -> Result<(), IntegrateError<E>>
 where
     S: System + ?Sized,
     O: FnMut(f64, &[f64]) -> Result<(), E>,
@@ -537,7 +578,6 @@ where
     let mut y = y0.to_vec();
     let mut k = vec![0.0; 4 * n];
     let mut ytmp = vec![0.0; n];
-    let mut stats = Stats::default();
     observer(t0, &y).map_err(|source| IntegrateError::Observer { t: t0, source })?;
     let mut frames = Frames::new(t0, frame_dt, t_end);
     let mut a = t0;
@@ -571,7 +611,7 @@ where
         frames.advance();
         a = b;
     }
-    Ok(stats)
+    Ok(())
 }
 
 /// An embedded Runge–Kutta pair with a continuous extension, driven by
@@ -672,6 +712,7 @@ fn initial_step<S: System + ?Sized>(
     (100.0 * h).min(h1).min(h_max)
 }
 
+#[allow(clippy::too_many_arguments)]
 fn adaptive<Sc, S, E, O>(
     opts: &Adaptive,
     system: &S,
@@ -680,7 +721,8 @@ fn adaptive<Sc, S, E, O>(
     t_end: f64,
     frame_dt: f64,
     observer: &mut O,
-) -> Result<Stats, IntegrateError<E>>
+    stats: &mut Stats,
+) -> Result<(), IntegrateError<E>>
 where
     Sc: Scheme,
     S: System + ?Sized,
@@ -692,11 +734,10 @@ where
     let mut y = y0.to_vec();
     let mut y_new = vec![0.0; n];
     let mut out = vec![0.0; n];
-    let mut stats = Stats::default();
     observer(t0, &y).map_err(|source| IntegrateError::Observer { t: t0, source })?;
     let mut frames = Frames::new(t0, frame_dt, t_end);
     if frames.peek().is_none() {
-        return Ok(stats);
+        return Ok(());
     }
     system.rhs(t0, &y, sc.f0());
     stats.rhs_evals += 1;
@@ -801,7 +842,7 @@ where
             t = t_new;
             stats.accepted += 1;
             if last {
-                return Ok(stats);
+                return Ok(());
             }
             h = h_new;
             rejected_last = false;

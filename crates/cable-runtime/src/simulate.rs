@@ -1,7 +1,7 @@
 //! A scenario run: the cable's equations plus the work dissipated, integrated
 //! together so that the energy balance is kept to the integrator's tolerance.
 
-use crate::integrate::{IntegrateError, Integrator, Stats, System};
+use crate::integrate::{IntegrateError, Integrator, Stats, Stopped, System};
 use crate::model::{CableModel, Energy};
 use crate::scenario::{IntegratorKind, Scenario};
 
@@ -104,8 +104,23 @@ pub fn run<M, E, O>(
     scenario: &Scenario,
     q0: &[f64],
     qd0: &[f64],
-    mut observer: O,
+    observer: O,
 ) -> Result<Stats, IntegrateError<E>>
+where
+    M: CableModel + ?Sized,
+    O: FnMut(Frame<'_>) -> Result<(), E>,
+{
+    run_counted(model, scenario, q0, qd0, observer).map_err(|stopped| stopped.error)
+}
+
+/// [`run`], whose error also tells the integrator's work up to it.
+pub fn run_counted<M, E, O>(
+    model: &M,
+    scenario: &Scenario,
+    q0: &[f64],
+    qd0: &[f64],
+    mut observer: O,
+) -> Result<Stats, Stopped<E>>
 where
     M: CableModel + ?Sized,
     O: FnMut(Frame<'_>) -> Result<(), E>,
@@ -115,7 +130,7 @@ where
     y0.extend(qd0);
     y0.push(0.0);
     let system = Dissipating::new(model);
-    integrator(scenario).integrate(
+    integrator(scenario).integrate_counted(
         &system,
         0.0,
         &y0,
