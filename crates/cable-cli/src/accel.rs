@@ -2,7 +2,8 @@
 //!
 //! The whole input is read, checked and evaluated before anything is written,
 //! so a bad row leaves no partial output behind: nothing on stdout, and no
-//! `--out` file (that one is written beside its target and renamed into place).
+//! `--out` file (that one is written beside its target and renamed into place,
+//! see [`crate::output`], and only ever replaces a regular file).
 
 use std::fmt::Write as _;
 use std::fs;
@@ -42,8 +43,11 @@ pub fn command() -> Command {
              ERRORS: exit code 2, with a message naming the file, the data row \
              (1-based, blank lines not counted), the file line and the column, for \
              a missing column, a row with too few or too many fields, a value that \
-             is not a number or not finite, and an empty file. Exit code 1 when \
-             the output cannot be written.",
+             is not a number or not finite, and an empty file; also for an --out \
+             that is not a regular file (a directory, a device, a symbolic link), \
+             which is never replaced. Exit code 1 when the output cannot be written; \
+             130, 143, 129 when interrupted by SIGINT, SIGTERM, SIGHUP (nothing left \
+             behind).",
         )
         .after_help(
             "Example:\n  cable accel --links 2 --end free \
@@ -87,7 +91,7 @@ pub fn command() -> Command {
                 .short('o')
                 .value_name("FILE")
                 .value_parser(clap::value_parser!(PathBuf))
-                .help("Write the accelerations here instead of stdout (replaced whole, never half-written)"),
+                .help("Write the accelerations here instead of stdout (a regular file, replaced whole, never half-written)"),
         )
         .arg(
             Arg::new("verbose")
@@ -267,6 +271,9 @@ pub enum Error {
     /// The paper's parameters rejected by a model (a bug, not bad input).
     #[error("cannot build the model: {0}")]
     Model(#[from] ParamError),
+    /// `--out` is not a file that may be replaced (exit 2), or cannot be written (exit 1).
+    #[error(transparent)]
+    Target(#[from] crate::output::Error),
     /// The output cannot be written.
     #[error("{file}: cannot write the output: {cause}")]
     Write {
@@ -282,6 +289,7 @@ impl Error {
     pub fn exit_code(&self) -> u8 {
         match self {
             Error::Write { .. } | Error::Model(_) => 1,
+            Error::Target(e) => e.exit_code(),
             _ => 2,
         }
     }
@@ -637,36 +645,18 @@ fn write_stdout(bytes: &[u8]) -> Result<(), Error> {
     }
 }
 
-/// Writes `path` whole or not at all: a temporary file beside it, then a rename.
+/// Writes `path` whole or not at all: a file beside it, then a rename.
 fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), Error> {
-    let err = |cause| Error::Write {
-        file: path.display().to_string(),
-        cause,
-    };
-    let file_name = path.file_name().ok_or_else(|| {
-        err(io::Error::new(
-            io::ErrorKind::InvalidInput,
-            "not a file name",
-        ))
-    })?;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let mut tmp_name = std::ffi::OsString::from(".");
-    tmp_name.push(file_name);
-    tmp_name.push(format!(".{}.tmp", std::process::id()));
-    let tmp = dir.join(tmp_name);
-    let written = fs::OpenOptions::new()
-        .write(true)
-        .create_new(true)
-        .open(&tmp)
-        .and_then(|mut f| f.write_all(bytes).and_then(|()| f.sync_all()))
-        .and_then(|()| fs::rename(&tmp, path));
-    written.map_err(|e| {
-        let _ = fs::remove_file(&tmp);
-        err(e)
-    })
+    let mut aside = crate::output::begin_file(path)?;
+    aside
+        .file()
+        .write_all(bytes)
+        .map_err(|cause| Error::Write {
+            file: path.display().to_string(),
+            cause,
+        })?;
+    aside.commit()?;
+    Ok(())
 }
 
 #[cfg(test)]

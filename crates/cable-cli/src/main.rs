@@ -8,6 +8,7 @@ mod accel;
 mod bench;
 mod models;
 mod modes;
+mod output;
 mod plot;
 mod progress;
 mod run;
@@ -26,8 +27,11 @@ fn cli() -> Command {
             "Lumped-mass dynamic models of underwater cables: a heaving platform \
              with a chain of n rigid links below it, ending in a free terminal mass \
              or fixed at the ground (MODEL.md, Eq. 9).\n\n\
-             Exit codes: 0 on success, 2 for bad arguments or bad input, 1 when \
-             the output cannot be written.",
+             Exit codes: 0 ok; 1 the output cannot be written; 2 bad input or \
+             usage (nothing written), including an --out that cable did not write \
+             (it replaces only its own earlier outputs, marked by .cable-output); 3 the \
+             simulation blew up (the frames up to then under OUT.failed); 130, 143, \
+             129 interrupted by SIGINT, SIGTERM, SIGHUP (nothing left behind).",
         )
         .after_help("Run `cable <COMMAND> --help` for a command's input, output and errors.")
         .subcommand_required(true)
@@ -46,6 +50,8 @@ fn cli() -> Command {
 fn main() -> ExitCode {
     // Usage errors exit with 2, `--help` and `--version` with 0 (clap's rules).
     let matches = cli().get_matches();
+    // Whatever a command writes aside is removed on SIGINT, SIGTERM, SIGHUP.
+    output::catch_signals();
     let result = match matches.subcommand() {
         Some((accel::NAME, m)) => accel::run(m).map_err(anyhow::Error::from),
         Some((bench::NAME, m)) => bench::run(m),
@@ -69,12 +75,16 @@ fn main() -> ExitCode {
 }
 
 /// The subcommand's own code where it has one (2 for bad input, 1 for output
-/// that cannot be written); 2 for the untyped errors above, which are usage errors.
+/// that cannot be written, 3 for a blow-up); 2 for the untyped errors above,
+/// which are usage errors.
 fn exit_code(err: &anyhow::Error) -> u8 {
     if let Some(e) = err.downcast_ref::<accel::Error>() {
         return e.exit_code();
     }
-    if let Some(e) = err.downcast_ref::<cable_plot::PlotError>() {
+    if let Some(e) = err.downcast_ref::<plot::Error>() {
+        return e.exit_code();
+    }
+    if let Some(e) = err.downcast_ref::<output::Error>() {
         return e.exit_code();
     }
     if let Some(e) = err.downcast_ref::<statics::Error>() {

@@ -28,8 +28,14 @@ pub fn command() -> Command {
                  (m for y, rad for θ_i), normalised to vᵀ I v = 1\n  \
                  mode_nodes.csv   node,x,z,dx1,dz1,..: the static nodes and each mode's \
                  node displacements, m\n\n\
-                 ERRORS: exit code 2 when there is no static equilibrium to linearise \
-                 about; 1 when the output cannot be written.",
+                 The directory is written aside and renamed into place whole, with a \
+                 .cable-output manifest; an existing DIR is replaced only if it is empty \
+                 or an earlier output of cable holding nothing but the files its manifest \
+                 lists.\n\n\
+                 EXIT CODES: 0 ok; 1 the output cannot be written; 2 bad input or usage, \
+                 no static equilibrium to linearise about, or a DIR that cable did not \
+                 write (nothing written); 130, 143, 129 interrupted by SIGINT, SIGTERM, \
+                 SIGHUP (nothing left behind).",
             ),
     )
     .arg(
@@ -62,6 +68,7 @@ fn omega_text(mode: &Mode) -> String {
 /// `cable modes`.
 pub fn run(m: &ArgMatches) -> Result<(), Error> {
     let (_, s, params) = statics::load(m)?;
+    let out = statics::out_dir(m, &s, "modes")?;
     if let Some(note) = statics::still_water_note(&s, &params, true) {
         eprintln!("{note}");
     }
@@ -72,7 +79,8 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     })?;
     let count = (*m.get_one::<u32>("count").expect("default") as usize).min(all.len());
     let shown = &all[..count];
-    let out = statics::out_dir(m, &s, "modes")?;
+    let aside = crate::output::begin(&out, "modes")?;
+    let dir = aside.path();
 
     let mut table = String::from("mode,omega,period,frequency,main_dof,share\n");
     for (i, mode) in shown.iter().enumerate() {
@@ -87,7 +95,7 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
             mode.share
         );
     }
-    statics::write(&out, "modes.csv", &table)?;
+    statics::write(dir, "modes.csv", &table)?;
 
     let mut shapes = String::from("dof,q");
     for i in 1..=count {
@@ -101,7 +109,7 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         }
         shapes.push('\n');
     }
-    statics::write(&out, "mode_shapes.csv", &shapes)?;
+    statics::write(dir, "mode_shapes.csv", &shapes)?;
 
     let nodes = eq.nodes(&params);
     let moved: Vec<Vec<[f64; 2]>> = shown
@@ -121,7 +129,8 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         }
         node_csv.push('\n');
     }
-    statics::write(&out, "mode_nodes.csv", &node_csv)?;
+    statics::write(dir, "mode_nodes.csv", &node_csv)?;
+    aside.publish(true)?;
 
     println!(
         "{}: {count} of {} natural modes about the static equilibrium ({}; residual {:.1e}{})",

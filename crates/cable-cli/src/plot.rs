@@ -8,7 +8,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use cable_plot::{PlotError, PlotOptions, Progress, Rendered, Stage};
+use cable_plot::{PlotError, PlotOptions, Progress, Rendered, RunData, Stage};
 use clap::{Arg, ArgAction, ArgMatches, Command};
 
 /// The subcommand's name.
@@ -30,9 +30,13 @@ pub fn command() -> Command {
              frames per second at most, the time on every frame\n  \
              viewer.html    a self-contained page (no network) that plays every frame, \
              with play/pause, a scrub slider, a speed control, the time and the frame number\n\
-             Each file is written aside and renamed into place.\n\n\
-             ERRORS: exit code 2 for a missing or malformed input file (named, with \
-             the line and column) or a bad option; 1 when a picture cannot be written.",
+             The pictures are drawn in a directory beside DIR and renamed into it \
+             when all are done; a picture already in DIR is replaced only if cable drew \
+             it (DIR's .cable-output lists it), and the new ones are added to that list.\n\n\
+             EXIT CODES: 0 ok; 1 a picture cannot be drawn or written; 2 a missing or \
+             malformed input file (named, with the line and column), a bad option, or \
+             a picture in DIR that cable did not draw (nothing written); 130, 143, 129 \
+             interrupted by SIGINT, SIGTERM, SIGHUP (nothing left behind).",
         )
         .after_help("Example:\n  cable run paper-free --out out/pf && cable plot out/pf --speed 2")
         .arg(
@@ -86,25 +90,79 @@ fn positive(s: &str) -> Result<f64, String> {
     }
 }
 
+/// The pictures, by file name.
+pub const PICTURES: [&str; 4] = [
+    cable_plot::FRAMES_PNG,
+    cable_plot::SERIES_PNG,
+    cable_plot::ANIMATION_GIF,
+    cable_plot::VIEWER_HTML,
+];
+
+/// Everything that can go wrong in `cable plot`.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// Bad input (exit 2), or a picture that cannot be drawn (exit 1).
+    #[error(transparent)]
+    Plot(#[from] PlotError),
+    /// A picture in DIR that cable did not draw (exit 2), or one that cannot be written (exit 1).
+    #[error(transparent)]
+    Target(#[from] crate::output::Error),
+}
+
+impl Error {
+    /// The exit code of the error inside.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Error::Plot(e) => e.exit_code(),
+            Error::Target(e) => e.exit_code(),
+        }
+    }
+}
+
 /// `cable plot`.
-pub fn run(m: &ArgMatches) -> Result<(), PlotError> {
+pub fn run(m: &ArgMatches) -> Result<(), Error> {
     let dir = m.get_one::<PathBuf>("dir").expect("DIR is required");
     if !dir.is_dir() {
         return Err(PlotError::Input {
             path: dir.display().to_string(),
             message: "is not a directory".into(),
-        });
+        }
+        .into());
     }
-    render_pictures(dir, &options(m), m.get_flag("quiet")).map(|_| ())
+    let opts = options(m);
+    let aside = crate::output::begin_into(dir, &PICTURES)?;
+    render_pictures_into(dir, aside.path(), &opts, m.get_flag("quiet"))?;
+    aside.publish_into(&PICTURES)?;
+    Ok(())
 }
 
 /// Draws the pictures into `dir`, with progress and a summary on stderr
 /// unless `quiet` (a bar on a terminal, a line every 10 % otherwise).
 pub fn render_pictures(dir: &Path, opts: &PlotOptions, quiet: bool) -> Result<Rendered, PlotError> {
+    render_pictures_into(dir, dir, opts, quiet)
+}
+
+/// [`render_pictures`] of the output directory `dir`, the pictures written into `into`.
+fn render_pictures_into(
+    dir: &Path,
+    into: &Path,
+    opts: &PlotOptions,
+    quiet: bool,
+) -> Result<Rendered, PlotError> {
+    let started = std::time::Instant::now();
     let reporter = Reporter::new(quiet);
-    let rendered = cable_plot::render_with_progress(dir, opts, &|p| reporter.report(p));
+    let progress = |p| reporter.report(p);
+    let rendered = RunData::load(dir).and_then(|run| {
+        progress(Progress {
+            stage: Stage::Read,
+            done: 1,
+            total: 1,
+        });
+        cable_plot::render_data(&run, into, opts, &progress)
+    });
     reporter.done();
-    let rendered = rendered?;
+    let mut rendered = rendered?;
+    rendered.timings.total = started.elapsed();
     if !quiet {
         let a = &rendered.animation;
         let t = &rendered.timings;

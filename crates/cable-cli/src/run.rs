@@ -2,7 +2,8 @@
 //! presets or TOML files, simulated into an output directory.
 //!
 //! Outputs are written into a directory beside the target and renamed into
-//! place at the end, so a rerun never leaves a mix of old and new files.
+//! place at the end (see [`crate::output`]), so a rerun never leaves a mix of
+//! old and new files, and `--out` replaces only an earlier output of `cable`.
 
 use std::fmt::Write as _;
 use std::fs;
@@ -10,7 +11,7 @@ use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use cable_runtime::integrate::{IntegrateError, Stats};
+use cable_runtime::integrate::{IntegrateError, Stats, Stopped};
 use cable_runtime::scenario::{PRESETS, Scenario, ScenarioError, preset_toml};
 use cable_runtime::simulate::{self, Frame};
 use cable_runtime::{CableModel, End};
@@ -35,20 +36,31 @@ pub enum Error {
         /// What failed.
         cause: io::Error,
     },
+    /// The output directory may not be replaced (exit 2) or cannot be written (exit 1).
+    #[error(transparent)]
+    Target(#[from] crate::output::Error),
     /// The pictures could not be drawn (exit 1); the run's data was written.
     #[error("the run's data is written, but its pictures are not: {0}")]
     Pictures(String),
-    /// The integration stopped early (exit 1); what was written up to then is kept.
-    #[error("the simulation stopped: {0}; the frames up to then are in {1}")]
-    Integration(String, String),
+    /// The simulation blew up (exit 3): the cause and time, and where the
+    /// frames up to then are kept.
+    #[error("the simulation blew up: {reason}; {kept}")]
+    BlowUp {
+        /// The integrator's error, with the time.
+        reason: String,
+        /// Where the frames up to then are, or why they are not kept.
+        kept: String,
+    },
 }
 
 impl Error {
-    /// 2 for bad input, 1 for a run that could not finish or be written.
+    /// 2 for bad input, 1 for output that cannot be written, 3 for a blow-up.
     pub fn exit_code(&self) -> u8 {
         match self {
             Error::Scenario(_) | Error::Usage(_) => 2,
-            Error::Output { .. } | Error::Integration(..) | Error::Pictures(_) => 1,
+            Error::Target(e) => e.exit_code(),
+            Error::Output { .. } | Error::Pictures(_) => 1,
+            Error::BlowUp { .. } => 3,
         }
     }
 }
@@ -81,8 +93,19 @@ pub fn run_command() -> Command {
              tensions.csv  with --tensions: t,T1..Tn,T_end, the tension at every joint \
              and at the end node, N, at every frame\n  \
              run.json    the scenario as run, the model, integrator statistics, \
-             wall times, version\n\
-             The directory is written aside and renamed into place at the end.",
+             wall times, version, status (completed, or failed with the cause and time)\n  \
+             .cable-output  the manifest: the kind of output and the files cable wrote\n\
+             The directory is written aside and renamed into place at the end. An \
+             existing DIR is replaced only if it is empty or an earlier output of cable \
+             holding nothing but the files its .cable-output lists; anything else is \
+             refused with exit code 2.\n\n\
+             When the simulation blows up (a value goes non-finite, the step size \
+             collapses), the cause and time are printed, the frames up to then are kept \
+             under DIR.failed (or in DIR with --keep-partial, unless DIR holds a complete \
+             earlier run), run.json says `failed`, and the exit code is 3.\n\n\
+             EXIT CODES: 0 ok; 1 the output cannot be written; 2 bad input or usage \
+             (nothing written); 3 the simulation blew up; 130, 143, 129 interrupted by \
+             SIGINT, SIGTERM, SIGHUP (nothing left behind).",
         )
         .arg(scenario_arg())
         .args(crate::plot::picture_args())
@@ -120,6 +143,15 @@ pub fn run_command() -> Command {
                 .value_parser(clap::value_parser!(f64))
                 .allow_negative_numbers(true)
                 .help("Override simulation.frame_dt, s"),
+        )
+        .arg(
+            Arg::new("keep-partial")
+                .long("keep-partial")
+                .action(ArgAction::SetTrue)
+                .help(
+                    "After a blow-up, keep the frames up to it in DIR itself, not in DIR.failed \
+                     (never over a complete earlier run)",
+                ),
         )
         .arg(
             Arg::new("tensions")
@@ -273,6 +305,7 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     let options = RunOptions {
         initial,
         quiet,
+        keep_partial: m.get_flag("keep-partial"),
         tensions: m.get_flag("tensions") || scenario.output.tensions,
         pictures: (scenario.output.pictures && !m.get_flag("no-pictures"))
             .then(|| crate::plot::options(m)),
@@ -286,6 +319,8 @@ struct RunOptions {
     /// `(q(0), q̇(0))`.
     initial: (Vec<f64>, Vec<f64>),
     quiet: bool,
+    /// After a blow-up, the partial frames in place rather than in `OUT.failed`.
+    keep_partial: bool,
     tensions: bool,
     /// `None` with `--no-pictures`.
     pictures: Option<cable_plot::PlotOptions>,
@@ -488,33 +523,11 @@ impl Progress {
     }
 }
 
-/// A sibling of `out` that does not exist yet.
-fn sibling(out: &Path, tag: &str) -> PathBuf {
-    let name = out
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".into());
-    out.with_file_name(format!(".{name}.{tag}-{}", std::process::id()))
-}
-
-/// Moves the finished directory into place, replacing any old one whole. If
-/// it cannot, the old one is left (or put back) where it was.
-fn publish(staging: &Path, out: &Path) -> Result<(), Error> {
-    if out.exists() {
-        let old = sibling(out, "old");
-        if old.exists() {
-            fs::remove_dir_all(&old).map_err(output_error(&old))?;
-        }
-        fs::rename(out, &old).map_err(output_error(out))?;
-        if let Err(cause) = fs::rename(staging, out) {
-            let _ = fs::rename(&old, out);
-            return Err(output_error(out)(cause));
-        }
-        fs::remove_dir_all(&old).map_err(output_error(&old))?;
-    } else {
-        fs::rename(staging, out).map_err(output_error(out))?;
-    }
-    Ok(())
+/// `OUT.failed`, beside `out`.
+fn failed_sibling(out: &Path) -> PathBuf {
+    let mut name = out.file_name().unwrap_or_default().to_owned();
+    name.push(".failed");
+    out.with_file_name(name)
 }
 
 fn execute<M: CableModel + ?Sized>(
@@ -524,45 +537,53 @@ fn execute<M: CableModel + ?Sized>(
     out: &Path,
     options: &RunOptions,
 ) -> Result<(), Error> {
+    use crate::output::{self, Existing};
     let started = Instant::now();
     let quiet = options.quiet;
-    if out.exists() && !out.is_dir() {
-        return Err(output_error(out)(io::Error::other(
-            "exists and is not a directory; not replacing it",
-        )));
-    }
-    if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
-        fs::create_dir_all(parent).map_err(output_error(parent))?;
-    }
-    let staging = sibling(out, "partial");
-    if staging.exists() {
-        fs::remove_dir_all(&staging).map_err(output_error(&staging))?;
-    }
-    fs::create_dir(&staging).map_err(output_error(&staging))?;
-    let result = match write_outputs(model, info, scenario, &staging, options, started) {
-        Ok(()) => {
+    let aside = output::begin(out, "run")?;
+    match write_outputs(model, info, scenario, aside.path(), options, started)? {
+        None => {
             // Pictures are drawn before publishing, so the directory appears whole;
             // if they fail, the run's data is still published and the error reported.
             let pictures = options
                 .pictures
                 .as_ref()
-                .map(|opts| crate::plot::render_pictures(&staging, opts, quiet));
-            publish(&staging, out).and(match pictures {
+                .map(|opts| crate::plot::render_pictures(aside.path(), opts, quiet));
+            aside.publish(true)?;
+            match pictures {
                 Some(Err(e)) => Err(Error::Pictures(e.to_string())),
                 _ => Ok(()),
-            })
+            }
         }
-        Err(Error::Integration(reason, _)) => {
-            publish(&staging, out).and(Err(Error::Integration(reason, out.display().to_string())))
+        Some(reason) => {
+            // Never a complete output replaced by a partial one.
+            let complete_there =
+                matches!(output::inspect_dir(out), Ok(Existing::Output(m)) if m.complete);
+            let (target, note) = if !options.keep_partial {
+                (failed_sibling(out), String::new())
+            } else if complete_there {
+                (
+                    failed_sibling(out),
+                    format!(
+                        " ({} holds a complete earlier run, which is kept; \
+                         --keep-partial does not replace it)",
+                        out.display()
+                    ),
+                )
+            } else {
+                (out.to_owned(), String::new())
+            };
+            let kept = match aside.publish_to(&target, false) {
+                Ok(()) => format!("the frames up to then are in {}{note}", target.display()),
+                Err(e) => format!("the frames up to then are not kept: {e}"),
+            };
+            Err(Error::BlowUp { reason, kept })
         }
-        Err(e) => Err(e),
-    };
-    if staging.exists() {
-        let _ = fs::remove_dir_all(&staging);
     }
-    result
 }
 
+/// Simulates into `dir`; `Some(cause)` when the simulation blew up (the frames
+/// up to then and run.json are written all the same).
 fn write_outputs<M: CableModel + ?Sized>(
     model: &M,
     info: ModelInfo,
@@ -570,7 +591,7 @@ fn write_outputs<M: CableModel + ?Sized>(
     dir: &Path,
     options: &RunOptions,
     started: Instant,
-) -> Result<(), Error> {
+) -> Result<Option<String>, Error> {
     let (quiet, tensions) = (options.quiet, options.tensions);
     let (q0, qd0) = &options.initial;
     let sim = &scenario.simulation;
@@ -584,7 +605,7 @@ fn write_outputs<M: CableModel + ?Sized>(
     let mut progress = Progress::new(scenario.simulation.duration, quiet);
     let mut output_time = Duration::ZERO;
     let sim_start = Instant::now();
-    let outcome = simulate::run(model, scenario, q0, qd0, |frame| {
+    let outcome = simulate::run_counted(model, scenario, q0, qd0, |frame| {
         let t0 = Instant::now();
         let r = writers.frame(model, &frame);
         progress.at(frame.t);
@@ -596,13 +617,16 @@ fn write_outputs<M: CableModel + ?Sized>(
     let frames = writers.finish().map_err(output_error(dir))?;
     let (stats, failure) = match outcome {
         Ok(stats) => (stats, None),
-        Err(IntegrateError::Observer { source, .. }) => return Err(output_error(dir)(source)),
-        Err(e) => (Stats::default(), Some(e.to_string())),
+        Err(Stopped {
+            error: IntegrateError::Observer { source, .. },
+            ..
+        }) => return Err(output_error(dir)(source)),
+        Err(Stopped { error, stats }) => (stats, Some((error.to_string(), failure_time(&error)))),
     };
     let record = RunRecord {
         name: &scenario.name,
         version: env!("CARGO_PKG_VERSION"),
-        status: failure.as_deref().unwrap_or("completed"),
+        failure: failure.as_ref().map(|(cause, t)| (cause.as_str(), *t)),
         model_kind: info.kind,
         model_name: info.name,
         frames,
@@ -628,9 +652,17 @@ fn write_outputs<M: CableModel + ?Sized>(
             record.total_s
         );
     }
-    match failure {
-        Some(reason) => Err(Error::Integration(reason, dir.display().to_string())),
-        None => Ok(()),
+    Ok(failure.map(|(cause, _)| cause))
+}
+
+/// When the integration stopped, where the error says.
+fn failure_time<E>(e: &IntegrateError<E>) -> Option<f64> {
+    match e {
+        IntegrateError::NonFinite { t, .. }
+        | IntegrateError::StepTooSmall { t, .. }
+        | IntegrateError::TooManySteps { t, .. }
+        | IntegrateError::Observer { t, .. } => Some(*t),
+        IntegrateError::Invalid { .. } | IntegrateError::Dimension { .. } => None,
     }
 }
 
@@ -638,7 +670,8 @@ fn write_outputs<M: CableModel + ?Sized>(
 struct RunRecord<'a> {
     name: &'a str,
     version: &'a str,
-    status: &'a str,
+    /// `None` for a completed run; the cause and time of a blow-up.
+    failure: Option<(&'a str, Option<f64>)>,
     model_kind: &'a str,
     model_name: &'a str,
     frames: usize,
@@ -650,10 +683,10 @@ struct RunRecord<'a> {
 
 impl RunRecord<'_> {
     fn to_json(&self) -> String {
-        let value = serde_json::json!({
+        let mut value = serde_json::json!({
             "name": self.name,
             "cable_version": self.version,
-            "status": self.status,
+            "status": if self.failure.is_some() { "failed" } else { "completed" },
             "model": { "kind": self.model_kind, "type": self.model_name },
             "frames": self.frames,
             "integrator": {
@@ -664,6 +697,12 @@ impl RunRecord<'_> {
             "wall_time_s": { "simulation": self.simulation_s, "total": self.total_s },
             "scenario": self.scenario,
         });
+        if let (Some((cause, t)), Some(map)) = (self.failure, value.as_object_mut()) {
+            map.insert(
+                "failure".into(),
+                serde_json::json!({ "cause": cause, "t": t }),
+            );
+        }
         serde_json::to_string_pretty(&value).unwrap_or_default() + "\n"
     }
 }

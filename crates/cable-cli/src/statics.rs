@@ -1,7 +1,8 @@
 //! `cable static`: the static equilibrium of a scenario's cable, its shape,
 //! tensions and residual.
 //!
-//! Nothing is written unless the solve converged.
+//! Nothing is written unless the solve converged; the output directory is
+//! written aside and renamed into place whole (see [`crate::output`]).
 
 use std::fmt::Write as _;
 use std::fs;
@@ -48,6 +49,9 @@ pub enum Error {
         /// What failed.
         cause: io::Error,
     },
+    /// The output directory may not be replaced (exit 2) or cannot be written (exit 1).
+    #[error(transparent)]
+    Target(#[from] crate::output::Error),
 }
 
 impl Error {
@@ -57,6 +61,7 @@ impl Error {
             Error::Input(e) => e.exit_code(),
             Error::Statics { .. } | Error::Modes { .. } => 2,
             Error::Output { .. } => 1,
+            Error::Target(e) => e.exit_code(),
         }
     }
 }
@@ -109,7 +114,14 @@ pub fn command() -> Command {
                  stability, q\n\n\
                  ERRORS: exit code 2 when the solve cannot converge (for example an \
                  anchor farther away than the cable is long), with the residual reached; \
-                 nothing is written then. Exit code 1 when the output cannot be written.",
+                 nothing is written then.\n\n\
+                 The directory is written aside and renamed into place whole, with a \
+                 .cable-output manifest; an existing DIR is replaced only if it is empty \
+                 or an earlier output of cable holding nothing but the files its manifest \
+                 lists.\n\n\
+                 EXIT CODES: 0 ok; 1 the output cannot be written; 2 bad input or usage, \
+                 no equilibrium, or a DIR that cable did not write (nothing written); \
+                 130, 143, 129 interrupted by SIGINT, SIGTERM, SIGHUP (nothing left behind).",
             ),
     )
 }
@@ -155,22 +167,14 @@ pub fn solve(s: &Scenario, params: &CableParams, current: bool) -> Result<Equili
     })
 }
 
-/// `--out`, or `out/<name>-<tag>`; checked to be a directory or absent.
+/// `--out`, or `out/<name>-<tag>`, checked to be absent, empty or an earlier
+/// output of `cable` (see [`crate::output::inspect_dir`]); nothing is written yet.
 pub fn out_dir(m: &ArgMatches, s: &Scenario, tag: &str) -> Result<PathBuf, Error> {
     let out = m
         .get_one::<PathBuf>("out")
         .cloned()
         .unwrap_or_else(|| Path::new("out").join(format!("{}-{tag}", s.name)));
-    if out.exists() && !out.is_dir() {
-        return Err(Error::Output {
-            path: out.display().to_string(),
-            cause: io::Error::other("exists and is not a directory"),
-        });
-    }
-    fs::create_dir_all(&out).map_err(|cause| Error::Output {
-        path: out.display().to_string(),
-        cause,
-    })?;
+    crate::output::inspect_dir(&out)?;
     Ok(out)
 }
 
@@ -241,14 +245,16 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     if let Some(note) = still_water_note(&s, &params, false) {
         eprintln!("{note}");
     }
-    let eq = solve(&s, &params, true)?;
     let out = out_dir(m, &s, "static")?;
+    let eq = solve(&s, &params, true)?;
+    let aside = crate::output::begin(&out, "static")?;
+    let dir = aside.path();
     let nodes = eq.nodes(&params);
     let mut shape = String::from("node,x,z\n");
     for (i, [x, z]) in nodes.iter().enumerate() {
         let _ = writeln!(shape, "{i},{},{}", tidy(*x), tidy(*z));
     }
-    write(&out, "shape.csv", &shape)?;
+    write(dir, "shape.csv", &shape)?;
     let t = &eq.tensions;
     let mut csv = String::from("joint,x,z,fx,fz,tension,axial,direction\n");
     for k in 1..=params.n() {
@@ -266,7 +272,7 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
             tidy(t.direction(k))
         );
     }
-    write(&out, "tensions.csv", &csv)?;
+    write(dir, "tensions.csv", &csv)?;
     let json = serde_json::json!({
         "name": s.name,
         "cable_version": env!("CARGO_PKG_VERSION"),
@@ -296,10 +302,11 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         "initial_shape_was_static": s.initial.shape == Shape::Static,
     });
     write(
-        &out,
+        dir,
         "static.json",
         &(serde_json::to_string_pretty(&json).unwrap_or_default() + "\n"),
     )?;
+    aside.publish(true)?;
     println!("{}: static equilibrium, {}", s.name, describe(&params, &eq));
     println!(
         "  platform y = {:.6} m ({})",

@@ -60,6 +60,7 @@ fn plot_draws_the_four_pictures_of_a_run() {
     assert_eq!(
         names,
         [
+            ".cable-output",
             "animation.gif",
             "frames.csv",
             "frames.png",

@@ -337,15 +337,20 @@ fn a_rerun_replaces_the_output_whole_or_not_at_all() {
     let dir = TempDir::new("rerun");
     let out = dir.join("out");
     run_ok(&out, &["--links", "6", "--duration", "0.5"]);
-    assert_eq!(names(&out), ["frames.csv", "run.json", "series.csv"]);
+    assert_eq!(
+        names(&out),
+        [".cable-output", "frames.csv", "run.json", "series.csv"]
+    );
     assert_eq!(
         rows(&fs::read_to_string(out.join("frames.csv")).unwrap()),
         101
     );
-    fs::write(out.join("stale.txt"), "from before").unwrap();
 
     run_ok(&out, &["--links", "6", "--duration", "0.2"]);
-    assert_eq!(names(&out), ["frames.csv", "run.json", "series.csv"]);
+    assert_eq!(
+        names(&out),
+        [".cable-output", "frames.csv", "run.json", "series.csv"]
+    );
     let frames = fs::read_to_string(out.join("frames.csv")).unwrap();
     let series = fs::read_to_string(out.join("series.csv")).unwrap();
     assert_eq!(rows(&frames), 41, "0.2 s at 0.005 s, both ends included");
@@ -387,7 +392,7 @@ fn an_output_path_that_is_a_file_is_not_replaced() {
         arg(&out),
         "--quiet",
     ]);
-    expect_code(&run, 1, "--out naming a file");
+    expect_code(&run, 2, "--out naming a file");
     assert!(
         text(&run.stderr).contains("is not a directory"),
         "{}",
@@ -638,6 +643,12 @@ fn the_output_section_chooses_tensions_and_pictures() {
     expect_code(&run, 0, "cable run with [output]");
     assert_eq!(
         names(&out),
-        ["frames.csv", "run.json", "series.csv", "tensions.csv"]
+        [
+            ".cable-output",
+            "frames.csv",
+            "run.json",
+            "series.csv",
+            "tensions.csv"
+        ]
     );
 }
