@@ -19,7 +19,7 @@
 //! the same target; that of a live process is left alone.
 
 use std::fs;
-use std::io;
+use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, MutexGuard, Once};
 
@@ -324,14 +324,17 @@ fn interrupted(signal: i32) -> ! {
         SIGHUP => "SIGHUP",
         _ => "a signal",
     };
-    if removed.is_empty() {
-        eprintln!("cable: interrupted by {name}; nothing was left behind");
+    let line = if removed.is_empty() {
+        format!("cable: interrupted by {name}; nothing was left behind")
     } else {
-        eprintln!(
+        format!(
             "cable: interrupted by {name}; removed the unfinished {}, nothing else was changed",
             removed.join(", ")
-        );
-    }
+        )
+    };
+    // Not `eprintln!`, which panics when stderr is gone (a closed terminal
+    // sends SIGHUP): the exit must happen all the same.
+    let _ = writeln!(io::stderr(), "{line}");
     std::process::exit(128 + signal)
 }
 

@@ -600,3 +600,54 @@ fn the_help_documents_the_exit_codes() {
         assert!(help.contains("130, 143, 129"), "{command}: {help}");
     }
 }
+
+#[cfg(target_os = "linux")]
+/// Waits until process `pid` catches signal `number` (Linux: `SigCgt` in
+/// /proc/PID/status), at most 30 s.
+fn wait_until_caught(pid: u32, number: u32) {
+    let start = Instant::now();
+    loop {
+        let status = fs::read_to_string(format!("/proc/{pid}/status")).unwrap_or_default();
+        let caught = status
+            .lines()
+            .find_map(|l| l.strip_prefix("SigCgt:"))
+            .and_then(|mask| u64::from_str_radix(mask.trim(), 16).ok())
+            .is_some_and(|mask| mask & (1 << (number - 1)) != 0);
+        if caught {
+            return;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(30),
+            "signal {number} never caught"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+#[cfg(target_os = "linux")]
+#[test]
+fn a_signal_before_anything_is_written_says_so_and_exits_130() {
+    // `accel` waiting for its states on stdin: nothing written aside yet.
+    let mut child = Command::new(BIN)
+        .args(["accel", "--links", "1", "--end", "free", "--states", "-"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    wait_until_caught(child.id(), 2);
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let stdin = child.stdin.take();
+    let done = child.wait_with_output().unwrap();
+    drop(stdin);
+    expect_code(&done, 130, "accel interrupted");
+    assert_eq!(
+        text(&done.stderr),
+        "cable: interrupted by SIGINT; nothing was left behind\n"
+    );
+    assert!(done.stdout.is_empty());
+}
