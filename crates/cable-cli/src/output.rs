@@ -401,7 +401,9 @@ fn clean_stale(target: &Path) {
         let path = parent.join(&file);
         if !matches!(tag, "partial" | "old")
             || (pid != own && alive(pid))
-            || registered.contains(&path)
+            || registered
+                .iter()
+                .any(|p| p.file_name() == Some(entry.file_name().as_os_str()))
         {
             continue;
         }
