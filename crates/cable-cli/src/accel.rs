@@ -2,15 +2,15 @@
 //!
 //! The whole input is read, checked and evaluated before anything is written,
 //! so a bad row leaves no partial output behind: nothing on stdout, and no
-//! `--out` file (that one is written beside its target and renamed into place).
+//! `--out` file (that one is written beside its target and renamed into place,
+//! see [`crate::output`], and only ever replaces a regular file).
 
 use std::fmt::Write as _;
 use std::fs;
 use std::io::{self, Read, Write};
 use std::path::{Path, PathBuf};
 
-use cable_runtime::generated::{Cable60, Cable80};
-use cable_runtime::{CableModel, CableParams, CompiledCable, DynamicCable, End, ParamError};
+use cable_runtime::{CableModel, CableParams, End, ParamError};
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Arg, ArgAction, ArgMatches, Command};
 
@@ -24,7 +24,7 @@ pub use cable_runtime::model::params::MAX_LINKS;
 pub fn command() -> Command {
     Command::new(NAME)
         .about("Accelerations of Eq. 9 at states read from a CSV file")
-        .long_about(
+        .long_about(format!(
             "Computes the accelerations (ÿ, θ̈_1..θ̈_n) of Eq. 9 at t = 0, with the \
              paper's parameters for n links and the given end, at every state of a \
              CSV file.\n\n\
@@ -33,18 +33,21 @@ pub fn command() -> Command {
              rates per s), in any order; any other columns (n, end, ydd, set, ...) \
              are ignored. Fields are separated by commas; blank lines are skipped. \
              The files in tests/data/reference/acc_*.csv have this format.\n\n\
-             MODEL: the compiled-in generated model when one matches (60 links with \
-             a free end: Cable60; 80 links with a fixed end: Cable80), otherwise the \
-             dynamic model for any n.\n\n\
+             MODEL: the compiled-in generated model when one matches ({COMPILED}), \
+             otherwise the dynamic model for any n.\n\n\
              OUTPUT: a header `ydd,thdd1..thddN`, then one row per state, in the \
              order of the input, each number in the shortest form that reads back \
              to the same f64. Nothing is written unless every row is good.\n\n\
              ERRORS: exit code 2, with a message naming the file, the data row \
              (1-based, blank lines not counted), the file line and the column, for \
              a missing column, a row with too few or too many fields, a value that \
-             is not a number or not finite, and an empty file. Exit code 1 when \
-             the output cannot be written.",
-        )
+             is not a number or not finite, and an empty file; also for an --out \
+             that is not a regular file (a directory, a device, a symbolic link), \
+             which is never replaced. Exit code 1 when the output cannot be written; \
+             130, 143, 129 when interrupted by SIGINT, SIGTERM, SIGHUP (nothing left \
+             behind).",
+            COMPILED = crate::models::COMPILED
+        ))
         .after_help(
             "Example:\n  cable accel --links 2 --end free \
              --states tests/data/reference/acc_free_n2.csv --out qdd.csv",
@@ -87,7 +90,7 @@ pub fn command() -> Command {
                 .short('o')
                 .value_name("FILE")
                 .value_parser(clap::value_parser!(PathBuf))
-                .help("Write the accelerations here instead of stdout (replaced whole, never half-written)"),
+                .help("Write the accelerations here instead of stdout (a regular file, replaced whole, never half-written)"),
         )
         .arg(
             Arg::new("verbose")
@@ -267,6 +270,9 @@ pub enum Error {
     /// The paper's parameters rejected by a model (a bug, not bad input).
     #[error("cannot build the model: {0}")]
     Model(#[from] ParamError),
+    /// `--out` is not a file that may be replaced (exit 2), or cannot be written (exit 1).
+    #[error(transparent)]
+    Target(#[from] crate::output::Error),
     /// The output cannot be written.
     #[error("{file}: cannot write the output: {cause}")]
     Write {
@@ -282,6 +288,7 @@ impl Error {
     pub fn exit_code(&self) -> u8 {
         match self {
             Error::Write { .. } | Error::Model(_) => 1,
+            Error::Target(e) => e.exit_code(),
             _ => 2,
         }
     }
@@ -332,65 +339,41 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     }
 }
 
-/// The model that `cable accel` evaluates.
-///
-/// An enum rather than `Box<dyn CableModel>`: a trait object makes this crate
-/// compile every (`#[inline]`) method of the generated models, thousands of
-/// unrolled `let`s each, where only [`CableModel::accelerations`] is needed;
-/// in the dev profile (debuginfo on) that overflowed rustc's stack in LLVM's
-/// debug-info emission (`DwarfCompileUnit::createAndAddScopeChildren`).
-#[derive(Debug)]
-pub enum Model {
-    /// The generated model for 60 links, free end.
-    Cable60(Box<Cable60>),
-    /// The generated model for 80 links, fixed end.
-    Cable80(Box<Cable80>),
-    /// The run-time model for any `n`.
-    Dynamic(Box<DynamicCable>),
+/// The model that `cable accel` evaluates: the CLI's choice (the compiled-in
+/// generated model where one fits, else `DynamicCable`), and its name.
+pub struct Model {
+    model: Box<dyn CableModel>,
+    info: crate::models::ModelInfo,
+}
+
+impl std::fmt::Debug for Model {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Model")
+            .field("info", &self.info)
+            .finish_non_exhaustive()
+    }
 }
 
 impl Model {
-    /// A compiled-in generated model when one fits, else [`DynamicCable`].
+    /// A compiled-in generated model when one fits, else [`DynamicCable`](cable_runtime::DynamicCable).
     pub fn for_params(params: &CableParams) -> Result<Self, Error> {
-        let (n, end) = (params.n(), params.end);
-        Ok(
-            if n == <Cable60 as CompiledCable>::LINKS && end == <Cable60 as CompiledCable>::END {
-                Model::Cable60(Box::new(Cable60::new(params)?))
-            } else if n == <Cable80 as CompiledCable>::LINKS
-                && end == <Cable80 as CompiledCable>::END
-            {
-                Model::Cable80(Box::new(Cable80::new(params)?))
-            } else {
-                Model::Dynamic(Box::new(DynamicCable::new(params)?))
-            },
-        )
+        let (model, info) = crate::models::best(params)?;
+        Ok(Model { model, info })
     }
 
     /// The model's type name.
     pub fn name(&self) -> &'static str {
-        match self {
-            Model::Cable60(_) => "Cable60",
-            Model::Cable80(_) => "Cable80",
-            Model::Dynamic(_) => "DynamicCable",
-        }
+        self.info.name
     }
 
     /// Number of links `n`.
     pub fn links(&self) -> usize {
-        match self {
-            Model::Cable60(_) => <Cable60 as CompiledCable>::LINKS,
-            Model::Cable80(_) => <Cable80 as CompiledCable>::LINKS,
-            Model::Dynamic(m) => m.links(),
-        }
+        self.model.links()
     }
 
     /// `q̈` at time `t`.
     pub fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) {
-        match self {
-            Model::Cable60(m) => m.accelerations(t, q, qd, qdd),
-            Model::Cable80(m) => m.accelerations(t, q, qd, qdd),
-            Model::Dynamic(m) => m.accelerations(t, q, qd, qdd),
-        }
+        self.model.accelerations(t, q, qd, qdd)
     }
 }
 
@@ -637,36 +620,18 @@ fn write_stdout(bytes: &[u8]) -> Result<(), Error> {
     }
 }
 
-/// Writes `path` whole or not at all: a temporary file beside it, then a rename.
+/// Writes `path` whole or not at all: a file beside it, then a rename.
 fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), Error> {
-    let err = |cause| Error::Write {
-        file: path.display().to_string(),
-        cause,
-    };
-    let file_name = path.file_name().ok_or_else(|| {
-        err(io::Error::new(
-            io::ErrorKind::InvalidInput,
-            "not a file name",
-        ))
-    })?;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let mut tmp_name = std::ffi::OsString::from(".");
-    tmp_name.push(file_name);
-    tmp_name.push(format!(".{}.tmp", std::process::id()));
-    let tmp = dir.join(tmp_name);
-    let written = fs::OpenOptions::new()
-        .write(true)
-        .create_new(true)
-        .open(&tmp)
-        .and_then(|mut f| f.write_all(bytes).and_then(|()| f.sync_all()))
-        .and_then(|()| fs::rename(&tmp, path));
-    written.map_err(|e| {
-        let _ = fs::remove_file(&tmp);
-        err(e)
-    })
+    let mut aside = crate::output::begin_file(path)?;
+    aside
+        .file()
+        .write_all(bytes)
+        .map_err(|cause| Error::Write {
+            file: path.display().to_string(),
+            cause,
+        })?;
+    aside.commit()?;
+    Ok(())
 }
 
 #[cfg(test)]
@@ -686,8 +651,9 @@ mod tests {
         };
         assert_eq!(name(60, End::Free), Some("Cable60"));
         assert_eq!(name(80, End::Fixed), Some("Cable80"));
-        assert_eq!(name(60, End::Fixed), Some("DynamicCable"));
-        assert_eq!(name(80, End::Free), Some("DynamicCable"));
+        assert_eq!(name(60, End::Fixed), Some("Fixed60"));
+        assert_eq!(name(61, End::Fixed), Some("DynamicCable"));
+        assert_eq!(name(80, End::Free), Some("Free80"));
         assert_eq!(name(2, End::Free), Some("DynamicCable"));
     }
 
