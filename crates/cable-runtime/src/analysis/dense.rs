@@ -1,34 +1,12 @@
-//! The O(n³) route through Eq. 9: assemble every term, then solve densely.
+//! The O(n³) route through Eq. 9: given every term assembled, a dense
+//! Cholesky solve for `q̈` (the trait's `accelerations_dense`).
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::model::{CableModel, SolveError};
+use crate::model::params::Motion;
 
-/// `T − C q̇ − K q − F − G`: everything but the inertia, moved to the right-hand side.
-pub fn generalized_forces<M: CableModel + ?Sized>(
-    model: &M,
-    t: f64,
-    q: &[f64],
-    qd: &[f64],
-) -> Vec<f64> {
-    let d = model.dof();
-    let mut mat = vec![0.0; d * d];
-    let mut rhs = vec![0.0; d];
-    let mut tmp = vec![0.0; d];
-    model.drag(q, qd, &mut rhs);
-    rhs[0] += model.params().platform.forcing.force(t);
-    model.damping(&mut mat);
-    sub_mat_vec(&mut rhs, &mat, qd);
-    model.stiffness(&mut mat);
-    sub_mat_vec(&mut rhs, &mat, q);
-    model.coriolis(q, qd, &mut tmp);
-    rhs.iter_mut().zip(&tmp).for_each(|(r, f)| *r -= f);
-    model.gravity(q, &mut tmp);
-    rhs.iter_mut().zip(&tmp).for_each(|(r, g)| *r -= g);
-    rhs
-}
-
-fn sub_mat_vec(rhs: &mut [f64], mat: &[f64], v: &[f64]) {
+/// `rhs −= mat · v`, `mat` row-major `d × d`.
+pub fn sub_mat_vec(rhs: &mut [f64], mat: &[f64], v: &[f64]) {
     let d = v.len();
     for (i, r) in rhs.iter_mut().enumerate() {
         *r -= mat[i * d..(i + 1) * d]
@@ -39,21 +17,18 @@ fn sub_mat_vec(rhs: &mut [f64], mat: &[f64], v: &[f64]) {
     }
 }
 
-/// Solves `I(q) q̈ = T − C q̇ − K q − F − G` by Cholesky.
-pub fn accelerations<M: CableModel + ?Sized>(
-    model: &M,
+/// Solves `I(q) q̈ = Q` by Cholesky, given `I(q)` (`mass`, row-major) and
+/// the generalised forces `Q = T − C q̇ − K q − F − G` (`rhs`).
+pub fn solve(
+    mass: &[f64],
+    rhs: &[f64],
+    motion: &Motion,
     t: f64,
-    q: &[f64],
-    qd: &[f64],
     qdd: &mut [f64],
 ) -> Result<(), SolveError> {
-    let d = model.dof();
-    let mut mass = vec![0.0; d * d];
-    model.mass_matrix(q, &mut mass);
-    let rhs = generalized_forces(model, t, q, qd);
+    let d = rhs.len();
     // A held or prescribed platform has ÿ given: solve for the angles alone,
     // with the inertial force of the given ÿ moved to the right-hand side.
-    let motion = &model.params().platform.motion;
     let first = usize::from(motion.is_kinematic());
     let ydd = motion.acceleration(t);
     let m = d - first;
@@ -67,4 +42,12 @@ pub fn accelerations<M: CableModel + ?Sized>(
     qdd[..first].fill(ydd);
     qdd[first..d].copy_from_slice(sol.as_slice());
     Ok(())
+}
+
+/// Why a dense solve of Eq. 9 failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SolveError {
+    /// Cholesky found `I(q)` not positive definite (non-finite state or parameters).
+    #[error("the mass matrix is not positive definite at this state")]
+    NotPositiveDefinite,
 }

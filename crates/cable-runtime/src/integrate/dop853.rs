@@ -8,7 +8,10 @@
 // The published digits exceed f64; keeping them makes the tables checkable.
 #![allow(clippy::excessive_precision)]
 
-use super::{Adaptive, Scheme, System, combine};
+use super::adaptive::Scheme;
+use super::frames::combine;
+use super::settings::Adaptive;
+use super::system::System;
 
 /// Stages per step; stage 12 is `f(t + h, y_new)` (FSAL), 13–15 serve the interpolant.
 const STAGES: usize = 12;

@@ -1,7 +1,10 @@
 //! Dormand–Prince 5(4) with Shampine's 4th-order continuous extension, as in
 //! Hairer's `dopri5.f` (Hairer, Nørsett & Wanner, *Solving ODEs I*, II.4–5).
 
-use super::{Adaptive, Scheme, System, combine};
+use super::adaptive::Scheme;
+use super::frames::combine;
+use super::settings::Adaptive;
+use super::system::System;
 
 /// Nodes `c_i`; stage 7 is `f(t + h, y_new)`, the next step's first (FSAL).
 const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];

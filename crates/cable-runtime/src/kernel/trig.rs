@@ -242,3 +242,7 @@ fn kernel_cos(x: f64, ny: f64) -> f64 {
     let w = 1.0 - hz;
     w + (((1.0 - w) - hz) + (z * r + x * ny))
 }
+
+#[cfg(test)]
+#[path = "trig_tests.rs"]
+mod tests;

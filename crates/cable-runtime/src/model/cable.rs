@@ -1,6 +1,8 @@
 //! The trait every cable model implements: generated ones and [`crate::DynamicCable`].
 
+use crate::analysis::dense::{self, SolveError};
 use crate::model::params::{CableParams, ParamError};
+use crate::physics::energy::{self, Energy};
 
 /// Matrices are `dof × dof`, row-major, in a flat slice; vectors have `dof`
 /// entries, index 0 for `y` and `i` for `θ_i`.
@@ -36,7 +38,10 @@ pub trait CableModel {
     /// `K`, the constant stiffness matrix (platform and joint springs).
     fn stiffness(&self, out: &mut [f64]);
 
-    /// `F(q, q̇)`, the centrifugal terms (with added mass, also its Munk terms).
+    /// `F(q, q̇)`, the velocity-product terms (Coriolis and centrifugal, the
+    /// name robotics gives them). In this chain only centrifugal products
+    /// `θ̇_j²` appear (docs/model.md, Eq. 14); with added mass, also its
+    /// velocity terms and Munk moment (docs/ocean.md).
     fn coriolis(&self, q: &[f64], qd: &[f64], out: &mut [f64]);
 
     /// `G(q)`, wet gravity with upthrust (`G_0 = 0`: `y` is measured from equilibrium).
@@ -59,7 +64,31 @@ pub trait CableModel {
         qd: &[f64],
         qdd: &mut [f64],
     ) -> Result<(), SolveError> {
-        crate::analysis::dense::accelerations(self, t, q, qd, qdd)
+        let d = self.dof();
+        let mut mass = vec![0.0; d * d];
+        self.mass_matrix(q, &mut mass);
+        let rhs = self.generalized_forces(t, q, qd);
+        dense::solve(&mass, &rhs, &self.params().platform.motion, t, qdd)
+    }
+
+    /// `T − C q̇ − K q − F − G`: every term of Eq. 9 but the inertia, moved to
+    /// the right-hand side, assembled densely.
+    fn generalized_forces(&self, t: f64, q: &[f64], qd: &[f64]) -> Vec<f64> {
+        let d = self.dof();
+        let mut mat = vec![0.0; d * d];
+        let mut rhs = vec![0.0; d];
+        let mut tmp = vec![0.0; d];
+        self.drag(q, qd, &mut rhs);
+        rhs[0] += self.params().platform.forcing.force(t);
+        self.damping(&mut mat);
+        dense::sub_mat_vec(&mut rhs, &mat, qd);
+        self.stiffness(&mut mat);
+        dense::sub_mat_vec(&mut rhs, &mat, q);
+        self.coriolis(q, qd, &mut tmp);
+        rhs.iter_mut().zip(&tmp).for_each(|(r, f)| *r -= f);
+        self.gravity(q, &mut tmp);
+        rhs.iter_mut().zip(&tmp).for_each(|(r, g)| *r -= g);
+        rhs
     }
 
     /// Nodes `P_0..P_n` in the user frame: `x` horizontal, `z = −D` up, origin at
@@ -70,7 +99,7 @@ pub trait CableModel {
 
     /// Kinetic and potential energy (Eq. 9's conservative part), in O(n).
     fn energy(&self, q: &[f64], qd: &[f64]) -> Energy {
-        crate::physics::energy::energy(self.params(), q, qd)
+        energy::energy(self.params(), q, qd)
     }
 }
 
@@ -85,30 +114,6 @@ pub trait CompiledCable: CableModel + Sized {
     const DOF: usize;
     /// The end kind the model was generated for.
     const END: crate::End;
-}
-
-/// Energies of a state, J.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Energy {
-    /// `½ q̇ᵀ I(q) q̇`.
-    pub kinetic: f64,
-    /// Springs, platform spring and wet gravity, zero at `q = 0` for gravity's part.
-    pub potential: f64,
-}
-
-impl Energy {
-    /// Kinetic plus potential.
-    pub fn total(&self) -> f64 {
-        self.kinetic + self.potential
-    }
-}
-
-/// Why a dense solve of Eq. 9 failed.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum SolveError {
-    /// Cholesky found `I(q)` not positive definite (non-finite state or parameters).
-    #[error("the mass matrix is not positive definite at this state")]
-    NotPositiveDefinite,
 }
 
 /// MODEL.md's node positions, shared by every model.

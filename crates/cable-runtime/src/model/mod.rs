@@ -5,9 +5,13 @@
 mod cable;
 pub mod coefficients;
 mod dynamic;
+mod end;
+mod error;
 pub mod params;
 
-pub use cable::{CableModel, CompiledCable, Energy, SolveError, node_positions};
+pub use crate::analysis::dense::SolveError;
+pub use crate::physics::energy::Energy;
+pub use cable::{CableModel, CompiledCable, node_positions};
 pub use coefficients::{Coefficients, FixedCoefficients};
 pub use dynamic::DynamicCable;
 pub use params::{

@@ -1,46 +1,11 @@
 //! Physical parameters of a cable, link by link (MODEL.md, "The paper's parameters").
 
 use std::f64::consts::PI;
-use std::fmt;
 
-pub use crate::physics::sea::{Jonswap, Wave, Waves};
-
-/// How the far end of the cable is held.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum End {
-    /// A free terminal mass `m_c` hangs at node `P_n`.
-    Free,
-    /// The end is held at the ground by a terminal mass so heavy it does not move
-    /// (MODEL.md: `m_c = 8e8 kg`, upthrust equal to its weight).
-    Fixed,
-}
-
-impl End {
-    /// The lower-case name used in macro arguments, files and the CLI.
-    pub fn name(self) -> &'static str {
-        match self {
-            End::Free => "free",
-            End::Fixed => "fixed",
-        }
-    }
-}
-
-impl fmt::Display for End {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl std::str::FromStr for End {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "free" => Ok(End::Free),
-            "fixed" => Ok(End::Fixed),
-            other => Err(format!("unknown end `{other}`: expected `free` or `fixed`")),
-        }
-    }
-}
+pub use super::end::End;
+pub use super::error::ParamError;
+use super::error::{finite, non_negative, positive};
+use crate::physics::sea::Waves;
 
 /// One rigid link `i` and the joint at its upper end (joint 1 is the hang-off).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -248,108 +213,6 @@ pub struct CableParams {
 /// integrate; the dense analyses have their own, smaller memory cap.
 pub const MAX_LINKS: usize = 5000;
 
-/// A parameter that no physical cable can have.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ParamError {
-    /// A value must be finite and greater than zero.
-    #[error("{field}{} must be positive and finite, got {value}", at_link(*.link))]
-    NotPositive {
-        /// The parameter's name.
-        field: &'static str,
-        /// 1-based link number, where the field belongs to a link.
-        link: Option<usize>,
-        /// The rejected value.
-        value: f64,
-    },
-    /// More links than [`MAX_LINKS`].
-    #[error("{links} links are more than the {MAX_LINKS} supported")]
-    TooManyLinks {
-        /// The number asked for.
-        links: usize,
-    },
-    /// A value must be finite and not negative.
-    #[error("{field}{} must be finite and not negative, got {value}", at_link(*.link))]
-    Negative {
-        /// The parameter's name.
-        field: &'static str,
-        /// 1-based link number, where the field belongs to a link.
-        link: Option<usize>,
-        /// The rejected value.
-        value: f64,
-    },
-    /// A value must be finite.
-    #[error("{field}{} must be finite, got {value}", at_link(*.link))]
-    NotFinite {
-        /// The parameter's name.
-        field: &'static str,
-        /// 1-based link number, where the field belongs to a link.
-        link: Option<usize>,
-        /// The rejected value.
-        value: f64,
-    },
-    /// A cable needs at least one link.
-    #[error("a cable needs at least one link, got 0")]
-    NoLinks,
-    /// A model compiled for `expected` links was given parameters for `found`.
-    #[error("this model is compiled for {expected} links, but the parameters have {found}")]
-    LinkCount {
-        /// Links the model was generated for.
-        expected: usize,
-        /// Links in the parameters.
-        found: usize,
-    },
-    /// A model generated for one end kind was given parameters for the other.
-    #[error(
-        "this model is generated for a {expected} end, but the parameters are for a {found} end"
-    )]
-    EndMismatch {
-        /// End the model was generated for.
-        expected: End,
-        /// End in the parameters.
-        found: End,
-    },
-    /// Segment or link counts that do not add up.
-    #[error("{0}")]
-    Layout(String),
-    /// Physics a generated model was not generated with.
-    #[error(
-        "this model is generated without {feature}, which the parameters use; \
-         generate it with `ocean = true` or use DynamicCable"
-    )]
-    Unsupported {
-        /// What is missing, e.g. "added mass".
-        feature: &'static str,
-    },
-}
-
-fn at_link(link: Option<usize>) -> String {
-    link.map(|i| format!(" of link {i}")).unwrap_or_default()
-}
-
-fn positive(field: &'static str, link: Option<usize>, value: f64) -> Result<(), ParamError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(ParamError::NotPositive { field, link, value })
-    }
-}
-
-fn non_negative(field: &'static str, link: Option<usize>, value: f64) -> Result<(), ParamError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(ParamError::Negative { field, link, value })
-    }
-}
-
-fn finite(field: &'static str, link: Option<usize>, value: f64) -> Result<(), ParamError> {
-    if value.is_finite() {
-        Ok(())
-    } else {
-        Err(ParamError::NotFinite { field, link, value })
-    }
-}
-
 /// The paper's cable length `L`, m.
 pub const PAPER_LENGTH: f64 = 240.0;
 /// The paper's cable radius `r`, m.
@@ -400,6 +263,7 @@ impl CableParams {
         if self.links.len() > MAX_LINKS {
             return Err(ParamError::TooManyLinks {
                 links: self.links.len(),
+                max: MAX_LINKS,
             });
         }
         for (i, l) in self.links.iter().enumerate() {

@@ -1,7 +1,23 @@
 //! The energy of a state, in O(n): the conservative part of Eq. 9, whose
 //! balance with the dissipated work is every run's check (docs/model.md).
 
-use crate::model::{CableParams, Energy};
+use crate::model::params::CableParams;
+
+/// Energies of a state, J.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Energy {
+    /// `½ q̇ᵀ I(q) q̇`.
+    pub kinetic: f64,
+    /// Springs, platform spring and wet gravity, zero at `q = 0` for gravity's part.
+    pub potential: f64,
+}
+
+impl Energy {
+    /// Kinetic plus potential.
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.potential
+    }
+}
 
 /// Kinetic and potential energy in O(n), from the link velocities:
 /// `½ M ẏ² + Σ ½ m_i |v_Gi|² + ½ (m_i l_i²/12) θ̇_i² + ½ m_c |v_Pn|²`, plus the

@@ -4,7 +4,7 @@
 use std::f64::consts::{PI, TAU};
 use std::sync::Arc;
 
-use crate::model::params::ParamError;
+use crate::model::ParamError;
 
 /// One sinusoid `a sin(ω t + φ)`.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,4 +1,4 @@
-//! `cable_runtime::__private::trig` against the standard library's `f64::sin_cos`.
+//! Unit tests of the kernel's sines and cosines against the standard library's `f64::sin_cos`.
 //!
 //! Errors are counted in ulps: the number of doubles between our result and
 //! std's. std (libm) is itself within about half an ulp of the exact value, so
@@ -7,7 +7,7 @@
 
 use std::f64::consts::FRAC_PI_2;
 
-use cable_runtime::__private::trig::{FAST_PATH_LIMIT, sin_cos, sin_cos_slice};
+use super::{FAST_PATH_LIMIT, sin_cos, sin_cos_slice};
 
 /// Doubles in order as integers, `−0` and `+0` both 0 (sign of zero is checked
 /// separately).

@@ -1,4 +1,4 @@
-//! The integrators on problems with known answers, and on a conservative cable.
+//! Unit tests of the integrators on problems with known answers, and on a conservative cable.
 //!
 //! Errors are measured at frames against the exact solution, as the largest
 //! absolute deviation over all frames and components; the oscillator's
@@ -6,10 +6,10 @@
 
 use std::convert::Infallible;
 
-use cable_runtime::integrate::{
+use super::{
     Adaptive, CableSystem, FnSystem, IntegrateError, Integrator, Stats, System, Trajectory,
 };
-use cable_runtime::{CableModel, CableParams, DynamicCable, End};
+use crate::{CableModel, CableParams, DynamicCable, End};
 
 /// `x'' = −x` as `y = [x, v]`; from `[1, 0]` at `t = 0` the solution is `[cos t, −sin t]`.
 fn oscillator() -> impl System {
@@ -425,7 +425,12 @@ fn methods_agree_on_a_damped_cable() {
     };
     let a = end(Integrator::dopri5(1e-11, 1e-11));
     let b = end(Integrator::dop853(1e-11, 1e-11));
-    let diff = cable_tests::rel_diff(&a, &b);
+    let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let diff = a
+        .iter()
+        .zip(&b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+        / scale;
     eprintln!("dopri5 vs dop853 at t = 10: {diff:.2e}");
     assert!(diff < 1e-8, "{diff}");
 }

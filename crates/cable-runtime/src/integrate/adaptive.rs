@@ -1,0 +1,248 @@
+//! The adaptive step loop shared by DOPRI5 and DOP853: error control, the
+//! starting step, and frames sampled from each method's continuous extension.
+
+use super::frames::{Frames, combine, first_nonfinite, locate};
+use super::outcome::{IntegrateError, Stats};
+use super::settings::Adaptive;
+use super::system::System;
+
+/// An embedded Runge–Kutta pair with a continuous extension, driven by
+/// [`adaptive`]. Stage derivatives live in one flat buffer of `n`-blocks,
+/// block 0 being `f(t, y)` at the start of the step.
+pub(super) trait Scheme {
+    /// Exponent of the step-size law, `1 / (q + 1)` for an error estimate of order `q`.
+    const EXPONENT: f64;
+    /// PI weight on the previous error (Hairer's `β`; 0 for plain I control).
+    const BETA: f64;
+    /// Smallest and largest step ratio per step (Hairer's `fac1`, `fac2`).
+    const FAC_MIN: f64;
+    /// See [`Scheme::FAC_MIN`].
+    const FAC_MAX: f64;
+    /// Order used by the initial-step estimate (Hairer's `iord`).
+    const ORDER: f64;
+    /// Evaluations per attempted step.
+    const STEP_EVALS: u64;
+    /// Extra evaluations to prepare the continuous extension.
+    const DENSE_EVALS: u64;
+
+    fn new(n: usize) -> Self;
+    /// `f(t, y)` at the start of the step, block 0.
+    fn f0(&mut self) -> &mut [f64];
+    /// `f(t + h, y_new)` after [`Scheme::attempt`].
+    fn f_new(&self) -> &[f64];
+    /// All stage blocks of an attempt with their nodes, for [`locate`].
+    fn stages(&self) -> (&[f64], &[f64]);
+    /// Tries a step of `h`: fills `y_new` and `f(t + h, y_new)` and returns the
+    /// error norm (≤ 1 to accept; may be NaN).
+    fn attempt<S: System + ?Sized>(
+        &mut self,
+        system: &S,
+        t: f64,
+        h: f64,
+        y: &[f64],
+        y_new: &mut [f64],
+        tol: &Adaptive,
+    ) -> f64;
+    /// Builds the interpolant of the accepted step `[t, t + h]`.
+    fn prepare_dense<S: System + ?Sized>(
+        &mut self,
+        system: &S,
+        t: f64,
+        h: f64,
+        y: &[f64],
+        y_new: &[f64],
+    );
+    /// The interpolant at `t + θ·h`.
+    fn dense(&self, theta: f64, y: &[f64], out: &mut [f64]);
+    /// First same as last: `f(t + h, y_new)` becomes the next step's block 0.
+    fn accept(&mut self);
+}
+
+/// Hairer's starting step (`hinit` in DOPRI5/DOP853): a step whose first-order
+/// term is 1% of `y`, then limited so the estimated local error
+/// `h^order · max(‖f‖, ‖f'‖)` is about 0.01 in the weighted norm, from one
+/// explicit Euler trial step.
+#[allow(clippy::too_many_arguments)]
+fn initial_step<S: System + ?Sized>(
+    system: &S,
+    t0: f64,
+    y0: &[f64],
+    f0: &[f64],
+    y1: &mut [f64],
+    f1: &mut [f64],
+    tol: &Adaptive,
+    order: f64,
+    h_max: f64,
+) -> f64 {
+    let sk = |i: usize| tol.atol + tol.rtol * y0[i].abs();
+    let (mut dnf, mut dny) = (0.0, 0.0);
+    for i in 0..y0.len() {
+        dnf += (f0[i] / sk(i)).powi(2);
+        dny += (y0[i] / sk(i)).powi(2);
+    }
+    let h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        (dny / dnf).sqrt() * 0.01
+    }
+    .min(h_max);
+    combine(y1, y0, h, &[1.0], f0);
+    system.rhs(t0 + h, y1, f1);
+    let der2 = (0..y0.len())
+        .map(|i| ((f1[i] - f0[i]) / sk(i)).powi(2))
+        .sum::<f64>()
+        .sqrt()
+        / h;
+    // `max` drops a NaN `der2` (a failed trial evaluation): the step control
+    // then sorts it out from the first-order guess.
+    let der12 = der2.max(dnf.sqrt());
+    let h1 = if der12 <= 1e-15 {
+        (h * 1e-3).max(1e-6)
+    } else {
+        (0.01 / der12).powf(1.0 / order)
+    };
+    (100.0 * h).min(h1).min(h_max)
+}
+
+#[allow(clippy::too_many_arguments)]
+pub(super) fn adaptive<Sc, S, E, O>(
+    opts: &Adaptive,
+    system: &S,
+    t0: f64,
+    y0: &[f64],
+    t_end: f64,
+    frame_dt: f64,
+    observer: &mut O,
+    stats: &mut Stats,
+) -> Result<(), IntegrateError<E>>
+where
+    Sc: Scheme,
+    S: System + ?Sized,
+    O: FnMut(f64, &[f64]) -> Result<(), E>,
+{
+    const SAFETY: f64 = 0.9;
+    let n = y0.len();
+    let mut sc = Sc::new(n);
+    let mut y = y0.to_vec();
+    let mut y_new = vec![0.0; n];
+    let mut out = vec![0.0; n];
+    observer(t0, &y).map_err(|source| IntegrateError::Observer { t: t0, source })?;
+    let mut frames = Frames::new(t0, frame_dt, t_end);
+    if frames.peek().is_none() {
+        return Ok(());
+    }
+    system.rhs(t0, &y, sc.f0());
+    stats.rhs_evals += 1;
+    if let Some(index) = first_nonfinite(sc.f0()) {
+        return Err(IntegrateError::NonFinite { t: t0, index });
+    }
+    let span = t_end - t0;
+    let h_max = opts.h_max.min(span);
+    let mut h = match opts.h_init {
+        Some(h) => h.min(h_max),
+        None => {
+            stats.rhs_evals += 1;
+            let f0 = &*sc.f0();
+            initial_step(
+                system,
+                t0,
+                &y,
+                f0,
+                &mut y_new,
+                &mut out,
+                opts,
+                Sc::ORDER,
+                h_max,
+            )
+        }
+    };
+    let mut t = t0;
+    let mut err_old: f64 = 1e-4;
+    let mut rejected_last = false;
+    // The failure behind the latest rejection, if it was a non-finite value.
+    let mut nonfinite: Option<(f64, usize)> = None;
+    loop {
+        let steps = stats.accepted + stats.rejected;
+        if steps >= opts.max_steps {
+            return Err(IntegrateError::TooManySteps { t, steps });
+        }
+        // Take the rest in one step when it is barely longer than `h`, so the
+        // last step is never a sliver.
+        let last = t + 1.01 * h >= t_end;
+        if last {
+            h = t_end - t;
+        }
+        if h < 16.0 * f64::EPSILON * t.abs().max(span) {
+            return Err(match nonfinite {
+                Some((t, index)) => IntegrateError::NonFinite { t, index },
+                None => IntegrateError::StepTooSmall { t, h },
+            });
+        }
+        let err = sc.attempt(system, t, h, &y, &mut y_new, opts);
+        stats.rhs_evals += Sc::STEP_EVALS;
+        nonfinite = if err.is_finite()
+            && first_nonfinite(&y_new).is_none()
+            && first_nonfinite(sc.f_new()).is_none()
+        {
+            None
+        } else {
+            let (k, c) = sc.stages();
+            locate(k, c, t, h, &y_new)
+        };
+        if nonfinite.is_some() {
+            // Maybe the step overshot into where the model breaks down: retry
+            // smaller; the error is reported once the step collapses.
+            stats.rejected += 1;
+            rejected_last = true;
+            h *= Sc::FAC_MIN;
+            continue;
+        }
+        let fac11 = err.powf(Sc::EXPONENT);
+        if err <= 1.0 {
+            let fac = (fac11 / err_old.powf(Sc::BETA) / SAFETY)
+                .clamp(1.0 / Sc::FAC_MAX, 1.0 / Sc::FAC_MIN);
+            let mut h_new = (h / fac).min(h_max);
+            if rejected_last {
+                h_new = h_new.min(h);
+            }
+            err_old = err.max(1e-4);
+            let t_new = if last { t_end } else { t + h };
+            let mut dense_ready = false;
+            while let Some(tf) = frames.peek() {
+                if tf > t_new {
+                    break;
+                }
+                let frame = if tf == t_new {
+                    &y_new
+                } else {
+                    if !dense_ready {
+                        sc.prepare_dense(system, t, h, &y, &y_new);
+                        stats.rhs_evals += Sc::DENSE_EVALS;
+                        dense_ready = true;
+                    }
+                    sc.dense((tf - t) / h, &y, &mut out);
+                    if let Some(index) = first_nonfinite(&out) {
+                        return Err(IntegrateError::NonFinite { t: tf, index });
+                    }
+                    &out
+                };
+                observer(tf, frame).map_err(|source| IntegrateError::Observer { t: tf, source })?;
+                frames.advance();
+            }
+            sc.accept();
+            std::mem::swap(&mut y, &mut y_new);
+            t = t_new;
+            stats.accepted += 1;
+            if last {
+                return Ok(());
+            }
+            h = h_new;
+            rejected_last = false;
+        } else {
+            // `min` also maps a NaN `fac11` (an overflowed norm) to the largest cut.
+            h /= (fac11 / SAFETY).min(1.0 / Sc::FAC_MIN);
+            stats.rejected += 1;
+            rejected_last = true;
+        }
+    }
+}

@@ -1,0 +1,109 @@
+//! What is integrated: a first-order system `y' = f(t, y)`, and a cable
+//! model or a closure as one.
+
+use std::fmt;
+
+use crate::model::CableModel;
+
+/// A first-order system `y' = f(t, y)`, evaluated in place.
+pub trait System {
+    /// Length of `y`.
+    fn dim(&self) -> usize;
+
+    /// Writes `f(t, y)` into `dy`; both have [`System::dim`] entries.
+    ///
+    /// Infallible by design: a model that cannot evaluate should write a NaN,
+    /// which the integrators report as [`IntegrateError::NonFinite`] with the
+    /// time and component.
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]);
+}
+
+/// A cable model as a first-order system: `y = [q, q̇]` (`2·dof` entries) and
+/// `y' = [q̇, q̈]`, with `q̈` from [`CableModel::accelerations`].
+pub struct CableSystem<'a, M: CableModel + ?Sized> {
+    model: &'a M,
+    dof: usize,
+}
+
+impl<'a, M: CableModel + ?Sized> CableSystem<'a, M> {
+    /// Wraps `model`.
+    pub fn new(model: &'a M) -> Self {
+        CableSystem {
+            model,
+            dof: model.dof(),
+        }
+    }
+
+    /// The wrapped model.
+    pub fn model(&self) -> &'a M {
+        self.model
+    }
+
+    /// `y = [q, q̇]`.
+    pub fn state(&self, q: &[f64], qd: &[f64]) -> Vec<f64> {
+        assert!(
+            q.len() == self.dof && qd.len() == self.dof,
+            "need {} coordinates and rates",
+            self.dof
+        );
+        [q, qd].concat()
+    }
+
+    /// `(q, q̇)` of a state `y`.
+    pub fn split<'y>(&self, y: &'y [f64]) -> (&'y [f64], &'y [f64]) {
+        assert_eq!(y.len(), 2 * self.dof, "a state has 2·dof entries");
+        y.split_at(self.dof)
+    }
+}
+
+impl<M: CableModel + ?Sized> fmt::Debug for CableSystem<'_, M> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("CableSystem")
+            .field("dof", &self.dof)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<M: CableModel + ?Sized> System for CableSystem<'_, M> {
+    fn dim(&self) -> usize {
+        2 * self.dof
+    }
+
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+        let (q, qd) = y.split_at(self.dof);
+        let (dq, dqd) = dy.split_at_mut(self.dof);
+        dq.copy_from_slice(qd);
+        self.model.accelerations(t, q, qd, dqd);
+    }
+}
+
+/// A [`System`] from a closure `f(t, y, dy)`: for test problems and one-offs.
+pub struct FnSystem<F> {
+    dim: usize,
+    f: F,
+}
+
+impl<F: Fn(f64, &[f64], &mut [f64])> FnSystem<F> {
+    /// A system of `dim` components whose right-hand side is `f`.
+    pub fn new(dim: usize, f: F) -> Self {
+        FnSystem { dim, f }
+    }
+}
+
+impl<F> fmt::Debug for FnSystem<F> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("FnSystem")
+            .field("dim", &self.dim)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<F: Fn(f64, &[f64], &mut [f64])> System for FnSystem<F> {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+        (self.f)(t, y, dy)
+    }
+}
