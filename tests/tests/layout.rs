@@ -172,12 +172,11 @@ fn resolve(
         k -= 1;
     }
     let module = path[..k].to_vec();
-    if depth < 8 {
-        if let (Some(item), Some(map)) = (path.get(k), reexports.get(&module)) {
-            if let Some(target) = map.get(item) {
-                return resolve(target, mods, reexports, depth + 1);
-            }
-        }
+    if depth < 8
+        && let (Some(item), Some(map)) = (path.get(k), reexports.get(&module))
+        && let Some(target) = map.get(item)
+    {
+        return resolve(target, mods, reexports, depth + 1);
     }
     Some(module)
 }
@@ -306,10 +305,10 @@ fn files_and_functions_are_short() {
                 continue;
             }
             let close = format!("{}}}", " ".repeat(indent));
-            if let Some(len) = lines[i..].iter().position(|l| *l == close) {
-                if len + 1 > 150 {
-                    problems.push(format!("{name}:{}: a function of {} lines", i + 1, len + 1));
-                }
+            if let Some(len) = lines[i..].iter().position(|l| *l == close)
+                && len + 1 > 150
+            {
+                problems.push(format!("{name}:{}: a function of {} lines", i + 1, len + 1));
             }
         }
     }
