@@ -427,3 +427,34 @@ fn coef_tokens(c: Coef) -> TokenStream {
         }
     }
 }
+
+#[cfg(test)]
+mod contract_tests {
+    use super::*;
+    use crate::emit::COEFFICIENT_FIELDS;
+
+    #[test]
+    fn every_field_the_graph_reads_is_in_the_contract() {
+        let coefs = [
+            Coef::I00,
+            Coef::AlphaL(1),
+            Coef::Diag(1),
+            Coef::AlphaLL(1, 2),
+            Coef::GravityL(1),
+            Coef::Drag(1),
+            Coef::Cm,
+            Coef::Km,
+            Coef::C(1),
+            Coef::K(1),
+            Coef::L(1),
+            Coef::Added(1),
+            Coef::AddedFrom(1),
+            Coef::AddedI00,
+            Coef::AddedDiag(1),
+        ];
+        for c in coefs {
+            let (field, _) = coef_field(c).expect("a field");
+            assert!(COEFFICIENT_FIELDS.contains(&field), "{field}");
+        }
+    }
+}

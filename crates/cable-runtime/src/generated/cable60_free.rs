@@ -28,6 +28,32 @@ impl ::cable_runtime::__private::CompiledCable for Cable60 {
     const DOF: usize = 61;
     const END: ::cable_runtime::__private::End = ::cable_runtime::__private::End::Free;
 }
+const _: fn(&::cable_runtime::__private::FixedCoefficients<60>) = |c| {
+    let ::cable_runtime::__private::FixedCoefficients {
+        i00: _,
+        alpha: _,
+        alpha_l: _,
+        diag: _,
+        alpha_ll: _,
+        gravity_l: _,
+        drag: _,
+        l: _,
+        k: _,
+        c: _,
+        m_l_half: _,
+        inertia_l_half: _,
+        m_l2_third: _,
+        added: _,
+        added_from: _,
+        added_diag: _,
+        added_i00: _,
+        m: _,
+        platform_mass: _,
+        k_m: _,
+        c_m: _,
+        m_c: _,
+    } = c;
+};
 /// `I(q)` in parts, so that each function body stays small enough
 /// for LLVM to build quickly.
 impl Cable60 {
