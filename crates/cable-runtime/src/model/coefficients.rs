@@ -22,8 +22,6 @@ pub struct Coefficients {
     pub alpha_l: Vec<f64>,
     /// `(m_i/3 + μ_i) l_i²` (`I_ii`).
     pub diag: Vec<f64>,
-    /// `α_max(i,j) l_i l_j`, row-major `n × n` (`I_ij` and `F_i`).
-    pub alpha_ll: Vec<f64>,
     /// `α^w_i g l_i` (`G_i`).
     pub gravity_l: Vec<f64>,
     /// `γ_i l_i²/4` (paper drag, Eq. 10).
@@ -80,12 +78,6 @@ impl Coefficients {
         }
         let alpha: Vec<f64> = (0..n).map(|k| m[k] / 2.0 + mu[k]).collect();
         let alpha_wet: Vec<f64> = (0..n).map(|k| w[k] / 2.0 + mu_wet[k]).collect();
-        let mut alpha_ll = vec![0.0; n * n];
-        for i in 0..n {
-            for j in 0..n {
-                alpha_ll[i * n + j] = alpha[i.max(j)] * l[i] * l[j];
-            }
-        }
         let added: Vec<f64> = p.links.iter().map(|l| l.added_mass).collect();
         let mut added_below = vec![0.0; n + 1];
         for k in (0..n).rev() {
@@ -96,7 +88,6 @@ impl Coefficients {
             i00: p.platform.mass + below,
             alpha_l: (0..n).map(|i| alpha[i] * l[i]).collect(),
             diag: (0..n).map(|i| (m[i] / 3.0 + mu[i]) * l[i] * l[i]).collect(),
-            alpha_ll,
             gravity_l: (0..n).map(|i| alpha_wet[i] * p.gravity * l[i]).collect(),
             drag: p
                 .links
@@ -124,6 +115,14 @@ impl Coefficients {
             m,
         }
     }
+
+    /// `α_max(i,j) l_i l_j` (`I_ij` and `F_i`), 0-based, from `α` and `l`: no
+    /// `n × n` table is kept (8 n² bytes, 200 MB at 5000 links). The product
+    /// is formed as it always was, `(α_max(i,j) l_i) l_j`.
+    #[inline]
+    pub fn alpha_ll(&self, i: usize, j: usize) -> f64 {
+        self.alpha[i.max(j)] * self.l[i] * self.l[j]
+    }
 }
 
 /// The same coefficients in fixed-size arrays, for a model generated for `N`
@@ -138,7 +137,10 @@ pub struct FixedCoefficients<const N: usize> {
     pub alpha_l: [f64; N],
     /// `(m_i/3 + μ_i) l_i²`.
     pub diag: [f64; N],
-    /// `α_max(i,j) l_i l_j`, boxed: at large `N` it would not fit a thread's stack.
+    /// `α_max(i,j) l_i l_j` ([`Coefficients::alpha_ll`]), boxed: at large `N`
+    /// it would not fit a thread's stack. A generated model reads its entries
+    /// at constant indices; `N` is one of the few sizes compiled in, so the
+    /// table stays small (51 kB at 80 links).
     pub alpha_ll: Box<[[f64; N]; N]>,
     /// `α^w_i g l_i`.
     pub gravity_l: [f64; N],
@@ -186,7 +188,9 @@ impl<const N: usize> FixedCoefficients<N> {
     /// Copies `c` into arrays; `c.n` must be `N`.
     pub fn new(c: &Coefficients) -> Self {
         assert_eq!(c.n, N, "coefficients for {} links, model for {N}", c.n);
-        let rows: Vec<[f64; N]> = c.alpha_ll.chunks_exact(N).map(array).collect();
+        let rows: Vec<[f64; N]> = (0..N)
+            .map(|i| std::array::from_fn(|j| c.alpha_ll(i, j)))
+            .collect();
         let alpha_ll: Box<[[f64; N]; N]> = rows
             .into_boxed_slice()
             .try_into()

@@ -68,7 +68,7 @@ impl CableModel for DynamicCable {
             out[i * d] = out[i];
             out[i * d + i] = c.diag[i - 1];
             for j in i + 1..=n {
-                let v = c.alpha_ll[(i - 1) * n + j - 1] * (ci * cs[j] + si * sn[j]);
+                let v = c.alpha_ll(i - 1, j - 1) * (ci * cs[j] + si * sn[j]);
                 out[i * d + j] = v;
                 out[j * d + i] = v;
             }
