@@ -2,5 +2,6 @@
 //! their O(n³) solve, the static equilibrium, and the natural modes about it.
 
 pub mod dense;
+mod linear;
 pub mod modes;
 pub mod statics;

@@ -14,10 +14,10 @@
 //! `K_lin v = ω² I v`: with `I = L Lᵀ` (Cholesky), `L⁻¹ K_lin L⁻ᵀ u = ω² u`
 //! (symmetric), `v = L⁻ᵀ u`, so that `vᵀ I v = 1`.
 
-use nalgebra::DMatrix;
-
-use crate::analysis::statics::{Equilibrium, linearisation};
+use crate::analysis::linear::linearisation;
+use crate::analysis::statics::Equilibrium;
 use crate::model::CableModel;
+use crate::model::coefficients::Coefficients;
 use crate::model::params::{CableParams, ParamError};
 use crate::{DynamicCable, Terminal};
 
@@ -96,7 +96,13 @@ pub enum ModesError {
 /// Every natural mode about `eq`, an equilibrium of `params` from
 /// [`crate::analysis::statics::solve`], in ascending order of `ω²`. O(n³).
 pub fn natural_modes(params: &CableParams, eq: &Equilibrium) -> Result<Vec<Mode>, ModesError> {
-    let lin = linearisation(params, &eq.q, eq.platform_free, eq.reaction);
+    let lin = linearisation(
+        &Coefficients::new(params),
+        1.0,
+        &eq.q,
+        eq.platform_free,
+        eq.reaction,
+    );
     // A held end node does not move: its terminal mass carries no inertia here.
     let mut inertial = params.clone();
     if eq.reaction.is_some() {
@@ -104,14 +110,9 @@ pub fn natural_modes(params: &CableParams, eq: &Equilibrium) -> Result<Vec<Mode>
     }
     let model = DynamicCable::new(&inertial)?;
     let d = model.dof();
-    let mut full = vec![0.0; d * d];
-    model.mass_matrix(&eq.q, &mut full);
+    let (full, m_r) = lin.reduced_mass(&model, &eq.q);
     let dofs = &lin.dofs;
-    let mass = DMatrix::from_fn(dofs.len(), dofs.len(), |i, j| full[dofs[i] * d + dofs[j]]);
-    let (k_r, m_r) = match &lin.basis {
-        Some(z) => (lin.reduced_stiffness(), z.transpose() * &mass * z),
-        None => (lin.stiffness.clone(), mass.clone()),
-    };
+    let k_r = lin.reduced_stiffness();
     let size = k_r.nrows();
     if size == 0 {
         return Ok(Vec::new());

@@ -1,0 +1,181 @@
+//! The spring-free starts (module docs, steps 1 and 3): the flexible
+//! equilibrium for a given pull `λ` on the end, the pull that lands the end
+//! on the anchor, and the hanging cable.
+
+use super::problem::Problem;
+use super::{Failure, Options};
+
+impl Problem<'_> {
+    /// `v_k = λ + g α^w_k ê_D`, the direction of link `k` on the flexible tension branch.
+    fn link_force(&self, lambda: [f64; 2], k: usize) -> [f64; 2] {
+        [lambda[0], lambda[1] + self.c.g * self.c.alpha_wet[k]]
+    }
+
+    /// Minimises `Φ(λ) − λ·a` (module docs): returns `λ` and the iterations.
+    pub(super) fn flexible(&self, a: [f64; 2], o: &Options) -> Result<([f64; 2], usize), Failure> {
+        let k_m = self.c.k_m;
+        // A heaving platform without stiffness: λ_D = 0, y takes up the depth.
+        let vertical_free = self.y_free && k_m == 0.0;
+        let platform = self.y_free && k_m > 0.0;
+        let length = self.p.length();
+        let target = if self.y_free {
+            a
+        } else {
+            [a[0], a[1] - self.y0]
+        };
+        // Φ, ∇Φ − a and the Hessian at λ.
+        let eval = |lam: [f64; 2]| {
+            let (mut phi, mut g, mut h) = (0.0, [0.0; 2], [0.0; 3]);
+            for (k, &l) in self.c.l.iter().enumerate() {
+                let v = self.link_force(lam, k);
+                let r = v[0].hypot(v[1]);
+                phi += l * r;
+                if r > 0.0 {
+                    let e = [v[0] / r, v[1] / r];
+                    g[0] += l * e[0];
+                    g[1] += l * e[1];
+                    h[0] += l * (1.0 - e[0] * e[0]) / r;
+                    h[1] -= l * e[0] * e[1] / r;
+                    h[2] += l * (1.0 - e[1] * e[1]) / r;
+                }
+            }
+            if platform {
+                phi += lam[1] * lam[1] / (2.0 * k_m);
+                g[1] += lam[1] / k_m;
+                h[2] += 1.0 / k_m;
+            }
+            phi -= lam[0] * target[0]
+                + if vertical_free {
+                    0.0
+                } else {
+                    lam[1] * target[1]
+                };
+            g[0] -= target[0];
+            g[1] = if vertical_free { 0.0 } else { g[1] - target[1] };
+            (phi, g, h)
+        };
+        // Start with a pull toward the anchor of the order of the cable's weight.
+        let scale = self.force_scale;
+        let dist = target[0].hypot(target[1]).max(f64::MIN_POSITIVE);
+        let mut lam = [
+            0.5 * scale * target[0] / dist,
+            0.5 * scale * target[1] / dist,
+        ];
+        if vertical_free {
+            lam[1] = 0.0;
+        }
+        let mut best = f64::INFINITY;
+        for it in 0..o.max_iterations * 4 {
+            let (phi, g, h) = eval(lam);
+            let gnorm = g[0].hypot(g[1]) / length;
+            best = best.min(gnorm);
+            if gnorm <= o.tolerance * 1e-2 {
+                return Ok((lam, it));
+            }
+            // Newton step, regularised where the Hessian is near singular.
+            let trace = (h[0] + h[2]).max(f64::MIN_POSITIVE);
+            let mut step = [0.0; 2];
+            let mut shift = 0.0;
+            for _ in 0..60 {
+                let (a11, a12, a22) = (h[0] + shift, h[1], h[2] + shift);
+                if vertical_free {
+                    if a11 > 1e-14 * trace {
+                        step = [-g[0] / a11, 0.0];
+                        break;
+                    }
+                } else {
+                    let det = a11 * a22 - a12 * a12;
+                    if det > 1e-14 * trace * trace {
+                        step = [
+                            -(a22 * g[0] - a12 * g[1]) / det,
+                            -(a11 * g[1] - a12 * g[0]) / det,
+                        ];
+                        break;
+                    }
+                }
+                shift = if shift == 0.0 {
+                    1e-8 * trace
+                } else {
+                    shift * 10.0
+                };
+            }
+            let slope = step[0] * g[0] + step[1] * g[1];
+            let mut alpha = 1.0;
+            let mut moved = false;
+            while alpha > 1e-12 {
+                let trial = [lam[0] + alpha * step[0], lam[1] + alpha * step[1]];
+                let (phi_t, _, _) = eval(trial);
+                if phi_t <= phi + 1e-4 * alpha * slope || (phi_t - phi).abs() <= 1e-15 * phi.abs() {
+                    lam = trial;
+                    moved = true;
+                    break;
+                }
+                alpha *= 0.5;
+            }
+            if !(moved && lam[0].is_finite() && lam[1].is_finite()) {
+                return Err(Failure::new(best, it + 1, "in the spring-free start"));
+            }
+        }
+        Err(Failure::new(
+            best,
+            o.max_iterations * 4,
+            "in the spring-free start",
+        ))
+    }
+
+    /// A pull on the end that keeps every link of the spring-free line taut:
+    /// toward the anchor, twice the cable's weight, never near the vertical
+    /// (where the links would all line up).
+    pub(super) fn taut_pull(&self, target: [f64; 2]) -> [f64; 2] {
+        let rel = if self.y_free {
+            target
+        } else {
+            [target[0], target[1] - self.y0]
+        };
+        let dist = rel[0].hypot(rel[1]).max(f64::MIN_POSITIVE);
+        let mut dir = [rel[0] / dist, rel[1] / dist];
+        if dir[0].abs() < 0.5 {
+            let side = if dir[0] < 0.0 { -1.0 } else { 1.0 };
+            let down = if dir[1] < 0.0 { -1.0 } else { 1.0 };
+            dir = [0.5 * side, 0.75f64.sqrt() * down];
+        }
+        let pull = 2.0 * self.force_scale;
+        let mut lambda = [pull * dir[0], pull * dir[1]];
+        if self.y_free && self.c.k_m == 0.0 {
+            lambda[1] = 0.0;
+        }
+        lambda
+    }
+
+    /// The flexible equilibrium's `q` for the multiplier `λ`.
+    pub(super) fn flexible_shape(&self, lambda: [f64; 2], a: [f64; 2]) -> Vec<f64> {
+        let n = self.n();
+        let mut q = vec![0.0; n + 1];
+        let mut depth = 0.0;
+        for k in 0..n {
+            let v = self.link_force(lambda, k);
+            q[k + 1] = v[0].atan2(v[1]);
+            depth += self.c.l[k] * q[k + 1].cos();
+        }
+        q[0] = match (self.y_free, self.c.k_m > 0.0) {
+            (false, _) => self.y0,
+            (true, true) => lambda[1] / self.c.k_m,
+            (true, false) => a[1] - depth,
+        };
+        q
+    }
+
+    /// The hanging cable: each link down, or up where what hangs below it floats.
+    pub(super) fn hanging(&self) -> Vec<f64> {
+        let mut q = vec![self.y0];
+        if self.y_free {
+            q[0] = 0.0;
+        }
+        q.extend(self.c.alpha_wet.iter().map(
+            |&a| {
+                if a < 0.0 { std::f64::consts::PI } else { 0.0 }
+            },
+        ));
+        q
+    }
+}

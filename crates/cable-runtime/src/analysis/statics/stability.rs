@@ -1,0 +1,37 @@
+//! The stability of an equilibrium: no static divergence.
+
+use crate::analysis::linear::linearisation;
+
+use super::Stage;
+use super::problem::Problem;
+
+impl Problem<'_> {
+    /// Whether `z` is a stable equilibrium at `stage`. In still water: the
+    /// stiffness on the allowed motions is positive definite. In a current
+    /// the drag's `−∂T/∂q` joins the stiffness, which is then not symmetric
+    /// (the drag is no potential's): stable there means no static divergence,
+    /// every eigenvalue of `M⁻¹K` on the allowed motions with a positive real
+    /// part (a cable bowed against the flow has a negative one).
+    pub(super) fn stable_at(&self, z: &[f64], stage: Stage) -> bool {
+        let (q, lam) = self.unpack(z);
+        let reaction = self.anchor.map(|_| lam);
+        let mut lin = linearisation(&self.c, stage.springs, &q, self.y_free, reaction);
+        if self.hydro.is_none() || stage.current == 0.0 {
+            return lin.is_stable();
+        }
+        self.drag_jacobian(&q, stage.current, &mut lin.stiffness);
+        // The inertia does not depend on the springs: one model for every stage.
+        let Some(model) = &self.inertia else {
+            return false;
+        };
+        let (_, mass) = lin.reduced_mass(model, &q);
+        let stiffness = lin.reduced_stiffness();
+        if stiffness.nrows() == 0 {
+            return true;
+        }
+        let Some(a) = mass.cholesky().map(|c| c.solve(&stiffness)) else {
+            return false;
+        };
+        a.complex_eigenvalues().iter().all(|e| e.re > 0.0)
+    }
+}
