@@ -1,12 +1,28 @@
 //! Small motions about an equilibrium, shared by the static stability check
 //! and the natural modes: the stiffness of the Lagrangian's Hessian, the
-//! motions an anchor allows, and the inertia projected on them.
+//! motions an anchor allows, the inertia projected on them, and what the
+//! dense matrices of both may cost in memory.
 
 use nalgebra::DMatrix;
 
 use crate::model::CableModel;
 use crate::model::DynamicCable;
 use crate::model::coefficients::Coefficients;
+
+/// The most memory, in bytes, the dense analyses (the static solve's
+/// Jacobians and stability checks, the modes' eigenproblem) may ask for:
+/// beyond it they refuse with an error before allocating anything of size
+/// O(n²). 1 GiB.
+pub const DENSE_MEMORY_CAP: usize = 1 << 30;
+
+/// Bytes taken by `matrices` dense square matrices of `f64` of the given
+/// `order` (saturating: a size that overflows is over any cap).
+pub(crate) fn dense_bytes(order: usize, matrices: usize) -> usize {
+    order
+        .saturating_mul(order)
+        .saturating_mul(matrices)
+        .saturating_mul(std::mem::size_of::<f64>())
+}
 
 /// The stiffness of small motions about an equilibrium, over the coordinates
 /// that move (`y` only if the platform is free, then `θ_1..θ_n`).

@@ -14,7 +14,7 @@
 //! `K_lin v = ω² I v`: with `I = L Lᵀ` (Cholesky), `L⁻¹ K_lin L⁻ᵀ u = ω² u`
 //! (symmetric), `v = L⁻ᵀ u`, so that `vᵀ I v = 1`.
 
-use crate::analysis::linear::linearisation;
+use crate::analysis::linear::{DENSE_MEMORY_CAP, dense_bytes, linearisation};
 use crate::analysis::statics::Equilibrium;
 use crate::model::CableModel;
 use crate::model::coefficients::Coefficients;
@@ -91,11 +91,44 @@ pub enum ModesError {
     /// The parameters are invalid.
     #[error(transparent)]
     Params(#[from] ParamError),
+    /// The dense eigenproblem would take more memory than
+    /// [`DENSE_MEMORY_CAP`]; nothing was allocated.
+    #[error(
+        "the modes' dense eigenproblem would need {needed} bytes, more than the cap of \
+         {cap} bytes (DENSE_MEMORY_CAP)"
+    )]
+    TooLarge {
+        /// Bytes it would need ([`dense_memory`]).
+        needed: usize,
+        /// [`DENSE_MEMORY_CAP`].
+        cap: usize,
+    },
+}
+
+/// Dense `f64` matrices of order `n + 1` alive at once at the peak of
+/// [`natural_modes`], with a margin: the full inertia, the stiffness and the
+/// basis of the allowed motions, both projections, the Cholesky factor, the
+/// transformed problem and its copies, the eigenvectors and the eigensolver's
+/// workspace; measured at 11.1 to 12.1 such matrices (100 to 400 links).
+const PEAK_MATRICES: usize = 13;
+
+/// The bytes [`natural_modes`] needs for its dense matrices with `links`
+/// links, an upper bound; it refuses with [`ModesError::TooLarge`] above
+/// [`DENSE_MEMORY_CAP`].
+pub fn dense_memory(links: usize) -> usize {
+    dense_bytes(links.saturating_add(1), PEAK_MATRICES)
 }
 
 /// Every natural mode about `eq`, an equilibrium of `params` from
 /// [`crate::analysis::statics::solve`], in ascending order of `ω²`. O(n³).
 pub fn natural_modes(params: &CableParams, eq: &Equilibrium) -> Result<Vec<Mode>, ModesError> {
+    let needed = dense_memory(params.n());
+    if needed > DENSE_MEMORY_CAP {
+        return Err(ModesError::TooLarge {
+            needed,
+            cap: DENSE_MEMORY_CAP,
+        });
+    }
     let lin = linearisation(
         &Coefficients::new(params),
         1.0,
@@ -164,4 +197,60 @@ pub fn natural_modes(params: &CableParams, eq: &Equilibrium) -> Result<Vec<Mode>
         });
     }
     Ok(modes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::End;
+    use crate::analysis::statics::solve;
+    use crate::model::params::MAX_LINKS;
+
+    #[test]
+    fn the_memory_estimate_grows_as_the_square_of_the_links() {
+        assert_eq!(dense_memory(99), 100 * 100 * 8 * PEAK_MATRICES);
+        assert_eq!(dense_memory(usize::MAX), usize::MAX);
+        assert!(dense_memory(80) < DENSE_MEMORY_CAP);
+        assert!(dense_memory(MAX_LINKS) > DENSE_MEMORY_CAP);
+    }
+
+    #[test]
+    fn modes_over_the_memory_cap_are_refused_before_they_start() {
+        // An equilibrium of a small cable, asked for with the parameters of a
+        // large one: refused on the size alone, before `eq` is read.
+        let eq = solve(&CableParams::paper(4, End::Free), 0.0, None).unwrap();
+        let big = CableParams::paper(MAX_LINKS, End::Free);
+        let err = natural_modes(&big, &eq).unwrap_err();
+        let needed = dense_memory(MAX_LINKS);
+        assert_eq!(
+            err,
+            ModesError::TooLarge {
+                needed,
+                cap: DENSE_MEMORY_CAP
+            }
+        );
+        let message = err.to_string();
+        assert!(message.contains(&needed.to_string()), "{message}");
+        assert!(message.contains(&DENSE_MEMORY_CAP.to_string()), "{message}");
+    }
+
+    #[test]
+    fn every_mode_is_normalised_to_unit_inertia() {
+        let params = CableParams::paper(6, End::Free);
+        let eq = solve(&params, 0.0, None).unwrap();
+        let modes = natural_modes(&params, &eq).unwrap();
+        assert_eq!(modes.len(), 7);
+        let model = DynamicCable::new(&params).unwrap();
+        let mut mass = vec![0.0; 49];
+        model.mass_matrix(&eq.q, &mut mass);
+        for mode in &modes {
+            let v = &mode.shape;
+            let vmv: f64 = (0..7)
+                .flat_map(|i| (0..7).map(move |j| (i, j)))
+                .map(|(i, j)| v[i] * mass[i * 7 + j] * v[j])
+                .sum();
+            assert!((vmv - 1.0).abs() < 1e-9, "{vmv}");
+        }
+        assert!(modes.windows(2).all(|w| w[0].omega2 <= w[1].omega2));
+    }
 }

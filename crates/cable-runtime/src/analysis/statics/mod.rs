@@ -60,6 +60,7 @@ mod newton;
 mod problem;
 mod stability;
 
+use crate::analysis::linear::{DENSE_MEMORY_CAP, dense_bytes};
 use crate::model::params::{CableParams, ParamError};
 use crate::physics::tension::{self, Tensions};
 
@@ -156,6 +157,18 @@ pub enum StaticsError {
     /// The parameters are invalid.
     #[error(transparent)]
     Params(#[from] ParamError),
+    /// The dense matrices of the solve would take more memory than
+    /// [`DENSE_MEMORY_CAP`]; nothing was allocated.
+    #[error(
+        "the static solve's dense matrices would need {needed} bytes, more than the \
+         cap of {cap} bytes (DENSE_MEMORY_CAP)"
+    )]
+    TooLarge {
+        /// Bytes the solve would need ([`dense_memory`]).
+        needed: usize,
+        /// [`DENSE_MEMORY_CAP`].
+        cap: usize,
+    },
 }
 
 /// A static equilibrium.
@@ -236,6 +249,13 @@ pub fn solve_with(
     {
         return Err(StaticsError::BadAnchor(x, z));
     }
+    let needed = dense_memory(params.n());
+    if needed > DENSE_MEMORY_CAP {
+        return Err(StaticsError::TooLarge {
+            needed,
+            cap: DENSE_MEMORY_CAP,
+        });
+    }
     let problem = Problem::new(params, y0, anchor.map(|[x, z]| [x, -z]), options.current);
     problem.check_reachable()?;
     let mut count = Count::default();
@@ -260,6 +280,22 @@ pub fn solve_with(
         None => first,
     };
     Err(failure.into_error(options.tolerance, count.iterations))
+}
+
+/// Dense `f64` matrices of the solve's order (`n + 3` at most: `y`, the
+/// angles and the anchor's reaction) alive at once at its peak, with a
+/// margin. The peak is the stability check of an anchored cable in a current,
+/// which holds the stiffness, the basis of the allowed motions, the full
+/// inertia and its projection with their products, and the eigenproblem's
+/// copies: measured at 6.8 to 7.8 such matrices (100 to 400 links, O(n)
+/// terms included); still water, or a free end, takes 2 to 6.
+const PEAK_MATRICES: usize = 9;
+
+/// The bytes [`solve`] needs for its dense matrices with `links` links, an
+/// upper bound; [`solve`] refuses with [`StaticsError::TooLarge`] above
+/// [`DENSE_MEMORY_CAP`].
+pub fn dense_memory(links: usize) -> usize {
+    dense_bytes(links.saturating_add(3), PEAK_MATRICES)
 }
 
 /// Iterations and continuation steps so far.
@@ -363,5 +399,42 @@ impl Problem<'_> {
             stable,
             reaction: self.anchor.map(|_| lam),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::End;
+    use crate::model::params::MAX_LINKS;
+
+    #[test]
+    fn the_memory_estimate_grows_as_the_square_of_the_links() {
+        assert_eq!(dense_memory(0), 3 * 3 * 8 * PEAK_MATRICES);
+        assert_eq!(dense_memory(97), 100 * 100 * 8 * PEAK_MATRICES);
+        assert_eq!(dense_memory(usize::MAX), usize::MAX);
+        assert!(dense_memory(60) < DENSE_MEMORY_CAP);
+        assert!(dense_memory(MAX_LINKS) > DENSE_MEMORY_CAP);
+    }
+
+    #[test]
+    fn a_solve_over_the_memory_cap_is_refused_before_it_starts() {
+        let params = CableParams::paper(MAX_LINKS, End::Free);
+        let start = std::time::Instant::now();
+        let err = solve(&params, 0.0, None).unwrap_err();
+        // Refused before anything of size n² is built: far quicker than one
+        // dense factorisation at 5000 unknowns.
+        assert!(start.elapsed().as_secs_f64() < 5.0, "{:?}", start.elapsed());
+        let needed = dense_memory(MAX_LINKS);
+        assert_eq!(
+            err,
+            StaticsError::TooLarge {
+                needed,
+                cap: DENSE_MEMORY_CAP
+            }
+        );
+        let message = err.to_string();
+        assert!(message.contains(&needed.to_string()), "{message}");
+        assert!(message.contains(&DENSE_MEMORY_CAP.to_string()), "{message}");
     }
 }
