@@ -5,7 +5,7 @@
 
 use std::f64::consts::PI;
 
-use crate::analysis::statics::{Count, Equilibrium, Failure, Options, Stage, StaticsError};
+use super::types::{Count, Equilibrium, Failure, Options, Stage, StaticsError};
 
 use super::newton::{self, Converged, NewtonError};
 use super::problem::Problem;

@@ -3,7 +3,7 @@
 //! on the anchor, and the hanging cable.
 
 use super::problem::Problem;
-use super::{Failure, Options};
+use super::types::{Failure, Options};
 
 impl Problem<'_> {
     /// `v_k = λ + g α^w_k ê_D`, the direction of link `k` on the flexible tension branch.

@@ -3,7 +3,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::Options;
+use super::types::Options;
 
 /// A converged Newton solve.
 #[derive(Debug, Clone, PartialEq)]

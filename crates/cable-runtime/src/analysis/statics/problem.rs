@@ -8,7 +8,7 @@ use crate::model::coefficients::Coefficients;
 use crate::model::params::{CableParams, Current, DragLaw};
 use crate::physics::hydro::Hydrodynamics;
 
-use super::{Stage, StaticsError};
+use super::types::{Stage, StaticsError};
 
 /// The equations at a given spring scale, with unknowns
 /// `z = [y (if free), θ_1..θ_n, λ_X, λ_D (if anchored)]`.

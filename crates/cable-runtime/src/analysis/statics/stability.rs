@@ -2,8 +2,8 @@
 
 use crate::analysis::linear::linearisation;
 
-use super::Stage;
 use super::problem::Problem;
+use super::types::Stage;
 
 impl Problem<'_> {
     /// Whether `z` is a stable equilibrium at `stage`. In still water: the
