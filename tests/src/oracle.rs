@@ -1,5 +1,5 @@
 //! An independent oracle: the Lagrangian written straight from the kinematics
-//! (positions of the link centres and the terminal mass, MODEL.md's energies),
+//! (positions of the link centres and the terminal mass, docs/model.md's energies),
 //! differentiated automatically with hyper-dual numbers. Nothing here shares code
 //! or formulas with the generator or `DynamicCable`.
 

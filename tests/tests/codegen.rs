@@ -217,7 +217,7 @@ fn generated_code_snapshot() {
     );
 }
 
-/// MODEL.md's notation, entry by entry, with the lower link's α (misprint 2).
+/// docs/model.md's notation, entry by entry, with the lower link's α (misprint 2).
 #[test]
 fn equations_use_models_notation() {
     let text = render_equations(&spec(4, EndKind::Free));

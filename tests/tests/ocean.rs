@@ -67,7 +67,7 @@ fn check<M: CableModel>(n: usize, end: End, seed: u64) {
                 let e = rel_diff(&dense, &o.accelerations);
                 assert!(e <= 1e-11, "{ctx}: q̈ dense {e:e}");
             } else {
-                // The anchor's 8e8 kg makes the dense solve lose ~cond·ε (MODEL.md).
+                // The anchor's 8e8 kg makes the dense solve lose ~cond·ε (docs/model.md).
                 let e = rel_diff(&qdd[which], &dense);
                 assert!(e <= 1e-6, "{ctx}: q̈ O(n) vs dense {e:e}");
             }

@@ -83,7 +83,7 @@ impl Catenary {
     }
 }
 
-/// MODEL.md's fixed-end geometry: hang-off at the origin, anchor 120 m out
+/// docs/model.md's fixed-end geometry: hang-off at the origin, anchor 120 m out
 /// and 120 m down, 240 m of cable of w = 21.03 N/m, no seabed, n = 80.
 ///
 /// The analytic catenary and the quasi-static mooring solver (3898.5 N top,
@@ -380,7 +380,7 @@ fn node_distance(p: &CableParams, a: &[f64], b: &[f64]) -> f64 {
 
 #[test]
 fn damped_dynamics_settle_onto_the_static_shape() {
-    // The fixed end released from MODEL.md's L (n = 20), heavy anchor mass
+    // The fixed end released from docs/model.md's L (n = 20), heavy anchor mass
     // and all. The paper's dampers barely touch the line's slow modes (modal
     // damping ~0.5 %), so the joints get c = 5e4 N m s/rad (modal damping
     // 16 % to 240 % in the lowest five) and the platform c_m = 6000 N s/m.

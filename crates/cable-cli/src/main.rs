@@ -26,7 +26,7 @@ fn cli() -> Command {
         .long_about(
             "Lumped-mass dynamic models of underwater cables: a heaving platform \
              with a chain of n rigid links below it, ending in a free terminal mass \
-             or fixed at the ground (MODEL.md, Eq. 9).\n\n\
+             or fixed at the ground (docs/model.md, Eq. 9).\n\n\
              Exit codes: 0 ok; 1 the output cannot be written; 2 bad input or \
              usage (nothing written), including an --out that cable did not write \
              (it replaces only its own earlier outputs, marked by .cable-output); 3 the \

@@ -133,7 +133,7 @@ pub fn mass_matrix(spec: &ModelSpec) -> (TokenStream, TokenStream) {
     });
     (
         quote! {
-            /// `I(q)`: MODEL.md's table, each `cos(θ_i − θ_j)` from one `sin_cos` per angle.
+            /// `I(q)`: docs/model.md's table, each `cos(θ_i − θ_j)` from one `sin_cos` per angle.
             fn mass_matrix(&self, q: &[f64], out: &mut [f64]) {
                 let q = &q[..#dof];
                 let out = &mut out[..#len];
@@ -167,7 +167,7 @@ pub fn joint_matrices(spec: &ModelSpec) -> TokenStream {
     }
 }
 
-/// MODEL.md's `F` in O(n) straight-line code. With `sin(θ_i − θ_j) = s_i c_j − c_i s_j`
+/// docs/model.md's `F` in O(n) straight-line code. With `sin(θ_i − θ_j) = s_i c_j − c_i s_j`
 /// and `α_max(i,j)` the lower link's `α`,
 /// `F_i = l_i [s_i (α_i A_i + B_i) − c_i (α_i C_i + D_i)]`, where
 /// `A_i = Σ_{j<i} l_j c_j θ̇_j²`, `C_i = Σ_{j<i} l_j s_j θ̇_j²` (prefix sums),
@@ -250,7 +250,7 @@ pub fn vector_terms(spec: &ModelSpec) -> TokenStream {
             TokenStream::new()
         };
         quote! {
-            /// `F(q, q̇)`: MODEL.md's centrifugal terms in O(n), through prefix and
+            /// `F(q, q̇)`: docs/model.md's centrifugal terms in O(n), through prefix and
             /// suffix sums (see `coriolis_linear` in the generator).
             fn coriolis(&self, q: &[f64], qd: &[f64], out: &mut [f64]) {
                 let q = &q[..#dof];
@@ -617,7 +617,7 @@ pub fn model_struct(spec: &ModelSpec) -> TokenStream {
             /// Degrees of freedom, `n + 1`.
             pub const DOF: usize = #dof;
 
-            /// The model with the paper's parameters (MODEL.md) for this size and end.
+            /// The model with the paper's parameters (docs/model.md) for this size and end.
             pub fn paper() -> Self {
                 let params = ::cable_runtime::__private::CableParams::paper(#n, #end);
                 <Self as ::cable_runtime::__private::CableModel>::new(&params)

@@ -1,4 +1,4 @@
-//! MODEL.md's table as expressions: every entry of `I`, `C`, `K`, `F`, `G` and the
+//! docs/model.md's table as expressions: every entry of `I`, `C`, `K`, `F`, `G` and the
 //! paper drag `T`, over named symbols. Indices are 1-based like the paper's
 //! (`0` is `y`, `i` is `θ_i`); rendering and lowering both start from here.
 
@@ -109,7 +109,7 @@ pub struct Entry {
 /// A term of Eq. 9 with its non-zero entries (matrices: upper triangle, symmetric).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Term {
-    /// MODEL.md's letter: `I`, `C`, `K`, `F`, `G`, `T`.
+    /// docs/model.md's letter: `I`, `C`, `K`, `F`, `G`, `T`.
     pub symbol: &'static str,
     /// What it is.
     pub title: &'static str,
@@ -133,7 +133,7 @@ fn component(row: usize, expr: Expr) -> Entry {
     }
 }
 
-/// `I(q)`: MODEL.md's table, upper triangle; with `ocean`, plus the links'
+/// `I(q)`: docs/model.md's table, upper triangle; with `ocean`, plus the links'
 /// added mass `Σ_i m^a_i J_i J_iᵀ + diag(m^a_i l_i²/12)` (`J_i` the Jacobian of
 /// `v_Gi·n_i`), summed in closed form through `B_k`, `P_k` and `R_k` so that each
 /// entry stays O(1). The terminal's isotropic added mass is inside `m_c`.
@@ -317,7 +317,7 @@ pub fn drag(n: usize) -> Term {
     }
 }
 
-/// Every term of Eq. 9, in MODEL.md's order.
+/// Every term of Eq. 9, in docs/model.md's order.
 pub fn terms(n: usize, ocean: bool) -> Vec<Term> {
     vec![
         mass_matrix(n, ocean),
@@ -398,7 +398,7 @@ impl fmt::Display for Expr {
     }
 }
 
-/// The equations entry by entry in MODEL.md's notation, for review and snapshots.
+/// The equations entry by entry in docs/model.md's notation, for review and snapshots.
 pub fn render_equations(spec: &crate::ModelSpec) -> String {
     use std::fmt::Write;
     let n = spec.links;

@@ -116,7 +116,7 @@ pub trait CompiledCable: CableModel + Sized {
     const END: crate::End;
 }
 
-/// MODEL.md's node positions, shared by every model.
+/// docs/model.md's node positions, shared by every model.
 pub fn node_positions(p: &CableParams, q: &[f64], out: &mut [[f64; 2]]) {
     let n = p.n();
     assert!(

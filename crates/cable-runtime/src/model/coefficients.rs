@@ -1,11 +1,11 @@
 //! The parameter-derived coefficients of Eq. 9, computed once per model.
 //!
 //! Both the generated models and [`crate::DynamicCable`] read these, so each
-//! named sum of MODEL.md (`μ_k`, `α_k`, `α^w_k`) is written exactly once.
+//! named sum of docs/model.md (`μ_k`, `α_k`, `α^w_k`) is written exactly once.
 
 use crate::model::params::CableParams;
 
-/// Named sums and products of MODEL.md, 0-based: index `i` is link `i + 1`.
+/// Named sums and products of docs/model.md, 0-based: index `i` is link `i + 1`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Coefficients {
     /// `n`.

@@ -1,4 +1,4 @@
-//! MODEL.md's algorithms as loops, for an `n` chosen at run time.
+//! docs/model.md's algorithms as loops, for an `n` chosen at run time.
 
 use crate::model::CableModel;
 use crate::model::coefficients::Coefficients;

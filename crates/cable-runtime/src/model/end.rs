@@ -8,7 +8,7 @@ pub enum End {
     /// A free terminal mass `m_c` hangs at node `P_n`.
     Free,
     /// The end is held at the ground by a terminal mass so heavy it does not move
-    /// (MODEL.md: `m_c = 8e8 kg`, upthrust equal to its weight).
+    /// (docs/model.md: `m_c = 8e8 kg`, upthrust equal to its weight).
     Fixed,
 }
 

@@ -1,4 +1,4 @@
-//! Physical parameters of a cable, link by link (MODEL.md, "The paper's parameters").
+//! Physical parameters of a cable, link by link (docs/model.md, "The paper's parameters").
 
 use std::f64::consts::PI;
 
@@ -219,7 +219,7 @@ pub const PAPER_LENGTH: f64 = 240.0;
 pub const PAPER_RADIUS: f64 = 0.01;
 /// The paper's steel density `ρ_c`, kg/m³.
 pub const STEEL_DENSITY: f64 = 7850.0;
-/// Sea water density `ρ_w`, kg/m³ (fixed by MODEL.md; the paper does not give it).
+/// Sea water density `ρ_w`, kg/m³ (fixed by docs/model.md; the paper does not give it).
 pub const SEA_WATER_DENSITY: f64 = 1025.0;
 /// Standard gravity used by the paper, m/s².
 pub const GRAVITY: f64 = 9.81;
@@ -227,7 +227,7 @@ pub const GRAVITY: f64 = 9.81;
 pub const ANCHOR_MASS: f64 = 8e8;
 
 impl CableParams {
-    /// The paper's parameters (MODEL.md) for `n` equal links of a 240 m steel cable:
+    /// The paper's parameters (docs/model.md) for `n` equal links of a 240 m steel cable:
     /// a 60 kg steel terminal mass for the free end, the 8e8 kg neutrally buoyant
     /// anchor for the fixed end.
     pub fn paper(n: usize, end: End) -> Self {
