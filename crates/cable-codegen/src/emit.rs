@@ -178,9 +178,9 @@ fn coriolis_linear(spec: &ModelSpec) -> TokenStream {
     let n = spec.links;
     let dof = idx(spec.dof());
     let mut body = quote! {
-        let p_l = &self.c.l;
-        let p_alpha_l = &self.c.alpha_l;
-        let p_alpha = &self.c.alpha;
+        let p_l = &self.coef.l;
+        let p_alpha_l = &self.coef.alpha_l;
+        let p_alpha = &self.coef.alpha;
         let mut s = [0.0f64; #dof];
         let mut c = [0.0f64; #dof];
         let mut uc = [0.0f64; #dof];
@@ -355,41 +355,41 @@ impl At {
 fn backward_link(at: At, top: bool, ocean: bool) -> TokenStream {
     let (qi, k) = at.indices();
     let joint = if top {
-        quote! { jm = self.c.k[0] * q[1] + self.c.c[0] * qd[1]; }
+        quote! { jm = self.coef.spring[0] * q[1] + self.coef.damper[0] * qd[1]; }
     } else {
-        quote! { jm = self.c.k[#k] * (q[#qi] - q[#k]) + self.c.c[#k] * (qd[#qi] - qd[#k]); }
+        quote! { jm = self.coef.spring[#k] * (q[#qi] - q[#k]) + self.coef.damper[#k] * (qd[#qi] - qd[#k]); }
     };
     // With ocean physics the link's inertia is the tensor m I + m^a n nᵀ.
     let (normal, applied, link_dd, link_xx, link_xd) = if ocean {
         (
             quote! { half_n },
             quote! { tq[#qi] },
-            quote! { (self.c.m[#k] + ma * (s[#qi] * s[#qi])) },
-            quote! { (self.c.m[#k] + ma * (c[#qi] * c[#qi])) },
+            quote! { (self.coef.m[#k] + ma * (s[#qi] * s[#qi])) },
+            quote! { (self.coef.m[#k] + ma * (c[#qi] * c[#qi])) },
             quote! { a_xd = (a_xd - ma * (c[#qi] * s[#qi])) - h_x[#qi] * h_d[#qi] * inv_d[#qi]; },
         )
     } else {
         (
             quote! { half },
-            quote! { -self.c.drag[#k] * qd[#qi] * qd[#qi].abs() },
-            quote! { self.c.m[#k] },
-            quote! { self.c.m[#k] },
+            quote! { -self.coef.drag[#k] * qd[#qi] * qd[#qi].abs() },
+            quote! { self.coef.m[#k] },
+            quote! { self.coef.m[#k] },
             quote! { a_xd -= h_x[#qi] * h_d[#qi] * inv_d[#qi]; },
         )
     };
     let mut body = TokenStream::new();
     if ocean {
         body.extend(quote! {
-            half_n = self.c.inertia_l_half[#k];
-            ma = self.c.added[#k];
+            half_n = self.coef.inertia_l_half[#k];
+            ma = self.coef.added[#k];
         });
     }
     body.extend(quote! {
-        l = self.c.l[#k];
-        half = self.c.m_l_half[#k];
+        l = self.coef.l[#k];
+        half = self.coef.m_l_half[#k];
         w2 = qd[#qi] * qd[#qi];
         #joint
-        d = (self.c.m_l2_third[#k] + a_xx * (l * l * (c[#qi] * c[#qi])))
+        d = (self.coef.m_l2_third[#k] + a_xx * (l * l * (c[#qi] * c[#qi])))
             + (a_xd * (-2.0 * l * l * (c[#qi] * s[#qi])) + a_dd * (l * l * (s[#qi] * s[#qi])));
         inv_d[#qi] = 1.0 / d;
         an_x = a_xx * c[#qi] - a_xd * s[#qi];
@@ -398,7 +398,7 @@ fn backward_link(at: At, top: bool, ocean: bool) -> TokenStream {
         ae_d = a_xd * s[#qi] + a_dd * c[#qi];
         h_x[#qi] = #normal * c[#qi] + l * an_x;
         h_d[#qi] = -#normal * s[#qi] + l * an_d;
-        beta[#qi] = #applied - self.c.gravity_l[#k] * s[#qi]
+        beta[#qi] = #applied - self.coef.gravity_l[#k] * s[#qi]
             - jm + jm_below
             - l * (c[#qi] * b_x - s[#qi] * b_d)
             + l * l * w2 * (c[#qi] * ae_x - s[#qi] * ae_d);
@@ -427,8 +427,8 @@ fn forward_link(at: At, last: bool) -> TokenStream {
     if !last {
         body.extend(quote! {
             w2 = qd[#qi] * qd[#qi];
-            acc_x += self.c.l[#k] * (thdd * c[#qi] - w2 * s[#qi]);
-            acc_d -= self.c.l[#k] * (thdd * s[#qi] + w2 * c[#qi]);
+            acc_x += self.coef.l[#k] * (thdd * c[#qi] - w2 * s[#qi]);
+            acc_d -= self.coef.l[#k] * (thdd * s[#qi] + w2 * c[#qi]);
         });
     }
     body
@@ -470,9 +470,9 @@ pub fn accelerations(spec: &ModelSpec) -> TokenStream {
     let mut body = quote! {
         #(let (#names, scratch) = scratch.split_first_chunk_mut::<#dof>().expect("n + 1 values per array");)*
         let (#last, _) = scratch.split_first_chunk_mut::<#dof>().expect("n + 1 values per array");
-        let mut a_xx = self.c.m_c;
+        let mut a_xx = self.coef.m_c;
         let mut a_xd = 0.0;
-        let mut a_dd = self.c.m_c;
+        let mut a_dd = self.coef.m_c;
         let mut b_x = 0.0;
         let mut b_d = 0.0;
         let mut jm_below = 0.0;
@@ -515,7 +515,7 @@ pub fn accelerations(spec: &ModelSpec) -> TokenStream {
         quote! { self.params.platform.forcing.force(t) }
     };
     body.extend(quote! {
-        let force = #forcing - self.c.c_m * qd[0] - self.c.k_m * q[0];
+        let force = #forcing - self.coef.c_m * qd[0] - self.coef.k_m * q[0];
         qdd[0] = self.params.platform.heave_acceleration(t, force, b_d, a_dd);
         let mut acc_x = 0.0;
         let mut acc_d = qdd[0];
@@ -607,7 +607,7 @@ pub fn model_struct(spec: &ModelSpec) -> TokenStream {
         #[derive(Debug, Clone)]
         pub struct #name {
             params: ::cable_runtime::__private::CableParams,
-            c: ::cable_runtime::__private::FixedCoefficients<#n>,
+            coef: ::cable_runtime::__private::FixedCoefficients<#n>,
             #loops
         }
 
@@ -647,8 +647,8 @@ pub(crate) const COEFFICIENT_FIELDS: &[&str] = &[
     "gravity_l",
     "drag",
     "l",
-    "k",
-    "c",
+    "spring",
+    "damper",
     "m_l_half",
     "inertia_l_half",
     "m_l2_third",
@@ -722,7 +722,7 @@ pub fn model_impl(spec: &ModelSpec) -> TokenStream {
         impl ::cable_runtime::__private::CableModel for #name {
             fn new(params: &::cable_runtime::__private::CableParams) -> ::core::result::Result<Self, ::cable_runtime::__private::ParamError> {
                 let c = ::cable_runtime::__private::for_compiled::<#n>(params, #end, #ocean)?;
-                ::core::result::Result::Ok(Self { params: params.clone(), c, #dynamic })
+                ::core::result::Result::Ok(Self { params: params.clone(), coef: c, #dynamic })
             }
 
             fn params(&self) -> &::cable_runtime::__private::CableParams {

@@ -380,8 +380,8 @@ fn coef_field(c: Coef) -> Option<(&'static str, Option<usize>)> {
         Coef::Drag(i) => ("drag", at(i)),
         Coef::Cm => ("c_m", None),
         Coef::Km => ("k_m", None),
-        Coef::C(i) => ("c", at(i)),
-        Coef::K(i) => ("k", at(i)),
+        Coef::C(i) => ("damper", at(i)),
+        Coef::K(i) => ("spring", at(i)),
         Coef::Half => return None,
         Coef::L(i) => ("l", at(i)),
         Coef::Added(i) => ("added", at(i)),
@@ -403,9 +403,9 @@ fn coef_binding(field: &str) -> TokenStream {
     let local = coef_local(field);
     let f = quote::format_ident!("{field}");
     match field {
-        "alpha_ll" => quote! { let #local = &*self.c.#f; },
-        "i00" | "c_m" | "k_m" | "added_i00" => quote! { let #local = self.c.#f; },
-        _ => quote! { let #local = &self.c.#f; },
+        "alpha_ll" => quote! { let #local = &*self.coef.#f; },
+        "i00" | "c_m" | "k_m" | "added_i00" => quote! { let #local = self.coef.#f; },
+        _ => quote! { let #local = &self.coef.#f; },
     }
 }
 

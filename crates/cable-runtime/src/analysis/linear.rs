@@ -78,7 +78,7 @@ pub(crate) fn linearisation(
     lambda: Option<[f64; 2]>,
 ) -> Linearisation {
     let n = c.n;
-    let k = |i: usize| c.k[i] * springs;
+    let k = |i: usize| c.spring[i] * springs;
     let off = usize::from(y_free);
     let m = off + n;
     let lam = lambda.unwrap_or([0.0, 0.0]);
@@ -176,7 +176,7 @@ mod tests {
         let full = linearisation(&c, 1.0, &q, true, None).stiffness;
         let none = linearisation(&c, 0.0, &q, true, None).stiffness;
         assert_eq!(full[(0, 0)], none[(0, 0)]);
-        assert_eq!(full[(1, 2)], -c.k[1]);
+        assert_eq!(full[(1, 2)], -c.spring[1]);
         assert_eq!(none[(1, 2)], 0.0);
         assert_eq!(none[(2, 2)], c.gravity_l[1] * q[2].cos());
     }

@@ -5,7 +5,7 @@
 #[derive(Debug, Clone)]
 pub struct Cable60 {
     params: ::cable_runtime::__private::CableParams,
-    c: ::cable_runtime::__private::FixedCoefficients<60>,
+    coef: ::cable_runtime::__private::FixedCoefficients<60>,
 }
 impl Cable60 {
     /// Number of links `n`.
@@ -38,8 +38,8 @@ const _: fn(&::cable_runtime::__private::FixedCoefficients<60>) = |c| {
         gravity_l: _,
         drag: _,
         l: _,
-        k: _,
-        c: _,
+        spring: _,
+        damper: _,
         m_l_half: _,
         inertia_l_half: _,
         m_l2_third: _,
@@ -62,8 +62,8 @@ impl Cable60 {
     fn mass_matrix_part0(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_l = &self.c.alpha_l;
-        let p_i00 = self.c.i00;
+        let p_alpha_l = &self.coef.alpha_l;
+        let p_i00 = self.coef.i00;
         out[0] = p_i00;
         out[1] = -p_alpha_l[0] * s[1];
         out[61] = out[1];
@@ -191,8 +191,8 @@ impl Cable60 {
     fn mass_matrix_part1(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[62] = p_diag[0];
         out[63] = p_alpha_ll[0][1] * (c[1] * c[2] + s[1] * s[2]);
         out[123] = out[63];
@@ -318,8 +318,8 @@ impl Cable60 {
     fn mass_matrix_part2(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[124] = p_diag[1];
         out[125] = p_alpha_ll[1][2] * (c[2] * c[3] + s[2] * s[3]);
         out[185] = out[125];
@@ -443,8 +443,8 @@ impl Cable60 {
     fn mass_matrix_part3(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[186] = p_diag[2];
         out[187] = p_alpha_ll[2][3] * (c[3] * c[4] + s[3] * s[4]);
         out[247] = out[187];
@@ -566,8 +566,8 @@ impl Cable60 {
     fn mass_matrix_part4(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[248] = p_diag[3];
         out[249] = p_alpha_ll[3][4] * (c[4] * c[5] + s[4] * s[5]);
         out[309] = out[249];
@@ -687,8 +687,8 @@ impl Cable60 {
     fn mass_matrix_part5(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[310] = p_diag[4];
         out[311] = p_alpha_ll[4][5] * (c[5] * c[6] + s[5] * s[6]);
         out[371] = out[311];
@@ -806,8 +806,8 @@ impl Cable60 {
     fn mass_matrix_part6(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[372] = p_diag[5];
         out[373] = p_alpha_ll[5][6] * (c[6] * c[7] + s[6] * s[7]);
         out[433] = out[373];
@@ -923,8 +923,8 @@ impl Cable60 {
     fn mass_matrix_part7(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[434] = p_diag[6];
         out[435] = p_alpha_ll[6][7] * (c[7] * c[8] + s[7] * s[8]);
         out[495] = out[435];
@@ -1038,8 +1038,8 @@ impl Cable60 {
     fn mass_matrix_part8(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[496] = p_diag[7];
         out[497] = p_alpha_ll[7][8] * (c[8] * c[9] + s[8] * s[9]);
         out[557] = out[497];
@@ -1151,8 +1151,8 @@ impl Cable60 {
     fn mass_matrix_part9(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[558] = p_diag[8];
         out[559] = p_alpha_ll[8][9] * (c[9] * c[10] + s[9] * s[10]);
         out[619] = out[559];
@@ -1262,8 +1262,8 @@ impl Cable60 {
     fn mass_matrix_part10(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[620] = p_diag[9];
         out[621] = p_alpha_ll[9][10] * (c[10] * c[11] + s[10] * s[11]);
         out[681] = out[621];
@@ -1371,8 +1371,8 @@ impl Cable60 {
     fn mass_matrix_part11(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[682] = p_diag[10];
         out[683] = p_alpha_ll[10][11] * (c[11] * c[12] + s[11] * s[12]);
         out[743] = out[683];
@@ -1478,8 +1478,8 @@ impl Cable60 {
     fn mass_matrix_part12(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[744] = p_diag[11];
         out[745] = p_alpha_ll[11][12] * (c[12] * c[13] + s[12] * s[13]);
         out[805] = out[745];
@@ -1583,8 +1583,8 @@ impl Cable60 {
     fn mass_matrix_part13(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[806] = p_diag[12];
         out[807] = p_alpha_ll[12][13] * (c[13] * c[14] + s[13] * s[14]);
         out[867] = out[807];
@@ -1686,8 +1686,8 @@ impl Cable60 {
     fn mass_matrix_part14(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[868] = p_diag[13];
         out[869] = p_alpha_ll[13][14] * (c[14] * c[15] + s[14] * s[15]);
         out[929] = out[869];
@@ -1787,8 +1787,8 @@ impl Cable60 {
     fn mass_matrix_part15(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[930] = p_diag[14];
         out[931] = p_alpha_ll[14][15] * (c[15] * c[16] + s[15] * s[16]);
         out[991] = out[931];
@@ -1886,8 +1886,8 @@ impl Cable60 {
     fn mass_matrix_part16(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[992] = p_diag[15];
         out[993] = p_alpha_ll[15][16] * (c[16] * c[17] + s[16] * s[17]);
         out[1053] = out[993];
@@ -1983,8 +1983,8 @@ impl Cable60 {
     fn mass_matrix_part17(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[1054] = p_diag[16];
         out[1055] = p_alpha_ll[16][17] * (c[17] * c[18] + s[17] * s[18]);
         out[1115] = out[1055];
@@ -2078,8 +2078,8 @@ impl Cable60 {
     fn mass_matrix_part18(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[1116] = p_diag[17];
         out[1117] = p_alpha_ll[17][18] * (c[18] * c[19] + s[18] * s[19]);
         out[1177] = out[1117];
@@ -2171,8 +2171,8 @@ impl Cable60 {
     fn mass_matrix_part19(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[1178] = p_diag[18];
         out[1179] = p_alpha_ll[18][19] * (c[19] * c[20] + s[19] * s[20]);
         out[1239] = out[1179];
@@ -2262,8 +2262,8 @@ impl Cable60 {
     fn mass_matrix_part20(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[1240] = p_diag[19];
         out[1241] = p_alpha_ll[19][20] * (c[20] * c[21] + s[20] * s[21]);
         out[1301] = out[1241];
@@ -2351,8 +2351,8 @@ impl Cable60 {
     fn mass_matrix_part21(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[1302] = p_diag[20];
         out[1303] = p_alpha_ll[20][21] * (c[21] * c[22] + s[21] * s[22]);
         out[1363] = out[1303];
@@ -2438,8 +2438,8 @@ impl Cable60 {
     fn mass_matrix_part22(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[1364] = p_diag[21];
         out[1365] = p_alpha_ll[21][22] * (c[22] * c[23] + s[22] * s[23]);
         out[1425] = out[1365];
@@ -2598,8 +2598,8 @@ impl Cable60 {
     fn mass_matrix_part23(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[1488] = p_diag[23];
         out[1489] = p_alpha_ll[23][24] * (c[24] * c[25] + s[24] * s[25]);
         out[1549] = out[1489];
@@ -2750,8 +2750,8 @@ impl Cable60 {
     fn mass_matrix_part24(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[1612] = p_diag[25];
         out[1613] = p_alpha_ll[25][26] * (c[26] * c[27] + s[26] * s[27]);
         out[1673] = out[1613];
@@ -2894,8 +2894,8 @@ impl Cable60 {
     fn mass_matrix_part25(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[1736] = p_diag[27];
         out[1737] = p_alpha_ll[27][28] * (c[28] * c[29] + s[28] * s[29]);
         out[1797] = out[1737];
@@ -3030,8 +3030,8 @@ impl Cable60 {
     fn mass_matrix_part26(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[1860] = p_diag[29];
         out[1861] = p_alpha_ll[29][30] * (c[30] * c[31] + s[30] * s[31]);
         out[1921] = out[1861];
@@ -3158,8 +3158,8 @@ impl Cable60 {
     fn mass_matrix_part27(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[1984] = p_diag[31];
         out[1985] = p_alpha_ll[31][32] * (c[32] * c[33] + s[32] * s[33]);
         out[2045] = out[1985];
@@ -3278,8 +3278,8 @@ impl Cable60 {
     fn mass_matrix_part28(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[2108] = p_diag[33];
         out[2109] = p_alpha_ll[33][34] * (c[34] * c[35] + s[34] * s[35]);
         out[2169] = out[2109];
@@ -3390,8 +3390,8 @@ impl Cable60 {
     fn mass_matrix_part29(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[2232] = p_diag[35];
         out[2233] = p_alpha_ll[35][36] * (c[36] * c[37] + s[36] * s[37]);
         out[2293] = out[2233];
@@ -3494,8 +3494,8 @@ impl Cable60 {
     fn mass_matrix_part30(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[2356] = p_diag[37];
         out[2357] = p_alpha_ll[37][38] * (c[38] * c[39] + s[38] * s[39]);
         out[2417] = out[2357];
@@ -3590,8 +3590,8 @@ impl Cable60 {
     fn mass_matrix_part31(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[2480] = p_diag[39];
         out[2481] = p_alpha_ll[39][40] * (c[40] * c[41] + s[40] * s[41]);
         out[2541] = out[2481];
@@ -3678,8 +3678,8 @@ impl Cable60 {
     fn mass_matrix_part32(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[2604] = p_diag[41];
         out[2605] = p_alpha_ll[41][42] * (c[42] * c[43] + s[42] * s[43]);
         out[2665] = out[2605];
@@ -3791,8 +3791,8 @@ impl Cable60 {
     fn mass_matrix_part33(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[2790] = p_diag[44];
         out[2791] = p_alpha_ll[44][45] * (c[45] * c[46] + s[45] * s[46]);
         out[2851] = out[2791];
@@ -3886,8 +3886,8 @@ impl Cable60 {
     fn mass_matrix_part34(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[2976] = p_diag[47];
         out[2977] = p_alpha_ll[47][48] * (c[48] * c[49] + s[48] * s[49]);
         out[3037] = out[2977];
@@ -3982,8 +3982,8 @@ impl Cable60 {
     fn mass_matrix_part35(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[3224] = p_diag[51];
         out[3225] = p_alpha_ll[51][52] * (c[52] * c[53] + s[52] * s[53]);
         out[3285] = out[3225];
@@ -4067,8 +4067,8 @@ impl Cable60 {
     fn mass_matrix_part36(&self, s: &[f64; 61], c: &[f64; 61], out: &mut [f64]) {
         let _ = (s, c);
         let out = &mut out[..3721];
-        let p_alpha_ll = &*self.c.alpha_ll;
-        let p_diag = &self.c.diag;
+        let p_alpha_ll = &*self.coef.alpha_ll;
+        let p_diag = &self.coef.diag;
         out[3658] = p_diag[58];
         out[3659] = p_alpha_ll[58][59] * (c[59] * c[60] + s[59] * s[60]);
         out[3719] = out[3659];
@@ -4083,7 +4083,10 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
         let c = ::cable_runtime::__private::for_compiled::<
             60,
         >(params, ::cable_runtime::__private::End::Free, false)?;
-        ::core::result::Result::Ok(Self { params: params.clone(), c })
+        ::core::result::Result::Ok(Self {
+            params: params.clone(),
+            coef: c,
+        })
     }
     fn params(&self) -> &::cable_runtime::__private::CableParams {
         &self.params
@@ -4202,373 +4205,373 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
     fn damping(&self, out: &mut [f64]) {
         let out = &mut out[..3721];
         out.fill(0.0);
-        let p_c = &self.c.c;
-        let p_c_m = self.c.c_m;
+        let p_c_m = self.coef.c_m;
+        let p_damper = &self.coef.damper;
         out[0] = p_c_m;
-        out[62] = p_c[0] + p_c[1];
-        out[63] = -p_c[1];
+        out[62] = p_damper[0] + p_damper[1];
+        out[63] = -p_damper[1];
         out[123] = out[63];
-        out[124] = p_c[1] + p_c[2];
-        out[125] = -p_c[2];
+        out[124] = p_damper[1] + p_damper[2];
+        out[125] = -p_damper[2];
         out[185] = out[125];
-        out[186] = p_c[2] + p_c[3];
-        out[187] = -p_c[3];
+        out[186] = p_damper[2] + p_damper[3];
+        out[187] = -p_damper[3];
         out[247] = out[187];
-        out[248] = p_c[3] + p_c[4];
-        out[249] = -p_c[4];
+        out[248] = p_damper[3] + p_damper[4];
+        out[249] = -p_damper[4];
         out[309] = out[249];
-        out[310] = p_c[4] + p_c[5];
-        out[311] = -p_c[5];
+        out[310] = p_damper[4] + p_damper[5];
+        out[311] = -p_damper[5];
         out[371] = out[311];
-        out[372] = p_c[5] + p_c[6];
-        out[373] = -p_c[6];
+        out[372] = p_damper[5] + p_damper[6];
+        out[373] = -p_damper[6];
         out[433] = out[373];
-        out[434] = p_c[6] + p_c[7];
-        out[435] = -p_c[7];
+        out[434] = p_damper[6] + p_damper[7];
+        out[435] = -p_damper[7];
         out[495] = out[435];
-        out[496] = p_c[7] + p_c[8];
-        out[497] = -p_c[8];
+        out[496] = p_damper[7] + p_damper[8];
+        out[497] = -p_damper[8];
         out[557] = out[497];
-        out[558] = p_c[8] + p_c[9];
-        out[559] = -p_c[9];
+        out[558] = p_damper[8] + p_damper[9];
+        out[559] = -p_damper[9];
         out[619] = out[559];
-        out[620] = p_c[9] + p_c[10];
-        out[621] = -p_c[10];
+        out[620] = p_damper[9] + p_damper[10];
+        out[621] = -p_damper[10];
         out[681] = out[621];
-        out[682] = p_c[10] + p_c[11];
-        out[683] = -p_c[11];
+        out[682] = p_damper[10] + p_damper[11];
+        out[683] = -p_damper[11];
         out[743] = out[683];
-        out[744] = p_c[11] + p_c[12];
-        out[745] = -p_c[12];
+        out[744] = p_damper[11] + p_damper[12];
+        out[745] = -p_damper[12];
         out[805] = out[745];
-        out[806] = p_c[12] + p_c[13];
-        out[807] = -p_c[13];
+        out[806] = p_damper[12] + p_damper[13];
+        out[807] = -p_damper[13];
         out[867] = out[807];
-        out[868] = p_c[13] + p_c[14];
-        out[869] = -p_c[14];
+        out[868] = p_damper[13] + p_damper[14];
+        out[869] = -p_damper[14];
         out[929] = out[869];
-        out[930] = p_c[14] + p_c[15];
-        out[931] = -p_c[15];
+        out[930] = p_damper[14] + p_damper[15];
+        out[931] = -p_damper[15];
         out[991] = out[931];
-        out[992] = p_c[15] + p_c[16];
-        out[993] = -p_c[16];
+        out[992] = p_damper[15] + p_damper[16];
+        out[993] = -p_damper[16];
         out[1053] = out[993];
-        out[1054] = p_c[16] + p_c[17];
-        out[1055] = -p_c[17];
+        out[1054] = p_damper[16] + p_damper[17];
+        out[1055] = -p_damper[17];
         out[1115] = out[1055];
-        out[1116] = p_c[17] + p_c[18];
-        out[1117] = -p_c[18];
+        out[1116] = p_damper[17] + p_damper[18];
+        out[1117] = -p_damper[18];
         out[1177] = out[1117];
-        out[1178] = p_c[18] + p_c[19];
-        out[1179] = -p_c[19];
+        out[1178] = p_damper[18] + p_damper[19];
+        out[1179] = -p_damper[19];
         out[1239] = out[1179];
-        out[1240] = p_c[19] + p_c[20];
-        out[1241] = -p_c[20];
+        out[1240] = p_damper[19] + p_damper[20];
+        out[1241] = -p_damper[20];
         out[1301] = out[1241];
-        out[1302] = p_c[20] + p_c[21];
-        out[1303] = -p_c[21];
+        out[1302] = p_damper[20] + p_damper[21];
+        out[1303] = -p_damper[21];
         out[1363] = out[1303];
-        out[1364] = p_c[21] + p_c[22];
-        out[1365] = -p_c[22];
+        out[1364] = p_damper[21] + p_damper[22];
+        out[1365] = -p_damper[22];
         out[1425] = out[1365];
-        out[1426] = p_c[22] + p_c[23];
-        out[1427] = -p_c[23];
+        out[1426] = p_damper[22] + p_damper[23];
+        out[1427] = -p_damper[23];
         out[1487] = out[1427];
-        out[1488] = p_c[23] + p_c[24];
-        out[1489] = -p_c[24];
+        out[1488] = p_damper[23] + p_damper[24];
+        out[1489] = -p_damper[24];
         out[1549] = out[1489];
-        out[1550] = p_c[24] + p_c[25];
-        out[1551] = -p_c[25];
+        out[1550] = p_damper[24] + p_damper[25];
+        out[1551] = -p_damper[25];
         out[1611] = out[1551];
-        out[1612] = p_c[25] + p_c[26];
-        out[1613] = -p_c[26];
+        out[1612] = p_damper[25] + p_damper[26];
+        out[1613] = -p_damper[26];
         out[1673] = out[1613];
-        out[1674] = p_c[26] + p_c[27];
-        out[1675] = -p_c[27];
+        out[1674] = p_damper[26] + p_damper[27];
+        out[1675] = -p_damper[27];
         out[1735] = out[1675];
-        out[1736] = p_c[27] + p_c[28];
-        out[1737] = -p_c[28];
+        out[1736] = p_damper[27] + p_damper[28];
+        out[1737] = -p_damper[28];
         out[1797] = out[1737];
-        out[1798] = p_c[28] + p_c[29];
-        out[1799] = -p_c[29];
+        out[1798] = p_damper[28] + p_damper[29];
+        out[1799] = -p_damper[29];
         out[1859] = out[1799];
-        out[1860] = p_c[29] + p_c[30];
-        out[1861] = -p_c[30];
+        out[1860] = p_damper[29] + p_damper[30];
+        out[1861] = -p_damper[30];
         out[1921] = out[1861];
-        out[1922] = p_c[30] + p_c[31];
-        out[1923] = -p_c[31];
+        out[1922] = p_damper[30] + p_damper[31];
+        out[1923] = -p_damper[31];
         out[1983] = out[1923];
-        out[1984] = p_c[31] + p_c[32];
-        out[1985] = -p_c[32];
+        out[1984] = p_damper[31] + p_damper[32];
+        out[1985] = -p_damper[32];
         out[2045] = out[1985];
-        out[2046] = p_c[32] + p_c[33];
-        out[2047] = -p_c[33];
+        out[2046] = p_damper[32] + p_damper[33];
+        out[2047] = -p_damper[33];
         out[2107] = out[2047];
-        out[2108] = p_c[33] + p_c[34];
-        out[2109] = -p_c[34];
+        out[2108] = p_damper[33] + p_damper[34];
+        out[2109] = -p_damper[34];
         out[2169] = out[2109];
-        out[2170] = p_c[34] + p_c[35];
-        out[2171] = -p_c[35];
+        out[2170] = p_damper[34] + p_damper[35];
+        out[2171] = -p_damper[35];
         out[2231] = out[2171];
-        out[2232] = p_c[35] + p_c[36];
-        out[2233] = -p_c[36];
+        out[2232] = p_damper[35] + p_damper[36];
+        out[2233] = -p_damper[36];
         out[2293] = out[2233];
-        out[2294] = p_c[36] + p_c[37];
-        out[2295] = -p_c[37];
+        out[2294] = p_damper[36] + p_damper[37];
+        out[2295] = -p_damper[37];
         out[2355] = out[2295];
-        out[2356] = p_c[37] + p_c[38];
-        out[2357] = -p_c[38];
+        out[2356] = p_damper[37] + p_damper[38];
+        out[2357] = -p_damper[38];
         out[2417] = out[2357];
-        out[2418] = p_c[38] + p_c[39];
-        out[2419] = -p_c[39];
+        out[2418] = p_damper[38] + p_damper[39];
+        out[2419] = -p_damper[39];
         out[2479] = out[2419];
-        out[2480] = p_c[39] + p_c[40];
-        out[2481] = -p_c[40];
+        out[2480] = p_damper[39] + p_damper[40];
+        out[2481] = -p_damper[40];
         out[2541] = out[2481];
-        out[2542] = p_c[40] + p_c[41];
-        out[2543] = -p_c[41];
+        out[2542] = p_damper[40] + p_damper[41];
+        out[2543] = -p_damper[41];
         out[2603] = out[2543];
-        out[2604] = p_c[41] + p_c[42];
-        out[2605] = -p_c[42];
+        out[2604] = p_damper[41] + p_damper[42];
+        out[2605] = -p_damper[42];
         out[2665] = out[2605];
-        out[2666] = p_c[42] + p_c[43];
-        out[2667] = -p_c[43];
+        out[2666] = p_damper[42] + p_damper[43];
+        out[2667] = -p_damper[43];
         out[2727] = out[2667];
-        out[2728] = p_c[43] + p_c[44];
-        out[2729] = -p_c[44];
+        out[2728] = p_damper[43] + p_damper[44];
+        out[2729] = -p_damper[44];
         out[2789] = out[2729];
-        out[2790] = p_c[44] + p_c[45];
-        out[2791] = -p_c[45];
+        out[2790] = p_damper[44] + p_damper[45];
+        out[2791] = -p_damper[45];
         out[2851] = out[2791];
-        out[2852] = p_c[45] + p_c[46];
-        out[2853] = -p_c[46];
+        out[2852] = p_damper[45] + p_damper[46];
+        out[2853] = -p_damper[46];
         out[2913] = out[2853];
-        out[2914] = p_c[46] + p_c[47];
-        out[2915] = -p_c[47];
+        out[2914] = p_damper[46] + p_damper[47];
+        out[2915] = -p_damper[47];
         out[2975] = out[2915];
-        out[2976] = p_c[47] + p_c[48];
-        out[2977] = -p_c[48];
+        out[2976] = p_damper[47] + p_damper[48];
+        out[2977] = -p_damper[48];
         out[3037] = out[2977];
-        out[3038] = p_c[48] + p_c[49];
-        out[3039] = -p_c[49];
+        out[3038] = p_damper[48] + p_damper[49];
+        out[3039] = -p_damper[49];
         out[3099] = out[3039];
-        out[3100] = p_c[49] + p_c[50];
-        out[3101] = -p_c[50];
+        out[3100] = p_damper[49] + p_damper[50];
+        out[3101] = -p_damper[50];
         out[3161] = out[3101];
-        out[3162] = p_c[50] + p_c[51];
-        out[3163] = -p_c[51];
+        out[3162] = p_damper[50] + p_damper[51];
+        out[3163] = -p_damper[51];
         out[3223] = out[3163];
-        out[3224] = p_c[51] + p_c[52];
-        out[3225] = -p_c[52];
+        out[3224] = p_damper[51] + p_damper[52];
+        out[3225] = -p_damper[52];
         out[3285] = out[3225];
-        out[3286] = p_c[52] + p_c[53];
-        out[3287] = -p_c[53];
+        out[3286] = p_damper[52] + p_damper[53];
+        out[3287] = -p_damper[53];
         out[3347] = out[3287];
-        out[3348] = p_c[53] + p_c[54];
-        out[3349] = -p_c[54];
+        out[3348] = p_damper[53] + p_damper[54];
+        out[3349] = -p_damper[54];
         out[3409] = out[3349];
-        out[3410] = p_c[54] + p_c[55];
-        out[3411] = -p_c[55];
+        out[3410] = p_damper[54] + p_damper[55];
+        out[3411] = -p_damper[55];
         out[3471] = out[3411];
-        out[3472] = p_c[55] + p_c[56];
-        out[3473] = -p_c[56];
+        out[3472] = p_damper[55] + p_damper[56];
+        out[3473] = -p_damper[56];
         out[3533] = out[3473];
-        out[3534] = p_c[56] + p_c[57];
-        out[3535] = -p_c[57];
+        out[3534] = p_damper[56] + p_damper[57];
+        out[3535] = -p_damper[57];
         out[3595] = out[3535];
-        out[3596] = p_c[57] + p_c[58];
-        out[3597] = -p_c[58];
+        out[3596] = p_damper[57] + p_damper[58];
+        out[3597] = -p_damper[58];
         out[3657] = out[3597];
-        out[3658] = p_c[58] + p_c[59];
-        out[3659] = -p_c[59];
+        out[3658] = p_damper[58] + p_damper[59];
+        out[3659] = -p_damper[59];
         out[3719] = out[3659];
-        out[3720] = p_c[59];
+        out[3720] = p_damper[59];
     }
     /// `K`: platform spring `k_m` and joint springs.
     fn stiffness(&self, out: &mut [f64]) {
         let out = &mut out[..3721];
         out.fill(0.0);
-        let p_k = &self.c.k;
-        let p_k_m = self.c.k_m;
+        let p_k_m = self.coef.k_m;
+        let p_spring = &self.coef.spring;
         out[0] = p_k_m;
-        out[62] = p_k[0] + p_k[1];
-        out[63] = -p_k[1];
+        out[62] = p_spring[0] + p_spring[1];
+        out[63] = -p_spring[1];
         out[123] = out[63];
-        out[124] = p_k[1] + p_k[2];
-        out[125] = -p_k[2];
+        out[124] = p_spring[1] + p_spring[2];
+        out[125] = -p_spring[2];
         out[185] = out[125];
-        out[186] = p_k[2] + p_k[3];
-        out[187] = -p_k[3];
+        out[186] = p_spring[2] + p_spring[3];
+        out[187] = -p_spring[3];
         out[247] = out[187];
-        out[248] = p_k[3] + p_k[4];
-        out[249] = -p_k[4];
+        out[248] = p_spring[3] + p_spring[4];
+        out[249] = -p_spring[4];
         out[309] = out[249];
-        out[310] = p_k[4] + p_k[5];
-        out[311] = -p_k[5];
+        out[310] = p_spring[4] + p_spring[5];
+        out[311] = -p_spring[5];
         out[371] = out[311];
-        out[372] = p_k[5] + p_k[6];
-        out[373] = -p_k[6];
+        out[372] = p_spring[5] + p_spring[6];
+        out[373] = -p_spring[6];
         out[433] = out[373];
-        out[434] = p_k[6] + p_k[7];
-        out[435] = -p_k[7];
+        out[434] = p_spring[6] + p_spring[7];
+        out[435] = -p_spring[7];
         out[495] = out[435];
-        out[496] = p_k[7] + p_k[8];
-        out[497] = -p_k[8];
+        out[496] = p_spring[7] + p_spring[8];
+        out[497] = -p_spring[8];
         out[557] = out[497];
-        out[558] = p_k[8] + p_k[9];
-        out[559] = -p_k[9];
+        out[558] = p_spring[8] + p_spring[9];
+        out[559] = -p_spring[9];
         out[619] = out[559];
-        out[620] = p_k[9] + p_k[10];
-        out[621] = -p_k[10];
+        out[620] = p_spring[9] + p_spring[10];
+        out[621] = -p_spring[10];
         out[681] = out[621];
-        out[682] = p_k[10] + p_k[11];
-        out[683] = -p_k[11];
+        out[682] = p_spring[10] + p_spring[11];
+        out[683] = -p_spring[11];
         out[743] = out[683];
-        out[744] = p_k[11] + p_k[12];
-        out[745] = -p_k[12];
+        out[744] = p_spring[11] + p_spring[12];
+        out[745] = -p_spring[12];
         out[805] = out[745];
-        out[806] = p_k[12] + p_k[13];
-        out[807] = -p_k[13];
+        out[806] = p_spring[12] + p_spring[13];
+        out[807] = -p_spring[13];
         out[867] = out[807];
-        out[868] = p_k[13] + p_k[14];
-        out[869] = -p_k[14];
+        out[868] = p_spring[13] + p_spring[14];
+        out[869] = -p_spring[14];
         out[929] = out[869];
-        out[930] = p_k[14] + p_k[15];
-        out[931] = -p_k[15];
+        out[930] = p_spring[14] + p_spring[15];
+        out[931] = -p_spring[15];
         out[991] = out[931];
-        out[992] = p_k[15] + p_k[16];
-        out[993] = -p_k[16];
+        out[992] = p_spring[15] + p_spring[16];
+        out[993] = -p_spring[16];
         out[1053] = out[993];
-        out[1054] = p_k[16] + p_k[17];
-        out[1055] = -p_k[17];
+        out[1054] = p_spring[16] + p_spring[17];
+        out[1055] = -p_spring[17];
         out[1115] = out[1055];
-        out[1116] = p_k[17] + p_k[18];
-        out[1117] = -p_k[18];
+        out[1116] = p_spring[17] + p_spring[18];
+        out[1117] = -p_spring[18];
         out[1177] = out[1117];
-        out[1178] = p_k[18] + p_k[19];
-        out[1179] = -p_k[19];
+        out[1178] = p_spring[18] + p_spring[19];
+        out[1179] = -p_spring[19];
         out[1239] = out[1179];
-        out[1240] = p_k[19] + p_k[20];
-        out[1241] = -p_k[20];
+        out[1240] = p_spring[19] + p_spring[20];
+        out[1241] = -p_spring[20];
         out[1301] = out[1241];
-        out[1302] = p_k[20] + p_k[21];
-        out[1303] = -p_k[21];
+        out[1302] = p_spring[20] + p_spring[21];
+        out[1303] = -p_spring[21];
         out[1363] = out[1303];
-        out[1364] = p_k[21] + p_k[22];
-        out[1365] = -p_k[22];
+        out[1364] = p_spring[21] + p_spring[22];
+        out[1365] = -p_spring[22];
         out[1425] = out[1365];
-        out[1426] = p_k[22] + p_k[23];
-        out[1427] = -p_k[23];
+        out[1426] = p_spring[22] + p_spring[23];
+        out[1427] = -p_spring[23];
         out[1487] = out[1427];
-        out[1488] = p_k[23] + p_k[24];
-        out[1489] = -p_k[24];
+        out[1488] = p_spring[23] + p_spring[24];
+        out[1489] = -p_spring[24];
         out[1549] = out[1489];
-        out[1550] = p_k[24] + p_k[25];
-        out[1551] = -p_k[25];
+        out[1550] = p_spring[24] + p_spring[25];
+        out[1551] = -p_spring[25];
         out[1611] = out[1551];
-        out[1612] = p_k[25] + p_k[26];
-        out[1613] = -p_k[26];
+        out[1612] = p_spring[25] + p_spring[26];
+        out[1613] = -p_spring[26];
         out[1673] = out[1613];
-        out[1674] = p_k[26] + p_k[27];
-        out[1675] = -p_k[27];
+        out[1674] = p_spring[26] + p_spring[27];
+        out[1675] = -p_spring[27];
         out[1735] = out[1675];
-        out[1736] = p_k[27] + p_k[28];
-        out[1737] = -p_k[28];
+        out[1736] = p_spring[27] + p_spring[28];
+        out[1737] = -p_spring[28];
         out[1797] = out[1737];
-        out[1798] = p_k[28] + p_k[29];
-        out[1799] = -p_k[29];
+        out[1798] = p_spring[28] + p_spring[29];
+        out[1799] = -p_spring[29];
         out[1859] = out[1799];
-        out[1860] = p_k[29] + p_k[30];
-        out[1861] = -p_k[30];
+        out[1860] = p_spring[29] + p_spring[30];
+        out[1861] = -p_spring[30];
         out[1921] = out[1861];
-        out[1922] = p_k[30] + p_k[31];
-        out[1923] = -p_k[31];
+        out[1922] = p_spring[30] + p_spring[31];
+        out[1923] = -p_spring[31];
         out[1983] = out[1923];
-        out[1984] = p_k[31] + p_k[32];
-        out[1985] = -p_k[32];
+        out[1984] = p_spring[31] + p_spring[32];
+        out[1985] = -p_spring[32];
         out[2045] = out[1985];
-        out[2046] = p_k[32] + p_k[33];
-        out[2047] = -p_k[33];
+        out[2046] = p_spring[32] + p_spring[33];
+        out[2047] = -p_spring[33];
         out[2107] = out[2047];
-        out[2108] = p_k[33] + p_k[34];
-        out[2109] = -p_k[34];
+        out[2108] = p_spring[33] + p_spring[34];
+        out[2109] = -p_spring[34];
         out[2169] = out[2109];
-        out[2170] = p_k[34] + p_k[35];
-        out[2171] = -p_k[35];
+        out[2170] = p_spring[34] + p_spring[35];
+        out[2171] = -p_spring[35];
         out[2231] = out[2171];
-        out[2232] = p_k[35] + p_k[36];
-        out[2233] = -p_k[36];
+        out[2232] = p_spring[35] + p_spring[36];
+        out[2233] = -p_spring[36];
         out[2293] = out[2233];
-        out[2294] = p_k[36] + p_k[37];
-        out[2295] = -p_k[37];
+        out[2294] = p_spring[36] + p_spring[37];
+        out[2295] = -p_spring[37];
         out[2355] = out[2295];
-        out[2356] = p_k[37] + p_k[38];
-        out[2357] = -p_k[38];
+        out[2356] = p_spring[37] + p_spring[38];
+        out[2357] = -p_spring[38];
         out[2417] = out[2357];
-        out[2418] = p_k[38] + p_k[39];
-        out[2419] = -p_k[39];
+        out[2418] = p_spring[38] + p_spring[39];
+        out[2419] = -p_spring[39];
         out[2479] = out[2419];
-        out[2480] = p_k[39] + p_k[40];
-        out[2481] = -p_k[40];
+        out[2480] = p_spring[39] + p_spring[40];
+        out[2481] = -p_spring[40];
         out[2541] = out[2481];
-        out[2542] = p_k[40] + p_k[41];
-        out[2543] = -p_k[41];
+        out[2542] = p_spring[40] + p_spring[41];
+        out[2543] = -p_spring[41];
         out[2603] = out[2543];
-        out[2604] = p_k[41] + p_k[42];
-        out[2605] = -p_k[42];
+        out[2604] = p_spring[41] + p_spring[42];
+        out[2605] = -p_spring[42];
         out[2665] = out[2605];
-        out[2666] = p_k[42] + p_k[43];
-        out[2667] = -p_k[43];
+        out[2666] = p_spring[42] + p_spring[43];
+        out[2667] = -p_spring[43];
         out[2727] = out[2667];
-        out[2728] = p_k[43] + p_k[44];
-        out[2729] = -p_k[44];
+        out[2728] = p_spring[43] + p_spring[44];
+        out[2729] = -p_spring[44];
         out[2789] = out[2729];
-        out[2790] = p_k[44] + p_k[45];
-        out[2791] = -p_k[45];
+        out[2790] = p_spring[44] + p_spring[45];
+        out[2791] = -p_spring[45];
         out[2851] = out[2791];
-        out[2852] = p_k[45] + p_k[46];
-        out[2853] = -p_k[46];
+        out[2852] = p_spring[45] + p_spring[46];
+        out[2853] = -p_spring[46];
         out[2913] = out[2853];
-        out[2914] = p_k[46] + p_k[47];
-        out[2915] = -p_k[47];
+        out[2914] = p_spring[46] + p_spring[47];
+        out[2915] = -p_spring[47];
         out[2975] = out[2915];
-        out[2976] = p_k[47] + p_k[48];
-        out[2977] = -p_k[48];
+        out[2976] = p_spring[47] + p_spring[48];
+        out[2977] = -p_spring[48];
         out[3037] = out[2977];
-        out[3038] = p_k[48] + p_k[49];
-        out[3039] = -p_k[49];
+        out[3038] = p_spring[48] + p_spring[49];
+        out[3039] = -p_spring[49];
         out[3099] = out[3039];
-        out[3100] = p_k[49] + p_k[50];
-        out[3101] = -p_k[50];
+        out[3100] = p_spring[49] + p_spring[50];
+        out[3101] = -p_spring[50];
         out[3161] = out[3101];
-        out[3162] = p_k[50] + p_k[51];
-        out[3163] = -p_k[51];
+        out[3162] = p_spring[50] + p_spring[51];
+        out[3163] = -p_spring[51];
         out[3223] = out[3163];
-        out[3224] = p_k[51] + p_k[52];
-        out[3225] = -p_k[52];
+        out[3224] = p_spring[51] + p_spring[52];
+        out[3225] = -p_spring[52];
         out[3285] = out[3225];
-        out[3286] = p_k[52] + p_k[53];
-        out[3287] = -p_k[53];
+        out[3286] = p_spring[52] + p_spring[53];
+        out[3287] = -p_spring[53];
         out[3347] = out[3287];
-        out[3348] = p_k[53] + p_k[54];
-        out[3349] = -p_k[54];
+        out[3348] = p_spring[53] + p_spring[54];
+        out[3349] = -p_spring[54];
         out[3409] = out[3349];
-        out[3410] = p_k[54] + p_k[55];
-        out[3411] = -p_k[55];
+        out[3410] = p_spring[54] + p_spring[55];
+        out[3411] = -p_spring[55];
         out[3471] = out[3411];
-        out[3472] = p_k[55] + p_k[56];
-        out[3473] = -p_k[56];
+        out[3472] = p_spring[55] + p_spring[56];
+        out[3473] = -p_spring[56];
         out[3533] = out[3473];
-        out[3534] = p_k[56] + p_k[57];
-        out[3535] = -p_k[57];
+        out[3534] = p_spring[56] + p_spring[57];
+        out[3535] = -p_spring[57];
         out[3595] = out[3535];
-        out[3596] = p_k[57] + p_k[58];
-        out[3597] = -p_k[58];
+        out[3596] = p_spring[57] + p_spring[58];
+        out[3597] = -p_spring[58];
         out[3657] = out[3597];
-        out[3658] = p_k[58] + p_k[59];
-        out[3659] = -p_k[59];
+        out[3658] = p_spring[58] + p_spring[59];
+        out[3659] = -p_spring[59];
         out[3719] = out[3659];
-        out[3720] = p_k[59];
+        out[3720] = p_spring[59];
     }
     /// `F(q, q̇)`: docs/model.md's centrifugal terms in O(n), through prefix and
     /// suffix sums (see `coriolis_linear` in the generator).
@@ -4576,9 +4579,9 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
         let q = &q[..61];
         let qd = &qd[..61];
         let out = &mut out[..61];
-        let p_l = &self.c.l;
-        let p_alpha_l = &self.c.alpha_l;
-        let p_alpha = &self.c.alpha;
+        let p_l = &self.coef.l;
+        let p_alpha_l = &self.coef.alpha_l;
+        let p_alpha = &self.coef.alpha;
         let mut s = [0.0f64; 61];
         let mut c = [0.0f64; 61];
         let mut uc = [0.0f64; 61];
@@ -5376,7 +5379,7 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
         let q = &q[..61];
         let out = &mut out[..61];
         out[0] = 0.0;
-        let p_gravity_l = &self.c.gravity_l;
+        let p_gravity_l = &self.coef.gravity_l;
         let mut s = [0.0f64; 61];
         s[1] = q[1].sin();
         s[2] = q[2].sin();
@@ -5505,7 +5508,7 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
         let qd = &qd[..61];
         let out = &mut out[..61];
         out[0] = 0.0;
-        let p_drag = &self.c.drag;
+        let p_drag = &self.coef.drag;
         out[1] = -p_drag[0] * qd[1] * qd[1].abs();
         out[2] = -p_drag[1] * qd[2] * qd[2].abs();
         out[3] = -p_drag[2] * qd[3] * qd[3].abs();
@@ -5597,9 +5600,9 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 let (inv_d, _) = scratch
                     .split_first_chunk_mut::<61>()
                     .expect("n + 1 values per array");
-                let mut a_xx = self.c.m_c;
+                let mut a_xx = self.coef.m_c;
                 let mut a_xd = 0.0;
-                let mut a_dd = self.c.m_c;
+                let mut a_dd = self.coef.m_c;
                 let mut b_x = 0.0;
                 let mut b_d = 0.0;
                 let mut jm_below = 0.0;
@@ -5619,11 +5622,12 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                     &mut s[1..],
                     &mut c[1..],
                 );
-                l = self.c.l[59];
-                half = self.c.m_l_half[59];
+                l = self.coef.l[59];
+                half = self.coef.m_l_half[59];
                 w2 = qd[60] * qd[60];
-                jm = self.c.k[59] * (q[60] - q[59]) + self.c.c[59] * (qd[60] - qd[59]);
-                d = (self.c.m_l2_third[59] + a_xx * (l * l * (c[60] * c[60])))
+                jm = self.coef.spring[59] * (q[60] - q[59])
+                    + self.coef.damper[59] * (qd[60] - qd[59]);
+                d = (self.coef.m_l2_third[59] + a_xx * (l * l * (c[60] * c[60])))
                     + (a_xd * (-2.0 * l * l * (c[60] * s[60]))
                         + a_dd * (l * l * (s[60] * s[60])));
                 inv_d[60] = 1.0 / d;
@@ -5633,21 +5637,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[60] + a_dd * c[60];
                 h_x[60] = half * c[60] + l * an_x;
                 h_d[60] = -half * s[60] + l * an_d;
-                beta[60] = -self.c.drag[59] * qd[60] * qd[60].abs()
-                    - self.c.gravity_l[59] * s[60] - jm + jm_below
+                beta[60] = -self.coef.drag[59] * qd[60] * qd[60].abs()
+                    - self.coef.gravity_l[59] * s[60] - jm + jm_below
                     - l * (c[60] * b_x - s[60] * b_d)
                     + l * l * w2 * (c[60] * ae_x - s[60] * ae_d);
                 b_d += h_d[60] * beta[60] * inv_d[60] - w2 * (half * c[60] + l * ae_d);
-                a_dd = (a_dd + self.c.m[59]) - h_d[60] * h_d[60] * inv_d[60];
+                a_dd = (a_dd + self.coef.m[59]) - h_d[60] * h_d[60] * inv_d[60];
                 jm_below = jm;
                 b_x += h_x[60] * beta[60] * inv_d[60] - w2 * (half * s[60] + l * ae_x);
-                a_xx = (a_xx + self.c.m[59]) - h_x[60] * h_x[60] * inv_d[60];
+                a_xx = (a_xx + self.coef.m[59]) - h_x[60] * h_x[60] * inv_d[60];
                 a_xd -= h_x[60] * h_d[60] * inv_d[60];
-                l = self.c.l[58];
-                half = self.c.m_l_half[58];
+                l = self.coef.l[58];
+                half = self.coef.m_l_half[58];
                 w2 = qd[59] * qd[59];
-                jm = self.c.k[58] * (q[59] - q[58]) + self.c.c[58] * (qd[59] - qd[58]);
-                d = (self.c.m_l2_third[58] + a_xx * (l * l * (c[59] * c[59])))
+                jm = self.coef.spring[58] * (q[59] - q[58])
+                    + self.coef.damper[58] * (qd[59] - qd[58]);
+                d = (self.coef.m_l2_third[58] + a_xx * (l * l * (c[59] * c[59])))
                     + (a_xd * (-2.0 * l * l * (c[59] * s[59]))
                         + a_dd * (l * l * (s[59] * s[59])));
                 inv_d[59] = 1.0 / d;
@@ -5657,21 +5662,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[59] + a_dd * c[59];
                 h_x[59] = half * c[59] + l * an_x;
                 h_d[59] = -half * s[59] + l * an_d;
-                beta[59] = -self.c.drag[58] * qd[59] * qd[59].abs()
-                    - self.c.gravity_l[58] * s[59] - jm + jm_below
+                beta[59] = -self.coef.drag[58] * qd[59] * qd[59].abs()
+                    - self.coef.gravity_l[58] * s[59] - jm + jm_below
                     - l * (c[59] * b_x - s[59] * b_d)
                     + l * l * w2 * (c[59] * ae_x - s[59] * ae_d);
                 b_d += h_d[59] * beta[59] * inv_d[59] - w2 * (half * c[59] + l * ae_d);
-                a_dd = (a_dd + self.c.m[58]) - h_d[59] * h_d[59] * inv_d[59];
+                a_dd = (a_dd + self.coef.m[58]) - h_d[59] * h_d[59] * inv_d[59];
                 jm_below = jm;
                 b_x += h_x[59] * beta[59] * inv_d[59] - w2 * (half * s[59] + l * ae_x);
-                a_xx = (a_xx + self.c.m[58]) - h_x[59] * h_x[59] * inv_d[59];
+                a_xx = (a_xx + self.coef.m[58]) - h_x[59] * h_x[59] * inv_d[59];
                 a_xd -= h_x[59] * h_d[59] * inv_d[59];
-                l = self.c.l[57];
-                half = self.c.m_l_half[57];
+                l = self.coef.l[57];
+                half = self.coef.m_l_half[57];
                 w2 = qd[58] * qd[58];
-                jm = self.c.k[57] * (q[58] - q[57]) + self.c.c[57] * (qd[58] - qd[57]);
-                d = (self.c.m_l2_third[57] + a_xx * (l * l * (c[58] * c[58])))
+                jm = self.coef.spring[57] * (q[58] - q[57])
+                    + self.coef.damper[57] * (qd[58] - qd[57]);
+                d = (self.coef.m_l2_third[57] + a_xx * (l * l * (c[58] * c[58])))
                     + (a_xd * (-2.0 * l * l * (c[58] * s[58]))
                         + a_dd * (l * l * (s[58] * s[58])));
                 inv_d[58] = 1.0 / d;
@@ -5681,21 +5687,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[58] + a_dd * c[58];
                 h_x[58] = half * c[58] + l * an_x;
                 h_d[58] = -half * s[58] + l * an_d;
-                beta[58] = -self.c.drag[57] * qd[58] * qd[58].abs()
-                    - self.c.gravity_l[57] * s[58] - jm + jm_below
+                beta[58] = -self.coef.drag[57] * qd[58] * qd[58].abs()
+                    - self.coef.gravity_l[57] * s[58] - jm + jm_below
                     - l * (c[58] * b_x - s[58] * b_d)
                     + l * l * w2 * (c[58] * ae_x - s[58] * ae_d);
                 b_d += h_d[58] * beta[58] * inv_d[58] - w2 * (half * c[58] + l * ae_d);
-                a_dd = (a_dd + self.c.m[57]) - h_d[58] * h_d[58] * inv_d[58];
+                a_dd = (a_dd + self.coef.m[57]) - h_d[58] * h_d[58] * inv_d[58];
                 jm_below = jm;
                 b_x += h_x[58] * beta[58] * inv_d[58] - w2 * (half * s[58] + l * ae_x);
-                a_xx = (a_xx + self.c.m[57]) - h_x[58] * h_x[58] * inv_d[58];
+                a_xx = (a_xx + self.coef.m[57]) - h_x[58] * h_x[58] * inv_d[58];
                 a_xd -= h_x[58] * h_d[58] * inv_d[58];
-                l = self.c.l[56];
-                half = self.c.m_l_half[56];
+                l = self.coef.l[56];
+                half = self.coef.m_l_half[56];
                 w2 = qd[57] * qd[57];
-                jm = self.c.k[56] * (q[57] - q[56]) + self.c.c[56] * (qd[57] - qd[56]);
-                d = (self.c.m_l2_third[56] + a_xx * (l * l * (c[57] * c[57])))
+                jm = self.coef.spring[56] * (q[57] - q[56])
+                    + self.coef.damper[56] * (qd[57] - qd[56]);
+                d = (self.coef.m_l2_third[56] + a_xx * (l * l * (c[57] * c[57])))
                     + (a_xd * (-2.0 * l * l * (c[57] * s[57]))
                         + a_dd * (l * l * (s[57] * s[57])));
                 inv_d[57] = 1.0 / d;
@@ -5705,21 +5712,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[57] + a_dd * c[57];
                 h_x[57] = half * c[57] + l * an_x;
                 h_d[57] = -half * s[57] + l * an_d;
-                beta[57] = -self.c.drag[56] * qd[57] * qd[57].abs()
-                    - self.c.gravity_l[56] * s[57] - jm + jm_below
+                beta[57] = -self.coef.drag[56] * qd[57] * qd[57].abs()
+                    - self.coef.gravity_l[56] * s[57] - jm + jm_below
                     - l * (c[57] * b_x - s[57] * b_d)
                     + l * l * w2 * (c[57] * ae_x - s[57] * ae_d);
                 b_d += h_d[57] * beta[57] * inv_d[57] - w2 * (half * c[57] + l * ae_d);
-                a_dd = (a_dd + self.c.m[56]) - h_d[57] * h_d[57] * inv_d[57];
+                a_dd = (a_dd + self.coef.m[56]) - h_d[57] * h_d[57] * inv_d[57];
                 jm_below = jm;
                 b_x += h_x[57] * beta[57] * inv_d[57] - w2 * (half * s[57] + l * ae_x);
-                a_xx = (a_xx + self.c.m[56]) - h_x[57] * h_x[57] * inv_d[57];
+                a_xx = (a_xx + self.coef.m[56]) - h_x[57] * h_x[57] * inv_d[57];
                 a_xd -= h_x[57] * h_d[57] * inv_d[57];
-                l = self.c.l[55];
-                half = self.c.m_l_half[55];
+                l = self.coef.l[55];
+                half = self.coef.m_l_half[55];
                 w2 = qd[56] * qd[56];
-                jm = self.c.k[55] * (q[56] - q[55]) + self.c.c[55] * (qd[56] - qd[55]);
-                d = (self.c.m_l2_third[55] + a_xx * (l * l * (c[56] * c[56])))
+                jm = self.coef.spring[55] * (q[56] - q[55])
+                    + self.coef.damper[55] * (qd[56] - qd[55]);
+                d = (self.coef.m_l2_third[55] + a_xx * (l * l * (c[56] * c[56])))
                     + (a_xd * (-2.0 * l * l * (c[56] * s[56]))
                         + a_dd * (l * l * (s[56] * s[56])));
                 inv_d[56] = 1.0 / d;
@@ -5729,21 +5737,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[56] + a_dd * c[56];
                 h_x[56] = half * c[56] + l * an_x;
                 h_d[56] = -half * s[56] + l * an_d;
-                beta[56] = -self.c.drag[55] * qd[56] * qd[56].abs()
-                    - self.c.gravity_l[55] * s[56] - jm + jm_below
+                beta[56] = -self.coef.drag[55] * qd[56] * qd[56].abs()
+                    - self.coef.gravity_l[55] * s[56] - jm + jm_below
                     - l * (c[56] * b_x - s[56] * b_d)
                     + l * l * w2 * (c[56] * ae_x - s[56] * ae_d);
                 b_d += h_d[56] * beta[56] * inv_d[56] - w2 * (half * c[56] + l * ae_d);
-                a_dd = (a_dd + self.c.m[55]) - h_d[56] * h_d[56] * inv_d[56];
+                a_dd = (a_dd + self.coef.m[55]) - h_d[56] * h_d[56] * inv_d[56];
                 jm_below = jm;
                 b_x += h_x[56] * beta[56] * inv_d[56] - w2 * (half * s[56] + l * ae_x);
-                a_xx = (a_xx + self.c.m[55]) - h_x[56] * h_x[56] * inv_d[56];
+                a_xx = (a_xx + self.coef.m[55]) - h_x[56] * h_x[56] * inv_d[56];
                 a_xd -= h_x[56] * h_d[56] * inv_d[56];
-                l = self.c.l[54];
-                half = self.c.m_l_half[54];
+                l = self.coef.l[54];
+                half = self.coef.m_l_half[54];
                 w2 = qd[55] * qd[55];
-                jm = self.c.k[54] * (q[55] - q[54]) + self.c.c[54] * (qd[55] - qd[54]);
-                d = (self.c.m_l2_third[54] + a_xx * (l * l * (c[55] * c[55])))
+                jm = self.coef.spring[54] * (q[55] - q[54])
+                    + self.coef.damper[54] * (qd[55] - qd[54]);
+                d = (self.coef.m_l2_third[54] + a_xx * (l * l * (c[55] * c[55])))
                     + (a_xd * (-2.0 * l * l * (c[55] * s[55]))
                         + a_dd * (l * l * (s[55] * s[55])));
                 inv_d[55] = 1.0 / d;
@@ -5753,21 +5762,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[55] + a_dd * c[55];
                 h_x[55] = half * c[55] + l * an_x;
                 h_d[55] = -half * s[55] + l * an_d;
-                beta[55] = -self.c.drag[54] * qd[55] * qd[55].abs()
-                    - self.c.gravity_l[54] * s[55] - jm + jm_below
+                beta[55] = -self.coef.drag[54] * qd[55] * qd[55].abs()
+                    - self.coef.gravity_l[54] * s[55] - jm + jm_below
                     - l * (c[55] * b_x - s[55] * b_d)
                     + l * l * w2 * (c[55] * ae_x - s[55] * ae_d);
                 b_d += h_d[55] * beta[55] * inv_d[55] - w2 * (half * c[55] + l * ae_d);
-                a_dd = (a_dd + self.c.m[54]) - h_d[55] * h_d[55] * inv_d[55];
+                a_dd = (a_dd + self.coef.m[54]) - h_d[55] * h_d[55] * inv_d[55];
                 jm_below = jm;
                 b_x += h_x[55] * beta[55] * inv_d[55] - w2 * (half * s[55] + l * ae_x);
-                a_xx = (a_xx + self.c.m[54]) - h_x[55] * h_x[55] * inv_d[55];
+                a_xx = (a_xx + self.coef.m[54]) - h_x[55] * h_x[55] * inv_d[55];
                 a_xd -= h_x[55] * h_d[55] * inv_d[55];
-                l = self.c.l[53];
-                half = self.c.m_l_half[53];
+                l = self.coef.l[53];
+                half = self.coef.m_l_half[53];
                 w2 = qd[54] * qd[54];
-                jm = self.c.k[53] * (q[54] - q[53]) + self.c.c[53] * (qd[54] - qd[53]);
-                d = (self.c.m_l2_third[53] + a_xx * (l * l * (c[54] * c[54])))
+                jm = self.coef.spring[53] * (q[54] - q[53])
+                    + self.coef.damper[53] * (qd[54] - qd[53]);
+                d = (self.coef.m_l2_third[53] + a_xx * (l * l * (c[54] * c[54])))
                     + (a_xd * (-2.0 * l * l * (c[54] * s[54]))
                         + a_dd * (l * l * (s[54] * s[54])));
                 inv_d[54] = 1.0 / d;
@@ -5777,21 +5787,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[54] + a_dd * c[54];
                 h_x[54] = half * c[54] + l * an_x;
                 h_d[54] = -half * s[54] + l * an_d;
-                beta[54] = -self.c.drag[53] * qd[54] * qd[54].abs()
-                    - self.c.gravity_l[53] * s[54] - jm + jm_below
+                beta[54] = -self.coef.drag[53] * qd[54] * qd[54].abs()
+                    - self.coef.gravity_l[53] * s[54] - jm + jm_below
                     - l * (c[54] * b_x - s[54] * b_d)
                     + l * l * w2 * (c[54] * ae_x - s[54] * ae_d);
                 b_d += h_d[54] * beta[54] * inv_d[54] - w2 * (half * c[54] + l * ae_d);
-                a_dd = (a_dd + self.c.m[53]) - h_d[54] * h_d[54] * inv_d[54];
+                a_dd = (a_dd + self.coef.m[53]) - h_d[54] * h_d[54] * inv_d[54];
                 jm_below = jm;
                 b_x += h_x[54] * beta[54] * inv_d[54] - w2 * (half * s[54] + l * ae_x);
-                a_xx = (a_xx + self.c.m[53]) - h_x[54] * h_x[54] * inv_d[54];
+                a_xx = (a_xx + self.coef.m[53]) - h_x[54] * h_x[54] * inv_d[54];
                 a_xd -= h_x[54] * h_d[54] * inv_d[54];
-                l = self.c.l[52];
-                half = self.c.m_l_half[52];
+                l = self.coef.l[52];
+                half = self.coef.m_l_half[52];
                 w2 = qd[53] * qd[53];
-                jm = self.c.k[52] * (q[53] - q[52]) + self.c.c[52] * (qd[53] - qd[52]);
-                d = (self.c.m_l2_third[52] + a_xx * (l * l * (c[53] * c[53])))
+                jm = self.coef.spring[52] * (q[53] - q[52])
+                    + self.coef.damper[52] * (qd[53] - qd[52]);
+                d = (self.coef.m_l2_third[52] + a_xx * (l * l * (c[53] * c[53])))
                     + (a_xd * (-2.0 * l * l * (c[53] * s[53]))
                         + a_dd * (l * l * (s[53] * s[53])));
                 inv_d[53] = 1.0 / d;
@@ -5801,21 +5812,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[53] + a_dd * c[53];
                 h_x[53] = half * c[53] + l * an_x;
                 h_d[53] = -half * s[53] + l * an_d;
-                beta[53] = -self.c.drag[52] * qd[53] * qd[53].abs()
-                    - self.c.gravity_l[52] * s[53] - jm + jm_below
+                beta[53] = -self.coef.drag[52] * qd[53] * qd[53].abs()
+                    - self.coef.gravity_l[52] * s[53] - jm + jm_below
                     - l * (c[53] * b_x - s[53] * b_d)
                     + l * l * w2 * (c[53] * ae_x - s[53] * ae_d);
                 b_d += h_d[53] * beta[53] * inv_d[53] - w2 * (half * c[53] + l * ae_d);
-                a_dd = (a_dd + self.c.m[52]) - h_d[53] * h_d[53] * inv_d[53];
+                a_dd = (a_dd + self.coef.m[52]) - h_d[53] * h_d[53] * inv_d[53];
                 jm_below = jm;
                 b_x += h_x[53] * beta[53] * inv_d[53] - w2 * (half * s[53] + l * ae_x);
-                a_xx = (a_xx + self.c.m[52]) - h_x[53] * h_x[53] * inv_d[53];
+                a_xx = (a_xx + self.coef.m[52]) - h_x[53] * h_x[53] * inv_d[53];
                 a_xd -= h_x[53] * h_d[53] * inv_d[53];
-                l = self.c.l[51];
-                half = self.c.m_l_half[51];
+                l = self.coef.l[51];
+                half = self.coef.m_l_half[51];
                 w2 = qd[52] * qd[52];
-                jm = self.c.k[51] * (q[52] - q[51]) + self.c.c[51] * (qd[52] - qd[51]);
-                d = (self.c.m_l2_third[51] + a_xx * (l * l * (c[52] * c[52])))
+                jm = self.coef.spring[51] * (q[52] - q[51])
+                    + self.coef.damper[51] * (qd[52] - qd[51]);
+                d = (self.coef.m_l2_third[51] + a_xx * (l * l * (c[52] * c[52])))
                     + (a_xd * (-2.0 * l * l * (c[52] * s[52]))
                         + a_dd * (l * l * (s[52] * s[52])));
                 inv_d[52] = 1.0 / d;
@@ -5825,21 +5837,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[52] + a_dd * c[52];
                 h_x[52] = half * c[52] + l * an_x;
                 h_d[52] = -half * s[52] + l * an_d;
-                beta[52] = -self.c.drag[51] * qd[52] * qd[52].abs()
-                    - self.c.gravity_l[51] * s[52] - jm + jm_below
+                beta[52] = -self.coef.drag[51] * qd[52] * qd[52].abs()
+                    - self.coef.gravity_l[51] * s[52] - jm + jm_below
                     - l * (c[52] * b_x - s[52] * b_d)
                     + l * l * w2 * (c[52] * ae_x - s[52] * ae_d);
                 b_d += h_d[52] * beta[52] * inv_d[52] - w2 * (half * c[52] + l * ae_d);
-                a_dd = (a_dd + self.c.m[51]) - h_d[52] * h_d[52] * inv_d[52];
+                a_dd = (a_dd + self.coef.m[51]) - h_d[52] * h_d[52] * inv_d[52];
                 jm_below = jm;
                 b_x += h_x[52] * beta[52] * inv_d[52] - w2 * (half * s[52] + l * ae_x);
-                a_xx = (a_xx + self.c.m[51]) - h_x[52] * h_x[52] * inv_d[52];
+                a_xx = (a_xx + self.coef.m[51]) - h_x[52] * h_x[52] * inv_d[52];
                 a_xd -= h_x[52] * h_d[52] * inv_d[52];
-                l = self.c.l[50];
-                half = self.c.m_l_half[50];
+                l = self.coef.l[50];
+                half = self.coef.m_l_half[50];
                 w2 = qd[51] * qd[51];
-                jm = self.c.k[50] * (q[51] - q[50]) + self.c.c[50] * (qd[51] - qd[50]);
-                d = (self.c.m_l2_third[50] + a_xx * (l * l * (c[51] * c[51])))
+                jm = self.coef.spring[50] * (q[51] - q[50])
+                    + self.coef.damper[50] * (qd[51] - qd[50]);
+                d = (self.coef.m_l2_third[50] + a_xx * (l * l * (c[51] * c[51])))
                     + (a_xd * (-2.0 * l * l * (c[51] * s[51]))
                         + a_dd * (l * l * (s[51] * s[51])));
                 inv_d[51] = 1.0 / d;
@@ -5849,21 +5862,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[51] + a_dd * c[51];
                 h_x[51] = half * c[51] + l * an_x;
                 h_d[51] = -half * s[51] + l * an_d;
-                beta[51] = -self.c.drag[50] * qd[51] * qd[51].abs()
-                    - self.c.gravity_l[50] * s[51] - jm + jm_below
+                beta[51] = -self.coef.drag[50] * qd[51] * qd[51].abs()
+                    - self.coef.gravity_l[50] * s[51] - jm + jm_below
                     - l * (c[51] * b_x - s[51] * b_d)
                     + l * l * w2 * (c[51] * ae_x - s[51] * ae_d);
                 b_d += h_d[51] * beta[51] * inv_d[51] - w2 * (half * c[51] + l * ae_d);
-                a_dd = (a_dd + self.c.m[50]) - h_d[51] * h_d[51] * inv_d[51];
+                a_dd = (a_dd + self.coef.m[50]) - h_d[51] * h_d[51] * inv_d[51];
                 jm_below = jm;
                 b_x += h_x[51] * beta[51] * inv_d[51] - w2 * (half * s[51] + l * ae_x);
-                a_xx = (a_xx + self.c.m[50]) - h_x[51] * h_x[51] * inv_d[51];
+                a_xx = (a_xx + self.coef.m[50]) - h_x[51] * h_x[51] * inv_d[51];
                 a_xd -= h_x[51] * h_d[51] * inv_d[51];
-                l = self.c.l[49];
-                half = self.c.m_l_half[49];
+                l = self.coef.l[49];
+                half = self.coef.m_l_half[49];
                 w2 = qd[50] * qd[50];
-                jm = self.c.k[49] * (q[50] - q[49]) + self.c.c[49] * (qd[50] - qd[49]);
-                d = (self.c.m_l2_third[49] + a_xx * (l * l * (c[50] * c[50])))
+                jm = self.coef.spring[49] * (q[50] - q[49])
+                    + self.coef.damper[49] * (qd[50] - qd[49]);
+                d = (self.coef.m_l2_third[49] + a_xx * (l * l * (c[50] * c[50])))
                     + (a_xd * (-2.0 * l * l * (c[50] * s[50]))
                         + a_dd * (l * l * (s[50] * s[50])));
                 inv_d[50] = 1.0 / d;
@@ -5873,21 +5887,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[50] + a_dd * c[50];
                 h_x[50] = half * c[50] + l * an_x;
                 h_d[50] = -half * s[50] + l * an_d;
-                beta[50] = -self.c.drag[49] * qd[50] * qd[50].abs()
-                    - self.c.gravity_l[49] * s[50] - jm + jm_below
+                beta[50] = -self.coef.drag[49] * qd[50] * qd[50].abs()
+                    - self.coef.gravity_l[49] * s[50] - jm + jm_below
                     - l * (c[50] * b_x - s[50] * b_d)
                     + l * l * w2 * (c[50] * ae_x - s[50] * ae_d);
                 b_d += h_d[50] * beta[50] * inv_d[50] - w2 * (half * c[50] + l * ae_d);
-                a_dd = (a_dd + self.c.m[49]) - h_d[50] * h_d[50] * inv_d[50];
+                a_dd = (a_dd + self.coef.m[49]) - h_d[50] * h_d[50] * inv_d[50];
                 jm_below = jm;
                 b_x += h_x[50] * beta[50] * inv_d[50] - w2 * (half * s[50] + l * ae_x);
-                a_xx = (a_xx + self.c.m[49]) - h_x[50] * h_x[50] * inv_d[50];
+                a_xx = (a_xx + self.coef.m[49]) - h_x[50] * h_x[50] * inv_d[50];
                 a_xd -= h_x[50] * h_d[50] * inv_d[50];
-                l = self.c.l[48];
-                half = self.c.m_l_half[48];
+                l = self.coef.l[48];
+                half = self.coef.m_l_half[48];
                 w2 = qd[49] * qd[49];
-                jm = self.c.k[48] * (q[49] - q[48]) + self.c.c[48] * (qd[49] - qd[48]);
-                d = (self.c.m_l2_third[48] + a_xx * (l * l * (c[49] * c[49])))
+                jm = self.coef.spring[48] * (q[49] - q[48])
+                    + self.coef.damper[48] * (qd[49] - qd[48]);
+                d = (self.coef.m_l2_third[48] + a_xx * (l * l * (c[49] * c[49])))
                     + (a_xd * (-2.0 * l * l * (c[49] * s[49]))
                         + a_dd * (l * l * (s[49] * s[49])));
                 inv_d[49] = 1.0 / d;
@@ -5897,21 +5912,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[49] + a_dd * c[49];
                 h_x[49] = half * c[49] + l * an_x;
                 h_d[49] = -half * s[49] + l * an_d;
-                beta[49] = -self.c.drag[48] * qd[49] * qd[49].abs()
-                    - self.c.gravity_l[48] * s[49] - jm + jm_below
+                beta[49] = -self.coef.drag[48] * qd[49] * qd[49].abs()
+                    - self.coef.gravity_l[48] * s[49] - jm + jm_below
                     - l * (c[49] * b_x - s[49] * b_d)
                     + l * l * w2 * (c[49] * ae_x - s[49] * ae_d);
                 b_d += h_d[49] * beta[49] * inv_d[49] - w2 * (half * c[49] + l * ae_d);
-                a_dd = (a_dd + self.c.m[48]) - h_d[49] * h_d[49] * inv_d[49];
+                a_dd = (a_dd + self.coef.m[48]) - h_d[49] * h_d[49] * inv_d[49];
                 jm_below = jm;
                 b_x += h_x[49] * beta[49] * inv_d[49] - w2 * (half * s[49] + l * ae_x);
-                a_xx = (a_xx + self.c.m[48]) - h_x[49] * h_x[49] * inv_d[49];
+                a_xx = (a_xx + self.coef.m[48]) - h_x[49] * h_x[49] * inv_d[49];
                 a_xd -= h_x[49] * h_d[49] * inv_d[49];
-                l = self.c.l[47];
-                half = self.c.m_l_half[47];
+                l = self.coef.l[47];
+                half = self.coef.m_l_half[47];
                 w2 = qd[48] * qd[48];
-                jm = self.c.k[47] * (q[48] - q[47]) + self.c.c[47] * (qd[48] - qd[47]);
-                d = (self.c.m_l2_third[47] + a_xx * (l * l * (c[48] * c[48])))
+                jm = self.coef.spring[47] * (q[48] - q[47])
+                    + self.coef.damper[47] * (qd[48] - qd[47]);
+                d = (self.coef.m_l2_third[47] + a_xx * (l * l * (c[48] * c[48])))
                     + (a_xd * (-2.0 * l * l * (c[48] * s[48]))
                         + a_dd * (l * l * (s[48] * s[48])));
                 inv_d[48] = 1.0 / d;
@@ -5921,21 +5937,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[48] + a_dd * c[48];
                 h_x[48] = half * c[48] + l * an_x;
                 h_d[48] = -half * s[48] + l * an_d;
-                beta[48] = -self.c.drag[47] * qd[48] * qd[48].abs()
-                    - self.c.gravity_l[47] * s[48] - jm + jm_below
+                beta[48] = -self.coef.drag[47] * qd[48] * qd[48].abs()
+                    - self.coef.gravity_l[47] * s[48] - jm + jm_below
                     - l * (c[48] * b_x - s[48] * b_d)
                     + l * l * w2 * (c[48] * ae_x - s[48] * ae_d);
                 b_d += h_d[48] * beta[48] * inv_d[48] - w2 * (half * c[48] + l * ae_d);
-                a_dd = (a_dd + self.c.m[47]) - h_d[48] * h_d[48] * inv_d[48];
+                a_dd = (a_dd + self.coef.m[47]) - h_d[48] * h_d[48] * inv_d[48];
                 jm_below = jm;
                 b_x += h_x[48] * beta[48] * inv_d[48] - w2 * (half * s[48] + l * ae_x);
-                a_xx = (a_xx + self.c.m[47]) - h_x[48] * h_x[48] * inv_d[48];
+                a_xx = (a_xx + self.coef.m[47]) - h_x[48] * h_x[48] * inv_d[48];
                 a_xd -= h_x[48] * h_d[48] * inv_d[48];
-                l = self.c.l[46];
-                half = self.c.m_l_half[46];
+                l = self.coef.l[46];
+                half = self.coef.m_l_half[46];
                 w2 = qd[47] * qd[47];
-                jm = self.c.k[46] * (q[47] - q[46]) + self.c.c[46] * (qd[47] - qd[46]);
-                d = (self.c.m_l2_third[46] + a_xx * (l * l * (c[47] * c[47])))
+                jm = self.coef.spring[46] * (q[47] - q[46])
+                    + self.coef.damper[46] * (qd[47] - qd[46]);
+                d = (self.coef.m_l2_third[46] + a_xx * (l * l * (c[47] * c[47])))
                     + (a_xd * (-2.0 * l * l * (c[47] * s[47]))
                         + a_dd * (l * l * (s[47] * s[47])));
                 inv_d[47] = 1.0 / d;
@@ -5945,21 +5962,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[47] + a_dd * c[47];
                 h_x[47] = half * c[47] + l * an_x;
                 h_d[47] = -half * s[47] + l * an_d;
-                beta[47] = -self.c.drag[46] * qd[47] * qd[47].abs()
-                    - self.c.gravity_l[46] * s[47] - jm + jm_below
+                beta[47] = -self.coef.drag[46] * qd[47] * qd[47].abs()
+                    - self.coef.gravity_l[46] * s[47] - jm + jm_below
                     - l * (c[47] * b_x - s[47] * b_d)
                     + l * l * w2 * (c[47] * ae_x - s[47] * ae_d);
                 b_d += h_d[47] * beta[47] * inv_d[47] - w2 * (half * c[47] + l * ae_d);
-                a_dd = (a_dd + self.c.m[46]) - h_d[47] * h_d[47] * inv_d[47];
+                a_dd = (a_dd + self.coef.m[46]) - h_d[47] * h_d[47] * inv_d[47];
                 jm_below = jm;
                 b_x += h_x[47] * beta[47] * inv_d[47] - w2 * (half * s[47] + l * ae_x);
-                a_xx = (a_xx + self.c.m[46]) - h_x[47] * h_x[47] * inv_d[47];
+                a_xx = (a_xx + self.coef.m[46]) - h_x[47] * h_x[47] * inv_d[47];
                 a_xd -= h_x[47] * h_d[47] * inv_d[47];
-                l = self.c.l[45];
-                half = self.c.m_l_half[45];
+                l = self.coef.l[45];
+                half = self.coef.m_l_half[45];
                 w2 = qd[46] * qd[46];
-                jm = self.c.k[45] * (q[46] - q[45]) + self.c.c[45] * (qd[46] - qd[45]);
-                d = (self.c.m_l2_third[45] + a_xx * (l * l * (c[46] * c[46])))
+                jm = self.coef.spring[45] * (q[46] - q[45])
+                    + self.coef.damper[45] * (qd[46] - qd[45]);
+                d = (self.coef.m_l2_third[45] + a_xx * (l * l * (c[46] * c[46])))
                     + (a_xd * (-2.0 * l * l * (c[46] * s[46]))
                         + a_dd * (l * l * (s[46] * s[46])));
                 inv_d[46] = 1.0 / d;
@@ -5969,21 +5987,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[46] + a_dd * c[46];
                 h_x[46] = half * c[46] + l * an_x;
                 h_d[46] = -half * s[46] + l * an_d;
-                beta[46] = -self.c.drag[45] * qd[46] * qd[46].abs()
-                    - self.c.gravity_l[45] * s[46] - jm + jm_below
+                beta[46] = -self.coef.drag[45] * qd[46] * qd[46].abs()
+                    - self.coef.gravity_l[45] * s[46] - jm + jm_below
                     - l * (c[46] * b_x - s[46] * b_d)
                     + l * l * w2 * (c[46] * ae_x - s[46] * ae_d);
                 b_d += h_d[46] * beta[46] * inv_d[46] - w2 * (half * c[46] + l * ae_d);
-                a_dd = (a_dd + self.c.m[45]) - h_d[46] * h_d[46] * inv_d[46];
+                a_dd = (a_dd + self.coef.m[45]) - h_d[46] * h_d[46] * inv_d[46];
                 jm_below = jm;
                 b_x += h_x[46] * beta[46] * inv_d[46] - w2 * (half * s[46] + l * ae_x);
-                a_xx = (a_xx + self.c.m[45]) - h_x[46] * h_x[46] * inv_d[46];
+                a_xx = (a_xx + self.coef.m[45]) - h_x[46] * h_x[46] * inv_d[46];
                 a_xd -= h_x[46] * h_d[46] * inv_d[46];
-                l = self.c.l[44];
-                half = self.c.m_l_half[44];
+                l = self.coef.l[44];
+                half = self.coef.m_l_half[44];
                 w2 = qd[45] * qd[45];
-                jm = self.c.k[44] * (q[45] - q[44]) + self.c.c[44] * (qd[45] - qd[44]);
-                d = (self.c.m_l2_third[44] + a_xx * (l * l * (c[45] * c[45])))
+                jm = self.coef.spring[44] * (q[45] - q[44])
+                    + self.coef.damper[44] * (qd[45] - qd[44]);
+                d = (self.coef.m_l2_third[44] + a_xx * (l * l * (c[45] * c[45])))
                     + (a_xd * (-2.0 * l * l * (c[45] * s[45]))
                         + a_dd * (l * l * (s[45] * s[45])));
                 inv_d[45] = 1.0 / d;
@@ -5993,21 +6012,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[45] + a_dd * c[45];
                 h_x[45] = half * c[45] + l * an_x;
                 h_d[45] = -half * s[45] + l * an_d;
-                beta[45] = -self.c.drag[44] * qd[45] * qd[45].abs()
-                    - self.c.gravity_l[44] * s[45] - jm + jm_below
+                beta[45] = -self.coef.drag[44] * qd[45] * qd[45].abs()
+                    - self.coef.gravity_l[44] * s[45] - jm + jm_below
                     - l * (c[45] * b_x - s[45] * b_d)
                     + l * l * w2 * (c[45] * ae_x - s[45] * ae_d);
                 b_d += h_d[45] * beta[45] * inv_d[45] - w2 * (half * c[45] + l * ae_d);
-                a_dd = (a_dd + self.c.m[44]) - h_d[45] * h_d[45] * inv_d[45];
+                a_dd = (a_dd + self.coef.m[44]) - h_d[45] * h_d[45] * inv_d[45];
                 jm_below = jm;
                 b_x += h_x[45] * beta[45] * inv_d[45] - w2 * (half * s[45] + l * ae_x);
-                a_xx = (a_xx + self.c.m[44]) - h_x[45] * h_x[45] * inv_d[45];
+                a_xx = (a_xx + self.coef.m[44]) - h_x[45] * h_x[45] * inv_d[45];
                 a_xd -= h_x[45] * h_d[45] * inv_d[45];
-                l = self.c.l[43];
-                half = self.c.m_l_half[43];
+                l = self.coef.l[43];
+                half = self.coef.m_l_half[43];
                 w2 = qd[44] * qd[44];
-                jm = self.c.k[43] * (q[44] - q[43]) + self.c.c[43] * (qd[44] - qd[43]);
-                d = (self.c.m_l2_third[43] + a_xx * (l * l * (c[44] * c[44])))
+                jm = self.coef.spring[43] * (q[44] - q[43])
+                    + self.coef.damper[43] * (qd[44] - qd[43]);
+                d = (self.coef.m_l2_third[43] + a_xx * (l * l * (c[44] * c[44])))
                     + (a_xd * (-2.0 * l * l * (c[44] * s[44]))
                         + a_dd * (l * l * (s[44] * s[44])));
                 inv_d[44] = 1.0 / d;
@@ -6017,21 +6037,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[44] + a_dd * c[44];
                 h_x[44] = half * c[44] + l * an_x;
                 h_d[44] = -half * s[44] + l * an_d;
-                beta[44] = -self.c.drag[43] * qd[44] * qd[44].abs()
-                    - self.c.gravity_l[43] * s[44] - jm + jm_below
+                beta[44] = -self.coef.drag[43] * qd[44] * qd[44].abs()
+                    - self.coef.gravity_l[43] * s[44] - jm + jm_below
                     - l * (c[44] * b_x - s[44] * b_d)
                     + l * l * w2 * (c[44] * ae_x - s[44] * ae_d);
                 b_d += h_d[44] * beta[44] * inv_d[44] - w2 * (half * c[44] + l * ae_d);
-                a_dd = (a_dd + self.c.m[43]) - h_d[44] * h_d[44] * inv_d[44];
+                a_dd = (a_dd + self.coef.m[43]) - h_d[44] * h_d[44] * inv_d[44];
                 jm_below = jm;
                 b_x += h_x[44] * beta[44] * inv_d[44] - w2 * (half * s[44] + l * ae_x);
-                a_xx = (a_xx + self.c.m[43]) - h_x[44] * h_x[44] * inv_d[44];
+                a_xx = (a_xx + self.coef.m[43]) - h_x[44] * h_x[44] * inv_d[44];
                 a_xd -= h_x[44] * h_d[44] * inv_d[44];
-                l = self.c.l[42];
-                half = self.c.m_l_half[42];
+                l = self.coef.l[42];
+                half = self.coef.m_l_half[42];
                 w2 = qd[43] * qd[43];
-                jm = self.c.k[42] * (q[43] - q[42]) + self.c.c[42] * (qd[43] - qd[42]);
-                d = (self.c.m_l2_third[42] + a_xx * (l * l * (c[43] * c[43])))
+                jm = self.coef.spring[42] * (q[43] - q[42])
+                    + self.coef.damper[42] * (qd[43] - qd[42]);
+                d = (self.coef.m_l2_third[42] + a_xx * (l * l * (c[43] * c[43])))
                     + (a_xd * (-2.0 * l * l * (c[43] * s[43]))
                         + a_dd * (l * l * (s[43] * s[43])));
                 inv_d[43] = 1.0 / d;
@@ -6041,21 +6062,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[43] + a_dd * c[43];
                 h_x[43] = half * c[43] + l * an_x;
                 h_d[43] = -half * s[43] + l * an_d;
-                beta[43] = -self.c.drag[42] * qd[43] * qd[43].abs()
-                    - self.c.gravity_l[42] * s[43] - jm + jm_below
+                beta[43] = -self.coef.drag[42] * qd[43] * qd[43].abs()
+                    - self.coef.gravity_l[42] * s[43] - jm + jm_below
                     - l * (c[43] * b_x - s[43] * b_d)
                     + l * l * w2 * (c[43] * ae_x - s[43] * ae_d);
                 b_d += h_d[43] * beta[43] * inv_d[43] - w2 * (half * c[43] + l * ae_d);
-                a_dd = (a_dd + self.c.m[42]) - h_d[43] * h_d[43] * inv_d[43];
+                a_dd = (a_dd + self.coef.m[42]) - h_d[43] * h_d[43] * inv_d[43];
                 jm_below = jm;
                 b_x += h_x[43] * beta[43] * inv_d[43] - w2 * (half * s[43] + l * ae_x);
-                a_xx = (a_xx + self.c.m[42]) - h_x[43] * h_x[43] * inv_d[43];
+                a_xx = (a_xx + self.coef.m[42]) - h_x[43] * h_x[43] * inv_d[43];
                 a_xd -= h_x[43] * h_d[43] * inv_d[43];
-                l = self.c.l[41];
-                half = self.c.m_l_half[41];
+                l = self.coef.l[41];
+                half = self.coef.m_l_half[41];
                 w2 = qd[42] * qd[42];
-                jm = self.c.k[41] * (q[42] - q[41]) + self.c.c[41] * (qd[42] - qd[41]);
-                d = (self.c.m_l2_third[41] + a_xx * (l * l * (c[42] * c[42])))
+                jm = self.coef.spring[41] * (q[42] - q[41])
+                    + self.coef.damper[41] * (qd[42] - qd[41]);
+                d = (self.coef.m_l2_third[41] + a_xx * (l * l * (c[42] * c[42])))
                     + (a_xd * (-2.0 * l * l * (c[42] * s[42]))
                         + a_dd * (l * l * (s[42] * s[42])));
                 inv_d[42] = 1.0 / d;
@@ -6065,21 +6087,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[42] + a_dd * c[42];
                 h_x[42] = half * c[42] + l * an_x;
                 h_d[42] = -half * s[42] + l * an_d;
-                beta[42] = -self.c.drag[41] * qd[42] * qd[42].abs()
-                    - self.c.gravity_l[41] * s[42] - jm + jm_below
+                beta[42] = -self.coef.drag[41] * qd[42] * qd[42].abs()
+                    - self.coef.gravity_l[41] * s[42] - jm + jm_below
                     - l * (c[42] * b_x - s[42] * b_d)
                     + l * l * w2 * (c[42] * ae_x - s[42] * ae_d);
                 b_d += h_d[42] * beta[42] * inv_d[42] - w2 * (half * c[42] + l * ae_d);
-                a_dd = (a_dd + self.c.m[41]) - h_d[42] * h_d[42] * inv_d[42];
+                a_dd = (a_dd + self.coef.m[41]) - h_d[42] * h_d[42] * inv_d[42];
                 jm_below = jm;
                 b_x += h_x[42] * beta[42] * inv_d[42] - w2 * (half * s[42] + l * ae_x);
-                a_xx = (a_xx + self.c.m[41]) - h_x[42] * h_x[42] * inv_d[42];
+                a_xx = (a_xx + self.coef.m[41]) - h_x[42] * h_x[42] * inv_d[42];
                 a_xd -= h_x[42] * h_d[42] * inv_d[42];
-                l = self.c.l[40];
-                half = self.c.m_l_half[40];
+                l = self.coef.l[40];
+                half = self.coef.m_l_half[40];
                 w2 = qd[41] * qd[41];
-                jm = self.c.k[40] * (q[41] - q[40]) + self.c.c[40] * (qd[41] - qd[40]);
-                d = (self.c.m_l2_third[40] + a_xx * (l * l * (c[41] * c[41])))
+                jm = self.coef.spring[40] * (q[41] - q[40])
+                    + self.coef.damper[40] * (qd[41] - qd[40]);
+                d = (self.coef.m_l2_third[40] + a_xx * (l * l * (c[41] * c[41])))
                     + (a_xd * (-2.0 * l * l * (c[41] * s[41]))
                         + a_dd * (l * l * (s[41] * s[41])));
                 inv_d[41] = 1.0 / d;
@@ -6089,21 +6112,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[41] + a_dd * c[41];
                 h_x[41] = half * c[41] + l * an_x;
                 h_d[41] = -half * s[41] + l * an_d;
-                beta[41] = -self.c.drag[40] * qd[41] * qd[41].abs()
-                    - self.c.gravity_l[40] * s[41] - jm + jm_below
+                beta[41] = -self.coef.drag[40] * qd[41] * qd[41].abs()
+                    - self.coef.gravity_l[40] * s[41] - jm + jm_below
                     - l * (c[41] * b_x - s[41] * b_d)
                     + l * l * w2 * (c[41] * ae_x - s[41] * ae_d);
                 b_d += h_d[41] * beta[41] * inv_d[41] - w2 * (half * c[41] + l * ae_d);
-                a_dd = (a_dd + self.c.m[40]) - h_d[41] * h_d[41] * inv_d[41];
+                a_dd = (a_dd + self.coef.m[40]) - h_d[41] * h_d[41] * inv_d[41];
                 jm_below = jm;
                 b_x += h_x[41] * beta[41] * inv_d[41] - w2 * (half * s[41] + l * ae_x);
-                a_xx = (a_xx + self.c.m[40]) - h_x[41] * h_x[41] * inv_d[41];
+                a_xx = (a_xx + self.coef.m[40]) - h_x[41] * h_x[41] * inv_d[41];
                 a_xd -= h_x[41] * h_d[41] * inv_d[41];
-                l = self.c.l[39];
-                half = self.c.m_l_half[39];
+                l = self.coef.l[39];
+                half = self.coef.m_l_half[39];
                 w2 = qd[40] * qd[40];
-                jm = self.c.k[39] * (q[40] - q[39]) + self.c.c[39] * (qd[40] - qd[39]);
-                d = (self.c.m_l2_third[39] + a_xx * (l * l * (c[40] * c[40])))
+                jm = self.coef.spring[39] * (q[40] - q[39])
+                    + self.coef.damper[39] * (qd[40] - qd[39]);
+                d = (self.coef.m_l2_third[39] + a_xx * (l * l * (c[40] * c[40])))
                     + (a_xd * (-2.0 * l * l * (c[40] * s[40]))
                         + a_dd * (l * l * (s[40] * s[40])));
                 inv_d[40] = 1.0 / d;
@@ -6113,21 +6137,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[40] + a_dd * c[40];
                 h_x[40] = half * c[40] + l * an_x;
                 h_d[40] = -half * s[40] + l * an_d;
-                beta[40] = -self.c.drag[39] * qd[40] * qd[40].abs()
-                    - self.c.gravity_l[39] * s[40] - jm + jm_below
+                beta[40] = -self.coef.drag[39] * qd[40] * qd[40].abs()
+                    - self.coef.gravity_l[39] * s[40] - jm + jm_below
                     - l * (c[40] * b_x - s[40] * b_d)
                     + l * l * w2 * (c[40] * ae_x - s[40] * ae_d);
                 b_d += h_d[40] * beta[40] * inv_d[40] - w2 * (half * c[40] + l * ae_d);
-                a_dd = (a_dd + self.c.m[39]) - h_d[40] * h_d[40] * inv_d[40];
+                a_dd = (a_dd + self.coef.m[39]) - h_d[40] * h_d[40] * inv_d[40];
                 jm_below = jm;
                 b_x += h_x[40] * beta[40] * inv_d[40] - w2 * (half * s[40] + l * ae_x);
-                a_xx = (a_xx + self.c.m[39]) - h_x[40] * h_x[40] * inv_d[40];
+                a_xx = (a_xx + self.coef.m[39]) - h_x[40] * h_x[40] * inv_d[40];
                 a_xd -= h_x[40] * h_d[40] * inv_d[40];
-                l = self.c.l[38];
-                half = self.c.m_l_half[38];
+                l = self.coef.l[38];
+                half = self.coef.m_l_half[38];
                 w2 = qd[39] * qd[39];
-                jm = self.c.k[38] * (q[39] - q[38]) + self.c.c[38] * (qd[39] - qd[38]);
-                d = (self.c.m_l2_third[38] + a_xx * (l * l * (c[39] * c[39])))
+                jm = self.coef.spring[38] * (q[39] - q[38])
+                    + self.coef.damper[38] * (qd[39] - qd[38]);
+                d = (self.coef.m_l2_third[38] + a_xx * (l * l * (c[39] * c[39])))
                     + (a_xd * (-2.0 * l * l * (c[39] * s[39]))
                         + a_dd * (l * l * (s[39] * s[39])));
                 inv_d[39] = 1.0 / d;
@@ -6137,21 +6162,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[39] + a_dd * c[39];
                 h_x[39] = half * c[39] + l * an_x;
                 h_d[39] = -half * s[39] + l * an_d;
-                beta[39] = -self.c.drag[38] * qd[39] * qd[39].abs()
-                    - self.c.gravity_l[38] * s[39] - jm + jm_below
+                beta[39] = -self.coef.drag[38] * qd[39] * qd[39].abs()
+                    - self.coef.gravity_l[38] * s[39] - jm + jm_below
                     - l * (c[39] * b_x - s[39] * b_d)
                     + l * l * w2 * (c[39] * ae_x - s[39] * ae_d);
                 b_d += h_d[39] * beta[39] * inv_d[39] - w2 * (half * c[39] + l * ae_d);
-                a_dd = (a_dd + self.c.m[38]) - h_d[39] * h_d[39] * inv_d[39];
+                a_dd = (a_dd + self.coef.m[38]) - h_d[39] * h_d[39] * inv_d[39];
                 jm_below = jm;
                 b_x += h_x[39] * beta[39] * inv_d[39] - w2 * (half * s[39] + l * ae_x);
-                a_xx = (a_xx + self.c.m[38]) - h_x[39] * h_x[39] * inv_d[39];
+                a_xx = (a_xx + self.coef.m[38]) - h_x[39] * h_x[39] * inv_d[39];
                 a_xd -= h_x[39] * h_d[39] * inv_d[39];
-                l = self.c.l[37];
-                half = self.c.m_l_half[37];
+                l = self.coef.l[37];
+                half = self.coef.m_l_half[37];
                 w2 = qd[38] * qd[38];
-                jm = self.c.k[37] * (q[38] - q[37]) + self.c.c[37] * (qd[38] - qd[37]);
-                d = (self.c.m_l2_third[37] + a_xx * (l * l * (c[38] * c[38])))
+                jm = self.coef.spring[37] * (q[38] - q[37])
+                    + self.coef.damper[37] * (qd[38] - qd[37]);
+                d = (self.coef.m_l2_third[37] + a_xx * (l * l * (c[38] * c[38])))
                     + (a_xd * (-2.0 * l * l * (c[38] * s[38]))
                         + a_dd * (l * l * (s[38] * s[38])));
                 inv_d[38] = 1.0 / d;
@@ -6161,21 +6187,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[38] + a_dd * c[38];
                 h_x[38] = half * c[38] + l * an_x;
                 h_d[38] = -half * s[38] + l * an_d;
-                beta[38] = -self.c.drag[37] * qd[38] * qd[38].abs()
-                    - self.c.gravity_l[37] * s[38] - jm + jm_below
+                beta[38] = -self.coef.drag[37] * qd[38] * qd[38].abs()
+                    - self.coef.gravity_l[37] * s[38] - jm + jm_below
                     - l * (c[38] * b_x - s[38] * b_d)
                     + l * l * w2 * (c[38] * ae_x - s[38] * ae_d);
                 b_d += h_d[38] * beta[38] * inv_d[38] - w2 * (half * c[38] + l * ae_d);
-                a_dd = (a_dd + self.c.m[37]) - h_d[38] * h_d[38] * inv_d[38];
+                a_dd = (a_dd + self.coef.m[37]) - h_d[38] * h_d[38] * inv_d[38];
                 jm_below = jm;
                 b_x += h_x[38] * beta[38] * inv_d[38] - w2 * (half * s[38] + l * ae_x);
-                a_xx = (a_xx + self.c.m[37]) - h_x[38] * h_x[38] * inv_d[38];
+                a_xx = (a_xx + self.coef.m[37]) - h_x[38] * h_x[38] * inv_d[38];
                 a_xd -= h_x[38] * h_d[38] * inv_d[38];
-                l = self.c.l[36];
-                half = self.c.m_l_half[36];
+                l = self.coef.l[36];
+                half = self.coef.m_l_half[36];
                 w2 = qd[37] * qd[37];
-                jm = self.c.k[36] * (q[37] - q[36]) + self.c.c[36] * (qd[37] - qd[36]);
-                d = (self.c.m_l2_third[36] + a_xx * (l * l * (c[37] * c[37])))
+                jm = self.coef.spring[36] * (q[37] - q[36])
+                    + self.coef.damper[36] * (qd[37] - qd[36]);
+                d = (self.coef.m_l2_third[36] + a_xx * (l * l * (c[37] * c[37])))
                     + (a_xd * (-2.0 * l * l * (c[37] * s[37]))
                         + a_dd * (l * l * (s[37] * s[37])));
                 inv_d[37] = 1.0 / d;
@@ -6185,21 +6212,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[37] + a_dd * c[37];
                 h_x[37] = half * c[37] + l * an_x;
                 h_d[37] = -half * s[37] + l * an_d;
-                beta[37] = -self.c.drag[36] * qd[37] * qd[37].abs()
-                    - self.c.gravity_l[36] * s[37] - jm + jm_below
+                beta[37] = -self.coef.drag[36] * qd[37] * qd[37].abs()
+                    - self.coef.gravity_l[36] * s[37] - jm + jm_below
                     - l * (c[37] * b_x - s[37] * b_d)
                     + l * l * w2 * (c[37] * ae_x - s[37] * ae_d);
                 b_d += h_d[37] * beta[37] * inv_d[37] - w2 * (half * c[37] + l * ae_d);
-                a_dd = (a_dd + self.c.m[36]) - h_d[37] * h_d[37] * inv_d[37];
+                a_dd = (a_dd + self.coef.m[36]) - h_d[37] * h_d[37] * inv_d[37];
                 jm_below = jm;
                 b_x += h_x[37] * beta[37] * inv_d[37] - w2 * (half * s[37] + l * ae_x);
-                a_xx = (a_xx + self.c.m[36]) - h_x[37] * h_x[37] * inv_d[37];
+                a_xx = (a_xx + self.coef.m[36]) - h_x[37] * h_x[37] * inv_d[37];
                 a_xd -= h_x[37] * h_d[37] * inv_d[37];
-                l = self.c.l[35];
-                half = self.c.m_l_half[35];
+                l = self.coef.l[35];
+                half = self.coef.m_l_half[35];
                 w2 = qd[36] * qd[36];
-                jm = self.c.k[35] * (q[36] - q[35]) + self.c.c[35] * (qd[36] - qd[35]);
-                d = (self.c.m_l2_third[35] + a_xx * (l * l * (c[36] * c[36])))
+                jm = self.coef.spring[35] * (q[36] - q[35])
+                    + self.coef.damper[35] * (qd[36] - qd[35]);
+                d = (self.coef.m_l2_third[35] + a_xx * (l * l * (c[36] * c[36])))
                     + (a_xd * (-2.0 * l * l * (c[36] * s[36]))
                         + a_dd * (l * l * (s[36] * s[36])));
                 inv_d[36] = 1.0 / d;
@@ -6209,21 +6237,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[36] + a_dd * c[36];
                 h_x[36] = half * c[36] + l * an_x;
                 h_d[36] = -half * s[36] + l * an_d;
-                beta[36] = -self.c.drag[35] * qd[36] * qd[36].abs()
-                    - self.c.gravity_l[35] * s[36] - jm + jm_below
+                beta[36] = -self.coef.drag[35] * qd[36] * qd[36].abs()
+                    - self.coef.gravity_l[35] * s[36] - jm + jm_below
                     - l * (c[36] * b_x - s[36] * b_d)
                     + l * l * w2 * (c[36] * ae_x - s[36] * ae_d);
                 b_d += h_d[36] * beta[36] * inv_d[36] - w2 * (half * c[36] + l * ae_d);
-                a_dd = (a_dd + self.c.m[35]) - h_d[36] * h_d[36] * inv_d[36];
+                a_dd = (a_dd + self.coef.m[35]) - h_d[36] * h_d[36] * inv_d[36];
                 jm_below = jm;
                 b_x += h_x[36] * beta[36] * inv_d[36] - w2 * (half * s[36] + l * ae_x);
-                a_xx = (a_xx + self.c.m[35]) - h_x[36] * h_x[36] * inv_d[36];
+                a_xx = (a_xx + self.coef.m[35]) - h_x[36] * h_x[36] * inv_d[36];
                 a_xd -= h_x[36] * h_d[36] * inv_d[36];
-                l = self.c.l[34];
-                half = self.c.m_l_half[34];
+                l = self.coef.l[34];
+                half = self.coef.m_l_half[34];
                 w2 = qd[35] * qd[35];
-                jm = self.c.k[34] * (q[35] - q[34]) + self.c.c[34] * (qd[35] - qd[34]);
-                d = (self.c.m_l2_third[34] + a_xx * (l * l * (c[35] * c[35])))
+                jm = self.coef.spring[34] * (q[35] - q[34])
+                    + self.coef.damper[34] * (qd[35] - qd[34]);
+                d = (self.coef.m_l2_third[34] + a_xx * (l * l * (c[35] * c[35])))
                     + (a_xd * (-2.0 * l * l * (c[35] * s[35]))
                         + a_dd * (l * l * (s[35] * s[35])));
                 inv_d[35] = 1.0 / d;
@@ -6233,21 +6262,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[35] + a_dd * c[35];
                 h_x[35] = half * c[35] + l * an_x;
                 h_d[35] = -half * s[35] + l * an_d;
-                beta[35] = -self.c.drag[34] * qd[35] * qd[35].abs()
-                    - self.c.gravity_l[34] * s[35] - jm + jm_below
+                beta[35] = -self.coef.drag[34] * qd[35] * qd[35].abs()
+                    - self.coef.gravity_l[34] * s[35] - jm + jm_below
                     - l * (c[35] * b_x - s[35] * b_d)
                     + l * l * w2 * (c[35] * ae_x - s[35] * ae_d);
                 b_d += h_d[35] * beta[35] * inv_d[35] - w2 * (half * c[35] + l * ae_d);
-                a_dd = (a_dd + self.c.m[34]) - h_d[35] * h_d[35] * inv_d[35];
+                a_dd = (a_dd + self.coef.m[34]) - h_d[35] * h_d[35] * inv_d[35];
                 jm_below = jm;
                 b_x += h_x[35] * beta[35] * inv_d[35] - w2 * (half * s[35] + l * ae_x);
-                a_xx = (a_xx + self.c.m[34]) - h_x[35] * h_x[35] * inv_d[35];
+                a_xx = (a_xx + self.coef.m[34]) - h_x[35] * h_x[35] * inv_d[35];
                 a_xd -= h_x[35] * h_d[35] * inv_d[35];
-                l = self.c.l[33];
-                half = self.c.m_l_half[33];
+                l = self.coef.l[33];
+                half = self.coef.m_l_half[33];
                 w2 = qd[34] * qd[34];
-                jm = self.c.k[33] * (q[34] - q[33]) + self.c.c[33] * (qd[34] - qd[33]);
-                d = (self.c.m_l2_third[33] + a_xx * (l * l * (c[34] * c[34])))
+                jm = self.coef.spring[33] * (q[34] - q[33])
+                    + self.coef.damper[33] * (qd[34] - qd[33]);
+                d = (self.coef.m_l2_third[33] + a_xx * (l * l * (c[34] * c[34])))
                     + (a_xd * (-2.0 * l * l * (c[34] * s[34]))
                         + a_dd * (l * l * (s[34] * s[34])));
                 inv_d[34] = 1.0 / d;
@@ -6257,21 +6287,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[34] + a_dd * c[34];
                 h_x[34] = half * c[34] + l * an_x;
                 h_d[34] = -half * s[34] + l * an_d;
-                beta[34] = -self.c.drag[33] * qd[34] * qd[34].abs()
-                    - self.c.gravity_l[33] * s[34] - jm + jm_below
+                beta[34] = -self.coef.drag[33] * qd[34] * qd[34].abs()
+                    - self.coef.gravity_l[33] * s[34] - jm + jm_below
                     - l * (c[34] * b_x - s[34] * b_d)
                     + l * l * w2 * (c[34] * ae_x - s[34] * ae_d);
                 b_d += h_d[34] * beta[34] * inv_d[34] - w2 * (half * c[34] + l * ae_d);
-                a_dd = (a_dd + self.c.m[33]) - h_d[34] * h_d[34] * inv_d[34];
+                a_dd = (a_dd + self.coef.m[33]) - h_d[34] * h_d[34] * inv_d[34];
                 jm_below = jm;
                 b_x += h_x[34] * beta[34] * inv_d[34] - w2 * (half * s[34] + l * ae_x);
-                a_xx = (a_xx + self.c.m[33]) - h_x[34] * h_x[34] * inv_d[34];
+                a_xx = (a_xx + self.coef.m[33]) - h_x[34] * h_x[34] * inv_d[34];
                 a_xd -= h_x[34] * h_d[34] * inv_d[34];
-                l = self.c.l[32];
-                half = self.c.m_l_half[32];
+                l = self.coef.l[32];
+                half = self.coef.m_l_half[32];
                 w2 = qd[33] * qd[33];
-                jm = self.c.k[32] * (q[33] - q[32]) + self.c.c[32] * (qd[33] - qd[32]);
-                d = (self.c.m_l2_third[32] + a_xx * (l * l * (c[33] * c[33])))
+                jm = self.coef.spring[32] * (q[33] - q[32])
+                    + self.coef.damper[32] * (qd[33] - qd[32]);
+                d = (self.coef.m_l2_third[32] + a_xx * (l * l * (c[33] * c[33])))
                     + (a_xd * (-2.0 * l * l * (c[33] * s[33]))
                         + a_dd * (l * l * (s[33] * s[33])));
                 inv_d[33] = 1.0 / d;
@@ -6281,21 +6312,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[33] + a_dd * c[33];
                 h_x[33] = half * c[33] + l * an_x;
                 h_d[33] = -half * s[33] + l * an_d;
-                beta[33] = -self.c.drag[32] * qd[33] * qd[33].abs()
-                    - self.c.gravity_l[32] * s[33] - jm + jm_below
+                beta[33] = -self.coef.drag[32] * qd[33] * qd[33].abs()
+                    - self.coef.gravity_l[32] * s[33] - jm + jm_below
                     - l * (c[33] * b_x - s[33] * b_d)
                     + l * l * w2 * (c[33] * ae_x - s[33] * ae_d);
                 b_d += h_d[33] * beta[33] * inv_d[33] - w2 * (half * c[33] + l * ae_d);
-                a_dd = (a_dd + self.c.m[32]) - h_d[33] * h_d[33] * inv_d[33];
+                a_dd = (a_dd + self.coef.m[32]) - h_d[33] * h_d[33] * inv_d[33];
                 jm_below = jm;
                 b_x += h_x[33] * beta[33] * inv_d[33] - w2 * (half * s[33] + l * ae_x);
-                a_xx = (a_xx + self.c.m[32]) - h_x[33] * h_x[33] * inv_d[33];
+                a_xx = (a_xx + self.coef.m[32]) - h_x[33] * h_x[33] * inv_d[33];
                 a_xd -= h_x[33] * h_d[33] * inv_d[33];
-                l = self.c.l[31];
-                half = self.c.m_l_half[31];
+                l = self.coef.l[31];
+                half = self.coef.m_l_half[31];
                 w2 = qd[32] * qd[32];
-                jm = self.c.k[31] * (q[32] - q[31]) + self.c.c[31] * (qd[32] - qd[31]);
-                d = (self.c.m_l2_third[31] + a_xx * (l * l * (c[32] * c[32])))
+                jm = self.coef.spring[31] * (q[32] - q[31])
+                    + self.coef.damper[31] * (qd[32] - qd[31]);
+                d = (self.coef.m_l2_third[31] + a_xx * (l * l * (c[32] * c[32])))
                     + (a_xd * (-2.0 * l * l * (c[32] * s[32]))
                         + a_dd * (l * l * (s[32] * s[32])));
                 inv_d[32] = 1.0 / d;
@@ -6305,21 +6337,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[32] + a_dd * c[32];
                 h_x[32] = half * c[32] + l * an_x;
                 h_d[32] = -half * s[32] + l * an_d;
-                beta[32] = -self.c.drag[31] * qd[32] * qd[32].abs()
-                    - self.c.gravity_l[31] * s[32] - jm + jm_below
+                beta[32] = -self.coef.drag[31] * qd[32] * qd[32].abs()
+                    - self.coef.gravity_l[31] * s[32] - jm + jm_below
                     - l * (c[32] * b_x - s[32] * b_d)
                     + l * l * w2 * (c[32] * ae_x - s[32] * ae_d);
                 b_d += h_d[32] * beta[32] * inv_d[32] - w2 * (half * c[32] + l * ae_d);
-                a_dd = (a_dd + self.c.m[31]) - h_d[32] * h_d[32] * inv_d[32];
+                a_dd = (a_dd + self.coef.m[31]) - h_d[32] * h_d[32] * inv_d[32];
                 jm_below = jm;
                 b_x += h_x[32] * beta[32] * inv_d[32] - w2 * (half * s[32] + l * ae_x);
-                a_xx = (a_xx + self.c.m[31]) - h_x[32] * h_x[32] * inv_d[32];
+                a_xx = (a_xx + self.coef.m[31]) - h_x[32] * h_x[32] * inv_d[32];
                 a_xd -= h_x[32] * h_d[32] * inv_d[32];
-                l = self.c.l[30];
-                half = self.c.m_l_half[30];
+                l = self.coef.l[30];
+                half = self.coef.m_l_half[30];
                 w2 = qd[31] * qd[31];
-                jm = self.c.k[30] * (q[31] - q[30]) + self.c.c[30] * (qd[31] - qd[30]);
-                d = (self.c.m_l2_third[30] + a_xx * (l * l * (c[31] * c[31])))
+                jm = self.coef.spring[30] * (q[31] - q[30])
+                    + self.coef.damper[30] * (qd[31] - qd[30]);
+                d = (self.coef.m_l2_third[30] + a_xx * (l * l * (c[31] * c[31])))
                     + (a_xd * (-2.0 * l * l * (c[31] * s[31]))
                         + a_dd * (l * l * (s[31] * s[31])));
                 inv_d[31] = 1.0 / d;
@@ -6329,21 +6362,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[31] + a_dd * c[31];
                 h_x[31] = half * c[31] + l * an_x;
                 h_d[31] = -half * s[31] + l * an_d;
-                beta[31] = -self.c.drag[30] * qd[31] * qd[31].abs()
-                    - self.c.gravity_l[30] * s[31] - jm + jm_below
+                beta[31] = -self.coef.drag[30] * qd[31] * qd[31].abs()
+                    - self.coef.gravity_l[30] * s[31] - jm + jm_below
                     - l * (c[31] * b_x - s[31] * b_d)
                     + l * l * w2 * (c[31] * ae_x - s[31] * ae_d);
                 b_d += h_d[31] * beta[31] * inv_d[31] - w2 * (half * c[31] + l * ae_d);
-                a_dd = (a_dd + self.c.m[30]) - h_d[31] * h_d[31] * inv_d[31];
+                a_dd = (a_dd + self.coef.m[30]) - h_d[31] * h_d[31] * inv_d[31];
                 jm_below = jm;
                 b_x += h_x[31] * beta[31] * inv_d[31] - w2 * (half * s[31] + l * ae_x);
-                a_xx = (a_xx + self.c.m[30]) - h_x[31] * h_x[31] * inv_d[31];
+                a_xx = (a_xx + self.coef.m[30]) - h_x[31] * h_x[31] * inv_d[31];
                 a_xd -= h_x[31] * h_d[31] * inv_d[31];
-                l = self.c.l[29];
-                half = self.c.m_l_half[29];
+                l = self.coef.l[29];
+                half = self.coef.m_l_half[29];
                 w2 = qd[30] * qd[30];
-                jm = self.c.k[29] * (q[30] - q[29]) + self.c.c[29] * (qd[30] - qd[29]);
-                d = (self.c.m_l2_third[29] + a_xx * (l * l * (c[30] * c[30])))
+                jm = self.coef.spring[29] * (q[30] - q[29])
+                    + self.coef.damper[29] * (qd[30] - qd[29]);
+                d = (self.coef.m_l2_third[29] + a_xx * (l * l * (c[30] * c[30])))
                     + (a_xd * (-2.0 * l * l * (c[30] * s[30]))
                         + a_dd * (l * l * (s[30] * s[30])));
                 inv_d[30] = 1.0 / d;
@@ -6353,21 +6387,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[30] + a_dd * c[30];
                 h_x[30] = half * c[30] + l * an_x;
                 h_d[30] = -half * s[30] + l * an_d;
-                beta[30] = -self.c.drag[29] * qd[30] * qd[30].abs()
-                    - self.c.gravity_l[29] * s[30] - jm + jm_below
+                beta[30] = -self.coef.drag[29] * qd[30] * qd[30].abs()
+                    - self.coef.gravity_l[29] * s[30] - jm + jm_below
                     - l * (c[30] * b_x - s[30] * b_d)
                     + l * l * w2 * (c[30] * ae_x - s[30] * ae_d);
                 b_d += h_d[30] * beta[30] * inv_d[30] - w2 * (half * c[30] + l * ae_d);
-                a_dd = (a_dd + self.c.m[29]) - h_d[30] * h_d[30] * inv_d[30];
+                a_dd = (a_dd + self.coef.m[29]) - h_d[30] * h_d[30] * inv_d[30];
                 jm_below = jm;
                 b_x += h_x[30] * beta[30] * inv_d[30] - w2 * (half * s[30] + l * ae_x);
-                a_xx = (a_xx + self.c.m[29]) - h_x[30] * h_x[30] * inv_d[30];
+                a_xx = (a_xx + self.coef.m[29]) - h_x[30] * h_x[30] * inv_d[30];
                 a_xd -= h_x[30] * h_d[30] * inv_d[30];
-                l = self.c.l[28];
-                half = self.c.m_l_half[28];
+                l = self.coef.l[28];
+                half = self.coef.m_l_half[28];
                 w2 = qd[29] * qd[29];
-                jm = self.c.k[28] * (q[29] - q[28]) + self.c.c[28] * (qd[29] - qd[28]);
-                d = (self.c.m_l2_third[28] + a_xx * (l * l * (c[29] * c[29])))
+                jm = self.coef.spring[28] * (q[29] - q[28])
+                    + self.coef.damper[28] * (qd[29] - qd[28]);
+                d = (self.coef.m_l2_third[28] + a_xx * (l * l * (c[29] * c[29])))
                     + (a_xd * (-2.0 * l * l * (c[29] * s[29]))
                         + a_dd * (l * l * (s[29] * s[29])));
                 inv_d[29] = 1.0 / d;
@@ -6377,21 +6412,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[29] + a_dd * c[29];
                 h_x[29] = half * c[29] + l * an_x;
                 h_d[29] = -half * s[29] + l * an_d;
-                beta[29] = -self.c.drag[28] * qd[29] * qd[29].abs()
-                    - self.c.gravity_l[28] * s[29] - jm + jm_below
+                beta[29] = -self.coef.drag[28] * qd[29] * qd[29].abs()
+                    - self.coef.gravity_l[28] * s[29] - jm + jm_below
                     - l * (c[29] * b_x - s[29] * b_d)
                     + l * l * w2 * (c[29] * ae_x - s[29] * ae_d);
                 b_d += h_d[29] * beta[29] * inv_d[29] - w2 * (half * c[29] + l * ae_d);
-                a_dd = (a_dd + self.c.m[28]) - h_d[29] * h_d[29] * inv_d[29];
+                a_dd = (a_dd + self.coef.m[28]) - h_d[29] * h_d[29] * inv_d[29];
                 jm_below = jm;
                 b_x += h_x[29] * beta[29] * inv_d[29] - w2 * (half * s[29] + l * ae_x);
-                a_xx = (a_xx + self.c.m[28]) - h_x[29] * h_x[29] * inv_d[29];
+                a_xx = (a_xx + self.coef.m[28]) - h_x[29] * h_x[29] * inv_d[29];
                 a_xd -= h_x[29] * h_d[29] * inv_d[29];
-                l = self.c.l[27];
-                half = self.c.m_l_half[27];
+                l = self.coef.l[27];
+                half = self.coef.m_l_half[27];
                 w2 = qd[28] * qd[28];
-                jm = self.c.k[27] * (q[28] - q[27]) + self.c.c[27] * (qd[28] - qd[27]);
-                d = (self.c.m_l2_third[27] + a_xx * (l * l * (c[28] * c[28])))
+                jm = self.coef.spring[27] * (q[28] - q[27])
+                    + self.coef.damper[27] * (qd[28] - qd[27]);
+                d = (self.coef.m_l2_third[27] + a_xx * (l * l * (c[28] * c[28])))
                     + (a_xd * (-2.0 * l * l * (c[28] * s[28]))
                         + a_dd * (l * l * (s[28] * s[28])));
                 inv_d[28] = 1.0 / d;
@@ -6401,21 +6437,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[28] + a_dd * c[28];
                 h_x[28] = half * c[28] + l * an_x;
                 h_d[28] = -half * s[28] + l * an_d;
-                beta[28] = -self.c.drag[27] * qd[28] * qd[28].abs()
-                    - self.c.gravity_l[27] * s[28] - jm + jm_below
+                beta[28] = -self.coef.drag[27] * qd[28] * qd[28].abs()
+                    - self.coef.gravity_l[27] * s[28] - jm + jm_below
                     - l * (c[28] * b_x - s[28] * b_d)
                     + l * l * w2 * (c[28] * ae_x - s[28] * ae_d);
                 b_d += h_d[28] * beta[28] * inv_d[28] - w2 * (half * c[28] + l * ae_d);
-                a_dd = (a_dd + self.c.m[27]) - h_d[28] * h_d[28] * inv_d[28];
+                a_dd = (a_dd + self.coef.m[27]) - h_d[28] * h_d[28] * inv_d[28];
                 jm_below = jm;
                 b_x += h_x[28] * beta[28] * inv_d[28] - w2 * (half * s[28] + l * ae_x);
-                a_xx = (a_xx + self.c.m[27]) - h_x[28] * h_x[28] * inv_d[28];
+                a_xx = (a_xx + self.coef.m[27]) - h_x[28] * h_x[28] * inv_d[28];
                 a_xd -= h_x[28] * h_d[28] * inv_d[28];
-                l = self.c.l[26];
-                half = self.c.m_l_half[26];
+                l = self.coef.l[26];
+                half = self.coef.m_l_half[26];
                 w2 = qd[27] * qd[27];
-                jm = self.c.k[26] * (q[27] - q[26]) + self.c.c[26] * (qd[27] - qd[26]);
-                d = (self.c.m_l2_third[26] + a_xx * (l * l * (c[27] * c[27])))
+                jm = self.coef.spring[26] * (q[27] - q[26])
+                    + self.coef.damper[26] * (qd[27] - qd[26]);
+                d = (self.coef.m_l2_third[26] + a_xx * (l * l * (c[27] * c[27])))
                     + (a_xd * (-2.0 * l * l * (c[27] * s[27]))
                         + a_dd * (l * l * (s[27] * s[27])));
                 inv_d[27] = 1.0 / d;
@@ -6425,21 +6462,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[27] + a_dd * c[27];
                 h_x[27] = half * c[27] + l * an_x;
                 h_d[27] = -half * s[27] + l * an_d;
-                beta[27] = -self.c.drag[26] * qd[27] * qd[27].abs()
-                    - self.c.gravity_l[26] * s[27] - jm + jm_below
+                beta[27] = -self.coef.drag[26] * qd[27] * qd[27].abs()
+                    - self.coef.gravity_l[26] * s[27] - jm + jm_below
                     - l * (c[27] * b_x - s[27] * b_d)
                     + l * l * w2 * (c[27] * ae_x - s[27] * ae_d);
                 b_d += h_d[27] * beta[27] * inv_d[27] - w2 * (half * c[27] + l * ae_d);
-                a_dd = (a_dd + self.c.m[26]) - h_d[27] * h_d[27] * inv_d[27];
+                a_dd = (a_dd + self.coef.m[26]) - h_d[27] * h_d[27] * inv_d[27];
                 jm_below = jm;
                 b_x += h_x[27] * beta[27] * inv_d[27] - w2 * (half * s[27] + l * ae_x);
-                a_xx = (a_xx + self.c.m[26]) - h_x[27] * h_x[27] * inv_d[27];
+                a_xx = (a_xx + self.coef.m[26]) - h_x[27] * h_x[27] * inv_d[27];
                 a_xd -= h_x[27] * h_d[27] * inv_d[27];
-                l = self.c.l[25];
-                half = self.c.m_l_half[25];
+                l = self.coef.l[25];
+                half = self.coef.m_l_half[25];
                 w2 = qd[26] * qd[26];
-                jm = self.c.k[25] * (q[26] - q[25]) + self.c.c[25] * (qd[26] - qd[25]);
-                d = (self.c.m_l2_third[25] + a_xx * (l * l * (c[26] * c[26])))
+                jm = self.coef.spring[25] * (q[26] - q[25])
+                    + self.coef.damper[25] * (qd[26] - qd[25]);
+                d = (self.coef.m_l2_third[25] + a_xx * (l * l * (c[26] * c[26])))
                     + (a_xd * (-2.0 * l * l * (c[26] * s[26]))
                         + a_dd * (l * l * (s[26] * s[26])));
                 inv_d[26] = 1.0 / d;
@@ -6449,21 +6487,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[26] + a_dd * c[26];
                 h_x[26] = half * c[26] + l * an_x;
                 h_d[26] = -half * s[26] + l * an_d;
-                beta[26] = -self.c.drag[25] * qd[26] * qd[26].abs()
-                    - self.c.gravity_l[25] * s[26] - jm + jm_below
+                beta[26] = -self.coef.drag[25] * qd[26] * qd[26].abs()
+                    - self.coef.gravity_l[25] * s[26] - jm + jm_below
                     - l * (c[26] * b_x - s[26] * b_d)
                     + l * l * w2 * (c[26] * ae_x - s[26] * ae_d);
                 b_d += h_d[26] * beta[26] * inv_d[26] - w2 * (half * c[26] + l * ae_d);
-                a_dd = (a_dd + self.c.m[25]) - h_d[26] * h_d[26] * inv_d[26];
+                a_dd = (a_dd + self.coef.m[25]) - h_d[26] * h_d[26] * inv_d[26];
                 jm_below = jm;
                 b_x += h_x[26] * beta[26] * inv_d[26] - w2 * (half * s[26] + l * ae_x);
-                a_xx = (a_xx + self.c.m[25]) - h_x[26] * h_x[26] * inv_d[26];
+                a_xx = (a_xx + self.coef.m[25]) - h_x[26] * h_x[26] * inv_d[26];
                 a_xd -= h_x[26] * h_d[26] * inv_d[26];
-                l = self.c.l[24];
-                half = self.c.m_l_half[24];
+                l = self.coef.l[24];
+                half = self.coef.m_l_half[24];
                 w2 = qd[25] * qd[25];
-                jm = self.c.k[24] * (q[25] - q[24]) + self.c.c[24] * (qd[25] - qd[24]);
-                d = (self.c.m_l2_third[24] + a_xx * (l * l * (c[25] * c[25])))
+                jm = self.coef.spring[24] * (q[25] - q[24])
+                    + self.coef.damper[24] * (qd[25] - qd[24]);
+                d = (self.coef.m_l2_third[24] + a_xx * (l * l * (c[25] * c[25])))
                     + (a_xd * (-2.0 * l * l * (c[25] * s[25]))
                         + a_dd * (l * l * (s[25] * s[25])));
                 inv_d[25] = 1.0 / d;
@@ -6473,21 +6512,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[25] + a_dd * c[25];
                 h_x[25] = half * c[25] + l * an_x;
                 h_d[25] = -half * s[25] + l * an_d;
-                beta[25] = -self.c.drag[24] * qd[25] * qd[25].abs()
-                    - self.c.gravity_l[24] * s[25] - jm + jm_below
+                beta[25] = -self.coef.drag[24] * qd[25] * qd[25].abs()
+                    - self.coef.gravity_l[24] * s[25] - jm + jm_below
                     - l * (c[25] * b_x - s[25] * b_d)
                     + l * l * w2 * (c[25] * ae_x - s[25] * ae_d);
                 b_d += h_d[25] * beta[25] * inv_d[25] - w2 * (half * c[25] + l * ae_d);
-                a_dd = (a_dd + self.c.m[24]) - h_d[25] * h_d[25] * inv_d[25];
+                a_dd = (a_dd + self.coef.m[24]) - h_d[25] * h_d[25] * inv_d[25];
                 jm_below = jm;
                 b_x += h_x[25] * beta[25] * inv_d[25] - w2 * (half * s[25] + l * ae_x);
-                a_xx = (a_xx + self.c.m[24]) - h_x[25] * h_x[25] * inv_d[25];
+                a_xx = (a_xx + self.coef.m[24]) - h_x[25] * h_x[25] * inv_d[25];
                 a_xd -= h_x[25] * h_d[25] * inv_d[25];
-                l = self.c.l[23];
-                half = self.c.m_l_half[23];
+                l = self.coef.l[23];
+                half = self.coef.m_l_half[23];
                 w2 = qd[24] * qd[24];
-                jm = self.c.k[23] * (q[24] - q[23]) + self.c.c[23] * (qd[24] - qd[23]);
-                d = (self.c.m_l2_third[23] + a_xx * (l * l * (c[24] * c[24])))
+                jm = self.coef.spring[23] * (q[24] - q[23])
+                    + self.coef.damper[23] * (qd[24] - qd[23]);
+                d = (self.coef.m_l2_third[23] + a_xx * (l * l * (c[24] * c[24])))
                     + (a_xd * (-2.0 * l * l * (c[24] * s[24]))
                         + a_dd * (l * l * (s[24] * s[24])));
                 inv_d[24] = 1.0 / d;
@@ -6497,21 +6537,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[24] + a_dd * c[24];
                 h_x[24] = half * c[24] + l * an_x;
                 h_d[24] = -half * s[24] + l * an_d;
-                beta[24] = -self.c.drag[23] * qd[24] * qd[24].abs()
-                    - self.c.gravity_l[23] * s[24] - jm + jm_below
+                beta[24] = -self.coef.drag[23] * qd[24] * qd[24].abs()
+                    - self.coef.gravity_l[23] * s[24] - jm + jm_below
                     - l * (c[24] * b_x - s[24] * b_d)
                     + l * l * w2 * (c[24] * ae_x - s[24] * ae_d);
                 b_d += h_d[24] * beta[24] * inv_d[24] - w2 * (half * c[24] + l * ae_d);
-                a_dd = (a_dd + self.c.m[23]) - h_d[24] * h_d[24] * inv_d[24];
+                a_dd = (a_dd + self.coef.m[23]) - h_d[24] * h_d[24] * inv_d[24];
                 jm_below = jm;
                 b_x += h_x[24] * beta[24] * inv_d[24] - w2 * (half * s[24] + l * ae_x);
-                a_xx = (a_xx + self.c.m[23]) - h_x[24] * h_x[24] * inv_d[24];
+                a_xx = (a_xx + self.coef.m[23]) - h_x[24] * h_x[24] * inv_d[24];
                 a_xd -= h_x[24] * h_d[24] * inv_d[24];
-                l = self.c.l[22];
-                half = self.c.m_l_half[22];
+                l = self.coef.l[22];
+                half = self.coef.m_l_half[22];
                 w2 = qd[23] * qd[23];
-                jm = self.c.k[22] * (q[23] - q[22]) + self.c.c[22] * (qd[23] - qd[22]);
-                d = (self.c.m_l2_third[22] + a_xx * (l * l * (c[23] * c[23])))
+                jm = self.coef.spring[22] * (q[23] - q[22])
+                    + self.coef.damper[22] * (qd[23] - qd[22]);
+                d = (self.coef.m_l2_third[22] + a_xx * (l * l * (c[23] * c[23])))
                     + (a_xd * (-2.0 * l * l * (c[23] * s[23]))
                         + a_dd * (l * l * (s[23] * s[23])));
                 inv_d[23] = 1.0 / d;
@@ -6521,21 +6562,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[23] + a_dd * c[23];
                 h_x[23] = half * c[23] + l * an_x;
                 h_d[23] = -half * s[23] + l * an_d;
-                beta[23] = -self.c.drag[22] * qd[23] * qd[23].abs()
-                    - self.c.gravity_l[22] * s[23] - jm + jm_below
+                beta[23] = -self.coef.drag[22] * qd[23] * qd[23].abs()
+                    - self.coef.gravity_l[22] * s[23] - jm + jm_below
                     - l * (c[23] * b_x - s[23] * b_d)
                     + l * l * w2 * (c[23] * ae_x - s[23] * ae_d);
                 b_d += h_d[23] * beta[23] * inv_d[23] - w2 * (half * c[23] + l * ae_d);
-                a_dd = (a_dd + self.c.m[22]) - h_d[23] * h_d[23] * inv_d[23];
+                a_dd = (a_dd + self.coef.m[22]) - h_d[23] * h_d[23] * inv_d[23];
                 jm_below = jm;
                 b_x += h_x[23] * beta[23] * inv_d[23] - w2 * (half * s[23] + l * ae_x);
-                a_xx = (a_xx + self.c.m[22]) - h_x[23] * h_x[23] * inv_d[23];
+                a_xx = (a_xx + self.coef.m[22]) - h_x[23] * h_x[23] * inv_d[23];
                 a_xd -= h_x[23] * h_d[23] * inv_d[23];
-                l = self.c.l[21];
-                half = self.c.m_l_half[21];
+                l = self.coef.l[21];
+                half = self.coef.m_l_half[21];
                 w2 = qd[22] * qd[22];
-                jm = self.c.k[21] * (q[22] - q[21]) + self.c.c[21] * (qd[22] - qd[21]);
-                d = (self.c.m_l2_third[21] + a_xx * (l * l * (c[22] * c[22])))
+                jm = self.coef.spring[21] * (q[22] - q[21])
+                    + self.coef.damper[21] * (qd[22] - qd[21]);
+                d = (self.coef.m_l2_third[21] + a_xx * (l * l * (c[22] * c[22])))
                     + (a_xd * (-2.0 * l * l * (c[22] * s[22]))
                         + a_dd * (l * l * (s[22] * s[22])));
                 inv_d[22] = 1.0 / d;
@@ -6545,21 +6587,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[22] + a_dd * c[22];
                 h_x[22] = half * c[22] + l * an_x;
                 h_d[22] = -half * s[22] + l * an_d;
-                beta[22] = -self.c.drag[21] * qd[22] * qd[22].abs()
-                    - self.c.gravity_l[21] * s[22] - jm + jm_below
+                beta[22] = -self.coef.drag[21] * qd[22] * qd[22].abs()
+                    - self.coef.gravity_l[21] * s[22] - jm + jm_below
                     - l * (c[22] * b_x - s[22] * b_d)
                     + l * l * w2 * (c[22] * ae_x - s[22] * ae_d);
                 b_d += h_d[22] * beta[22] * inv_d[22] - w2 * (half * c[22] + l * ae_d);
-                a_dd = (a_dd + self.c.m[21]) - h_d[22] * h_d[22] * inv_d[22];
+                a_dd = (a_dd + self.coef.m[21]) - h_d[22] * h_d[22] * inv_d[22];
                 jm_below = jm;
                 b_x += h_x[22] * beta[22] * inv_d[22] - w2 * (half * s[22] + l * ae_x);
-                a_xx = (a_xx + self.c.m[21]) - h_x[22] * h_x[22] * inv_d[22];
+                a_xx = (a_xx + self.coef.m[21]) - h_x[22] * h_x[22] * inv_d[22];
                 a_xd -= h_x[22] * h_d[22] * inv_d[22];
-                l = self.c.l[20];
-                half = self.c.m_l_half[20];
+                l = self.coef.l[20];
+                half = self.coef.m_l_half[20];
                 w2 = qd[21] * qd[21];
-                jm = self.c.k[20] * (q[21] - q[20]) + self.c.c[20] * (qd[21] - qd[20]);
-                d = (self.c.m_l2_third[20] + a_xx * (l * l * (c[21] * c[21])))
+                jm = self.coef.spring[20] * (q[21] - q[20])
+                    + self.coef.damper[20] * (qd[21] - qd[20]);
+                d = (self.coef.m_l2_third[20] + a_xx * (l * l * (c[21] * c[21])))
                     + (a_xd * (-2.0 * l * l * (c[21] * s[21]))
                         + a_dd * (l * l * (s[21] * s[21])));
                 inv_d[21] = 1.0 / d;
@@ -6569,21 +6612,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[21] + a_dd * c[21];
                 h_x[21] = half * c[21] + l * an_x;
                 h_d[21] = -half * s[21] + l * an_d;
-                beta[21] = -self.c.drag[20] * qd[21] * qd[21].abs()
-                    - self.c.gravity_l[20] * s[21] - jm + jm_below
+                beta[21] = -self.coef.drag[20] * qd[21] * qd[21].abs()
+                    - self.coef.gravity_l[20] * s[21] - jm + jm_below
                     - l * (c[21] * b_x - s[21] * b_d)
                     + l * l * w2 * (c[21] * ae_x - s[21] * ae_d);
                 b_d += h_d[21] * beta[21] * inv_d[21] - w2 * (half * c[21] + l * ae_d);
-                a_dd = (a_dd + self.c.m[20]) - h_d[21] * h_d[21] * inv_d[21];
+                a_dd = (a_dd + self.coef.m[20]) - h_d[21] * h_d[21] * inv_d[21];
                 jm_below = jm;
                 b_x += h_x[21] * beta[21] * inv_d[21] - w2 * (half * s[21] + l * ae_x);
-                a_xx = (a_xx + self.c.m[20]) - h_x[21] * h_x[21] * inv_d[21];
+                a_xx = (a_xx + self.coef.m[20]) - h_x[21] * h_x[21] * inv_d[21];
                 a_xd -= h_x[21] * h_d[21] * inv_d[21];
-                l = self.c.l[19];
-                half = self.c.m_l_half[19];
+                l = self.coef.l[19];
+                half = self.coef.m_l_half[19];
                 w2 = qd[20] * qd[20];
-                jm = self.c.k[19] * (q[20] - q[19]) + self.c.c[19] * (qd[20] - qd[19]);
-                d = (self.c.m_l2_third[19] + a_xx * (l * l * (c[20] * c[20])))
+                jm = self.coef.spring[19] * (q[20] - q[19])
+                    + self.coef.damper[19] * (qd[20] - qd[19]);
+                d = (self.coef.m_l2_third[19] + a_xx * (l * l * (c[20] * c[20])))
                     + (a_xd * (-2.0 * l * l * (c[20] * s[20]))
                         + a_dd * (l * l * (s[20] * s[20])));
                 inv_d[20] = 1.0 / d;
@@ -6593,21 +6637,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[20] + a_dd * c[20];
                 h_x[20] = half * c[20] + l * an_x;
                 h_d[20] = -half * s[20] + l * an_d;
-                beta[20] = -self.c.drag[19] * qd[20] * qd[20].abs()
-                    - self.c.gravity_l[19] * s[20] - jm + jm_below
+                beta[20] = -self.coef.drag[19] * qd[20] * qd[20].abs()
+                    - self.coef.gravity_l[19] * s[20] - jm + jm_below
                     - l * (c[20] * b_x - s[20] * b_d)
                     + l * l * w2 * (c[20] * ae_x - s[20] * ae_d);
                 b_d += h_d[20] * beta[20] * inv_d[20] - w2 * (half * c[20] + l * ae_d);
-                a_dd = (a_dd + self.c.m[19]) - h_d[20] * h_d[20] * inv_d[20];
+                a_dd = (a_dd + self.coef.m[19]) - h_d[20] * h_d[20] * inv_d[20];
                 jm_below = jm;
                 b_x += h_x[20] * beta[20] * inv_d[20] - w2 * (half * s[20] + l * ae_x);
-                a_xx = (a_xx + self.c.m[19]) - h_x[20] * h_x[20] * inv_d[20];
+                a_xx = (a_xx + self.coef.m[19]) - h_x[20] * h_x[20] * inv_d[20];
                 a_xd -= h_x[20] * h_d[20] * inv_d[20];
-                l = self.c.l[18];
-                half = self.c.m_l_half[18];
+                l = self.coef.l[18];
+                half = self.coef.m_l_half[18];
                 w2 = qd[19] * qd[19];
-                jm = self.c.k[18] * (q[19] - q[18]) + self.c.c[18] * (qd[19] - qd[18]);
-                d = (self.c.m_l2_third[18] + a_xx * (l * l * (c[19] * c[19])))
+                jm = self.coef.spring[18] * (q[19] - q[18])
+                    + self.coef.damper[18] * (qd[19] - qd[18]);
+                d = (self.coef.m_l2_third[18] + a_xx * (l * l * (c[19] * c[19])))
                     + (a_xd * (-2.0 * l * l * (c[19] * s[19]))
                         + a_dd * (l * l * (s[19] * s[19])));
                 inv_d[19] = 1.0 / d;
@@ -6617,21 +6662,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[19] + a_dd * c[19];
                 h_x[19] = half * c[19] + l * an_x;
                 h_d[19] = -half * s[19] + l * an_d;
-                beta[19] = -self.c.drag[18] * qd[19] * qd[19].abs()
-                    - self.c.gravity_l[18] * s[19] - jm + jm_below
+                beta[19] = -self.coef.drag[18] * qd[19] * qd[19].abs()
+                    - self.coef.gravity_l[18] * s[19] - jm + jm_below
                     - l * (c[19] * b_x - s[19] * b_d)
                     + l * l * w2 * (c[19] * ae_x - s[19] * ae_d);
                 b_d += h_d[19] * beta[19] * inv_d[19] - w2 * (half * c[19] + l * ae_d);
-                a_dd = (a_dd + self.c.m[18]) - h_d[19] * h_d[19] * inv_d[19];
+                a_dd = (a_dd + self.coef.m[18]) - h_d[19] * h_d[19] * inv_d[19];
                 jm_below = jm;
                 b_x += h_x[19] * beta[19] * inv_d[19] - w2 * (half * s[19] + l * ae_x);
-                a_xx = (a_xx + self.c.m[18]) - h_x[19] * h_x[19] * inv_d[19];
+                a_xx = (a_xx + self.coef.m[18]) - h_x[19] * h_x[19] * inv_d[19];
                 a_xd -= h_x[19] * h_d[19] * inv_d[19];
-                l = self.c.l[17];
-                half = self.c.m_l_half[17];
+                l = self.coef.l[17];
+                half = self.coef.m_l_half[17];
                 w2 = qd[18] * qd[18];
-                jm = self.c.k[17] * (q[18] - q[17]) + self.c.c[17] * (qd[18] - qd[17]);
-                d = (self.c.m_l2_third[17] + a_xx * (l * l * (c[18] * c[18])))
+                jm = self.coef.spring[17] * (q[18] - q[17])
+                    + self.coef.damper[17] * (qd[18] - qd[17]);
+                d = (self.coef.m_l2_third[17] + a_xx * (l * l * (c[18] * c[18])))
                     + (a_xd * (-2.0 * l * l * (c[18] * s[18]))
                         + a_dd * (l * l * (s[18] * s[18])));
                 inv_d[18] = 1.0 / d;
@@ -6641,21 +6687,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[18] + a_dd * c[18];
                 h_x[18] = half * c[18] + l * an_x;
                 h_d[18] = -half * s[18] + l * an_d;
-                beta[18] = -self.c.drag[17] * qd[18] * qd[18].abs()
-                    - self.c.gravity_l[17] * s[18] - jm + jm_below
+                beta[18] = -self.coef.drag[17] * qd[18] * qd[18].abs()
+                    - self.coef.gravity_l[17] * s[18] - jm + jm_below
                     - l * (c[18] * b_x - s[18] * b_d)
                     + l * l * w2 * (c[18] * ae_x - s[18] * ae_d);
                 b_d += h_d[18] * beta[18] * inv_d[18] - w2 * (half * c[18] + l * ae_d);
-                a_dd = (a_dd + self.c.m[17]) - h_d[18] * h_d[18] * inv_d[18];
+                a_dd = (a_dd + self.coef.m[17]) - h_d[18] * h_d[18] * inv_d[18];
                 jm_below = jm;
                 b_x += h_x[18] * beta[18] * inv_d[18] - w2 * (half * s[18] + l * ae_x);
-                a_xx = (a_xx + self.c.m[17]) - h_x[18] * h_x[18] * inv_d[18];
+                a_xx = (a_xx + self.coef.m[17]) - h_x[18] * h_x[18] * inv_d[18];
                 a_xd -= h_x[18] * h_d[18] * inv_d[18];
-                l = self.c.l[16];
-                half = self.c.m_l_half[16];
+                l = self.coef.l[16];
+                half = self.coef.m_l_half[16];
                 w2 = qd[17] * qd[17];
-                jm = self.c.k[16] * (q[17] - q[16]) + self.c.c[16] * (qd[17] - qd[16]);
-                d = (self.c.m_l2_third[16] + a_xx * (l * l * (c[17] * c[17])))
+                jm = self.coef.spring[16] * (q[17] - q[16])
+                    + self.coef.damper[16] * (qd[17] - qd[16]);
+                d = (self.coef.m_l2_third[16] + a_xx * (l * l * (c[17] * c[17])))
                     + (a_xd * (-2.0 * l * l * (c[17] * s[17]))
                         + a_dd * (l * l * (s[17] * s[17])));
                 inv_d[17] = 1.0 / d;
@@ -6665,21 +6712,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[17] + a_dd * c[17];
                 h_x[17] = half * c[17] + l * an_x;
                 h_d[17] = -half * s[17] + l * an_d;
-                beta[17] = -self.c.drag[16] * qd[17] * qd[17].abs()
-                    - self.c.gravity_l[16] * s[17] - jm + jm_below
+                beta[17] = -self.coef.drag[16] * qd[17] * qd[17].abs()
+                    - self.coef.gravity_l[16] * s[17] - jm + jm_below
                     - l * (c[17] * b_x - s[17] * b_d)
                     + l * l * w2 * (c[17] * ae_x - s[17] * ae_d);
                 b_d += h_d[17] * beta[17] * inv_d[17] - w2 * (half * c[17] + l * ae_d);
-                a_dd = (a_dd + self.c.m[16]) - h_d[17] * h_d[17] * inv_d[17];
+                a_dd = (a_dd + self.coef.m[16]) - h_d[17] * h_d[17] * inv_d[17];
                 jm_below = jm;
                 b_x += h_x[17] * beta[17] * inv_d[17] - w2 * (half * s[17] + l * ae_x);
-                a_xx = (a_xx + self.c.m[16]) - h_x[17] * h_x[17] * inv_d[17];
+                a_xx = (a_xx + self.coef.m[16]) - h_x[17] * h_x[17] * inv_d[17];
                 a_xd -= h_x[17] * h_d[17] * inv_d[17];
-                l = self.c.l[15];
-                half = self.c.m_l_half[15];
+                l = self.coef.l[15];
+                half = self.coef.m_l_half[15];
                 w2 = qd[16] * qd[16];
-                jm = self.c.k[15] * (q[16] - q[15]) + self.c.c[15] * (qd[16] - qd[15]);
-                d = (self.c.m_l2_third[15] + a_xx * (l * l * (c[16] * c[16])))
+                jm = self.coef.spring[15] * (q[16] - q[15])
+                    + self.coef.damper[15] * (qd[16] - qd[15]);
+                d = (self.coef.m_l2_third[15] + a_xx * (l * l * (c[16] * c[16])))
                     + (a_xd * (-2.0 * l * l * (c[16] * s[16]))
                         + a_dd * (l * l * (s[16] * s[16])));
                 inv_d[16] = 1.0 / d;
@@ -6689,21 +6737,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[16] + a_dd * c[16];
                 h_x[16] = half * c[16] + l * an_x;
                 h_d[16] = -half * s[16] + l * an_d;
-                beta[16] = -self.c.drag[15] * qd[16] * qd[16].abs()
-                    - self.c.gravity_l[15] * s[16] - jm + jm_below
+                beta[16] = -self.coef.drag[15] * qd[16] * qd[16].abs()
+                    - self.coef.gravity_l[15] * s[16] - jm + jm_below
                     - l * (c[16] * b_x - s[16] * b_d)
                     + l * l * w2 * (c[16] * ae_x - s[16] * ae_d);
                 b_d += h_d[16] * beta[16] * inv_d[16] - w2 * (half * c[16] + l * ae_d);
-                a_dd = (a_dd + self.c.m[15]) - h_d[16] * h_d[16] * inv_d[16];
+                a_dd = (a_dd + self.coef.m[15]) - h_d[16] * h_d[16] * inv_d[16];
                 jm_below = jm;
                 b_x += h_x[16] * beta[16] * inv_d[16] - w2 * (half * s[16] + l * ae_x);
-                a_xx = (a_xx + self.c.m[15]) - h_x[16] * h_x[16] * inv_d[16];
+                a_xx = (a_xx + self.coef.m[15]) - h_x[16] * h_x[16] * inv_d[16];
                 a_xd -= h_x[16] * h_d[16] * inv_d[16];
-                l = self.c.l[14];
-                half = self.c.m_l_half[14];
+                l = self.coef.l[14];
+                half = self.coef.m_l_half[14];
                 w2 = qd[15] * qd[15];
-                jm = self.c.k[14] * (q[15] - q[14]) + self.c.c[14] * (qd[15] - qd[14]);
-                d = (self.c.m_l2_third[14] + a_xx * (l * l * (c[15] * c[15])))
+                jm = self.coef.spring[14] * (q[15] - q[14])
+                    + self.coef.damper[14] * (qd[15] - qd[14]);
+                d = (self.coef.m_l2_third[14] + a_xx * (l * l * (c[15] * c[15])))
                     + (a_xd * (-2.0 * l * l * (c[15] * s[15]))
                         + a_dd * (l * l * (s[15] * s[15])));
                 inv_d[15] = 1.0 / d;
@@ -6713,21 +6762,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[15] + a_dd * c[15];
                 h_x[15] = half * c[15] + l * an_x;
                 h_d[15] = -half * s[15] + l * an_d;
-                beta[15] = -self.c.drag[14] * qd[15] * qd[15].abs()
-                    - self.c.gravity_l[14] * s[15] - jm + jm_below
+                beta[15] = -self.coef.drag[14] * qd[15] * qd[15].abs()
+                    - self.coef.gravity_l[14] * s[15] - jm + jm_below
                     - l * (c[15] * b_x - s[15] * b_d)
                     + l * l * w2 * (c[15] * ae_x - s[15] * ae_d);
                 b_d += h_d[15] * beta[15] * inv_d[15] - w2 * (half * c[15] + l * ae_d);
-                a_dd = (a_dd + self.c.m[14]) - h_d[15] * h_d[15] * inv_d[15];
+                a_dd = (a_dd + self.coef.m[14]) - h_d[15] * h_d[15] * inv_d[15];
                 jm_below = jm;
                 b_x += h_x[15] * beta[15] * inv_d[15] - w2 * (half * s[15] + l * ae_x);
-                a_xx = (a_xx + self.c.m[14]) - h_x[15] * h_x[15] * inv_d[15];
+                a_xx = (a_xx + self.coef.m[14]) - h_x[15] * h_x[15] * inv_d[15];
                 a_xd -= h_x[15] * h_d[15] * inv_d[15];
-                l = self.c.l[13];
-                half = self.c.m_l_half[13];
+                l = self.coef.l[13];
+                half = self.coef.m_l_half[13];
                 w2 = qd[14] * qd[14];
-                jm = self.c.k[13] * (q[14] - q[13]) + self.c.c[13] * (qd[14] - qd[13]);
-                d = (self.c.m_l2_third[13] + a_xx * (l * l * (c[14] * c[14])))
+                jm = self.coef.spring[13] * (q[14] - q[13])
+                    + self.coef.damper[13] * (qd[14] - qd[13]);
+                d = (self.coef.m_l2_third[13] + a_xx * (l * l * (c[14] * c[14])))
                     + (a_xd * (-2.0 * l * l * (c[14] * s[14]))
                         + a_dd * (l * l * (s[14] * s[14])));
                 inv_d[14] = 1.0 / d;
@@ -6737,21 +6787,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[14] + a_dd * c[14];
                 h_x[14] = half * c[14] + l * an_x;
                 h_d[14] = -half * s[14] + l * an_d;
-                beta[14] = -self.c.drag[13] * qd[14] * qd[14].abs()
-                    - self.c.gravity_l[13] * s[14] - jm + jm_below
+                beta[14] = -self.coef.drag[13] * qd[14] * qd[14].abs()
+                    - self.coef.gravity_l[13] * s[14] - jm + jm_below
                     - l * (c[14] * b_x - s[14] * b_d)
                     + l * l * w2 * (c[14] * ae_x - s[14] * ae_d);
                 b_d += h_d[14] * beta[14] * inv_d[14] - w2 * (half * c[14] + l * ae_d);
-                a_dd = (a_dd + self.c.m[13]) - h_d[14] * h_d[14] * inv_d[14];
+                a_dd = (a_dd + self.coef.m[13]) - h_d[14] * h_d[14] * inv_d[14];
                 jm_below = jm;
                 b_x += h_x[14] * beta[14] * inv_d[14] - w2 * (half * s[14] + l * ae_x);
-                a_xx = (a_xx + self.c.m[13]) - h_x[14] * h_x[14] * inv_d[14];
+                a_xx = (a_xx + self.coef.m[13]) - h_x[14] * h_x[14] * inv_d[14];
                 a_xd -= h_x[14] * h_d[14] * inv_d[14];
-                l = self.c.l[12];
-                half = self.c.m_l_half[12];
+                l = self.coef.l[12];
+                half = self.coef.m_l_half[12];
                 w2 = qd[13] * qd[13];
-                jm = self.c.k[12] * (q[13] - q[12]) + self.c.c[12] * (qd[13] - qd[12]);
-                d = (self.c.m_l2_third[12] + a_xx * (l * l * (c[13] * c[13])))
+                jm = self.coef.spring[12] * (q[13] - q[12])
+                    + self.coef.damper[12] * (qd[13] - qd[12]);
+                d = (self.coef.m_l2_third[12] + a_xx * (l * l * (c[13] * c[13])))
                     + (a_xd * (-2.0 * l * l * (c[13] * s[13]))
                         + a_dd * (l * l * (s[13] * s[13])));
                 inv_d[13] = 1.0 / d;
@@ -6761,21 +6812,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[13] + a_dd * c[13];
                 h_x[13] = half * c[13] + l * an_x;
                 h_d[13] = -half * s[13] + l * an_d;
-                beta[13] = -self.c.drag[12] * qd[13] * qd[13].abs()
-                    - self.c.gravity_l[12] * s[13] - jm + jm_below
+                beta[13] = -self.coef.drag[12] * qd[13] * qd[13].abs()
+                    - self.coef.gravity_l[12] * s[13] - jm + jm_below
                     - l * (c[13] * b_x - s[13] * b_d)
                     + l * l * w2 * (c[13] * ae_x - s[13] * ae_d);
                 b_d += h_d[13] * beta[13] * inv_d[13] - w2 * (half * c[13] + l * ae_d);
-                a_dd = (a_dd + self.c.m[12]) - h_d[13] * h_d[13] * inv_d[13];
+                a_dd = (a_dd + self.coef.m[12]) - h_d[13] * h_d[13] * inv_d[13];
                 jm_below = jm;
                 b_x += h_x[13] * beta[13] * inv_d[13] - w2 * (half * s[13] + l * ae_x);
-                a_xx = (a_xx + self.c.m[12]) - h_x[13] * h_x[13] * inv_d[13];
+                a_xx = (a_xx + self.coef.m[12]) - h_x[13] * h_x[13] * inv_d[13];
                 a_xd -= h_x[13] * h_d[13] * inv_d[13];
-                l = self.c.l[11];
-                half = self.c.m_l_half[11];
+                l = self.coef.l[11];
+                half = self.coef.m_l_half[11];
                 w2 = qd[12] * qd[12];
-                jm = self.c.k[11] * (q[12] - q[11]) + self.c.c[11] * (qd[12] - qd[11]);
-                d = (self.c.m_l2_third[11] + a_xx * (l * l * (c[12] * c[12])))
+                jm = self.coef.spring[11] * (q[12] - q[11])
+                    + self.coef.damper[11] * (qd[12] - qd[11]);
+                d = (self.coef.m_l2_third[11] + a_xx * (l * l * (c[12] * c[12])))
                     + (a_xd * (-2.0 * l * l * (c[12] * s[12]))
                         + a_dd * (l * l * (s[12] * s[12])));
                 inv_d[12] = 1.0 / d;
@@ -6785,21 +6837,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[12] + a_dd * c[12];
                 h_x[12] = half * c[12] + l * an_x;
                 h_d[12] = -half * s[12] + l * an_d;
-                beta[12] = -self.c.drag[11] * qd[12] * qd[12].abs()
-                    - self.c.gravity_l[11] * s[12] - jm + jm_below
+                beta[12] = -self.coef.drag[11] * qd[12] * qd[12].abs()
+                    - self.coef.gravity_l[11] * s[12] - jm + jm_below
                     - l * (c[12] * b_x - s[12] * b_d)
                     + l * l * w2 * (c[12] * ae_x - s[12] * ae_d);
                 b_d += h_d[12] * beta[12] * inv_d[12] - w2 * (half * c[12] + l * ae_d);
-                a_dd = (a_dd + self.c.m[11]) - h_d[12] * h_d[12] * inv_d[12];
+                a_dd = (a_dd + self.coef.m[11]) - h_d[12] * h_d[12] * inv_d[12];
                 jm_below = jm;
                 b_x += h_x[12] * beta[12] * inv_d[12] - w2 * (half * s[12] + l * ae_x);
-                a_xx = (a_xx + self.c.m[11]) - h_x[12] * h_x[12] * inv_d[12];
+                a_xx = (a_xx + self.coef.m[11]) - h_x[12] * h_x[12] * inv_d[12];
                 a_xd -= h_x[12] * h_d[12] * inv_d[12];
-                l = self.c.l[10];
-                half = self.c.m_l_half[10];
+                l = self.coef.l[10];
+                half = self.coef.m_l_half[10];
                 w2 = qd[11] * qd[11];
-                jm = self.c.k[10] * (q[11] - q[10]) + self.c.c[10] * (qd[11] - qd[10]);
-                d = (self.c.m_l2_third[10] + a_xx * (l * l * (c[11] * c[11])))
+                jm = self.coef.spring[10] * (q[11] - q[10])
+                    + self.coef.damper[10] * (qd[11] - qd[10]);
+                d = (self.coef.m_l2_third[10] + a_xx * (l * l * (c[11] * c[11])))
                     + (a_xd * (-2.0 * l * l * (c[11] * s[11]))
                         + a_dd * (l * l * (s[11] * s[11])));
                 inv_d[11] = 1.0 / d;
@@ -6809,21 +6862,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[11] + a_dd * c[11];
                 h_x[11] = half * c[11] + l * an_x;
                 h_d[11] = -half * s[11] + l * an_d;
-                beta[11] = -self.c.drag[10] * qd[11] * qd[11].abs()
-                    - self.c.gravity_l[10] * s[11] - jm + jm_below
+                beta[11] = -self.coef.drag[10] * qd[11] * qd[11].abs()
+                    - self.coef.gravity_l[10] * s[11] - jm + jm_below
                     - l * (c[11] * b_x - s[11] * b_d)
                     + l * l * w2 * (c[11] * ae_x - s[11] * ae_d);
                 b_d += h_d[11] * beta[11] * inv_d[11] - w2 * (half * c[11] + l * ae_d);
-                a_dd = (a_dd + self.c.m[10]) - h_d[11] * h_d[11] * inv_d[11];
+                a_dd = (a_dd + self.coef.m[10]) - h_d[11] * h_d[11] * inv_d[11];
                 jm_below = jm;
                 b_x += h_x[11] * beta[11] * inv_d[11] - w2 * (half * s[11] + l * ae_x);
-                a_xx = (a_xx + self.c.m[10]) - h_x[11] * h_x[11] * inv_d[11];
+                a_xx = (a_xx + self.coef.m[10]) - h_x[11] * h_x[11] * inv_d[11];
                 a_xd -= h_x[11] * h_d[11] * inv_d[11];
-                l = self.c.l[9];
-                half = self.c.m_l_half[9];
+                l = self.coef.l[9];
+                half = self.coef.m_l_half[9];
                 w2 = qd[10] * qd[10];
-                jm = self.c.k[9] * (q[10] - q[9]) + self.c.c[9] * (qd[10] - qd[9]);
-                d = (self.c.m_l2_third[9] + a_xx * (l * l * (c[10] * c[10])))
+                jm = self.coef.spring[9] * (q[10] - q[9])
+                    + self.coef.damper[9] * (qd[10] - qd[9]);
+                d = (self.coef.m_l2_third[9] + a_xx * (l * l * (c[10] * c[10])))
                     + (a_xd * (-2.0 * l * l * (c[10] * s[10]))
                         + a_dd * (l * l * (s[10] * s[10])));
                 inv_d[10] = 1.0 / d;
@@ -6833,21 +6887,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[10] + a_dd * c[10];
                 h_x[10] = half * c[10] + l * an_x;
                 h_d[10] = -half * s[10] + l * an_d;
-                beta[10] = -self.c.drag[9] * qd[10] * qd[10].abs()
-                    - self.c.gravity_l[9] * s[10] - jm + jm_below
+                beta[10] = -self.coef.drag[9] * qd[10] * qd[10].abs()
+                    - self.coef.gravity_l[9] * s[10] - jm + jm_below
                     - l * (c[10] * b_x - s[10] * b_d)
                     + l * l * w2 * (c[10] * ae_x - s[10] * ae_d);
                 b_d += h_d[10] * beta[10] * inv_d[10] - w2 * (half * c[10] + l * ae_d);
-                a_dd = (a_dd + self.c.m[9]) - h_d[10] * h_d[10] * inv_d[10];
+                a_dd = (a_dd + self.coef.m[9]) - h_d[10] * h_d[10] * inv_d[10];
                 jm_below = jm;
                 b_x += h_x[10] * beta[10] * inv_d[10] - w2 * (half * s[10] + l * ae_x);
-                a_xx = (a_xx + self.c.m[9]) - h_x[10] * h_x[10] * inv_d[10];
+                a_xx = (a_xx + self.coef.m[9]) - h_x[10] * h_x[10] * inv_d[10];
                 a_xd -= h_x[10] * h_d[10] * inv_d[10];
-                l = self.c.l[8];
-                half = self.c.m_l_half[8];
+                l = self.coef.l[8];
+                half = self.coef.m_l_half[8];
                 w2 = qd[9] * qd[9];
-                jm = self.c.k[8] * (q[9] - q[8]) + self.c.c[8] * (qd[9] - qd[8]);
-                d = (self.c.m_l2_third[8] + a_xx * (l * l * (c[9] * c[9])))
+                jm = self.coef.spring[8] * (q[9] - q[8])
+                    + self.coef.damper[8] * (qd[9] - qd[8]);
+                d = (self.coef.m_l2_third[8] + a_xx * (l * l * (c[9] * c[9])))
                     + (a_xd * (-2.0 * l * l * (c[9] * s[9]))
                         + a_dd * (l * l * (s[9] * s[9])));
                 inv_d[9] = 1.0 / d;
@@ -6857,21 +6912,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[9] + a_dd * c[9];
                 h_x[9] = half * c[9] + l * an_x;
                 h_d[9] = -half * s[9] + l * an_d;
-                beta[9] = -self.c.drag[8] * qd[9] * qd[9].abs()
-                    - self.c.gravity_l[8] * s[9] - jm + jm_below
+                beta[9] = -self.coef.drag[8] * qd[9] * qd[9].abs()
+                    - self.coef.gravity_l[8] * s[9] - jm + jm_below
                     - l * (c[9] * b_x - s[9] * b_d)
                     + l * l * w2 * (c[9] * ae_x - s[9] * ae_d);
                 b_d += h_d[9] * beta[9] * inv_d[9] - w2 * (half * c[9] + l * ae_d);
-                a_dd = (a_dd + self.c.m[8]) - h_d[9] * h_d[9] * inv_d[9];
+                a_dd = (a_dd + self.coef.m[8]) - h_d[9] * h_d[9] * inv_d[9];
                 jm_below = jm;
                 b_x += h_x[9] * beta[9] * inv_d[9] - w2 * (half * s[9] + l * ae_x);
-                a_xx = (a_xx + self.c.m[8]) - h_x[9] * h_x[9] * inv_d[9];
+                a_xx = (a_xx + self.coef.m[8]) - h_x[9] * h_x[9] * inv_d[9];
                 a_xd -= h_x[9] * h_d[9] * inv_d[9];
-                l = self.c.l[7];
-                half = self.c.m_l_half[7];
+                l = self.coef.l[7];
+                half = self.coef.m_l_half[7];
                 w2 = qd[8] * qd[8];
-                jm = self.c.k[7] * (q[8] - q[7]) + self.c.c[7] * (qd[8] - qd[7]);
-                d = (self.c.m_l2_third[7] + a_xx * (l * l * (c[8] * c[8])))
+                jm = self.coef.spring[7] * (q[8] - q[7])
+                    + self.coef.damper[7] * (qd[8] - qd[7]);
+                d = (self.coef.m_l2_third[7] + a_xx * (l * l * (c[8] * c[8])))
                     + (a_xd * (-2.0 * l * l * (c[8] * s[8]))
                         + a_dd * (l * l * (s[8] * s[8])));
                 inv_d[8] = 1.0 / d;
@@ -6881,21 +6937,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[8] + a_dd * c[8];
                 h_x[8] = half * c[8] + l * an_x;
                 h_d[8] = -half * s[8] + l * an_d;
-                beta[8] = -self.c.drag[7] * qd[8] * qd[8].abs()
-                    - self.c.gravity_l[7] * s[8] - jm + jm_below
+                beta[8] = -self.coef.drag[7] * qd[8] * qd[8].abs()
+                    - self.coef.gravity_l[7] * s[8] - jm + jm_below
                     - l * (c[8] * b_x - s[8] * b_d)
                     + l * l * w2 * (c[8] * ae_x - s[8] * ae_d);
                 b_d += h_d[8] * beta[8] * inv_d[8] - w2 * (half * c[8] + l * ae_d);
-                a_dd = (a_dd + self.c.m[7]) - h_d[8] * h_d[8] * inv_d[8];
+                a_dd = (a_dd + self.coef.m[7]) - h_d[8] * h_d[8] * inv_d[8];
                 jm_below = jm;
                 b_x += h_x[8] * beta[8] * inv_d[8] - w2 * (half * s[8] + l * ae_x);
-                a_xx = (a_xx + self.c.m[7]) - h_x[8] * h_x[8] * inv_d[8];
+                a_xx = (a_xx + self.coef.m[7]) - h_x[8] * h_x[8] * inv_d[8];
                 a_xd -= h_x[8] * h_d[8] * inv_d[8];
-                l = self.c.l[6];
-                half = self.c.m_l_half[6];
+                l = self.coef.l[6];
+                half = self.coef.m_l_half[6];
                 w2 = qd[7] * qd[7];
-                jm = self.c.k[6] * (q[7] - q[6]) + self.c.c[6] * (qd[7] - qd[6]);
-                d = (self.c.m_l2_third[6] + a_xx * (l * l * (c[7] * c[7])))
+                jm = self.coef.spring[6] * (q[7] - q[6])
+                    + self.coef.damper[6] * (qd[7] - qd[6]);
+                d = (self.coef.m_l2_third[6] + a_xx * (l * l * (c[7] * c[7])))
                     + (a_xd * (-2.0 * l * l * (c[7] * s[7]))
                         + a_dd * (l * l * (s[7] * s[7])));
                 inv_d[7] = 1.0 / d;
@@ -6905,21 +6962,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[7] + a_dd * c[7];
                 h_x[7] = half * c[7] + l * an_x;
                 h_d[7] = -half * s[7] + l * an_d;
-                beta[7] = -self.c.drag[6] * qd[7] * qd[7].abs()
-                    - self.c.gravity_l[6] * s[7] - jm + jm_below
+                beta[7] = -self.coef.drag[6] * qd[7] * qd[7].abs()
+                    - self.coef.gravity_l[6] * s[7] - jm + jm_below
                     - l * (c[7] * b_x - s[7] * b_d)
                     + l * l * w2 * (c[7] * ae_x - s[7] * ae_d);
                 b_d += h_d[7] * beta[7] * inv_d[7] - w2 * (half * c[7] + l * ae_d);
-                a_dd = (a_dd + self.c.m[6]) - h_d[7] * h_d[7] * inv_d[7];
+                a_dd = (a_dd + self.coef.m[6]) - h_d[7] * h_d[7] * inv_d[7];
                 jm_below = jm;
                 b_x += h_x[7] * beta[7] * inv_d[7] - w2 * (half * s[7] + l * ae_x);
-                a_xx = (a_xx + self.c.m[6]) - h_x[7] * h_x[7] * inv_d[7];
+                a_xx = (a_xx + self.coef.m[6]) - h_x[7] * h_x[7] * inv_d[7];
                 a_xd -= h_x[7] * h_d[7] * inv_d[7];
-                l = self.c.l[5];
-                half = self.c.m_l_half[5];
+                l = self.coef.l[5];
+                half = self.coef.m_l_half[5];
                 w2 = qd[6] * qd[6];
-                jm = self.c.k[5] * (q[6] - q[5]) + self.c.c[5] * (qd[6] - qd[5]);
-                d = (self.c.m_l2_third[5] + a_xx * (l * l * (c[6] * c[6])))
+                jm = self.coef.spring[5] * (q[6] - q[5])
+                    + self.coef.damper[5] * (qd[6] - qd[5]);
+                d = (self.coef.m_l2_third[5] + a_xx * (l * l * (c[6] * c[6])))
                     + (a_xd * (-2.0 * l * l * (c[6] * s[6]))
                         + a_dd * (l * l * (s[6] * s[6])));
                 inv_d[6] = 1.0 / d;
@@ -6929,21 +6987,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[6] + a_dd * c[6];
                 h_x[6] = half * c[6] + l * an_x;
                 h_d[6] = -half * s[6] + l * an_d;
-                beta[6] = -self.c.drag[5] * qd[6] * qd[6].abs()
-                    - self.c.gravity_l[5] * s[6] - jm + jm_below
+                beta[6] = -self.coef.drag[5] * qd[6] * qd[6].abs()
+                    - self.coef.gravity_l[5] * s[6] - jm + jm_below
                     - l * (c[6] * b_x - s[6] * b_d)
                     + l * l * w2 * (c[6] * ae_x - s[6] * ae_d);
                 b_d += h_d[6] * beta[6] * inv_d[6] - w2 * (half * c[6] + l * ae_d);
-                a_dd = (a_dd + self.c.m[5]) - h_d[6] * h_d[6] * inv_d[6];
+                a_dd = (a_dd + self.coef.m[5]) - h_d[6] * h_d[6] * inv_d[6];
                 jm_below = jm;
                 b_x += h_x[6] * beta[6] * inv_d[6] - w2 * (half * s[6] + l * ae_x);
-                a_xx = (a_xx + self.c.m[5]) - h_x[6] * h_x[6] * inv_d[6];
+                a_xx = (a_xx + self.coef.m[5]) - h_x[6] * h_x[6] * inv_d[6];
                 a_xd -= h_x[6] * h_d[6] * inv_d[6];
-                l = self.c.l[4];
-                half = self.c.m_l_half[4];
+                l = self.coef.l[4];
+                half = self.coef.m_l_half[4];
                 w2 = qd[5] * qd[5];
-                jm = self.c.k[4] * (q[5] - q[4]) + self.c.c[4] * (qd[5] - qd[4]);
-                d = (self.c.m_l2_third[4] + a_xx * (l * l * (c[5] * c[5])))
+                jm = self.coef.spring[4] * (q[5] - q[4])
+                    + self.coef.damper[4] * (qd[5] - qd[4]);
+                d = (self.coef.m_l2_third[4] + a_xx * (l * l * (c[5] * c[5])))
                     + (a_xd * (-2.0 * l * l * (c[5] * s[5]))
                         + a_dd * (l * l * (s[5] * s[5])));
                 inv_d[5] = 1.0 / d;
@@ -6953,21 +7012,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[5] + a_dd * c[5];
                 h_x[5] = half * c[5] + l * an_x;
                 h_d[5] = -half * s[5] + l * an_d;
-                beta[5] = -self.c.drag[4] * qd[5] * qd[5].abs()
-                    - self.c.gravity_l[4] * s[5] - jm + jm_below
+                beta[5] = -self.coef.drag[4] * qd[5] * qd[5].abs()
+                    - self.coef.gravity_l[4] * s[5] - jm + jm_below
                     - l * (c[5] * b_x - s[5] * b_d)
                     + l * l * w2 * (c[5] * ae_x - s[5] * ae_d);
                 b_d += h_d[5] * beta[5] * inv_d[5] - w2 * (half * c[5] + l * ae_d);
-                a_dd = (a_dd + self.c.m[4]) - h_d[5] * h_d[5] * inv_d[5];
+                a_dd = (a_dd + self.coef.m[4]) - h_d[5] * h_d[5] * inv_d[5];
                 jm_below = jm;
                 b_x += h_x[5] * beta[5] * inv_d[5] - w2 * (half * s[5] + l * ae_x);
-                a_xx = (a_xx + self.c.m[4]) - h_x[5] * h_x[5] * inv_d[5];
+                a_xx = (a_xx + self.coef.m[4]) - h_x[5] * h_x[5] * inv_d[5];
                 a_xd -= h_x[5] * h_d[5] * inv_d[5];
-                l = self.c.l[3];
-                half = self.c.m_l_half[3];
+                l = self.coef.l[3];
+                half = self.coef.m_l_half[3];
                 w2 = qd[4] * qd[4];
-                jm = self.c.k[3] * (q[4] - q[3]) + self.c.c[3] * (qd[4] - qd[3]);
-                d = (self.c.m_l2_third[3] + a_xx * (l * l * (c[4] * c[4])))
+                jm = self.coef.spring[3] * (q[4] - q[3])
+                    + self.coef.damper[3] * (qd[4] - qd[3]);
+                d = (self.coef.m_l2_third[3] + a_xx * (l * l * (c[4] * c[4])))
                     + (a_xd * (-2.0 * l * l * (c[4] * s[4]))
                         + a_dd * (l * l * (s[4] * s[4])));
                 inv_d[4] = 1.0 / d;
@@ -6977,21 +7037,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[4] + a_dd * c[4];
                 h_x[4] = half * c[4] + l * an_x;
                 h_d[4] = -half * s[4] + l * an_d;
-                beta[4] = -self.c.drag[3] * qd[4] * qd[4].abs()
-                    - self.c.gravity_l[3] * s[4] - jm + jm_below
+                beta[4] = -self.coef.drag[3] * qd[4] * qd[4].abs()
+                    - self.coef.gravity_l[3] * s[4] - jm + jm_below
                     - l * (c[4] * b_x - s[4] * b_d)
                     + l * l * w2 * (c[4] * ae_x - s[4] * ae_d);
                 b_d += h_d[4] * beta[4] * inv_d[4] - w2 * (half * c[4] + l * ae_d);
-                a_dd = (a_dd + self.c.m[3]) - h_d[4] * h_d[4] * inv_d[4];
+                a_dd = (a_dd + self.coef.m[3]) - h_d[4] * h_d[4] * inv_d[4];
                 jm_below = jm;
                 b_x += h_x[4] * beta[4] * inv_d[4] - w2 * (half * s[4] + l * ae_x);
-                a_xx = (a_xx + self.c.m[3]) - h_x[4] * h_x[4] * inv_d[4];
+                a_xx = (a_xx + self.coef.m[3]) - h_x[4] * h_x[4] * inv_d[4];
                 a_xd -= h_x[4] * h_d[4] * inv_d[4];
-                l = self.c.l[2];
-                half = self.c.m_l_half[2];
+                l = self.coef.l[2];
+                half = self.coef.m_l_half[2];
                 w2 = qd[3] * qd[3];
-                jm = self.c.k[2] * (q[3] - q[2]) + self.c.c[2] * (qd[3] - qd[2]);
-                d = (self.c.m_l2_third[2] + a_xx * (l * l * (c[3] * c[3])))
+                jm = self.coef.spring[2] * (q[3] - q[2])
+                    + self.coef.damper[2] * (qd[3] - qd[2]);
+                d = (self.coef.m_l2_third[2] + a_xx * (l * l * (c[3] * c[3])))
                     + (a_xd * (-2.0 * l * l * (c[3] * s[3]))
                         + a_dd * (l * l * (s[3] * s[3])));
                 inv_d[3] = 1.0 / d;
@@ -7001,21 +7062,22 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[3] + a_dd * c[3];
                 h_x[3] = half * c[3] + l * an_x;
                 h_d[3] = -half * s[3] + l * an_d;
-                beta[3] = -self.c.drag[2] * qd[3] * qd[3].abs()
-                    - self.c.gravity_l[2] * s[3] - jm + jm_below
+                beta[3] = -self.coef.drag[2] * qd[3] * qd[3].abs()
+                    - self.coef.gravity_l[2] * s[3] - jm + jm_below
                     - l * (c[3] * b_x - s[3] * b_d)
                     + l * l * w2 * (c[3] * ae_x - s[3] * ae_d);
                 b_d += h_d[3] * beta[3] * inv_d[3] - w2 * (half * c[3] + l * ae_d);
-                a_dd = (a_dd + self.c.m[2]) - h_d[3] * h_d[3] * inv_d[3];
+                a_dd = (a_dd + self.coef.m[2]) - h_d[3] * h_d[3] * inv_d[3];
                 jm_below = jm;
                 b_x += h_x[3] * beta[3] * inv_d[3] - w2 * (half * s[3] + l * ae_x);
-                a_xx = (a_xx + self.c.m[2]) - h_x[3] * h_x[3] * inv_d[3];
+                a_xx = (a_xx + self.coef.m[2]) - h_x[3] * h_x[3] * inv_d[3];
                 a_xd -= h_x[3] * h_d[3] * inv_d[3];
-                l = self.c.l[1];
-                half = self.c.m_l_half[1];
+                l = self.coef.l[1];
+                half = self.coef.m_l_half[1];
                 w2 = qd[2] * qd[2];
-                jm = self.c.k[1] * (q[2] - q[1]) + self.c.c[1] * (qd[2] - qd[1]);
-                d = (self.c.m_l2_third[1] + a_xx * (l * l * (c[2] * c[2])))
+                jm = self.coef.spring[1] * (q[2] - q[1])
+                    + self.coef.damper[1] * (qd[2] - qd[1]);
+                d = (self.coef.m_l2_third[1] + a_xx * (l * l * (c[2] * c[2])))
                     + (a_xd * (-2.0 * l * l * (c[2] * s[2]))
                         + a_dd * (l * l * (s[2] * s[2])));
                 inv_d[2] = 1.0 / d;
@@ -7025,21 +7087,21 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[2] + a_dd * c[2];
                 h_x[2] = half * c[2] + l * an_x;
                 h_d[2] = -half * s[2] + l * an_d;
-                beta[2] = -self.c.drag[1] * qd[2] * qd[2].abs()
-                    - self.c.gravity_l[1] * s[2] - jm + jm_below
+                beta[2] = -self.coef.drag[1] * qd[2] * qd[2].abs()
+                    - self.coef.gravity_l[1] * s[2] - jm + jm_below
                     - l * (c[2] * b_x - s[2] * b_d)
                     + l * l * w2 * (c[2] * ae_x - s[2] * ae_d);
                 b_d += h_d[2] * beta[2] * inv_d[2] - w2 * (half * c[2] + l * ae_d);
-                a_dd = (a_dd + self.c.m[1]) - h_d[2] * h_d[2] * inv_d[2];
+                a_dd = (a_dd + self.coef.m[1]) - h_d[2] * h_d[2] * inv_d[2];
                 jm_below = jm;
                 b_x += h_x[2] * beta[2] * inv_d[2] - w2 * (half * s[2] + l * ae_x);
-                a_xx = (a_xx + self.c.m[1]) - h_x[2] * h_x[2] * inv_d[2];
+                a_xx = (a_xx + self.coef.m[1]) - h_x[2] * h_x[2] * inv_d[2];
                 a_xd -= h_x[2] * h_d[2] * inv_d[2];
-                l = self.c.l[0];
-                half = self.c.m_l_half[0];
+                l = self.coef.l[0];
+                half = self.coef.m_l_half[0];
                 w2 = qd[1] * qd[1];
-                jm = self.c.k[0] * q[1] + self.c.c[0] * qd[1];
-                d = (self.c.m_l2_third[0] + a_xx * (l * l * (c[1] * c[1])))
+                jm = self.coef.spring[0] * q[1] + self.coef.damper[0] * qd[1];
+                d = (self.coef.m_l2_third[0] + a_xx * (l * l * (c[1] * c[1])))
                     + (a_xd * (-2.0 * l * l * (c[1] * s[1]))
                         + a_dd * (l * l * (s[1] * s[1])));
                 inv_d[1] = 1.0 / d;
@@ -7049,14 +7111,14 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 ae_d = a_xd * s[1] + a_dd * c[1];
                 h_x[1] = half * c[1] + l * an_x;
                 h_d[1] = -half * s[1] + l * an_d;
-                beta[1] = -self.c.drag[0] * qd[1] * qd[1].abs()
-                    - self.c.gravity_l[0] * s[1] - jm + jm_below
+                beta[1] = -self.coef.drag[0] * qd[1] * qd[1].abs()
+                    - self.coef.gravity_l[0] * s[1] - jm + jm_below
                     - l * (c[1] * b_x - s[1] * b_d)
                     + l * l * w2 * (c[1] * ae_x - s[1] * ae_d);
                 b_d += h_d[1] * beta[1] * inv_d[1] - w2 * (half * c[1] + l * ae_d);
-                a_dd = (a_dd + self.c.m[0]) - h_d[1] * h_d[1] * inv_d[1];
-                let force = self.params.platform.forcing.force(t) - self.c.c_m * qd[0]
-                    - self.c.k_m * q[0];
+                a_dd = (a_dd + self.coef.m[0]) - h_d[1] * h_d[1] * inv_d[1];
+                let force = self.params.platform.forcing.force(t) - self.coef.c_m * qd[0]
+                    - self.coef.k_m * q[0];
                 qdd[0] = self.params.platform.heave_acceleration(t, force, b_d, a_dd);
                 let mut acc_x = 0.0;
                 let mut acc_d = qdd[0];
@@ -7064,298 +7126,298 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
                 thdd = (beta[1] - (h_x[1] * acc_x + h_d[1] * acc_d)) * inv_d[1];
                 qdd[1] = thdd;
                 w2 = qd[1] * qd[1];
-                acc_x += self.c.l[0] * (thdd * c[1] - w2 * s[1]);
-                acc_d -= self.c.l[0] * (thdd * s[1] + w2 * c[1]);
+                acc_x += self.coef.l[0] * (thdd * c[1] - w2 * s[1]);
+                acc_d -= self.coef.l[0] * (thdd * s[1] + w2 * c[1]);
                 thdd = (beta[2] - (h_x[2] * acc_x + h_d[2] * acc_d)) * inv_d[2];
                 qdd[2] = thdd;
                 w2 = qd[2] * qd[2];
-                acc_x += self.c.l[1] * (thdd * c[2] - w2 * s[2]);
-                acc_d -= self.c.l[1] * (thdd * s[2] + w2 * c[2]);
+                acc_x += self.coef.l[1] * (thdd * c[2] - w2 * s[2]);
+                acc_d -= self.coef.l[1] * (thdd * s[2] + w2 * c[2]);
                 thdd = (beta[3] - (h_x[3] * acc_x + h_d[3] * acc_d)) * inv_d[3];
                 qdd[3] = thdd;
                 w2 = qd[3] * qd[3];
-                acc_x += self.c.l[2] * (thdd * c[3] - w2 * s[3]);
-                acc_d -= self.c.l[2] * (thdd * s[3] + w2 * c[3]);
+                acc_x += self.coef.l[2] * (thdd * c[3] - w2 * s[3]);
+                acc_d -= self.coef.l[2] * (thdd * s[3] + w2 * c[3]);
                 thdd = (beta[4] - (h_x[4] * acc_x + h_d[4] * acc_d)) * inv_d[4];
                 qdd[4] = thdd;
                 w2 = qd[4] * qd[4];
-                acc_x += self.c.l[3] * (thdd * c[4] - w2 * s[4]);
-                acc_d -= self.c.l[3] * (thdd * s[4] + w2 * c[4]);
+                acc_x += self.coef.l[3] * (thdd * c[4] - w2 * s[4]);
+                acc_d -= self.coef.l[3] * (thdd * s[4] + w2 * c[4]);
                 thdd = (beta[5] - (h_x[5] * acc_x + h_d[5] * acc_d)) * inv_d[5];
                 qdd[5] = thdd;
                 w2 = qd[5] * qd[5];
-                acc_x += self.c.l[4] * (thdd * c[5] - w2 * s[5]);
-                acc_d -= self.c.l[4] * (thdd * s[5] + w2 * c[5]);
+                acc_x += self.coef.l[4] * (thdd * c[5] - w2 * s[5]);
+                acc_d -= self.coef.l[4] * (thdd * s[5] + w2 * c[5]);
                 thdd = (beta[6] - (h_x[6] * acc_x + h_d[6] * acc_d)) * inv_d[6];
                 qdd[6] = thdd;
                 w2 = qd[6] * qd[6];
-                acc_x += self.c.l[5] * (thdd * c[6] - w2 * s[6]);
-                acc_d -= self.c.l[5] * (thdd * s[6] + w2 * c[6]);
+                acc_x += self.coef.l[5] * (thdd * c[6] - w2 * s[6]);
+                acc_d -= self.coef.l[5] * (thdd * s[6] + w2 * c[6]);
                 thdd = (beta[7] - (h_x[7] * acc_x + h_d[7] * acc_d)) * inv_d[7];
                 qdd[7] = thdd;
                 w2 = qd[7] * qd[7];
-                acc_x += self.c.l[6] * (thdd * c[7] - w2 * s[7]);
-                acc_d -= self.c.l[6] * (thdd * s[7] + w2 * c[7]);
+                acc_x += self.coef.l[6] * (thdd * c[7] - w2 * s[7]);
+                acc_d -= self.coef.l[6] * (thdd * s[7] + w2 * c[7]);
                 thdd = (beta[8] - (h_x[8] * acc_x + h_d[8] * acc_d)) * inv_d[8];
                 qdd[8] = thdd;
                 w2 = qd[8] * qd[8];
-                acc_x += self.c.l[7] * (thdd * c[8] - w2 * s[8]);
-                acc_d -= self.c.l[7] * (thdd * s[8] + w2 * c[8]);
+                acc_x += self.coef.l[7] * (thdd * c[8] - w2 * s[8]);
+                acc_d -= self.coef.l[7] * (thdd * s[8] + w2 * c[8]);
                 thdd = (beta[9] - (h_x[9] * acc_x + h_d[9] * acc_d)) * inv_d[9];
                 qdd[9] = thdd;
                 w2 = qd[9] * qd[9];
-                acc_x += self.c.l[8] * (thdd * c[9] - w2 * s[9]);
-                acc_d -= self.c.l[8] * (thdd * s[9] + w2 * c[9]);
+                acc_x += self.coef.l[8] * (thdd * c[9] - w2 * s[9]);
+                acc_d -= self.coef.l[8] * (thdd * s[9] + w2 * c[9]);
                 thdd = (beta[10] - (h_x[10] * acc_x + h_d[10] * acc_d)) * inv_d[10];
                 qdd[10] = thdd;
                 w2 = qd[10] * qd[10];
-                acc_x += self.c.l[9] * (thdd * c[10] - w2 * s[10]);
-                acc_d -= self.c.l[9] * (thdd * s[10] + w2 * c[10]);
+                acc_x += self.coef.l[9] * (thdd * c[10] - w2 * s[10]);
+                acc_d -= self.coef.l[9] * (thdd * s[10] + w2 * c[10]);
                 thdd = (beta[11] - (h_x[11] * acc_x + h_d[11] * acc_d)) * inv_d[11];
                 qdd[11] = thdd;
                 w2 = qd[11] * qd[11];
-                acc_x += self.c.l[10] * (thdd * c[11] - w2 * s[11]);
-                acc_d -= self.c.l[10] * (thdd * s[11] + w2 * c[11]);
+                acc_x += self.coef.l[10] * (thdd * c[11] - w2 * s[11]);
+                acc_d -= self.coef.l[10] * (thdd * s[11] + w2 * c[11]);
                 thdd = (beta[12] - (h_x[12] * acc_x + h_d[12] * acc_d)) * inv_d[12];
                 qdd[12] = thdd;
                 w2 = qd[12] * qd[12];
-                acc_x += self.c.l[11] * (thdd * c[12] - w2 * s[12]);
-                acc_d -= self.c.l[11] * (thdd * s[12] + w2 * c[12]);
+                acc_x += self.coef.l[11] * (thdd * c[12] - w2 * s[12]);
+                acc_d -= self.coef.l[11] * (thdd * s[12] + w2 * c[12]);
                 thdd = (beta[13] - (h_x[13] * acc_x + h_d[13] * acc_d)) * inv_d[13];
                 qdd[13] = thdd;
                 w2 = qd[13] * qd[13];
-                acc_x += self.c.l[12] * (thdd * c[13] - w2 * s[13]);
-                acc_d -= self.c.l[12] * (thdd * s[13] + w2 * c[13]);
+                acc_x += self.coef.l[12] * (thdd * c[13] - w2 * s[13]);
+                acc_d -= self.coef.l[12] * (thdd * s[13] + w2 * c[13]);
                 thdd = (beta[14] - (h_x[14] * acc_x + h_d[14] * acc_d)) * inv_d[14];
                 qdd[14] = thdd;
                 w2 = qd[14] * qd[14];
-                acc_x += self.c.l[13] * (thdd * c[14] - w2 * s[14]);
-                acc_d -= self.c.l[13] * (thdd * s[14] + w2 * c[14]);
+                acc_x += self.coef.l[13] * (thdd * c[14] - w2 * s[14]);
+                acc_d -= self.coef.l[13] * (thdd * s[14] + w2 * c[14]);
                 thdd = (beta[15] - (h_x[15] * acc_x + h_d[15] * acc_d)) * inv_d[15];
                 qdd[15] = thdd;
                 w2 = qd[15] * qd[15];
-                acc_x += self.c.l[14] * (thdd * c[15] - w2 * s[15]);
-                acc_d -= self.c.l[14] * (thdd * s[15] + w2 * c[15]);
+                acc_x += self.coef.l[14] * (thdd * c[15] - w2 * s[15]);
+                acc_d -= self.coef.l[14] * (thdd * s[15] + w2 * c[15]);
                 thdd = (beta[16] - (h_x[16] * acc_x + h_d[16] * acc_d)) * inv_d[16];
                 qdd[16] = thdd;
                 w2 = qd[16] * qd[16];
-                acc_x += self.c.l[15] * (thdd * c[16] - w2 * s[16]);
-                acc_d -= self.c.l[15] * (thdd * s[16] + w2 * c[16]);
+                acc_x += self.coef.l[15] * (thdd * c[16] - w2 * s[16]);
+                acc_d -= self.coef.l[15] * (thdd * s[16] + w2 * c[16]);
                 thdd = (beta[17] - (h_x[17] * acc_x + h_d[17] * acc_d)) * inv_d[17];
                 qdd[17] = thdd;
                 w2 = qd[17] * qd[17];
-                acc_x += self.c.l[16] * (thdd * c[17] - w2 * s[17]);
-                acc_d -= self.c.l[16] * (thdd * s[17] + w2 * c[17]);
+                acc_x += self.coef.l[16] * (thdd * c[17] - w2 * s[17]);
+                acc_d -= self.coef.l[16] * (thdd * s[17] + w2 * c[17]);
                 thdd = (beta[18] - (h_x[18] * acc_x + h_d[18] * acc_d)) * inv_d[18];
                 qdd[18] = thdd;
                 w2 = qd[18] * qd[18];
-                acc_x += self.c.l[17] * (thdd * c[18] - w2 * s[18]);
-                acc_d -= self.c.l[17] * (thdd * s[18] + w2 * c[18]);
+                acc_x += self.coef.l[17] * (thdd * c[18] - w2 * s[18]);
+                acc_d -= self.coef.l[17] * (thdd * s[18] + w2 * c[18]);
                 thdd = (beta[19] - (h_x[19] * acc_x + h_d[19] * acc_d)) * inv_d[19];
                 qdd[19] = thdd;
                 w2 = qd[19] * qd[19];
-                acc_x += self.c.l[18] * (thdd * c[19] - w2 * s[19]);
-                acc_d -= self.c.l[18] * (thdd * s[19] + w2 * c[19]);
+                acc_x += self.coef.l[18] * (thdd * c[19] - w2 * s[19]);
+                acc_d -= self.coef.l[18] * (thdd * s[19] + w2 * c[19]);
                 thdd = (beta[20] - (h_x[20] * acc_x + h_d[20] * acc_d)) * inv_d[20];
                 qdd[20] = thdd;
                 w2 = qd[20] * qd[20];
-                acc_x += self.c.l[19] * (thdd * c[20] - w2 * s[20]);
-                acc_d -= self.c.l[19] * (thdd * s[20] + w2 * c[20]);
+                acc_x += self.coef.l[19] * (thdd * c[20] - w2 * s[20]);
+                acc_d -= self.coef.l[19] * (thdd * s[20] + w2 * c[20]);
                 thdd = (beta[21] - (h_x[21] * acc_x + h_d[21] * acc_d)) * inv_d[21];
                 qdd[21] = thdd;
                 w2 = qd[21] * qd[21];
-                acc_x += self.c.l[20] * (thdd * c[21] - w2 * s[21]);
-                acc_d -= self.c.l[20] * (thdd * s[21] + w2 * c[21]);
+                acc_x += self.coef.l[20] * (thdd * c[21] - w2 * s[21]);
+                acc_d -= self.coef.l[20] * (thdd * s[21] + w2 * c[21]);
                 thdd = (beta[22] - (h_x[22] * acc_x + h_d[22] * acc_d)) * inv_d[22];
                 qdd[22] = thdd;
                 w2 = qd[22] * qd[22];
-                acc_x += self.c.l[21] * (thdd * c[22] - w2 * s[22]);
-                acc_d -= self.c.l[21] * (thdd * s[22] + w2 * c[22]);
+                acc_x += self.coef.l[21] * (thdd * c[22] - w2 * s[22]);
+                acc_d -= self.coef.l[21] * (thdd * s[22] + w2 * c[22]);
                 thdd = (beta[23] - (h_x[23] * acc_x + h_d[23] * acc_d)) * inv_d[23];
                 qdd[23] = thdd;
                 w2 = qd[23] * qd[23];
-                acc_x += self.c.l[22] * (thdd * c[23] - w2 * s[23]);
-                acc_d -= self.c.l[22] * (thdd * s[23] + w2 * c[23]);
+                acc_x += self.coef.l[22] * (thdd * c[23] - w2 * s[23]);
+                acc_d -= self.coef.l[22] * (thdd * s[23] + w2 * c[23]);
                 thdd = (beta[24] - (h_x[24] * acc_x + h_d[24] * acc_d)) * inv_d[24];
                 qdd[24] = thdd;
                 w2 = qd[24] * qd[24];
-                acc_x += self.c.l[23] * (thdd * c[24] - w2 * s[24]);
-                acc_d -= self.c.l[23] * (thdd * s[24] + w2 * c[24]);
+                acc_x += self.coef.l[23] * (thdd * c[24] - w2 * s[24]);
+                acc_d -= self.coef.l[23] * (thdd * s[24] + w2 * c[24]);
                 thdd = (beta[25] - (h_x[25] * acc_x + h_d[25] * acc_d)) * inv_d[25];
                 qdd[25] = thdd;
                 w2 = qd[25] * qd[25];
-                acc_x += self.c.l[24] * (thdd * c[25] - w2 * s[25]);
-                acc_d -= self.c.l[24] * (thdd * s[25] + w2 * c[25]);
+                acc_x += self.coef.l[24] * (thdd * c[25] - w2 * s[25]);
+                acc_d -= self.coef.l[24] * (thdd * s[25] + w2 * c[25]);
                 thdd = (beta[26] - (h_x[26] * acc_x + h_d[26] * acc_d)) * inv_d[26];
                 qdd[26] = thdd;
                 w2 = qd[26] * qd[26];
-                acc_x += self.c.l[25] * (thdd * c[26] - w2 * s[26]);
-                acc_d -= self.c.l[25] * (thdd * s[26] + w2 * c[26]);
+                acc_x += self.coef.l[25] * (thdd * c[26] - w2 * s[26]);
+                acc_d -= self.coef.l[25] * (thdd * s[26] + w2 * c[26]);
                 thdd = (beta[27] - (h_x[27] * acc_x + h_d[27] * acc_d)) * inv_d[27];
                 qdd[27] = thdd;
                 w2 = qd[27] * qd[27];
-                acc_x += self.c.l[26] * (thdd * c[27] - w2 * s[27]);
-                acc_d -= self.c.l[26] * (thdd * s[27] + w2 * c[27]);
+                acc_x += self.coef.l[26] * (thdd * c[27] - w2 * s[27]);
+                acc_d -= self.coef.l[26] * (thdd * s[27] + w2 * c[27]);
                 thdd = (beta[28] - (h_x[28] * acc_x + h_d[28] * acc_d)) * inv_d[28];
                 qdd[28] = thdd;
                 w2 = qd[28] * qd[28];
-                acc_x += self.c.l[27] * (thdd * c[28] - w2 * s[28]);
-                acc_d -= self.c.l[27] * (thdd * s[28] + w2 * c[28]);
+                acc_x += self.coef.l[27] * (thdd * c[28] - w2 * s[28]);
+                acc_d -= self.coef.l[27] * (thdd * s[28] + w2 * c[28]);
                 thdd = (beta[29] - (h_x[29] * acc_x + h_d[29] * acc_d)) * inv_d[29];
                 qdd[29] = thdd;
                 w2 = qd[29] * qd[29];
-                acc_x += self.c.l[28] * (thdd * c[29] - w2 * s[29]);
-                acc_d -= self.c.l[28] * (thdd * s[29] + w2 * c[29]);
+                acc_x += self.coef.l[28] * (thdd * c[29] - w2 * s[29]);
+                acc_d -= self.coef.l[28] * (thdd * s[29] + w2 * c[29]);
                 thdd = (beta[30] - (h_x[30] * acc_x + h_d[30] * acc_d)) * inv_d[30];
                 qdd[30] = thdd;
                 w2 = qd[30] * qd[30];
-                acc_x += self.c.l[29] * (thdd * c[30] - w2 * s[30]);
-                acc_d -= self.c.l[29] * (thdd * s[30] + w2 * c[30]);
+                acc_x += self.coef.l[29] * (thdd * c[30] - w2 * s[30]);
+                acc_d -= self.coef.l[29] * (thdd * s[30] + w2 * c[30]);
                 thdd = (beta[31] - (h_x[31] * acc_x + h_d[31] * acc_d)) * inv_d[31];
                 qdd[31] = thdd;
                 w2 = qd[31] * qd[31];
-                acc_x += self.c.l[30] * (thdd * c[31] - w2 * s[31]);
-                acc_d -= self.c.l[30] * (thdd * s[31] + w2 * c[31]);
+                acc_x += self.coef.l[30] * (thdd * c[31] - w2 * s[31]);
+                acc_d -= self.coef.l[30] * (thdd * s[31] + w2 * c[31]);
                 thdd = (beta[32] - (h_x[32] * acc_x + h_d[32] * acc_d)) * inv_d[32];
                 qdd[32] = thdd;
                 w2 = qd[32] * qd[32];
-                acc_x += self.c.l[31] * (thdd * c[32] - w2 * s[32]);
-                acc_d -= self.c.l[31] * (thdd * s[32] + w2 * c[32]);
+                acc_x += self.coef.l[31] * (thdd * c[32] - w2 * s[32]);
+                acc_d -= self.coef.l[31] * (thdd * s[32] + w2 * c[32]);
                 thdd = (beta[33] - (h_x[33] * acc_x + h_d[33] * acc_d)) * inv_d[33];
                 qdd[33] = thdd;
                 w2 = qd[33] * qd[33];
-                acc_x += self.c.l[32] * (thdd * c[33] - w2 * s[33]);
-                acc_d -= self.c.l[32] * (thdd * s[33] + w2 * c[33]);
+                acc_x += self.coef.l[32] * (thdd * c[33] - w2 * s[33]);
+                acc_d -= self.coef.l[32] * (thdd * s[33] + w2 * c[33]);
                 thdd = (beta[34] - (h_x[34] * acc_x + h_d[34] * acc_d)) * inv_d[34];
                 qdd[34] = thdd;
                 w2 = qd[34] * qd[34];
-                acc_x += self.c.l[33] * (thdd * c[34] - w2 * s[34]);
-                acc_d -= self.c.l[33] * (thdd * s[34] + w2 * c[34]);
+                acc_x += self.coef.l[33] * (thdd * c[34] - w2 * s[34]);
+                acc_d -= self.coef.l[33] * (thdd * s[34] + w2 * c[34]);
                 thdd = (beta[35] - (h_x[35] * acc_x + h_d[35] * acc_d)) * inv_d[35];
                 qdd[35] = thdd;
                 w2 = qd[35] * qd[35];
-                acc_x += self.c.l[34] * (thdd * c[35] - w2 * s[35]);
-                acc_d -= self.c.l[34] * (thdd * s[35] + w2 * c[35]);
+                acc_x += self.coef.l[34] * (thdd * c[35] - w2 * s[35]);
+                acc_d -= self.coef.l[34] * (thdd * s[35] + w2 * c[35]);
                 thdd = (beta[36] - (h_x[36] * acc_x + h_d[36] * acc_d)) * inv_d[36];
                 qdd[36] = thdd;
                 w2 = qd[36] * qd[36];
-                acc_x += self.c.l[35] * (thdd * c[36] - w2 * s[36]);
-                acc_d -= self.c.l[35] * (thdd * s[36] + w2 * c[36]);
+                acc_x += self.coef.l[35] * (thdd * c[36] - w2 * s[36]);
+                acc_d -= self.coef.l[35] * (thdd * s[36] + w2 * c[36]);
                 thdd = (beta[37] - (h_x[37] * acc_x + h_d[37] * acc_d)) * inv_d[37];
                 qdd[37] = thdd;
                 w2 = qd[37] * qd[37];
-                acc_x += self.c.l[36] * (thdd * c[37] - w2 * s[37]);
-                acc_d -= self.c.l[36] * (thdd * s[37] + w2 * c[37]);
+                acc_x += self.coef.l[36] * (thdd * c[37] - w2 * s[37]);
+                acc_d -= self.coef.l[36] * (thdd * s[37] + w2 * c[37]);
                 thdd = (beta[38] - (h_x[38] * acc_x + h_d[38] * acc_d)) * inv_d[38];
                 qdd[38] = thdd;
                 w2 = qd[38] * qd[38];
-                acc_x += self.c.l[37] * (thdd * c[38] - w2 * s[38]);
-                acc_d -= self.c.l[37] * (thdd * s[38] + w2 * c[38]);
+                acc_x += self.coef.l[37] * (thdd * c[38] - w2 * s[38]);
+                acc_d -= self.coef.l[37] * (thdd * s[38] + w2 * c[38]);
                 thdd = (beta[39] - (h_x[39] * acc_x + h_d[39] * acc_d)) * inv_d[39];
                 qdd[39] = thdd;
                 w2 = qd[39] * qd[39];
-                acc_x += self.c.l[38] * (thdd * c[39] - w2 * s[39]);
-                acc_d -= self.c.l[38] * (thdd * s[39] + w2 * c[39]);
+                acc_x += self.coef.l[38] * (thdd * c[39] - w2 * s[39]);
+                acc_d -= self.coef.l[38] * (thdd * s[39] + w2 * c[39]);
                 thdd = (beta[40] - (h_x[40] * acc_x + h_d[40] * acc_d)) * inv_d[40];
                 qdd[40] = thdd;
                 w2 = qd[40] * qd[40];
-                acc_x += self.c.l[39] * (thdd * c[40] - w2 * s[40]);
-                acc_d -= self.c.l[39] * (thdd * s[40] + w2 * c[40]);
+                acc_x += self.coef.l[39] * (thdd * c[40] - w2 * s[40]);
+                acc_d -= self.coef.l[39] * (thdd * s[40] + w2 * c[40]);
                 thdd = (beta[41] - (h_x[41] * acc_x + h_d[41] * acc_d)) * inv_d[41];
                 qdd[41] = thdd;
                 w2 = qd[41] * qd[41];
-                acc_x += self.c.l[40] * (thdd * c[41] - w2 * s[41]);
-                acc_d -= self.c.l[40] * (thdd * s[41] + w2 * c[41]);
+                acc_x += self.coef.l[40] * (thdd * c[41] - w2 * s[41]);
+                acc_d -= self.coef.l[40] * (thdd * s[41] + w2 * c[41]);
                 thdd = (beta[42] - (h_x[42] * acc_x + h_d[42] * acc_d)) * inv_d[42];
                 qdd[42] = thdd;
                 w2 = qd[42] * qd[42];
-                acc_x += self.c.l[41] * (thdd * c[42] - w2 * s[42]);
-                acc_d -= self.c.l[41] * (thdd * s[42] + w2 * c[42]);
+                acc_x += self.coef.l[41] * (thdd * c[42] - w2 * s[42]);
+                acc_d -= self.coef.l[41] * (thdd * s[42] + w2 * c[42]);
                 thdd = (beta[43] - (h_x[43] * acc_x + h_d[43] * acc_d)) * inv_d[43];
                 qdd[43] = thdd;
                 w2 = qd[43] * qd[43];
-                acc_x += self.c.l[42] * (thdd * c[43] - w2 * s[43]);
-                acc_d -= self.c.l[42] * (thdd * s[43] + w2 * c[43]);
+                acc_x += self.coef.l[42] * (thdd * c[43] - w2 * s[43]);
+                acc_d -= self.coef.l[42] * (thdd * s[43] + w2 * c[43]);
                 thdd = (beta[44] - (h_x[44] * acc_x + h_d[44] * acc_d)) * inv_d[44];
                 qdd[44] = thdd;
                 w2 = qd[44] * qd[44];
-                acc_x += self.c.l[43] * (thdd * c[44] - w2 * s[44]);
-                acc_d -= self.c.l[43] * (thdd * s[44] + w2 * c[44]);
+                acc_x += self.coef.l[43] * (thdd * c[44] - w2 * s[44]);
+                acc_d -= self.coef.l[43] * (thdd * s[44] + w2 * c[44]);
                 thdd = (beta[45] - (h_x[45] * acc_x + h_d[45] * acc_d)) * inv_d[45];
                 qdd[45] = thdd;
                 w2 = qd[45] * qd[45];
-                acc_x += self.c.l[44] * (thdd * c[45] - w2 * s[45]);
-                acc_d -= self.c.l[44] * (thdd * s[45] + w2 * c[45]);
+                acc_x += self.coef.l[44] * (thdd * c[45] - w2 * s[45]);
+                acc_d -= self.coef.l[44] * (thdd * s[45] + w2 * c[45]);
                 thdd = (beta[46] - (h_x[46] * acc_x + h_d[46] * acc_d)) * inv_d[46];
                 qdd[46] = thdd;
                 w2 = qd[46] * qd[46];
-                acc_x += self.c.l[45] * (thdd * c[46] - w2 * s[46]);
-                acc_d -= self.c.l[45] * (thdd * s[46] + w2 * c[46]);
+                acc_x += self.coef.l[45] * (thdd * c[46] - w2 * s[46]);
+                acc_d -= self.coef.l[45] * (thdd * s[46] + w2 * c[46]);
                 thdd = (beta[47] - (h_x[47] * acc_x + h_d[47] * acc_d)) * inv_d[47];
                 qdd[47] = thdd;
                 w2 = qd[47] * qd[47];
-                acc_x += self.c.l[46] * (thdd * c[47] - w2 * s[47]);
-                acc_d -= self.c.l[46] * (thdd * s[47] + w2 * c[47]);
+                acc_x += self.coef.l[46] * (thdd * c[47] - w2 * s[47]);
+                acc_d -= self.coef.l[46] * (thdd * s[47] + w2 * c[47]);
                 thdd = (beta[48] - (h_x[48] * acc_x + h_d[48] * acc_d)) * inv_d[48];
                 qdd[48] = thdd;
                 w2 = qd[48] * qd[48];
-                acc_x += self.c.l[47] * (thdd * c[48] - w2 * s[48]);
-                acc_d -= self.c.l[47] * (thdd * s[48] + w2 * c[48]);
+                acc_x += self.coef.l[47] * (thdd * c[48] - w2 * s[48]);
+                acc_d -= self.coef.l[47] * (thdd * s[48] + w2 * c[48]);
                 thdd = (beta[49] - (h_x[49] * acc_x + h_d[49] * acc_d)) * inv_d[49];
                 qdd[49] = thdd;
                 w2 = qd[49] * qd[49];
-                acc_x += self.c.l[48] * (thdd * c[49] - w2 * s[49]);
-                acc_d -= self.c.l[48] * (thdd * s[49] + w2 * c[49]);
+                acc_x += self.coef.l[48] * (thdd * c[49] - w2 * s[49]);
+                acc_d -= self.coef.l[48] * (thdd * s[49] + w2 * c[49]);
                 thdd = (beta[50] - (h_x[50] * acc_x + h_d[50] * acc_d)) * inv_d[50];
                 qdd[50] = thdd;
                 w2 = qd[50] * qd[50];
-                acc_x += self.c.l[49] * (thdd * c[50] - w2 * s[50]);
-                acc_d -= self.c.l[49] * (thdd * s[50] + w2 * c[50]);
+                acc_x += self.coef.l[49] * (thdd * c[50] - w2 * s[50]);
+                acc_d -= self.coef.l[49] * (thdd * s[50] + w2 * c[50]);
                 thdd = (beta[51] - (h_x[51] * acc_x + h_d[51] * acc_d)) * inv_d[51];
                 qdd[51] = thdd;
                 w2 = qd[51] * qd[51];
-                acc_x += self.c.l[50] * (thdd * c[51] - w2 * s[51]);
-                acc_d -= self.c.l[50] * (thdd * s[51] + w2 * c[51]);
+                acc_x += self.coef.l[50] * (thdd * c[51] - w2 * s[51]);
+                acc_d -= self.coef.l[50] * (thdd * s[51] + w2 * c[51]);
                 thdd = (beta[52] - (h_x[52] * acc_x + h_d[52] * acc_d)) * inv_d[52];
                 qdd[52] = thdd;
                 w2 = qd[52] * qd[52];
-                acc_x += self.c.l[51] * (thdd * c[52] - w2 * s[52]);
-                acc_d -= self.c.l[51] * (thdd * s[52] + w2 * c[52]);
+                acc_x += self.coef.l[51] * (thdd * c[52] - w2 * s[52]);
+                acc_d -= self.coef.l[51] * (thdd * s[52] + w2 * c[52]);
                 thdd = (beta[53] - (h_x[53] * acc_x + h_d[53] * acc_d)) * inv_d[53];
                 qdd[53] = thdd;
                 w2 = qd[53] * qd[53];
-                acc_x += self.c.l[52] * (thdd * c[53] - w2 * s[53]);
-                acc_d -= self.c.l[52] * (thdd * s[53] + w2 * c[53]);
+                acc_x += self.coef.l[52] * (thdd * c[53] - w2 * s[53]);
+                acc_d -= self.coef.l[52] * (thdd * s[53] + w2 * c[53]);
                 thdd = (beta[54] - (h_x[54] * acc_x + h_d[54] * acc_d)) * inv_d[54];
                 qdd[54] = thdd;
                 w2 = qd[54] * qd[54];
-                acc_x += self.c.l[53] * (thdd * c[54] - w2 * s[54]);
-                acc_d -= self.c.l[53] * (thdd * s[54] + w2 * c[54]);
+                acc_x += self.coef.l[53] * (thdd * c[54] - w2 * s[54]);
+                acc_d -= self.coef.l[53] * (thdd * s[54] + w2 * c[54]);
                 thdd = (beta[55] - (h_x[55] * acc_x + h_d[55] * acc_d)) * inv_d[55];
                 qdd[55] = thdd;
                 w2 = qd[55] * qd[55];
-                acc_x += self.c.l[54] * (thdd * c[55] - w2 * s[55]);
-                acc_d -= self.c.l[54] * (thdd * s[55] + w2 * c[55]);
+                acc_x += self.coef.l[54] * (thdd * c[55] - w2 * s[55]);
+                acc_d -= self.coef.l[54] * (thdd * s[55] + w2 * c[55]);
                 thdd = (beta[56] - (h_x[56] * acc_x + h_d[56] * acc_d)) * inv_d[56];
                 qdd[56] = thdd;
                 w2 = qd[56] * qd[56];
-                acc_x += self.c.l[55] * (thdd * c[56] - w2 * s[56]);
-                acc_d -= self.c.l[55] * (thdd * s[56] + w2 * c[56]);
+                acc_x += self.coef.l[55] * (thdd * c[56] - w2 * s[56]);
+                acc_d -= self.coef.l[55] * (thdd * s[56] + w2 * c[56]);
                 thdd = (beta[57] - (h_x[57] * acc_x + h_d[57] * acc_d)) * inv_d[57];
                 qdd[57] = thdd;
                 w2 = qd[57] * qd[57];
-                acc_x += self.c.l[56] * (thdd * c[57] - w2 * s[57]);
-                acc_d -= self.c.l[56] * (thdd * s[57] + w2 * c[57]);
+                acc_x += self.coef.l[56] * (thdd * c[57] - w2 * s[57]);
+                acc_d -= self.coef.l[56] * (thdd * s[57] + w2 * c[57]);
                 thdd = (beta[58] - (h_x[58] * acc_x + h_d[58] * acc_d)) * inv_d[58];
                 qdd[58] = thdd;
                 w2 = qd[58] * qd[58];
-                acc_x += self.c.l[57] * (thdd * c[58] - w2 * s[58]);
-                acc_d -= self.c.l[57] * (thdd * s[58] + w2 * c[58]);
+                acc_x += self.coef.l[57] * (thdd * c[58] - w2 * s[58]);
+                acc_d -= self.coef.l[57] * (thdd * s[58] + w2 * c[58]);
                 thdd = (beta[59] - (h_x[59] * acc_x + h_d[59] * acc_d)) * inv_d[59];
                 qdd[59] = thdd;
                 w2 = qd[59] * qd[59];
-                acc_x += self.c.l[58] * (thdd * c[59] - w2 * s[59]);
-                acc_d -= self.c.l[58] * (thdd * s[59] + w2 * c[59]);
+                acc_x += self.coef.l[58] * (thdd * c[59] - w2 * s[59]);
+                acc_d -= self.coef.l[58] * (thdd * s[59] + w2 * c[59]);
                 thdd = (beta[60] - (h_x[60] * acc_x + h_d[60] * acc_d)) * inv_d[60];
                 qdd[60] = thdd;
             },

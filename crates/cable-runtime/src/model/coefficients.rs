@@ -31,9 +31,9 @@ pub struct Coefficients {
     /// `m_i`.
     pub m: Vec<f64>,
     /// `k_i`.
-    pub k: Vec<f64>,
+    pub spring: Vec<f64>,
     /// `c_i`.
-    pub c: Vec<f64>,
+    pub damper: Vec<f64>,
     /// `m_i l_i / 2`: first moment of link `i` about its upper node (recursion).
     pub m_l_half: Vec<f64>,
     /// `(m_i + m^a_i) l_i / 2`: the same for motion normal to the link, which
@@ -94,8 +94,8 @@ impl Coefficients {
                 .iter()
                 .map(|k| k.drag * k.length * k.length / 4.0)
                 .collect(),
-            k: p.links.iter().map(|l| l.stiffness).collect(),
-            c: p.links.iter().map(|l| l.damping).collect(),
+            spring: p.links.iter().map(|l| l.stiffness).collect(),
+            damper: p.links.iter().map(|l| l.damping).collect(),
             m_l_half: (0..n).map(|i| m[i] * l[i] / 2.0).collect(),
             inertia_l_half: (0..n).map(|i| (m[i] + added[i]) * l[i] / 2.0).collect(),
             m_l2_third: (0..n)
@@ -149,9 +149,9 @@ pub struct FixedCoefficients<const N: usize> {
     /// `l_i`.
     pub l: [f64; N],
     /// `k_i`.
-    pub k: [f64; N],
+    pub spring: [f64; N],
     /// `c_i`.
-    pub c: [f64; N],
+    pub damper: [f64; N],
     /// `m_i l_i / 2`.
     pub m_l_half: [f64; N],
     /// `(m_i + m^a_i) l_i / 2`.
@@ -204,8 +204,8 @@ impl<const N: usize> FixedCoefficients<N> {
             gravity_l: array(&c.gravity_l),
             drag: array(&c.drag),
             l: array(&c.l),
-            k: array(&c.k),
-            c: array(&c.c),
+            spring: array(&c.spring),
+            damper: array(&c.damper),
             m_l_half: array(&c.m_l_half),
             inertia_l_half: array(&c.inertia_l_half),
             m_l2_third: array(&c.m_l2_third),

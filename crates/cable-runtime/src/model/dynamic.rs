@@ -11,14 +11,14 @@ use crate::physics::hydro::Hydrodynamics;
 #[derive(Debug, Clone)]
 pub struct DynamicCable {
     params: CableParams,
-    c: Coefficients,
+    coef: Coefficients,
     hydro: Hydrodynamics,
 }
 
 impl DynamicCable {
     /// The coefficients in use.
     pub fn coefficients(&self) -> &Coefficients {
-        &self.c
+        &self.coef
     }
 }
 
@@ -44,7 +44,7 @@ impl CableModel for DynamicCable {
         params.validate()?;
         Ok(DynamicCable {
             params: params.clone(),
-            c: Coefficients::new(params),
+            coef: Coefficients::new(params),
             hydro: Hydrodynamics::new(params),
         })
     }
@@ -54,7 +54,7 @@ impl CableModel for DynamicCable {
     }
 
     fn mass_matrix(&self, q: &[f64], out: &mut [f64]) {
-        let (n, c) = (self.c.n, &self.c);
+        let (n, c) = (self.coef.n, &self.coef);
         let d = n + 1;
         // Each angle's sine and cosine once, not once per entry.
         let (mut sn, mut cs) = (vec![0.0; d], vec![0.0; d]);
@@ -80,11 +80,11 @@ impl CableModel for DynamicCable {
     }
 
     fn damping(&self, out: &mut [f64]) {
-        joint_matrix(self.c.c_m, &self.c.c, out)
+        joint_matrix(self.coef.c_m, &self.coef.damper, out)
     }
 
     fn stiffness(&self, out: &mut [f64]) {
-        joint_matrix(self.c.k_m, &self.c.k, out)
+        joint_matrix(self.coef.k_m, &self.coef.spring, out)
     }
 
     /// `F(q, q̇)` in O(n), as the generated models emit it: with
@@ -92,7 +92,7 @@ impl CableModel for DynamicCable {
     /// `F_i = l_i Σ_j α_max(i,j) l_j sin(θ_i − θ_j) θ̇_j²` splits into prefix
     /// sums over `j < i` and suffix sums over `j > i` of `l_j θ̇_j² (cos θ_j, sin θ_j)`.
     fn coriolis(&self, q: &[f64], qd: &[f64], out: &mut [f64]) {
-        let (n, k) = (self.c.n, &self.c);
+        let (n, k) = (self.coef.n, &self.coef);
         let d = n + 1;
         let (mut s, mut c) = (vec![0.0; d], vec![0.0; d]);
         let (mut uc, mut us, mut vc, mut vs) =
@@ -130,8 +130,8 @@ impl CableModel for DynamicCable {
 
     fn gravity(&self, q: &[f64], out: &mut [f64]) {
         out[0] = 0.0;
-        for i in 1..=self.c.n {
-            out[i] = self.c.gravity_l[i - 1] * q[i].sin();
+        for i in 1..=self.coef.n {
+            out[i] = self.coef.gravity_l[i - 1] * q[i].sin();
         }
     }
 
@@ -150,7 +150,7 @@ impl CableModel for DynamicCable {
     /// mass's velocity terms arrive as generalised forces. The generated models
     /// run the same operations in the same order.
     fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) {
-        crate::kernel::scratch::with(7 * (self.c.n + 1), |scratch| {
+        crate::kernel::scratch::with(7 * (self.coef.n + 1), |scratch| {
             self.recursion(t, q, qd, qdd, scratch)
         });
     }
@@ -160,7 +160,7 @@ impl DynamicCable {
     /// [`CableModel::accelerations`] with its scratch; every entry it reads is
     /// written first in the same call.
     fn recursion(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64], scratch: &mut [f64]) {
-        let (n, k) = (self.c.n, &self.c);
+        let (n, k) = (self.coef.n, &self.coef);
         let d = n + 1;
         let (s, rest) = scratch.split_at_mut(d);
         let (c, rest) = rest.split_at_mut(d);
@@ -180,9 +180,9 @@ impl DynamicCable {
             let w2 = qd[i] * qd[i];
             // Joint i's spring and damper; joint 1 acts against the vertical.
             let jm = if i == 1 {
-                k.k[0] * q[1] + k.c[0] * qd[1]
+                k.spring[0] * q[1] + k.damper[0] * qd[1]
             } else {
-                k.k[j] * (q[i] - q[i - 1]) + k.c[j] * (qd[i] - qd[i - 1])
+                k.spring[j] * (q[i] - q[i - 1]) + k.damper[j] * (qd[i] - qd[i - 1])
             };
             let (si, ci) = (s[i], c[i]);
             // D = m l²/3 + l² nᵀ A n, n = (cos θ, −sin θ): its coefficients do not

@@ -8,12 +8,12 @@ use super::types::{Failure, Options};
 impl Problem<'_> {
     /// `v_k = λ + g α^w_k ê_D`, the direction of link `k` on the flexible tension branch.
     fn link_force(&self, lambda: [f64; 2], k: usize) -> [f64; 2] {
-        [lambda[0], lambda[1] + self.c.g * self.c.alpha_wet[k]]
+        [lambda[0], lambda[1] + self.coef.g * self.coef.alpha_wet[k]]
     }
 
     /// Minimises `Φ(λ) − λ·a` (module docs): returns `λ` and the iterations.
     pub(super) fn flexible(&self, a: [f64; 2], o: &Options) -> Result<([f64; 2], usize), Failure> {
-        let k_m = self.c.k_m;
+        let k_m = self.coef.k_m;
         // A heaving platform without stiffness: λ_D = 0, y takes up the depth.
         let vertical_free = self.y_free && k_m == 0.0;
         let platform = self.y_free && k_m > 0.0;
@@ -26,7 +26,7 @@ impl Problem<'_> {
         // Φ, ∇Φ − a and the Hessian at λ.
         let eval = |lam: [f64; 2]| {
             let (mut phi, mut g, mut h) = (0.0, [0.0; 2], [0.0; 3]);
-            for (k, &l) in self.c.l.iter().enumerate() {
+            for (k, &l) in self.coef.l.iter().enumerate() {
                 let v = self.link_force(lam, k);
                 let r = v[0].hypot(v[1]);
                 phi += l * r;
@@ -141,7 +141,7 @@ impl Problem<'_> {
         }
         let pull = 2.0 * self.force_scale;
         let mut lambda = [pull * dir[0], pull * dir[1]];
-        if self.y_free && self.c.k_m == 0.0 {
+        if self.y_free && self.coef.k_m == 0.0 {
             lambda[1] = 0.0;
         }
         lambda
@@ -155,11 +155,11 @@ impl Problem<'_> {
         for k in 0..n {
             let v = self.link_force(lambda, k);
             q[k + 1] = v[0].atan2(v[1]);
-            depth += self.c.l[k] * q[k + 1].cos();
+            depth += self.coef.l[k] * q[k + 1].cos();
         }
-        q[0] = match (self.y_free, self.c.k_m > 0.0) {
+        q[0] = match (self.y_free, self.coef.k_m > 0.0) {
             (false, _) => self.y0,
-            (true, true) => lambda[1] / self.c.k_m,
+            (true, true) => lambda[1] / self.coef.k_m,
             (true, false) => a[1] - depth,
         };
         q
@@ -171,7 +171,7 @@ impl Problem<'_> {
         if self.y_free {
             q[0] = 0.0;
         }
-        q.extend(self.c.alpha_wet.iter().map(
+        q.extend(self.coef.alpha_wet.iter().map(
             |&a| {
                 if a < 0.0 { std::f64::consts::PI } else { 0.0 }
             },

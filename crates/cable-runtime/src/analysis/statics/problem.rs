@@ -14,7 +14,7 @@ use super::types::{Stage, StaticsError};
 /// `z = [y (if free), θ_1..θ_n, λ_X, λ_D (if anchored)]`.
 pub(super) struct Problem<'a> {
     pub(super) p: &'a CableParams,
-    pub(super) c: Coefficients,
+    pub(super) coef: Coefficients,
     pub(super) y0: f64,
     pub(super) y_free: bool,
     /// In (X, D).
@@ -58,7 +58,7 @@ impl<'a> Problem<'a> {
             .and_then(|_| <DynamicCable as crate::model::CableModel>::new(p).ok());
         let mut problem = Problem {
             p,
-            c,
+            coef: c,
             y0,
             y_free,
             anchor,
@@ -100,7 +100,7 @@ impl<'a> Problem<'a> {
     }
 
     pub(super) fn n(&self) -> usize {
-        self.c.n
+        self.coef.n
     }
 
     pub(super) fn off(&self) -> usize {
@@ -128,7 +128,7 @@ impl<'a> Problem<'a> {
                 horizontal,
             });
         }
-        let longest = self.c.l.iter().copied().fold(0.0, f64::max);
+        let longest = self.coef.l.iter().copied().fold(0.0, f64::max);
         let min = 2.0 * longest - length;
         if !self.y_free && distance <= min + 1e-12 * length {
             return Err(StaticsError::TooNear { distance, min });
@@ -139,7 +139,7 @@ impl<'a> Problem<'a> {
     /// The end node `(X_n, D_n)`.
     pub(super) fn end_node(&self, q: &[f64]) -> [f64; 2] {
         let mut p = [0.0, q[0]];
-        for (k, &l) in self.c.l.iter().enumerate() {
+        for (k, &l) in self.coef.l.iter().enumerate() {
             let (sn, cs) = q[k + 1].sin_cos();
             p[0] += l * sn;
             p[1] += l * cs;
@@ -177,7 +177,7 @@ impl<'a> Problem<'a> {
         let s = stage.springs;
         let (n, off) = (self.n(), self.off());
         let (q, lam) = self.unpack(z);
-        let c = &self.c;
+        let c = &self.coef;
         let mut r = vec![0.0; self.size()];
         let mut x = 0.0;
         let mut d = q[0];
@@ -186,9 +186,9 @@ impl<'a> Problem<'a> {
             let (sn, cs) = th.sin_cos();
             let l = c.l[k];
             let above = if k == 0 { 0.0 } else { q[k] };
-            let mut spring = c.k[k] * (th - above);
+            let mut spring = c.spring[k] * (th - above);
             if k + 1 < n {
-                spring -= c.k[k + 1] * (q[k + 2] - th);
+                spring -= c.spring[k + 1] * (q[k + 2] - th);
             }
             r[off + k] = s * spring + c.gravity_l[k] * sn - (lam[0] * l * cs - lam[1] * l * sn);
             x += l * sn;
@@ -226,7 +226,7 @@ impl<'a> Problem<'a> {
                 if i < off {
                     v / force
                 } else if i < off + n {
-                    v / (force * self.c.l[i - off])
+                    v / (force * self.coef.l[i - off])
                 } else {
                     v / length
                 }
@@ -239,21 +239,21 @@ impl<'a> Problem<'a> {
         let s = stage.springs;
         let (n, off) = (self.n(), self.off());
         let (q, lam) = self.unpack(z);
-        let c = &self.c;
+        let c = &self.coef;
         let m = self.size();
         let mut jac = DMatrix::zeros(m, m);
         for k in 0..n {
             let (sn, cs) = q[k + 1].sin_cos();
             let l = c.l[k];
             let row = off + k;
-            let below = if k + 1 < n { c.k[k + 1] } else { 0.0 };
+            let below = if k + 1 < n { c.spring[k + 1] } else { 0.0 };
             jac[(row, row)] =
-                s * (c.k[k] + below) + c.gravity_l[k] * cs + lam[0] * l * sn + lam[1] * l * cs;
+                s * (c.spring[k] + below) + c.gravity_l[k] * cs + lam[0] * l * sn + lam[1] * l * cs;
             if k > 0 {
-                jac[(row, row - 1)] = -s * c.k[k];
+                jac[(row, row - 1)] = -s * c.spring[k];
             }
             if k + 1 < n {
-                jac[(row, row + 1)] = -s * c.k[k + 1];
+                jac[(row, row + 1)] = -s * c.spring[k + 1];
             }
             if self.anchor.is_some() {
                 jac[(row, off + n)] = -l * cs;

@@ -15,7 +15,7 @@ impl Problem<'_> {
     pub(super) fn stable_at(&self, z: &[f64], stage: Stage) -> bool {
         let (q, lam) = self.unpack(z);
         let reaction = self.anchor.map(|_| lam);
-        let mut lin = linearisation(&self.c, stage.springs, &q, self.y_free, reaction);
+        let mut lin = linearisation(&self.coef, stage.springs, &q, self.y_free, reaction);
         if self.hydro.is_none() || stage.current == 0.0 {
             return lin.is_stable();
         }
