@@ -9,8 +9,8 @@
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-use cable_runtime::{CableModel, CableParams, DynamicCable, End};
 use cable_runtime::model::params::MAX_LINKS;
+use cable_runtime::{CableModel, CableParams, DynamicCable, End};
 use clap::{Arg, ArgMatches, Command};
 
 /// The subcommand's name.

@@ -43,7 +43,7 @@ fn bench_prints_one_line_per_variant() {
 
 #[test]
 fn bench_rejects_bad_sizes() {
-    for bad in ["0", "2001", "ten"] {
+    for bad in ["0", "5001", "ten"] {
         let run = cable(&["bench", "--links", bad]);
         expect_code(&run, 2, &format!("cable bench --links {bad}"));
         assert!(
