@@ -326,7 +326,8 @@ fn at_link(link: Option<usize>) -> String {
     link.map(|i| format!(" of link {i}")).unwrap_or_default()
 }
 
-fn positive(field: &'static str, link: Option<usize>, value: f64) -> Result<(), ParamError> {
+/// `value` finite and greater than zero, else [`ParamError::NotPositive`].
+pub fn positive(field: &'static str, link: Option<usize>, value: f64) -> Result<(), ParamError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
@@ -334,7 +335,12 @@ fn positive(field: &'static str, link: Option<usize>, value: f64) -> Result<(), 
     }
 }
 
-fn non_negative(field: &'static str, link: Option<usize>, value: f64) -> Result<(), ParamError> {
+/// `value` finite and at least zero, else [`ParamError::Negative`].
+pub fn non_negative(
+    field: &'static str,
+    link: Option<usize>,
+    value: f64,
+) -> Result<(), ParamError> {
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {
@@ -342,7 +348,8 @@ fn non_negative(field: &'static str, link: Option<usize>, value: f64) -> Result<
     }
 }
 
-fn finite(field: &'static str, link: Option<usize>, value: f64) -> Result<(), ParamError> {
+/// `value` finite, else [`ParamError::NotFinite`].
+pub fn finite(field: &'static str, link: Option<usize>, value: f64) -> Result<(), ParamError> {
     if value.is_finite() {
         Ok(())
     } else {

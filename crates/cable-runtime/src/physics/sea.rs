@@ -4,7 +4,7 @@
 use std::f64::consts::{PI, TAU};
 use std::sync::Arc;
 
-use crate::model::params::ParamError;
+use crate::model::params::{ParamError, positive};
 
 /// One sinusoid `a sin(ω t + φ)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -182,33 +182,32 @@ impl Jonswap {
     }
 
     /// `Hs > 0`, `Tp > 0`, `1 ≤ γ ≤ 7` (the range the fit holds for), at least
-    /// one component.
+    /// one component: the first of [`Jonswap::errors`].
     pub fn validate(&self) -> Result<(), ParamError> {
-        let positive = |field, value: f64| {
-            if value.is_finite() && value > 0.0 {
-                Ok(())
-            } else {
-                Err(ParamError::NotPositive {
-                    field,
-                    link: None,
-                    value,
-                })
-            }
-        };
-        positive("jonswap.hs", self.hs)?;
-        positive("jonswap.tp", self.tp)?;
+        self.errors().into_iter().next().map_or(Ok(()), Err)
+    }
+
+    /// Every value out of its range (see [`Jonswap::validate`]).
+    pub fn errors(&self) -> Vec<ParamError> {
+        let mut errors: Vec<ParamError> = [
+            positive("jonswap.hs", None, self.hs),
+            positive("jonswap.tp", None, self.tp),
+        ]
+        .into_iter()
+        .filter_map(Result::err)
+        .collect();
         if !(self.gamma.is_finite() && (1.0..=7.0).contains(&self.gamma)) {
-            return Err(ParamError::Layout(format!(
+            errors.push(ParamError::Layout(format!(
                 "jonswap.gamma must be between 1 and 7, got {}",
                 self.gamma
             )));
         }
         if self.components == 0 {
-            return Err(ParamError::Layout(
+            errors.push(ParamError::Layout(
                 "jonswap.components must be at least 1, got 0".into(),
             ));
         }
-        Ok(())
+        errors
     }
 
     /// The peak frequency `ωp = 2π/Tp`, rad/s.
