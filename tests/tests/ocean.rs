@@ -470,14 +470,15 @@ fn bad_ocean_input_names_the_field() {
         assert!(base.contains(from), "{from}");
         let text = base.replacen(from, to, 1);
         let e = Scenario::from_toml(&text, "t.toml").unwrap_err();
+        let d = &e.diagnostics()[0];
         let line = text
             .lines()
             .position(|l| l.contains(to.trim()))
             .map(|i| i + 1);
-        assert_eq!(e.field.as_deref(), Some(field), "{e}");
-        assert!(e.message.contains(words), "{e}");
+        assert_eq!(d.field.as_deref(), Some(field), "{e}");
+        assert!(d.message.contains(words), "{e}");
         if field != "platform.heave" {
-            assert_eq!(e.line, line, "{e}");
+            assert_eq!(d.line, line, "{e}");
         }
     }
     // And at the parameter level.
@@ -604,14 +605,16 @@ fn the_drag_law_may_be_given_alone() {
     assert_eq!(Scenario::from_toml(&s.to_toml(), "again.toml").unwrap(), s);
     let bad = short.replacen("drag = \"morison\"", "drag = \"stokes\"", 1);
     let e = Scenario::from_toml(&bad, "bad.toml").unwrap_err();
-    assert_eq!(e.field.as_deref(), Some("drag"), "{e}");
-    assert_eq!(e.line, Some(4), "{e}");
-    assert!(e.message.contains("stokes"), "{e}");
+    let d = &e.diagnostics()[0];
+    assert_eq!(d.field.as_deref(), Some("drag"), "{e}");
+    assert_eq!(d.line, Some(4), "{e}");
+    assert!(d.message.contains("stokes"), "{e}");
     let table = paper.replacen("gamma = 200.0", "gamma = 200.0\ncolour = 1", 1);
     let e = Scenario::from_toml(&table, "t.toml").unwrap_err();
-    assert_eq!(e.field.as_deref(), Some("drag.colour"), "{e}");
+    let d = &e.diagnostics()[0];
+    assert_eq!(d.field.as_deref(), Some("drag.colour"), "{e}");
     let line = table.lines().position(|l| l.starts_with("colour")).unwrap() + 1;
-    assert_eq!(e.line, Some(line), "{e}");
+    assert_eq!(d.line, Some(line), "{e}");
 }
 
 /// The recursion's one-sweep drag and added-mass terms are the two separate

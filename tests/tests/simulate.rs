@@ -75,7 +75,7 @@ fn paper_free_matches_reference_at_tight_tolerances() {
 fn ten_links() -> (DynamicCable, Vec<f64>) {
     let mut s = Scenario::preset("paper-free").unwrap();
     s.cable.links = 10;
-    s.drag.gamma = 0.0;
+    s.drag = cable_scenario::Drag::Paper { gamma: 0.0 };
     let model = DynamicCable::new(&s.params().unwrap()).unwrap();
     let (mut y, qd) = s.initial_state().unwrap();
     y.extend(qd);

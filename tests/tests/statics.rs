@@ -452,10 +452,10 @@ fn a_run_from_the_static_shape_stays_there() {
     assert!(text.contains("shape = \"static\"") && text.contains("anchor = [120.0, -120.0]"));
     let mut bad = s.clone();
     bad.initial.anchor = None;
-    assert_eq!(bad.validate().unwrap_err().0, "initial.anchor");
+    assert_eq!(bad.validate().unwrap_err()[0].field, "initial.anchor");
     let mut bad = s.clone();
     bad.initial.shape = Shape::L;
-    assert_eq!(bad.validate().unwrap_err().0, "initial.anchor");
+    assert_eq!(bad.validate().unwrap_err()[0].field, "initial.anchor");
     let mut far = s.clone();
     far.initial.anchor = Some([300.0, -120.0]);
     assert!(matches!(

@@ -13,7 +13,10 @@ use std::time::{Duration, Instant};
 use cable_runtime::integrate::{IntegrateError, Stats};
 use cable_runtime::simulate::{self, Frame};
 use cable_runtime::{CableModel, End};
-use cable_scenario::{PRESETS, Scenario, ScenarioError, preset_toml};
+use cable_scenario::{
+    MAX_FRAMES, MAX_LINKS, MAX_OUTPUT_BYTES, MAX_RK4_STEPS, PRESETS, RunFlags, Scenario,
+    ScenarioError, preset_toml,
+};
 use clap::{Arg, ArgAction, ArgMatches, Command};
 
 /// Why a command failed; each kind has its exit code.
@@ -71,7 +74,7 @@ fn scenario_arg() -> Arg {
 pub fn run_command() -> Command {
     Command::new("run")
         .about("Simulate a scenario and write frames, series and run.json")
-        .long_about(
+        .long_about(format!(
             "Simulates a scenario (a preset or a TOML file) and writes into DIR \
              (default out/<name>):\n  \
              frames.csv  t,x0,z0,…,xn,zn: every node in metres, x horizontal, z up, \
@@ -82,8 +85,11 @@ pub fn run_command() -> Command {
              and at the end node, N, at every frame\n  \
              run.json    the scenario as run, the model, integrator statistics, \
              wall times, version\n\
-             The directory is written aside and renamed into place at the end.",
-        )
+             The directory is written aside and renamed into place at the end.\n\n\
+             ERRORS: exit code 2, and nothing written, for a scenario that `cable check` \
+             rejects (every problem is listed, one line each) or that is too large: {}",
+            limits_help()
+        ))
         .arg(scenario_arg())
         .args(crate::plot::picture_args())
         .arg(
@@ -128,6 +134,12 @@ pub fn run_command() -> Command {
                 .help("Also write tensions.csv: the tension at every joint at every frame"),
         )
         .arg(
+            Arg::new("allow-large-output")
+                .long("allow-large-output")
+                .action(ArgAction::SetTrue)
+                .help("Write however many bytes of CSV the run takes (no output size limit)"),
+        )
+        .arg(
             Arg::new("quiet")
                 .long("quiet")
                 .short('q')
@@ -140,6 +152,13 @@ pub fn run_command() -> Command {
 pub fn check_command() -> Command {
     Command::new("check")
         .about("Validate a scenario file without running it")
+        .long_about(format!(
+            "Validates a scenario file (or a preset) without running it: exit code 0 and a \
+             one-line summary, or exit code 2 with every problem found, one line each, as \
+             FILE:LINE: `FIELD`: MESSAGE. Besides each value's range it checks the \
+             quantities derived from them and the run's size: {}",
+            limits_help()
+        ))
         .arg(scenario_arg())
 }
 
@@ -160,24 +179,46 @@ pub fn init_command() -> Command {
         )
 }
 
+/// The limits `check` and `run` hold a scenario to, for their help.
+fn limits_help() -> String {
+    format!(
+        "at most {MAX_LINKS} links, {MAX_RK4_STEPS:.0e} RK4 steps (duration / dt), \
+         {MAX_FRAMES:.0e} frames (duration / frame_dt) and an estimated {MAX_OUTPUT_BYTES} \
+         bytes of CSV (frames x values per frame x {} bytes; `[output] max_bytes` sets \
+         another limit, `run --allow-large-output` lifts it).",
+        cable_scenario::BYTES_PER_VALUE
+    )
+}
+
 /// A preset by name, else a file.
 pub fn load(arg: &str) -> Result<Scenario, Error> {
+    load_with(arg, &RunFlags::default())
+}
+
+/// [`load`] for a run with `flags`.
+fn load_with(arg: &str, flags: &RunFlags) -> Result<Scenario, Error> {
     if let Some(text) = preset_toml(arg) {
-        return Ok(Scenario::from_toml(text, arg)?);
+        return Ok(Scenario::from_toml_with(text, arg, flags)?);
     }
     let path = Path::new(arg);
     if !path.exists() {
         let names: Vec<&str> = PRESETS.iter().map(|(n, _)| *n).collect();
         return Err(Error::Usage(format!(
-            "`{arg}` is neither a preset ({}) nor an existing file",
+            "`{}` is neither a preset ({}) nor an existing file",
+            cable_scenario::span::clip(arg),
             names.join(", ")
         )));
     }
-    Ok(Scenario::from_file(path)?)
+    Ok(Scenario::from_file_with(path, flags)?)
 }
 
 /// Applies command-line overrides, then validates again.
-fn apply_overrides(s: &mut Scenario, m: &ArgMatches, source: &str) -> Result<(), Error> {
+fn apply_overrides(
+    s: &mut Scenario,
+    m: &ArgMatches,
+    source: &str,
+    flags: &RunFlags,
+) -> Result<(), Error> {
     let mut changed = Vec::new();
     if let Some(&n) = m.get_one::<usize>("links") {
         s.cable.links = n;
@@ -194,12 +235,9 @@ fn apply_overrides(s: &mut Scenario, m: &ArgMatches, source: &str) -> Result<(),
     if changed.is_empty() {
         return Ok(());
     }
-    s.validate().map_err(|(field, message)| ScenarioError {
-        file: format!("{source} with {}", changed.join(" ")),
-        line: None,
-        field: Some(field),
-        message,
-    })?;
+    let file = format!("{source} with {}", changed.join(" "));
+    s.validate_with(flags)
+        .map_err(|problems| ScenarioError::from_problems(&file, None, problems))?;
     Ok(())
 }
 
@@ -243,14 +281,15 @@ pub fn init(m: &ArgMatches) -> Result<(), Error> {
 /// `cable run`.
 pub fn run(m: &ArgMatches) -> Result<(), Error> {
     let arg = m.get_one::<String>("scenario").expect("required");
-    let mut scenario = load(arg)?;
-    apply_overrides(&mut scenario, m, arg)?;
-    let params = scenario.params().map_err(|e| ScenarioError {
-        file: arg.clone(),
-        line: None,
-        field: None,
-        message: e.to_string(),
-    })?;
+    let flags = RunFlags {
+        tensions: m.get_flag("tensions"),
+        allow_large_output: m.get_flag("allow-large-output"),
+    };
+    let mut scenario = load_with(arg, &flags)?;
+    apply_overrides(&mut scenario, m, arg, &flags)?;
+    let params = scenario
+        .params()
+        .map_err(|e| ScenarioError::single(arg, None, e.to_string()))?;
     let out = m
         .get_one::<String>("out")
         .map(PathBuf::from)
@@ -263,11 +302,12 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     }
     // Solved once, here, so that a static shape that has no equilibrium is bad
     // input (exit 2, nothing written).
-    let initial = scenario.initial_state().map_err(|e| ScenarioError {
-        file: arg.clone(),
-        line: None,
-        field: Some("initial.shape".into()),
-        message: format!("no static initial shape: {e}"),
+    let initial = scenario.initial_state().map_err(|e| {
+        ScenarioError::single(
+            arg,
+            Some("initial.shape"),
+            format!("no static initial shape: {e}"),
+        )
     })?;
     let quiet = m.get_flag("quiet");
     let options = RunOptions {

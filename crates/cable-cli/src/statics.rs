@@ -120,23 +120,17 @@ pub fn load(m: &ArgMatches) -> Result<(String, Scenario, CableParams), Error> {
     let mut s = run::load(arg)?;
     if let Some(&n) = m.get_one::<usize>("links") {
         s.cable.links = n;
-        s.validate().map_err(|(field, message)| {
-            run::Error::Scenario(ScenarioError {
-                file: format!("{arg} with --links"),
-                line: None,
-                field: Some(field),
-                message,
-            })
+        s.validate().map_err(|problems| {
+            run::Error::Scenario(ScenarioError::from_problems(
+                &format!("{arg} with --links"),
+                None,
+                problems,
+            ))
         })?;
     }
-    let params = s.params().map_err(|e| {
-        run::Error::Scenario(ScenarioError {
-            file: arg.clone(),
-            line: None,
-            field: None,
-            message: e.to_string(),
-        })
-    })?;
+    let params = s
+        .params()
+        .map_err(|e| run::Error::Scenario(ScenarioError::single(arg, None, e.to_string())))?;
     Ok((arg.clone(), s, params))
 }
 

@@ -1,0 +1,217 @@
+//! From a scenario to what the runtime runs: the model parameters, the
+//! initial state, the integrator and the schedule.
+
+use std::f64::consts::FRAC_PI_2;
+
+use cable_runtime::ParamError;
+use cable_runtime::analysis::statics::{Equilibrium, StaticsError};
+use cable_runtime::integrate::Integrator;
+use cable_runtime::model::params::{
+    ANCHOR_MASS, CableBuilder, CableParams, Current, DragLaw, End, Forcing, Motion, Platform,
+    Segment, Terminal,
+};
+use cable_runtime::physics::sea::Waves;
+use cable_runtime::simulate::Schedule;
+
+use crate::schema::{
+    Drag, EndSpec, ForcingSpec, HarmonicSpec, HeaveSpec, IntegratorKind, PlatformMotion, Scenario,
+    Shape, paper_gamma,
+};
+
+impl HarmonicSpec {
+    /// The signal `a sin(ω t + φ)`.
+    pub fn waves(&self) -> Waves {
+        Waves::regular(self.amplitude, self.omega, self.phase)
+    }
+}
+
+impl HeaveSpec {
+    /// The signal `y(t)`.
+    pub fn waves(&self) -> Result<Waves, ParamError> {
+        match self {
+            HeaveSpec::Harmonic(h) => Ok(h.waves()),
+            HeaveSpec::Jonswap(j) => Waves::jonswap(&j.sea()),
+        }
+    }
+}
+
+impl Scenario {
+    /// The integrator the scenario asks for.
+    pub fn integrator(&self) -> Integrator {
+        let sim = &self.simulation;
+        match sim.integrator {
+            IntegratorKind::Dopri5 => Integrator::dopri5(sim.rtol, sim.atol),
+            IntegratorKind::Dop853 => Integrator::dop853(sim.rtol, sim.atol),
+            IntegratorKind::Rk4 => Integrator::rk4(sim.dt),
+        }
+    }
+
+    /// The run's duration and frame interval.
+    pub fn schedule(&self) -> Schedule {
+        Schedule {
+            duration: self.simulation.duration,
+            frame_dt: self.simulation.frame_dt,
+        }
+    }
+
+    /// The end kind.
+    pub fn end_kind(&self) -> End {
+        match self.end {
+            EndSpec::Free { .. } => End::Free,
+            EndSpec::Fixed => End::Fixed,
+        }
+    }
+
+    fn terminal(&self) -> Terminal {
+        match self.end {
+            EndSpec::Free {
+                mass,
+                density,
+                added_mass,
+                drag_area,
+            } => Terminal {
+                added_mass,
+                drag_area,
+                ..Terminal::of_density(mass, density, self.water.density)
+            },
+            EndSpec::Fixed => Terminal {
+                mass: ANCHOR_MASS,
+                ..Terminal::default()
+            },
+        }
+    }
+
+    fn platform(&self) -> Result<Platform, ParamError> {
+        let p = &self.platform;
+        let forcing = match p.forcing {
+            ForcingSpec::None => Forcing::None,
+            ForcingSpec::Harmonic(h) => Forcing::Harmonic {
+                amplitude: h.amplitude,
+                omega: h.omega,
+                phase: h.phase,
+            },
+            ForcingSpec::Jonswap(j) => {
+                Forcing::Waves(Waves::jonswap(&j.sea())?.scaled(j.gain.unwrap_or(p.stiffness)))
+            }
+        };
+        let motion = match (p.motion, &p.heave) {
+            (PlatformMotion::Heave, _) => Motion::Heave,
+            (PlatformMotion::Fixed, _) => Motion::Fixed,
+            (PlatformMotion::Prescribed, Some(h)) => Motion::Prescribed(h.waves()?),
+            (PlatformMotion::Prescribed, None) => {
+                return Err(ParamError::Layout(
+                    "a prescribed platform motion needs `platform.heave`".into(),
+                ));
+            }
+        };
+        Ok(Platform {
+            mass: p.mass,
+            stiffness: p.stiffness,
+            damping: p.damping,
+            forcing,
+            motion,
+        })
+    }
+
+    /// The model parameters this scenario describes.
+    pub fn params(&self) -> Result<CableParams, ParamError> {
+        let c = &self.cable;
+        let (gamma, drag, diameter) = match self.drag {
+            Drag::Paper { gamma } => (gamma, DragLaw::Paper, None),
+            // γ is the paper law's alone; the links keep the paper's value.
+            Drag::Morison {
+                normal,
+                tangential,
+                diameter,
+            } => (
+                paper_gamma(),
+                DragLaw::Morison { normal, tangential },
+                diameter,
+            ),
+        };
+        CableBuilder::new(self.end_kind())
+            .segment(Segment {
+                length: c.length,
+                links: c.links,
+                radius: c.radius,
+                density: c.density,
+                joint_stiffness: self.joints.stiffness,
+                joint_damping: self.joints.damping,
+                drag: gamma,
+                added_mass_coefficient: c.added_mass_coefficient,
+            })
+            .hang_off(self.joints.hang_off_stiffness, self.joints.hang_off_damping)
+            .platform(self.platform()?)
+            .terminal(self.terminal())
+            .water_density(self.water.density)
+            .drag(drag)
+            .current(Current {
+                surface: self.water.current,
+                shear: self.water.current_shear,
+            })
+            .gravity(self.water.gravity)
+            .build()
+            .map(|mut p| {
+                if let Some(d) = diameter {
+                    p.links.iter_mut().for_each(|l| l.diameter = d);
+                }
+                p
+            })
+    }
+
+    /// `(q(0), q̇(0))`, or why the static initial shape has no equilibrium.
+    pub fn initial_state(&self) -> Result<(Vec<f64>, Vec<f64>), StaticsError> {
+        let n = self.cable.links;
+        let mut q = match self.initial.shape {
+            Shape::Static => self.equilibrium()?.q,
+            _ => self.geometric_shape(),
+        };
+        let mut qd = vec![self.initial.y_rate];
+        qd.extend(std::iter::repeat_n(self.initial.angle_rate, n));
+        // A prescribed heave starts where and as fast as its signal does.
+        if let (PlatformMotion::Prescribed, Some(h)) = (self.platform.motion, &self.platform.heave)
+        {
+            let w = h.waves()?;
+            q[0] = w.value(0.0);
+            qd[0] = w.rate(0.0);
+        }
+        Ok((q, qd))
+    }
+
+    /// `q(0)` of the shapes given by geometry (all but `"static"`).
+    fn geometric_shape(&self) -> Vec<f64> {
+        let n = self.cable.links;
+        let mut q = vec![self.initial.y];
+        q.extend((1..=n).map(|i| match self.initial.shape {
+            Shape::Horizontal => FRAC_PI_2,
+            Shape::Vertical | Shape::Static => 0.0,
+            Shape::L if i <= n / 2 => FRAC_PI_2,
+            Shape::L => 0.0,
+            Shape::Angles => self.initial.angles.get(i - 1).copied().unwrap_or(0.0),
+        }));
+        q
+    }
+
+    /// Where a fixed end is held, `[x, z]` (m, `z` up): `initial.anchor` for
+    /// the static shape, else where the initial shape ends. `None` for a free end.
+    pub fn anchor(&self) -> Option<[f64; 2]> {
+        if self.end_kind() != End::Fixed {
+            return None;
+        }
+        if self.initial.shape == Shape::Static {
+            return self.initial.anchor;
+        }
+        let l = self.cable.length / self.cable.links as f64;
+        let q = self.geometric_shape();
+        let x = q[1..].iter().map(|t| l * t.sin()).sum();
+        let d = q[0] + q[1..].iter().map(|t| l * t.cos()).sum::<f64>();
+        Some([x, -d])
+    }
+
+    /// The static equilibrium of this scenario's cable (see [`cable_runtime::analysis::statics`]),
+    /// with a fixed end held at [`Scenario::anchor`] and a held platform at `initial.y`.
+    pub fn equilibrium(&self) -> Result<Equilibrium, StaticsError> {
+        let params = self.params()?;
+        cable_runtime::analysis::statics::solve(&params, self.initial.y, self.anchor())
+    }
+}

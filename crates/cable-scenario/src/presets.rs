@@ -1,0 +1,51 @@
+//! The built-in scenarios, as commented TOML files in `presets/`.
+
+use crate::schema::Scenario;
+
+/// Names and one-line descriptions of the built-in scenarios.
+pub const PRESETS: &[(&str, &str)] = &[
+    (
+        "paper-free",
+        "MODEL.md's free end: n = 60, 60 kg steel terminal mass, laid out horizontally, 30 s",
+    ),
+    (
+        "paper-fixed",
+        "MODEL.md's fixed end: n = 80, anchored where the initial L ends, 15 s",
+    ),
+    (
+        "tether-current",
+        "a 100 m ROV tether with a 200 kg vehicle in a 1 m/s current: Morison drag, added mass, 60 s",
+    ),
+];
+
+/// A preset as a commented TOML file, ready to edit.
+pub fn preset_toml(name: &str) -> Option<&'static str> {
+    match name {
+        "paper-free" => Some(include_str!("../presets/paper-free.toml")),
+        "paper-fixed" => Some(include_str!("../presets/paper-fixed.toml")),
+        "tether-current" => Some(include_str!("../presets/tether-current.toml")),
+        _ => None,
+    }
+}
+
+impl Scenario {
+    /// A built-in scenario by name.
+    pub fn preset(name: &str) -> Option<Self> {
+        let text = preset_toml(name)?;
+        Self::from_toml(text, name).ok()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_preset_reads_and_reads_back_from_its_own_toml() {
+        for (name, _) in PRESETS {
+            let s = Scenario::preset(name).unwrap_or_else(|| panic!("{name}"));
+            let again = Scenario::from_toml(&s.to_toml(), name).unwrap();
+            assert_eq!(again, s, "{name}");
+        }
+    }
+}

@@ -1,0 +1,470 @@
+//! Physical checks of a parsed scenario. Every problem is collected, each
+//! with its dotted field: first each value on its own (ranges delegated to
+//! the runtime's own checks), then keys that do not apply (shape-, law- and
+//! kind-specific ones), then the run's size ([`crate::limits`]), and last,
+//! once every input is good, the quantities derived from them (link mass,
+//! length, wet mass, added mass, …) through the runtime's validation of the
+//! parameters, each named by the input fields it comes from.
+
+use cable_runtime::ParamError;
+use cable_runtime::model::params::{self, End, MAX_LINKS};
+
+use crate::schema::{
+    Drag, EndSpec, ForcingSpec, HarmonicSpec, HeaveSpec, JonswapSpec, PlatformMotion, Scenario,
+    Shape,
+};
+use crate::span::clip;
+
+/// The longest scenario name, in characters.
+pub const MAX_NAME_LEN: usize = 100;
+
+/// One problem of a scenario: the dotted field and what is wrong with it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Problem {
+    /// The dotted field, e.g. `cable.length`.
+    pub field: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+/// What the command line adds to a run, for the checks of its size.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct RunFlags {
+    /// `tensions.csv` is asked for (`--tensions`), whatever `output.tensions` says.
+    pub tensions: bool,
+    /// No limit on the estimated output size (`--allow-large-output`).
+    pub allow_large_output: bool,
+}
+
+/// The problems found so far.
+#[derive(Debug, Default)]
+pub(crate) struct Checks {
+    pub(crate) problems: Vec<Problem>,
+}
+
+/// The runtime's message without its field: `must be positive and finite, got 0`.
+fn runtime_message(e: &ParamError) -> String {
+    let text = e.to_string();
+    let rest = match e {
+        ParamError::NotPositive { field, link, .. }
+        | ParamError::Negative { field, link, .. }
+        | ParamError::NotFinite { field, link, .. } => {
+            let rest = text.strip_prefix(field).unwrap_or(&text);
+            match link {
+                Some(i) => rest
+                    .trim_start()
+                    .strip_prefix(&format!("of link {i}"))
+                    .unwrap_or(rest),
+                None => rest,
+            }
+        }
+        ParamError::Layout(s) => s.split_once(' ').map_or(s.as_str(), |(_, rest)| rest),
+        _ => &text,
+    };
+    rest.trim().to_string()
+}
+
+/// The field a runtime error names: a value's name, or the first word of a
+/// layout message such as `jonswap.gamma must be …`.
+fn runtime_field(e: &ParamError) -> Option<&str> {
+    match e {
+        ParamError::NotPositive { field, .. }
+        | ParamError::Negative { field, .. }
+        | ParamError::NotFinite { field, .. } => Some(field),
+        ParamError::Layout(s) => s.split_once(' ').map(|(f, _)| f),
+        _ => None,
+    }
+}
+
+impl Checks {
+    pub(crate) fn fail(&mut self, field: impl Into<String>, message: impl Into<String>) {
+        self.problems.push(Problem {
+            field: field.into(),
+            message: message.into(),
+        });
+    }
+
+    fn runtime(&mut self, field: &str, check: Result<(), ParamError>) -> bool {
+        match check {
+            Ok(()) => true,
+            Err(e) => {
+                self.fail(field, runtime_message(&e));
+                false
+            }
+        }
+    }
+
+    fn positive(&mut self, field: &str, v: f64) -> bool {
+        self.runtime(field, params::positive("", None, v))
+    }
+
+    fn non_negative(&mut self, field: &str, v: f64) -> bool {
+        self.runtime(field, params::non_negative("", None, v))
+    }
+
+    fn finite(&mut self, field: &str, v: f64) -> bool {
+        self.runtime(field, params::finite("", None, v))
+    }
+
+    fn harmonic(&mut self, at: &str, h: &HarmonicSpec) {
+        self.finite(&format!("{at}.amplitude"), h.amplitude);
+        self.finite(&format!("{at}.omega"), h.omega);
+        self.finite(&format!("{at}.phase"), h.phase);
+    }
+
+    /// The spectrum's ranges, as the runtime checks them (`jonswap.hs` of
+    /// its errors becomes `{at}.hs`).
+    fn jonswap(&mut self, at: &str, j: &JonswapSpec) {
+        for e in j.sea().errors() {
+            let key = runtime_field(&e)
+                .and_then(|f| f.strip_prefix("jonswap."))
+                .unwrap_or("kind");
+            self.fail(format!("{at}.{key}"), runtime_message(&e));
+        }
+    }
+}
+
+impl Scenario {
+    /// Every physical problem of the scenario, for a run with no flags.
+    pub fn validate(&self) -> Result<(), Vec<Problem>> {
+        self.validate_with(&RunFlags::default())
+    }
+
+    /// Every physical problem of the scenario, for a run with `flags`.
+    pub fn validate_with(&self, flags: &RunFlags) -> Result<(), Vec<Problem>> {
+        let mut c = Checks::default();
+        self.check_name(&mut c);
+        self.check_cable(&mut c);
+        self.check_platform(&mut c);
+        self.check_joints_and_drag(&mut c);
+        self.check_end(&mut c);
+        self.check_initial(&mut c);
+        self.check_simulation(&mut c);
+        if c.problems.is_empty() {
+            self.check_size(&mut c, flags);
+        }
+        if c.problems.is_empty() {
+            self.check_derived(&mut c);
+        }
+        if c.problems.is_empty() {
+            Ok(())
+        } else {
+            Err(c.problems)
+        }
+    }
+
+    fn check_name(&self, c: &mut Checks) {
+        let name = &self.name;
+        let count = name.chars().count();
+        let allowed = |ch: char| ch.is_ascii_alphanumeric() || matches!(ch, '.' | '-' | '_');
+        if !(1..=MAX_NAME_LEN).contains(&count)
+            || !name.chars().all(allowed)
+            || name == "."
+            || name == ".."
+        {
+            c.fail(
+                "name",
+                format!(
+                    "`{}` cannot name an output directory: use 1 to {MAX_NAME_LEN} letters, \
+                     digits, `.`, `-` or `_`",
+                    clip(name)
+                ),
+            );
+        }
+    }
+
+    fn check_cable(&self, c: &mut Checks) {
+        let cable = &self.cable;
+        c.positive("cable.length", cable.length);
+        match cable.links {
+            0 => c.fail("cable.links", "must be at least 1, got 0"),
+            n if n > MAX_LINKS => c.fail(
+                "cable.links",
+                ParamError::TooManyLinks { links: n }.to_string(),
+            ),
+            _ => {}
+        }
+        c.positive("cable.radius", cable.radius);
+        c.positive("cable.density", cable.density);
+        c.non_negative("cable.added_mass_coefficient", cable.added_mass_coefficient);
+        c.non_negative("water.density", self.water.density);
+        c.positive("water.gravity", self.water.gravity);
+        c.finite("water.current", self.water.current);
+        c.finite("water.current_shear", self.water.current_shear);
+    }
+
+    fn check_platform(&self, c: &mut Checks) {
+        let p = &self.platform;
+        c.positive("platform.mass", p.mass);
+        c.non_negative("platform.stiffness", p.stiffness);
+        c.non_negative("platform.damping", p.damping);
+        match &p.forcing {
+            ForcingSpec::None => {}
+            ForcingSpec::Harmonic(h) => c.harmonic("platform.forcing", h),
+            ForcingSpec::Jonswap(j) => {
+                c.jonswap("platform.forcing", j);
+                if let Some(gain) = j.gain {
+                    c.finite("platform.forcing.gain", gain);
+                }
+            }
+        }
+        match (p.motion, &p.heave) {
+            (PlatformMotion::Prescribed, None) => c.fail(
+                "platform.heave",
+                "`motion = \"prescribed\"` needs `heave = { kind = \"harmonic\", amplitude, omega }` \
+                 or `{ kind = \"jonswap\", hs, tp }`",
+            ),
+            (PlatformMotion::Prescribed, Some(h)) => {
+                match h {
+                    HeaveSpec::Harmonic(h) => c.harmonic("platform.heave", h),
+                    HeaveSpec::Jonswap(j) => {
+                        c.jonswap("platform.heave", j);
+                        if j.gain.is_some() {
+                            c.fail(
+                                "platform.heave.gain",
+                                "applies to `platform.forcing` only: a prescribed heave is \
+                                 the sea surface itself, in m",
+                            );
+                        }
+                    }
+                }
+                if self.initial.y != 0.0 || self.initial.y_rate != 0.0 {
+                    c.fail(
+                        "initial.y",
+                        "a prescribed heave sets y(0) and ẏ(0) itself: leave `initial.y` and \
+                         `initial.y_rate` out",
+                    );
+                }
+            }
+            (_, Some(_)) => c.fail(
+                "platform.heave",
+                "applies with `motion = \"prescribed\"` only",
+            ),
+            (_, None) => {}
+        }
+    }
+
+    fn check_joints_and_drag(&self, c: &mut Checks) {
+        let j = &self.joints;
+        c.non_negative("joints.stiffness", j.stiffness);
+        c.non_negative("joints.damping", j.damping);
+        c.non_negative("joints.hang_off_stiffness", j.hang_off_stiffness);
+        c.non_negative("joints.hang_off_damping", j.hang_off_damping);
+        match self.drag {
+            Drag::Paper { gamma } => {
+                c.non_negative("drag.gamma", gamma);
+            }
+            Drag::Morison {
+                normal,
+                tangential,
+                diameter,
+            } => {
+                c.non_negative("drag.normal", normal);
+                c.non_negative("drag.tangential", tangential);
+                if let Some(d) = diameter {
+                    c.positive("drag.diameter", d);
+                }
+            }
+        }
+    }
+
+    fn check_end(&self, c: &mut Checks) {
+        if let EndSpec::Free {
+            mass,
+            density,
+            added_mass,
+            drag_area,
+        } = self.end
+        {
+            c.non_negative("end.mass", mass);
+            c.positive("end.density", density);
+            c.non_negative("end.added_mass", added_mass);
+            c.non_negative("end.drag_area", drag_area);
+        }
+    }
+
+    fn check_initial(&self, c: &mut Checks) {
+        let i = &self.initial;
+        c.finite("initial.y", i.y);
+        c.finite("initial.y_rate", i.y_rate);
+        c.finite("initial.angle_rate", i.angle_rate);
+        if i.shape == Shape::Angles {
+            if i.angles.len() != self.cable.links {
+                c.fail(
+                    "initial.angles",
+                    format!(
+                        "has {} angles, but the cable has {} links",
+                        i.angles.len(),
+                        self.cable.links
+                    ),
+                );
+            } else if i.angles.iter().any(|a| !a.is_finite()) {
+                c.fail("initial.angles", "every angle must be finite");
+            }
+        } else if !i.angles.is_empty() {
+            c.fail(
+                "initial.angles",
+                "applies with shape = \"angles\" only; leave it out or set the shape",
+            );
+        }
+        match (i.anchor, self.end_kind(), i.shape) {
+            (Some(a), _, _) if !a.iter().all(|v| v.is_finite()) => {
+                c.fail("initial.anchor", format!("must be finite, got {a:?}"));
+            }
+            (Some(_), End::Free, _) => {
+                c.fail("initial.anchor", "only a fixed end is held at an anchor");
+            }
+            (Some(_), End::Fixed, shape) if shape != Shape::Static => c.fail(
+                "initial.anchor",
+                "applies with shape = \"static\" only; other shapes are anchored where they end",
+            ),
+            (None, End::Fixed, Shape::Static) => c.fail(
+                "initial.anchor",
+                "a fixed end starting from its static shape needs `anchor = [x, z]`, \
+                 the point it is held at (m, z up)",
+            ),
+            _ => {}
+        }
+    }
+
+    fn check_simulation(&self, c: &mut Checks) {
+        let s = &self.simulation;
+        let duration = c.positive("simulation.duration", s.duration);
+        if c.positive("simulation.frame_dt", s.frame_dt) && duration && s.frame_dt > s.duration {
+            c.fail(
+                "simulation.frame_dt",
+                format!("{} is longer than the duration {}", s.frame_dt, s.duration),
+            );
+        }
+        c.positive("simulation.rtol", s.rtol);
+        c.positive("simulation.atol", s.atol);
+        c.positive("simulation.dt", s.dt);
+    }
+
+    /// The derived quantities, through the runtime's own validation of the
+    /// parameters (which stops at its first problem).
+    fn check_derived(&self, c: &mut Checks) {
+        let e = match self.params() {
+            Ok(_) => return,
+            Err(e) => e,
+        };
+        let (field, what) = match runtime_field(&e).unwrap_or("") {
+            "length" | "segment.length" => (
+                "cable.length",
+                "the link length (cable.length / cable.links)",
+            ),
+            "mass" => (
+                "cable.radius",
+                "the link mass (cable.density · π cable.radius² · cable.length / cable.links)",
+            ),
+            "wet_mass" => (
+                "cable.density",
+                "the link wet mass ((cable.density − water.density) · π cable.radius² · \
+                 cable.length / cable.links)",
+            ),
+            "added_mass" => (
+                "cable.added_mass_coefficient",
+                "the link added mass (cable.added_mass_coefficient · water.density · \
+                 π cable.radius² · cable.length / cable.links)",
+            ),
+            "diameter" => ("cable.radius", "the drag diameter (2 · cable.radius)"),
+            "drag" => ("drag.gamma", "the link drag (drag.gamma)"),
+            "terminal.wet_mass" => (
+                "end.density",
+                "the end's wet mass (end.mass · (1 − water.density / end.density))",
+            ),
+            "platform.forcing" => (
+                "platform.forcing",
+                "the wave force (the sea's elevation times its gain)",
+            ),
+            "platform.heave" => ("platform.heave", "the prescribed heave"),
+            "segment.radius" => ("cable.radius", "the radius"),
+            "segment.density" => ("cable.density", "the density"),
+            "water_density" => ("water.density", "the water density"),
+            "gravity" => ("water.gravity", "gravity"),
+            _ => return c.fail("cable", e.to_string()),
+        };
+        c.fail(field, format!("{what} {}", runtime_message(&e)));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn paper_free() -> Scenario {
+        Scenario::preset("paper-free").unwrap()
+    }
+
+    #[test]
+    fn every_problem_is_reported() {
+        let mut s = paper_free();
+        s.cable.length = -1.0;
+        s.cable.radius = f64::NAN;
+        s.simulation.dt = 0.0;
+        let fields: Vec<String> = s
+            .validate()
+            .unwrap_err()
+            .into_iter()
+            .map(|p| p.field)
+            .collect();
+        assert_eq!(
+            fields,
+            ["cable.length", "cable.radius", "simulation.dt"],
+            "{fields:?}"
+        );
+    }
+
+    #[test]
+    fn a_vanishing_radius_is_named_with_the_link_mass() {
+        let mut s = paper_free();
+        s.cable.radius = 5e-324;
+        let problems = s.validate().unwrap_err();
+        assert_eq!(problems.len(), 1, "{problems:?}");
+        assert_eq!(problems[0].field, "cable.radius");
+        assert!(
+            problems[0].message.starts_with("the link mass"),
+            "{problems:?}"
+        );
+    }
+
+    #[test]
+    fn jonswap_ranges_are_the_runtime_s_and_name_the_scenario_field() {
+        let mut s = paper_free();
+        let mut j = JonswapSpec {
+            hs: 0.0,
+            tp: 8.0,
+            gamma: 9.0,
+            seed: 0,
+            components: 0,
+            gain: None,
+        };
+        s.platform.forcing = ForcingSpec::Jonswap(j);
+        let fields: Vec<String> = s
+            .validate()
+            .unwrap_err()
+            .into_iter()
+            .map(|p| p.field)
+            .collect();
+        assert_eq!(
+            fields,
+            [
+                "platform.forcing.hs",
+                "platform.forcing.gamma",
+                "platform.forcing.components"
+            ]
+        );
+        j = JonswapSpec {
+            hs: 1.0,
+            gamma: 3.3,
+            components: 10,
+            gain: Some(1.0),
+            ..j
+        };
+        s.platform.forcing = ForcingSpec::None;
+        s.platform.motion = PlatformMotion::Prescribed;
+        s.platform.heave = Some(HeaveSpec::Jonswap(j));
+        let problems = s.validate().unwrap_err();
+        assert_eq!(problems[0].field, "platform.heave.gain", "{problems:?}");
+    }
+}
