@@ -147,6 +147,10 @@ impl Waves {
     }
 }
 
+/// The most sinusoids a [`Jonswap`] sea is synthesised from (each is summed
+/// at every evaluation of the force or heave).
+pub const MAX_COMPONENTS: usize = 100_000;
+
 /// An irregular sea: the JONSWAP spectrum (DNV-RP-C205 §3.5.5)
 /// `S(ω) = A_γ (5/16) Hs² ωp⁴ ω⁻⁵ exp(−5/4 (ωp/ω)⁴) γ^r`,
 /// `r = exp(−(ω − ωp)² / (2 σ² ωp²))`, `σ = 0.07` below `ωp` and `0.09` above,
@@ -181,8 +185,8 @@ impl Jonswap {
             * self.gamma.powf(r)
     }
 
-    /// `Hs > 0`, `Tp > 0`, `1 ≤ γ ≤ 7` (the range the fit holds for), at least
-    /// one component: the first of [`Jonswap::errors`].
+    /// `Hs > 0`, `Tp > 0`, `1 ≤ γ ≤ 7` (the range the fit holds for), 1 to
+    /// [`MAX_COMPONENTS`] components: the first of [`Jonswap::errors`].
     pub fn validate(&self) -> Result<(), ParamError> {
         self.errors().into_iter().next().map_or(Ok(()), Err)
     }
@@ -206,6 +210,11 @@ impl Jonswap {
             errors.push(ParamError::Layout(
                 "jonswap.components must be at least 1, got 0".into(),
             ));
+        } else if self.components > MAX_COMPONENTS {
+            errors.push(ParamError::Layout(format!(
+                "jonswap.components must be at most {MAX_COMPONENTS}, got {}",
+                self.components
+            )));
         }
         errors
     }
