@@ -1,0 +1,339 @@
+//! Scenario inputs that used to be taken silently, or to fail only in `run`,
+//! or to run without end: `cable check` (and `run`) refuse each with exit
+//! code 2, naming the field, and write nothing.
+
+use std::fs;
+use std::path::Path;
+
+mod common;
+use common::{TempDir, arg, cable, expect_code, text};
+
+/// `cable init PRESET`.
+fn preset(name: &str) -> String {
+    let out = cable(&["init", name]);
+    expect_code(&out, 0, &format!("cable init {name}"));
+    text(&out.stdout)
+}
+
+/// `text` with the first line starting with `start` replaced by `new`.
+fn set(text: &str, start: &str, new: &str) -> String {
+    let mut found = false;
+    let lines: Vec<&str> = text
+        .lines()
+        .map(|l| {
+            if !found && l.starts_with(start) {
+                found = true;
+                new
+            } else {
+                l
+            }
+        })
+        .collect();
+    assert!(found, "no line starting with `{start}`");
+    lines.join("\n") + "\n"
+}
+
+/// Writes `toml` into a fresh directory and runs `cable check` on it.
+fn check(tag: &str, toml: &str) -> (TempDir, std::process::Output) {
+    let dir = TempDir::new(tag);
+    let file = dir.join("s.toml");
+    fs::write(&file, toml).unwrap();
+    let out = cable(&["check", arg(&file)]);
+    (dir, out)
+}
+
+/// `cable check` exits 2 on `toml`, naming `field`; returns stderr.
+fn rejected(tag: &str, toml: &str, field: &str) -> String {
+    let (_dir, out) = check(tag, toml);
+    expect_code(&out, 2, &format!("cable check on {tag}"));
+    let stderr = text(&out.stderr);
+    assert!(
+        stderr.contains(&format!(": `{field}`: ")),
+        "{tag}: wanted `{field}` in\n{stderr}"
+    );
+    assert!(out.stdout.is_empty(), "{tag}");
+    stderr
+}
+
+#[test]
+fn an_anchor_of_three_numbers_is_rejected() {
+    let base = set(&preset("paper-fixed"), "shape = ", r#"shape = "static""#);
+    let toml = set(
+        &base,
+        "angle_rate = ",
+        "angle_rate = 0.0\nanchor = [120.0, -120.0, 3.0]",
+    );
+    let stderr = rejected("anchor-3", &toml, "initial.anchor");
+    assert!(stderr.contains("exactly two numbers"), "{stderr}");
+    let good = set(
+        &base,
+        "angle_rate = ",
+        "angle_rate = 0.0\nanchor = [120.0, -120.0]",
+    );
+    expect_code(&check("anchor-2", &good).1, 0, "a two-number anchor");
+}
+
+#[test]
+fn angles_are_rejected_with_a_shape_that_does_not_use_them() {
+    let toml = set(
+        &preset("paper-free"),
+        "angle_rate = ",
+        "angle_rate = 0.0\nangles = [0.1]",
+    );
+    let stderr = rejected("angles", &toml, "initial.angles");
+    assert!(stderr.contains("shape = \"angles\" only"), "{stderr}");
+}
+
+#[test]
+fn drag_keys_of_the_other_law_are_rejected() {
+    let paper = set(
+        &preset("paper-free"),
+        "gamma = ",
+        "gamma = 200.0\nnormal = 1.0",
+    );
+    let stderr = rejected("paper-normal", &paper, "drag.normal");
+    assert!(stderr.contains("unknown field `normal`"), "{stderr}");
+    let line = paper.lines().position(|l| l.starts_with("normal")).unwrap() + 1;
+    assert!(stderr.contains(&format!("s.toml:{line}: ")), "{stderr}");
+    let morison = set(
+        &preset("tether-current"),
+        "normal = ",
+        "normal = 1.2\ngamma = 100.0",
+    );
+    rejected("morison-gamma", &morison, "drag.gamma");
+}
+
+#[test]
+fn a_vanishing_radius_is_rejected_by_check_naming_the_radius() {
+    let toml = set(&preset("paper-free"), "radius = ", "radius = 5e-324");
+    let stderr = rejected("radius", &toml, "cable.radius");
+    assert!(stderr.contains("link mass"), "{stderr}");
+}
+
+#[test]
+fn a_bad_value_in_an_inline_table_is_named_by_its_own_key() {
+    let toml = set(
+        &preset("paper-free"),
+        "forcing = ",
+        r#"forcing = { kind = "jonswap", hs = 2.0, tp = 8.0, seed = -1 }"#,
+    );
+    let stderr = rejected("seed", &toml, "platform.forcing.seed");
+    assert!(stderr.contains("s.toml:19: "), "{stderr}");
+}
+
+#[test]
+fn names_are_short_and_plain_and_echoed_clipped() {
+    for (tag, name) in [
+        ("long-name", "a".repeat(300)),
+        ("slash", "a/b".to_string()),
+        ("space", "a b".to_string()),
+        ("empty", String::new()),
+    ] {
+        let toml = set(
+            &preset("paper-free"),
+            "name = ",
+            &format!("name = \"{name}\""),
+        );
+        rejected(tag, &toml, "name");
+    }
+    // `run` with the default output directory creates nothing.
+    let dir = TempDir::new("long-run");
+    let file = dir.join("s.toml");
+    let toml = set(
+        &preset("paper-free"),
+        "name = ",
+        &format!("name = \"{}\"", "n".repeat(300)),
+    );
+    fs::write(&file, toml).unwrap();
+    let run = std::process::Command::new(common::BIN)
+        .args(["run", arg(&file), "--quiet", "--no-pictures"])
+        .current_dir(&dir.0)
+        .output()
+        .unwrap();
+    expect_code(&run, 2, "run with a long name");
+    assert!(!dir.join("out").exists(), "out/ was created");
+    // A huge name is not echoed whole.
+    let huge = set(
+        &preset("paper-free"),
+        "name = ",
+        &format!("name = \"{}\"", "x".repeat(5 << 20)),
+    );
+    let stderr = rejected("huge-name", &huge, "name");
+    assert!(stderr.len() < 500, "{} bytes of stderr", stderr.len());
+}
+
+#[test]
+fn echoed_input_is_clipped_in_every_message() {
+    let key = "k".repeat(100_000);
+    let toml = set(
+        &preset("paper-free"),
+        "length = ",
+        &format!("length = 240.0\n{key} = 1"),
+    );
+    let (_dir, out) = check("long-key", &toml);
+    expect_code(&out, 2, "a long unknown key");
+    assert!(out.stderr.len() < 1000, "{} bytes", out.stderr.len());
+    let value = "v".repeat(100_000);
+    let toml = set(
+        &preset("paper-free"),
+        "length = ",
+        &format!("length = \"{value}\""),
+    );
+    let stderr = rejected("long-value", &toml, "cable.length");
+    assert!(stderr.len() < 1000, "{} bytes", stderr.len());
+}
+
+#[test]
+fn runs_without_end_are_refused_up_front() {
+    let base = preset("paper-free");
+    let rk4 = set(&base, "integrator = ", r#"integrator = "rk4""#);
+    let stderr = rejected(
+        "rk4-dt",
+        &set(&rk4, "dt = ", "dt = 1e-300"),
+        "simulation.dt",
+    );
+    assert!(stderr.contains("1e9"), "{stderr}");
+    rejected(
+        "duration",
+        &set(&base, "duration = ", "duration = 1e12"),
+        "simulation.frame_dt",
+    );
+    let stderr = rejected(
+        "frame-dt",
+        &set(&base, "frame_dt = ", "frame_dt = 1e-12"),
+        "simulation.frame_dt",
+    );
+    assert!(stderr.contains("1e7"), "{stderr}");
+    // The same through the command line's overrides.
+    let dir = TempDir::new("overrides-size");
+    let out = dir.join("out");
+    for (flag, value, field) in [
+        ("--duration", "1e12", "simulation.frame_dt"),
+        ("--frame-dt", "1e-12", "simulation.frame_dt"),
+        ("--links", "5001", "cable.links"),
+    ] {
+        let run = cable(&[
+            "run",
+            "paper-free",
+            flag,
+            value,
+            "--out",
+            arg(&out),
+            "--quiet",
+        ]);
+        expect_code(&run, 2, &format!("{flag} {value}"));
+        let stderr = text(&run.stderr);
+        assert!(
+            stderr.starts_with(&format!("error: paper-free with {flag}: `{field}`: ")),
+            "{stderr}"
+        );
+        assert!(!out.exists());
+    }
+}
+
+#[test]
+fn more_links_than_the_runtime_supports_are_rejected() {
+    let toml = set(&preset("paper-free"), "links = ", "links = 5001");
+    let stderr = rejected("links", &toml, "cable.links");
+    assert!(stderr.contains("5000"), "{stderr}");
+}
+
+/// `paper-free` with `[output] max_bytes` and a short run.
+fn small_limit(max_bytes: u64) -> String {
+    let base = set(&preset("paper-free"), "duration = ", "duration = 0.05");
+    let base = set(&base, "links = ", "links = 4");
+    set(
+        &base,
+        "pictures = ",
+        &format!("pictures = false\nmax_bytes = {max_bytes}"),
+    )
+}
+
+#[test]
+fn the_output_size_limit_is_stated_and_can_be_lifted() {
+    // 11 frames of 1 + 2·5 + 9 values, ~22 bytes each: ~4.8 kB.
+    let stderr = rejected("max-bytes", &small_limit(1000), "simulation.frame_dt");
+    assert!(stderr.contains("--allow-large-output"), "{stderr}");
+    expect_code(
+        &check("max-bytes-ok", &small_limit(100_000)).1,
+        0,
+        "under the limit",
+    );
+    let dir = TempDir::new("allow-large");
+    let file = dir.join("s.toml");
+    fs::write(&file, small_limit(1000)).unwrap();
+    let out = dir.join("out");
+    let run = cable(&["run", arg(&file), "--out", arg(&out), "--quiet"]);
+    expect_code(&run, 2, "over the limit");
+    assert!(!out.exists());
+    // `--tensions` counts too.
+    fs::write(&file, small_limit(6000)).unwrap();
+    expect_code(
+        &cable(&["run", arg(&file), "--out", arg(&out), "--quiet"]),
+        0,
+        "under the limit without tensions",
+    );
+    let run = cable(&[
+        "run",
+        arg(&file),
+        "--out",
+        arg(&out),
+        "--quiet",
+        "--tensions",
+    ]);
+    expect_code(&run, 2, "over the limit with tensions");
+    let run = cable(&[
+        "run",
+        arg(&file),
+        "--out",
+        arg(&out),
+        "--quiet",
+        "--tensions",
+        "--allow-large-output",
+    ]);
+    expect_code(&run, 0, "--allow-large-output");
+    assert!(Path::new(&out).join("tensions.csv").exists());
+    // The help states the limits.
+    for command in ["run", "check"] {
+        let help = text(&cable(&[command, "--help"]).stdout);
+        let help = help.split_whitespace().collect::<Vec<_>>().join(" ");
+        for limit in ["5000 links", "1e9 RK4 steps", "1e7 frames", "2000000000"] {
+            assert!(
+                help.contains(limit),
+                "`{command} --help` lacks {limit}:\n{help}"
+            );
+        }
+    }
+}
+
+#[test]
+fn every_problem_is_listed_with_its_line() {
+    let base = set(&preset("paper-free"), "length = ", "length = -1");
+    let toml = set(&base, "frame_dt = ", "frame_dt = 0");
+    let (dir, out) = check("many", &toml);
+    expect_code(&out, 2, "two problems");
+    let stderr = text(&out.stderr);
+    let file = dir.join("s.toml");
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), 2, "{stderr}");
+    assert!(
+        lines[0].starts_with(&format!("error: {}:6: `cable.length`: ", file.display())),
+        "{stderr}"
+    );
+    assert!(
+        lines[1].starts_with(&format!("{}:44: `simulation.frame_dt`: ", file.display())),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn a_sea_of_too_many_sinusoids_is_rejected() {
+    // It used to be synthesised: an allocation of 2^63 waves.
+    let toml = set(
+        &preset("paper-free"),
+        "forcing = ",
+        r#"forcing = { kind = "jonswap", hs = 2.0, tp = 8.0, components = 9223372036854775807 }"#,
+    );
+    let stderr = rejected("components", &toml, "platform.forcing.components");
+    assert!(stderr.contains("at most 100000"), "{stderr}");
+}
