@@ -9,6 +9,7 @@
 use cable_runtime::ParamError;
 use cable_runtime::model::params::{self, End, MAX_LINKS};
 
+use crate::limits::num;
 use crate::schema::{
     Drag, EndSpec, ForcingSpec, HarmonicSpec, HeaveSpec, JonswapSpec, PlatformMotion, Scenario,
     Shape,
@@ -61,7 +62,17 @@ fn runtime_message(e: &ParamError) -> String {
         ParamError::Layout(s) => s.split_once(' ').map_or(s.as_str(), |(_, rest)| rest),
         _ => &text,
     };
-    rest.trim().to_string()
+    let rest = rest.trim();
+    // The value in exponent form where it would be a long run of digits.
+    match e {
+        ParamError::NotPositive { value, .. }
+        | ParamError::Negative { value, .. }
+        | ParamError::NotFinite { value, .. } => match rest.strip_suffix(&value.to_string()) {
+            Some(head) => format!("{head}{}", num(*value)),
+            None => rest.to_string(),
+        },
+        _ => rest.to_string(),
+    }
 }
 
 /// The field a runtime error names: a value's name, or the first word of a
@@ -333,7 +344,11 @@ impl Scenario {
         if c.positive("simulation.frame_dt", s.frame_dt) && duration && s.frame_dt > s.duration {
             c.fail(
                 "simulation.frame_dt",
-                format!("{} is longer than the duration {}", s.frame_dt, s.duration),
+                format!(
+                    "{} is longer than the duration {}",
+                    num(s.frame_dt),
+                    num(s.duration)
+                ),
             );
         }
         c.positive("simulation.rtol", s.rtol);
