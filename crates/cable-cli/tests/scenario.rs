@@ -337,3 +337,19 @@ fn a_sea_of_too_many_sinusoids_is_rejected() {
     let stderr = rejected("components", &toml, "platform.forcing.components");
     assert!(stderr.contains("at most 100000"), "{stderr}");
 }
+
+#[test]
+fn keys_of_another_kind_of_forcing_are_rejected() {
+    let toml = set(
+        &preset("paper-free"),
+        "forcing = ",
+        r#"forcing = { kind = "none", hs = 2.0 }"#,
+    );
+    rejected("none-hs", &toml, "platform.forcing.hs");
+    let toml = set(
+        &preset("paper-free"),
+        "forcing = ",
+        r#"forcing = { kind = "harmonic", amplitude = 1.0, omega = 0.5, tp = 8.0 }"#,
+    );
+    rejected("harmonic-tp", &toml, "platform.forcing.tp");
+}

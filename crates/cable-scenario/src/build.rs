@@ -84,7 +84,7 @@ impl Scenario {
     fn platform(&self) -> Result<Platform, ParamError> {
         let p = &self.platform;
         let forcing = match p.forcing {
-            ForcingSpec::None => Forcing::None,
+            ForcingSpec::None {} => Forcing::None,
             ForcingSpec::Harmonic(h) => Forcing::Harmonic {
                 amplitude: h.amplitude,
                 omega: h.omega,

@@ -165,7 +165,7 @@ impl Default for PlatformSpec {
             mass: 6000.0,
             stiffness: 1200.0,
             damping: 237.6,
-            forcing: ForcingSpec::None,
+            forcing: ForcingSpec::None {},
             motion: PlatformMotion::Heave,
             heave: None,
         }
@@ -173,18 +173,24 @@ impl Default for PlatformSpec {
 }
 
 /// The forcing hook: `T_0(t)` on the platform, positive down.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
 pub enum ForcingSpec {
-    /// No wave force.
-    #[default]
-    None,
+    /// No wave force. (A struct variant, so that other keys are errors: serde
+    /// lets a unit variant of a tagged enum ignore them.)
+    None {},
     /// `F_0 sin(ω t + φ)`, `F_0` in N.
     Harmonic(HarmonicSpec),
     /// An irregular sea: the wave elevation `η(t)` synthesised from a JONSWAP
     /// spectrum, times `gain` (N/m; the platform's hydrostatic stiffness by
     /// default, the long-wave Froude–Krylov force `k_m η`).
     Jonswap(JonswapSpec),
+}
+
+impl Default for ForcingSpec {
+    fn default() -> Self {
+        ForcingSpec::None {}
+    }
 }
 
 /// A prescribed heave `y(t)`, m, positive down.

@@ -210,7 +210,7 @@ impl Scenario {
         c.non_negative("platform.stiffness", p.stiffness);
         c.non_negative("platform.damping", p.damping);
         match &p.forcing {
-            ForcingSpec::None => {}
+            ForcingSpec::None {} => {}
             ForcingSpec::Harmonic(h) => c.harmonic("platform.forcing", h),
             ForcingSpec::Jonswap(j) => {
                 c.jonswap("platform.forcing", j);
@@ -476,7 +476,7 @@ mod tests {
             gain: Some(1.0),
             ..j
         };
-        s.platform.forcing = ForcingSpec::None;
+        s.platform.forcing = ForcingSpec::None {};
         s.platform.motion = PlatformMotion::Prescribed;
         s.platform.heave = Some(HeaveSpec::Jonswap(j));
         let problems = s.validate().unwrap_err();
