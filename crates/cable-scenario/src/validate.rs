@@ -360,7 +360,7 @@ impl Scenario {
     /// parameters (which stops at its first problem).
     fn check_derived(&self, c: &mut Checks) {
         let e = match self.params() {
-            Ok(_) => return,
+            Ok(p) => return self.check_link_terms(c, &p),
             Err(e) => e,
         };
         let (field, what) = match runtime_field(&e).unwrap_or("") {
@@ -403,6 +403,37 @@ impl Scenario {
     }
 }
 
+impl Scenario {
+    /// The terms of the equations the runtime does not bound: the paper
+    /// drag's `γ l²/4` and a link's moment `m l²` (its own inertia).
+    fn check_link_terms(&self, c: &mut Checks, p: &cable_runtime::CableParams) {
+        let Some(link) = p.links.first() else {
+            return;
+        };
+        let l2 = link.length * link.length;
+        if matches!(self.drag, Drag::Paper { .. }) && !(link.drag * l2 / 4.0).is_finite() {
+            c.fail(
+                "drag.gamma",
+                format!(
+                    "the link drag (drag.gamma · (cable.length / cable.links)² / 4) must be \
+                     finite, got {}",
+                    num(link.drag * l2 / 4.0)
+                ),
+            );
+        }
+        if !(link.mass * l2).is_finite() {
+            c.fail(
+                "cable.length",
+                format!(
+                    "the link's moment of inertia (its mass times (cable.length / \
+                     cable.links)²) must be finite, got {}",
+                    num(link.mass * l2)
+                ),
+            );
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -441,6 +472,15 @@ mod tests {
             problems[0].message.starts_with("the link mass"),
             "{problems:?}"
         );
+    }
+
+    #[test]
+    fn a_cable_too_long_for_its_links_is_named_by_its_length() {
+        let mut s = paper_free();
+        s.cable.length = 1e200;
+        let problems = s.validate().unwrap_err();
+        assert_eq!(problems[0].field, "drag.gamma", "{problems:?}");
+        assert_eq!(problems[1].field, "cable.length", "{problems:?}");
     }
 
     #[test]
