@@ -83,12 +83,8 @@ fn at_link(link: Option<usize>) -> String {
     link.map(|i| format!(" of link {i}")).unwrap_or_default()
 }
 
-/// `Ok` when `value` is finite and above zero.
-pub(crate) fn positive(
-    field: &'static str,
-    link: Option<usize>,
-    value: f64,
-) -> Result<(), ParamError> {
+/// `value` finite and greater than zero, else [`ParamError::NotPositive`].
+pub fn positive(field: &'static str, link: Option<usize>, value: f64) -> Result<(), ParamError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
@@ -96,8 +92,8 @@ pub(crate) fn positive(
     }
 }
 
-/// `Ok` when `value` is finite and not below zero.
-pub(crate) fn non_negative(
+/// `value` finite and at least zero, else [`ParamError::Negative`].
+pub fn non_negative(
     field: &'static str,
     link: Option<usize>,
     value: f64,
@@ -109,12 +105,8 @@ pub(crate) fn non_negative(
     }
 }
 
-/// `Ok` when `value` is finite.
-pub(crate) fn finite(
-    field: &'static str,
-    link: Option<usize>,
-    value: f64,
-) -> Result<(), ParamError> {
+/// `value` finite, else [`ParamError::NotFinite`].
+pub fn finite(field: &'static str, link: Option<usize>, value: f64) -> Result<(), ParamError> {
     if value.is_finite() {
         Ok(())
     } else {

@@ -4,7 +4,7 @@ use std::f64::consts::PI;
 
 pub use super::end::End;
 pub use super::error::ParamError;
-use super::error::{finite, non_negative, positive};
+pub use super::error::{finite, non_negative, positive};
 use crate::physics::sea::Waves;
 
 /// One rigid link `i` and the joint at its upper end (joint 1 is the hang-off).

@@ -5,6 +5,7 @@ use std::f64::consts::{PI, TAU};
 use std::sync::Arc;
 
 use crate::model::ParamError;
+use crate::model::params::positive;
 
 /// One sinusoid `a sin(ω t + φ)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -147,6 +148,10 @@ impl Waves {
     }
 }
 
+/// The most sinusoids a [`Jonswap`] sea is synthesised from (each is summed
+/// at every evaluation of the force or heave).
+pub const MAX_COMPONENTS: usize = 100_000;
+
 /// An irregular sea: the JONSWAP spectrum (DNV-RP-C205 §3.5.5)
 /// `S(ω) = A_γ (5/16) Hs² ωp⁴ ω⁻⁵ exp(−5/4 (ωp/ω)⁴) γ^r`,
 /// `r = exp(−(ω − ωp)² / (2 σ² ωp²))`, `σ = 0.07` below `ωp` and `0.09` above,
@@ -181,34 +186,38 @@ impl Jonswap {
             * self.gamma.powf(r)
     }
 
-    /// `Hs > 0`, `Tp > 0`, `1 ≤ γ ≤ 7` (the range the fit holds for), at least
-    /// one component.
+    /// `Hs > 0`, `Tp > 0`, `1 ≤ γ ≤ 7` (the range the fit holds for), 1 to
+    /// [`MAX_COMPONENTS`] components: the first of [`Jonswap::errors`].
     pub fn validate(&self) -> Result<(), ParamError> {
-        let positive = |field, value: f64| {
-            if value.is_finite() && value > 0.0 {
-                Ok(())
-            } else {
-                Err(ParamError::NotPositive {
-                    field,
-                    link: None,
-                    value,
-                })
-            }
-        };
-        positive("jonswap.hs", self.hs)?;
-        positive("jonswap.tp", self.tp)?;
+        self.errors().into_iter().next().map_or(Ok(()), Err)
+    }
+
+    /// Every value out of its range (see [`Jonswap::validate`]).
+    pub fn errors(&self) -> Vec<ParamError> {
+        let mut errors: Vec<ParamError> = [
+            positive("jonswap.hs", None, self.hs),
+            positive("jonswap.tp", None, self.tp),
+        ]
+        .into_iter()
+        .filter_map(Result::err)
+        .collect();
         if !(self.gamma.is_finite() && (1.0..=7.0).contains(&self.gamma)) {
-            return Err(ParamError::Layout(format!(
+            errors.push(ParamError::Layout(format!(
                 "jonswap.gamma must be between 1 and 7, got {}",
                 self.gamma
             )));
         }
         if self.components == 0 {
-            return Err(ParamError::Layout(
+            errors.push(ParamError::Layout(
                 "jonswap.components must be at least 1, got 0".into(),
             ));
+        } else if self.components > MAX_COMPONENTS {
+            errors.push(ParamError::Layout(format!(
+                "jonswap.components must be at most {MAX_COMPONENTS}, got {}",
+                self.components
+            )));
         }
-        Ok(())
+        errors
     }
 
     /// The peak frequency `ωp = 2π/Tp`, rad/s.
