@@ -2,6 +2,7 @@
 //! units with MODEL.md's names. Unknown keys are errors; every error names the
 //! file, the line and the field.
 
+pub mod output;
 use std::f64::consts::FRAC_PI_2;
 use std::fmt;
 use std::path::Path;
