@@ -647,3 +647,27 @@ fn the_fused_hydrodynamic_sweep_gives_the_same_bits() {
         }
     }
 }
+
+/// One `TensionRecovery` reused state after state gives the bits of the
+/// one-shot functions at each state, with ocean physics and without.
+#[test]
+fn a_reused_tension_recovery_gives_the_one_shot_bits() {
+    use cable_runtime::physics::tension::{self, TensionRecovery};
+    let mut rng = Rng::new(91);
+    for n in [1, 3, 12] {
+        for end in [End::Free, End::Fixed] {
+            let p = random_ocean_params(n, end, &mut rng);
+            let model = DynamicCable::new(&p).unwrap();
+            let mut recovery = TensionRecovery::new(&p);
+            for _ in 0..10 {
+                let (q, qd) = rng.state(n);
+                let mut qdd = vec![0.0; n + 1];
+                model.accelerations(0.0, &q, &qd, &mut qdd);
+                let once = tension::from_motion(&p, &q, &qd, &qdd);
+                assert_eq!(recovery.from_motion(&q, &qd, &qdd), &once);
+                assert_eq!(recovery.of_state(&model, 0.0, &q, &qd), &once);
+                assert_eq!(tension::of_state(&model, 0.0, &q, &qd), once);
+            }
+        }
+    }
+}

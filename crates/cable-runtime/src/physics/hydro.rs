@@ -154,15 +154,34 @@ impl Hydrodynamics {
     /// terminal body's; all zero for the paper's drag, whose `T_i` are couples.
     /// O(n), allocating: for tensions and checks, not the integrator's loop.
     pub fn point_forces(&self, y: f64, s: &[f64], c: &[f64], qd: &[f64]) -> Vec<[f64; 2]> {
+        let mut out = vec![[0.0; 2]; self.n + 1];
+        self.point_forces_into(y, s, c, qd, &mut out);
+        out
+    }
+
+    /// [`Hydrodynamics::point_forces`] into `out` (`n + 1` long), without allocating.
+    pub fn point_forces_into(
+        &self,
+        y: f64,
+        s: &[f64],
+        c: &[f64],
+        qd: &[f64],
+        out: &mut [[f64; 2]],
+    ) {
         let n = self.n;
-        let mut out = vec![[0.0; 2]; n + 1];
+        assert_eq!(
+            out.len(),
+            n + 1,
+            "point_forces_into: one force a link and the end"
+        );
         let Law::Morison {
             normal,
             tangential,
             terminal,
         } = &self.law
         else {
-            return out;
+            out.fill([0.0; 2]);
+            return;
         };
         let (mut vx, mut vd, mut depth) = (0.0, qd[0], y);
         for i in 1..=n {
@@ -187,7 +206,6 @@ impl Hydrodynamics {
         let (wx, wd) = (vx - self.current.at(depth), vd);
         let k = terminal * wx.hypot(wd);
         out[n] = [-k * wx, -k * wd];
-        out
     }
 
     /// [`Hydrodynamics::drag`] from `q` itself: the angles' sines and cosines

@@ -100,51 +100,122 @@ impl Tensions {
 /// For a fixed end held by the heavy terminal mass, [`Tensions::end`] is
 /// `m_c a_Pn − w_c g ê_D`, the force that holds the anchor mass; its rounding
 /// error is `m_c` times that of `a_Pn`.
+///
+/// Builds the hydrodynamic coefficients and its vectors on every call: for
+/// many states of one cable, [`TensionRecovery`] does the same once.
 pub fn from_motion(p: &CableParams, q: &[f64], qd: &[f64], qdd: &[f64]) -> Tensions {
-    let n = p.n();
-    assert!(
-        q.len() > n && qd.len() > n && qdd.len() > n,
-        "need {} coordinates, rates and accelerations",
-        n + 1
-    );
-    // Forward: the acceleration of every node and link centre, in (X, D), and
-    // the hydrodynamic forces at each centre.
-    let (s, c) = crate::kernel::trig::angles(q, n);
-    let drag = crate::physics::hydro::Hydrodynamics::new(p).point_forces(q[0], &s, &c, qd);
-    let mut centre = vec![[0.0; 2]; n];
-    let mut hydro = vec![[0.0; 2]; n];
-    let mut node = [0.0, qdd[0]];
-    let mut vel = [0.0, qd[0]];
-    for (i, link) in p.links.iter().enumerate() {
-        let (s, c) = (s[i + 1], c[i + 1]);
-        let (w, wd) = (qd[i + 1], qdd[i + 1]);
-        let l = link.length;
-        let step = [l * (wd * c - w * w * s), -l * (wd * s + w * w * c)];
-        let a = [node[0] + 0.5 * step[0], node[1] + 0.5 * step[1]];
-        let v = [vel[0] + 0.5 * l * w * c, vel[1] - 0.5 * l * w * s];
-        centre[i] = a;
-        // −(force of the water on the link) = d/dt (m^a v_n n) − F_drag.
-        let (e, nrm) = ([s, c], [c, -s]);
-        let (vt, vn) = (v[0] * e[0] + v[1] * e[1], v[0] * nrm[0] + v[1] * nrm[1]);
-        let an = a[0] * nrm[0] + a[1] * nrm[1];
-        let ma = link.added_mass;
-        let along_n = ma * (an - w * vt);
-        let along_e = -ma * w * vn;
-        hydro[i] = [
-            along_n * nrm[0] + along_e * e[0] - drag[i][0],
-            along_n * nrm[1] + along_e * e[1] - drag[i][1],
-        ];
-        node = [node[0] + step[0], node[1] + step[1]];
-        vel = [vel[0] + l * w * c, vel[1] - l * w * s];
+    TensionRecovery::new(p).from_motion(q, qd, qdd).clone()
+}
+
+/// The joint forces of one cable at state after state: [`from_motion`] and
+/// [`of_state`] with the hydrodynamic coefficients computed once and the
+/// vectors reused, the same arithmetic in the same order (the same bits).
+#[derive(Debug, Clone)]
+pub struct TensionRecovery {
+    params: CableParams,
+    hydro: crate::physics::hydro::Hydrodynamics,
+    s: Vec<f64>,
+    c: Vec<f64>,
+    drag: Vec<[f64; 2]>,
+    centre: Vec<[f64; 2]>,
+    water: Vec<[f64; 2]>,
+    qdd: Vec<f64>,
+    tensions: Tensions,
+}
+
+impl TensionRecovery {
+    /// For the cable `p` (validated).
+    pub fn new(p: &CableParams) -> Self {
+        let n = p.n();
+        TensionRecovery {
+            params: p.clone(),
+            hydro: crate::physics::hydro::Hydrodynamics::new(p),
+            s: vec![0.0; n + 1],
+            c: vec![0.0; n + 1],
+            drag: vec![[0.0; 2]; n + 1],
+            centre: vec![[0.0; 2]; n],
+            water: vec![[0.0; 2]; n],
+            qdd: vec![0.0; n + 1],
+            tensions: Tensions {
+                joints: vec![[0.0; 2]; n],
+                end: [0.0; 2],
+            },
+        }
     }
-    let g = p.gravity;
-    let t = &p.terminal;
-    let m_c = t.mass + t.added_mass;
-    let end = [
-        m_c * node[0] - drag[n][0],
-        m_c * node[1] - g * t.wet_mass - drag[n][1],
-    ];
-    backward(p, end, |i| (centre[i], hydro[i]))
+
+    /// The cable's parameters.
+    pub fn params(&self) -> &CableParams {
+        &self.params
+    }
+
+    /// [`from_motion`] of this cable at `(q, q̇, q̈)`.
+    pub fn from_motion(&mut self, q: &[f64], qd: &[f64], qdd: &[f64]) -> &Tensions {
+        let p = &self.params;
+        let n = p.n();
+        assert!(
+            q.len() > n && qd.len() > n && qdd.len() > n,
+            "need {} coordinates, rates and accelerations",
+            n + 1
+        );
+        // Forward: the acceleration of every node and link centre, in (X, D), and
+        // the hydrodynamic forces at each centre.
+        let (s, c) = (&mut self.s, &mut self.c);
+        crate::kernel::trig::sin_cos_slice(&q[1..=n], &mut s[1..], &mut c[1..]);
+        let drag = &mut self.drag;
+        self.hydro.point_forces_into(q[0], s, c, qd, drag);
+        let (centre, hydro) = (&mut self.centre, &mut self.water);
+        let mut node = [0.0, qdd[0]];
+        let mut vel = [0.0, qd[0]];
+        for (i, link) in p.links.iter().enumerate() {
+            let (s, c) = (s[i + 1], c[i + 1]);
+            let (w, wd) = (qd[i + 1], qdd[i + 1]);
+            let l = link.length;
+            let step = [l * (wd * c - w * w * s), -l * (wd * s + w * w * c)];
+            let a = [node[0] + 0.5 * step[0], node[1] + 0.5 * step[1]];
+            let v = [vel[0] + 0.5 * l * w * c, vel[1] - 0.5 * l * w * s];
+            centre[i] = a;
+            // −(force of the water on the link) = d/dt (m^a v_n n) − F_drag.
+            let (e, nrm) = ([s, c], [c, -s]);
+            let (vt, vn) = (v[0] * e[0] + v[1] * e[1], v[0] * nrm[0] + v[1] * nrm[1]);
+            let an = a[0] * nrm[0] + a[1] * nrm[1];
+            let ma = link.added_mass;
+            let along_n = ma * (an - w * vt);
+            let along_e = -ma * w * vn;
+            hydro[i] = [
+                along_n * nrm[0] + along_e * e[0] - drag[i][0],
+                along_n * nrm[1] + along_e * e[1] - drag[i][1],
+            ];
+            node = [node[0] + step[0], node[1] + step[1]];
+            vel = [vel[0] + l * w * c, vel[1] - l * w * s];
+        }
+        let g = p.gravity;
+        let t = &p.terminal;
+        let m_c = t.mass + t.added_mass;
+        let end = [
+            m_c * node[0] - drag[n][0],
+            m_c * node[1] - g * t.wet_mass - drag[n][1],
+        ];
+        backward_into(p, end, |i| (centre[i], hydro[i]), &mut self.tensions);
+        &self.tensions
+    }
+
+    /// [`of_state`] of this cable: `q̈` from `model`'s recursion (a model of
+    /// this cable), then [`TensionRecovery::from_motion`].
+    pub fn of_state<M: CableModel + ?Sized>(
+        &mut self,
+        model: &M,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+    ) -> &Tensions {
+        let mut qdd = std::mem::take(&mut self.qdd);
+        qdd.resize(model.dof(), 0.0);
+        qdd.fill(0.0);
+        model.accelerations(t, q, qd, &mut qdd);
+        self.from_motion(q, qd, &qdd);
+        self.qdd = qdd;
+        &self.tensions
+    }
 }
 
 /// The joint forces of a cable at rest (`q̇ = q̈ = 0`), given the force link `n`
@@ -168,9 +239,24 @@ fn backward(
     end: [f64; 2],
     centre: impl Fn(usize) -> ([f64; 2], [f64; 2]),
 ) -> Tensions {
+    let mut t = Tensions {
+        joints: vec![[0.0; 2]; p.n()],
+        end: [0.0; 2],
+    };
+    backward_into(p, end, centre, &mut t);
+    t
+}
+
+/// [`backward`] into `out`, whose `joints` are `n` long.
+fn backward_into(
+    p: &CableParams,
+    end: [f64; 2],
+    centre: impl Fn(usize) -> ([f64; 2], [f64; 2]),
+    out: &mut Tensions,
+) {
     let n = p.n();
     let g = p.gravity;
-    let mut joints = vec![[0.0; 2]; n];
+    out.joints.resize(n, [0.0; 2]);
     let mut f = end;
     for i in (0..n).rev() {
         let link = &p.links[i];
@@ -179,12 +265,9 @@ fn backward(
             f[0] + link.mass * a[0] + h[0],
             f[1] + link.mass * a[1] + h[1] - g * link.wet_mass,
         ];
-        joints[i] = [f[0], -f[1]];
+        out.joints[i] = [f[0], -f[1]];
     }
-    Tensions {
-        joints,
-        end: [end[0], -end[1]],
-    }
+    out.end = [end[0], -end[1]];
 }
 
 /// The joint forces of `model` at time `t` and state `(q, q̇)`: `q̈` from the
