@@ -1,9 +1,8 @@
 //! `cable modes`: natural frequencies and mode shapes about the static
 //! equilibrium of a scenario's cable.
 
-use std::fmt::Write as _;
-
 use cable_runtime::analysis::modes::{self, Mode};
+use cable_scenario::output::{self as files, Csv};
 use clap::{Arg, ArgMatches, Command};
 
 use crate::statics::{self, Error, tidy};
@@ -49,14 +48,6 @@ pub fn command() -> Command {
     )
 }
 
-fn csv_dof(i: usize) -> String {
-    if i == 0 {
-        "y".into()
-    } else {
-        format!("theta{i}")
-    }
-}
-
 fn omega_text(mode: &Mode) -> String {
     if mode.omega2 >= 0.0 {
         format!("{:>12.6}", mode.omega())
@@ -82,54 +73,52 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     let aside = crate::output::begin(&out, "modes")?;
     let dir = aside.path();
 
-    let mut table = String::from("mode,omega,period,frequency,main_dof,share\n");
+    let mut csv = Csv::new();
+    csv.header(&files::MODES_COLUMNS);
     for (i, mode) in shown.iter().enumerate() {
-        let _ = writeln!(
-            table,
-            "{},{},{},{},{},{}",
-            i + 1,
-            mode.omega(),
-            mode.period(),
-            mode.frequency(),
-            csv_dof(mode.main_dof),
-            mode.share
-        );
+        csv.int(i + 1);
+        csv.display(mode.omega());
+        csv.display(mode.period());
+        csv.display(mode.frequency());
+        csv.field(&files::dof_name(mode.main_dof));
+        csv.display(mode.share);
+        csv.end_row();
     }
-    statics::write(dir, "modes.csv", &table)?;
+    statics::write(dir, files::MODES_CSV, csv.as_str())?;
 
-    let mut shapes = String::from("dof,q");
-    for i in 1..=count {
-        let _ = write!(shapes, ",mode{i}");
-    }
-    shapes.push('\n');
+    csv.clear();
+    csv.field(&files::mode_shapes_header(count));
+    csv.end_row();
     for (j, q) in eq.q.iter().enumerate() {
-        let _ = write!(shapes, "{},{}", csv_dof(j), tidy(*q));
+        csv.field(&files::dof_name(j));
+        csv.display(tidy(*q));
         for mode in shown {
-            let _ = write!(shapes, ",{}", tidy(mode.shape[j]));
+            csv.display(tidy(mode.shape[j]));
         }
-        shapes.push('\n');
+        csv.end_row();
     }
-    statics::write(dir, "mode_shapes.csv", &shapes)?;
+    statics::write(dir, files::MODE_SHAPES_CSV, csv.as_str())?;
 
     let nodes = eq.nodes(&params);
     let moved: Vec<Vec<[f64; 2]>> = shown
         .iter()
         .map(|md| md.node_shape(&params, &eq.q))
         .collect();
-    let mut node_csv = String::from("node,x,z");
-    for i in 1..=count {
-        let _ = write!(node_csv, ",dx{i},dz{i}");
-    }
-    node_csv.push('\n');
+    csv.clear();
+    csv.field(&files::mode_nodes_header(count));
+    csv.end_row();
     for (k, [x, z]) in nodes.iter().enumerate() {
-        let _ = write!(node_csv, "{k},{},{}", tidy(*x), tidy(*z));
+        csv.int(k);
+        csv.display(tidy(*x));
+        csv.display(tidy(*z));
         for shape in &moved {
             let [dx, dz] = shape[k];
-            let _ = write!(node_csv, ",{},{}", tidy(dx), tidy(dz));
+            csv.display(tidy(dx));
+            csv.display(tidy(dz));
         }
-        node_csv.push('\n');
+        csv.end_row();
     }
-    statics::write(dir, "mode_nodes.csv", &node_csv)?;
+    statics::write(dir, files::MODE_NODES_CSV, csv.as_str())?;
     aside.publish(true)?;
 
     println!(

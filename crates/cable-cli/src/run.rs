@@ -5,15 +5,16 @@
 //! place at the end (see [`crate::output`]), so a rerun never leaves a mix of
 //! old and new files, and `--out` replaces only an earlier output of `cable`.
 
-use std::fmt::Write as _;
 use std::fs;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use cable_runtime::integrate::{IntegrateError, Stats, Stopped};
+use cable_runtime::physics::tension::TensionRecovery;
 use cable_runtime::simulate::{self, Frame};
-use cable_runtime::{CableModel, End};
+use cable_runtime::{CableModel, CableParams, End};
+use cable_scenario::output::{self as files, Csv, frame_decimals};
 use cable_scenario::{PRESETS, Scenario, ScenarioError, preset_toml};
 use clap::{Arg, ArgAction, ArgMatches, Command};
 
@@ -335,144 +336,100 @@ struct Writers {
     tensions: Option<BufWriter<fs::File>>,
     anchored: bool,
     nodes: Vec<[f64; 2]>,
-    line: String,
+    /// The rows being written, reused.
+    line: Csv,
+    /// The frame time as written, reused.
+    time: Csv,
+    recovery: TensionRecovery,
     count: usize,
     /// Decimals that print every frame time on its grid exactly.
     decimals: Option<usize>,
 }
 
-/// The fewest decimals (up to 9) in which the frame interval and the duration
-/// are exact, so that frame `k` prints as `k·dt` and not as the double nearest
-/// to the sum (`19.99`, not `19.990000000000002`); `None` for an interval with
-/// no short decimal form (then the shortest round-trip form is printed).
-pub(crate) fn frame_decimals(frame_dt: f64, duration: f64) -> Option<usize> {
-    (0..=9).find(|&d| {
-        let scale = 10f64.powi(d as i32);
-        [frame_dt, duration].iter().all(|&v| {
-            let scaled = v * scale;
-            (scaled - scaled.round()).abs() <= 1e-6f64.max(scaled.abs() * 1e-12)
-        })
-    })
-}
-
-/// A value in the shortest form that reads back to the same double: plain
-/// decimals in the usual range, exponent form for the very small and very
-/// large (Rust's `Display` would write `1e-300` with 300 zeros).
-struct Num(f64);
-
-impl std::fmt::Display for Num {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let a = self.0.abs();
-        if a == 0.0 || !a.is_finite() || (1e-5..1e16).contains(&a) {
-            write!(f, "{}", self.0)
-        } else {
-            write!(f, "{:e}", self.0)
-        }
-    }
-}
-
-/// `t` in `decimals` decimals without trailing zeros (`0.2`, `19.99`, `0`).
-pub(crate) fn frame_time(t: f64, decimals: Option<usize>) -> String {
-    match decimals {
-        Some(d) => {
-            let mut s = format!("{t:.d$}");
-            if s.contains('.') {
-                let kept = s.trim_end_matches('0').trim_end_matches('.').len();
-                s.truncate(kept);
-            }
-            if s == "-0" { "0".into() } else { s }
-        }
-        None => t.to_string(),
-    }
-}
+/// Room for the rows between writes to the files.
+const BUFFER: usize = 256 << 10;
 
 impl Writers {
     fn create(
         dir: &Path,
-        n: usize,
+        params: &CableParams,
         end: End,
         tensions: bool,
         decimals: Option<usize>,
     ) -> Result<Self, Error> {
+        let n = params.n();
         let open = |name: &str| {
             let path = dir.join(name);
             fs::File::create(&path)
-                .map(BufWriter::new)
+                .map(|f| BufWriter::with_capacity(BUFFER, f))
                 .map_err(output_error(&path))
         };
         let mut w = Writers {
-            frames: open("frames.csv")?,
-            series: open("series.csv")?,
+            frames: open(files::FRAMES_CSV)?,
+            series: open(files::SERIES_CSV)?,
             tensions: if tensions {
-                Some(open("tensions.csv")?)
+                Some(open(files::TENSIONS_CSV)?)
             } else {
                 None
             },
             anchored: end == End::Fixed,
             nodes: vec![[0.0; 2]; n + 1],
-            line: String::new(),
+            line: Csv::new(),
+            time: Csv::new(),
+            recovery: TensionRecovery::new(params),
             count: 0,
             decimals,
         };
-        let mut header = String::from("t");
-        for i in 0..=n {
-            let _ = write!(header, ",x{i},z{i}");
-        }
-        let anchor = if w.anchored { ",anchor_tension" } else { "" };
-        writeln!(w.frames, "{header}")
-            .and_then(|()| {
-                writeln!(
-                    w.series,
-                    "t,y,yd,tip_x,tip_z,kinetic,potential,dissipated,top_tension{anchor}"
-                )
-            })
+        writeln!(w.frames, "{}", files::frames_header(n))
+            .and_then(|()| writeln!(w.series, "{}", files::series_columns(end).join(",")))
             .map_err(output_error(dir))?;
         if let Some(t) = &mut w.tensions {
-            let mut header = String::from("t");
-            for k in 1..=n {
-                let _ = write!(header, ",T{k}");
-            }
-            writeln!(t, "{header},T_end").map_err(output_error(dir))?;
+            writeln!(t, "{}", files::tensions_header(n)).map_err(output_error(dir))?;
         }
         Ok(w)
     }
 
     fn frame<M: CableModel + ?Sized>(&mut self, model: &M, f: &Frame<'_>) -> io::Result<()> {
         model.node_positions(f.q, &mut self.nodes);
-        let time = frame_time(f.t, self.decimals);
-        self.line.clear();
-        let _ = write!(self.line, "{time}");
-        for [x, z] in &self.nodes {
-            let _ = write!(self.line, ",{},{}", Num(*x), Num(*z));
+        self.time.clear();
+        self.time.time(f.t, self.decimals);
+        let time = self.time.as_str();
+        let line = &mut self.line;
+        line.field(time);
+        for &[x, z] in &self.nodes {
+            line.num(x);
+            line.num(z);
         }
-        self.line.push('\n');
-        self.frames.write_all(self.line.as_bytes())?;
+        line.end_row();
+        line.write_to(&mut self.frames)?;
         let [tip_x, tip_z] = self.nodes[self.nodes.len() - 1];
-        let tensions = cable_runtime::physics::tension::of_state(model, f.t, f.q, f.qd);
-        write!(
-            self.series,
-            "{time},{},{},{},{},{},{},{},{}",
-            Num(f.q[0]),
-            Num(f.qd[0]),
-            Num(tip_x),
-            Num(tip_z),
-            Num(f.energy.kinetic),
-            Num(f.energy.potential),
-            Num(f.dissipated),
-            Num(tensions.top_tension())
-        )?;
-        if self.anchored {
-            write!(self.series, ",{}", Num(tensions.end_tension()))?;
+        let tensions = self.recovery.of_state(model, f.t, f.q, f.qd);
+        line.field(time);
+        for v in [
+            f.q[0],
+            f.qd[0],
+            tip_x,
+            tip_z,
+            f.energy.kinetic,
+            f.energy.potential,
+            f.dissipated,
+            tensions.top_tension(),
+        ] {
+            line.num(v);
         }
-        writeln!(self.series)?;
+        if self.anchored {
+            line.num(tensions.end_tension());
+        }
+        line.end_row();
+        line.write_to(&mut self.series)?;
         if let Some(out) = &mut self.tensions {
-            self.line.clear();
-            let _ = write!(self.line, "{time}");
-            for t in tensions.magnitudes() {
-                let _ = write!(self.line, ",{}", Num(t));
+            line.field(time);
+            for k in 1..=tensions.len() {
+                line.num(tensions.tension(k));
             }
-            let _ = writeln!(self.line, ",{}", Num(tensions.end_tension()));
-            out.write_all(self.line.as_bytes())?;
+            line.num(tensions.end_tension());
+            line.end_row();
+            line.write_to(out)?;
         }
         self.count += 1;
         Ok(())
@@ -597,7 +554,7 @@ fn write_outputs<M: CableModel + ?Sized>(
     let sim = &scenario.simulation;
     let mut writers = Writers::create(
         dir,
-        model.links(),
+        model.params(),
         scenario.end_kind(),
         tensions,
         frame_decimals(sim.frame_dt, sim.duration),
@@ -642,7 +599,7 @@ fn write_outputs<M: CableModel + ?Sized>(
         total_s: started.elapsed().as_secs_f64(),
         scenario,
     };
-    let path = dir.join("run.json");
+    let path = dir.join(files::RUN_JSON);
     fs::write(&path, record.to_json()).map_err(output_error(&path))?;
     if !quiet {
         eprintln!(
@@ -711,49 +668,5 @@ impl RunRecord<'_> {
             );
         }
         serde_json::to_string_pretty(&value).unwrap_or_default() + "\n"
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::{frame_decimals, frame_time};
-
-    #[test]
-    fn frame_times_print_on_their_grid() {
-        assert_eq!(frame_decimals(0.005, 30.0), Some(3));
-        assert_eq!(frame_decimals(0.01, 60.0), Some(2));
-        assert_eq!(frame_decimals(0.5, 15.0), Some(1));
-        assert_eq!(frame_decimals(2.0, 10.0), Some(0));
-        // The duration needs more decimals than the interval.
-        assert_eq!(frame_decimals(0.1, 12.25), Some(2));
-        assert_eq!(frame_decimals(1.0 / 3.0, 10.0), None);
-        // The frame time the sum gives, printed on the grid.
-        let t = 1999.0 * 0.01;
-        assert_eq!(t.to_string(), "19.990000000000002");
-        assert_eq!(frame_time(t, frame_decimals(0.01, 20.0)), "19.99");
-        assert_eq!(frame_time(0.0, Some(3)), "0");
-        assert_eq!(frame_time(40.0 * 0.005, Some(3)), "0.2");
-        assert_eq!(frame_time(10.0, Some(2)), "10");
-        assert_eq!(frame_time(0.005, Some(3)), "0.005");
-        assert_eq!(frame_time(1.0 / 3.0, None), (1.0f64 / 3.0).to_string());
-    }
-
-    #[test]
-    fn values_print_short_and_read_back_exactly() {
-        use super::Num;
-        for (x, text) in [
-            (0.0, "0"),
-            (-0.0, "-0"),
-            (240.0, "240"),
-            (-14.686720549674089, "-14.686720549674089"),
-            (-1.4695761589768224e-14, "-1.4695761589768224e-14"),
-            (1e-300, "1e-300"),
-            (2.5e17, "2.5e17"),
-            (1e-5, "0.00001"),
-        ] {
-            let s = Num(x).to_string();
-            assert_eq!(s, text);
-            assert_eq!(s.parse::<f64>().unwrap().to_bits(), x.to_bits());
-        }
     }
 }

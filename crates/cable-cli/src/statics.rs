@@ -4,13 +4,13 @@
 //! Nothing is written unless the solve converged; the output directory is
 //! written aside and renamed into place whole (see [`crate::output`]).
 
-use std::fmt::Write as _;
 use std::fs;
 use std::io;
 use std::path::{Path, PathBuf};
 
 use cable_runtime::analysis::statics::{Equilibrium, StaticsError};
 use cable_runtime::{CableParams, End, Motion};
+use cable_scenario::output::{self as files, Csv};
 use cable_scenario::{Scenario, ScenarioError, Shape};
 use clap::{Arg, ArgMatches, Command};
 
@@ -250,29 +250,30 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     let aside = crate::output::begin(&out, "static")?;
     let dir = aside.path();
     let nodes = eq.nodes(&params);
-    let mut shape = String::from("node,x,z\n");
+    let mut csv = Csv::new();
+    csv.header(&files::SHAPE_COLUMNS);
     for (i, [x, z]) in nodes.iter().enumerate() {
-        let _ = writeln!(shape, "{i},{},{}", tidy(*x), tidy(*z));
+        csv.int(i);
+        csv.display(tidy(*x));
+        csv.display(tidy(*z));
+        csv.end_row();
     }
-    write(dir, "shape.csv", &shape)?;
+    write(dir, files::SHAPE_CSV, csv.as_str())?;
     let t = &eq.tensions;
-    let mut csv = String::from("joint,x,z,fx,fz,tension,axial,direction\n");
+    csv.clear();
+    csv.header(&files::STATIC_TENSIONS_COLUMNS);
     for k in 1..=params.n() {
         let [x, z] = nodes[k - 1];
         let [fx, fz] = t.joints[k - 1];
-        let _ = writeln!(
-            csv,
-            "{k},{},{},{},{},{},{},{}",
-            tidy(x),
-            tidy(z),
-            tidy(fx),
-            tidy(fz),
-            t.tension(k),
-            tidy(t.axial(&eq.q, k)),
-            tidy(t.direction(k))
-        );
+        csv.int(k);
+        for v in [tidy(x), tidy(z), tidy(fx), tidy(fz), t.tension(k)] {
+            csv.display(v);
+        }
+        csv.display(tidy(t.axial(&eq.q, k)));
+        csv.display(tidy(t.direction(k)));
+        csv.end_row();
     }
-    write(dir, "tensions.csv", &csv)?;
+    write(dir, files::STATIC_TENSIONS_CSV, csv.as_str())?;
     let json = serde_json::json!({
         "name": s.name,
         "cable_version": env!("CARGO_PKG_VERSION"),
@@ -303,7 +304,7 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     });
     write(
         dir,
-        "static.json",
+        files::STATIC_JSON,
         &(serde_json::to_string_pretty(&json).unwrap_or_default() + "\n"),
     )?;
     aside.publish(true)?;
