@@ -91,12 +91,7 @@ fn positive(s: &str) -> Result<f64, String> {
 }
 
 /// The pictures, by file name.
-pub const PICTURES: [&str; 4] = [
-    cable_plot::FRAMES_PNG,
-    cable_plot::SERIES_PNG,
-    cable_plot::ANIMATION_GIF,
-    cable_plot::VIEWER_HTML,
-];
+pub const PICTURES: [&str; 4] = cable_scenario::output::PICTURES;
 
 /// Everything that can go wrong in `cable plot`.
 #[derive(Debug, thiserror::Error)]

@@ -6,14 +6,8 @@ use std::path::Path;
 
 use crate::PlotError;
 
-/// How the far end of the cable is held (`scenario.end.kind` in `run.json`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum End {
-    /// A free terminal mass.
-    Free,
-    /// Fixed at the ground by an anchor.
-    Fixed,
-}
+pub use cable_runtime::End;
+use cable_scenario::output::{self as files, FRAMES_CSV, RUN_JSON, SERIES_CSV};
 
 /// One run's output, as read from its directory.
 #[derive(Debug, Clone, PartialEq)]
@@ -72,20 +66,20 @@ impl RunData {
         };
         let read =
             |name: &'static str| fs::read_to_string(dir.join(name)).map_err(read_error(name));
-        let run_json = read("run.json")?;
-        let series_text = read("series.csv");
-        let frames_path = shown("frames.csv");
+        let run_json = read(RUN_JSON)?;
+        let series_text = read(SERIES_CSV);
+        let frames_path = shown(FRAMES_CSV);
         let (frames, series) = std::thread::scope(|scope| {
             let parsed = series_text.as_ref().ok().map(|text| {
-                let path = shown("series.csv");
+                let path = shown(SERIES_CSV);
                 scope.spawn(move || parse_series(&path, text))
             });
-            let frames = read_frames(&frames_path, &dir.join("frames.csv"));
+            let frames = read_frames(&frames_path, &dir.join(FRAMES_CSV));
             (frames, parsed.map(|p| p.join()))
         });
-        let frames = frames.map_err(read_error("frames.csv"))?;
+        let frames = frames.map_err(read_error(FRAMES_CSV))?;
         series_text?;
-        let run_json = parse_run_json(&shown("run.json"), &run_json)?;
+        let run_json = parse_run_json(&shown(RUN_JSON), &run_json)?;
         RunData::assemble(run_json, frames, series)
     }
 
@@ -139,8 +133,8 @@ impl RunData {
     /// [`load`]: RunData::load
     /// [`parse`]: RunData::parse
     pub fn check(&self, dir: &Path) -> Result<(), PlotError> {
-        let frames = dir.join("frames.csv").display().to_string();
-        let series = dir.join("series.csv").display().to_string();
+        let frames = dir.join(FRAMES_CSV).display().to_string();
+        let series = dir.join(SERIES_CSV).display().to_string();
         let number = |path: &str, row: usize, column: &dyn std::fmt::Display, v: f64| {
             if within_limit(v) {
                 return Ok(());
@@ -184,7 +178,7 @@ impl RunData {
         for (j, &v) in self.positions.iter().enumerate() {
             if !within_limit(v) {
                 let (row, k) = (j / (2 * self.nodes), j % (2 * self.nodes));
-                let column = format!("{}{}", if k % 2 == 0 { 'x' } else { 'z' }, k / 2);
+                let column = files::node_columns(k / 2)[k % 2].clone();
                 number(&frames, row, &column, v)?;
             }
         }
@@ -320,16 +314,12 @@ fn parse_run_json(path: &str, text: &str) -> Result<RunJson, PlotError> {
         .pointer("/scenario/end/kind")
         .and_then(|v| v.as_str())
         .ok_or_else(|| input_error(path, "has no string `scenario.end.kind`"))?;
-    let end = match kind {
-        "free" => End::Free,
-        "fixed" => End::Fixed,
-        other => {
-            return Err(input_error(
-                path,
-                format!("`scenario.end.kind` is `{other}`, expected `free` or `fixed`"),
-            ));
-        }
-    };
+    let end = kind.parse::<End>().map_err(|_| {
+        input_error(
+            path,
+            format!("`scenario.end.kind` is `{kind}`, expected `free` or `fixed`"),
+        )
+    })?;
     let name = json
         .get("name")
         .or_else(|| json.pointer("/scenario/name"))
@@ -436,12 +426,11 @@ fn check_times(path: &str, t: &[f64]) -> Result<(), PlotError> {
 fn frames_header<'a>(path: &str, line: &'a str) -> Result<(Vec<&'a str>, usize), PlotError> {
     let header: Vec<&str> = line.split(',').map(str::trim).collect();
     let nodes = (header.len().saturating_sub(1)) / 2;
-    let expected = |k: usize| [format!("x{k}"), format!("z{k}")];
-    let well_formed = header.first() == Some(&"t")
+    let well_formed = header.first() == Some(&files::series::T)
         && header.len() >= 5
         && header.len() % 2 == 1
         && (0..nodes).all(|k| {
-            let [x, z] = expected(k);
+            let [x, z] = files::node_columns(k);
             header[1 + 2 * k] == x && header[2 + 2 * k] == z
         });
     if !well_formed {
@@ -688,7 +677,7 @@ fn parse_part(header: &[&str], mut source: impl Read, room: usize) -> Result<Par
 fn parse_series(path: &str, text: &str) -> Result<Series, PlotError> {
     let (header_line, body) = split_header(text);
     let header: Vec<&str> = header_line.split(',').map(str::trim).collect();
-    if header.first() != Some(&"t") || header.iter().any(|h| h.is_empty()) {
+    if header.first() != Some(&files::series::T) || header.iter().any(|h| h.is_empty()) {
         return Err(input_error(
             path,
             "line 1: the header must start with `t` and name every column",

@@ -45,13 +45,7 @@ use std::time::{Duration, Instant};
 pub use data::{End, MAX_MAGNITUDE, RunData, Series};
 
 /// The file names written into the output directory.
-pub const FRAMES_PNG: &str = "frames.png";
-/// See [`FRAMES_PNG`].
-pub const SERIES_PNG: &str = "series.png";
-/// See [`FRAMES_PNG`].
-pub const ANIMATION_GIF: &str = "animation.gif";
-/// See [`FRAMES_PNG`].
-pub const VIEWER_HTML: &str = "viewer.html";
+pub use cable_scenario::output::{ANIMATION_GIF, FRAMES_PNG, SERIES_PNG, VIEWER_HTML};
 
 /// What to draw and how big.
 #[derive(Debug, Clone, PartialEq)]
@@ -333,7 +327,13 @@ pub fn render_data(
         End::Fixed => 1.0,
     });
     let path = |name: &str| dir.join(name);
-    let overlay = frames::overlay_rows(run, interval, &path("frames.csv").display().to_string())?;
+    let overlay = frames::overlay_rows(
+        run,
+        interval,
+        &path(cable_scenario::output::FRAMES_CSV)
+            .display()
+            .to_string(),
+    )?;
     let report = |stage, done| {
         progress(Progress {
             stage,

@@ -2,6 +2,7 @@
 //! node for a fixed end), the platform heave, the energies and any tensions
 //! (columns named `*tension*`) against time.
 
+use cable_scenario::output::series as columns;
 use plotters::prelude::*;
 
 use crate::chart::{self, Area, Frame, Pass, message};
@@ -70,7 +71,7 @@ fn panels(run: &RunData) -> Vec<Panel> {
         }],
         trajectory: true,
     }];
-    let heave = match s.column("y") {
+    let heave = match s.column(columns::Y) {
         Some(y) => against_t(y, 1.0),
         None => (0..run.rows())
             .map(|i| (run.t[i], -run.node(i, 0).1))
@@ -102,7 +103,7 @@ fn panels(run: &RunData) -> Vec<Panel> {
         ],
         trajectory: false,
     });
-    let energies: Vec<(&str, &[f64])> = ["kinetic", "potential", "dissipated"]
+    let energies: Vec<(&str, &[f64])> = [columns::KINETIC, columns::POTENTIAL, columns::DISSIPATED]
         .iter()
         .filter_map(|&name| s.column(name).map(|v| (name, v)))
         .collect();
