@@ -343,6 +343,13 @@ impl Decimal {
 /// values (dyadic, with few bits after the point, near 2^52 ulps) are left
 /// to `std`.
 fn is_tie(v: f64, decimals: i32) -> bool {
+    let e = odd_exponent(v);
+    e < 0 && decimals == -e - 1
+}
+
+/// `e` of `v = odd · 2^e` (`v` finite, not zero): `v` has exactly `−e`
+/// decimals, the last a 5, when `e < 0`.
+fn odd_exponent(v: f64) -> i32 {
     let bits = v.to_bits();
     let biased = ((bits >> 52) & 0x7ff) as i32;
     let fraction = bits & ((1 << 52) - 1);
@@ -352,11 +359,9 @@ fn is_tie(v: f64, decimals: i32) -> bool {
         (fraction | (1 << 52), biased - 1075)
     };
     if mantissa == 0 {
-        return false;
+        return 0;
     }
-    // `v = odd · 2^e`: exactly `−e` decimals, the last a 5, when `e < 0`.
-    let e = exponent + mantissa.trailing_zeros() as i32;
-    e < 0 && decimals == -e - 1
+    exponent + mantissa.trailing_zeros() as i32
 }
 
 fn push_uint(out: &mut Vec<u8>, mut v: usize) {
@@ -482,22 +487,37 @@ impl Csv {
         if !v.is_finite() {
             return self.non_finite(v);
         }
-        let text = self.digits.format_finite(v);
-        if !text.contains('e') {
-            // Plain decimals already, but for `.0` on integers.
-            let text = text.strip_suffix(".0").unwrap_or(text);
-            let decimals = text.find('.').map_or(0, |dot| text.len() - dot - 1);
-            if !is_tie(v, decimals as i32) {
-                self.text.extend_from_slice(text.as_bytes());
-                return;
-            }
-        } else {
-            let dec = self.decimal(v);
-            if !is_tie(v, dec.decimals()) {
-                return dec.plain(&mut self.text);
-            }
+        let a = v.abs();
+        if a == 0.0 {
+            let zero: &[u8] = if v.is_sign_negative() { b"-0" } else { b"0" };
+            return self.text.extend_from_slice(zero);
         }
-        let _ = write!(self.text, "{v}");
+        if (1e-5..1e16).contains(&a) {
+            // The formatter writes these in plain decimals (its exponents
+            // -5..=15), as `Display` does but for `.0` on integers.
+            let e = odd_exponent(v);
+            let text = self.digits.format_finite(v).as_bytes();
+            let text = text.strip_suffix(b".0").unwrap_or(text);
+            // Below 1e16 the digits have at most 21 decimals: no tie unless
+            // `v` has at most 22.
+            if (-22..0).contains(&e) {
+                let decimals = text
+                    .iter()
+                    .position(|&b| b == b'.')
+                    .map_or(0, |dot| text.len() - dot - 1);
+                if decimals as i32 == -e - 1 {
+                    let _ = write!(self.text, "{v}");
+                    return;
+                }
+            }
+            return self.text.extend_from_slice(text);
+        }
+        let dec = self.decimal(v);
+        if is_tie(v, dec.decimals()) {
+            let _ = write!(self.text, "{v}");
+        } else {
+            dec.plain(&mut self.text);
+        }
     }
 
     /// A number field as `Display` writes `v`: the shortest round-trip
