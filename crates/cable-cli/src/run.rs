@@ -6,8 +6,10 @@
 //! old and new files, and `--out` replaces only an earlier output of `cable`.
 
 use std::fs;
-use std::io::{self, BufWriter, Write};
+use std::io;
 use std::path::{Path, PathBuf};
+use std::sync::mpsc;
+use std::thread;
 use std::time::{Duration, Instant};
 
 use cable_runtime::integrate::{IntegrateError, Stats, Stopped};
@@ -329,25 +331,134 @@ struct RunOptions {
 
 use crate::models::ModelInfo;
 
-/// The CSV files, streamed as frames arrive.
+/// The CSV files, streamed as frames arrive: the simulation's thread
+/// computes each frame's numbers, a thread of their own formats and writes
+/// them, so that the two overlap.
 struct Writers {
-    frames: BufWriter<fs::File>,
-    series: BufWriter<fs::File>,
-    tensions: Option<BufWriter<fs::File>>,
+    /// To the writing thread, [`BATCH`] frames' numbers at a time (see
+    /// [`Rows`]); `None` once it has stopped.
+    rows: Option<mpsc::SyncSender<Vec<f64>>>,
+    /// The vectors it is done with, back for reuse.
+    spare: mpsc::Receiver<Vec<f64>>,
+    thread: Option<thread::JoinHandle<io::Result<()>>>,
+    /// The frames not yet handed over.
+    batch: Vec<f64>,
     anchored: bool,
+    tensions: bool,
     nodes: Vec<[f64; 2]>,
-    /// The rows being written, reused.
-    line: Csv,
-    /// The frame time as written, reused.
-    time: Csv,
     recovery: TensionRecovery,
     count: usize,
+}
+
+/// About the bytes of rows gathered between writes to a file.
+const BUFFER: usize = 256 << 10;
+
+/// Frames handed over at once (one wake-up of the writing thread).
+const BATCH: usize = 64;
+
+/// Batches handed over but not yet written, at most.
+const QUEUE: usize = 4;
+
+/// The writing thread's files and layout. Frames come in batches, each frame
+/// [`Rows::width`] numbers:
+/// `t, x0, z0, …, xn, zn, y, ẏ, tip_x, tip_z, kinetic, potential,
+/// dissipated, top_tension`, then `anchor_tension` for a fixed end, then
+/// `T1, …, Tn, T_end` with tensions.
+struct Rows {
+    frames: Sink,
+    series: Sink,
+    tensions: Option<Sink>,
+    links: usize,
+    anchored: bool,
     /// Decimals that print every frame time on its grid exactly.
     decimals: Option<usize>,
 }
 
-/// Room for the rows between writes to the files.
-const BUFFER: usize = 256 << 10;
+impl Rows {
+    /// The numbers of one frame.
+    fn width(&self) -> usize {
+        let tensions = if self.tensions.is_some() {
+            self.links + 1
+        } else {
+            0
+        };
+        1 + 2 * (self.links + 1) + 8 + usize::from(self.anchored) + tensions
+    }
+
+    /// Writes every frame that arrives, handing the vectors back, until the
+    /// simulation hangs up; then flushes.
+    fn write(
+        mut self,
+        rows: mpsc::Receiver<Vec<f64>>,
+        spare: mpsc::SyncSender<Vec<f64>>,
+    ) -> io::Result<()> {
+        let mut time = Csv::new();
+        let nodes = 2 * (self.links + 1);
+        let series = 8 + usize::from(self.anchored);
+        let width = self.width();
+        for batch in rows {
+            for row in batch.chunks_exact(width) {
+                time.clear();
+                time.time(row[0], self.decimals);
+                let time = time.as_str();
+                let (positions, rest) = row[1..].split_at(nodes);
+                let (values, tensions) = rest.split_at(series);
+                self.frames.row(time, positions)?;
+                self.series.row(time, values)?;
+                if let Some(out) = &mut self.tensions {
+                    out.row(time, tensions)?;
+                }
+            }
+            // The simulation may be done with them: no matter.
+            let _ = spare.try_send(batch);
+        }
+        self.frames.flush()?;
+        self.series.flush()?;
+        if let Some(t) = &mut self.tensions {
+            t.flush()?;
+        }
+        Ok(())
+    }
+}
+
+/// One CSV file, its rows gathered in a [`Csv`] and written in pieces of
+/// about [`BUFFER`] bytes.
+struct Sink {
+    file: fs::File,
+    text: Csv,
+}
+
+impl Sink {
+    fn create(path: &Path) -> io::Result<Sink> {
+        Ok(Sink {
+            file: fs::File::create(path)?,
+            text: Csv::new(),
+        })
+    }
+
+    /// A row: `time`, then `values`.
+    fn row(&mut self, time: &str, values: &[f64]) -> io::Result<()> {
+        self.text.field(time);
+        for &v in values {
+            self.text.num(v);
+        }
+        self.text.end_row();
+        if self.text.as_bytes().len() >= BUFFER {
+            self.text.write_to(&mut self.file)?;
+        }
+        Ok(())
+    }
+
+    /// The header row.
+    fn header(&mut self, header: &str) {
+        self.text.field(header);
+        self.text.end_row();
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.text.write_to(&mut self.file)
+    }
+}
 
 impl Writers {
     fn create(
@@ -360,11 +471,9 @@ impl Writers {
         let n = params.n();
         let open = |name: &str| {
             let path = dir.join(name);
-            fs::File::create(&path)
-                .map(|f| BufWriter::with_capacity(BUFFER, f))
-                .map_err(output_error(&path))
+            Sink::create(&path).map_err(output_error(&path))
         };
-        let mut w = Writers {
+        let mut sinks = Rows {
             frames: open(files::FRAMES_CSV)?,
             series: open(files::SERIES_CSV)?,
             tensions: if tensions {
@@ -372,40 +481,43 @@ impl Writers {
             } else {
                 None
             },
+            links: n,
             anchored: end == End::Fixed,
-            nodes: vec![[0.0; 2]; n + 1],
-            line: Csv::new(),
-            time: Csv::new(),
-            recovery: TensionRecovery::new(params),
-            count: 0,
             decimals,
         };
-        writeln!(w.frames, "{}", files::frames_header(n))
-            .and_then(|()| writeln!(w.series, "{}", files::series_columns(end).join(",")))
-            .map_err(output_error(dir))?;
-        if let Some(t) = &mut w.tensions {
-            writeln!(t, "{}", files::tensions_header(n)).map_err(output_error(dir))?;
+        sinks.frames.header(&files::frames_header(n));
+        sinks.series.header(&files::series_columns(end).join(","));
+        if let Some(t) = &mut sinks.tensions {
+            t.header(&files::tensions_header(n));
         }
-        Ok(w)
+        let width = sinks.width();
+        let (rows, received) = mpsc::sync_channel(QUEUE);
+        let (give_back, spare) = mpsc::sync_channel(QUEUE + 2);
+        let thread = thread::Builder::new()
+            .name("csv".into())
+            .spawn(move || sinks.write(received, give_back))
+            .map_err(output_error(dir))?;
+        Ok(Writers {
+            rows: Some(rows),
+            spare,
+            thread: Some(thread),
+            batch: Vec::with_capacity(BATCH * width),
+            anchored: end == End::Fixed,
+            tensions,
+            nodes: vec![[0.0; 2]; n + 1],
+            recovery: TensionRecovery::new(params),
+            count: 0,
+        })
     }
 
     fn frame<M: CableModel + ?Sized>(&mut self, model: &M, f: &Frame<'_>) -> io::Result<()> {
         model.node_positions(f.q, &mut self.nodes);
-        self.time.clear();
-        self.time.time(f.t, self.decimals);
-        let time = self.time.as_str();
-        let line = &mut self.line;
-        line.field(time);
-        for &[x, z] in &self.nodes {
-            line.num(x);
-            line.num(z);
-        }
-        line.end_row();
-        line.write_to(&mut self.frames)?;
+        let row = &mut self.batch;
+        row.push(f.t);
+        row.extend(self.nodes.iter().flatten());
         let [tip_x, tip_z] = self.nodes[self.nodes.len() - 1];
         let tensions = self.recovery.of_state(model, f.t, f.q, f.qd);
-        line.field(time);
-        for v in [
+        row.extend([
             f.q[0],
             f.qd[0],
             tip_x,
@@ -414,33 +526,55 @@ impl Writers {
             f.energy.potential,
             f.dissipated,
             tensions.top_tension(),
-        ] {
-            line.num(v);
-        }
+        ]);
         if self.anchored {
-            line.num(tensions.end_tension());
+            row.push(tensions.end_tension());
         }
-        line.end_row();
-        line.write_to(&mut self.series)?;
-        if let Some(out) = &mut self.tensions {
-            line.field(time);
-            for k in 1..=tensions.len() {
-                line.num(tensions.tension(k));
-            }
-            line.num(tensions.end_tension());
-            line.end_row();
-            line.write_to(out)?;
+        if self.tensions {
+            row.extend((1..=tensions.len()).map(|k| tensions.tension(k)));
+            row.push(tensions.end_tension());
         }
         self.count += 1;
+        if self.count % BATCH == 0 {
+            self.hand_over()?;
+        }
         Ok(())
     }
 
-    fn finish(mut self) -> io::Result<usize> {
-        self.frames.flush()?;
-        self.series.flush()?;
-        if let Some(t) = &mut self.tensions {
-            t.flush()?;
+    /// Hands the frames gathered over to the writing thread.
+    fn hand_over(&mut self) -> io::Result<()> {
+        let mut next = self.spare.try_recv().unwrap_or_default();
+        next.clear();
+        let batch = std::mem::replace(&mut self.batch, next);
+        let sent = match &self.rows {
+            Some(rows) => rows.send(batch).is_ok(),
+            None => false,
+        };
+        if !sent {
+            // The writing thread stopped: its error.
+            return Err(self.stop().err().unwrap_or_else(|| {
+                io::Error::other("the CSV files were closed before the run ended")
+            }));
         }
+        Ok(())
+    }
+
+    /// Hangs up and waits for the writing thread: its error, if any.
+    fn stop(&mut self) -> io::Result<()> {
+        self.rows = None;
+        match self.thread.take() {
+            Some(thread) => thread
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic)),
+            None => Ok(()),
+        }
+    }
+
+    fn finish(mut self) -> io::Result<usize> {
+        if !self.batch.is_empty() {
+            self.hand_over()?;
+        }
+        self.stop()?;
         Ok(self.count)
     }
 }
