@@ -535,7 +535,7 @@ impl Writers {
             row.push(tensions.end_tension());
         }
         self.count += 1;
-        if self.count % BATCH == 0 {
+        if self.count.is_multiple_of(BATCH) {
             self.hand_over()?;
         }
         Ok(())

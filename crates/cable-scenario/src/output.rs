@@ -678,7 +678,8 @@ mod tests {
             2.2250738585072014e-308,
             2.225073858507201e-308,
             // Midpoints of two shortest forms (`std` rounds them up).
-            950000000000000.25,
+            // 950000000000000.25, between …0.2 and …0.3.
+            f64::from_bits(0x430b_0028_e44b_0002),
             8.0 + 2f64.powi(-16),
         ];
         for e in -325..=308 {
@@ -748,7 +749,7 @@ mod tests {
             let e = (bits.next() % 700) as i32 - 350;
             check(&mut csv, u * 10f64.powi(e));
             // Short decimals, whose neighbours need many digits.
-            let short = (bits.next() % 100_000) as f64 / 10f64.powi((i % 12) as i32);
+            let short = (bits.next() % 100_000) as f64 / 10f64.powi(i % 12);
             check(&mut csv, short);
             check(&mut csv, f64::from_bits(short.to_bits() + 1));
             // Subnormals.
@@ -807,7 +808,7 @@ mod tests {
     #[test]
     fn frame_times_are_the_bytes_std_writes() {
         let mut bits = Bits(0x2545_f491_4f6c_dd1d);
-        let mut check = |t: f64, d: Option<usize>| {
+        let check = |t: f64, d: Option<usize>| {
             assert_eq!(frame_time(t, d), old_frame_time(t, d), "{t:?} in {d:?}");
         };
         for dt in [
@@ -827,7 +828,8 @@ mod tests {
         }
         for _ in 0..200_000 {
             let u = bits.unit();
-            let d = Some((bits.next() % 12) as usize);
+            let places = (bits.next() % 12) as usize;
+            let d = Some(places);
             check(u * 100.0, d);
             check(-u, d);
             check(u * 1e7, d);
@@ -835,7 +837,7 @@ mod tests {
             check(f64::from_bits(bits.next()), d);
             check(f64::from_bits(bits.next()), None);
             // Ties of the decimal grid, and their neighbours.
-            let tie = ((bits.next() % 10_000) as f64 + 0.5) / 10f64.powi(d.unwrap() as i32);
+            let tie = ((bits.next() % 10_000) as f64 + 0.5) / 10f64.powi(places as i32);
             for b in [tie.to_bits() - 1, tie.to_bits(), tie.to_bits() + 1] {
                 check(f64::from_bits(b), d);
             }
