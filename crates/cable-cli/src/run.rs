@@ -5,15 +5,18 @@
 //! place at the end (see [`crate::output`]), so a rerun never leaves a mix of
 //! old and new files, and `--out` replaces only an earlier output of `cable`.
 
-use std::fmt::Write as _;
 use std::fs;
-use std::io::{self, BufWriter, Write};
+use std::io;
 use std::path::{Path, PathBuf};
+use std::sync::mpsc;
+use std::thread;
 use std::time::{Duration, Instant};
 
 use cable_runtime::integrate::{IntegrateError, Stats, Stopped};
+use cable_runtime::physics::tension::TensionRecovery;
 use cable_runtime::simulate::{self, Frame};
-use cable_runtime::{CableModel, End};
+use cable_runtime::{CableModel, CableParams, End};
+use cable_scenario::output::{self as files, Csv, frame_decimals};
 use cable_scenario::{
     MAX_FRAMES, MAX_LINKS, MAX_OUTPUT_BYTES, MAX_RK4_STEPS, PRESETS, RunFlags, Scenario,
     ScenarioError, preset_toml,
@@ -369,162 +372,250 @@ struct RunOptions {
 
 use crate::models::ModelInfo;
 
-/// The CSV files, streamed as frames arrive.
+/// The CSV files, streamed as frames arrive: the simulation's thread
+/// computes each frame's numbers, a thread of their own formats and writes
+/// them, so that the two overlap.
 struct Writers {
-    frames: BufWriter<fs::File>,
-    series: BufWriter<fs::File>,
-    tensions: Option<BufWriter<fs::File>>,
+    /// To the writing thread, [`BATCH`] frames' numbers at a time (see
+    /// [`Rows`]); `None` once it has stopped.
+    rows: Option<mpsc::SyncSender<Vec<f64>>>,
+    /// The vectors it is done with, back for reuse.
+    spare: mpsc::Receiver<Vec<f64>>,
+    thread: Option<thread::JoinHandle<io::Result<()>>>,
+    /// The frames not yet handed over.
+    batch: Vec<f64>,
     anchored: bool,
+    tensions: bool,
     nodes: Vec<[f64; 2]>,
-    line: String,
+    recovery: TensionRecovery,
     count: usize,
+}
+
+/// About the bytes of rows gathered between writes to a file.
+const BUFFER: usize = 256 << 10;
+
+/// Frames handed over at once (one wake-up of the writing thread).
+const BATCH: usize = 64;
+
+/// Batches handed over but not yet written, at most.
+const QUEUE: usize = 4;
+
+/// The writing thread's files and layout. Frames come in batches, each frame
+/// [`Rows::width`] numbers:
+/// `t, x0, z0, …, xn, zn, y, ẏ, tip_x, tip_z, kinetic, potential,
+/// dissipated, top_tension`, then `anchor_tension` for a fixed end, then
+/// `T1, …, Tn, T_end` with tensions.
+struct Rows {
+    frames: Sink,
+    series: Sink,
+    tensions: Option<Sink>,
+    links: usize,
+    anchored: bool,
     /// Decimals that print every frame time on its grid exactly.
     decimals: Option<usize>,
 }
 
-/// The fewest decimals (up to 9) in which the frame interval and the duration
-/// are exact, so that frame `k` prints as `k·dt` and not as the double nearest
-/// to the sum (`19.99`, not `19.990000000000002`); `None` for an interval with
-/// no short decimal form (then the shortest round-trip form is printed).
-pub(crate) fn frame_decimals(frame_dt: f64, duration: f64) -> Option<usize> {
-    (0..=9).find(|&d| {
-        let scale = 10f64.powi(d as i32);
-        [frame_dt, duration].iter().all(|&v| {
-            let scaled = v * scale;
-            (scaled - scaled.round()).abs() <= 1e-6f64.max(scaled.abs() * 1e-12)
-        })
-    })
-}
-
-/// A value in the shortest form that reads back to the same double: plain
-/// decimals in the usual range, exponent form for the very small and very
-/// large (Rust's `Display` would write `1e-300` with 300 zeros).
-struct Num(f64);
-
-impl std::fmt::Display for Num {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let a = self.0.abs();
-        if a == 0.0 || !a.is_finite() || (1e-5..1e16).contains(&a) {
-            write!(f, "{}", self.0)
+impl Rows {
+    /// The numbers of one frame.
+    fn width(&self) -> usize {
+        let tensions = if self.tensions.is_some() {
+            self.links + 1
         } else {
-            write!(f, "{:e}", self.0)
+            0
+        };
+        1 + 2 * (self.links + 1) + 8 + usize::from(self.anchored) + tensions
+    }
+
+    /// Writes every frame that arrives, handing the vectors back, until the
+    /// simulation hangs up; then flushes.
+    fn write(
+        mut self,
+        rows: mpsc::Receiver<Vec<f64>>,
+        spare: mpsc::SyncSender<Vec<f64>>,
+    ) -> io::Result<()> {
+        let mut time = Csv::new();
+        let nodes = 2 * (self.links + 1);
+        let series = 8 + usize::from(self.anchored);
+        let width = self.width();
+        for batch in rows {
+            for row in batch.chunks_exact(width) {
+                time.clear();
+                time.time(row[0], self.decimals);
+                let time = time.as_str();
+                let (positions, rest) = row[1..].split_at(nodes);
+                let (values, tensions) = rest.split_at(series);
+                self.frames.row(time, positions)?;
+                self.series.row(time, values)?;
+                if let Some(out) = &mut self.tensions {
+                    out.row(time, tensions)?;
+                }
+            }
+            // The simulation may be done with them: no matter.
+            let _ = spare.try_send(batch);
         }
+        self.frames.flush()?;
+        self.series.flush()?;
+        if let Some(t) = &mut self.tensions {
+            t.flush()?;
+        }
+        Ok(())
     }
 }
 
-/// `t` in `decimals` decimals without trailing zeros (`0.2`, `19.99`, `0`).
-pub(crate) fn frame_time(t: f64, decimals: Option<usize>) -> String {
-    match decimals {
-        Some(d) => {
-            let mut s = format!("{t:.d$}");
-            if s.contains('.') {
-                let kept = s.trim_end_matches('0').trim_end_matches('.').len();
-                s.truncate(kept);
-            }
-            if s == "-0" { "0".into() } else { s }
+/// One CSV file, its rows gathered in a [`Csv`] and written in pieces of
+/// about [`BUFFER`] bytes.
+struct Sink {
+    file: fs::File,
+    text: Csv,
+}
+
+impl Sink {
+    fn create(path: &Path) -> io::Result<Sink> {
+        Ok(Sink {
+            file: fs::File::create(path)?,
+            text: Csv::new(),
+        })
+    }
+
+    /// A row: `time`, then `values`.
+    fn row(&mut self, time: &str, values: &[f64]) -> io::Result<()> {
+        self.text.field(time);
+        for &v in values {
+            self.text.num(v);
         }
-        None => t.to_string(),
+        self.text.end_row();
+        if self.text.as_bytes().len() >= BUFFER {
+            self.text.write_to(&mut self.file)?;
+        }
+        Ok(())
+    }
+
+    /// The header row.
+    fn header(&mut self, header: &str) {
+        self.text.field(header);
+        self.text.end_row();
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.text.write_to(&mut self.file)
     }
 }
 
 impl Writers {
     fn create(
         dir: &Path,
-        n: usize,
+        params: &CableParams,
         end: End,
         tensions: bool,
         decimals: Option<usize>,
     ) -> Result<Self, Error> {
+        let n = params.n();
         let open = |name: &str| {
             let path = dir.join(name);
-            fs::File::create(&path)
-                .map(BufWriter::new)
-                .map_err(output_error(&path))
+            Sink::create(&path).map_err(output_error(&path))
         };
-        let mut w = Writers {
-            frames: open("frames.csv")?,
-            series: open("series.csv")?,
+        let mut sinks = Rows {
+            frames: open(files::FRAMES_CSV)?,
+            series: open(files::SERIES_CSV)?,
             tensions: if tensions {
-                Some(open("tensions.csv")?)
+                Some(open(files::TENSIONS_CSV)?)
             } else {
                 None
             },
+            links: n,
             anchored: end == End::Fixed,
-            nodes: vec![[0.0; 2]; n + 1],
-            line: String::new(),
-            count: 0,
             decimals,
         };
-        let mut header = String::from("t");
-        for i in 0..=n {
-            let _ = write!(header, ",x{i},z{i}");
+        sinks.frames.header(&files::frames_header(n));
+        sinks.series.header(&files::series_columns(end).join(","));
+        if let Some(t) = &mut sinks.tensions {
+            t.header(&files::tensions_header(n));
         }
-        let anchor = if w.anchored { ",anchor_tension" } else { "" };
-        writeln!(w.frames, "{header}")
-            .and_then(|()| {
-                writeln!(
-                    w.series,
-                    "t,y,yd,tip_x,tip_z,kinetic,potential,dissipated,top_tension{anchor}"
-                )
-            })
+        let width = sinks.width();
+        let (rows, received) = mpsc::sync_channel(QUEUE);
+        let (give_back, spare) = mpsc::sync_channel(QUEUE + 2);
+        let thread = thread::Builder::new()
+            .name("csv".into())
+            .spawn(move || sinks.write(received, give_back))
             .map_err(output_error(dir))?;
-        if let Some(t) = &mut w.tensions {
-            let mut header = String::from("t");
-            for k in 1..=n {
-                let _ = write!(header, ",T{k}");
-            }
-            writeln!(t, "{header},T_end").map_err(output_error(dir))?;
-        }
-        Ok(w)
+        Ok(Writers {
+            rows: Some(rows),
+            spare,
+            thread: Some(thread),
+            batch: Vec::with_capacity(BATCH * width),
+            anchored: end == End::Fixed,
+            tensions,
+            nodes: vec![[0.0; 2]; n + 1],
+            recovery: TensionRecovery::new(params),
+            count: 0,
+        })
     }
 
     fn frame<M: CableModel + ?Sized>(&mut self, model: &M, f: &Frame<'_>) -> io::Result<()> {
         model.node_positions(f.q, &mut self.nodes);
-        let time = frame_time(f.t, self.decimals);
-        self.line.clear();
-        let _ = write!(self.line, "{time}");
-        for [x, z] in &self.nodes {
-            let _ = write!(self.line, ",{},{}", Num(*x), Num(*z));
-        }
-        self.line.push('\n');
-        self.frames.write_all(self.line.as_bytes())?;
+        let row = &mut self.batch;
+        row.push(f.t);
+        row.extend(self.nodes.iter().flatten());
         let [tip_x, tip_z] = self.nodes[self.nodes.len() - 1];
-        let tensions = cable_runtime::physics::tension::of_state(model, f.t, f.q, f.qd);
-        write!(
-            self.series,
-            "{time},{},{},{},{},{},{},{},{}",
-            Num(f.q[0]),
-            Num(f.qd[0]),
-            Num(tip_x),
-            Num(tip_z),
-            Num(f.energy.kinetic),
-            Num(f.energy.potential),
-            Num(f.dissipated),
-            Num(tensions.top_tension())
-        )?;
+        let tensions = self.recovery.of_state(model, f.t, f.q, f.qd);
+        row.extend([
+            f.q[0],
+            f.qd[0],
+            tip_x,
+            tip_z,
+            f.energy.kinetic,
+            f.energy.potential,
+            f.dissipated,
+            tensions.top_tension(),
+        ]);
         if self.anchored {
-            write!(self.series, ",{}", Num(tensions.end_tension()))?;
+            row.push(tensions.end_tension());
         }
-        writeln!(self.series)?;
-        if let Some(out) = &mut self.tensions {
-            self.line.clear();
-            let _ = write!(self.line, "{time}");
-            for t in tensions.magnitudes() {
-                let _ = write!(self.line, ",{}", Num(t));
-            }
-            let _ = writeln!(self.line, ",{}", Num(tensions.end_tension()));
-            out.write_all(self.line.as_bytes())?;
+        if self.tensions {
+            row.extend((1..=tensions.len()).map(|k| tensions.tension(k)));
+            row.push(tensions.end_tension());
         }
         self.count += 1;
+        if self.count.is_multiple_of(BATCH) {
+            self.hand_over()?;
+        }
         Ok(())
     }
 
-    fn finish(mut self) -> io::Result<usize> {
-        self.frames.flush()?;
-        self.series.flush()?;
-        if let Some(t) = &mut self.tensions {
-            t.flush()?;
+    /// Hands the frames gathered over to the writing thread.
+    fn hand_over(&mut self) -> io::Result<()> {
+        let mut next = self.spare.try_recv().unwrap_or_default();
+        next.clear();
+        let batch = std::mem::replace(&mut self.batch, next);
+        let sent = match &self.rows {
+            Some(rows) => rows.send(batch).is_ok(),
+            None => false,
+        };
+        if !sent {
+            // The writing thread stopped: its error.
+            return Err(self.stop().err().unwrap_or_else(|| {
+                io::Error::other("the CSV files were closed before the run ended")
+            }));
         }
+        Ok(())
+    }
+
+    /// Hangs up and waits for the writing thread: its error, if any.
+    fn stop(&mut self) -> io::Result<()> {
+        self.rows = None;
+        match self.thread.take() {
+            Some(thread) => thread
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic)),
+            None => Ok(()),
+        }
+    }
+
+    fn finish(mut self) -> io::Result<usize> {
+        if !self.batch.is_empty() {
+            self.hand_over()?;
+        }
+        self.stop()?;
         Ok(self.count)
     }
 }
@@ -638,7 +729,7 @@ fn write_outputs<M: CableModel + ?Sized>(
     let sim = &scenario.simulation;
     let mut writers = Writers::create(
         dir,
-        model.links(),
+        model.params(),
         scenario.end_kind(),
         tensions,
         frame_decimals(sim.frame_dt, sim.duration),
@@ -683,7 +774,7 @@ fn write_outputs<M: CableModel + ?Sized>(
         total_s: started.elapsed().as_secs_f64(),
         scenario,
     };
-    let path = dir.join("run.json");
+    let path = dir.join(files::RUN_JSON);
     fs::write(&path, record.to_json()).map_err(output_error(&path))?;
     if !quiet {
         eprintln!(
@@ -752,49 +843,5 @@ impl RunRecord<'_> {
             );
         }
         serde_json::to_string_pretty(&value).unwrap_or_default() + "\n"
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::{frame_decimals, frame_time};
-
-    #[test]
-    fn frame_times_print_on_their_grid() {
-        assert_eq!(frame_decimals(0.005, 30.0), Some(3));
-        assert_eq!(frame_decimals(0.01, 60.0), Some(2));
-        assert_eq!(frame_decimals(0.5, 15.0), Some(1));
-        assert_eq!(frame_decimals(2.0, 10.0), Some(0));
-        // The duration needs more decimals than the interval.
-        assert_eq!(frame_decimals(0.1, 12.25), Some(2));
-        assert_eq!(frame_decimals(1.0 / 3.0, 10.0), None);
-        // The frame time the sum gives, printed on the grid.
-        let t = 1999.0 * 0.01;
-        assert_eq!(t.to_string(), "19.990000000000002");
-        assert_eq!(frame_time(t, frame_decimals(0.01, 20.0)), "19.99");
-        assert_eq!(frame_time(0.0, Some(3)), "0");
-        assert_eq!(frame_time(40.0 * 0.005, Some(3)), "0.2");
-        assert_eq!(frame_time(10.0, Some(2)), "10");
-        assert_eq!(frame_time(0.005, Some(3)), "0.005");
-        assert_eq!(frame_time(1.0 / 3.0, None), (1.0f64 / 3.0).to_string());
-    }
-
-    #[test]
-    fn values_print_short_and_read_back_exactly() {
-        use super::Num;
-        for (x, text) in [
-            (0.0, "0"),
-            (-0.0, "-0"),
-            (240.0, "240"),
-            (-14.686720549674089, "-14.686720549674089"),
-            (-1.4695761589768224e-14, "-1.4695761589768224e-14"),
-            (1e-300, "1e-300"),
-            (2.5e17, "2.5e17"),
-            (1e-5, "0.00001"),
-        ] {
-            let s = Num(x).to_string();
-            assert_eq!(s, text);
-            assert_eq!(s.parse::<f64>().unwrap().to_bits(), x.to_bits());
-        }
     }
 }

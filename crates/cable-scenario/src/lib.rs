@@ -1,5 +1,5 @@
 //! Scenario files: a cable, its surroundings, an initial shape and a run, in SI
-//! units with MODEL.md's names. Unknown keys are errors; every error names the
+//! units with docs/model.md's names. Unknown keys are errors; every error names the
 //! file, the line and the field, and a file's problems are reported together.
 //!
 //! - [`schema`]: the TOML schema, one serde type per table;
@@ -8,11 +8,14 @@
 //! - [`limits`]: the bounds on a run's steps, frames and output size;
 //! - [`error`]: reading a file into a [`Scenario`] or a [`ScenarioError`];
 //! - [`build`]: the runtime's parameters, initial state, integrator and schedule;
-//! - [`presets`]: the built-in scenarios.
+//! - [`presets`]: the built-in scenarios;
+//! - [`output`]: the output files' names, columns and number format, shared by
+//!   the writers (the CLI) and the readers (the pictures).
 
 pub mod build;
 pub mod error;
 pub mod limits;
+pub mod output;
 pub mod presets;
 pub mod schema;
 pub mod span;

@@ -6,11 +6,11 @@ use crate::schema::Scenario;
 pub const PRESETS: &[(&str, &str)] = &[
     (
         "paper-free",
-        "MODEL.md's free end: n = 60, 60 kg steel terminal mass, laid out horizontally, 30 s",
+        "docs/model.md's free end: n = 60, 60 kg steel terminal mass, laid out horizontally, 30 s",
     ),
     (
         "paper-fixed",
-        "MODEL.md's fixed end: n = 80, anchored where the initial L ends, 15 s",
+        "docs/model.md's fixed end: n = 80, anchored where the initial L ends, 15 s",
     ),
     (
         "tether-current",

@@ -413,7 +413,7 @@ pub enum EndSpec {
         #[serde(default, skip_serializing_if = "is_zero")]
         drag_area: f64,
     },
-    /// Held at the ground where the initial shape ends (MODEL.md's heavy-mass anchor).
+    /// Held at the ground where the initial shape ends (docs/model.md's heavy-mass anchor).
     Fixed,
 }
 
@@ -528,7 +528,7 @@ pub enum Shape {
     Horizontal,
     /// Every `θ_i = 0`: hanging straight down.
     Vertical,
-    /// MODEL.md's L: `π/2` for `i ≤ n/2`, then `0`.
+    /// docs/model.md's L: `π/2` for `i ≤ n/2`, then `0`.
     L,
     /// `initial.angles`.
     Angles,
