@@ -386,7 +386,6 @@ struct Writers {
     batch: Vec<f64>,
     anchored: bool,
     tensions: bool,
-    nodes: Vec<[f64; 2]>,
     recovery: TensionRecovery,
     count: usize,
 }
@@ -545,18 +544,16 @@ impl Writers {
             batch: Vec::with_capacity(BATCH * width),
             anchored: end == End::Fixed,
             tensions,
-            nodes: vec![[0.0; 2]; n + 1],
             recovery: TensionRecovery::new(params),
             count: 0,
         })
     }
 
     fn frame<M: CableModel + ?Sized>(&mut self, model: &M, f: &Frame<'_>) -> io::Result<()> {
-        model.node_positions(f.q, &mut self.nodes);
         let row = &mut self.batch;
         row.push(f.t);
-        row.extend(self.nodes.iter().flatten());
-        let [tip_x, tip_z] = self.nodes[self.nodes.len() - 1];
+        row.extend(f.nodes.iter().flatten());
+        let [tip_x, tip_z] = f.nodes[f.nodes.len() - 1];
         let tensions = self.recovery.of_state(model, f.t, f.q, f.qd);
         row.extend([
             f.q[0],

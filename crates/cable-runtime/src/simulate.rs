@@ -80,6 +80,9 @@ pub struct Frame<'a> {
     pub q: &'a [f64],
     /// `q̇`.
     pub qd: &'a [f64],
+    /// The nodes `P_0..P_n` in the user frame (see
+    /// [`CableModel::node_positions`]).
+    pub nodes: &'a [[f64; 2]],
     /// Kinetic and potential energy.
     pub energy: Energy,
     /// Work dissipated since the start, J.
@@ -130,6 +133,7 @@ where
     y0.extend(qd0);
     y0.push(0.0);
     let system = Dissipating::new(model);
+    let mut nodes = vec![[0.0; 2]; d];
     integrator.integrate_counted(
         &system,
         0.0,
@@ -138,11 +142,13 @@ where
         schedule.frame_dt,
         |t, y: &[f64]| {
             let (q, qd) = (&y[..d], &y[d..2 * d]);
+            let energy = model.energy_and_nodes(q, qd, &mut nodes);
             observer(Frame {
                 t,
                 q,
                 qd,
-                energy: model.energy(q, qd),
+                nodes: &nodes,
+                energy,
                 dissipated: y[2 * d],
             })
         },

@@ -101,6 +101,12 @@ pub trait CableModel {
     fn energy(&self, q: &[f64], qd: &[f64]) -> Energy {
         energy::energy(self.params(), q, qd)
     }
+
+    /// [`CableModel::energy`] and [`CableModel::node_positions`] in one sweep
+    /// over the links (what a run's every frame needs).
+    fn energy_and_nodes(&self, q: &[f64], qd: &[f64], nodes: &mut [[f64; 2]]) -> Energy {
+        energy::energy_and_nodes(self.params(), q, qd, nodes)
+    }
 }
 
 /// A model generated for a fixed number of links.

@@ -25,6 +25,22 @@ impl Energy {
 /// `½ k_m y² + Σ ½ k_i (θ_i − θ_{i−1})² + g Σ α^w_i l_i (1 − cos θ_i)`, whose
 /// gradient is `K q + G` (zero gravity potential hanging straight down).
 pub fn energy(p: &CableParams, q: &[f64], qd: &[f64]) -> Energy {
+    sweep(p, q, qd, None)
+}
+
+/// [`energy`], and the nodes `P_0..P_n` in the user frame (as
+/// [`node_positions`](crate::model::node_positions), the same bits) from the
+/// same sines and cosines: a run's frame needs both.
+pub fn energy_and_nodes(p: &CableParams, q: &[f64], qd: &[f64], nodes: &mut [[f64; 2]]) -> Energy {
+    assert!(nodes.len() > p.n(), "need {} nodes", p.n() + 1);
+    sweep(p, q, qd, Some(nodes))
+}
+
+fn sweep(p: &CableParams, q: &[f64], qd: &[f64], mut nodes: Option<&mut [[f64; 2]]>) -> Energy {
+    let (mut x, mut z) = (0.0, -q[0]);
+    if let Some(out) = nodes.as_deref_mut() {
+        out[0] = [x, z];
+    }
     let mut kinetic = 0.5 * p.platform.mass * qd[0] * qd[0];
     let mut potential = 0.5 * p.platform.stiffness * q[0] * q[0];
     let (mut vx, mut vd) = (0.0, qd[0]);
@@ -33,6 +49,11 @@ pub fn energy(p: &CableParams, q: &[f64], qd: &[f64]) -> Energy {
     wet_below += wet_links;
     for (i, link) in p.links.iter().enumerate() {
         let (s, c) = q[i + 1].sin_cos();
+        if let Some(out) = nodes.as_deref_mut() {
+            x += link.length * s;
+            z -= link.length * c;
+            out[i + 1] = [x, z];
+        }
         let w = qd[i + 1];
         let (dx, dd) = (link.length * c * w, -link.length * s * w);
         let (gx, gd) = (vx + 0.5 * dx, vd + 0.5 * dd);
