@@ -77,3 +77,25 @@ fn sweep(p: &CableParams, q: &[f64], qd: &[f64], mut nodes: Option<&mut [[f64; 2
     kinetic += 0.5 * (p.terminal.mass + p.terminal.added_mass) * (vx * vx + vd * vd);
     Energy { kinetic, potential }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{End, node_positions};
+
+    /// One sweep gives the bits of the two separate ones.
+    #[test]
+    fn energy_and_nodes_are_the_separate_results() {
+        for end in [End::Free, End::Fixed] {
+            let p = CableParams::paper(7, end);
+            let q: Vec<f64> = (0..8).map(|i| 0.3 * i as f64 - 0.9).collect();
+            let qd: Vec<f64> = (0..8).map(|i| 0.11 * i as f64 - 0.2).collect();
+            let mut nodes = vec![[0.0; 2]; 8];
+            let mut want = vec![[0.0; 2]; 8];
+            let e = energy_and_nodes(&p, &q, &qd, &mut nodes);
+            node_positions(&p, &q, &mut want);
+            assert_eq!(e, energy(&p, &q, &qd));
+            assert_eq!(nodes, want);
+        }
+    }
+}

@@ -271,7 +271,7 @@ impl Hydrodynamics {
             sx += fx;
             sd += fd;
             if BIAS {
-                // As in `added_mass_terms` without `dense`.
+                // As in `added_mass_terms` with `Centripetal::InTheRecursion`.
                 let (a, ex, ed) = (self.added[i - 1], s[i], c[i]);
                 let (vt, vn) = (gx * ex + gd * ed, gx * nx + gd * nd);
                 let (fx, fd, couple) = bias_at(a, w, vt, vn, [ex, ed], [nx, nd]);
@@ -298,7 +298,7 @@ impl Hydrodynamics {
     /// (`c_Gi` its centripetal acceleration) plus `m^a_i v_n v_t` on `θ_i`
     /// (the Munk moment).
     pub fn added_mass_coriolis(&self, s: &[f64], c: &[f64], qd: &[f64], out: &mut [f64]) {
-        self.added_mass_terms(s, c, qd, out, true)
+        self.added_mass_terms(s, c, qd, out, Centripetal::Included)
     }
 
     /// The generalised forces the articulated-body recursion needs on top of
@@ -306,10 +306,17 @@ impl Hydrodynamics {
     /// velocity terms other than the centripetal ones, which the recursion's
     /// accelerations already carry. Added to `out`.
     pub fn added_mass_bias(&self, s: &[f64], c: &[f64], qd: &[f64], out: &mut [f64]) {
-        self.added_mass_terms(s, c, qd, out, false)
+        self.added_mass_terms(s, c, qd, out, Centripetal::InTheRecursion)
     }
 
-    fn added_mass_terms(&self, s: &[f64], c: &[f64], qd: &[f64], out: &mut [f64], dense: bool) {
+    fn added_mass_terms(
+        &self,
+        s: &[f64],
+        c: &[f64],
+        qd: &[f64],
+        out: &mut [f64],
+        centripetal: Centripetal,
+    ) {
         if !self.any_added {
             return;
         }
@@ -333,7 +340,7 @@ impl Hydrodynamics {
             ad += l * w * w * ed;
             let (gx, gd) = (vx + 0.5 * l * w * nx, vd + 0.5 * l * w * nd);
             let (vt, vn) = (gx * ex + gd * ed, gx * nx + gd * nd);
-            let (fx, fd, couple) = if dense {
+            let (fx, fd, couple) = if centripetal == Centripetal::Included {
                 // Centripetal acceleration of the centre, along n.
                 let cn = (ax - 0.5 * l * w * w * ex) * nx + (ad - 0.5 * l * w * w * ed) * nd;
                 let along_n = a * (cn - w * vt);
@@ -406,4 +413,14 @@ fn bias_at(a: f64, w: f64, vt: f64, vn: f64, e: [f64; 2], n: [f64; 2]) -> (f64, 
         along_n * n[1] + along_e * e[1],
         -a * vn * vt,
     )
+}
+
+/// Whether the added mass's velocity terms include the centripetal ones: the
+/// dense `F(q, q̇)` does; the recursion's accelerations already carry them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Centripetal {
+    /// All of the velocity terms (the dense `F`).
+    Included,
+    /// Without the centripetal part, which the recursion carries.
+    InTheRecursion,
 }
