@@ -126,21 +126,28 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     }
     let opts = options(m);
     let aside = crate::output::begin_into(dir, &PICTURES)?;
-    render_pictures_into(dir, aside.path(), &opts, m.get_flag("quiet"))?;
+    render_pictures_into(dir, aside.path(), dir, &opts, m.get_flag("quiet"))?;
     aside.publish_into(&PICTURES)?;
     Ok(())
 }
 
 /// Draws the pictures into `dir`, with progress and a summary on stderr
-/// unless `quiet` (a bar on a terminal, a line every 10 % otherwise).
-pub fn render_pictures(dir: &Path, opts: &PlotOptions, quiet: bool) -> Result<Rendered, PlotError> {
-    render_pictures_into(dir, dir, opts, quiet)
+/// unless `quiet` (a bar on a terminal, a line every 10 % otherwise); the
+/// summary names `shown`, where the pictures will be once published.
+pub fn render_pictures(
+    dir: &Path,
+    shown: &Path,
+    opts: &PlotOptions,
+    quiet: bool,
+) -> Result<Rendered, PlotError> {
+    render_pictures_into(dir, dir, shown, opts, quiet)
 }
 
 /// [`render_pictures`] of the output directory `dir`, the pictures written into `into`.
 fn render_pictures_into(
     dir: &Path,
     into: &Path,
+    shown: &Path,
     opts: &PlotOptions,
     quiet: bool,
 ) -> Result<Rendered, PlotError> {
@@ -165,7 +172,7 @@ fn render_pictures_into(
             "pictures in {}: frames.png ({} configurations every {} s), series.png, \
              animation.gif ({} frames at {} fps, {}× real time), viewer.html ({} frames); \
              {:.2} s",
-            dir.display(),
+            shown.display(),
             rendered.overlay_times.len(),
             rendered.interval,
             a.frames,

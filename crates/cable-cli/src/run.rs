@@ -677,7 +677,7 @@ fn execute<M: CableModel + ?Sized>(
             let pictures = options
                 .pictures
                 .as_ref()
-                .map(|opts| crate::plot::render_pictures(aside.path(), opts, quiet));
+                .map(|opts| crate::plot::render_pictures(aside.path(), out, opts, quiet));
             aside.publish(true)?;
             match pictures {
                 Some(Err(e)) => Err(Error::Pictures(e.to_string())),
