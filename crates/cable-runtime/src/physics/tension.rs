@@ -163,7 +163,7 @@ impl TensionRecovery {
         crate::kernel::trig::sin_cos_slice(&q[1..=n], &mut s[1..], &mut c[1..]);
         let drag = &mut self.drag;
         self.hydro.point_forces_into(q[0], s, c, qd, drag);
-        let (centre, hydro) = (&mut self.centre, &mut self.water);
+        let (centre, water) = (&mut self.centre, &mut self.water);
         let mut node = [0.0, qdd[0]];
         let mut vel = [0.0, qd[0]];
         for (i, link) in p.links.iter().enumerate() {
@@ -181,7 +181,7 @@ impl TensionRecovery {
             let ma = link.added_mass;
             let along_n = ma * (an - w * vt);
             let along_e = -ma * w * vn;
-            hydro[i] = [
+            water[i] = [
                 along_n * nrm[0] + along_e * e[0] - drag[i][0],
                 along_n * nrm[1] + along_e * e[1] - drag[i][1],
             ];
@@ -195,7 +195,7 @@ impl TensionRecovery {
             m_c * node[0] - drag[n][0],
             m_c * node[1] - g * t.wet_mass - drag[n][1],
         ];
-        backward_into(p, end, |i| (centre[i], hydro[i]), &mut self.tensions);
+        backward_into(p, end, |i| (centre[i], water[i]), &mut self.tensions);
         &self.tensions
     }
 
