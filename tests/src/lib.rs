@@ -168,6 +168,7 @@ pub fn random_ocean_params(n: usize, end: End, rng: &mut Rng) -> CableParams {
         current: Current {
             surface: rng.range(-2.0, 2.0),
             shear: rng.range(-0.01, 0.01),
+            ..Current::default()
         },
     };
     p
@@ -247,6 +248,7 @@ pub fn one_link_in_current(u: f64, c_dt: f64, c_a: f64, motion: Motion) -> (Cabl
         .current(Current {
             surface: u,
             shear: 0.0,
+            ..Current::default()
         })
         .build()
         .unwrap();

@@ -46,7 +46,11 @@ fn tether(n: usize, length: f64, end: End, u: f64, shear: f64, c_dt: f64) -> Cab
             normal: 1.2,
             tangential: c_dt,
         })
-        .current(Current { surface: u, shear })
+        .current(Current {
+            surface: u,
+            shear,
+            ..Current::default()
+        })
         .build()
         .unwrap()
 }

@@ -203,6 +203,7 @@ pub fn describe(params: &CableParams, eq: &Equilibrium) -> String {
     let platform = match params.platform.motion {
         Motion::Fixed => "platform held",
         Motion::Prescribed(_) => "platform held at its prescribed y(0)",
+        Motion::Path(_) => "hang-off held at its prescribed P_0(0)",
         Motion::Heave => "platform heaves",
     };
     format!("{} links, {end}, {platform}", params.n())

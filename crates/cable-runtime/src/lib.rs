@@ -9,6 +9,7 @@
 //! - [`analysis`]: dense terms, statics, modes.
 //! - [`integrate`]: RK4, DOPRI5, DOP853 with dense output.
 //! - [`simulate`]: a run of a model, with its energy balance, frame by frame.
+//! - [`space`]: the cable in three dimensions (docs/model3d.md).
 //! - [`generated`]: the checked-in generated models.
 
 // Generated code names `::cable_runtime`, also when it is compiled in here.
@@ -21,6 +22,7 @@ mod kernel;
 pub mod model;
 pub mod physics;
 pub mod simulate;
+pub mod space;
 
 pub use model::{
     CableBuilder, CableModel, CableParams, Coefficients, CompiledCable, Current, DragLaw,

@@ -148,6 +148,7 @@ impl Scenario {
             .current(Current {
                 surface: self.water.current,
                 shear: self.water.current_shear,
+                ..Current::default()
             })
             .gravity(self.water.gravity)
             .build()

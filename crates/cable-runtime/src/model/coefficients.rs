@@ -232,7 +232,7 @@ pub fn for_compiled<const N: usize>(
     end: crate::End,
     ocean: bool,
 ) -> Result<FixedCoefficients<N>, crate::ParamError> {
-    params.validate()?;
+    params.validate_planar()?;
     if let (false, Some(feature)) = (ocean, params.needs_ocean()) {
         return Err(crate::ParamError::Unsupported { feature });
     }

@@ -41,7 +41,7 @@ fn joint_matrix(p: f64, j: &[f64], out: &mut [f64]) {
 
 impl CableModel for DynamicCable {
     fn new(params: &CableParams) -> Result<Self, ParamError> {
-        params.validate()?;
+        params.validate_planar()?;
         Ok(DynamicCable {
             params: params.clone(),
             coef: Coefficients::new(params),

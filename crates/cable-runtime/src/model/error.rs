@@ -68,6 +68,12 @@ pub enum ParamError {
     /// Segment or link counts that do not add up.
     #[error("{0}")]
     Layout(String),
+    /// A planar model asked for what only the 3D model has.
+    #[error("the planar model cannot take {feature}; use the 3D model (`dimensions = 3`)")]
+    NeedsSpace {
+        /// What was asked for.
+        feature: &'static str,
+    },
     /// Physics a generated model was not generated with.
     #[error(
         "this model is generated without {feature}, which the parameters use; \

@@ -8,6 +8,7 @@ mod dynamic;
 mod end;
 mod error;
 pub mod params;
+mod path;
 
 pub use crate::analysis::dense::SolveError;
 pub use crate::physics::energy::Energy;
@@ -16,5 +17,5 @@ pub use coefficients::{Coefficients, FixedCoefficients};
 pub use dynamic::DynamicCable;
 pub use params::{
     CableBuilder, CableParams, Current, DragLaw, End, Forcing, Hydro, Link, Motion, ParamError,
-    Platform, Segment, Terminal,
+    Path, Platform, Segment, Terminal,
 };

@@ -5,6 +5,7 @@ use std::f64::consts::PI;
 pub use super::end::End;
 pub use super::error::ParamError;
 pub use super::error::{finite, non_negative, positive};
+pub use super::path::{Path, Track, TrackError};
 use crate::physics::sea::Waves;
 
 /// One rigid link `i` and the joint at its upper end (joint 1 is the hang-off).
@@ -55,6 +56,9 @@ pub enum Motion {
     /// It follows a prescribed heave `y(t)` whatever the cable does: a moving
     /// support (a large ship in waves). `y(0)` and `ẏ(0)` must be the signal's.
     Prescribed(Waves),
+    /// The hang-off follows a path in space, whatever the cable does: surge,
+    /// sway and heave (3D models only).
+    Path(Path),
 }
 
 impl Motion {
@@ -67,6 +71,7 @@ impl Motion {
     pub fn acceleration(&self, t: f64) -> f64 {
         match self {
             Motion::Prescribed(w) => w.acceleration(t),
+            Motion::Path(p) => -p.acceleration(t)[2],
             _ => 0.0,
         }
     }
@@ -81,6 +86,7 @@ impl Platform {
             Motion::Heave => (force - b_d) / (self.mass + a_dd),
             Motion::Fixed => 0.0,
             Motion::Prescribed(w) => w.acceleration(t),
+            Motion::Path(p) => -p.acceleration(t)[2],
         }
     }
 }
@@ -171,14 +177,17 @@ pub enum DragLaw {
     },
 }
 
-/// A horizontal current along `+x`, sheared linearly with depth:
-/// `U(D) = surface + shear · D` (`D` positive down).
+/// A horizontal current along the heading `(cos ψ, sin ψ, 0)` (`ψ = 0` is
+/// `+x`), sheared linearly with depth: `U(D) = surface + shear · D` (`D`
+/// positive down).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Current {
     /// `U(0)`, m/s.
     pub surface: f64,
     /// `dU/dD`, 1/s.
     pub shear: f64,
+    /// `ψ`, rad from `+x` towards `+y`; the planar model takes only 0.
+    pub heading: f64,
 }
 
 impl Current {
@@ -293,8 +302,10 @@ impl CableParams {
             }
             Forcing::Waves(w) => w.validate("platform.forcing")?,
         }
-        if let Motion::Prescribed(w) = &self.platform.motion {
-            w.validate("platform.heave")?;
+        match &self.platform.motion {
+            Motion::Prescribed(w) => w.validate("platform.heave")?,
+            Motion::Path(p) => p.validate("platform")?,
+            Motion::Heave | Motion::Fixed => {}
         }
         non_negative("terminal.mass", None, self.terminal.mass)?;
         finite("terminal.wet_mass", None, self.terminal.wet_mass)?;
@@ -309,7 +320,29 @@ impl CableParams {
         }
         finite("current.surface", None, h.current.surface)?;
         finite("current.shear", None, h.current.shear)?;
+        finite("current.heading", None, h.current.heading)?;
         Ok(())
+    }
+
+    /// What in the parameters only the 3D model can take, if anything: a
+    /// current off the `x` axis, or a hang-off moving in space.
+    pub fn needs_space(&self) -> Option<&'static str> {
+        if self.hydro.current.heading != 0.0 {
+            Some("a current heading")
+        } else if matches!(self.platform.motion, Motion::Path(_)) {
+            Some("a hang-off moving in space")
+        } else {
+            None
+        }
+    }
+
+    /// [`CableParams::validate`], and an error for what only the 3D model takes.
+    pub fn validate_planar(&self) -> Result<(), ParamError> {
+        self.validate()?;
+        match self.needs_space() {
+            Some(feature) => Err(ParamError::NeedsSpace { feature }),
+            None => Ok(()),
+        }
     }
 
     /// Whether any link or the terminal carries added mass.

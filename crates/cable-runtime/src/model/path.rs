@@ -1,0 +1,287 @@
+//! A hang-off point that moves in space on a prescribed path: per-axis
+//! signals, or a table of `t, x, y, z` through a natural cubic spline
+//! (docs/model3d.md, "Platform").
+
+use crate::model::ParamError;
+use crate::physics::sea::Waves;
+
+/// The hang-off's prescribed path, in the world frame (`z` up, origin at the
+/// equilibrium hang-off), with exact velocity and acceleration.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Path {
+    /// Surge along `x`, sway along `y` and heave, each a sum of sinusoids. The
+    /// heave is positive down, as `y` in the planar model, so `z = −heave`.
+    Signals {
+        /// `x(t)`, m.
+        surge: Waves,
+        /// `y(t)`, m.
+        sway: Waves,
+        /// Heave, m, positive down.
+        heave: Waves,
+    },
+    /// A table interpolated by a natural cubic spline.
+    Track(Track),
+}
+
+impl Path {
+    /// `P_0(t)`, m.
+    pub fn position(&self, t: f64) -> [f64; 3] {
+        match self {
+            Path::Signals { surge, sway, heave } => {
+                [surge.value(t), sway.value(t), -heave.value(t)]
+            }
+            Path::Track(tr) => tr.eval(t).0,
+        }
+    }
+
+    /// `Ṗ_0(t)`, m/s.
+    pub fn velocity(&self, t: f64) -> [f64; 3] {
+        match self {
+            Path::Signals { surge, sway, heave } => [surge.rate(t), sway.rate(t), -heave.rate(t)],
+            Path::Track(tr) => tr.eval(t).1,
+        }
+    }
+
+    /// `P̈_0(t)`, m/s².
+    pub fn acceleration(&self, t: f64) -> [f64; 3] {
+        match self {
+            Path::Signals { surge, sway, heave } => [
+                surge.acceleration(t),
+                sway.acceleration(t),
+                -heave.acceleration(t),
+            ],
+            Path::Track(tr) => tr.eval(t).2,
+        }
+    }
+
+    /// Checks every signal; the error names `field` and the axis.
+    pub fn validate(&self, field: &'static str) -> Result<(), ParamError> {
+        match self {
+            Path::Signals { surge, sway, heave } => {
+                let _ = field;
+                surge.validate("platform.surge")?;
+                sway.validate("platform.sway")?;
+                heave.validate("platform.heave")
+            }
+            Path::Track(_) => Ok(()),
+        }
+    }
+
+    /// Whether the path stays in the `x–z` plane (no sway).
+    pub fn is_planar(&self) -> bool {
+        match self {
+            Path::Signals { sway, .. } => sway.components().iter().all(|w| w.amplitude == 0.0),
+            Path::Track(tr) => tr.points.iter().all(|p| p[1] == 0.0),
+        }
+    }
+}
+
+/// Why a track table is refused.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TrackError {
+    /// Fewer than two rows.
+    #[error("a track needs at least 2 rows, found {0}")]
+    TooShort(usize),
+    /// A time or coordinate that is NaN or infinite.
+    #[error("row {row}: {column} = {value} is not a finite number")]
+    NotFinite {
+        /// 1-based data row.
+        row: usize,
+        /// `t`, `x`, `y` or `z`.
+        column: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// Times not strictly increasing.
+    #[error("row {row}: t = {t} does not come after the previous row's t = {previous}")]
+    Unsorted {
+        /// 1-based data row.
+        row: usize,
+        /// Its time.
+        t: f64,
+        /// The previous row's.
+        previous: f64,
+    },
+}
+
+/// `t, x, y, z` samples through a natural cubic spline: `C²`, its second
+/// derivative zero at both ends, continued as straight lines beyond them
+/// (so the path stays `C²` everywhere).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Track {
+    times: Vec<f64>,
+    points: Vec<[f64; 3]>,
+    /// The spline's second derivative at each sample.
+    curvature: Vec<[f64; 3]>,
+}
+
+impl Track {
+    /// The spline through the samples; times must increase strictly.
+    pub fn new(times: Vec<f64>, points: Vec<[f64; 3]>) -> Result<Self, TrackError> {
+        let n = times.len().min(points.len());
+        if n < 2 {
+            return Err(TrackError::TooShort(n));
+        }
+        for (row, (t, p)) in times.iter().zip(&points).enumerate() {
+            for (column, value) in [("t", *t), ("x", p[0]), ("y", p[1]), ("z", p[2])] {
+                if !value.is_finite() {
+                    return Err(TrackError::NotFinite {
+                        row: row + 1,
+                        column,
+                        value,
+                    });
+                }
+            }
+            if row > 0 && *t <= times[row - 1] {
+                return Err(TrackError::Unsorted {
+                    row: row + 1,
+                    t: *t,
+                    previous: times[row - 1],
+                });
+            }
+        }
+        let curvature = natural_spline(&times, &points);
+        Ok(Track {
+            times,
+            points,
+            curvature,
+        })
+    }
+
+    /// The first and last sample times.
+    pub fn span(&self) -> (f64, f64) {
+        (self.times[0], self.times[self.times.len() - 1])
+    }
+
+    /// Position, velocity and acceleration at `t`.
+    fn eval(&self, t: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
+        let (ts, ps, ms) = (&self.times, &self.points, &self.curvature);
+        let last = ts.len() - 1;
+        // Beyond the ends: the straight line the natural spline leaves along
+        // (its second derivative is zero there, so the path stays C²).
+        if t < ts[0] || t > ts[last] {
+            let k = if t < ts[0] { 0 } else { last };
+            let (p, v, _) = self.eval(ts[k]);
+            let dt = t - ts[k];
+            return (
+                [p[0] + v[0] * dt, p[1] + v[1] * dt, p[2] + v[2] * dt],
+                v,
+                [0.0; 3],
+            );
+        }
+        let i = match ts.binary_search_by(|x| x.total_cmp(&t)) {
+            Ok(i) => i.min(last - 1),
+            Err(i) => i - 1,
+        };
+        let h = ts[i + 1] - ts[i];
+        let (a, b) = ((ts[i + 1] - t) / h, (t - ts[i]) / h);
+        let mut p = [0.0; 3];
+        let mut v = [0.0; 3];
+        let mut acc = [0.0; 3];
+        for k in 0..3 {
+            let (y0, y1, m0, m1) = (ps[i][k], ps[i + 1][k], ms[i][k], ms[i + 1][k]);
+            p[k] = a * y0 + b * y1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
+            v[k] = (y1 - y0) / h + ((1.0 - 3.0 * a * a) * m0 + (3.0 * b * b - 1.0) * m1) * h / 6.0;
+            acc[k] = a * m0 + b * m1;
+        }
+        (p, v, acc)
+    }
+}
+
+/// Second derivatives of the natural cubic spline through `(t, p)`, by the
+/// tridiagonal (Thomas) solve.
+fn natural_spline(t: &[f64], p: &[[f64; 3]]) -> Vec<[f64; 3]> {
+    let n = t.len();
+    let mut m = vec![[0.0; 3]; n];
+    if n < 3 {
+        return m;
+    }
+    let mut diag = vec![0.0; n];
+    let mut rhs = vec![[0.0; 3]; n];
+    for i in 1..n - 1 {
+        let (h0, h1) = (t[i] - t[i - 1], t[i + 1] - t[i]);
+        diag[i] = 2.0 * (h0 + h1);
+        for k in 0..3 {
+            rhs[i][k] = 6.0 * ((p[i + 1][k] - p[i][k]) / h1 - (p[i][k] - p[i - 1][k]) / h0);
+        }
+    }
+    // Forward elimination over the interior rows: sub- and super-diagonals h_i.
+    for i in 2..n - 1 {
+        let w = (t[i] - t[i - 1]) / diag[i - 1];
+        diag[i] -= w * (t[i] - t[i - 1]);
+        let above = rhs[i - 1];
+        for (r, a) in rhs[i].iter_mut().zip(above) {
+            *r -= w * a;
+        }
+    }
+    for i in (1..n - 1).rev() {
+        let h1 = t[i + 1] - t[i];
+        for k in 0..3 {
+            m[i][k] = (rhs[i][k] - h1 * m[i + 1][k]) / diag[i];
+        }
+    }
+    m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The spline reproduces a cubic's samples, and its derivatives are the
+    /// finite differences of its values.
+    #[test]
+    fn derivatives_are_the_interpolants() {
+        let times: Vec<f64> = (0..12)
+            .map(|i| i as f64 * 0.7 + 0.1 * (i % 3) as f64)
+            .collect();
+        let points: Vec<[f64; 3]> = times
+            .iter()
+            .map(|&t| [t.sin(), (0.3 * t).cos(), 0.1 * t * t])
+            .collect();
+        let tr = Track::new(times.clone(), points.clone()).unwrap();
+        for (t, p) in times.iter().zip(&points) {
+            let (q, _, _) = tr.eval(*t);
+            for k in 0..3 {
+                assert!((q[k] - p[k]).abs() < 1e-12, "{t} {k}");
+            }
+        }
+        let eps = 1e-6;
+        for j in 0..200 {
+            let t = -1.0 + j as f64 * 0.047;
+            let (p0, v, a) = tr.eval(t);
+            let (pm, vm, _) = tr.eval(t - eps);
+            let (pp, vp, _) = tr.eval(t + eps);
+            for k in 0..3 {
+                assert!(
+                    ((pp[k] - pm[k]) / (2.0 * eps) - v[k]).abs() < 1e-6,
+                    "v {t} {k}"
+                );
+                assert!(
+                    ((vp[k] - vm[k]) / (2.0 * eps) - a[k]).abs() < 1e-5,
+                    "a {t} {k}"
+                );
+                assert!(p0[k].is_finite());
+            }
+        }
+    }
+
+    #[test]
+    fn bad_tables_are_named() {
+        assert_eq!(
+            Track::new(vec![0.0], vec![[0.0; 3]]),
+            Err(TrackError::TooShort(1))
+        );
+        assert!(matches!(
+            Track::new(vec![0.0, 1.0, 1.0], vec![[0.0; 3]; 3]),
+            Err(TrackError::Unsorted { row: 3, .. })
+        ));
+        assert!(matches!(
+            Track::new(vec![0.0, 1.0], vec![[0.0; 3], [f64::NAN, 0.0, 0.0]]),
+            Err(TrackError::NotFinite {
+                row: 2,
+                column: "x",
+                ..
+            })
+        ));
+    }
+}

@@ -1,0 +1,83 @@
+//! The applied forces of docs/model3d.md, link by link from the platform down:
+//! wet gravity, joint springs and Rayleigh dampers, the paper's drag couple,
+//! Morison drag in the current, and the added mass's velocity terms.
+
+use super::coefficients::Coefficients3;
+use super::vec3::{V3, add, angle_over_sine, at, axpy, cross, dot, norm, put, scale, sub};
+
+/// What the sweep leaves per link `i` (1-based), in flat arrays of 3-vectors:
+/// the unit direction `e_i`, its rate `ė_i` (normal to `e_i`), the force at the
+/// centre `G_i` and the couple on the link; and the end body's force.
+pub struct Applied<'a> {
+    pub e: &'a mut [f64],
+    pub u: &'a mut [f64],
+    pub force: &'a mut [f64],
+    pub couple: &'a mut [f64],
+}
+
+/// Fills `out` from the state `(q, q̇)` (layout of [`super::SpatialCable`])
+/// and returns the end body's applied force. The directions are normalised
+/// and their rates projected normal to them first, so that the equations
+/// see a point of the state space whatever the integrator's round-off.
+pub fn sweep(k: &Coefficients3, q: &[f64], qd: &[f64], out: &mut Applied<'_>) -> V3 {
+    let n = k.n;
+    let mut p = at(q, 0);
+    let mut v = at(qd, 0);
+    let mut e_up: V3 = [0.0, 0.0, -1.0];
+    let mut w_up: V3 = [0.0; 3];
+    for i in 1..=n {
+        let j = i - 1;
+        let raw = at(q, i);
+        let e = scale(1.0 / norm(raw), raw);
+        let ud = at(qd, i);
+        let u = axpy(ud, -dot(ud, e), e);
+        let l = k.l[j];
+        let omega = cross(e, u);
+        let mut force: V3 = [0.0, 0.0, -k.weight[j]];
+        // The paper's drag couple, −γ (l²/4) |ω| ω.
+        let mut couple = scale(-k.paper[j] * norm(omega), omega);
+        // Joint i bends e_{i−1} towards e_i by β; its spring's couple on link i
+        // is −k β (e_{i−1} × e_i)/sin β, its damper's −c (ω_i − ω_{i−1}).
+        let axis = cross(e_up, e);
+        let ratio = angle_over_sine(norm(axis), dot(e_up, e));
+        let joint = add(
+            scale(-k.spring[j] * ratio, axis),
+            scale(-k.damper[j], sub(omega, w_up)),
+        );
+        couple = add(couple, joint);
+        if j > 0 {
+            let up = sub(at(out.couple, j - 1), joint);
+            put(out.couple, j - 1, up);
+        }
+        let vg = axpy(v, 0.5 * l, u);
+        let zg = p[2] + 0.5 * l * e[2];
+        if k.normal_drag[j] != 0.0 || k.tangential_drag[j] != 0.0 {
+            let w = sub(vg, k.current_at(zg));
+            let wt = scale(dot(w, e), e);
+            let wn = sub(w, wt);
+            force = axpy(force, -k.normal_drag[j] * norm(wn), wn);
+            force = axpy(force, -k.tangential_drag[j] * norm(wt), wt);
+        }
+        if k.added[j] != 0.0 {
+            // From ½ m^a |v_G − (e·v_G) e|²: the force m^a [(ė·v_G) e + (e·v_G) ė]
+            // at G and the Munk couple −m^a (e·v_G) e × v_G.
+            let s = dot(e, vg);
+            force = add(force, scale(k.added[j], axpy(scale(dot(u, vg), e), s, u)));
+            couple = axpy(couple, -k.added[j] * s, cross(e, vg));
+        }
+        put(out.e, j, e);
+        put(out.u, j, u);
+        put(out.force, j, force);
+        put(out.couple, j, couple);
+        p = axpy(p, l, e);
+        v = axpy(v, l, u);
+        e_up = e;
+        w_up = omega;
+    }
+    let mut end: V3 = [0.0, 0.0, -k.end_weight];
+    if k.end_drag != 0.0 {
+        let w = sub(v, k.current_at(p[2]));
+        end = axpy(end, -k.end_drag * norm(w), w);
+    }
+    end
+}

@@ -1,0 +1,183 @@
+//! docs/model3d.md's O(n) recursion as loops, for an `n` chosen at run time.
+
+use super::SpatialCable;
+use super::applied::{self, Applied};
+use super::coefficients::Coefficients3;
+use super::vec3::{
+    Sym3, V3, at, axpy, cross, dot, normal_to, put, scale, sub, sym_add_outer, sym_identity,
+    sym_mul,
+};
+use crate::model::params::{CableParams, Motion, ParamError};
+
+/// The cable in three dimensions for any number of links: the fallback for
+/// sizes not compiled in, and the baseline the generated models are measured
+/// against. Every term of docs/model3d.md: springs, dampers, the paper's or
+/// Morison drag in a current at any heading, added mass.
+#[derive(Debug, Clone)]
+pub struct DynamicCable3 {
+    params: CableParams,
+    coef: Coefficients3,
+}
+
+impl DynamicCable3 {
+    /// The model of `params` (validated).
+    pub fn new(params: &CableParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(DynamicCable3 {
+            params: params.clone(),
+            coef: Coefficients3::new(params),
+        })
+    }
+
+    /// The coefficients in use.
+    pub fn coefficients(&self) -> &Coefficients3 {
+        &self.coef
+    }
+}
+
+/// Values per link in the scratch: e, u, force, couple (3 each); then the
+/// forward sweep's n1, n2, h1, h2 (3 each), D⁻¹ (3) and β (2).
+const PER_LINK: usize = 29;
+
+impl SpatialCable for DynamicCable3 {
+    fn params(&self) -> &CableParams {
+        &self.params
+    }
+
+    fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) {
+        let n = self.coef.n;
+        crate::kernel::scratch::with(PER_LINK * n, |s| {
+            recursion(&self.coef, &self.params, t, q, qd, qdd, s)
+        });
+    }
+}
+
+/// The articulated-body recursion over the chain of thin rods.
+///
+/// Backward, from the tip: the force node `P_{i−1}` exerts on the part below
+/// it is `f_i = A_i a_{P(i−1)} + b_i`, `A_i` a symmetric 3×3 articulated
+/// inertia. Link `i`'s direction accelerates as
+/// `ë_i = c_1 n_1 + c_2 n_2 − |ė_i|² e_i` in a tangent basis `(n_1, n_2)`,
+/// with `D c + h a = β` its moment balance about `P_{i−1}`. Forward, from
+/// the platform: its acceleration, then every `ë_i`.
+pub(crate) fn recursion(
+    k: &Coefficients3,
+    params: &CableParams,
+    t: f64,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &mut [f64],
+    scratch: &mut [f64],
+) {
+    let n = k.n;
+    let (e, rest) = scratch.split_at_mut(3 * n);
+    let (u, rest) = rest.split_at_mut(3 * n);
+    let (force, rest) = rest.split_at_mut(3 * n);
+    let (couple, rest) = rest.split_at_mut(3 * n);
+    let (basis, rest) = rest.split_at_mut(6 * n);
+    let (gain, rest) = rest.split_at_mut(6 * n);
+    let (inv, beta) = rest.split_at_mut(3 * n);
+    let end = applied::sweep(
+        k,
+        q,
+        qd,
+        &mut Applied {
+            e,
+            u,
+            force,
+            couple,
+        },
+    );
+    let mut a: Sym3 = sym_identity(k.end_mass);
+    let mut b: V3 = scale(-1.0, end);
+    for i in (1..=n).rev() {
+        let j = i - 1;
+        let (ei, ui) = (at(e, j), at(u, j));
+        let (l, mn, m) = (k.l[j], k.m_normal[j], k.m[j]);
+        let w2 = dot(ui, ui);
+        let n1 = normal_to(ei);
+        let n2 = cross(ei, n1);
+        let (an1, an2, ae) = (sym_mul(a, n1), sym_mul(a, n2), sym_mul(a, ei));
+        let l2 = l * l;
+        let d11 = k.inertia_top[j] + l2 * dot(n1, an1);
+        let d12 = l2 * dot(n1, an2);
+        let d22 = k.inertia_top[j] + l2 * dot(n2, an2);
+        let det = d11 * d22 - d12 * d12;
+        let r = 1.0 / det;
+        let (i11, i12, i22) = (d22 * r, -d12 * r, d11 * r);
+        let h1 = axpy(scale(l, an1), 0.5 * l * mn, n1);
+        let h2 = axpy(scale(l, an2), 0.5 * l * mn, n2);
+        // Generalised forces on the two tangent rotations: the couple's
+        // (τ × e)·n_k = τ·(e × n_k), and the centre force's lever l/2.
+        let (tau, f) = (at(couple, j), at(force, j));
+        let q1 = dot(tau, n2) + 0.5 * l * dot(f, n1);
+        let q2 = -dot(tau, n1) + 0.5 * l * dot(f, n2);
+        let beta1 = q1 - l * dot(n1, b) + l2 * w2 * dot(n1, ae);
+        let beta2 = q2 - l * dot(n2, b) + l2 * w2 * dot(n2, ae);
+        // c = D⁻¹ β − D⁻¹ h a: fold the link into the part below.
+        let (c1, c2) = (i11 * beta1 + i12 * beta2, i12 * beta1 + i22 * beta2);
+        b = axpy(axpy(sub(b, f), c1, h1), c2, h2);
+        b = axpy(b, -w2, axpy(scale(l, ae), 0.5 * l * m, ei));
+        // A + m_n I − m^a e eᵀ − hᵀ D⁻¹ h.
+        a = [a[0] + mn, a[1], a[2], a[3] + mn, a[4], a[5] + mn];
+        a = sym_add_outer(a, -k.added[j], ei, ei);
+        a = sym_add_outer(a, -i11, h1, h1);
+        a = sym_add_outer(a, -2.0 * i12, h1, h2);
+        a = sym_add_outer(a, -i22, h2, h2);
+        put(basis, 2 * j, n1);
+        put(basis, 2 * j + 1, n2);
+        put(gain, 2 * j, h1);
+        put(gain, 2 * j + 1, h2);
+        put(inv, j, [i11, i12, i22]);
+        beta[2 * j] = beta1;
+        beta[2 * j + 1] = beta2;
+    }
+    let acc0 = platform_acceleration(params, k, t, q, qd, a, b);
+    put(qdd, 0, acc0);
+    let mut acc = acc0;
+    for i in 1..=n {
+        let j = i - 1;
+        let (h1, h2) = (at(gain, 2 * j), at(gain, 2 * j + 1));
+        let [i11, i12, i22] = at(inv, j);
+        let r1 = beta[2 * j] - dot(h1, acc);
+        let r2 = beta[2 * j + 1] - dot(h2, acc);
+        let (c1, c2) = (i11 * r1 + i12 * r2, i12 * r1 + i22 * r2);
+        let (ei, ui) = (at(e, j), at(u, j));
+        let edd = axpy(
+            axpy(scale(c1, at(basis, 2 * j)), c2, at(basis, 2 * j + 1)),
+            -dot(ui, ui),
+            ei,
+        );
+        put(qdd, i, edd);
+        acc = axpy(acc, k.l[j], edd);
+    }
+}
+
+/// `a_{P0}`: the heave solved against the cable's articulated response
+/// `f_1 = A a + b`, or the prescribed motion.
+fn platform_acceleration(
+    params: &CableParams,
+    k: &Coefficients3,
+    t: f64,
+    q: &[f64],
+    qd: &[f64],
+    a: Sym3,
+    b: V3,
+) -> V3 {
+    let pf = &params.platform;
+    match &pf.motion {
+        Motion::Path(path) => path.acceleration(t),
+        motion => {
+            // y = −z is the heave, positive down. The cable pulls the platform
+            // down by f_1·ẑ; its static part g (Σ w + w_c) is cancelled.
+            let (y, yd) = (-q[2], -qd[2]);
+            let force = pf.forcing.force(t) - pf.damping * yd - pf.stiffness * y;
+            let b_d = k.total_weight - b[2];
+            let ydd = match motion {
+                Motion::Heave => (force - b_d) / (pf.mass + a[5]),
+                _ => pf.heave_acceleration(t, force, b_d, a[5]),
+            };
+            [0.0, 0.0, -ydd]
+        }
+    }
+}
