@@ -69,6 +69,14 @@ pub mod series {
     pub const TIP_X: &str = "tip_x";
     /// The end node, m, z up.
     pub const TIP_Z: &str = "tip_z";
+    /// The end node, m (3D only).
+    pub const TIP_Y: &str = "tip_y";
+    /// The hang-off point `P_0`, m (3D, when its motion is prescribed).
+    pub const HANG_OFF_X: &str = "hang_off_x";
+    /// The hang-off point `P_0`, m.
+    pub const HANG_OFF_Y: &str = "hang_off_y";
+    /// The hang-off point `P_0`, m, z up.
+    pub const HANG_OFF_Z: &str = "hang_off_z";
     /// Kinetic energy, J.
     pub const KINETIC: &str = "kinetic";
     /// Potential energy, J.
@@ -101,6 +109,37 @@ pub fn series_columns(end: End) -> &'static [&'static str] {
         End::Free => &COLUMNS[..9],
         End::Fixed => &COLUMNS,
     }
+}
+
+/// The columns of [`SERIES_CSV`] for a 3D cable: `tip_y` after `tip_x`, and
+/// the hang-off's `x, y, z` last when it follows a prescribed path (`moving`).
+pub fn series_columns_3d(end: End, moving: bool) -> Vec<&'static str> {
+    use series::*;
+    let mut c = vec![T, Y, YD, TIP_X, TIP_Y, TIP_Z, KINETIC, POTENTIAL, DISSIPATED, TOP_TENSION];
+    if end == End::Fixed {
+        c.push(ANCHOR_TENSION);
+    }
+    if moving {
+        c.extend([HANG_OFF_X, HANG_OFF_Y, HANG_OFF_Z]);
+    }
+    c
+}
+
+/// The columns `x{k}`, `y{k}`, `z{k}` of node `k` in a 3D [`FRAMES_CSV`].
+pub fn node_columns_3d(k: usize) -> [String; 3] {
+    [format!("x{k}"), format!("y{k}"), format!("z{k}")]
+}
+
+/// The header of a 3D [`FRAMES_CSV`] for `links` links: `t,x0,y0,z0,…,xn,yn,zn`.
+pub fn frames_header_3d(links: usize) -> String {
+    let mut h = String::from("t");
+    for k in 0..=links {
+        for c in node_columns_3d(k) {
+            h.push(',');
+            h.push_str(&c);
+        }
+    }
+    h
 }
 
 /// The columns `x{k}`, `z{k}` of node `k` in [`FRAMES_CSV`].
