@@ -71,9 +71,10 @@ impl<M: CableModel + ?Sized> System for Dissipating<'_, M> {
     }
 }
 
-/// One output frame.
+/// One output frame, of a planar model (`D = 2`, nodes `[x, z]`) or a spatial
+/// one (`D = 3`, nodes `[x, y, z]`).
 #[derive(Debug, Clone, Copy)]
-pub struct Frame<'a> {
+pub struct Frame<'a, const D: usize = 2> {
     /// Time, s.
     pub t: f64,
     /// `q`.
@@ -82,7 +83,7 @@ pub struct Frame<'a> {
     pub qd: &'a [f64],
     /// The nodes `P_0..P_n` in the user frame (see
     /// [`CableModel::node_positions`]).
-    pub nodes: &'a [[f64; 2]],
+    pub nodes: &'a [[f64; D]],
     /// Kinetic and potential energy.
     pub energy: Energy,
     /// Work dissipated since the start, J.

@@ -50,6 +50,10 @@ impl SpatialCable for DynamicCable3 {
             recursion(&self.coef, &self.params, t, q, qd, qdd, s)
         });
     }
+
+    fn dissipated_power(&self, t: f64, q: &[f64], qd: &[f64]) -> f64 {
+        super::dissipated_power(&self.coef, &self.params, t, q, qd)
+    }
 }
 
 /// The articulated-body recursion over the chain of thin rods.

@@ -19,11 +19,13 @@ mod applied;
 mod coefficients;
 mod dynamic;
 mod energy;
+mod simulate;
 mod vec3;
 
 pub use coefficients::Coefficients3;
 pub use dynamic::DynamicCable3;
 pub use energy::{dissipated_power, energy, node_positions};
+pub use simulate::{Dissipating3, run, run_counted};
 
 use crate::model::params::CableParams;
 use crate::physics::energy::Energy;
@@ -55,6 +57,10 @@ pub trait SpatialCable {
     fn energy(&self, q: &[f64], qd: &[f64]) -> Energy {
         energy(self.params(), q, qd)
     }
+
+    /// The power the dampers and drag take out less what the forcing puts
+    /// in (see [`dissipated_power`]).
+    fn dissipated_power(&self, t: f64, q: &[f64], qd: &[f64]) -> f64;
 }
 
 /// The planar state `(y, θ_1..θ_n)`, `(ẏ, θ̇_1..θ̇_n)` as a spatial one in the

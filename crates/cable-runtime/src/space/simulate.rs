@@ -1,0 +1,96 @@
+//! A run of a spatial model: `[q, q̇, W]` integrated together, as the planar
+//! [`crate::simulate`] does, with frames of 3D nodes.
+
+use super::SpatialCable;
+use crate::integrate::{IntegrateError, Integrator, Stats, Stopped, System};
+use crate::simulate::{Frame, Schedule};
+
+/// `y = [q, q̇, W]`, with `W` the work dissipated since the start.
+#[derive(Debug)]
+pub struct Dissipating3<'a, M: ?Sized> {
+    model: &'a M,
+    len: usize,
+}
+
+impl<'a, M: SpatialCable + ?Sized> Dissipating3<'a, M> {
+    /// Wraps a model.
+    pub fn new(model: &'a M) -> Self {
+        Dissipating3 {
+            model,
+            len: model.coordinates(),
+        }
+    }
+}
+
+impl<M: SpatialCable + ?Sized> System for Dissipating3<'_, M> {
+    fn dim(&self) -> usize {
+        2 * self.len + 1
+    }
+
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+        let d = self.len;
+        let (q, rest) = y.split_at(d);
+        let qd = &rest[..d];
+        dy[..d].copy_from_slice(qd);
+        self.model.accelerations(t, q, qd, &mut dy[d..2 * d]);
+        dy[2 * d] = self.model.dissipated_power(t, q, qd);
+    }
+}
+
+/// Runs `model` from `(q0, q̇0)` over `schedule`, calling `observer` at every frame.
+pub fn run<M, E, O>(
+    model: &M,
+    integrator: &Integrator,
+    schedule: Schedule,
+    q0: &[f64],
+    qd0: &[f64],
+    observer: O,
+) -> Result<Stats, IntegrateError<E>>
+where
+    M: SpatialCable + ?Sized,
+    O: FnMut(Frame<'_, 3>) -> Result<(), E>,
+{
+    run_counted(model, integrator, schedule, q0, qd0, observer).map_err(|stopped| stopped.error)
+}
+
+/// [`run`], whose error also tells the integrator's work up to it.
+pub fn run_counted<M, E, O>(
+    model: &M,
+    integrator: &Integrator,
+    schedule: Schedule,
+    q0: &[f64],
+    qd0: &[f64],
+    mut observer: O,
+) -> Result<Stats, Stopped<E>>
+where
+    M: SpatialCable + ?Sized,
+    O: FnMut(Frame<'_, 3>) -> Result<(), E>,
+{
+    let d = q0.len();
+    assert_eq!(d, model.coordinates(), "q has 3 (n + 1) entries");
+    let mut y0 = q0.to_vec();
+    y0.extend(qd0);
+    y0.push(0.0);
+    let system = Dissipating3::new(model);
+    let mut nodes = vec![[0.0; 3]; model.links() + 1];
+    integrator.integrate_counted(
+        &system,
+        0.0,
+        &y0,
+        schedule.duration,
+        schedule.frame_dt,
+        |t, y: &[f64]| {
+            let (q, qd) = (&y[..d], &y[d..2 * d]);
+            model.node_positions(q, &mut nodes);
+            let energy = model.energy(q, qd);
+            observer(Frame {
+                t,
+                q,
+                qd,
+                nodes: &nodes,
+                energy,
+                dissipated: y[2 * d],
+            })
+        },
+    )
+}
