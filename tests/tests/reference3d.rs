@@ -4,6 +4,7 @@
 //! helix). `DynamicCable3` runs the same scenarios at tight tolerances; its
 //! nodes must match within 1e-6 m and the platform heave within 1e-7 m.
 
+use cable_runtime::CableParams;
 use cable_runtime::integrate::Integrator;
 use cable_runtime::model::params::{
     CableBuilder, Current, DragLaw, End, Forcing, Motion, Platform, STEEL_DENSITY, Segment,
@@ -11,7 +12,6 @@ use cable_runtime::model::params::{
 };
 use cable_runtime::simulate::Schedule;
 use cable_runtime::space::{self, DynamicCable3};
-use cable_runtime::CableParams;
 use cable_tests::data;
 
 /// Rows of a CSV file with a header, as numbers.
@@ -47,7 +47,9 @@ fn params(name: &str) -> CableParams {
         forcing: Forcing::None,
         motion: Motion::Heave,
     };
-    let b = CableBuilder::new(End::Free).segment(segment).platform(platform);
+    let b = CableBuilder::new(End::Free)
+        .segment(segment)
+        .platform(platform);
     match name {
         "ref3d_swing" => b.terminal(Terminal::of_density(60.0, STEEL_DENSITY, 1025.0)),
         _ => b
@@ -122,7 +124,10 @@ fn check(name: &str, duration: f64) {
     assert_eq!(checked_heave, traj_ref.len());
     assert_eq!(checked_nodes, nodes_ref.len());
     assert!(worst_node <= 1e-6, "{name}: nodes off by {worst_node:e} m");
-    assert!(worst_heave <= 1e-7, "{name}: heave off by {worst_heave:e} m");
+    assert!(
+        worst_heave <= 1e-7,
+        "{name}: heave off by {worst_heave:e} m"
+    );
 }
 
 #[test]

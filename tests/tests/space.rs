@@ -77,3 +77,73 @@ fn planar_states_give_the_planar_accelerations_with_ocean_physics() {
     let w = check(true);
     eprintln!("ocean physics: worst {w:e}");
 }
+
+/// The planar presets run in space from their planar start: the nodes follow
+/// the planar model's within 1e-6 m at DOP853 1e-10, and `y` stays 0 to
+/// round-off (every term of the equations is exactly in-plane: no `y`
+/// component is ever formed from a non-zero number).
+fn reduction(preset: &str, duration: f64) {
+    use cable_runtime::integrate::Integrator;
+    use cable_runtime::simulate::{self, Schedule};
+    use cable_scenario::Scenario;
+    let sc = Scenario::preset(preset).unwrap();
+    let p = sc.params().unwrap();
+    let (q, qd) = sc.initial_state().unwrap();
+    let integrator = Integrator::dop853(1e-10, 1e-10);
+    let schedule = Schedule {
+        duration,
+        frame_dt: 0.5,
+    };
+    let mut planar: Vec<Vec<[f64; 2]>> = Vec::new();
+    let model = DynamicCable::new(&p).unwrap();
+    simulate::run(
+        &model,
+        &integrator,
+        schedule,
+        &q,
+        &qd,
+        |f| -> Result<(), ()> {
+            planar.push(f.nodes.to_vec());
+            Ok(())
+        },
+    )
+    .unwrap();
+    let (q3, qd3) = from_planar(&q, &qd);
+    let model3 = DynamicCable3::new(&p).unwrap();
+    let (mut worst, mut worst_y, mut k) = (0.0f64, 0.0f64, 0);
+    cable_runtime::space::run(
+        &model3,
+        &integrator,
+        schedule,
+        &q3,
+        &qd3,
+        |f| -> Result<(), ()> {
+            for (a, b) in f.nodes.iter().zip(&planar[k]) {
+                worst = worst.max((a[0] - b[0]).abs()).max((a[2] - b[1]).abs());
+                worst_y = worst_y.max(a[1].abs());
+            }
+            k += 1;
+            Ok(())
+        },
+    )
+    .unwrap();
+    eprintln!("{preset}: nodes {worst:.2e} m, |y| {worst_y:e} m over {k} frames");
+    assert_eq!(k, planar.len());
+    assert!(worst <= 1e-6, "{preset}: {worst:e} m");
+    assert!(worst_y <= 1e-12, "{preset}: y = {worst_y:e} m");
+}
+
+#[test]
+fn paper_free_in_space_is_the_planar_run() {
+    reduction("paper-free", 30.0);
+}
+
+#[test]
+fn paper_fixed_in_space_is_the_planar_run_for_its_first_second() {
+    reduction("paper-fixed", 1.0);
+}
+
+#[test]
+fn tether_current_in_space_is_the_planar_run() {
+    reduction("tether-current", 60.0);
+}
