@@ -147,3 +147,82 @@ fn paper_fixed_in_space_is_the_planar_run_for_its_first_second() {
 fn tether_current_in_space_is_the_planar_run() {
     reduction("tether-current", 60.0);
 }
+
+mod generated {
+    use super::*;
+    use cable_macros::cable_model;
+    use cable_tests::random_ocean_params;
+
+    cable_model!(n = 1, dimensions = 3, name = Space1);
+    cable_model!(n = 7, dimensions = 3, name = Space7);
+    cable_model!(n = 21, dimensions = 3, unroll = 4, name = Space21x4);
+    cable_model!(n = 21, dimensions = 3, unroll = 20, name = Space21x20);
+    cable_model!(n = 97, dimensions = 3, name = Space97);
+
+    /// A random genuinely 3D state: directions off every axis, rates normal to them.
+    fn state(n: usize, rng: &mut Rng) -> (Vec<f64>, Vec<f64>) {
+        let (mut q, mut qd) = (
+            vec![
+                rng.range(-1.0, 1.0),
+                rng.range(-1.0, 1.0),
+                rng.range(-1.0, 1.0),
+            ],
+            Vec::new(),
+        );
+        qd.extend([
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+        ]);
+        for _ in 0..n {
+            let (t, p) = (rng.range(0.1, 3.0), rng.range(-3.1, 3.1));
+            q.extend([t.sin() * p.cos(), t.sin() * p.sin(), -t.cos()]);
+            let (a, b) = (rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
+            qd.extend([
+                a * t.cos() * p.cos() - b * p.sin(),
+                a * t.cos() * p.sin() + b * p.cos(),
+                a * t.sin(),
+            ]);
+        }
+        (q, qd)
+    }
+
+    fn same_bits<M: SpatialCable>(new: impl Fn(&cable_runtime::CableParams) -> M, n: usize) {
+        let mut rng = Rng::new(n as u64);
+        for s in 0..10 {
+            let end = if s % 2 == 0 { End::Free } else { End::Fixed };
+            let mut p = random_ocean_params(n, end, &mut Rng::new(s));
+            p.hydro.current.heading = rng.range(-3.0, 3.0);
+            if s % 3 == 0 {
+                p = random_params(n, end, &mut Rng::new(s));
+            }
+            let (q, qd) = state(n, &mut rng);
+            let mut want = vec![0.0; 3 * (n + 1)];
+            let mut got = want.clone();
+            DynamicCable3::new(&p)
+                .unwrap()
+                .accelerations(0.7, &q, &qd, &mut want);
+            new(&p).accelerations(0.7, &q, &qd, &mut got);
+            assert_eq!(got, want, "n = {n}, case {s}");
+            assert!(got.iter().all(|v| v.is_finite()));
+        }
+    }
+
+    /// Written out, blocked (blocks of 4 with a remainder; one block of 20
+    /// and no loop body left over) and past the unrolling limit: the same
+    /// bits as `DynamicCable3`.
+    #[test]
+    fn generated_models_are_dynamic_cable3_to_the_bit() {
+        same_bits(|p| Space1::new(p).unwrap(), 1);
+        same_bits(|p| Space7::new(p).unwrap(), 7);
+        same_bits(|p| Space21x4::new(p).unwrap(), 21);
+        same_bits(|p| Space21x20::new(p).unwrap(), 21);
+        same_bits(|p| Space97::new(p).unwrap(), 97);
+    }
+
+    #[test]
+    fn a_generated_model_refuses_another_size() {
+        let err = Space7::new(&cable_runtime::CableParams::paper(8, End::Free)).unwrap_err();
+        assert!(err.to_string().contains("7 links"), "{err}");
+    }
+}

@@ -45,6 +45,12 @@ fn cli() -> Command {
             .value_name("full|N")
             .value_parser(parse_unroll)
             .help("The recursion's layout: every link written out, or blocks of N"),
+        Arg::new("dimensions")
+            .long("dimensions")
+            .value_name("D")
+            .value_parser(["2", "3"])
+            .default_value("2")
+            .help("3 for the cable in space (docs/model3d.md): either end, every term at run time"),
         Arg::new("name")
             .long("name")
             .value_name("TYPE")
@@ -129,9 +135,23 @@ fn spec(m: &ArgMatches) -> Result<ModelSpec> {
         _ => EndKind::Free,
     };
     let dense = *m.get_one::<bool>("dense").unwrap_or(&true);
-    let mut spec = ModelSpec::with_dense(links, end, dense)
+    let three = m.get_one::<String>("dimensions").map(String::as_str) == Some("3");
+    let planar_only = |id: &str| {
+        m.value_source(id) == Some(clap::parser::ValueSource::CommandLine) || m.get_flag("ocean")
+    };
+    let base = if three {
+        if planar_only("end") || planar_only("dense") {
+            bail!(
+                "--end, --dense and --ocean apply to planar models only: a 3D model takes \
+                 either end and every term at run time"
+            );
+        }
+        ModelSpec::spatial(links)
+    } else {
+        ModelSpec::with_dense(links, end, dense).map(|s| s.with_ocean(m.get_flag("ocean")))
+    };
+    let mut spec = base
         .map_err(anyhow::Error::msg)?
-        .with_ocean(m.get_flag("ocean"))
         .with_unroll(
             m.get_one::<Unroll>("unroll")
                 .copied()
@@ -245,10 +265,11 @@ fn write_atomic(path: &Path, text: &str) -> Result<()> {
 fn compile_time(spec: &ModelSpec) -> Result<ExitCode> {
     let root = workspace_root();
     let dir = root.join("target/compile-time").join(format!(
-        "cable{}_{}_{}",
+        "cable{}_{}_{}_{}d",
         spec.links,
         spec.end.name(),
-        spec.dense
+        spec.dense,
+        spec.dimensions
     ));
     std::fs::create_dir_all(dir.join("src"))?;
     let manifest = format!(
@@ -281,8 +302,9 @@ fn compile_time(spec: &ModelSpec) -> Result<ExitCode> {
         None => "fully unrolled".into(),
     };
     println!(
-        "n = {}, {} end, dense = {}, ocean = {}, recursion {}: {} lines, release build {:.2} s",
+        "n = {}, {}D, {} end, dense = {}, ocean = {}, recursion {}: {} lines, release build {:.2} s",
         spec.links,
+        spec.dimensions,
         spec.end.name(),
         spec.dense,
         spec.ocean,

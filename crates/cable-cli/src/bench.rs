@@ -10,6 +10,7 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use cable_runtime::model::params::MAX_LINKS;
+use cable_runtime::space::{DynamicCable3, SpatialCable};
 use cable_runtime::{CableModel, CableParams, DynamicCable, End};
 use clap::{Arg, ArgMatches, Command};
 
@@ -34,6 +35,14 @@ pub fn command() -> Command {
                 .required(true)
                 .value_parser(clap::value_parser!(u32).range(1..=MAX_LINKS as i64))
                 .help(format!("Number of links, 1 to {MAX_LINKS}")),
+        )
+        .arg(
+            Arg::new("dimensions")
+                .long("dimensions")
+                .value_name("D")
+                .default_value("2")
+                .value_parser(["2", "3"])
+                .help("3 also times the 3D models against the planar one"),
         )
         .arg(
             Arg::new("end")
@@ -115,6 +124,37 @@ fn variants<'a>(model: &'a dyn CableModel, prefix: &str, out: &mut Vec<Variant<'
     }
 }
 
+/// A fixed, reproducible, genuinely 3D state: [`state`]'s angles as polar
+/// angles, each link turned to its own azimuth, rates in and out of plane.
+fn state_3d(n: usize) -> (Vec<f64>, Vec<f64>) {
+    let (q, qd) = state(n);
+    let mut q3 = vec![0.0, 0.0, -q[0]];
+    let mut qd3 = vec![0.0, 0.0, -qd[0]];
+    for i in 1..=n {
+        let (st, ct) = q[i].sin_cos();
+        let (sp, cp) = (0.3 * i as f64).sin_cos();
+        q3.extend([st * cp, st * sp, -ct]);
+        // θ̇ along ∂e/∂θ plus a swing about the vertical.
+        let w = qd[i];
+        qd3.extend([
+            w * ct * cp - 0.2 * st * sp,
+            w * ct * sp + 0.2 * st * cp,
+            w * st,
+        ]);
+    }
+    (q3, qd3)
+}
+
+/// The 3D accelerations of `model` as a variant.
+fn variant_3d<'a>(model: &'a dyn SpatialCable, name: &str, out: &mut Vec<Variant<'a>>) {
+    let (q, qd) = state_3d(model.links());
+    let mut qdd = vec![0.0; q.len()];
+    out.push((
+        name.to_string(),
+        Box::new(move || model.accelerations(0.0, black_box(&q), black_box(&qd), &mut qdd)),
+    ));
+}
+
 /// Runs the benchmark and prints one line per variant.
 pub fn run(m: &ArgMatches) -> anyhow::Result<()> {
     let n = *m.get_one::<u32>("links").expect("required") as usize;
@@ -140,11 +180,16 @@ pub fn run(m: &ArgMatches) -> anyhow::Result<()> {
         }
     };
     let dynamic = DynamicCable::new(&params)?;
+    let spatial = DynamicCable3::new(&params)?;
+    let three = m.get_one::<String>("dimensions").map(String::as_str) == Some("3");
     let mut list = Vec::new();
     if let Some(model) = &generated {
         variants(model.as_ref(), "generated", &mut list);
     }
     variants(&dynamic, "dynamic", &mut list);
+    if three {
+        variant_3d(&spatial, "dynamic-3d", &mut list);
+    }
     let ns = time(&mut list);
     for ((variant, _), ns) in list.iter().zip(ns) {
         println!("{variant}: {ns:.1} ns/call");

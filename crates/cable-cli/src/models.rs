@@ -10,8 +10,9 @@
 #[rustfmt::skip]
 mod compiled;
 
-pub use compiled::{COMPILED, compiled};
+pub use compiled::{COMPILED, COMPILED_3D, compiled, compiled_3d};
 
+use cable_runtime::space::{DynamicCable3, SpatialCable};
 use cable_runtime::{CableModel, CableParams, DynamicCable, ParamError};
 
 /// Which model ran: `kind` is `generated` or `dynamic`.
@@ -34,6 +35,35 @@ pub(crate) fn generated<M: CableModel + 'static>(p: &CableParams, name: &'static
             name,
         },
     ))
+}
+
+/// A 3D model ready to run, and which one it is.
+pub type Chosen3 = Result<(Box<dyn SpatialCable>, ModelInfo), ParamError>;
+
+pub(crate) fn spatial<M: SpatialCable + 'static>(
+    model: Result<M, ParamError>,
+    name: &'static str,
+) -> Chosen3 {
+    Ok((
+        Box::new(model?),
+        ModelInfo {
+            kind: "generated",
+            name,
+        },
+    ))
+}
+
+/// The compiled-in 3D model where there is one, else `DynamicCable3`.
+pub fn best_3d(p: &CableParams) -> Chosen3 {
+    compiled_3d(p).unwrap_or_else(|| {
+        Ok((
+            Box::new(DynamicCable3::new(p)?),
+            ModelInfo {
+                kind: "dynamic",
+                name: "DynamicCable3",
+            },
+        ))
+    })
 }
 
 /// The compiled-in model where there is one, else `DynamicCable`.

@@ -35,6 +35,8 @@ pub struct Registered {
     pub ocean: bool,
     /// Where it is compiled.
     pub home: Home,
+    /// 2, or 3 for the cable in space (either end, every term at run time).
+    pub dimensions: u8,
 }
 
 const fn model(name: &'static str, links: usize, end: EndKind, home: Home) -> Registered {
@@ -45,6 +47,15 @@ const fn model(name: &'static str, links: usize, end: EndKind, home: Home) -> Re
         dense: matches!(home, Home::CheckedIn),
         ocean: false,
         home,
+        dimensions: 2,
+    }
+}
+
+const fn space(name: &'static str, links: usize, home: Home) -> Registered {
+    Registered {
+        dense: false,
+        dimensions: 3,
+        ..model(name, links, EndKind::Free, home)
     }
 }
 
@@ -79,11 +90,26 @@ pub const MODELS: &[Registered] = &[
     model("Fixed320", 320, Fixed, Cli),
     ocean("OceanFree50", 50),
     ocean("OceanFree100", 100),
+    space("Space80", 80, CheckedIn),
+    space("Space10", 10, Cli),
+    space("Space20", 20, Cli),
+    space("Space40", 40, Cli),
+    space("Space50", 50, Cli),
+    space("Space60", 60, Cli),
+    space("Space100", 100, Cli),
+    space("Space160", 160, Cli),
+    space("Space320", 320, Cli),
 ];
 
 impl Registered {
     /// The spec the generator takes.
     pub fn spec(&self) -> ModelSpec {
+        if self.dimensions == 3 {
+            let mut spec = ModelSpec::spatial(self.links)
+                .expect("registered models are within the generator's limits");
+            spec.name = self.name.to_string();
+            return spec;
+        }
         let mut spec = ModelSpec::with_dense(self.links, self.end, self.dense)
             .expect("registered models are within the generator's limits")
             .with_ocean(self.ocean);
@@ -104,6 +130,9 @@ impl Registered {
         let end = (self.end == Fixed).then(|| quote! { end = fixed, });
         let dense = (!self.dense).then(|| quote! { dense = false, });
         let ocean = self.ocean.then(|| quote! { ocean = true, });
+        if self.dimensions == 3 {
+            return quote! { cable_model!(n = #n, dimensions = 3, name = #name); };
+        }
         quote! { cable_model!(n = #n, #end #dense #ocean name = #name); }
     }
 }
@@ -116,6 +145,9 @@ pub const CLI_MODELS: &str = "crates/cable-cli/src/models/compiled.rs";
 
 /// A checked-in model's file name: `cable<n>_<end>[_ocean].rs`.
 pub fn file_name(spec: &ModelSpec) -> String {
+    if spec.dimensions == 3 {
+        return format!("space{}.rs", spec.links);
+    }
     format!(
         "cable{}_{}{}.rs",
         spec.links,
@@ -202,7 +234,7 @@ fn cli_models() -> Result<String, syn::Error> {
         .filter(|m| m.home == CheckedIn)
         .map(|m| Ident::new(m.name, Span::call_site()))
         .collect();
-    let arms = MODELS.iter().map(|m| {
+    let arms = MODELS.iter().filter(|m| m.dimensions == 2).map(|m| {
         let n = proc_macro2::Literal::usize_unsuffixed(m.links);
         let end = match m.end {
             Free => quote! { End::Free },
@@ -213,13 +245,20 @@ fn cli_models() -> Result<String, syn::Error> {
         let text = m.name;
         quote! { (#n, #end, #ocean) => generated::<#name>(p, #text), }
     });
+    let arms_3d = MODELS.iter().filter(|m| m.dimensions == 3).map(|m| {
+        let n = proc_macro2::Literal::usize_unsuffixed(m.links);
+        let name = Ident::new(m.name, Span::call_site());
+        let text = m.name;
+        quote! { #n => spatial(#name::new(p), #text), }
+    });
     let summary = summary();
+    let summary_3d = sizes_3d();
     let items = quote! {
         use cable_macros::cable_model;
         use cable_runtime::generated::{#(#checked_in),*};
         use cable_runtime::{CableParams, End};
 
-        use super::{Chosen, generated};
+        use super::{Chosen, Chosen3, generated, spatial};
 
         #calls
 
@@ -235,6 +274,17 @@ fn cli_models() -> Result<String, syn::Error> {
                 _ => return None,
             })
         }
+
+        /// The sizes with a compiled-in 3D model, for messages.
+        pub const COMPILED_3D: &str = #summary_3d;
+
+        /// The compiled-in generated 3D model for these parameters, if there is one.
+        pub fn compiled_3d(p: &CableParams) -> Option<Chosen3> {
+            Some(match p.n() {
+                #(#arms_3d)*
+                _ => return None,
+            })
+        }
     };
     Ok(
         header("The models compiled into `cable`: every entry of the registry.\n")
@@ -242,12 +292,22 @@ fn cli_models() -> Result<String, syn::Error> {
     )
 }
 
+/// `10, 20, …`: the 3D models' sizes.
+fn sizes_3d() -> String {
+    MODELS
+        .iter()
+        .filter(|m| m.dimensions == 3)
+        .map(|m| m.links.to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// `free: 10, 20, …; fixed: …; ocean physics, free: …`.
 fn summary() -> String {
     let sizes = |end: EndKind, ocean: bool| {
         let mut n: Vec<usize> = MODELS
             .iter()
-            .filter(|m| m.end == end && m.ocean == ocean)
+            .filter(|m| m.end == end && m.ocean == ocean && m.dimensions == 2)
             .map(|m| m.links)
             .collect();
         n.sort_unstable();
@@ -281,7 +341,8 @@ mod tests {
             for b in &MODELS[i + 1..] {
                 assert_ne!(a.name, b.name);
                 assert!(
-                    (a.links, a.end, a.ocean) != (b.links, b.end, b.ocean),
+                    (a.links, a.end, a.ocean, a.dimensions)
+                        != (b.links, b.end, b.ocean, b.dimensions),
                     "{} and {} are the same model",
                     a.name,
                     b.name

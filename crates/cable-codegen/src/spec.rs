@@ -81,6 +81,10 @@ pub struct ModelSpec {
     pub ocean: bool,
     /// How the recursion is unrolled.
     pub unroll: Unroll,
+    /// 2 for the planar model (docs/model.md), 3 for the cable in space
+    /// (docs/model3d.md). A 3D model takes either end and every term at run
+    /// time, so `end`, `dense` and `ocean` are planar-only.
+    pub dimensions: u8,
 }
 
 impl ModelSpec {
@@ -99,7 +103,25 @@ impl ModelSpec {
             dense,
             ocean: false,
             unroll: Unroll::Auto,
+            dimensions: 2,
         })
+    }
+
+    /// A 3D model of `links` links (docs/model3d.md), named `Space<n>`.
+    pub fn spatial(links: usize) -> Result<Self, String> {
+        check_links(links, false)?;
+        Ok(ModelSpec {
+            name: format!("Space{links}"),
+            dense: false,
+            dimensions: 3,
+            ..Self::new(1, EndKind::Free)?
+        }
+        .with_links(links))
+    }
+
+    fn with_links(mut self, links: usize) -> Self {
+        self.links = links;
+        self
     }
 
     /// The same spec with ocean physics on or off.
@@ -234,6 +256,7 @@ fn validate(args: Vec<Arg>) -> Result<ModelSpec, syn::Error> {
     let mut dense = Slot::Absent;
     let mut ocean = Slot::Absent;
     let mut unroll = Slot::Absent;
+    let mut dimensions = Slot::Absent;
     for arg in &args {
         match arg.key.to_string().as_str() {
             "n" => n.set(arg, &mut errors, links_value),
@@ -242,6 +265,7 @@ fn validate(args: Vec<Arg>) -> Result<ModelSpec, syn::Error> {
             "dense" => dense.set(arg, &mut errors, dense_value),
             "ocean" => ocean.set(arg, &mut errors, ocean_value),
             "unroll" => unroll.set(arg, &mut errors, unroll_value),
+            "dimensions" => dimensions.set(arg, &mut errors, dimensions_value),
             other => errors.push(unknown_key(&arg.key, other)),
         }
     }
@@ -255,8 +279,29 @@ fn validate(args: Vec<Arg>) -> Result<ModelSpec, syn::Error> {
         }
         Slot::Given(links) => links,
     };
+    let dimensions = match dimensions {
+        Slot::Absent => Some(2),
+        Slot::Given(d) => d,
+    };
+    if dimensions == Some(3) {
+        // What only the planar generator varies: a 3D model takes both ends
+        // and every term at run time, and has no dense terms.
+        for arg in &args {
+            let key = arg.key.to_string();
+            if matches!(key.as_str(), "end" | "dense" | "ocean") {
+                errors.push(syn::Error::new(
+                    arg.key.span(),
+                    format!(
+                        "`{key}` applies to planar models only: a `dimensions = 3` model takes \
+                         either end and every term (drag law, current, added mass) at run time; \
+                         remove `{key}`"
+                    ),
+                ));
+            }
+        }
+    }
     let dense = match dense {
-        Slot::Absent => Some(true),
+        Slot::Absent => Some(dimensions != Some(3)),
         Slot::Given(dense) => dense,
     };
     // The maximum depends on `dense`, so it is checked once both are known.
@@ -275,6 +320,7 @@ fn validate(args: Vec<Arg>) -> Result<ModelSpec, syn::Error> {
         Slot::Given(end) => end,
     };
     let name = match name {
+        Slot::Absent if dimensions == Some(3) => links.map(|n| format!("Space{n}")),
         Slot::Absent => links.map(|n| format!("Cable{n}")),
         Slot::Given(name) => name,
     };
@@ -286,18 +332,26 @@ fn validate(args: Vec<Arg>) -> Result<ModelSpec, syn::Error> {
         Slot::Absent => Some(Unroll::Auto),
         Slot::Given(unroll) => unroll,
     };
-    match (errors.0, links, end, name, dense, ocean, unroll) {
+    match (errors.0, links, end, name, dense, ocean, unroll, dimensions) {
         (Some(e), ..) => Err(e),
-        (None, Some(links), Some(end), Some(name), Some(dense), Some(ocean), Some(unroll)) => {
-            Ok(ModelSpec {
-                links,
-                end,
-                name,
-                dense,
-                ocean,
-                unroll,
-            })
-        }
+        (
+            None,
+            Some(links),
+            Some(end),
+            Some(name),
+            Some(dense),
+            Some(ocean),
+            Some(unroll),
+            Some(dimensions),
+        ) => Ok(ModelSpec {
+            links,
+            end,
+            name,
+            dense,
+            ocean,
+            unroll,
+            dimensions,
+        }),
         // Unreachable: every `None` above has recorded an error.
         _ => Err(syn::Error::new(
             Span::call_site(),
@@ -315,13 +369,14 @@ fn unknown_key(key: &Ident, other: &str) -> syn::Error {
         "added_mass" | "morison" | "current" | "hydro" => {
             "; added mass and Morison drag come with `ocean = true`"
         }
+        "dim" | "dims" | "dimension" | "space" | "three_d" => "; a 3D model is `dimensions = 3`",
         _ => "",
     };
     syn::Error::new(
         key.span(),
         format!(
-            "unknown argument `{other}`: expected `n`, `end`, `name`, `dense`, `ocean` or \
-             `unroll`{hint}"
+            "unknown argument `{other}`: expected `n`, `end`, `name`, `dense`, `ocean`, \
+             `unroll` or `dimensions`{hint}"
         ),
     )
 }
@@ -405,6 +460,24 @@ fn ocean_value(value: &Expr) -> Result<bool, syn::Error> {
 }
 
 /// `unroll`: `full`, or a positive integer, the links per block of the loop.
+fn dimensions_value(value: &Expr) -> Result<u8, syn::Error> {
+    match value {
+        Expr::Lit(syn::ExprLit {
+            lit: Lit::Int(i), ..
+        }) => match i.base10_parse::<u8>() {
+            Ok(d @ (2 | 3)) => Ok(d),
+            _ => Err(syn::Error::new(
+                i.span(),
+                format!("`dimensions` must be 2 or 3, got {}", i.base10_digits()),
+            )),
+        },
+        other => Err(syn::Error::new_spanned(
+            other,
+            "`dimensions` must be 2 (the planar model) or 3 (the cable in space)",
+        )),
+    }
+}
+
 fn unroll_value(value: &Expr) -> Result<Unroll, syn::Error> {
     let err = || {
         syn::Error::new_spanned(

@@ -42,4 +42,12 @@ pub mod __private {
         CableModel, CableParams, CompiledCable, DynamicCable, End, FixedCoefficients, ParamError,
     };
     pub use crate::physics::Hydrodynamics;
+
+    /// What the generated 3D models call.
+    pub mod space {
+        pub use crate::space::dynamic::{
+            PER_LINK, Sweeps, backward_link, forward_link, platform_acceleration, start,
+        };
+        pub use crate::space::{Coefficients3, SpatialCable, dissipated_power, for_compiled};
+    }
 }

@@ -2,9 +2,9 @@
 //! The models compiled into `cable`: every entry of the registry.
 
 use cable_macros::cable_model;
-use cable_runtime::generated::{Cable60, Cable80};
+use cable_runtime::generated::{Cable60, Cable80, Space80};
 use cable_runtime::{CableParams, End};
-use super::{Chosen, generated};
+use super::{Chosen, Chosen3, generated, spatial};
 cable_model!(n = 10, dense = false, name = Free10);
 cable_model!(n = 20, dense = false, name = Free20);
 cable_model!(n = 40, dense = false, name = Free40);
@@ -20,6 +20,14 @@ cable_model!(n = 160, end = fixed, dense = false, name = Fixed160);
 cable_model!(n = 320, end = fixed, dense = false, name = Fixed320);
 cable_model!(n = 50, dense = false, ocean = true, name = OceanFree50);
 cable_model!(n = 100, dense = false, ocean = true, name = OceanFree100);
+cable_model!(n = 10, dimensions = 3, name = Space10);
+cable_model!(n = 20, dimensions = 3, name = Space20);
+cable_model!(n = 40, dimensions = 3, name = Space40);
+cable_model!(n = 50, dimensions = 3, name = Space50);
+cable_model!(n = 60, dimensions = 3, name = Space60);
+cable_model!(n = 100, dimensions = 3, name = Space100);
+cable_model!(n = 160, dimensions = 3, name = Space160);
+cable_model!(n = 320, dimensions = 3, name = Space320);
 /// The sizes with a compiled-in model, for messages.
 pub const COMPILED: &str = "free: 10, 20, 40, 60, 80, 100, 160, 320; fixed: 20, 40, 60, 80, 100, 160, 320; ocean physics, free: 50, 100";
 /// The compiled-in generated model for these parameters, if there is
@@ -45,6 +53,25 @@ pub fn compiled(p: &CableParams) -> Option<Chosen> {
             (320, End::Fixed, false) => generated::<Fixed320>(p, "Fixed320"),
             (50, End::Free, true) => generated::<OceanFree50>(p, "OceanFree50"),
             (100, End::Free, true) => generated::<OceanFree100>(p, "OceanFree100"),
+            _ => return None,
+        },
+    )
+}
+/// The sizes with a compiled-in 3D model, for messages.
+pub const COMPILED_3D: &str = "80, 10, 20, 40, 50, 60, 100, 160, 320";
+/// The compiled-in generated 3D model for these parameters, if there is one.
+pub fn compiled_3d(p: &CableParams) -> Option<Chosen3> {
+    Some(
+        match p.n() {
+            80 => spatial(Space80::new(p), "Space80"),
+            10 => spatial(Space10::new(p), "Space10"),
+            20 => spatial(Space20::new(p), "Space20"),
+            40 => spatial(Space40::new(p), "Space40"),
+            50 => spatial(Space50::new(p), "Space50"),
+            60 => spatial(Space60::new(p), "Space60"),
+            100 => spatial(Space100::new(p), "Space100"),
+            160 => spatial(Space160::new(p), "Space160"),
+            320 => spatial(Space320::new(p), "Space320"),
             _ => return None,
         },
     )

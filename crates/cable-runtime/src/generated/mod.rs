@@ -9,3 +9,6 @@ pub use cable60_free::Cable60;
 #[rustfmt::skip]
 mod cable80_fixed;
 pub use cable80_fixed::Cable80;
+#[rustfmt::skip]
+mod space80;
+pub use space80::Space80;

@@ -8,10 +8,15 @@ use super::vec3::{V3, add, angle_over_sine, at, axpy, cross, dot, norm, put, sca
 /// What the sweep leaves per link `i` (1-based), in flat arrays of 3-vectors:
 /// the unit direction `e_i`, its rate `ė_i` (normal to `e_i`), the force at the
 /// centre `G_i` and the couple on the link; and the end body's force.
+#[derive(Debug)]
 pub struct Applied<'a> {
+    /// `e_i`, normalised.
     pub e: &'a mut [f64],
+    /// `ė_i`, normal to `e_i`.
     pub u: &'a mut [f64],
+    /// The force at the centre `G_i`.
     pub force: &'a mut [f64],
+    /// The couple on link `i`.
     pub couple: &'a mut [f64],
 }
 

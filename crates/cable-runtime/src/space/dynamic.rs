@@ -37,7 +37,7 @@ impl DynamicCable3 {
 
 /// Values per link in the scratch: e, u, force, couple (3 each); then the
 /// forward sweep's n1, n2, h1, h2 (3 each), D⁻¹ (3) and β (2).
-const PER_LINK: usize = 29;
+pub const PER_LINK: usize = 29;
 
 impl SpatialCable for DynamicCable3 {
     fn params(&self) -> &CableParams {
@@ -56,6 +56,48 @@ impl SpatialCable for DynamicCable3 {
     }
 }
 
+/// The per-link arrays of the recursion, in the thread's scratch: what the
+/// applied sweep leaves, and what the backward sweep keeps for the forward one.
+#[derive(Debug)]
+pub struct Sweeps<'a> {
+    /// Unit directions, rates, centre forces, couples (3 per link).
+    pub applied: Applied<'a>,
+    /// The tangent basis `n_1, n_2` (6 per link).
+    pub basis: &'a mut [f64],
+    /// `h_1, h_2` (6 per link).
+    pub gain: &'a mut [f64],
+    /// `D⁻¹` as `[i11, i12, i22]` (3 per link).
+    pub inv: &'a mut [f64],
+    /// `β` (2 per link).
+    pub beta: &'a mut [f64],
+}
+
+impl<'a> Sweeps<'a> {
+    /// Splits [`PER_LINK`]` · n` values of scratch.
+    #[inline(always)]
+    pub fn split(n: usize, scratch: &'a mut [f64]) -> Self {
+        let (e, rest) = scratch.split_at_mut(3 * n);
+        let (u, rest) = rest.split_at_mut(3 * n);
+        let (force, rest) = rest.split_at_mut(3 * n);
+        let (couple, rest) = rest.split_at_mut(3 * n);
+        let (basis, rest) = rest.split_at_mut(6 * n);
+        let (gain, rest) = rest.split_at_mut(6 * n);
+        let (inv, rest) = rest.split_at_mut(3 * n);
+        Sweeps {
+            applied: Applied {
+                e,
+                u,
+                force,
+                couple,
+            },
+            basis,
+            gain,
+            inv,
+            beta: &mut rest[..2 * n],
+        }
+    }
+}
+
 /// The articulated-body recursion over the chain of thin rods.
 ///
 /// Backward, from the tip: the force node `P_{i−1}` exerts on the part below
@@ -63,7 +105,8 @@ impl SpatialCable for DynamicCable3 {
 /// inertia. Link `i`'s direction accelerates as
 /// `ë_i = c_1 n_1 + c_2 n_2 − |ė_i|² e_i` in a tangent basis `(n_1, n_2)`,
 /// with `D c + h a = β` its moment balance about `P_{i−1}`. Forward, from
-/// the platform: its acceleration, then every `ë_i`.
+/// the platform: its acceleration, then every `ë_i`. The generated models
+/// call the same two per-link steps, link by link.
 pub(crate) fn recursion(
     k: &Coefficients3,
     params: &CableParams,
@@ -73,93 +116,98 @@ pub(crate) fn recursion(
     qdd: &mut [f64],
     scratch: &mut [f64],
 ) {
-    let n = k.n;
-    let (e, rest) = scratch.split_at_mut(3 * n);
-    let (u, rest) = rest.split_at_mut(3 * n);
-    let (force, rest) = rest.split_at_mut(3 * n);
-    let (couple, rest) = rest.split_at_mut(3 * n);
-    let (basis, rest) = rest.split_at_mut(6 * n);
-    let (gain, rest) = rest.split_at_mut(6 * n);
-    let (inv, beta) = rest.split_at_mut(3 * n);
-    let end = applied::sweep(
-        k,
-        q,
-        qd,
-        &mut Applied {
-            e,
-            u,
-            force,
-            couple,
-        },
+    let mut s = Sweeps::split(k.n, scratch);
+    let (mut a, mut b) = start(k, q, qd, &mut s);
+    for j in (0..k.n).rev() {
+        (a, b) = backward_link(k, j, a, b, &mut s);
+    }
+    let mut acc = platform_acceleration(params, k, t, q, qd, a, b);
+    put(qdd, 0, acc);
+    for j in 0..k.n {
+        acc = forward_link(k, j, acc, &s, qdd);
+    }
+}
+
+/// The applied sweep, and the end body's articulated inertia and bias.
+#[inline(always)]
+pub fn start(k: &Coefficients3, q: &[f64], qd: &[f64], s: &mut Sweeps<'_>) -> (Sym3, V3) {
+    let end = applied::sweep(k, q, qd, &mut s.applied);
+    (sym_identity(k.end_mass), scale(-1.0, end))
+}
+
+/// Link `j + 1` folded into the part below it: `(A_{j+1}, b_{j+1})` from
+/// `(A_{j+2}, b_{j+2})`, keeping what the forward sweep needs.
+#[inline(always)]
+pub fn backward_link(
+    k: &Coefficients3,
+    j: usize,
+    a: Sym3,
+    b: V3,
+    s: &mut Sweeps<'_>,
+) -> (Sym3, V3) {
+    let (ei, ui) = (at(s.applied.e, j), at(s.applied.u, j));
+    let (l, mn, m) = (k.l[j], k.m_normal[j], k.m[j]);
+    let w2 = dot(ui, ui);
+    let n1 = normal_to(ei);
+    let n2 = cross(ei, n1);
+    let (an1, an2, ae) = (sym_mul(a, n1), sym_mul(a, n2), sym_mul(a, ei));
+    let l2 = l * l;
+    let d11 = k.inertia_top[j] + l2 * dot(n1, an1);
+    let d12 = l2 * dot(n1, an2);
+    let d22 = k.inertia_top[j] + l2 * dot(n2, an2);
+    let r = 1.0 / (d11 * d22 - d12 * d12);
+    let (i11, i12, i22) = (d22 * r, -d12 * r, d11 * r);
+    let h1 = axpy(scale(l, an1), 0.5 * l * mn, n1);
+    let h2 = axpy(scale(l, an2), 0.5 * l * mn, n2);
+    // Generalised forces on the two tangent rotations: the couple's
+    // (τ × e)·n_k = τ·(e × n_k), and the centre force's lever l/2.
+    let (tau, f) = (at(s.applied.couple, j), at(s.applied.force, j));
+    let q1 = dot(tau, n2) + 0.5 * l * dot(f, n1);
+    let q2 = -dot(tau, n1) + 0.5 * l * dot(f, n2);
+    let beta1 = q1 - l * dot(n1, b) + l2 * w2 * dot(n1, ae);
+    let beta2 = q2 - l * dot(n2, b) + l2 * w2 * dot(n2, ae);
+    // c = D⁻¹ β − D⁻¹ h a: fold the link into the part below.
+    let (c1, c2) = (i11 * beta1 + i12 * beta2, i12 * beta1 + i22 * beta2);
+    let b = axpy(axpy(sub(b, f), c1, h1), c2, h2);
+    let b = axpy(b, -w2, axpy(scale(l, ae), 0.5 * l * m, ei));
+    // A + m_n I − m^a e eᵀ − hᵀ D⁻¹ h.
+    let a = [a[0] + mn, a[1], a[2], a[3] + mn, a[4], a[5] + mn];
+    let a = sym_add_outer(a, -k.added[j], ei, ei);
+    let a = sym_add_outer(a, -i11, h1, h1);
+    let a = sym_add_outer(a, -2.0 * i12, h1, h2);
+    let a = sym_add_outer(a, -i22, h2, h2);
+    put(s.basis, 2 * j, n1);
+    put(s.basis, 2 * j + 1, n2);
+    put(s.gain, 2 * j, h1);
+    put(s.gain, 2 * j + 1, h2);
+    put(s.inv, j, [i11, i12, i22]);
+    s.beta[2 * j] = beta1;
+    s.beta[2 * j + 1] = beta2;
+    (a, b)
+}
+
+/// Link `j + 1`'s `ë` from its upper node's acceleration, into `q̈`; returns
+/// its lower node's.
+#[inline(always)]
+pub fn forward_link(k: &Coefficients3, j: usize, acc: V3, s: &Sweeps<'_>, qdd: &mut [f64]) -> V3 {
+    let (h1, h2) = (at(s.gain, 2 * j), at(s.gain, 2 * j + 1));
+    let [i11, i12, i22] = at(s.inv, j);
+    let r1 = s.beta[2 * j] - dot(h1, acc);
+    let r2 = s.beta[2 * j + 1] - dot(h2, acc);
+    let (c1, c2) = (i11 * r1 + i12 * r2, i12 * r1 + i22 * r2);
+    let ui = at(s.applied.u, j);
+    let edd = axpy(
+        axpy(scale(c1, at(s.basis, 2 * j)), c2, at(s.basis, 2 * j + 1)),
+        -dot(ui, ui),
+        at(s.applied.e, j),
     );
-    let mut a: Sym3 = sym_identity(k.end_mass);
-    let mut b: V3 = scale(-1.0, end);
-    for i in (1..=n).rev() {
-        let j = i - 1;
-        let (ei, ui) = (at(e, j), at(u, j));
-        let (l, mn, m) = (k.l[j], k.m_normal[j], k.m[j]);
-        let w2 = dot(ui, ui);
-        let n1 = normal_to(ei);
-        let n2 = cross(ei, n1);
-        let (an1, an2, ae) = (sym_mul(a, n1), sym_mul(a, n2), sym_mul(a, ei));
-        let l2 = l * l;
-        let d11 = k.inertia_top[j] + l2 * dot(n1, an1);
-        let d12 = l2 * dot(n1, an2);
-        let d22 = k.inertia_top[j] + l2 * dot(n2, an2);
-        let det = d11 * d22 - d12 * d12;
-        let r = 1.0 / det;
-        let (i11, i12, i22) = (d22 * r, -d12 * r, d11 * r);
-        let h1 = axpy(scale(l, an1), 0.5 * l * mn, n1);
-        let h2 = axpy(scale(l, an2), 0.5 * l * mn, n2);
-        // Generalised forces on the two tangent rotations: the couple's
-        // (τ × e)·n_k = τ·(e × n_k), and the centre force's lever l/2.
-        let (tau, f) = (at(couple, j), at(force, j));
-        let q1 = dot(tau, n2) + 0.5 * l * dot(f, n1);
-        let q2 = -dot(tau, n1) + 0.5 * l * dot(f, n2);
-        let beta1 = q1 - l * dot(n1, b) + l2 * w2 * dot(n1, ae);
-        let beta2 = q2 - l * dot(n2, b) + l2 * w2 * dot(n2, ae);
-        // c = D⁻¹ β − D⁻¹ h a: fold the link into the part below.
-        let (c1, c2) = (i11 * beta1 + i12 * beta2, i12 * beta1 + i22 * beta2);
-        b = axpy(axpy(sub(b, f), c1, h1), c2, h2);
-        b = axpy(b, -w2, axpy(scale(l, ae), 0.5 * l * m, ei));
-        // A + m_n I − m^a e eᵀ − hᵀ D⁻¹ h.
-        a = [a[0] + mn, a[1], a[2], a[3] + mn, a[4], a[5] + mn];
-        a = sym_add_outer(a, -k.added[j], ei, ei);
-        a = sym_add_outer(a, -i11, h1, h1);
-        a = sym_add_outer(a, -2.0 * i12, h1, h2);
-        a = sym_add_outer(a, -i22, h2, h2);
-        put(basis, 2 * j, n1);
-        put(basis, 2 * j + 1, n2);
-        put(gain, 2 * j, h1);
-        put(gain, 2 * j + 1, h2);
-        put(inv, j, [i11, i12, i22]);
-        beta[2 * j] = beta1;
-        beta[2 * j + 1] = beta2;
-    }
-    let acc0 = platform_acceleration(params, k, t, q, qd, a, b);
-    put(qdd, 0, acc0);
-    let mut acc = acc0;
-    for i in 1..=n {
-        let j = i - 1;
-        let (h1, h2) = (at(gain, 2 * j), at(gain, 2 * j + 1));
-        let [i11, i12, i22] = at(inv, j);
-        let r1 = beta[2 * j] - dot(h1, acc);
-        let r2 = beta[2 * j + 1] - dot(h2, acc);
-        let (c1, c2) = (i11 * r1 + i12 * r2, i12 * r1 + i22 * r2);
-        let (ei, ui) = (at(e, j), at(u, j));
-        let edd = axpy(
-            axpy(scale(c1, at(basis, 2 * j)), c2, at(basis, 2 * j + 1)),
-            -dot(ui, ui),
-            ei,
-        );
-        put(qdd, i, edd);
-        acc = axpy(acc, k.l[j], edd);
-    }
+    put(qdd, j + 1, edd);
+    axpy(acc, k.l[j], edd)
 }
 
 /// `a_{P0}`: the heave solved against the cable's articulated response
 /// `f_1 = A a + b`, or the prescribed motion.
-fn platform_acceleration(
+pub fn platform_acceleration(
     params: &CableParams,
     k: &Coefficients3,
     t: f64,

@@ -17,7 +17,7 @@
 
 mod applied;
 mod coefficients;
-mod dynamic;
+pub(crate) mod dynamic;
 mod energy;
 mod simulate;
 mod vec3;
@@ -27,7 +27,7 @@ pub use dynamic::DynamicCable3;
 pub use energy::{dissipated_power, energy, node_positions};
 pub use simulate::{Dissipating3, run, run_counted};
 
-use crate::model::params::CableParams;
+use crate::model::params::{CableParams, ParamError};
 use crate::physics::energy::Energy;
 
 /// What every spatial cable model does: generated ones and [`DynamicCable3`].
@@ -61,6 +61,19 @@ pub trait SpatialCable {
     /// The power the dampers and drag take out less what the forcing puts
     /// in (see [`dissipated_power`]).
     fn dissipated_power(&self, t: f64, q: &[f64], qd: &[f64]) -> f64;
+}
+
+/// What a generated 3D model's `new` calls: validates `params`, checks they
+/// have `n` links, and computes the coefficients.
+pub fn for_compiled(params: &CableParams, n: usize) -> Result<Coefficients3, ParamError> {
+    params.validate()?;
+    if params.n() != n {
+        return Err(ParamError::LinkCount {
+            expected: n,
+            found: params.n(),
+        });
+    }
+    Ok(Coefficients3::new(params))
 }
 
 /// The planar state `(y, θ_1..θ_n)`, `(ẏ, θ̇_1..θ̇_n)` as a spatial one in the

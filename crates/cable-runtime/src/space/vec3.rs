@@ -109,6 +109,6 @@ pub fn angle_over_sine(s: f64, c: f64) -> f64 {
     // asin(s)/s = 1 + s²/6 + 3s⁴/40 + …: below s = 1e-4 the next term is
     // under 1e-22 (and β < π/2 there when c > 0).
     let series = 1.0 + s * s * (1.0 / 6.0 + s * s * (3.0 / 40.0));
-    let exact = s.atan2(c) / s;
+    let exact = crate::kernel::atan::angle(s, c) / s;
     if s < 1e-4 && c > 0.0 { series } else { exact }
 }
