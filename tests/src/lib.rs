@@ -57,6 +57,7 @@ pub fn reference_states(end: &str, n: usize) -> Vec<RefState> {
 }
 
 pub mod oracle;
+pub mod oracle3d;
 
 use cable_runtime::{
     CableBuilder, CableModel, CableParams, Current, DragLaw, End, Forcing, Hydro, Link, Motion,
