@@ -5,15 +5,15 @@
 //! vectors find hardest (horizontal links, nearly parallel and nearly folded
 //! neighbours, links hanging straight down).
 //!
-//! Free end: agreement to a few 1e-14 everywhere. Fixed end: to 1e-7 in the
-//! `x–z` plane, but `fixed_end_random_states`, `fixed_end_hard_states` and
-//! `fixed_end_turned_about_z` fail: out of the `x–z` plane the model's
-//! recursion inverts each link's 2×2 moment-balance matrix `D` explicitly
-//! (`1/det`), and with the 8e8 kg anchor below, `D` has a rank-one part
-//! ~1e8 times its small eigenvalue; the update `A −= hᵀ D⁻¹ h` then loses
-//! `ε (m_c/m)²`, O(1): every digit. In the plane `D` is diagonal and
-//! exact. The oracle is not at fault: its answer moves by 1e-14 under a
-//! 1-ulp change of the state, the model's by O(10).
+//! Free end: agreement to a few 1e-14 everywhere. Fixed end: to 1e-7 (the
+//! bound asserted is 1e-6). The 8e8 kg anchor makes the anchor link's
+//! articulated inertia `8e8 − 8e8 + O(m)`, which costs `ε m_c/m` ≈ 2e-7 for
+//! 1 kg links, as in the plane (docs/model.md, "Numerical facts"). Out of
+//! the `x–z` plane, the moment balance `D` of the links above the anchor
+//! has a rank-one part ~1e8 times its small eigenvalue; an explicit `1/det`
+//! inverse there lost every digit (errors O(1), growing as `m_c²`), which
+//! these tests caught, and the recursion now factors `D = L Δ Lᵀ`. The
+//! oracle's own answer moves by 1e-14 under a 1-ulp change of the state.
 
 use cable_runtime::space::{DynamicCable3, SpatialCable, dissipated_power, energy};
 use cable_runtime::{CableParams, End, Forcing};
@@ -342,16 +342,14 @@ fn fixed_end_planar_states() {
     sweep(End::Fixed, FIXED_TOL, 50, |n, _, rng| planar(n, rng));
 }
 
-/// Fails (see the module's notes): in genuinely 3D states `DynamicCable3`
-/// loses every digit at the fixed end (errors grow as m_c², 6e-13 at
-/// 800 kg, 4e-9 at 8e4, 6e-5 at 8e6, O(1) at 8e8 for n ≥ 3), while the
-/// oracle's answer is stable.
+/// Genuinely 3D states at the fixed end: with an explicit inverse of `D`
+/// the errors grew as m_c² (6e-13 at 800 kg, O(1) at 8e8 for n ≥ 3).
 #[test]
 fn fixed_end_random_states() {
     sweep(End::Fixed, FIXED_TOL, 50, |n, _, rng| random_state(n, rng));
 }
 
-/// Fails as [`fixed_end_random_states`].
+/// The hard configurations at the fixed end.
 #[test]
 fn fixed_end_hard_states() {
     sweep(End::Fixed, FIXED_TOL, 36, hard);
@@ -359,8 +357,7 @@ fn fixed_end_hard_states() {
 
 /// The model alone, no oracle: a planar fixed-end state turned about `z`
 /// by 0.7 rad must give the same node accelerations turned (MODEL3D.md,
-/// "Rotation about z"). Fails, as [`fixed_end_random_states`]: the
-/// model's round-off depends on the cable's heading.
+/// "Rotation about z"), to the fixed end's round-off.
 #[test]
 fn fixed_end_turned_about_z() {
     let (s, c) = 0.7f64.sin_cos();

@@ -150,13 +150,11 @@ fn spec(m: &ArgMatches) -> Result<ModelSpec> {
     } else {
         ModelSpec::with_dense(links, end, dense).map(|s| s.with_ocean(m.get_flag("ocean")))
     };
-    let mut spec = base
-        .map_err(anyhow::Error::msg)?
-        .with_unroll(
-            m.get_one::<Unroll>("unroll")
-                .copied()
-                .unwrap_or(Unroll::Auto),
-        );
+    let mut spec = base.map_err(anyhow::Error::msg)?.with_unroll(
+        m.get_one::<Unroll>("unroll")
+            .copied()
+            .unwrap_or(Unroll::Auto),
+    );
     if let Some(name) = m.get_one::<String>("name") {
         spec.name = name.clone();
     }

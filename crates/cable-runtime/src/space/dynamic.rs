@@ -64,11 +64,11 @@ pub struct Sweeps<'a> {
     pub applied: Applied<'a>,
     /// The tangent basis `n_1, n_2` (6 per link).
     pub basis: &'a mut [f64],
-    /// `h_1, h_2` (6 per link).
+    /// `h_1` and `h_2 − ℓ h_1`, the rows of `L⁻¹ h` (6 per link).
     pub gain: &'a mut [f64],
-    /// `D⁻¹` as `[i11, i12, i22]` (3 per link).
+    /// `D = L Δ Lᵀ` as `[1/Δ_1, ℓ, 1/Δ_2]` (3 per link).
     pub inv: &'a mut [f64],
-    /// `β` (2 per link).
+    /// `L⁻¹ β` (2 per link).
     pub beta: &'a mut [f64],
 }
 
@@ -155,10 +155,17 @@ pub fn backward_link(
     let d11 = k.inertia_top[j] + l2 * dot(n1, an1);
     let d12 = l2 * dot(n1, an2);
     let d22 = k.inertia_top[j] + l2 * dot(n2, an2);
-    let r = 1.0 / (d11 * d22 - d12 * d12);
-    let (i11, i12, i22) = (d22 * r, -d12 * r, d11 * r);
+    // D = L Δ Lᵀ with L = [[1, 0], [ℓ, 1]]: a symmetric factorisation, not an
+    // explicit inverse. Below a fixed end's 8e8 kg anchor, D is nearly of
+    // rank one off the anchor link's plane; 1/det would cancel there and the
+    // Schur update below would multiply that error by m_c².
+    let r1 = 1.0 / d11;
+    let ell = d12 * r1;
+    let r2 = 1.0 / (d22 - ell * d12);
     let h1 = axpy(scale(l, an1), 0.5 * l * mn, n1);
     let h2 = axpy(scale(l, an2), 0.5 * l * mn, n2);
+    // The second row of L⁻¹ h.
+    let k2 = axpy(h2, -ell, h1);
     // Generalised forces on the two tangent rotations: the couple's
     // (τ × e)·n_k = τ·(e × n_k), and the centre force's lever l/2.
     let (tau, f) = (at(s.applied.couple, j), at(s.applied.force, j));
@@ -166,23 +173,23 @@ pub fn backward_link(
     let q2 = -dot(tau, n1) + 0.5 * l * dot(f, n2);
     let beta1 = q1 - l * dot(n1, b) + l2 * w2 * dot(n1, ae);
     let beta2 = q2 - l * dot(n2, b) + l2 * w2 * dot(n2, ae);
-    // c = D⁻¹ β − D⁻¹ h a: fold the link into the part below.
-    let (c1, c2) = (i11 * beta1 + i12 * beta2, i12 * beta1 + i22 * beta2);
-    let b = axpy(axpy(sub(b, f), c1, h1), c2, h2);
+    let gamma2 = beta2 - ell * beta1;
+    // Fold the link into the part below: b + hᵀ D⁻¹ β, A − hᵀ D⁻¹ h, with
+    // hᵀ D⁻¹ = (L⁻¹ h)ᵀ Δ⁻¹ L⁻¹.
+    let b = axpy(axpy(sub(b, f), beta1 * r1, h1), gamma2 * r2, k2);
     let b = axpy(b, -w2, axpy(scale(l, ae), 0.5 * l * m, ei));
     // A + m_n I − m^a e eᵀ − hᵀ D⁻¹ h.
     let a = [a[0] + mn, a[1], a[2], a[3] + mn, a[4], a[5] + mn];
     let a = sym_add_outer(a, -k.added[j], ei, ei);
-    let a = sym_add_outer(a, -i11, h1, h1);
-    let a = sym_add_outer(a, -2.0 * i12, h1, h2);
-    let a = sym_add_outer(a, -i22, h2, h2);
+    let a = sym_add_outer(a, -r1, h1, h1);
+    let a = sym_add_outer(a, -r2, k2, k2);
     put(s.basis, 2 * j, n1);
     put(s.basis, 2 * j + 1, n2);
     put(s.gain, 2 * j, h1);
-    put(s.gain, 2 * j + 1, h2);
-    put(s.inv, j, [i11, i12, i22]);
+    put(s.gain, 2 * j + 1, k2);
+    put(s.inv, j, [r1, ell, r2]);
     s.beta[2 * j] = beta1;
-    s.beta[2 * j + 1] = beta2;
+    s.beta[2 * j + 1] = gamma2;
     (a, b)
 }
 
@@ -190,11 +197,12 @@ pub fn backward_link(
 /// its lower node's.
 #[inline(always)]
 pub fn forward_link(k: &Coefficients3, j: usize, acc: V3, s: &Sweeps<'_>, qdd: &mut [f64]) -> V3 {
-    let (h1, h2) = (at(s.gain, 2 * j), at(s.gain, 2 * j + 1));
-    let [i11, i12, i22] = at(s.inv, j);
-    let r1 = s.beta[2 * j] - dot(h1, acc);
-    let r2 = s.beta[2 * j + 1] - dot(h2, acc);
-    let (c1, c2) = (i11 * r1 + i12 * r2, i12 * r1 + i22 * r2);
+    let (h1, k2) = (at(s.gain, 2 * j), at(s.gain, 2 * j + 1));
+    let [r1, ell, r2] = at(s.inv, j);
+    // c = L⁻ᵀ Δ⁻¹ L⁻¹ (β − h a).
+    let z1 = (s.beta[2 * j] - dot(h1, acc)) * r1;
+    let c2 = (s.beta[2 * j + 1] - dot(k2, acc)) * r2;
+    let c1 = z1 - ell * c2;
     let ui = at(s.applied.u, j);
     let edd = axpy(
         axpy(scale(c1, at(s.basis, 2 * j)), c2, at(s.basis, 2 * j + 1)),
