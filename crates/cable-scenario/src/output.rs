@@ -115,7 +115,18 @@ pub fn series_columns(end: End) -> &'static [&'static str] {
 /// the hang-off's `x, y, z` last when it follows a prescribed path (`moving`).
 pub fn series_columns_3d(end: End, moving: bool) -> Vec<&'static str> {
     use series::*;
-    let mut c = vec![T, Y, YD, TIP_X, TIP_Y, TIP_Z, KINETIC, POTENTIAL, DISSIPATED, TOP_TENSION];
+    let mut c = vec![
+        T,
+        Y,
+        YD,
+        TIP_X,
+        TIP_Y,
+        TIP_Z,
+        KINETIC,
+        POTENTIAL,
+        DISSIPATED,
+        TOP_TENSION,
+    ];
     if end == End::Fixed {
         c.push(ANCHOR_TENSION);
     }
