@@ -26,6 +26,8 @@ fuzz_target!(|data: &[u8]| {
     // The static shape is a Newton solve of O(n³); keep the cases quick.
     if scenario.initial.shape != Shape::Static || scenario.cable.links <= 200 {
         let _ = scenario.initial_state();
+        let _ = scenario.initial_state_3d();
+        let _ = scenario.anchor_3d();
     }
     let again = Scenario::from_toml(&scenario.to_toml(), "again.toml")
         .unwrap_or_else(|e| panic!("a valid scenario does not read back: {e}"));

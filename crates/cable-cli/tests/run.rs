@@ -584,7 +584,13 @@ fn presets_are_listed_and_init_prints_a_commented_valid_file() {
     assert!(names.iter().any(|n| n == "tether-current"), "{names:?}");
 
     let dir = TempDir::new("init");
-    for preset in ["paper-free", "paper-fixed", "tether-current"] {
+    for preset in [
+        "paper-free",
+        "paper-fixed",
+        "tether-current",
+        "tether-crossflow",
+        "paper-free-3d",
+    ] {
         let init = cable(&["init", preset]);
         expect_code(&init, 0, &format!("cable init {preset}"));
         let toml = text(&init.stdout);

@@ -353,3 +353,241 @@ fn keys_of_another_kind_of_forcing_are_rejected() {
     );
     rejected("harmonic-tp", &toml, "platform.forcing.tp");
 }
+
+#[test]
+fn the_3d_presets_check() {
+    for name in ["tether-crossflow", "paper-free-3d"] {
+        let out = cable(&["check", name]);
+        expect_code(&out, 0, &format!("cable check {name}"));
+        assert!(text(&out.stdout).contains(&format!("ok: `{name}`")));
+        expect_code(&check(name, &preset(name)).1, 0, "its init file");
+    }
+}
+
+#[test]
+fn keys_of_the_3d_model_with_dimensions_2_are_rejected_naming_each() {
+    let base = preset("paper-free");
+    for (tag, start, new, field) in [
+        (
+            "current-heading",
+            "gravity = ",
+            "gravity = 9.81\ncurrent_heading = 90",
+            "water.current_heading",
+        ),
+        (
+            "heading",
+            "angle_rate = ",
+            "angle_rate = 0.0\nheading = 30",
+            "initial.heading",
+        ),
+        (
+            "swing",
+            "angle_rate = ",
+            "angle_rate = 0.0\nswing_rate = 0.01",
+            "initial.swing_rate",
+        ),
+        (
+            "directions-2d",
+            "shape = ",
+            "shape = \"directions\"\ndirections = [[1, 0, 0]]",
+            "initial.shape",
+        ),
+        (
+            "surge-2d",
+            "forcing = ",
+            "motion = \"prescribed\"\nsurge = { kind = \"harmonic\", amplitude = 1.0, omega = 0.5 }",
+            "platform.surge",
+        ),
+        (
+            "sway-2d",
+            "forcing = ",
+            "motion = \"prescribed\"\nsway = { kind = \"harmonic\", amplitude = 1.0, omega = 0.5 }",
+            "platform.sway",
+        ),
+        (
+            "track-2d",
+            "forcing = ",
+            "motion = \"prescribed\"\ntrack = \"track.csv\"",
+            "platform.track",
+        ),
+    ] {
+        let stderr = rejected(tag, &set(&base, start, new), field);
+        assert!(stderr.contains("dimensions = 3"), "{tag}: {stderr}");
+    }
+    let stderr = rejected(
+        "dimensions-4",
+        &set(&base, "name = ", "name = \"x\"\ndimensions = 4"),
+        "dimensions",
+    );
+    assert!(stderr.contains("must be 2"), "{stderr}");
+    // The same file in 3D checks.
+    let toml = set(&base, "name = ", "name = \"x\"\ndimensions = 3");
+    let toml = set(&toml, "gravity = ", "gravity = 9.81\ncurrent_heading = 90");
+    let toml = set(
+        &toml,
+        "angle_rate = ",
+        "angle_rate = 0.0\nheading = 30\nswing_rate = 0.01",
+    );
+    expect_code(
+        &check("in-3d", &toml).1,
+        0,
+        "the 3D keys with dimensions = 3",
+    );
+}
+
+/// `paper-free-3d` with 3 links started from `directions`.
+fn with_directions(directions: &str) -> String {
+    let base = set(&preset("paper-free-3d"), "links = ", "links = 3");
+    let base = set(&base, "heading = ", "");
+    set(
+        &base,
+        "shape = ",
+        &format!("shape = \"directions\"\ndirections = {directions}"),
+    )
+}
+
+#[test]
+fn directions_of_the_wrong_count_or_zero_or_folded_are_rejected() {
+    let good = with_directions("[[1, 0, 0], [0, 1, -1], [0, 0, -2]]");
+    expect_code(&check("directions", &good).1, 0, "three good directions");
+    let stderr = rejected(
+        "directions-count",
+        &with_directions("[[1, 0, 0], [0, 1, 0]]"),
+        "initial.directions",
+    );
+    assert!(
+        stderr.contains("has 2 directions, but the cable has 3 links"),
+        "{stderr}"
+    );
+    let toml = with_directions("[\n  [1, 0, 0],\n  [0, 0, 0],\n  [0, 1],\n]");
+    let stderr = rejected("directions-zero", &toml, "initial.directions");
+    let line = toml
+        .lines()
+        .position(|l| l.starts_with("directions"))
+        .unwrap()
+        + 1;
+    assert!(stderr.contains(&format!("s.toml:{line}: ")), "{stderr}");
+    assert!(stderr.contains("link 2: is the zero vector"), "{stderr}");
+    assert!(stderr.contains("link 3: has 2 numbers"), "{stderr}");
+    assert_eq!(stderr.lines().count(), 2, "{stderr}");
+    let stderr = rejected(
+        "directions-fold",
+        &with_directions("[[1, 0, 0], [-1, 0, 0], [0, 0, -1]]"),
+        "initial.directions",
+    );
+    assert!(stderr.contains("link 2: folded back on link 1"), "{stderr}");
+    let stderr = rejected(
+        "directions-nan",
+        &with_directions("[[1, 0, 0], [nan, 0, 0], [0, 0, -1]]"),
+        "initial.directions",
+    );
+    assert!(stderr.contains("link 2: must be finite"), "{stderr}");
+    let toml = set(
+        &with_directions("[[1, 0, 0], [1, 0, 0], [0, 0, -1]]"),
+        "angle_rate = ",
+        "angle_rate = 0.1",
+    );
+    rejected("directions-angle-rate", &toml, "initial.angle_rate");
+}
+
+#[test]
+fn nan_headings_are_rejected() {
+    let base = preset("paper-free-3d");
+    let stderr = rejected(
+        "heading-nan",
+        &set(&base, "heading = ", "heading = nan"),
+        "initial.heading",
+    );
+    assert!(stderr.contains("finite"), "{stderr}");
+    let toml = set(&base, "gravity = ", "gravity = 9.81\ncurrent_heading = nan");
+    rejected("current-heading-nan", &toml, "water.current_heading");
+}
+
+/// `tether-crossflow` following `track.csv` beside it, holding `csv`
+/// (nothing written for `None`); `cable check`'s output.
+fn check_track(tag: &str, csv: Option<&str>) -> (std::process::Output, String) {
+    let toml = set(
+        &preset("tether-crossflow"),
+        "surge = ",
+        "track = \"track.csv\"",
+    );
+    let toml = set(&toml, "heave = ", "");
+    let toml = set(&toml, "duration = ", "duration = 2.0");
+    let dir = TempDir::new(tag);
+    fs::write(dir.join("s.toml"), &toml).unwrap();
+    if let Some(csv) = csv {
+        fs::write(dir.join("track.csv"), csv).unwrap();
+    }
+    // From another directory: the track is read beside the scenario file.
+    let out = std::process::Command::new(common::BIN)
+        .args(["check", arg(&dir.join("s.toml"))])
+        .current_dir(std::env::temp_dir())
+        .output()
+        .unwrap();
+    (out, dir.join("track.csv").display().to_string())
+}
+
+#[test]
+fn track_files_missing_unsorted_or_non_finite_are_rejected() {
+    let (out, _) = check_track(
+        "track-good",
+        Some("t,x,y,z\n0,0,0,0\n1,1,0,0\n2,2,1,-0.5\n"),
+    );
+    expect_code(&out, 0, "a good track");
+    for (tag, csv, wanted) in [
+        ("track-missing", None, "cannot read the file"),
+        (
+            "track-unsorted",
+            Some("t,x,y,z\n0,0,0,0\n2,1,0,0\n1,2,0,0\n"),
+            "row 3 (line 4): t = 1 does not come after",
+        ),
+        (
+            "track-nan",
+            Some("t,x,y,z\n0,0,0,0\n2,1,nan,0\n"),
+            "row 2 (line 3): y = NaN is not a finite number",
+        ),
+        (
+            "track-header",
+            Some("time,x,y,z\n0,0,0,0\n2,1,0,0\n"),
+            "the header must be `t,x,y,z`",
+        ),
+        (
+            "track-short",
+            Some("t,x,y,z\n0,0,0,0\n1,1,0,0\n"),
+            "covers t = 0 to 1 s, but the run needs t = 0 to 2 s",
+        ),
+    ] {
+        let (out, file) = check_track(tag, csv);
+        expect_code(&out, 2, tag);
+        let stderr = text(&out.stderr);
+        assert!(
+            stderr.contains(&format!(": `platform.track`: {file}")),
+            "{tag}: {stderr}"
+        );
+        assert!(stderr.contains(wanted), "{tag}: {stderr}");
+    }
+}
+
+#[test]
+fn every_problem_of_the_3d_keys_is_listed_with_its_line() {
+    let toml = with_directions("[[0, 0, 0], [1, 0, 0], [0, 0, -1]]");
+    let toml = set(&toml, "gravity = ", "gravity = 9.81\ncurrent_heading = nan");
+    let toml = set(&toml, "swing_rate = ", "swing_rate = inf");
+    let (dir, out) = check("many-3d", &toml);
+    expect_code(&out, 2, "three problems");
+    let stderr = text(&out.stderr);
+    let file = dir.join("s.toml").display().to_string();
+    let at = |key: &str| toml.lines().position(|l| l.starts_with(key)).unwrap() + 1;
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), 3, "{stderr}");
+    for (line, (key, field)) in lines.iter().zip([
+        ("current_heading", "water.current_heading"),
+        ("directions", "initial.directions"),
+        ("swing_rate", "initial.swing_rate"),
+    ]) {
+        assert!(
+            line.contains(&format!("{file}:{}: `{field}`: ", at(key))),
+            "{field}: {stderr}"
+        );
+    }
+}

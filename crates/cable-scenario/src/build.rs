@@ -94,13 +94,16 @@ impl Scenario {
                 Forcing::Waves(Waves::jonswap(&j.sea())?.scaled(j.gain.unwrap_or(p.stiffness)))
             }
         };
-        let motion = match (p.motion, &p.heave) {
-            (PlatformMotion::Heave, _) => Motion::Heave,
-            (PlatformMotion::Fixed, _) => Motion::Fixed,
-            (PlatformMotion::Prescribed, Some(h)) => Motion::Prescribed(h.waves()?),
-            (PlatformMotion::Prescribed, None) => {
+        let motion = match (p.motion, &p.heave, self.path()?) {
+            (PlatformMotion::Heave, _, _) => Motion::Heave,
+            (PlatformMotion::Fixed, _, _) => Motion::Fixed,
+            (PlatformMotion::Prescribed, _, Some(path)) => Motion::Path(path),
+            (PlatformMotion::Prescribed, Some(h), None) => Motion::Prescribed(h.waves()?),
+            (PlatformMotion::Prescribed, None, None) => {
                 return Err(ParamError::Layout(
-                    "a prescribed platform motion needs `platform.heave`".into(),
+                    "a prescribed platform motion needs `platform.heave` (or in 3D \
+                     `platform.surge`, `platform.sway` or `platform.track`)"
+                        .into(),
                 ));
             }
         };
@@ -113,7 +116,8 @@ impl Scenario {
         })
     }
 
-    /// The model parameters this scenario describes.
+    /// The model parameters this scenario describes: in 3D with the
+    /// current's heading (rad) and a prescribed platform's [`Scenario::path`].
     pub fn params(&self) -> Result<CableParams, ParamError> {
         let c = &self.cable;
         let (gamma, drag, diameter) = match self.drag {
@@ -148,7 +152,7 @@ impl Scenario {
             .current(Current {
                 surface: self.water.current,
                 shear: self.water.current_shear,
-                ..Current::default()
+                heading: self.water.current_heading.to_radians(),
             })
             .gravity(self.water.gravity)
             .build()
@@ -160,9 +164,33 @@ impl Scenario {
             })
     }
 
-    /// `(q(0), q̇(0))`, or why the static initial shape has no equilibrium.
+    /// [`Scenario::params`] for the planar static solve, in the vertical plane
+    /// of the static shape ([`Scenario::shape_heading`]): the current's
+    /// heading turned to `+x` (the static shape lies in the current's plane,
+    /// see [`Scenario::initial_state_3d`]), and a hang-off on a path in
+    /// space held where it is. The same as [`Scenario::params`] in 2D.
+    pub fn planar_params(&self) -> Result<CableParams, ParamError> {
+        let mut p = self.params()?;
+        p.hydro.current.heading = 0.0;
+        if let Motion::Path(_) = p.platform.motion {
+            p.platform.motion = Motion::Fixed;
+        }
+        Ok(p)
+    }
+
+    /// `(q(0), q̇(0))` of the planar model, or why the static initial shape
+    /// has no equilibrium (or why `"directions"` leaving the `x–z` plane have
+    /// no planar state). The 3D model's is [`Scenario::initial_state_3d`].
     pub fn initial_state(&self) -> Result<(Vec<f64>, Vec<f64>), StaticsError> {
         let n = self.cable.links;
+        if self.initial.shape == Shape::Directions && !self.planar_directions() {
+            return Err(ParamError::Layout(
+                "the initial directions leave the x–z plane, where the planar model cannot \
+                 start; use the 3D model's initial state"
+                    .into(),
+            )
+            .into());
+        }
         let mut q = match self.initial.shape {
             Shape::Static => self.equilibrium()?.q,
             _ => self.geometric_shape(),
@@ -179,9 +207,22 @@ impl Scenario {
         Ok((q, qd))
     }
 
-    /// `q(0)` of the shapes given by geometry (all but `"static"`).
+    /// Whether every initial direction lies in the `x–z` plane (`y = 0`).
+    fn planar_directions(&self) -> bool {
+        self.initial
+            .directions
+            .iter()
+            .all(|d| d.get(1) == Some(&0.0))
+    }
+
+    /// `q(0)` of the shapes given by geometry (all but `"static"`);
+    /// `"directions"` by their angles in the `x–z` plane.
     fn geometric_shape(&self) -> Vec<f64> {
         let n = self.cable.links;
+        let units = match self.initial.shape {
+            Shape::Directions => self.unit_directions().unwrap_or_default(),
+            _ => Vec::new(),
+        };
         let mut q = vec![self.initial.y];
         q.extend((1..=n).map(|i| match self.initial.shape {
             Shape::Horizontal => FRAC_PI_2,
@@ -189,18 +230,23 @@ impl Scenario {
             Shape::L if i <= n / 2 => FRAC_PI_2,
             Shape::L => 0.0,
             Shape::Angles => self.initial.angles.get(i - 1).copied().unwrap_or(0.0),
+            Shape::Directions => units.get(i - 1).map_or(0.0, |e| e[0].atan2(-e[2])),
         }));
         q
     }
 
     /// Where a fixed end is held, `[x, z]` (m, `z` up): `initial.anchor` for
-    /// the static shape, else where the initial shape ends. `None` for a free end.
+    /// the static shape, else where the initial shape ends (of `"directions"`
+    /// in the `x–z` plane: see [`Scenario::anchor_3d`] for space). `None`
+    /// for a free end.
     pub fn anchor(&self) -> Option<[f64; 2]> {
         if self.end_kind() != End::Fixed {
             return None;
         }
-        if self.initial.shape == Shape::Static {
-            return self.initial.anchor;
+        match self.initial.shape {
+            Shape::Static => return self.initial.anchor,
+            Shape::Directions => return self.anchor_3d().map(|[x, _, z]| [x, z]),
+            _ => {}
         }
         let l = self.cable.length / self.cable.links as f64;
         let q = self.geometric_shape();
@@ -210,9 +256,10 @@ impl Scenario {
     }
 
     /// The static equilibrium of this scenario's cable (see [`cable_runtime::analysis::statics`]),
-    /// with a fixed end held at [`Scenario::anchor`] and a held platform at `initial.y`.
+    /// with a fixed end held at [`Scenario::anchor`] and a held platform at `initial.y`;
+    /// in 3D, in the static shape's vertical plane ([`Scenario::planar_params`]).
     pub fn equilibrium(&self) -> Result<Equilibrium, StaticsError> {
-        let params = self.params()?;
+        let params = self.planar_params()?;
         cable_runtime::analysis::statics::solve(&params, self.initial.y, self.anchor())
     }
 }

@@ -104,7 +104,8 @@ impl ScenarioError {
 }
 
 impl Scenario {
-    /// Parses and validates TOML text; `file` names it in errors.
+    /// Parses and validates TOML text; `file` names it in errors. Relative
+    /// paths in it (`platform.track`) are read from the current directory.
     pub fn from_toml(text: &str, file: &str) -> Result<Self, ScenarioError> {
         Self::from_toml_with(text, file, &RunFlags::default())
     }
@@ -139,14 +140,21 @@ impl Scenario {
         Self::from_file_with(path, &RunFlags::default())
     }
 
-    /// [`Scenario::from_file`] for a run with `flags`.
+    /// [`Scenario::from_file`] for a run with `flags`. Relative paths in the
+    /// file (`platform.track`) are read from its directory
+    /// ([`Scenario::source_dir`]).
     pub fn from_file_with(path: &Path, flags: &RunFlags) -> Result<Self, ScenarioError> {
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Unreadable {
             file: file.clone(),
             message: e.to_string(),
         })?;
-        Self::from_toml_with(&text, &file, flags)
+        let mut scenario = Self::parse(&text, &file)?;
+        scenario.source_dir = Some(path.parent().unwrap_or(Path::new("")).to_path_buf());
+        scenario
+            .validate_with(flags)
+            .map_err(|problems| ScenarioError::from_problems(&file, Some(&text), problems))?;
+        Ok(scenario)
     }
 
     /// The scenario as TOML, as it will run.

@@ -8,18 +8,24 @@
 //! - [`limits`]: the bounds on a run's steps, frames and output size;
 //! - [`error`]: reading a file into a [`Scenario`] or a [`ScenarioError`];
 //! - [`build`]: the runtime's parameters, initial state, integrator and schedule;
+//!   the 3D model's initial state and anchor in `build3d`, the 3D keys' checks
+//!   in `validate3d`;
+//! - [`track`]: the CSV file of a hang-off's path in space;
 //! - [`presets`]: the built-in scenarios;
 //! - [`output`]: the output files' names, columns and number format, shared by
 //!   the writers (the CLI) and the readers (the pictures).
 
 pub mod build;
+mod build3d;
 pub mod error;
 pub mod limits;
 pub mod output;
 pub mod presets;
 pub mod schema;
 pub mod span;
+pub mod track;
 pub mod validate;
+mod validate3d;
 
 pub use error::{Diagnostic, ScenarioError};
 pub use limits::{BYTES_PER_VALUE, MAX_FRAMES, MAX_OUTPUT_BYTES, MAX_RK4_STEPS};

@@ -3,7 +3,7 @@
 
 use cable_runtime::model::params::End;
 
-use crate::schema::{IntegratorKind, Scenario};
+use crate::schema::{IntegratorKind, PlatformMotion, Scenario};
 use crate::validate::{Checks, RunFlags};
 
 /// The most fixed steps an RK4 run may take (`duration / dt`).
@@ -45,9 +45,18 @@ impl Scenario {
     }
 
     /// Values per frame in `frames.csv` and `series.csv` (and `tensions.csv`
-    /// with `tensions`).
+    /// with `tensions`); in 3D, three coordinates a node and the 3D series.
     pub fn values_per_frame(&self, tensions: bool) -> f64 {
         let n = self.cable.links as f64;
+        if self.dimensions == 3 {
+            let moving = self.platform.motion == PlatformMotion::Prescribed
+                && (self.platform.surge.is_some()
+                    || self.platform.sway.is_some()
+                    || self.platform.track.is_some());
+            let series = crate::output::series_columns_3d(self.end_kind(), moving).len() as f64;
+            let tensions = if tensions { n + 2.0 } else { 0.0 };
+            return 1.0 + 3.0 * (n + 1.0) + series + tensions;
+        }
         let frames = 1.0 + 2.0 * (n + 1.0);
         let series = if self.end_kind() == End::Fixed {
             10.0

@@ -16,6 +16,14 @@ pub const PRESETS: &[(&str, &str)] = &[
         "tether-current",
         "a 100 m ROV tether with a 200 kg vehicle in a 1 m/s current: Morison drag, added mass, 60 s",
     ),
+    (
+        "tether-crossflow",
+        "3D: tether-current's tether in a 1 m/s current along +y, the ship surging along x and heaving, 60 s",
+    ),
+    (
+        "paper-free-3d",
+        "3D: paper-free nudged out of its plane (swing_rate = 0.01 rad/s): is the planar motion stable?",
+    ),
 ];
 
 /// A preset as a commented TOML file, ready to edit.
@@ -24,6 +32,8 @@ pub fn preset_toml(name: &str) -> Option<&'static str> {
         "paper-free" => Some(include_str!("../presets/paper-free.toml")),
         "paper-fixed" => Some(include_str!("../presets/paper-fixed.toml")),
         "tether-current" => Some(include_str!("../presets/tether-current.toml")),
+        "tether-crossflow" => Some(include_str!("../presets/tether-crossflow.toml")),
+        "paper-free-3d" => Some(include_str!("../presets/paper-free-3d.toml")),
         _ => None,
     }
 }

@@ -1,14 +1,20 @@
 //! The scenario file's schema: the serde types, one per table, with their
 //! defaults. Unknown keys are errors everywhere, and every enum table
 //! (`platform.forcing`, `platform.heave`, `[drag]`, `[end]`) accepts only the
-//! keys of its own kind.
+//! keys of its own kind. The `[platform]` tables are in `schema/platform.rs`.
+
+mod platform;
 
 use std::fmt;
+use std::path::PathBuf;
 
 use serde::{Deserialize, Deserializer, Serialize};
 
 use cable_runtime::model::params::{GRAVITY, SEA_WATER_DENSITY, STEEL_DENSITY};
-use cable_runtime::physics::sea::Jonswap;
+
+pub use platform::{
+    ForcingSpec, HarmonicSpec, HeaveSpec, JonswapSpec, PlatformMotion, PlatformSpec,
+};
 
 /// A whole scenario, as read from TOML.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -17,12 +23,17 @@ pub struct Scenario {
     /// Name, used for the output directory: 1 to [`crate::MAX_NAME_LEN`]
     /// letters, digits, `.`, `-` or `_`.
     pub name: String,
+    /// `2` (the default): the planar model, in the `x–z` plane; or `3`: the
+    /// cable in space (docs/model3d.md), which takes every planar scenario
+    /// unchanged and adds the keys marked 3D.
+    #[serde(default = "two", skip_serializing_if = "is_two")]
+    pub dimensions: u8,
     /// The cable.
     pub cable: CableSpec,
     /// The water.
     #[serde(default)]
     pub water: Water,
-    /// The heaving platform.
+    /// The platform, heaving or prescribed.
     #[serde(default)]
     pub platform: PlatformSpec,
     /// The fictitious joints.
@@ -42,6 +53,19 @@ pub struct Scenario {
     /// What `cable run` writes besides `frames.csv`, `series.csv` and `run.json`.
     #[serde(default)]
     pub output: Output,
+    /// The directory the relative paths of the file (`platform.track`) are
+    /// read from: the file's own for [`Scenario::from_file`], `None` (the
+    /// current directory) for text. Not a key of the file.
+    #[serde(skip)]
+    pub source_dir: Option<PathBuf>,
+}
+
+fn two() -> u8 {
+    2
+}
+
+fn is_two(d: &u8) -> bool {
+    *d == 2
 }
 
 /// Optional outputs of a run.
@@ -104,13 +128,18 @@ pub struct Water {
     pub density: f64,
     /// `g`, m/s².
     pub gravity: f64,
-    /// Current at the surface, m/s, horizontal along `+x` (0 for still water).
+    /// Current at the surface, m/s, horizontal along `+x` (0 for still water),
+    /// or in 3D along `current_heading`.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub current: f64,
     /// Its shear `dU/dD`, 1/s: `U(D) = current + current_shear · D`, `D` the depth
     /// below the platform's hang-off point. Drag sees it only with `drag.model = "morison"`.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub current_shear: f64,
+    /// The current's heading, degrees from `+x` towards `+y` (3D only; the
+    /// planar model's current flows along `+x`, heading 0).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub current_heading: f64,
 }
 
 impl Default for Water {
@@ -120,145 +149,9 @@ impl Default for Water {
             gravity: GRAVITY,
             current: 0.0,
             current_shear: 0.0,
+            current_heading: 0.0,
         }
     }
-}
-
-/// The platform's mass-spring-damper and the wave force on it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PlatformSpec {
-    /// `M`, kg.
-    pub mass: f64,
-    /// `k_m`, N/m.
-    pub stiffness: f64,
-    /// `c_m`, N s/m.
-    pub damping: f64,
-    /// `T_0(t)`.
-    #[serde(default)]
-    pub forcing: ForcingSpec,
-    /// `"heave"` (the default), `"fixed"`: held at `y(0)`, a fixed support, or
-    /// `"prescribed"`: it follows `heave` whatever the cable does.
-    #[serde(default)]
-    pub motion: PlatformMotion,
-    /// The prescribed heave `y(t)`, m (positive down), for `motion = "prescribed"`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub heave: Option<HeaveSpec>,
-}
-
-/// How the platform moves.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum PlatformMotion {
-    /// On its mass-spring-damper.
-    #[default]
-    Heave,
-    /// Held still.
-    Fixed,
-    /// Moved as `platform.heave` prescribes.
-    Prescribed,
-}
-
-impl Default for PlatformSpec {
-    fn default() -> Self {
-        PlatformSpec {
-            mass: 6000.0,
-            stiffness: 1200.0,
-            damping: 237.6,
-            forcing: ForcingSpec::None {},
-            motion: PlatformMotion::Heave,
-            heave: None,
-        }
-    }
-}
-
-/// The forcing hook: `T_0(t)` on the platform, positive down.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
-pub enum ForcingSpec {
-    /// No wave force. (A struct variant, so that other keys are errors: serde
-    /// lets a unit variant of a tagged enum ignore them.)
-    None {},
-    /// `F_0 sin(ω t + φ)`, `F_0` in N.
-    Harmonic(HarmonicSpec),
-    /// An irregular sea: the wave elevation `η(t)` synthesised from a JONSWAP
-    /// spectrum, times `gain` (N/m; the platform's hydrostatic stiffness by
-    /// default, the long-wave Froude–Krylov force `k_m η`).
-    Jonswap(JonswapSpec),
-}
-
-impl Default for ForcingSpec {
-    fn default() -> Self {
-        ForcingSpec::None {}
-    }
-}
-
-/// A prescribed heave `y(t)`, m, positive down.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
-pub enum HeaveSpec {
-    /// `a sin(ω t + φ)`, `a` in m.
-    Harmonic(HarmonicSpec),
-    /// The sea surface of a JONSWAP spectrum: a platform that follows the
-    /// waves (no `gain`: the heave is the elevation itself).
-    Jonswap(JonswapSpec),
-}
-
-/// One sinusoid `a sin(ω t + φ)`: a force (N) or a heave (m).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct HarmonicSpec {
-    /// `a`.
-    pub amplitude: f64,
-    /// `ω`, rad/s.
-    pub omega: f64,
-    /// `φ`, rad.
-    #[serde(default)]
-    pub phase: f64,
-}
-
-/// A JONSWAP sea, as [`Jonswap`] describes it, for a force or a heave.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct JonswapSpec {
-    /// Significant wave height `Hs`, m.
-    pub hs: f64,
-    /// Peak period `Tp`, s.
-    pub tp: f64,
-    /// Peak enhancement `γ`.
-    #[serde(default = "jonswap_gamma")]
-    pub gamma: f64,
-    /// Seed: the same seed, the same sea.
-    #[serde(default)]
-    pub seed: u64,
-    /// Number of sinusoids.
-    #[serde(default = "jonswap_components")]
-    pub components: usize,
-    /// N per m of elevation, for `platform.forcing` only; `platform.stiffness`
-    /// if not given.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub gain: Option<f64>,
-}
-
-impl JonswapSpec {
-    /// The spectrum, for the runtime.
-    pub fn sea(&self) -> Jonswap {
-        Jonswap {
-            hs: self.hs,
-            tp: self.tp,
-            gamma: self.gamma,
-            seed: self.seed,
-            components: self.components,
-        }
-    }
-}
-
-fn jonswap_gamma() -> f64 {
-    3.3
-}
-
-fn jonswap_components() -> usize {
-    200
 }
 
 /// Joint springs and dampers; the hang-off joint (joint 1) on its own.
@@ -480,12 +373,27 @@ pub struct Initial {
     /// `ẏ(0)`, m/s.
     #[serde(default)]
     pub y_rate: f64,
-    /// `θ̇_i(0)` for every link, rad/s.
+    /// `θ̇_i(0)` for every link, rad/s: each link turning in its vertical
+    /// plane (the planar shapes only; 0 with `"directions"`).
     #[serde(default)]
     pub angle_rate: f64,
+    /// 3D only, for `shape = "directions"`: each link's direction `[x, y, z]`
+    /// from its upper to its lower node, one per link, normalised on reading.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub directions: Vec<Vec<f64>>,
+    /// 3D only: the planar shape turned about the vertical by this heading,
+    /// degrees from `+x` towards `+y`. For `shape = "static"` in a current
+    /// it defaults to, and must equal, `water.current_heading`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heading: Option<f64>,
+    /// 3D only: every link starts turning about the vertical at this rate,
+    /// rad/s, `ė_i = swing_rate ẑ × e_i` (added to `angle_rate`'s).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub swing_rate: f64,
     /// For `shape = "static"` with a fixed end only: where the end is held,
     /// `[x, z]` in m (`z` up, origin at the platform's equilibrium hang-off
-    /// point). Other shapes are anchored where they end.
+    /// point; in 3D, in the vertical plane at the static shape's heading).
+    /// Other shapes are anchored where they end.
     #[serde(
         default,
         skip_serializing_if = "Option::is_none",
@@ -515,6 +423,9 @@ impl Default for Initial {
             y: 0.0,
             y_rate: 0.0,
             angle_rate: 0.0,
+            directions: Vec::new(),
+            heading: None,
+            swing_rate: 0.0,
             anchor: None,
         }
     }
@@ -535,6 +446,8 @@ pub enum Shape {
     /// The static equilibrium (`cable static`), with a fixed end held at
     /// `initial.anchor`; `y(0)` is solved for unless the platform is held.
     Static,
+    /// 3D only: `initial.directions`, each link's direction in space.
+    Directions,
 }
 
 /// Duration, frames and integrator.

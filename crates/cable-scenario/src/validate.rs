@@ -113,7 +113,7 @@ impl Checks {
         self.runtime(field, params::non_negative("", None, v))
     }
 
-    fn finite(&mut self, field: &str, v: f64) -> bool {
+    pub(crate) fn finite(&mut self, field: &str, v: f64) -> bool {
         self.runtime(field, params::finite("", None, v))
     }
 
@@ -150,6 +150,7 @@ impl Scenario {
         self.check_joints_and_drag(&mut c);
         self.check_end(&mut c);
         self.check_initial(&mut c);
+        self.check_space(&mut c);
         self.check_simulation(&mut c);
         if c.problems.is_empty() {
             self.check_size(&mut c, flags);
@@ -223,39 +224,70 @@ impl Scenario {
                 }
             }
         }
-        match (p.motion, &p.heave) {
-            (PlatformMotion::Prescribed, None) => c.fail(
+        self.check_prescribed(c);
+    }
+
+    /// The prescribed motion's signals, each only with `motion = "prescribed"`
+    /// (the 3D keys' own checks are in [`crate::validate3d`]).
+    fn check_prescribed(&self, c: &mut Checks) {
+        let p = &self.platform;
+        let prescribed = p.motion == PlatformMotion::Prescribed;
+        for (field, signal) in [
+            ("platform.heave", &p.heave),
+            ("platform.surge", &p.surge),
+            ("platform.sway", &p.sway),
+        ] {
+            match signal {
+                Some(_) if !prescribed => {
+                    c.fail(field, "applies with `motion = \"prescribed\"` only");
+                }
+                Some(HeaveSpec::Harmonic(h)) => c.harmonic(field, h),
+                Some(HeaveSpec::Jonswap(j)) => {
+                    c.jonswap(field, j);
+                    if j.gain.is_some() {
+                        c.fail(
+                            format!("{field}.gain"),
+                            "applies to `platform.forcing` only: a prescribed motion is \
+                             the sea surface itself, in m",
+                        );
+                    }
+                }
+                None => {}
+            }
+        }
+        if p.track.is_some() && !prescribed {
+            c.fail(
+                "platform.track",
+                "applies with `motion = \"prescribed\"` only",
+            );
+        }
+        if !prescribed {
+            return;
+        }
+        let path = p.surge.is_some() || p.sway.is_some() || p.track.is_some();
+        match (path, &p.heave) {
+            (false, None) if self.dimensions == 3 => c.fail(
+                "platform.motion",
+                "`motion = \"prescribed\"` needs at least one of `surge`, `sway` and `heave` \
+                 (each `{ kind = \"harmonic\", amplitude, omega }` or `{ kind = \"jonswap\", \
+                 hs, tp }`), or `track = \"file.csv\"`",
+            ),
+            (false, None) => c.fail(
                 "platform.heave",
                 "`motion = \"prescribed\"` needs `heave = { kind = \"harmonic\", amplitude, omega }` \
                  or `{ kind = \"jonswap\", hs, tp }`",
             ),
-            (PlatformMotion::Prescribed, Some(h)) => {
-                match h {
-                    HeaveSpec::Harmonic(h) => c.harmonic("platform.heave", h),
-                    HeaveSpec::Jonswap(j) => {
-                        c.jonswap("platform.heave", j);
-                        if j.gain.is_some() {
-                            c.fail(
-                                "platform.heave.gain",
-                                "applies to `platform.forcing` only: a prescribed heave is \
-                                 the sea surface itself, in m",
-                            );
-                        }
-                    }
-                }
-                if self.initial.y != 0.0 || self.initial.y_rate != 0.0 {
-                    c.fail(
-                        "initial.y",
-                        "a prescribed heave sets y(0) and ẏ(0) itself: leave `initial.y` and \
-                         `initial.y_rate` out",
-                    );
-                }
-            }
-            (_, Some(_)) => c.fail(
-                "platform.heave",
-                "applies with `motion = \"prescribed\"` only",
+            _ if self.initial.y == 0.0 && self.initial.y_rate == 0.0 => {}
+            (false, Some(_)) => c.fail(
+                "initial.y",
+                "a prescribed heave sets y(0) and ẏ(0) itself: leave `initial.y` and \
+                 `initial.y_rate` out",
             ),
-            (_, None) => {}
+            (true, _) => c.fail(
+                "initial.y",
+                "a prescribed path sets the hang-off's start P_0(0) and Ṗ_0(0) itself: leave \
+                 `initial.y` and `initial.y_rate` out",
+            ),
         }
     }
 
@@ -397,6 +429,10 @@ impl Scenario {
                 "the wave force (the sea's elevation times its gain)",
             ),
             "platform.heave" => ("platform.heave", "the prescribed heave"),
+            "platform.surge" => ("platform.surge", "the prescribed surge"),
+            "platform.sway" => ("platform.sway", "the prescribed sway"),
+            "platform.track" => ("platform.track", "the track"),
+            "current.heading" => ("water.current_heading", "the current's heading"),
             "segment.radius" => ("cable.radius", "the radius"),
             "segment.density" => ("cable.density", "the density"),
             "water_density" => ("water.density", "the water density"),

@@ -1,0 +1,326 @@
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use cable_runtime::model::params::Motion;
+
+use super::*;
+use crate::schema::{DragModel, HarmonicSpec};
+
+fn preset(name: &str) -> Scenario {
+    Scenario::preset(name).unwrap_or_else(|| panic!("{name}"))
+}
+
+fn spatial(name: &str) -> Scenario {
+    let mut s = preset(name);
+    s.dimensions = 3;
+    s
+}
+
+fn close(a: &[f64], b: &[f64], tol: f64) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= tol)
+}
+
+/// Link `i`'s (1-based) direction and rate in a 3D state.
+fn link(v: &[f64], i: usize) -> [f64; 3] {
+    [v[3 * i], v[3 * i + 1], v[3 * i + 2]]
+}
+
+#[test]
+fn unit_directions_are_scaled_safely() {
+    assert_eq!(unit_direction(&[0.0, 3.0, -4.0]), Ok([0.0, 0.6, -0.8]));
+    assert_eq!(unit_direction(&[5e-324, 0.0, 0.0]), Ok([1.0, 0.0, 0.0]));
+    assert_eq!(unit_direction(&[1e308, 1e308, 0.0]).map(|e| e[2]), Ok(0.0));
+    assert!(unit_direction(&[0.0, -0.0, 0.0]).is_err());
+    assert!(unit_direction(&[1.0, 2.0]).is_err());
+    assert!(unit_direction(&[1.0, f64::NEG_INFINITY, 0.0]).is_err());
+}
+
+#[test]
+fn folds_are_bends_of_exactly_180_degrees() {
+    assert_eq!(folds(&[[0.0, 0.0, 1.0]]), [1]);
+    assert_eq!(folds(&[[0.0, 0.0, -1.0], [0.0, 0.0, 1.0]]), [2]);
+    assert_eq!(
+        folds(&[[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]),
+        Vec::<usize>::new()
+    );
+    let h = 0.5f64.sqrt();
+    assert_eq!(folds(&[[h, h, 0.0], [-h, -h, 0.0], [h, h, 0.0]]), [2, 3]);
+    assert!(same_heading(90.0, -270.0) && same_heading(0.0, 720.0));
+    assert!(!same_heading(90.0, 90.001));
+}
+
+#[test]
+fn a_planar_preset_in_3d_starts_as_its_planar_state_mapped() {
+    for name in ["paper-free", "paper-fixed", "tether-current"] {
+        let s = spatial(name);
+        assert_eq!(s.dimensions(), 3);
+        let (q, qd) = s.initial_state().unwrap();
+        let (q3, qd3) = from_planar(&q, &qd);
+        assert_eq!(s.initial_state_3d().unwrap(), (q3, qd3), "{name}");
+        let p = s.params().unwrap();
+        assert_eq!(p, preset(name).params().unwrap(), "{name}");
+        assert_eq!(
+            s.anchor_3d(),
+            s.anchor().map(|[x, z]| [x, 0.0, z]),
+            "{name}"
+        );
+    }
+    // paper-fixed's L ends 120 m out and 120 m down, to rounding.
+    let a = spatial("paper-fixed").anchor_3d().unwrap();
+    assert!(close(&a, &[120.0, 0.0, -120.0], 1e-9), "{a:?}");
+}
+
+#[test]
+fn a_heading_turns_the_planar_shape_and_its_anchor_about_z() {
+    let mut s = spatial("paper-fixed");
+    s.initial.heading = Some(90.0);
+    s.initial.angle_rate = 0.2;
+    let (q, qd) = s.initial_state_3d().unwrap();
+    // The L: horizontal links along +y now, then straight down.
+    assert!(close(&link(&q, 1), &[0.0, 1.0, 0.0], 1e-15));
+    assert!(close(&link(&q, 80), &[0.0, 0.0, -1.0], 1e-15));
+    // θ̇ turns each link in its vertical plane, now the y–z plane.
+    assert!(close(&link(&qd, 1), &[0.0, 0.0, 0.2], 1e-15));
+    assert!(close(&link(&qd, 80), &[0.0, 0.2, 0.0], 1e-15));
+    let a = s.anchor_3d().unwrap();
+    assert!(close(&a, &[0.0, 120.0, -120.0], 1e-9), "{a:?}");
+}
+
+#[test]
+fn a_swing_turns_every_link_about_the_vertical() {
+    let mut s = spatial("paper-free");
+    s.initial.heading = Some(30.0);
+    s.initial.swing_rate = 0.01;
+    s.initial.angle_rate = 0.5;
+    let (q, qd) = s.initial_state_3d().unwrap();
+    let psi = 30f64.to_radians();
+    for i in 1..=60 {
+        let e = link(&q, i);
+        assert!(close(&e, &[psi.cos(), psi.sin(), 0.0], 1e-15), "{e:?}");
+        // θ̇ = 0.5 tips the horizontal link down; the swing turns it sideways.
+        let want = [-0.01 * psi.sin(), 0.01 * psi.cos(), 0.5];
+        assert!(close(&link(&qd, i), &want, 1e-15), "{:?}", link(&qd, i));
+    }
+    assert_eq!(preset("paper-free-3d").initial.swing_rate, 0.01);
+}
+
+#[test]
+fn directions_are_normalised_and_start_from_initial_y() {
+    let mut s = spatial("paper-fixed");
+    s.cable.links = 3;
+    s.initial.shape = Shape::Directions;
+    s.initial.directions = vec![
+        vec![0.0, 3.0, -4.0],
+        vec![2.0, 0.0, 0.0],
+        vec![0.0, 0.0, -0.5],
+    ];
+    s.initial.y = 0.5;
+    s.initial.y_rate = -0.1;
+    s.initial.swing_rate = 1.0;
+    s.initial.angle_rate = 0.0;
+    assert_eq!(s.validate(), Ok(()));
+    let (q, qd) = s.initial_state_3d().unwrap();
+    assert_eq!(
+        q,
+        [
+            0.0, 0.0, -0.5, 0.0, 0.6, -0.8, 1.0, 0.0, 0.0, 0.0, 0.0, -1.0
+        ]
+    );
+    assert_eq!(
+        qd,
+        [0.0, 0.0, 0.1, -0.6, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0]
+    );
+    // 80 m links: the end 80 m along each direction from the hang-off.
+    let a = s.anchor_3d().unwrap();
+    assert!(close(&a, &[80.0, 48.0, -0.5 - 64.0 - 80.0], 1e-12), "{a:?}");
+    assert_eq!(s.anchor(), Some([a[0], a[2]]));
+    // Out of the x–z plane there is no planar state.
+    assert!(s.initial_state().is_err());
+    s.initial.directions[0] = vec![3.0, 0.0, -4.0];
+    let (q, _) = s.initial_state().unwrap();
+    assert!(
+        close(&q[1..], &[0.6f64.atan2(0.8), FRAC_PI_2, 0.0], 1e-15),
+        "{q:?}"
+    );
+}
+
+#[test]
+fn surge_and_heave_make_a_path_that_starts_the_hang_off() {
+    let s = preset("tether-crossflow");
+    assert_eq!(s.dimensions(), 3);
+    let p = s.params().unwrap();
+    assert_eq!(p.hydro.current.heading, FRAC_PI_2);
+    let Motion::Path(path) = &p.platform.motion else {
+        panic!("{:?}", p.platform.motion);
+    };
+    let (w1, w2) = (2.0 * PI / 10.0, 2.0 * PI / 8.0);
+    assert!(close(&path.velocity(0.0), &[2.0 * w1, 0.0, -w2], 1e-15));
+    assert!(close(
+        &path.position(2.5),
+        &[2.0, 0.0, -(2.5 * w2).sin()],
+        1e-15
+    ));
+    assert!(p.validate().is_ok() && p.validate_planar().is_err());
+    let (q, qd) = s.initial_state_3d().unwrap();
+    assert_eq!(q.len(), 3 * 51);
+    assert_eq!(&q[..3], &[0.0, 0.0, 0.0]);
+    assert!(close(&qd[..3], &[2.0 * w1, 0.0, -w2], 1e-15));
+    assert!(close(&q[3..6], &[0.0, 0.0, -1.0], 0.0));
+    assert!(qd[3..].iter().all(|v| *v == 0.0));
+    // Sway alone, with a phase.
+    let mut s = s;
+    s.platform.surge = None;
+    s.platform.heave = None;
+    s.platform.sway = Some(HeaveSpec::Harmonic(HarmonicSpec {
+        amplitude: 3.0,
+        omega: 1.0,
+        phase: FRAC_PI_2,
+    }));
+    let (q, _) = s.initial_state_3d().unwrap();
+    assert!(close(&q[..3], &[0.0, 3.0, 0.0], 1e-15), "{:?}", &q[..3]);
+}
+
+#[test]
+fn a_heave_alone_stays_the_planar_prescribed_heave_in_3d() {
+    let mut s = spatial("tether-current");
+    s.platform.motion = PlatformMotion::Prescribed;
+    s.platform.heave = Some(HeaveSpec::Harmonic(HarmonicSpec {
+        amplitude: 1.0,
+        omega: 0.8,
+        phase: FRAC_PI_2,
+    }));
+    let p = s.params().unwrap();
+    assert!(matches!(p.platform.motion, Motion::Prescribed(_)));
+    assert!(p.validate_planar().is_ok());
+    let (q, qd) = s.initial_state_3d().unwrap();
+    assert!(close(&q[..3], &[0.0, 0.0, -1.0], 1e-15));
+    assert!(close(&qd[..3], &[0.0, 0.0, 0.0], 1e-15));
+}
+
+#[test]
+fn a_track_file_is_the_path() {
+    let dir = std::env::temp_dir().join(format!("cable-scenario-path-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("t.csv"),
+        "t,x,y,z\n-1,0,0,0\n0,1,2,-3\n100,1,2,-3\n",
+    )
+    .unwrap();
+    let mut s = preset("tether-crossflow");
+    s.platform.surge = None;
+    s.platform.heave = None;
+    s.platform.track = Some("t.csv".into());
+    s.source_dir = Some(dir.clone());
+    assert_eq!(s.validate(), Ok(()));
+    let p = s.params().unwrap();
+    assert!(matches!(p.platform.motion, Motion::Path(Path::Track(_))));
+    let (q, _) = s.initial_state_3d().unwrap();
+    assert!(close(&q[..3], &[1.0, 2.0, -3.0], 1e-12), "{:?}", &q[..3]);
+    // Written back as given, relative.
+    assert!(s.to_toml().contains("track = \"t.csv\""));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_static_shape_in_3d_is_the_planar_equilibrium_turned_downstream() {
+    let mut s = spatial("tether-current");
+    s.initial.shape = Shape::Static;
+    s.water.current_heading = 90.0;
+    let planar = {
+        let mut p = s.clone();
+        p.water.current_heading = 0.0;
+        let (q, qd) = p.initial_state().unwrap();
+        from_planar(&q, &qd)
+    };
+    assert_eq!(s.shape_heading(), 90.0);
+    let (q, qd) = s.initial_state_3d().unwrap();
+    for i in 1..=50 {
+        let (e, f) = (link(&q, i), link(&planar.0, i));
+        assert!(close(&e, &[-f[1], f[0], f[2]], 1e-15), "{i}: {e:?} {f:?}");
+        // Downstream is +y.
+        assert!(e[1] > 0.0 && e[0].abs() < 1e-15, "{i}: {e:?}");
+    }
+    assert_eq!(&q[..3], &planar.0[..3]);
+    assert_eq!(qd, planar.1);
+    // Still water: initial.heading turns it.
+    s.water.current = 0.0;
+    s.initial.heading = Some(45.0);
+    assert_eq!(s.shape_heading(), 45.0);
+    // The paper's drag sees no current: the heading is free.
+    let mut s = spatial("tether-current");
+    s.drag = crate::schema::Drag::of(DragModel::Paper);
+    s.initial.shape = Shape::Static;
+    assert!(!s.has_current());
+}
+
+#[test]
+fn a_fixed_end_s_static_shape_off_the_current_s_plane_is_an_error() {
+    let mut s = spatial("paper-fixed");
+    s.cable.links = 20;
+    s.initial.shape = Shape::Static;
+    s.initial.anchor = Some([120.0, -120.0]);
+    s.drag = crate::schema::Drag::of(DragModel::Morison);
+    s.water.current = 0.2;
+    s.water.current_heading = -90.0;
+    // The plane follows the current: the anchor at −y.
+    let a = s.anchor_3d().unwrap();
+    assert!(close(&a, &[0.0, -120.0, -120.0], 1e-12), "{a:?}");
+    let (q, _) = s.initial_state_3d().unwrap();
+    let l = 240.0 / 20.0;
+    let end: Vec<f64> = (0..3)
+        .map(|k| q[k] + (1..=20).map(|i| l * q[3 * i + k]).sum::<f64>())
+        .collect();
+    assert!(close(&end, &a, 1e-6), "{end:?} {a:?}");
+    s.initial.heading = Some(0.0);
+    let e = s.initial_state_3d().unwrap_err().to_string();
+    assert!(e.contains("not supported"), "{e}");
+    assert!(
+        e.contains("initial.heading = 0°") && e.contains("= -90°"),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_3d_keys_round_trip_through_toml() {
+    let mut s = spatial("paper-fixed");
+    s.cable.links = 2;
+    s.initial.shape = Shape::Directions;
+    s.initial.directions = vec![vec![1.0, 2.0, -3.0], vec![0.0, -1.0, 0.0]];
+    s.initial.swing_rate = -0.25;
+    s.water.current_heading = 12.5;
+    s.platform.motion = PlatformMotion::Prescribed;
+    let h = HarmonicSpec {
+        amplitude: 1.0,
+        omega: 0.5,
+        phase: 0.25,
+    };
+    s.platform.surge = Some(HeaveSpec::Harmonic(h));
+    s.platform.sway = Some(HeaveSpec::Harmonic(HarmonicSpec { phase: 1.0, ..h }));
+    s.platform.heave = Some(HeaveSpec::Harmonic(HarmonicSpec { omega: 2.0, ..h }));
+    assert_eq!(s.validate(), Ok(()));
+    let text = s.to_toml();
+    assert!(
+        text.starts_with("name = \"paper-fixed\"\ndimensions = 3\n"),
+        "{text}"
+    );
+    assert_eq!(Scenario::from_toml(&text, "again").unwrap(), s, "{text}");
+    s.platform.surge = None;
+    s.platform.sway = None;
+    s.platform.heave = None;
+    s.platform.track = Some("a/b.csv".into());
+    s.initial.shape = Shape::L;
+    s.initial.directions.clear();
+    s.initial.heading = Some(-30.0);
+    assert_eq!(Scenario::parse(&s.to_toml(), "again").unwrap(), s);
+    // The planar defaults are left out.
+    let text = preset("paper-free").to_toml();
+    for key in [
+        "dimensions",
+        "heading",
+        "swing_rate",
+        "directions",
+        "surge",
+        "track",
+    ] {
+        assert!(!text.contains(key), "{key} in\n{text}");
+    }
+}
