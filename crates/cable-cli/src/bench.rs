@@ -182,11 +182,26 @@ pub fn run(m: &ArgMatches) -> anyhow::Result<()> {
     let dynamic = DynamicCable::new(&params)?;
     let spatial = DynamicCable3::new(&params)?;
     let three = m.get_one::<String>("dimensions").map(String::as_str) == Some("3");
+    let generated_3d = match three.then(|| crate::models::compiled_3d(&params)).flatten() {
+        Some(model) => Some(model?.0),
+        None if three => {
+            eprintln!(
+                "no generated 3D model is compiled in for {n} links (there are: {}); \
+                 timing DynamicCable3 only",
+                crate::models::COMPILED_3D
+            );
+            None
+        }
+        None => None,
+    };
     let mut list = Vec::new();
     if let Some(model) = &generated {
         variants(model.as_ref(), "generated", &mut list);
     }
     variants(&dynamic, "dynamic", &mut list);
+    if let Some(model) = &generated_3d {
+        variant_3d(model.as_ref(), "generated-3d", &mut list);
+    }
     if three {
         variant_3d(&spatial, "dynamic-3d", &mut list);
     }

@@ -13,6 +13,7 @@ mod plot;
 mod progress;
 mod run;
 mod statics;
+mod writers;
 
 use std::process::ExitCode;
 

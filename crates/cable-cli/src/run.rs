@@ -8,15 +8,14 @@
 use std::fs;
 use std::io;
 use std::path::{Path, PathBuf};
-use std::sync::mpsc;
-use std::thread;
 use std::time::{Duration, Instant};
 
+use cable_runtime::CableModel;
 use cable_runtime::integrate::{IntegrateError, Stats, Stopped};
-use cable_runtime::physics::tension::TensionRecovery;
-use cable_runtime::simulate::{self, Frame};
-use cable_runtime::{CableModel, CableParams, End};
-use cable_scenario::output::{self as files, Csv, frame_decimals};
+use cable_runtime::model::params::Motion;
+use cable_runtime::simulate;
+use cable_runtime::space::{self, SpatialCable};
+use cable_scenario::output::{self as files, frame_decimals};
 use cable_scenario::{
     MAX_FRAMES, MAX_LINKS, MAX_OUTPUT_BYTES, MAX_RK4_STEPS, PRESETS, RunFlags, Scenario,
     ScenarioError, preset_toml,
@@ -71,7 +70,7 @@ impl Error {
     }
 }
 
-fn output_error(path: &Path) -> impl FnOnce(io::Error) -> Error + '_ {
+pub(crate) fn output_error(path: &Path) -> impl FnOnce(io::Error) -> Error + '_ {
     move |cause| Error::Output {
         path: path.display().to_string(),
         cause,
@@ -336,9 +335,15 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
             out.display()
         )));
     }
+    let three = scenario.dimensions() == 3;
     // Solved once, here, so that a static shape that has no equilibrium is bad
     // input (exit 2, nothing written).
-    let initial = scenario.initial_state().map_err(|e| {
+    let initial = if three {
+        scenario.initial_state_3d()
+    } else {
+        scenario.initial_state()
+    }
+    .map_err(|e| {
         ScenarioError::single(
             arg,
             Some("initial.shape"),
@@ -354,8 +359,30 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         pictures: (scenario.output.pictures && !m.get_flag("no-pictures"))
             .then(|| crate::plot::options(m)),
     };
-    let (model, info) = crate::models::best(&params).map_err(|e| Error::Usage(e.to_string()))?;
-    execute(model.as_ref(), info, &scenario, &out, &options)
+    let usage = |e: cable_runtime::ParamError| Error::Usage(e.to_string());
+    if three {
+        let (model, info) = crate::models::best_3d(&params).map_err(usage)?;
+        execute(Chain::Spatial(model.as_ref()), info, &scenario, &out, &options)
+    } else {
+        let (model, info) = crate::models::best(&params).map_err(usage)?;
+        execute(Chain::Planar(model.as_ref()), info, &scenario, &out, &options)
+    }
+}
+
+/// The model a run integrates: planar or in space.
+#[derive(Clone, Copy)]
+enum Chain<'a> {
+    Planar(&'a dyn CableModel),
+    Spatial(&'a dyn SpatialCable),
+}
+
+impl Chain<'_> {
+    fn params(&self) -> &cable_runtime::CableParams {
+        match self {
+            Chain::Planar(m) => m.params(),
+            Chain::Spatial(m) => m.params(),
+        }
+    }
 }
 
 /// The run's start and what `cable run` writes besides frames, series and run.json.
@@ -371,251 +398,7 @@ struct RunOptions {
 }
 
 use crate::models::ModelInfo;
-
-/// The CSV files, streamed as frames arrive: the simulation's thread
-/// computes each frame's numbers, a thread of their own formats and writes
-/// them, so that the two overlap.
-struct Writers {
-    /// To the writing thread, [`BATCH`] frames' numbers at a time (see
-    /// [`Rows`]); `None` once it has stopped.
-    rows: Option<mpsc::SyncSender<Vec<f64>>>,
-    /// The vectors it is done with, back for reuse.
-    spare: mpsc::Receiver<Vec<f64>>,
-    thread: Option<thread::JoinHandle<io::Result<()>>>,
-    /// The frames not yet handed over.
-    batch: Vec<f64>,
-    anchored: bool,
-    tensions: bool,
-    recovery: TensionRecovery,
-    count: usize,
-}
-
-/// About the bytes of rows gathered between writes to a file.
-const BUFFER: usize = 256 << 10;
-
-/// Frames handed over at once (one wake-up of the writing thread).
-const BATCH: usize = 64;
-
-/// Batches handed over but not yet written, at most.
-const QUEUE: usize = 4;
-
-/// The writing thread's files and layout. Frames come in batches, each frame
-/// [`Rows::width`] numbers:
-/// `t, x0, z0, …, xn, zn, y, ẏ, tip_x, tip_z, kinetic, potential,
-/// dissipated, top_tension`, then `anchor_tension` for a fixed end, then
-/// `T1, …, Tn, T_end` with tensions.
-struct Rows {
-    frames: Sink,
-    series: Sink,
-    tensions: Option<Sink>,
-    links: usize,
-    anchored: bool,
-    /// Decimals that print every frame time on its grid exactly.
-    decimals: Option<usize>,
-}
-
-impl Rows {
-    /// The numbers of one frame.
-    fn width(&self) -> usize {
-        let tensions = if self.tensions.is_some() {
-            self.links + 1
-        } else {
-            0
-        };
-        1 + 2 * (self.links + 1) + 8 + usize::from(self.anchored) + tensions
-    }
-
-    /// Writes every frame that arrives, handing the vectors back, until the
-    /// simulation hangs up; then flushes.
-    fn write(
-        mut self,
-        rows: mpsc::Receiver<Vec<f64>>,
-        spare: mpsc::SyncSender<Vec<f64>>,
-    ) -> io::Result<()> {
-        let mut time = Csv::new();
-        let nodes = 2 * (self.links + 1);
-        let series = 8 + usize::from(self.anchored);
-        let width = self.width();
-        for batch in rows {
-            for row in batch.chunks_exact(width) {
-                time.clear();
-                time.time(row[0], self.decimals);
-                let time = time.as_str();
-                let (positions, rest) = row[1..].split_at(nodes);
-                let (values, tensions) = rest.split_at(series);
-                self.frames.row(time, positions)?;
-                self.series.row(time, values)?;
-                if let Some(out) = &mut self.tensions {
-                    out.row(time, tensions)?;
-                }
-            }
-            // The simulation may be done with them: no matter.
-            let _ = spare.try_send(batch);
-        }
-        self.frames.flush()?;
-        self.series.flush()?;
-        if let Some(t) = &mut self.tensions {
-            t.flush()?;
-        }
-        Ok(())
-    }
-}
-
-/// One CSV file, its rows gathered in a [`Csv`] and written in pieces of
-/// about [`BUFFER`] bytes.
-struct Sink {
-    file: fs::File,
-    text: Csv,
-}
-
-impl Sink {
-    fn create(path: &Path) -> io::Result<Sink> {
-        Ok(Sink {
-            file: fs::File::create(path)?,
-            text: Csv::new(),
-        })
-    }
-
-    /// A row: `time`, then `values`.
-    fn row(&mut self, time: &str, values: &[f64]) -> io::Result<()> {
-        self.text.field(time);
-        for &v in values {
-            self.text.num(v);
-        }
-        self.text.end_row();
-        if self.text.as_bytes().len() >= BUFFER {
-            self.text.write_to(&mut self.file)?;
-        }
-        Ok(())
-    }
-
-    /// The header row.
-    fn header(&mut self, header: &str) {
-        self.text.field(header);
-        self.text.end_row();
-    }
-
-    fn flush(&mut self) -> io::Result<()> {
-        self.text.write_to(&mut self.file)
-    }
-}
-
-impl Writers {
-    fn create(
-        dir: &Path,
-        params: &CableParams,
-        end: End,
-        tensions: bool,
-        decimals: Option<usize>,
-    ) -> Result<Self, Error> {
-        let n = params.n();
-        let open = |name: &str| {
-            let path = dir.join(name);
-            Sink::create(&path).map_err(output_error(&path))
-        };
-        let mut sinks = Rows {
-            frames: open(files::FRAMES_CSV)?,
-            series: open(files::SERIES_CSV)?,
-            tensions: if tensions {
-                Some(open(files::TENSIONS_CSV)?)
-            } else {
-                None
-            },
-            links: n,
-            anchored: end == End::Fixed,
-            decimals,
-        };
-        sinks.frames.header(&files::frames_header(n));
-        sinks.series.header(&files::series_columns(end).join(","));
-        if let Some(t) = &mut sinks.tensions {
-            t.header(&files::tensions_header(n));
-        }
-        let width = sinks.width();
-        let (rows, received) = mpsc::sync_channel(QUEUE);
-        let (give_back, spare) = mpsc::sync_channel(QUEUE + 2);
-        let thread = thread::Builder::new()
-            .name("csv".into())
-            .spawn(move || sinks.write(received, give_back))
-            .map_err(output_error(dir))?;
-        Ok(Writers {
-            rows: Some(rows),
-            spare,
-            thread: Some(thread),
-            batch: Vec::with_capacity(BATCH * width),
-            anchored: end == End::Fixed,
-            tensions,
-            recovery: TensionRecovery::new(params),
-            count: 0,
-        })
-    }
-
-    fn frame<M: CableModel + ?Sized>(&mut self, model: &M, f: &Frame<'_>) -> io::Result<()> {
-        let row = &mut self.batch;
-        row.push(f.t);
-        row.extend(f.nodes.iter().flatten());
-        let [tip_x, tip_z] = f.nodes[f.nodes.len() - 1];
-        let tensions = self.recovery.of_state(model, f.t, f.q, f.qd);
-        row.extend([
-            f.q[0],
-            f.qd[0],
-            tip_x,
-            tip_z,
-            f.energy.kinetic,
-            f.energy.potential,
-            f.dissipated,
-            tensions.top_tension(),
-        ]);
-        if self.anchored {
-            row.push(tensions.end_tension());
-        }
-        if self.tensions {
-            row.extend((1..=tensions.len()).map(|k| tensions.tension(k)));
-            row.push(tensions.end_tension());
-        }
-        self.count += 1;
-        if self.count.is_multiple_of(BATCH) {
-            self.hand_over()?;
-        }
-        Ok(())
-    }
-
-    /// Hands the frames gathered over to the writing thread.
-    fn hand_over(&mut self) -> io::Result<()> {
-        let mut next = self.spare.try_recv().unwrap_or_default();
-        next.clear();
-        let batch = std::mem::replace(&mut self.batch, next);
-        let sent = match &self.rows {
-            Some(rows) => rows.send(batch).is_ok(),
-            None => false,
-        };
-        if !sent {
-            // The writing thread stopped: its error.
-            return Err(self.stop().err().unwrap_or_else(|| {
-                io::Error::other("the CSV files were closed before the run ended")
-            }));
-        }
-        Ok(())
-    }
-
-    /// Hangs up and waits for the writing thread: its error, if any.
-    fn stop(&mut self) -> io::Result<()> {
-        self.rows = None;
-        match self.thread.take() {
-            Some(thread) => thread
-                .join()
-                .unwrap_or_else(|panic| std::panic::resume_unwind(panic)),
-            None => Ok(()),
-        }
-    }
-
-    fn finish(mut self) -> io::Result<usize> {
-        if !self.batch.is_empty() {
-            self.hand_over()?;
-        }
-        self.stop()?;
-        Ok(self.count)
-    }
-}
+use crate::writers::{Layout, Writers};
 
 /// Simulated time against the duration.
 struct Progress {
@@ -659,8 +442,8 @@ fn failed_sibling(out: &Path) -> PathBuf {
     out.with_file_name(name)
 }
 
-fn execute<M: CableModel + ?Sized>(
-    model: &M,
+fn execute(
+    model: Chain<'_>,
     info: ModelInfo,
     scenario: &Scenario,
     out: &Path,
@@ -713,8 +496,8 @@ fn execute<M: CableModel + ?Sized>(
 
 /// Simulates into `dir`; `Some(cause)` when the simulation blew up (the frames
 /// up to then and run.json are written all the same).
-fn write_outputs<M: CableModel + ?Sized>(
-    model: &M,
+fn write_outputs(
+    model: Chain<'_>,
     info: ModelInfo,
     scenario: &Scenario,
     dir: &Path,
@@ -724,9 +507,16 @@ fn write_outputs<M: CableModel + ?Sized>(
     let (quiet, tensions) = (options.quiet, options.tensions);
     let (q0, qd0) = &options.initial;
     let sim = &scenario.simulation;
+    let layout = match model {
+        Chain::Planar(_) => Layout::Planar,
+        Chain::Spatial(m) => Layout::Spatial {
+            moving: matches!(m.params().platform.motion, Motion::Path(_)),
+        },
+    };
     let mut writers = Writers::create(
         dir,
         model.params(),
+        layout,
         scenario.end_kind(),
         tensions,
         frame_decimals(sim.frame_dt, sim.duration),
@@ -734,20 +524,23 @@ fn write_outputs<M: CableModel + ?Sized>(
     let mut progress = Progress::new(scenario.simulation.duration, quiet);
     let mut output_time = Duration::ZERO;
     let sim_start = Instant::now();
-    let outcome = simulate::run_counted(
-        model,
-        &scenario.integrator(),
-        scenario.schedule(),
-        q0,
-        qd0,
-        |frame| {
+    let (integrator, schedule) = (scenario.integrator(), scenario.schedule());
+    let outcome = match model {
+        Chain::Planar(m) => simulate::run_counted(m, &integrator, schedule, q0, qd0, |frame| {
             let t0 = Instant::now();
-            let r = writers.frame(model, &frame);
+            let r = writers.frame(m, &frame);
             progress.at(frame.t);
             output_time += t0.elapsed();
             r
-        },
-    );
+        }),
+        Chain::Spatial(m) => space::run_counted(m, &integrator, schedule, q0, qd0, |frame| {
+            let t0 = Instant::now();
+            let r = writers.frame_3d(m, &frame);
+            progress.at(frame.t);
+            output_time += t0.elapsed();
+            r
+        }),
+    };
     let integrate_time = sim_start.elapsed();
     progress.done();
     let frames = writers.finish().map_err(output_error(dir))?;
@@ -824,6 +617,7 @@ impl RunRecord<'_> {
             "cable_version": self.version,
             "status": if self.failure.is_some() { "failed" } else { "completed" },
             "model": { "kind": self.model_kind, "type": self.model_name },
+            "dimensions": self.scenario.dimensions(),
             "frames": self.frames,
             "integrator": {
                 "accepted_steps": self.stats.accepted,

@@ -152,6 +152,10 @@ pub fn model(spec: &ModelSpec) -> TokenStream {
                 #n
             }
 
+            fn coefficients(&self) -> &::cable_runtime::__private::space::Coefficients3 {
+                &self.coef
+            }
+
             #acc
 
             fn dissipated_power(&self, t: f64, q: &[f64], qd: &[f64]) -> f64 {

@@ -294,10 +294,14 @@ fn cli_models() -> Result<String, syn::Error> {
 
 /// `10, 20, …`: the 3D models' sizes.
 fn sizes_3d() -> String {
-    MODELS
+    let mut n: Vec<usize> = MODELS
         .iter()
         .filter(|m| m.dimensions == 3)
-        .map(|m| m.links.to_string())
+        .map(|m| m.links)
+        .collect();
+    n.sort_unstable();
+    n.iter()
+        .map(usize::to_string)
         .collect::<Vec<_>>()
         .join(", ")
 }

@@ -24,6 +24,12 @@ pub const FULL_UNROLL_MAX: usize = 80;
 /// Links per block of the recursion's loop by default.
 pub const BLOCK_LINKS: usize = 16;
 
+/// [`FULL_UNROLL_MAX`] for 3D models.
+pub const FULL_UNROLL_MAX_3D: usize = 16;
+
+/// [`BLOCK_LINKS`] for 3D models.
+pub const BLOCK_LINKS_3D: usize = 4;
+
 /// How the O(n) recursion of `accelerations` is laid out.
 ///
 /// Written out link by link it is straight-line code of about 0.8 KB per link:
@@ -146,6 +152,12 @@ impl ModelSpec {
     /// Links per block of the recursion's loop, or `None` for no loop.
     pub fn recursion_block(&self) -> Option<usize> {
         match self.unroll {
+            // A 3D link's steps are about twice the planar code: written out
+            // at 80 links it ran 8.3 µs against 6.0 in blocks of 4 (which
+            // are level with blocks of 1 and with DynamicCable3's loop).
+            Unroll::Auto if self.dimensions == 3 && self.links > FULL_UNROLL_MAX_3D => {
+                Some(BLOCK_LINKS_3D)
+            }
             Unroll::Auto if self.links > FULL_UNROLL_MAX => Some(BLOCK_LINKS),
             Unroll::Auto | Unroll::Full => None,
             Unroll::Blocks(b) => Some(b),

@@ -58,7 +58,7 @@ pub fn compiled(p: &CableParams) -> Option<Chosen> {
     )
 }
 /// The sizes with a compiled-in 3D model, for messages.
-pub const COMPILED_3D: &str = "80, 10, 20, 40, 50, 60, 100, 160, 320";
+pub const COMPILED_3D: &str = "10, 20, 40, 50, 60, 80, 100, 160, 320";
 /// The compiled-in generated 3D model for these parameters, if there is one.
 pub fn compiled_3d(p: &CableParams) -> Option<Chosen3> {
     Some(

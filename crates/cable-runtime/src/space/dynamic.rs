@@ -28,11 +28,6 @@ impl DynamicCable3 {
             coef: Coefficients3::new(params),
         })
     }
-
-    /// The coefficients in use.
-    pub fn coefficients(&self) -> &Coefficients3 {
-        &self.coef
-    }
 }
 
 /// Values per link in the scratch: e, u, force, couple (3 each); then the
@@ -53,6 +48,10 @@ impl SpatialCable for DynamicCable3 {
 
     fn dissipated_power(&self, t: f64, q: &[f64], qd: &[f64]) -> f64 {
         super::dissipated_power(&self.coef, &self.params, t, q, qd)
+    }
+
+    fn coefficients(&self) -> &Coefficients3 {
+        &self.coef
     }
 }
 

@@ -20,6 +20,7 @@ mod coefficients;
 pub(crate) mod dynamic;
 mod energy;
 mod simulate;
+pub mod tension;
 mod vec3;
 
 pub use coefficients::Coefficients3;
@@ -39,6 +40,9 @@ pub trait SpatialCable {
     fn links(&self) -> usize {
         self.params().n()
     }
+
+    /// The coefficients the model computed from its parameters.
+    fn coefficients(&self) -> &Coefficients3;
 
     /// Length of `q`, `q̇` and `q̈`: `3 (n + 1)`.
     fn coordinates(&self) -> usize {
