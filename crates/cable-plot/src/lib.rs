@@ -29,8 +29,11 @@
 mod anim;
 mod aside;
 mod chart;
+mod csv;
 mod data;
 mod frames;
+mod gif_frame;
+mod glyphs;
 mod lzw;
 mod raster;
 mod series;
