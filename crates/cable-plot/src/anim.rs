@@ -12,10 +12,12 @@
 
 use plotters::prelude::*;
 
+use crate::axes3::{self, Box3};
 use crate::chart::{self, Area, Chart, Frame, message};
 use crate::data::{End, RunData};
 use crate::gif_frame::{Palette, Rect, TRANSPARENT, changed, compare, thick_line, unpack};
 use crate::glyphs::Label;
+use crate::projection::Projection;
 use crate::style::{self, FONT, colour};
 use crate::{ANIMATION_GIF, Animation, PlotError, PlotOptions, Progress, Stage, View, lzw};
 
@@ -27,6 +29,17 @@ pub struct Output {
     pub animation: Animation,
     /// Where metres land in each frame.
     pub view: View,
+    /// How the world is projected on them: a 3D run is shown in its
+    /// oblique view, a planar run from the side.
+    pub projection: Projection,
+}
+
+/// The axes drawn behind the frames.
+enum Axes {
+    /// A planar run's: x and z on a chart's mesh.
+    Planar,
+    /// A 3D run's, drawn as the projection shows it: the box around it.
+    Oblique(Box3, Projection),
 }
 
 const HEADER: u32 = 30;
@@ -146,6 +159,23 @@ pub fn render(
     opts: &PlotOptions,
     progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<Output, PlotError> {
+    if run.dimensions() == 3 {
+        let projection = Projection::oblique_view();
+        let all: Vec<usize> = (0..run.rows()).collect();
+        let cube = Box3::around(run.bounds_3d(all.iter().copied()));
+        let flat = run.projected(&all, &projection);
+        return render_of(&flat, &Axes::Oblique(cube, projection), opts, progress);
+    }
+    render_of(run, &Axes::Planar, opts, progress)
+}
+
+/// [`render`] of a planar run (a 3D one projected), with `axes` behind it.
+fn render_of(
+    run: &RunData,
+    axes: &Axes,
+    opts: &PlotOptions,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<Output, PlotError> {
     let (animation, rows) = plan(run, opts);
     let (w, h) = opts.gif_size;
     let draw_error = |message| PlotError::Draw {
@@ -158,7 +188,8 @@ pub fn render(
     };
     // The background: title, axes, decimation note; the tip's path is added
     // to it as the frames go.
-    let (mut background, layout) = background(run, &animation, opts).map_err(draw_error)?;
+    let (mut background, layout) =
+        background_of(run, &animation, opts, axes).map_err(draw_error)?;
 
     let palette = Palette::new();
     let frames = rows.len();
@@ -251,11 +282,15 @@ pub fn render(
         bytes: out,
         animation,
         view: layout.view,
+        projection: match axes {
+            Axes::Planar => Projection::SIDE,
+            Axes::Oblique(_, projection) => *projection,
+        },
     })
 }
 
 /// What a frame draws over the background: the cable's pixels (see
-/// [`pack`]), and boxes around the rest.
+/// [`pack`](crate::gif_frame::pack)), and boxes around the rest.
 #[derive(Default)]
 struct Drawn {
     cable: Vec<u32>,
@@ -283,18 +318,42 @@ fn chart_on<'a, 'b>(
         .map_err(message)
 }
 
-/// The first background, and where things go in every frame.
+/// [`background_of`] a planar run.
+#[cfg(test)]
 fn background(
     run: &RunData,
     animation: &Animation,
     opts: &PlotOptions,
 ) -> Result<(Vec<u8>, Layout), String> {
+    background_of(run, animation, opts, &Axes::Planar)
+}
+
+/// The first background, with `axes`, and where things go in every frame.
+fn background_of(
+    run: &RunData,
+    animation: &Animation,
+    opts: &PlotOptions,
+    axes: &Axes,
+) -> Result<(Vec<u8>, Layout), String> {
     let (w, h) = opts.gif_size;
-    let b = run.bounds(0..run.rows());
-    let x = style::padded(b.0, b.1, 0.04, 1.0);
-    let z = style::padded(b.2, b.3, 0.04, 1.0);
+    let (x, z) = match axes {
+        Axes::Planar => {
+            let b = run.bounds(0..run.rows());
+            (
+                style::padded(b.0, b.1, 0.04, 1.0),
+                style::padded(b.2, b.3, 0.04, 1.0),
+            )
+        }
+        Axes::Oblique(cube, projection) => {
+            let (u, v) = cube.plane_ranges(projection);
+            (
+                style::padded(u.0, u.1, 0.1, 1.0),
+                style::padded(v.0, v.1, 0.1, 1.0),
+            )
+        }
+    };
     let mut rgb = vec![255u8; w as usize * h as usize * 3];
-    let layout = draw_background(run, animation, &mut rgb, (w, h), x, z)?;
+    let layout = draw_background(run, animation, &mut rgb, (w, h), (x, z), axes)?;
     Ok((rgb, layout))
 }
 
@@ -305,13 +364,26 @@ fn draw_background(
     animation: &Animation,
     rgb: &mut [u8],
     (w, h): (u32, u32),
-    x: (f64, f64),
-    z: (f64, f64),
+    (x, z): ((f64, f64), (f64, f64)),
+    axes: &Axes,
 ) -> Result<Layout, String> {
     let root = BitMapBackend::with_buffer(rgb, (w, h)).into_drawing_area();
     let (head, plot, foot) = bands(&root, h);
     let (mut chart, view) = chart::equal_aspect(&plot, LAYOUT, x, z)?;
-    chart::draw_mesh(&mut chart, "x (m)", "z (m)", 12, (10, 8), 1)?;
+    let seen = match axes {
+        Axes::Planar => {
+            chart::draw_mesh(&mut chart, "x (m)", "z (m)", 12, (10, 8), 1)?;
+            ""
+        }
+        Axes::Oblique(cube, projection) => {
+            let pixel = |p| {
+                let (u, v) = projection.project(p);
+                view.to_pixel(u, v)
+            };
+            axes3::draw(&root, cube, projection, &pixel, 11, 1)?;
+            ", oblique view"
+        }
+    };
     // The time goes above the platform, where the picture changes anyway
     // (only the rectangle that changed is stored), the name beside it.
     let font: TextStyle<'static> = style::bold(17.0).into();
@@ -329,7 +401,7 @@ fn draw_background(
         End::Free => "free end",
         End::Fixed => "fixed end",
     };
-    let name = format!("{} ({end})", run.name);
+    let name = format!("{} ({end}{seen})", run.name);
     let name_w = width(&name)?;
     let name_x = if 12 + name_w + 12 <= time_x - half || w - 12 - name_w - 12 < time_x + half {
         12
@@ -393,7 +465,7 @@ fn draw_trail(
 
 /// The cable, the platform and the terminal mass or anchor (the time is
 /// drawn by [`Label::draw`]). Everything drawn is within [`Layout::bounds`].
-/// The pixels of the cable are added to `cable` (see [`pack`]).
+/// The pixels of the cable are added to `cable` (see [`pack`](crate::gif_frame::pack)).
 fn draw_frame(
     run: &RunData,
     row: usize,
@@ -438,137 +510,5 @@ fn draw_frame(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A cable of 20 links swinging and bending, its tip moving.
-    fn swinging() -> RunData {
-        let (nodes, rows) = (21, 81);
-        let t: Vec<f64> = (0..rows).map(|i| i as f64 * 0.05).collect();
-        let mut positions = Vec::new();
-        for &t in &t {
-            let (mut x, mut z) = (0.0, 0.0);
-            for k in 0..nodes {
-                positions.extend([x, z]);
-                let a = (-90.0 + 70.0 * (1.3 * t).sin() * (k as f64 / 20.0 + 0.2)).to_radians();
-                (x, z) = (x + 5.0 * a.cos(), z + 5.0 * a.sin());
-            }
-        }
-        RunData {
-            name: "swing".into(),
-            end: End::Free,
-            status: None,
-            frame_dt_recorded: Some(0.05),
-            t,
-            nodes,
-            positions,
-            series: crate::data::Series::default(),
-        }
-    }
-
-    /// The frames of a GIF as a viewer shows them, in RGB.
-    fn shown_frames(bytes: &[u8]) -> Vec<Vec<u8>> {
-        let mut options = gif::DecodeOptions::new();
-        options.set_color_output(gif::ColorOutput::Indexed);
-        let mut decoder = options.read_info(bytes).unwrap();
-        let w = usize::from(decoder.width());
-        let palette = decoder.global_palette().unwrap().to_vec();
-        let mut canvas = vec![0u8; w * usize::from(decoder.height()) * 3];
-        let mut frames = Vec::new();
-        while let Some(f) = decoder.read_next_frame().unwrap() {
-            let fw = usize::from(f.width);
-            for (i, &index) in f.buffer.iter().enumerate() {
-                if Some(index) != f.transparent {
-                    let (x, y) = (usize::from(f.left) + i % fw, usize::from(f.top) + i / fw);
-                    let p = 3 * usize::from(index);
-                    canvas[3 * (y * w + x)..3 * (y * w + x) + 3]
-                        .copy_from_slice(&palette[p..p + 3]);
-                }
-            }
-            frames.push(canvas.clone());
-        }
-        frames
-    }
-
-    #[test]
-    fn each_frame_is_the_picture_drawn_afresh() {
-        style::register_fonts();
-        let run = swinging();
-        let opts = PlotOptions {
-            gif_size: (320, 240),
-            gif_fps: 20.0,
-            ..PlotOptions::default()
-        };
-        let out = render(&run, &opts, &|_| {}).unwrap();
-        let shown = shown_frames(&out.bytes);
-        let (animation, rows) = plan(&run, &opts);
-        assert_eq!(shown.len(), rows.len());
-        assert!(rows.len() > 40);
-        let palette = Palette::new();
-        let (mut background, layout) = background(&run, &animation, &opts).unwrap();
-        let mut time = Label::new();
-        for (k, &row) in rows.iter().enumerate() {
-            if k > 0 {
-                let (from, to) = (run.tip(rows[k - 1]), run.tip(row));
-                draw_trail(&mut background, &layout, from, to).unwrap();
-            }
-            let mut afresh = background.clone();
-            draw_frame(&run, row, &mut afresh, &layout, &mut Vec::new()).unwrap();
-            let label = Layout::label(run.t[row]);
-            let width = time.width(&label).unwrap();
-            time.draw(
-                &mut afresh,
-                opts.gif_size,
-                &label,
-                width,
-                (layout.time_x, TIME_TOP),
-            )
-            .unwrap();
-            for p in afresh.chunks_exact_mut(3) {
-                let i = 3 * usize::from(palette.index(p[0], p[1], p[2]));
-                p.copy_from_slice(&palette.rgb[i..i + 3]);
-            }
-            let differ = afresh
-                .chunks(3)
-                .zip(shown[k].chunks(3))
-                .filter(|(a, b)| a != b)
-                .count();
-            assert_eq!(
-                differ, 0,
-                "frame {k}: {differ} pixels differ from the picture drawn afresh"
-            );
-        }
-    }
-
-    #[test]
-    fn the_time_is_drawn_as_plotters_draws_it() {
-        use plotters::style::text_anchor::{HPos, Pos, VPos};
-        style::register_fonts();
-        let (w, h) = (220u32, 30u32);
-        let mut label = Label::new();
-        for t in [0.0, 0.08, 7.89, 9.96, 10.0, 123.45, -1.5, 1234.56, 30.0] {
-            let text = Layout::label(t);
-            let width = label.width(&text).unwrap();
-            for background in [255u8, 180] {
-                let blank = vec![background; (w * h * 3) as usize];
-                let mut ours = blank.clone();
-                label
-                    .draw(&mut ours, (w, h), &text, width, (110, TIME_TOP))
-                    .unwrap();
-                let mut theirs = blank.clone();
-                let root = BitMapBackend::with_buffer(&mut theirs, (w, h)).into_drawing_area();
-                let font =
-                    TextStyle::from(style::bold(17.0)).pos(Pos::new(HPos::Center, VPos::Top));
-                root.draw(&Text::new(text.clone(), (110, TIME_TOP), font))
-                    .unwrap();
-                root.present().unwrap();
-                drop(root);
-                assert!(ours != blank, "{text}: nothing drawn");
-                assert!(
-                    ours == theirs,
-                    "{text} on {background}: not as plotters draws it"
-                );
-            }
-        }
-    }
-}
+#[path = "anim_tests.rs"]
+mod tests;

@@ -138,24 +138,33 @@ pub fn check_times(path: &str, t: &[f64]) -> Result<(), PlotError> {
 }
 
 /// The names of the columns of `frames.csv` from its first line, and the
-/// nodes, if they are `t,x0,z0,...,xn,zn`.
+/// nodes, if they are `t,x0,z0,...,xn,zn` (a planar run) or
+/// `t,x0,y0,z0,...,xn,yn,zn` (a 3D run).
 fn frames_header<'a>(path: &str, line: &'a str) -> Result<(Vec<&'a str>, usize), PlotError> {
     let header: Vec<&str> = line.split(',').map(str::trim).collect();
-    let nodes = (header.len().saturating_sub(1)) / 2;
-    let well_formed = header.first() == Some(&files::series::T)
-        && header.len() >= 5
-        && header.len() % 2 == 1
-        && (0..nodes).all(|k| {
-            let [x, z] = files::node_columns(k);
-            header[1 + 2 * k] == x && header[2 + 2 * k] == z
-        });
-    if !well_formed {
-        return Err(input_error(
-            path,
-            "line 1: the header must be `t,x0,z0,x1,z1,...,xn,zn` with n >= 1",
-        ));
+    let node_is = |k: usize, dimensions: usize| {
+        let names = &header[1 + dimensions * k..1 + dimensions * (k + 1)];
+        if dimensions == 2 {
+            files::node_columns(k) == names
+        } else {
+            files::node_columns_3d(k) == names
+        }
+    };
+    for dimensions in [2, 3] {
+        let nodes = header.len().saturating_sub(1) / dimensions;
+        if header.first() == Some(&files::series::T)
+            && nodes >= 2
+            && header.len() == 1 + dimensions * nodes
+            && (0..nodes).all(|k| node_is(k, dimensions))
+        {
+            return Ok((header, nodes));
+        }
     }
-    Ok((header, nodes))
+    Err(input_error(
+        path,
+        "line 1: the header must be `t,x0,z0,x1,z1,...,xn,zn` (a planar run) or \
+         `t,x0,y0,z0,x1,y1,z1,...,xn,yn,zn` (a 3D run) with n >= 1",
+    ))
 }
 
 /// `frames.csv` from its text.

@@ -4,12 +4,12 @@ use std::fs;
 use std::io;
 use std::path::Path;
 
-use crate::PlotError;
 use crate::csv::{
     BEYOND_LIMIT, Table, check_times, input_error, parse_frames, parse_series, read_frames,
     within_limit,
 };
 pub use crate::csv::{MAX_MAGNITUDE, Series};
+use crate::{PlotError, Projection};
 
 pub use cable_runtime::End;
 use cable_scenario::output::{self as files, FRAMES_CSV, RUN_JSON, SERIES_CSV};
@@ -30,7 +30,9 @@ pub struct RunData {
     /// Nodes per row (links + 1): node 0 is the hang-off, the last one the
     /// terminal mass or anchor.
     pub nodes: usize,
-    /// Row after row, node after node, `x` then `z` in metres.
+    /// Row after row, node after node, in metres: `x, z` for a planar run,
+    /// `x, y, z` for a 3D one (x and y horizontal, z up), as the length
+    /// tells ([`RunData::dimensions`]).
     pub positions: Vec<f64>,
     /// The columns of `series.csv` after `t`, by header name, and its times.
     pub series: Series,
@@ -66,7 +68,7 @@ impl RunData {
         let frames = frames.map_err(read_error(FRAMES_CSV))?;
         series_text?;
         let run_json = parse_run_json(&shown(RUN_JSON), &run_json)?;
-        RunData::assemble(run_json, frames, series)
+        RunData::assemble(run_json, (&frames_path, frames), series)
     }
 
     /// Parses the three files' texts, each given with the name its errors use.
@@ -78,25 +80,25 @@ impl RunData {
         let run_json = parse_run_json(run_json.0, run_json.1)?;
         // `series.csv` beside the first half of `frames.csv` (parse_frames),
         // on a second thread; errors in file order.
-        let (frames, series) = std::thread::scope(|scope| {
+        let (frames_table, series) = std::thread::scope(|scope| {
             let series = scope.spawn(|| parse_series(series.0, series.1));
             let frames = parse_frames(frames.0, frames.1);
             (frames, Some(series.join()))
         });
-        RunData::assemble(run_json, frames, series)
+        RunData::assemble(run_json, (frames.0, frames_table), series)
     }
 
-    /// The run from `run.json` (parsed) and `frames.csv` and `series.csv`
-    /// (parsed, or why not): the error of `frames.csv` before that of
-    /// `series.csv`.
+    /// The run from `run.json` (parsed) and `frames.csv` (named `frames.0`
+    /// in errors) and `series.csv` (parsed, or why not): the error of
+    /// `frames.csv` before that of `series.csv`, and `run.json`'s
+    /// [`DIMENSIONS`] checked against the header of `frames.csv` between them.
     fn assemble(
-        (name, end, status, frame_dt_recorded): RunJson,
-        frames: Result<Table, PlotError>,
+        (name, end, status, frame_dt_recorded, dimensions): RunJson,
+        frames: (&str, Result<Table, PlotError>),
         series: Option<std::thread::Result<Result<Series, PlotError>>>,
     ) -> Result<RunData, PlotError> {
-        let (t, nodes, positions) = frames?;
-        let series = series_result(series)?;
-        Ok(RunData {
+        let (t, nodes, positions) = frames.1?;
+        let run = RunData {
             name,
             end,
             status,
@@ -104,7 +106,27 @@ impl RunData {
             t,
             nodes,
             positions,
-            series,
+            series: Series::default(),
+        };
+        let found = run.dimensions();
+        if dimensions.unwrap_or(2) != found {
+            let said = match dimensions {
+                Some(d) => format!("`\"{DIMENSIONS}\": {d}`"),
+                None => format!("no `{DIMENSIONS}` (a planar run)"),
+            };
+            let header = if found == 3 {
+                "a 3D run's"
+            } else {
+                "a planar run's"
+            };
+            return Err(input_error(
+                frames.0,
+                format!("line 1: the header is {header}, but {RUN_JSON} has {said}"),
+            ));
+        }
+        Ok(RunData {
+            series: series_result(series)?,
+            ..run
         })
     }
 
@@ -144,16 +166,19 @@ impl RunData {
                 "has no nodes: a row needs one at least",
             ));
         }
-        let expected = self.nodes.checked_mul(2 * self.t.len());
+        let d = self.dimensions();
+        let expected = self.nodes.checked_mul(d * self.t.len());
         if expected != Some(self.positions.len()) {
+            let count = |d: u128| d * self.nodes as u128 * self.t.len() as u128;
             return Err(input_error(
                 &frames,
                 format!(
-                    "{} positions for {} rows of {} nodes, not {}",
+                    "{} positions for {} rows of {} nodes, not {} (x, z) or {} (x, y, z)",
                     self.positions.len(),
                     self.t.len(),
                     self.nodes,
-                    2 * self.nodes as u128 * self.t.len() as u128
+                    count(2),
+                    count(3)
                 ),
             ));
         }
@@ -163,8 +188,12 @@ impl RunData {
         check_times(&frames, &self.t)?;
         for (j, &v) in self.positions.iter().enumerate() {
             if !within_limit(v) {
-                let (row, k) = (j / (2 * self.nodes), j % (2 * self.nodes));
-                let column = files::node_columns(k / 2)[k % 2].clone();
+                let (row, k) = (j / (d * self.nodes), j % (d * self.nodes));
+                let column = if d == 2 {
+                    files::node_columns(k / 2)[k % 2].clone()
+                } else {
+                    files::node_columns_3d(k / 3)[k % 3].clone()
+                };
                 number(&frames, row, &column, v)?;
             }
         }
@@ -195,24 +224,53 @@ impl RunData {
         self.t.len()
     }
 
-    /// Row `i`: `x0, z0, x1, z1, ...`.
+    /// The coordinates of a node: 2 (`x, z`) for a planar run, 3 (`x, y, z`)
+    /// for a 3D one, which has three numbers in `positions` for each node of
+    /// each row (anything else is taken for a planar run, which
+    /// [`RunData::check`] then refuses unless it has two).
+    pub fn dimensions(&self) -> usize {
+        let three = self
+            .nodes
+            .checked_mul(self.t.len())
+            .and_then(|n| n.checked_mul(3));
+        if !self.positions.is_empty() && three == Some(self.positions.len()) {
+            3
+        } else {
+            2
+        }
+    }
+
+    /// Row `i`: `x0, z0, x1, z1, ...` (planar) or `x0, y0, z0, ...` (3D).
     pub fn frame(&self, i: usize) -> &[f64] {
-        &self.positions[i * 2 * self.nodes..(i + 1) * 2 * self.nodes]
+        let n = self.dimensions() * self.nodes;
+        &self.positions[i * n..(i + 1) * n]
     }
 
-    /// Node `k` of row `i`.
+    /// Node `k` of row `i`: `(x, z)`, as the side view shows it (a 3D
+    /// run's `y` left out).
     pub fn node(&self, i: usize, k: usize) -> (f64, f64) {
+        let d = self.dimensions();
         let f = self.frame(i);
-        (f[2 * k], f[2 * k + 1])
+        (f[d * k], f[d * k + d - 1])
     }
 
-    /// The last node of row `i`: the terminal mass or the anchor.
+    /// Node `k` of row `i`: `[x, y, z]` (`y` is 0 in a planar run).
+    pub fn point(&self, i: usize, k: usize) -> [f64; 3] {
+        let f = self.frame(i);
+        match self.dimensions() {
+            3 => [f[3 * k], f[3 * k + 1], f[3 * k + 2]],
+            _ => [f[2 * k], 0.0, f[2 * k + 1]],
+        }
+    }
+
+    /// The last node of row `i`: the terminal mass or the anchor, `(x, z)`.
     pub fn tip(&self, i: usize) -> (f64, f64) {
         self.node(i, self.nodes - 1)
     }
 
     /// `(x_min, x_max, z_min, z_max)` over the nodes of the given rows.
     pub fn bounds(&self, rows: impl IntoIterator<Item = usize>) -> (f64, f64, f64, f64) {
+        let d = self.dimensions();
         let mut b = (
             f64::INFINITY,
             f64::NEG_INFINITY,
@@ -220,14 +278,52 @@ impl RunData {
             f64::NEG_INFINITY,
         );
         for i in rows {
-            for p in self.frame(i).chunks_exact(2) {
+            for p in self.frame(i).chunks_exact(d) {
                 b.0 = b.0.min(p[0]);
                 b.1 = b.1.max(p[0]);
-                b.2 = b.2.min(p[1]);
-                b.3 = b.3.max(p[1]);
+                b.2 = b.2.min(p[d - 1]);
+                b.3 = b.3.max(p[d - 1]);
             }
         }
         b
+    }
+
+    /// `(min, max)` of `x`, `y` and `z` over the nodes of the given rows
+    /// (`y` is 0 in a planar run).
+    pub fn bounds_3d(&self, rows: impl IntoIterator<Item = usize>) -> [(f64, f64); 3] {
+        let mut b = [(f64::INFINITY, f64::NEG_INFINITY); 3];
+        for i in rows {
+            for k in 0..self.nodes {
+                for (r, v) in b.iter_mut().zip(self.point(i, k)) {
+                    *r = (r.0.min(v), r.1.max(v));
+                }
+            }
+        }
+        b
+    }
+
+    /// A planar run of the rows `rows` of this one, in that order, as
+    /// `projection` shows them: each node's `(x, z)` is where it lands on
+    /// the picture plane. Its `frame_dt_recorded` is this run's
+    /// [`frame_dt`](RunData::frame_dt); it has no series.
+    pub fn projected(&self, rows: &[usize], projection: &Projection) -> RunData {
+        let mut positions = Vec::with_capacity(rows.len() * self.nodes * 2);
+        for &i in rows {
+            for k in 0..self.nodes {
+                let (u, v) = projection.project(self.point(i, k));
+                positions.extend([u, v]);
+            }
+        }
+        RunData {
+            name: self.name.clone(),
+            end: self.end,
+            status: self.status.clone(),
+            frame_dt_recorded: Some(self.frame_dt()),
+            t: rows.iter().map(|&i| self.t[i]).collect(),
+            nodes: self.nodes,
+            positions,
+            series: Series::default(),
+        }
     }
 
     /// The row whose time is nearest `t` (the times increase).
@@ -258,7 +354,12 @@ impl RunData {
     }
 }
 
-type RunJson = (String, End, Option<String>, Option<f64>);
+/// The key of `run.json` that says how many dimensions a run has: `3` for a
+/// 3D run, none (or `2`) for a planar one.
+pub const DIMENSIONS: &str = "dimensions";
+
+/// `name`, `end`, `status`, `frame_dt` and [`DIMENSIONS`] (if given) of `run.json`.
+type RunJson = (String, End, Option<String>, Option<f64>, Option<usize>);
 
 /// The result of parsing `series.csv` on its thread (`None`: not read).
 fn series_result(
@@ -296,198 +397,20 @@ fn parse_run_json(path: &str, text: &str) -> Result<RunJson, PlotError> {
         .pointer("/scenario/simulation/frame_dt")
         .and_then(|v| v.as_f64())
         .filter(|&dt| within_limit(dt) && dt > 0.0);
-    Ok((name, end, status, frame_dt))
+    let dimensions = match json.get(DIMENSIONS) {
+        None => None,
+        Some(v) => match v.as_u64() {
+            Some(d @ (2 | 3)) => Some(d as usize),
+            _ => {
+                return Err(input_error(
+                    path,
+                    format!("`{DIMENSIONS}` is `{v}`, expected 2 or 3"),
+                ));
+            }
+        },
+    };
+    Ok((name, end, status, frame_dt, dimensions))
 }
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    const RUN: &str = r#"{"name":"demo","status":"completed","scenario":{"end":{"kind":"fixed"}}}"#;
-    const FRAMES: &str = "t,x0,z0,x1,z1\n0,0,0,1,0\n\n0.5,0,-0.1,0.9,-0.5\r\n1,0,0,0,-1\n";
-    const SERIES: &str = "t,y,tip_x\n0,0,1\n0.5,0.1,0.9\n1,0,0\n";
-
-    fn parse(frames: &str, series: &str) -> Result<RunData, PlotError> {
-        RunData::parse(
-            ("run.json", RUN),
-            ("frames.csv", frames),
-            ("series.csv", series),
-        )
-    }
-
-    #[test]
-    fn reads_rows_nodes_and_columns() {
-        let run = parse(FRAMES, SERIES).unwrap();
-        assert_eq!(run.name, "demo");
-        assert_eq!(run.end, End::Fixed);
-        assert_eq!(run.rows(), 3);
-        assert_eq!(run.nodes, 2);
-        assert_eq!(run.node(1, 1), (0.9, -0.5));
-        assert_eq!(run.tip(2), (0.0, -1.0));
-        assert_eq!(run.series.column("tip_x"), Some(&[1.0, 0.9, 0.0][..]));
-        assert_eq!(run.bounds(0..3), (0.0, 1.0, -1.0, 0.0));
-        assert_eq!(run.frame_dt(), 0.5);
-        let mut uneven = run.clone();
-        uneven.t = vec![0.0, 0.1, 0.30000000000000004];
-        assert_eq!(uneven.frame_dt(), 0.2);
-        uneven.frame_dt_recorded = Some(0.25);
-        assert_eq!(uneven.frame_dt(), 0.25);
-        assert_eq!(run.nearest_row(0.2), 0);
-        assert_eq!(run.nearest_row(0.3), 1);
-        assert_eq!(run.nearest_row(7.0), 2);
-    }
-
-    #[test]
-    fn names_the_file_line_and_column_of_a_bad_value() {
-        let err = parse("t,x0,z0,x1,z1\n0,0,0,1,0\n0.5,0,zz,1,0\n", SERIES).unwrap_err();
-        assert_eq!(
-            err.to_string(),
-            "frames.csv: line 3, column `z0`: `zz` is not a number"
-        );
-        assert_eq!(err.exit_code(), 2);
-        let err = parse("t,x0,z0,x1,z1\n0,0,0,1\n", SERIES).unwrap_err();
-        assert_eq!(
-            err.to_string(),
-            "frames.csv: line 2: 4 fields, the header has 5"
-        );
-        let err = parse("t,x0,z0\n0,0,0\n", SERIES).unwrap_err();
-        assert!(err.to_string().contains("header"), "{err}");
-        let err = parse("t,x0,z0,x1,z1\n", SERIES).unwrap_err();
-        assert_eq!(err.to_string(), "frames.csv: has no data rows");
-        let err = parse("t,x0,z0,x1,z1\n1,0,0,1,0\n1,0,0,1,0\n", SERIES).unwrap_err();
-        assert!(err.to_string().contains("do not increase"), "{err}");
-        let err = parse(FRAMES, "t,y\n0,inf\n").unwrap_err();
-        assert!(err.to_string().contains("not finite"), "{err}");
-    }
-
-    #[test]
-    fn a_large_file_read_in_halves_is_read_whole_and_errors_keep_their_lines() {
-        let mut frames = String::from("t,x0,z0,x1,z1\n");
-        for i in 0..60_000 {
-            frames.push_str(&format!("{i},0,-0.125,1.5,-{i}.25\n"));
-        }
-        assert!(frames.len() > 1 << 20);
-        let run = parse(&frames, SERIES).unwrap();
-        assert_eq!(run.rows(), 60_000);
-        assert_eq!(run.positions.len(), 60_000 * 4);
-        for i in [0, 29_999, 30_000, 59_999] {
-            assert_eq!(run.t[i], i as f64);
-            assert_eq!(run.tip(i), (1.5, -(i as f64) - 0.25));
-        }
-        // Line 50 002 is data row 50 001, in the second half.
-        let bad = frames.replace("\n50000,0,", "\n50000,oops,");
-        let err = parse(&bad, SERIES).unwrap_err();
-        assert_eq!(
-            err.to_string(),
-            "frames.csv: line 50002, column `x0`: `oops` is not a number"
-        );
-        // An error in each half: the first is named.
-        let bad = bad.replace("\n10000,0,", "\n10000,0,0,");
-        let err = parse(&bad, SERIES).unwrap_err();
-        assert_eq!(
-            err.to_string(),
-            "frames.csv: line 10002: more than the header's 5 fields"
-        );
-        // Spaces around a number are allowed, and named if it is bad.
-        let spaced = frames.replace("\n40000,0,", "\n40000, 0 ,");
-        assert_eq!(parse(&spaced, SERIES).unwrap().rows(), 60_000);
-        let err = parse(&frames.replace("\n40000,0,", "\n40000, x ,"), SERIES).unwrap_err();
-        assert!(
-            err.to_string()
-                .contains("line 40002, column `x0`: ` x ` is not"),
-            "{err}"
-        );
-    }
-
-    /// A fresh directory holding the three files.
-    fn write_dir(tag: &str, frames: &[u8], series: &str) -> std::path::PathBuf {
-        let dir =
-            std::env::temp_dir().join(format!("cable-plot-data-{}-{tag}", std::process::id()));
-        fs::create_dir_all(&dir).unwrap();
-        fs::write(dir.join("run.json"), RUN).unwrap();
-        fs::write(dir.join("frames.csv"), frames).unwrap();
-        fs::write(dir.join("series.csv"), series).unwrap();
-        dir
-    }
-
-    #[test]
-    fn loading_a_directory_is_parsing_its_texts() {
-        let mut large = String::from("t,x0,z0,x1,z1\r\n");
-        for i in 0..60_000 {
-            large.push_str(&format!("{i},0,-0.125,1.5,-{i}.25\r\n"));
-            if i % 7_000 == 0 {
-                large.push_str("\n  \n");
-            }
-        }
-        let no_last_break = "t,x0,z0,x1,z1\n0,0,0,1,0\n1,0,0,0,-1";
-        for (k, frames) in [FRAMES, &large, no_last_break].into_iter().enumerate() {
-            let dir = write_dir(&format!("same-{k}"), frames.as_bytes(), SERIES);
-            let loaded = RunData::load(&dir).unwrap();
-            let parsed = parse(frames, SERIES).unwrap();
-            assert_eq!(
-                loaded,
-                RunData {
-                    name: parsed.name.clone(),
-                    ..parsed
-                },
-                "case {k}"
-            );
-            fs::remove_dir_all(&dir).unwrap();
-        }
-        // Errors, with the line numbers of the whole file.
-        let shown = |dir: &Path| dir.join("frames.csv").display().to_string();
-        let bad = large.replace("\n50000,0,", "\n50000,oops,");
-        let dir = write_dir("bad", bad.as_bytes(), SERIES);
-        let err = RunData::load(&dir).unwrap_err().to_string();
-        let line = 2 + bad[..bad.find("50000,oops").unwrap()].matches('\n').count() - 1;
-        assert_eq!(
-            err,
-            format!(
-                "{}: line {line}, column `x0`: `oops` is not a number",
-                shown(&dir)
-            )
-        );
-        fs::remove_dir_all(&dir).unwrap();
-        // A file that is not UTF-8 cannot be read, wherever that is and
-        // whatever else is wrong with it.
-        for header in ["t,x0,z0,x1,z1", "wrong"] {
-            let mut bytes = format!("{header}\n").into_bytes();
-            bytes.extend_from_slice(&large.as_bytes()[16..]);
-            let at = bytes.len() - 100;
-            bytes[10_000] = b'x';
-            bytes[at] = 0xff;
-            let dir = write_dir("utf8", &bytes, SERIES);
-            let err = RunData::load(&dir).unwrap_err().to_string();
-            assert_eq!(
-                err,
-                format!(
-                    "{}: cannot read it: stream did not contain valid UTF-8",
-                    shown(&dir)
-                )
-            );
-            fs::remove_dir_all(&dir).unwrap();
-        }
-        // A missing file is named.
-        let dir = write_dir("missing", b"", SERIES);
-        fs::remove_file(dir.join("frames.csv")).unwrap();
-        let err = RunData::load(&dir).unwrap_err().to_string();
-        assert!(
-            err.starts_with(&format!("{}: cannot read it: ", shown(&dir))),
-            "{err}"
-        );
-        fs::remove_dir_all(&dir).unwrap();
-    }
-
-    #[test]
-    fn needs_the_end_kind() {
-        let err = RunData::parse(
-            ("run.json", r#"{"name":"x"}"#),
-            ("frames.csv", FRAMES),
-            ("series.csv", SERIES),
-        )
-        .unwrap_err();
-        assert_eq!(
-            err.to_string(),
-            "run.json: has no string `scenario.end.kind`"
-        );
-    }
-}
+#[path = "data_tests.rs"]
+mod tests;

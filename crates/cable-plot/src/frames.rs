@@ -3,7 +3,7 @@
 
 use plotters::prelude::*;
 
-use crate::chart::{self, Area, Frame, Pass, message};
+use crate::chart::{self, Area, Chart, Frame, Pass, message};
 use crate::data::{End, RunData};
 use crate::style::{self, colour, seconds, time_colour};
 use crate::{FRAMES_PNG, PlotError, PlotOptions, View, raster};
@@ -81,11 +81,10 @@ fn draw(
     pass: Pass,
 ) -> Result<View, String> {
     let root = BitMapBackend::with_buffer(rgb, (w * s, h * s)).into_drawing_area();
-    let si = s as i32;
     let (head, body) = root.split_vertically(64 * s);
     let (t_first, t_last) = (run.t[rows[0]], run.t[rows[rows.len() - 1]]);
     if pass == Pass::Rest {
-        draw_head(run, rows, interval, &head, s)?;
+        draw_head(run, rows, interval, &head, s, PLANAR_AXES)?;
     }
 
     let side_width = 200.min(w / 3) * s;
@@ -113,6 +112,26 @@ fn draw(
             0.0
         }
     };
+    draw_configurations(&mut chart, run, rows, &fraction, s)?;
+    draw_side(&side, run.end, &times_of(run, rows), fraction, s)?;
+    root.present().map_err(message)?;
+    Ok(view)
+}
+
+/// The axes of a planar run, as the line under the title names them.
+const PLANAR_AXES: &str = "x horizontal, z up, origin at the hang-off";
+
+/// The configurations of `rows` on `chart`, each in the colour of
+/// `fraction` of its time, and over them the platform and the terminal mass
+/// or anchor; `s` pixels per final pixel.
+pub fn draw_configurations(
+    chart: &mut Chart<'_, '_>,
+    run: &RunData,
+    rows: &[usize],
+    fraction: &dyn Fn(f64) -> f64,
+    s: u32,
+) -> Result<(), String> {
+    let si = s as i32;
     for &i in rows {
         let c = time_colour(fraction(run.t[i]));
         chart
@@ -143,19 +162,17 @@ fn draw(
             + TriangleMarker::new((0, 0), 10 * si, colour::ANCHOR.filled());
         chart.draw_series([anchor]).map_err(message)?;
     }
-
-    draw_side(&side, run.end, &times_of(run, rows), fraction, s)?;
-    root.present().map_err(message)?;
-    Ok(view)
+    Ok(())
 }
 
-/// The title and the line under it.
-fn draw_head(
+/// The title and the line under it, which ends with `axes`.
+pub fn draw_head(
     run: &RunData,
     rows: &[usize],
     interval: f64,
     head: &Area<'_>,
     s: u32,
+    axes: &str,
 ) -> Result<(), String> {
     let (si, sf) = (s as i32, f64::from(s));
     let (t_first, t_last) = (run.t[rows[0]], run.t[rows[rows.len() - 1]]);
@@ -171,8 +188,7 @@ fn draw_head(
     .map_err(message)?;
     head.draw(&Text::new(
         format!(
-            "{end}, {} links, t = {} to {} ({} configurations); x horizontal, z up, \
-             origin at the hang-off",
+            "{end}, {} links, t = {} to {} ({} configurations); {axes}",
             run.nodes - 1,
             style::tick(t_first),
             seconds(t_last),
@@ -184,12 +200,12 @@ fn draw_head(
     .map_err(message)
 }
 
-fn times_of(run: &RunData, rows: &[usize]) -> Vec<f64> {
+pub fn times_of(run: &RunData, rows: &[usize]) -> Vec<f64> {
     rows.iter().map(|&i| run.t[i]).collect()
 }
 
 /// The colour bar of the times shown, and the legend of the markers.
-fn draw_side(
+pub fn draw_side(
     side: &Area<'_>,
     end: End,
     times: &[f64],

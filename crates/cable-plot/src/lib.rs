@@ -18,6 +18,16 @@
 //!   network) that plays every frame on a canvas, with play/pause, a scrub
 //!   slider, a speed control, the time and the frame number.
 //!
+//! A 3D run (`frames.csv` headed `t,x0,y0,z0,…`, `run.json` saying
+//! `"dimensions": 3`; x and y horizontal, z up) is drawn in the views of
+//! [`Projection`], orthographic, each at equal scale: `frames.png` shows
+//! the side (x–z) and the plan (x–y) next to each other and the oblique view
+//! ([`OBLIQUE_VIEW`]) in a box ticked in metres; `series.png` adds the
+//! trajectory seen from above, the tip's y and, when its path is prescribed,
+//! the hang-off's position; `animation.gif` plays the oblique view; and
+//! `viewer.html` starts at the oblique view and turns as the mouse drags it.
+//! A planar run is drawn as it always was.
+//!
 //! Everything is drawn in Rust (plotters into an RGB buffer, the font embedded,
 //! `png` and `gif` for the files): no system libraries. Each file is written
 //! beside its target (`.frames.png.tmp-PID`, ...) and all four are renamed
@@ -28,13 +38,16 @@
 
 mod anim;
 mod aside;
+mod axes3;
 mod chart;
 mod csv;
 mod data;
 mod frames;
+mod frames3;
 mod gif_frame;
 mod glyphs;
 mod lzw;
+mod projection;
 mod raster;
 mod series;
 mod style;
@@ -45,7 +58,8 @@ use std::io;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-pub use data::{End, MAX_MAGNITUDE, RunData, Series};
+pub use data::{DIMENSIONS, End, MAX_MAGNITUDE, RunData, Series};
+pub use projection::{OBLIQUE_VIEW, Pane, Projection};
 
 /// The file names written into the output directory.
 pub use cable_scenario::output::{ANIMATION_GIF, FRAMES_PNG, SERIES_PNG, VIEWER_HTML};
@@ -107,10 +121,18 @@ pub struct Rendered {
     pub interval: f64,
     /// How `animation.gif` was decimated.
     pub animation: Animation,
-    /// Where metres land in `frames.png`.
+    /// Where metres land in `frames.png`: in its side view (x right, z up),
+    /// the only one of a planar run.
     pub frames_view: View,
-    /// Where metres land in each frame of `animation.gif`.
+    /// The views of `frames.png`: of a planar run its side view; of a 3D
+    /// run the side, plan and oblique views.
+    pub frames_panes: Vec<Pane>,
+    /// Where metres of the picture plane land in each frame of
+    /// `animation.gif`.
     pub animation_view: View,
+    /// How the world is projected on that plane: [`Projection::SIDE`] for
+    /// a planar run, the oblique view for a 3D run.
+    pub animation_projection: Projection,
     /// Wall time of each part.
     pub timings: Timings,
 }
@@ -130,7 +152,8 @@ pub struct Animation {
     pub speed: f64,
 }
 
-/// The map from metres (x right, z up) to pixels of one picture.
+/// The map from metres (x right, z up) to pixels of one picture: of a
+/// planar run's side view, or of a 3D view's picture plane (see [`Pane`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct View {
     /// Metres at the left and right edges of the plotting area.
@@ -355,7 +378,11 @@ pub fn render_data(
             let t = Instant::now();
             let out = anim::render(run, opts, progress)?;
             let file = aside::write(&path(ANIMATION_GIF), &out.bytes)?;
-            Ok::<_, PlotError>((out.animation, out.view, t.elapsed(), file))
+            let pane = Pane {
+                projection: out.projection,
+                view: out.view,
+            };
+            Ok::<_, PlotError>((out.animation, pane, t.elapsed(), file))
         });
         let viewer = scope.spawn(|| {
             report(Stage::Viewer, 0);
@@ -376,8 +403,16 @@ pub fn render_data(
                 Vec::with_capacity(pixels(opts.frames_size).max(pixels(opts.series_size)));
             report(Stage::Frames, 0);
             let t = Instant::now();
-            let (png, overlay_times, frames_view) =
-                frames::render(run, &overlay, interval, opts, &mut big)?;
+            let (png, overlay_times, frames_panes) = if run.dimensions() == 3 {
+                frames3::render(run, &overlay, interval, opts, &mut big)?
+            } else {
+                let (png, times, view) = frames::render(run, &overlay, interval, opts, &mut big)?;
+                let side = Pane {
+                    projection: Projection::SIDE,
+                    view,
+                };
+                (png, times, vec![side])
+            };
             let frames_file = aside::write(&path(FRAMES_PNG), &png)?;
             let frames_time = t.elapsed();
             report(Stage::Frames, 1);
@@ -389,7 +424,7 @@ pub fn render_data(
             report(Stage::Series, 1);
             Ok::<_, PlotError>((
                 overlay_times,
-                frames_view,
+                frames_panes,
                 (frames_time, series_time),
                 [frames_file, series_file],
             ))
@@ -400,9 +435,9 @@ pub fn render_data(
     });
     // The first error, the files written aside dropped (and removed) with
     // it; else all four put into place at once.
-    let (overlay_times, frames_view, (frames_time, series_time), [frames_file, series_file]) =
+    let (overlay_times, frames_panes, (frames_time, series_time), [frames_file, series_file]) =
         pngs?;
-    let (animation, animation_view, gif_time, gif_file) = gif?;
+    let (animation, animation_pane, gif_time, gif_file) = gif?;
     let (viewer_time, viewer_file) = viewer?;
     aside::place_all(vec![frames_file, series_file, gif_file, viewer_file])?;
     Ok(Rendered {
@@ -414,8 +449,10 @@ pub fn render_data(
         overlay_times,
         interval,
         animation,
-        frames_view,
-        animation_view,
+        frames_view: frames_panes[0].view,
+        frames_panes,
+        animation_view: animation_pane.view,
+        animation_projection: animation_pane.projection,
         timings: Timings {
             read: Duration::ZERO,
             frames_png: frames_time,

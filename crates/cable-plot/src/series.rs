@@ -1,12 +1,14 @@
 //! `series.png`: the trajectory and position of the terminal mass (the middle
 //! node for a fixed end), the platform heave, the energies and any tensions
-//! (columns named `*tension*`) against time.
+//! (columns named `*tension*`) against time. Of a 3D run, the trajectory
+//! from the side and from above, the position's x, y and z, and the
+//! hang-off's when it follows a prescribed path.
 
 use cable_scenario::output::series as columns;
 use plotters::prelude::*;
 
 use crate::chart::{self, Area, Frame, Pass, message};
-use crate::data::{End, RunData};
+use crate::data::{End, RunData, Series};
 use crate::style::{self, colour};
 use crate::{PlotError, PlotOptions, SERIES_PNG, raster};
 
@@ -48,31 +50,34 @@ pub fn render(run: &RunData, opts: &PlotOptions, big: &mut Vec<u8>) -> Result<Ve
 
 fn panels(run: &RunData) -> Vec<Panel> {
     let s = &run.series;
-    let against_t = |values: &[f64], scale: f64| -> Vec<(f64, f64)> {
-        s.t.iter()
-            .zip(values)
-            .map(|(&t, &v)| (t, v / scale))
-            .collect()
-    };
     // The free end's terminal mass; for a fixed end, whose last node does
     // not move, the middle node.
     let (node, whose) = match run.end {
         End::Free => (run.nodes - 1, "the terminal mass".to_string()),
         End::Fixed => (run.nodes / 2, format!("mid-cable node {}", run.nodes / 2)),
     };
-    let path: Vec<(f64, f64)> = (0..run.rows()).map(|i| run.node(i, node)).collect();
-    let mut panels = vec![Panel {
-        title: format!("Trajectory of {whose}"),
+    let three = run.dimensions() == 3;
+    let path: Vec<[f64; 3]> = (0..run.rows()).map(|i| run.point(i, node)).collect();
+    let trajectory = |title: String, y_desc: &str, axis: usize| Panel {
+        title,
         x_desc: "x (m)".into(),
-        y_desc: "z (m)".into(),
+        y_desc: y_desc.into(),
         lines: vec![Line {
             label: "path".into(),
-            points: path.clone(),
+            points: path.iter().map(|p| (p[0], p[axis])).collect(),
         }],
         trajectory: true,
-    }];
+    };
+    let mut panels = if three {
+        vec![
+            trajectory(format!("Trajectory of {whose}, side (x–z)"), "z (m)", 2),
+            trajectory(format!("Trajectory of {whose}, plan (x–y)"), "y (m)", 1),
+        ]
+    } else {
+        vec![trajectory(format!("Trajectory of {whose}"), "z (m)", 2)]
+    };
     let heave = match s.column(columns::Y) {
-        Some(y) => against_t(y, 1.0),
+        Some(y) => against_t(s, y, 1.0),
         None => (0..run.rows())
             .map(|i| (run.t[i], -run.node(i, 0).1))
             .collect(),
@@ -87,89 +92,144 @@ fn panels(run: &RunData) -> Vec<Panel> {
         }],
         trajectory: false,
     });
+    let axes: &[(&str, usize)] = if three {
+        &[("x", 0), ("y", 1), ("z", 2)]
+    } else {
+        &[("x", 0), ("z", 2)]
+    };
     panels.push(Panel {
         title: format!("Position of {whose}"),
         x_desc: "t (s)".into(),
         y_desc: "m".into(),
-        lines: vec![
-            Line {
-                label: "x".into(),
-                points: run.t.iter().zip(&path).map(|(&t, p)| (t, p.0)).collect(),
-            },
-            Line {
-                label: "z".into(),
-                points: run.t.iter().zip(&path).map(|(&t, p)| (t, p.1)).collect(),
-            },
-        ],
+        lines: axes
+            .iter()
+            .map(|&(label, axis)| Line {
+                label: label.into(),
+                points: run
+                    .t
+                    .iter()
+                    .zip(&path)
+                    .map(|(&t, p)| (t, p[axis]))
+                    .collect(),
+            })
+            .collect(),
         trajectory: false,
     });
+    panels.extend(energy(s));
+    panels.extend(tension(s));
+    if three {
+        panels.extend(hang_off(s));
+    }
+    panels
+}
+
+/// The values of a column of `s` against its times, divided by `scale`.
+fn against_t(s: &Series, values: &[f64], scale: f64) -> Vec<(f64, f64)> {
+    s.t.iter()
+        .zip(values)
+        .map(|(&t, &v)| (t, v / scale))
+        .collect()
+}
+
+/// The energies and their sum, if `s` has any.
+fn energy(s: &Series) -> Option<Panel> {
     let energies: Vec<(&str, &[f64])> = [columns::KINETIC, columns::POTENTIAL, columns::DISSIPATED]
         .iter()
         .filter_map(|&name| s.column(name).map(|v| (name, v)))
         .collect();
-    if !energies.is_empty() {
-        let mut totals = None;
-        if energies.len() == 3 {
-            totals = Some(
-                (0..s.t.len())
-                    .map(|i| energies.iter().map(|(_, v)| v[i]).sum::<f64>())
-                    .collect::<Vec<f64>>(),
-            );
-        }
-        let max = energies
-            .iter()
-            .flat_map(|(_, v)| v.iter())
-            .chain(totals.iter().flatten())
-            .fold(0.0f64, |m, v| m.max(v.abs()));
-        let (scale, prefix) = style::si_scale(max);
-        let mut lines: Vec<Line> = energies
-            .iter()
-            .map(|(name, v)| Line {
-                label: (*name).into(),
-                points: against_t(v, scale),
-            })
-            .collect();
-        if let Some(total) = &totals {
-            lines.push(Line {
-                label: "sum".into(),
-                points: against_t(total, scale),
-            });
-        }
-        panels.push(Panel {
-            title: "Energy".into(),
-            x_desc: "t (s)".into(),
-            y_desc: format!("{prefix}J"),
-            lines,
-            trajectory: false,
+    if energies.is_empty() {
+        return None;
+    }
+    let mut totals = None;
+    if energies.len() == 3 {
+        totals = Some(
+            (0..s.t.len())
+                .map(|i| energies.iter().map(|(_, v)| v[i]).sum::<f64>())
+                .collect::<Vec<f64>>(),
+        );
+    }
+    let max = energies
+        .iter()
+        .flat_map(|(_, v)| v.iter())
+        .chain(totals.iter().flatten())
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let (scale, prefix) = style::si_scale(max);
+    let mut lines: Vec<Line> = energies
+        .iter()
+        .map(|(name, v)| Line {
+            label: (*name).into(),
+            points: against_t(s, v, scale),
+        })
+        .collect();
+    if let Some(total) = &totals {
+        lines.push(Line {
+            label: "sum".into(),
+            points: against_t(s, total, scale),
         });
     }
+    Some(Panel {
+        title: "Energy".into(),
+        x_desc: "t (s)".into(),
+        y_desc: format!("{prefix}J"),
+        lines,
+        trajectory: false,
+    })
+}
+
+/// The columns of `s` named `*tension*`, if it has any.
+fn tension(s: &Series) -> Option<Panel> {
     let tensions: Vec<(&str, &[f64])> = s
         .columns
         .iter()
         .filter(|(name, _)| name.contains("tension"))
         .map(|(name, v)| (name.as_str(), v.as_slice()))
         .collect();
-    if !tensions.is_empty() {
-        let max = tensions
-            .iter()
-            .flat_map(|(_, v)| v.iter())
-            .fold(0.0f64, |m, v| m.max(v.abs()));
-        let (scale, prefix) = style::si_scale(max);
-        panels.push(Panel {
-            title: "Tension".into(),
-            x_desc: "t (s)".into(),
-            y_desc: format!("{prefix}N"),
-            lines: tensions
-                .iter()
-                .map(|(name, v)| Line {
-                    label: name.replace('_', " "),
-                    points: against_t(v, scale),
-                })
-                .collect(),
-            trajectory: false,
-        });
+    if tensions.is_empty() {
+        return None;
     }
-    panels
+    let max = tensions
+        .iter()
+        .flat_map(|(_, v)| v.iter())
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let (scale, prefix) = style::si_scale(max);
+    Some(Panel {
+        title: "Tension".into(),
+        x_desc: "t (s)".into(),
+        y_desc: format!("{prefix}N"),
+        lines: tensions
+            .iter()
+            .map(|(name, v)| Line {
+                label: name.replace('_', " "),
+                points: against_t(s, v, scale),
+            })
+            .collect(),
+        trajectory: false,
+    })
+}
+
+/// The hang-off's x, y and z of a 3D run whose hang-off follows a
+/// prescribed path (those of its columns `s` has).
+fn hang_off(s: &Series) -> Option<Panel> {
+    let lines: Vec<Line> = [
+        ("x", columns::HANG_OFF_X),
+        ("y", columns::HANG_OFF_Y),
+        ("z", columns::HANG_OFF_Z),
+    ]
+    .into_iter()
+    .filter_map(|(label, name)| {
+        s.column(name).map(|v| Line {
+            label: label.into(),
+            points: against_t(s, v, 1.0),
+        })
+    })
+    .collect();
+    (!lines.is_empty()).then(|| Panel {
+        title: "Position of the hang-off (prescribed)".into(),
+        x_desc: "t (s)".into(),
+        y_desc: "m".into(),
+        lines,
+        trajectory: false,
+    })
 }
 
 /// Draws one pass of the picture, `w × h` pixels drawn `s` times larger, on
@@ -187,6 +247,11 @@ fn draw(
     let end = match run.end {
         End::Free => "free end",
         End::Fixed => "fixed end",
+    };
+    let end = if run.dimensions() == 3 {
+        format!("3D, {end}")
+    } else {
+        end.to_string()
     };
     let title = Text::new(
         format!(
@@ -341,4 +406,80 @@ fn draw_key(panel: &Panel, head: &Area<'_>, s: u32) -> Result<(), String> {
     }
 
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn titles(panels: &[Panel]) -> Vec<&str> {
+        panels.iter().map(|p| p.title.as_str()).collect()
+    }
+
+    fn labels(panel: &Panel) -> Vec<&str> {
+        panel.lines.iter().map(|l| l.label.as_str()).collect()
+    }
+
+    #[test]
+    fn a_3d_run_shows_its_plan_and_the_tip_s_y() {
+        let frames = "t,x0,y0,z0,x1,y1,z1\n0,0,0,0,1,2,-3\n1,0,0,0,-1,0.5,-2\n";
+        let series = "t,y,tip_y,kinetic,hang_off_x,hang_off_y,hang_off_z\n\
+                      0,0,2,1,0,0,0\n1,0.1,0.5,2,1,-1,0.5\n";
+        let run = RunData::parse(
+            (
+                "run.json",
+                r#"{"dimensions":3,"scenario":{"end":{"kind":"free"}}}"#,
+            ),
+            ("frames.csv", frames),
+            ("series.csv", series),
+        )
+        .unwrap();
+        let panels = panels(&run);
+        assert_eq!(
+            titles(&panels),
+            [
+                "Trajectory of the terminal mass, side (x–z)",
+                "Trajectory of the terminal mass, plan (x–y)",
+                "Platform heave",
+                "Position of the terminal mass",
+                "Energy",
+                "Position of the hang-off (prescribed)",
+            ]
+        );
+        assert_eq!(panels[0].lines[0].points, [(1.0, -3.0), (-1.0, -2.0)]);
+        assert_eq!(panels[1].lines[0].points, [(1.0, 2.0), (-1.0, 0.5)]);
+        assert!(
+            panels[1].trajectory
+                && (panels[1].x_desc.as_str(), panels[1].y_desc.as_str()) == ("x (m)", "y (m)")
+        );
+        let position = &panels[3];
+        assert_eq!(labels(position), ["x", "y", "z"]);
+        assert_eq!(position.lines[1].points, [(0.0, 2.0), (1.0, 0.5)]);
+        assert_eq!(labels(&panels[5]), ["x", "y", "z"]);
+        assert_eq!(panels[5].lines[1].points, [(0.0, 0.0), (1.0, -1.0)]);
+    }
+
+    #[test]
+    fn a_planar_run_keeps_its_panels() {
+        let run = RunData::parse(
+            ("run.json", r#"{"scenario":{"end":{"kind":"fixed"}}}"#),
+            (
+                "frames.csv",
+                "t,x0,z0,x1,z1,x2,z2\n0,0,0,1,-1,2,-2\n1,0,0,1,-2,2,-2\n",
+            ),
+            ("series.csv", "t,y,hang_off_x\n0,0,1\n1,0.1,2\n"),
+        )
+        .unwrap();
+        let panels = panels(&run);
+        assert_eq!(
+            titles(&panels),
+            [
+                "Trajectory of mid-cable node 1",
+                "Platform heave",
+                "Position of mid-cable node 1",
+            ]
+        );
+        assert_eq!(labels(&panels[2]), ["x", "z"]);
+        assert_eq!(panels[2].lines[1].points, [(0.0, -1.0), (1.0, -2.0)]);
+    }
 }

@@ -2,11 +2,16 @@
 //!
 //! The data is embedded as JSON in a `<script type="application/json">`
 //! element: the times, and every node of every frame in whole millimetres (a
-//! third of the text of full precision, and far below a pixel).
+//! third of the text of full precision, and far below a pixel), `xz` for a
+//! planar run, `xyz` for a 3D one. The page draws a 3D run through its own
+//! orthographic projection, [`Projection::oblique`](crate::Projection::oblique)
+//! at the azimuth and elevation it starts at (`view`), then wherever
+//! dragging the mouse turns it.
 
 use std::io::Write;
 
 use crate::data::{End, RunData};
+use crate::projection::OBLIQUE_VIEW;
 
 const TEMPLATE: &str = include_str!("viewer.html");
 
@@ -98,22 +103,37 @@ fn millimetres(v: f64) -> i64 {
 
 /// Writes the data of the page to `out`: a JSON object.
 fn data_json(run: &RunData, interval: f64, out: &mut dyn Write) -> std::io::Result<()> {
-    let b = run.bounds(0..run.rows());
+    let dimensions = run.dimensions();
+    // x_min, x_max, (y_min, y_max,) z_min, z_max.
+    let bounds: Vec<f64> = if dimensions == 3 {
+        let b = run.bounds_3d(0..run.rows());
+        b.iter().flat_map(|&(lo, hi)| [lo, hi]).collect()
+    } else {
+        let b = run.bounds(0..run.rows());
+        vec![b.0, b.1, b.2, b.3]
+    };
     let end = match run.end {
         End::Free => "free",
         End::Fixed => "fixed",
     };
     write!(
         out,
-        "{{\"name\":{},\"end\":\"{end}\",\"links\":{},\"frame_dt\":",
+        "{{\"name\":{},\"end\":\"{end}\",\"dimensions\":{dimensions},\"links\":{},\"frame_dt\":",
         json_string(&run.name),
         run.nodes - 1
     )?;
     number(out, run.frame_dt())?;
     out.write_all(b",\"interval\":")?;
     number(out, interval)?;
+    if dimensions == 3 {
+        out.write_all(b",\"view\":[")?;
+        number(out, OBLIQUE_VIEW.0)?;
+        out.write_all(b",")?;
+        number(out, OBLIQUE_VIEW.1)?;
+        out.write_all(b"]")?;
+    }
     out.write_all(b",\"bounds\":[")?;
-    for (k, v) in [b.0, b.1, b.2, b.3].into_iter().enumerate() {
+    for (k, &v) in bounds.iter().enumerate() {
         if k > 0 {
             out.write_all(b",")?;
         }
@@ -126,10 +146,14 @@ fn data_json(run: &RunData, interval: f64, out: &mut dyn Write) -> std::io::Resu
         }
         number(out, t)?;
     }
-    out.write_all(b"],\"xz\":[")?;
+    if dimensions == 3 {
+        out.write_all(b"],\"xyz\":[")?;
+    } else {
+        out.write_all(b"],\"xz\":[")?;
+    }
     // Most of the page: a row at a time into a small buffer (room for a
     // comma and the longest integer for each number, and the brackets).
-    let mut line = vec![0u8; run.nodes * 2 * 21 + 3];
+    let mut line = vec![0u8; run.nodes * dimensions * 21 + 3];
     for i in 0..run.rows() {
         let mut n = 0;
         if i > 0 {
@@ -237,5 +261,52 @@ mod tests {
         let page = render(&run, 2.0);
         assert!(page.contains("<title>a&lt;/script&gt;&lt;b&gt;: cable viewer</title>"));
         assert_eq!(page.matches("</script>").count(), 2);
+    }
+
+    #[test]
+    fn a_3d_run_s_data_has_x_y_z_its_box_and_the_view_to_start_at() {
+        let run = RunData::parse(
+            (
+                "run.json",
+                r#"{"name":"h","dimensions":3,"scenario":{"end":{"kind":"fixed"}}}"#,
+            ),
+            (
+                "frames.csv",
+                "t,x0,y0,z0,x1,y1,z1\n0,0,0,0,1.2345,-2,-0.5\n0.5,0,0,0,1,3,-1\n",
+            ),
+            ("series.csv", "t,y\n0,0\n"),
+        )
+        .unwrap();
+        let mut json = Vec::new();
+        data_json(&run, 1.0, &mut json).unwrap();
+        let v: serde_json::Value = serde_json::from_slice(&json).unwrap();
+        assert_eq!(v["dimensions"], 3);
+        assert_eq!(v["end"], "fixed");
+        assert_eq!(v["xyz"][0], serde_json::json!([0, 0, 0, 1235, -2000, -500]));
+        assert_eq!(v["xyz"][1], serde_json::json!([0, 0, 0, 1000, 3000, -1000]));
+        assert!(v.get("xz").is_none());
+        let numbers = |key: &str| -> Vec<f64> {
+            v[key]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|n| n.as_f64().unwrap())
+                .collect()
+        };
+        assert_eq!(numbers("bounds"), [0.0, 1.2345, -2.0, 3.0, -1.0, 0.0]);
+        assert_eq!(numbers("view"), [OBLIQUE_VIEW.0, OBLIQUE_VIEW.1]);
+        // A planar run says so, and has no view to turn.
+        let planar = RunData::parse(
+            ("run.json", r#"{"scenario":{"end":{"kind":"free"}}}"#),
+            ("frames.csv", "t,x0,z0,x1,z1\n0,0,0,1,-1\n"),
+            ("series.csv", "t,y\n0,0\n"),
+        )
+        .unwrap();
+        let mut json = Vec::new();
+        data_json(&planar, 1.0, &mut json).unwrap();
+        let v: serde_json::Value = serde_json::from_slice(&json).unwrap();
+        assert_eq!(v["dimensions"], 2);
+        assert!(v.get("view").is_none() && v.get("xyz").is_none());
+        assert_eq!(v["bounds"].as_array().unwrap().len(), 4);
     }
 }

@@ -3,7 +3,11 @@
 //! the network off, and
 //! - the screenshot shows the cable drawn along the line the frames put it on
 //!   (at equal aspect, so at the frames' angle), for the first and last frame;
-//! - the frame count the page reports equals the rows of `frames.csv`.
+//! - the frame count the page reports equals the rows of `frames.csv`;
+//! - of a 3D run, the page starts at the oblique view, projected as
+//!   `Projection::oblique` projects it, and a drag of the mouse turns it: a
+//!   script added to a copy of the page hashes the canvas, sends the canvas
+//!   the pointer events of a drag (down, moves, up) and hashes it again.
 //!
 //! Without Chromium these tests fail, saying how to install it.
 
@@ -13,7 +17,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use cable_plot::PlotOptions;
+use cable_plot::{PlotOptions, Projection};
 use common::{TempDir, distance};
 
 /// The cable's colour in the viewer (`#003399`).
@@ -190,4 +194,164 @@ fn the_viewer_draws_the_cable_and_reports_every_frame() {
         &dir.path().join("last.png"),
     );
     assert_cable_at(&last, -30.0, "last frame");
+}
+
+/// Appended to a copy of the page, after its own script has drawn the first
+/// frame: hashes the canvas (FNV-1a over its pixels), has the page draw it
+/// again (a resize) and hashes it, drags the mouse 120 px right and 40 px
+/// down from the canvas's centre in ten moves, hashes it again, and leaves
+/// the three hashes on `<body>`.
+const DRAG: &str = r#"<script>
+(function () {
+  "use strict";
+  const canvas = document.getElementById("view");
+  const hash = () => {
+    const d = canvas.getContext("2d").getImageData(0, 0, canvas.width, canvas.height).data;
+    let h = 0x811c9dc5;
+    for (let i = 0; i < d.length; i++) { h ^= d[i]; h = Math.imul(h, 0x01000193); }
+    return (h >>> 0).toString(16);
+  };
+  const r = canvas.getBoundingClientRect();
+  const at = (dx, dy, buttons) => ({
+    clientX: r.left + r.width / 2 + dx, clientY: r.top + r.height / 2 + dy,
+    pointerId: 1, pointerType: "mouse", isPrimary: true, button: 0, buttons,
+    bubbles: true, cancelable: true,
+  });
+  document.body.dataset.hashBefore = hash();
+  window.dispatchEvent(new Event("resize"));
+  document.body.dataset.hashRedrawn = hash();
+  canvas.dispatchEvent(new PointerEvent("pointerdown", at(0, 0, 1)));
+  for (let k = 1; k <= 10; k++) canvas.dispatchEvent(new PointerEvent("pointermove", at(12 * k, 4 * k, 1)));
+  canvas.dispatchEvent(new PointerEvent("pointerup", at(120, 40, 0)));
+  document.body.dataset.hashAfter = hash();
+})();
+</script>
+"#;
+
+/// The value of the attribute `name` of `<body>` in a dumped DOM.
+fn body_attribute(dom: &str, name: &str) -> String {
+    let body = dom
+        .split("<body")
+        .nth(1)
+        .and_then(|rest| rest.split('>').next())
+        .unwrap_or_else(|| panic!("no <body> in the page:\n{}", &dom[..dom.len().min(2000)]));
+    body.split(&format!(" {name}=\""))
+        .nth(1)
+        .and_then(|rest| rest.split('"').next())
+        .unwrap_or_else(|| panic!("no {name} on <body {body}>"))
+        .to_string()
+}
+
+/// Checks the azimuth and elevation the page reports and the projection it
+/// drew with (`data-basis`: right, then up) against `Projection::oblique`.
+fn assert_view(dom: &str, (azimuth, elevation): (f64, f64), what: &str) {
+    let view: Vec<f64> = body_attribute(dom, "data-view")
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert!(
+        (view[0] - azimuth).abs() < 1e-9 && (view[1] - elevation).abs() < 1e-9,
+        "{what}: the page is at {view:?}, expected ({azimuth}, {elevation})"
+    );
+    let basis: Vec<f64> = body_attribute(dom, "data-basis")
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let p = Projection::oblique(azimuth, elevation);
+    let expected: Vec<f64> = p.right.iter().chain(&p.up).copied().collect();
+    assert_eq!(basis.len(), 6, "{what}");
+    for (b, e) in basis.iter().zip(&expected) {
+        assert!(
+            (b - e).abs() < 1e-12,
+            "{what}: the page projects with {basis:?}, Rust with {expected:?}"
+        );
+    }
+}
+
+#[test]
+fn the_3d_viewer_turns_when_the_mouse_drags_and_reports_every_frame() {
+    let dir = TempDir::new("viewer3d");
+    common::write_helix_run(dir.path(), "free", false);
+    let r = cable_plot::render(dir.path(), &PlotOptions::default()).unwrap();
+    let page = r.viewer_html.canonicalize().unwrap();
+    let rows = std::fs::read_to_string(dir.path().join("frames.csv"))
+        .unwrap()
+        .lines()
+        .skip(1)
+        .filter(|l| !l.trim().is_empty())
+        .count();
+    assert_eq!(rows, common::HELIX_ROWS);
+
+    // The page as written: every frame counted, at the oblique view.
+    let dom = run_chromium(
+        &format!("file://{}#frame=0", page.display()),
+        &["--dump-dom".into()],
+    );
+    assert_eq!(
+        body_attribute(&dom, "data-ready"),
+        "1",
+        "the page's script did not finish"
+    );
+    let count = dom
+        .split("id=\"frame-count\">")
+        .nth(1)
+        .and_then(|rest| rest.split('<').next())
+        .expect("a #frame-count in the page");
+    assert_eq!(count, rows.to_string(), "frame count reported by the page");
+    assert_view(&dom, cable_plot::OBLIQUE_VIEW, "before the drag");
+
+    // A copy with the drag added.
+    let html = std::fs::read_to_string(&page).unwrap();
+    let (head, tail) = html.rsplit_once("</body>").expect("the page has a </body>");
+    let dragged = page.with_file_name("viewer-dragged.html");
+    std::fs::write(&dragged, format!("{head}{DRAG}</body>{tail}")).unwrap();
+    let dom = run_chromium(
+        &format!("file://{}#frame=0", dragged.display()),
+        &["--dump-dom".into()],
+    );
+    let hash = |name| body_attribute(&dom, name);
+    let before = hash("data-hash-before");
+    assert_eq!(
+        before,
+        hash("data-hash-redrawn"),
+        "the same frame drawn twice differs"
+    );
+    assert_ne!(
+        before,
+        hash("data-hash-after"),
+        "the canvas did not change when dragged"
+    );
+    // 0.4° a pixel: 120 px right turns the azimuth 48° back, 40 px down
+    // lifts the eye 16°.
+    let (azimuth, elevation) = cable_plot::OBLIQUE_VIEW;
+    assert_view(&dom, (azimuth - 48.0, elevation + 16.0), "after the drag");
+    assert_eq!(
+        body_attribute(&dom, "data-frame"),
+        "0",
+        "the drag moved the frame"
+    );
+
+    // On screen: the cable drawn before the drag and after it, elsewhere.
+    let cable_pixels = |file: &Path| {
+        let image = screenshot(file, "frame=0", &dir.path().join("shot.png"));
+        let cable: std::collections::BTreeSet<(i64, i64)> = image
+            .find(|c| distance(c, CABLE) < 60)
+            .into_iter()
+            .map(|(x, y)| (x as i64, y as i64))
+            .collect();
+        assert!(
+            cable.len() > 300,
+            "{}: only {} cable pixels",
+            file.display(),
+            cable.len()
+        );
+        cable
+    };
+    let (first, turned) = (cable_pixels(&page), cable_pixels(&dragged));
+    let moved = first.symmetric_difference(&turned).count();
+    assert!(
+        moved > first.len(),
+        "the cable stayed where it was: {moved} of {} pixels differ",
+        first.len()
+    );
 }

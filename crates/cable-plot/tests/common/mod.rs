@@ -75,6 +75,70 @@ pub fn write_known_run(dir: &Path, end: &str) {
     .unwrap();
 }
 
+/// Links of the helix, a 3D run.
+pub const HELIX_LINKS: usize = 24;
+/// Rows of the helix: t = 0, 0.05, ..., 3 s.
+pub const HELIX_ROWS: usize = 61;
+/// Seconds between the rows of the helix.
+pub const HELIX_DT: f64 = 0.05;
+/// The helix's radius at its bottom, and its depth, in metres.
+pub const HELIX_RADIUS: f64 = 10.0;
+pub const HELIX_DEPTH: f64 = 40.0;
+
+/// The point a fraction `u` of the way down the helix at time `t`: a cone
+/// of one and a half turns hung from the origin, turning about z at 1 rad/s.
+pub fn helix(t: f64, u: f64) -> [f64; 3] {
+    let angle = 3.0 * std::f64::consts::PI * u + t;
+    let r = HELIX_RADIUS * u;
+    [r * angle.cos(), r * angle.sin(), -HELIX_DEPTH * u]
+}
+
+/// The time of row `i` of the helix.
+pub fn helix_time(i: usize) -> f64 {
+    (i as f64 * HELIX_DT * 1000.0).round() / 1000.0
+}
+
+/// Writes the three files of the helix, a 3D run, into `dir`: its nodes at
+/// [`helix`], `series.csv` with the 3D columns (the hang-off's too when
+/// `moving`), `run.json` with `"dimensions": 3`.
+pub fn write_helix_run(dir: &Path, end: &str, moving: bool) {
+    use cable_scenario::output::{frames_header_3d, series_columns_3d};
+    let kind = end.parse().expect("free or fixed");
+    let columns = series_columns_3d(kind, moving);
+    let mut frames = frames_header_3d(HELIX_LINKS) + "\n";
+    let mut series = columns.join(",") + "\n";
+    for i in 0..HELIX_ROWS {
+        let t = helix_time(i);
+        write!(frames, "{t}").unwrap();
+        for k in 0..=HELIX_LINKS {
+            let [x, y, z] = helix(t, k as f64 / HELIX_LINKS as f64);
+            write!(frames, ",{x},{y},{z}").unwrap();
+        }
+        frames.push('\n');
+        let [x, y, z] = helix(t, 1.0);
+        let mut row = vec![t, 0.0, 0.0, x, y, z, 100.0 * t, 5000.0 - 10.0 * t, 3.0 * t];
+        row.push(20_000.0 + 100.0 * t);
+        if kind == cable_runtime::End::Fixed {
+            row.push(15_000.0);
+        }
+        if moving {
+            row.extend([0.5 * t, -0.25 * t, 0.1 * t.sin()]);
+        }
+        assert_eq!(row.len(), columns.len());
+        let row: Vec<String> = row.iter().map(f64::to_string).collect();
+        series.push_str(&(row.join(",") + "\n"));
+    }
+    fs::write(dir.join("frames.csv"), frames).unwrap();
+    fs::write(dir.join("series.csv"), series).unwrap();
+    fs::write(
+        dir.join("run.json"),
+        format!(
+            r#"{{"name":"helix","status":"completed","dimensions":3,"frames":{HELIX_ROWS},"scenario":{{"name":"helix","end":{{"kind":"{end}"}}}}}}"#
+        ),
+    )
+    .unwrap();
+}
+
 /// A fresh directory under the system temp dir, removed on drop.
 pub struct TempDir(pub PathBuf);
 
