@@ -525,6 +525,16 @@ fn energies_match_the_oracle() {
         let (q, qd) = oracle.model_state(&st.x, &st.xd);
         let got = energy(p, &q, &qd);
         let (t, v) = (oracle.kinetic(&st.x, &st.xd), oracle.potential(&st.x));
+        // The model measures gravity's potential from the cable hanging
+        // straight down, as the planar model does; the oracle from the
+        // hang-off. They differ by g (Σ w_i depth(G_i) + w_c L) hanging down.
+        let mut depth = 0.0;
+        let mut offset = 0.0;
+        for l in &p.links {
+            offset += l.wet_mass * (depth + 0.5 * l.length);
+            depth += l.length;
+        }
+        let v = v + p.gravity * (offset + p.terminal.wet_mass * depth);
         // V's scale: its terms' sizes (gravity's can cancel between links).
         let reach: f64 = p.links.iter().map(|l| l.length).sum();
         let weights: f64 = p

@@ -362,10 +362,22 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     let usage = |e: cable_runtime::ParamError| Error::Usage(e.to_string());
     if three {
         let (model, info) = crate::models::best_3d(&params).map_err(usage)?;
-        execute(Chain::Spatial(model.as_ref()), info, &scenario, &out, &options)
+        execute(
+            Chain::Spatial(model.as_ref()),
+            info,
+            &scenario,
+            &out,
+            &options,
+        )
     } else {
         let (model, info) = crate::models::best(&params).map_err(usage)?;
-        execute(Chain::Planar(model.as_ref()), info, &scenario, &out, &options)
+        execute(
+            Chain::Planar(model.as_ref()),
+            info,
+            &scenario,
+            &out,
+            &options,
+        )
     }
 }
 

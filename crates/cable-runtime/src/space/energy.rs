@@ -32,7 +32,8 @@ fn direction(q: &[f64], qd: &[f64], i: usize) -> (V3, V3) {
 
 /// Kinetic energy (links, added mass, end body, heaving platform) and
 /// potential energy (platform spring, bending springs `½ k β²`, wet gravity
-/// relative to the hang-off, so that `G_0 = 0`).
+/// relative to the hang-off, so that `G_0 = 0`, and zero hanging straight
+/// down, as the planar model's).
 pub fn energy(p: &CableParams, q: &[f64], qd: &[f64]) -> Energy {
     let mut kinetic = 0.0;
     let mut potential = 0.0;
@@ -41,7 +42,7 @@ pub fn energy(p: &CableParams, q: &[f64], qd: &[f64]) -> Energy {
         kinetic += 0.5 * p.platform.mass * yd * yd;
         potential += 0.5 * p.platform.stiffness * y * y;
     }
-    let (mut dz, mut v) = (0.0, at(qd, 0));
+    let (mut dz, mut depth, mut v) = (0.0, 0.0, at(qd, 0));
     let mut e_up: V3 = [0.0, 0.0, -1.0];
     for (j, link) in p.links.iter().enumerate() {
         let (e, u) = direction(q, qd, j + 1);
@@ -56,13 +57,16 @@ pub fn energy(p: &CableParams, q: &[f64], qd: &[f64]) -> Energy {
         let axis = cross(e_up, e);
         let beta = angle_over_sine(norm(axis), dot(e_up, e)) * norm(axis);
         potential += 0.5 * link.stiffness * beta * beta;
-        potential += p.gravity * link.wet_mass * (dz + 0.5 * l * e[2]);
+        // Measured from the cable hanging straight down (z_G = −depth), as in
+        // the plane: `g w (z_G + depth_G)`.
+        potential += p.gravity * link.wet_mass * ((dz + 0.5 * l * e[2]) + (depth + 0.5 * l));
         dz += l * e[2];
+        depth += l;
         v = axpy(v, l, u);
         e_up = e;
     }
     kinetic += 0.5 * (p.terminal.mass + p.terminal.added_mass) * dot(v, v);
-    potential += p.gravity * p.terminal.wet_mass * dz;
+    potential += p.gravity * p.terminal.wet_mass * (dz + depth);
     Energy { kinetic, potential }
 }
 
