@@ -209,6 +209,14 @@ fn generated_ocean_code_snapshot() {
     );
 }
 
+/// The 3D model's equations and code at n = 2, for review.
+#[test]
+fn spatial_snapshots() {
+    let spec = ModelSpec::spatial(2).unwrap();
+    insta::assert_snapshot!("equations_space_n2", render_equations(&spec));
+    insta::assert_snapshot!("code_space_n2", generate_file(&spec).unwrap());
+}
+
 #[test]
 fn generated_code_snapshot() {
     insta::assert_snapshot!(

@@ -77,6 +77,18 @@ pub fn command() -> Command {
                 .help("How the far end of the cable is held"),
         )
         .arg(
+            Arg::new("dimensions")
+                .long("dimensions")
+                .value_name("D")
+                .default_value("2")
+                .value_parser(clap::value_parser!(u8).range(2..=3))
+                .help(
+                    "3: the cable in space. States are then px,py,pz (the hang-off, m), \
+                     e1x,e1y,e1z..enx,eny,enz (unit link directions), and their rates \
+                     pxd..enzd; the output is pxdd..enzdd",
+                ),
+        )
+        .arg(
             Arg::new("states")
                 .long("states")
                 .value_name("FILE.csv")
@@ -319,10 +331,15 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     };
     let out = m.get_one::<PathBuf>("out");
 
+    let dims = m.get_one::<u8>("dimensions").copied().unwrap_or(2);
     let (name, text) = read_states(states)?;
-    let table = Table::parse(&name, &text, links)?;
+    let table = Table::parse(&name, &text, links, dims)?;
     let params = CableParams::paper(links, end);
-    let model = Model::for_params(&params)?;
+    let model = if dims == 3 {
+        Model::spatial(&params)?
+    } else {
+        Model::for_params(&params)?
+    };
     let csv = evaluate(&model, &table)?;
     if m.get_flag("verbose") {
         eprintln!(
@@ -342,8 +359,14 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
 /// The model that `cable accel` evaluates: the CLI's choice (the compiled-in
 /// generated model where one fits, else `DynamicCable`), and its name.
 pub struct Model {
-    model: Box<dyn CableModel>,
+    model: Chain,
     info: crate::models::ModelInfo,
+}
+
+/// A planar model or one in space.
+enum Chain {
+    Planar(Box<dyn CableModel>),
+    Spatial(Box<dyn cable_runtime::space::SpatialCable>),
 }
 
 impl std::fmt::Debug for Model {
@@ -358,7 +381,27 @@ impl Model {
     /// A compiled-in generated model when one fits, else [`DynamicCable`](cable_runtime::DynamicCable).
     pub fn for_params(params: &CableParams) -> Result<Self, Error> {
         let (model, info) = crate::models::best(params)?;
-        Ok(Model { model, info })
+        Ok(Model {
+            model: Chain::Planar(model),
+            info,
+        })
+    }
+
+    /// The compiled-in generated 3D model when one fits, else `DynamicCable3`.
+    pub fn spatial(params: &CableParams) -> Result<Self, Error> {
+        let (model, info) = crate::models::best_3d(params)?;
+        Ok(Model {
+            model: Chain::Spatial(model),
+            info,
+        })
+    }
+
+    /// 2 or 3.
+    pub fn dimensions(&self) -> u8 {
+        match self.model {
+            Chain::Planar(_) => 2,
+            Chain::Spatial(_) => 3,
+        }
     }
 
     /// The model's type name.
@@ -368,12 +411,18 @@ impl Model {
 
     /// Number of links `n`.
     pub fn links(&self) -> usize {
-        self.model.links()
+        match &self.model {
+            Chain::Planar(m) => m.links(),
+            Chain::Spatial(m) => m.links(),
+        }
     }
 
     /// `q̈` at time `t`.
     pub fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) {
-        self.model.accelerations(t, q, qd, qdd)
+        match &self.model {
+            Chain::Planar(m) => m.accelerations(t, q, qd, qdd),
+            Chain::Spatial(m) => m.accelerations(t, q, qd, qdd),
+        }
     }
 }
 
@@ -419,8 +468,18 @@ struct Table {
     states: Vec<State>,
 }
 
-/// `y, th1..thn`, then `yd, thd1..thdn`.
-fn state_columns(n: usize) -> (Vec<String>, Vec<String>) {
+/// `y, th1..thn`, then `yd, thd1..thdn`; in 3D `px, py, pz, e1x, …, enz`
+/// and the same with `d` appended.
+fn state_columns(n: usize, dims: u8) -> (Vec<String>, Vec<String>) {
+    if dims == 3 {
+        let q: Vec<String> = ["px", "py", "pz"]
+            .iter()
+            .map(|c| c.to_string())
+            .chain((1..=n).flat_map(|i| ["x", "y", "z"].map(|a| format!("e{i}{a}"))))
+            .collect();
+        let qd = q.iter().map(|c| format!("{c}d")).collect();
+        return (q, qd);
+    }
     let q = std::iter::once("y".to_owned())
         .chain((1..=n).map(|i| format!("th{i}")))
         .collect();
@@ -445,7 +504,7 @@ fn fields(line: &str) -> Vec<&str> {
 
 impl Table {
     /// Parses and checks every row for `n` links.
-    fn parse(file: &str, text: &str, n: usize) -> Result<Self, Error> {
+    fn parse(file: &str, text: &str, n: usize, dims: u8) -> Result<Self, Error> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut lines = text
             .lines()
@@ -459,7 +518,7 @@ impl Table {
             });
         };
         let names = fields(header);
-        let (q_names, qd_names) = state_columns(n);
+        let (q_names, qd_names) = state_columns(n, dims);
         // Numbers and not one known column name: a data row where the header belongs.
         let known = |f: &&str| q_names.iter().chain(&qd_names).any(|c| c == f);
         if !names.iter().any(known) && names.iter().any(|f| f.parse::<f64>().is_ok()) {
@@ -493,7 +552,9 @@ impl Table {
         };
         let q_at = q_names.iter().map(index).collect::<Result<Vec<_>, _>>()?;
         let qd_at = qd_names.iter().map(index).collect::<Result<Vec<_>, _>>()?;
-        warn_about_extra_links(file, &names, n);
+        if dims == 2 {
+            warn_about_extra_links(file, &names, n);
+        }
 
         let mut states = Vec::new();
         for (row, (line, text)) in lines.enumerate() {
@@ -561,9 +622,11 @@ fn warn_about_extra_links(file: &str, names: &[&str], n: usize) {
 /// The output CSV: header, then `q̈` for every state.
 fn evaluate(model: &Model, table: &Table) -> Result<String, Error> {
     let n = model.links();
-    let (mut q_names, _) = state_columns(n);
+    let (mut q_names, _) = state_columns(n, model.dimensions());
     for name in &mut q_names {
-        *name = if name == "y" {
+        *name = if model.dimensions() == 3 {
+            format!("{name}dd")
+        } else if name == "y" {
             "ydd".to_owned()
         } else {
             name.replacen("th", "thdd", 1)
@@ -571,7 +634,7 @@ fn evaluate(model: &Model, table: &Table) -> Result<String, Error> {
     }
     let mut out = q_names.join(",");
     out.push('\n');
-    let mut qdd = vec![0.0; n + 1];
+    let mut qdd = vec![0.0; q_names.len()];
     for (row, state) in table.states.iter().enumerate() {
         model.accelerations(0.0, &state.q, &state.qd, &mut qdd);
         for (k, &v) in qdd.iter().enumerate() {
@@ -639,7 +702,7 @@ mod tests {
     use super::*;
 
     fn parse(text: &str, n: usize) -> Result<Table, Error> {
-        Table::parse("s.csv", text, n)
+        Table::parse("s.csv", text, n, 2)
     }
 
     #[test]

@@ -10,6 +10,7 @@ mod graph;
 pub mod registry;
 mod spec;
 pub mod symbolic;
+mod symbolic3;
 
 pub use spec::{
     BLOCK_LINKS, EndKind, FULL_UNROLL_MAX, MAX_LINKS, MAX_LINKS_FAST, ModelSpec, Unroll,

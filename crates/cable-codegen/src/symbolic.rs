@@ -401,6 +401,9 @@ impl fmt::Display for Expr {
 /// The equations entry by entry in docs/model.md's notation, for review and snapshots.
 pub fn render_equations(spec: &crate::ModelSpec) -> String {
     use std::fmt::Write;
+    if spec.dimensions == 3 {
+        return crate::symbolic3::render_equations(spec);
+    }
     let n = spec.links;
     let mut out = String::new();
     let _ = writeln!(

@@ -69,7 +69,7 @@ pub enum ParamError {
     #[error("{0}")]
     Layout(String),
     /// A planar model asked for what only the 3D model has.
-    #[error("the planar model cannot take {feature}; use the 3D model (`dimensions = 3`)")]
+    #[error("the planar model cannot take {feature}: that needs the 3D model (`dimensions = 3`)")]
     NeedsSpace {
         /// What was asked for.
         feature: &'static str,
