@@ -8,6 +8,7 @@
 pub mod dense;
 mod linear;
 pub mod modes;
+pub mod modes3;
 pub mod statics;
 
 pub use linear::DENSE_MEMORY_CAP;

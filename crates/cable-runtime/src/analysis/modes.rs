@@ -14,6 +14,8 @@
 //! `K_lin v = ω² I v`: with `I = L Lᵀ` (Cholesky), `L⁻¹ K_lin L⁻ᵀ u = ω² u`
 //! (symmetric), `v = L⁻ᵀ u`, so that `vᵀ I v = 1`.
 
+use nalgebra::DMatrix;
+
 use crate::analysis::linear::{DENSE_MEMORY_CAP, dense_bytes, linearisation};
 use crate::analysis::statics::Equilibrium;
 use crate::model::CableModel;
@@ -146,6 +148,20 @@ pub fn natural_modes(params: &CableParams, eq: &Equilibrium) -> Result<Vec<Mode>
     let (full, m_r) = lin.reduced_mass(&model, &eq.q);
     let dofs = &lin.dofs;
     let k_r = lin.reduced_stiffness();
+    modes_of(&full, d, dofs, m_r, &k_r, lin.basis.as_ref())
+}
+
+/// The undamped modes of `K v = ω² M v` on the allowed motions (`basis`, or
+/// all of `dofs`), as [`Mode`]s over the `d` coordinates whose inertia's
+/// diagonal is `full`'s. Shared by the in-plane and out-of-plane problems.
+pub(crate) fn modes_of(
+    full: &[f64],
+    d: usize,
+    dofs: &[usize],
+    m_r: DMatrix<f64>,
+    k_r: &DMatrix<f64>,
+    basis: Option<&DMatrix<f64>>,
+) -> Result<Vec<Mode>, ModesError> {
     let size = k_r.nrows();
     if size == 0 {
         return Ok(Vec::new());
@@ -153,7 +169,7 @@ pub fn natural_modes(params: &CableParams, eq: &Equilibrium) -> Result<Vec<Mode>
     let chol = m_r.clone().cholesky().ok_or(ModesError::Inertia)?;
     let l = chol.l();
     // A = L⁻¹ K L⁻ᵀ.
-    let x = l.solve_lower_triangular(&k_r).ok_or(ModesError::Inertia)?;
+    let x = l.solve_lower_triangular(k_r).ok_or(ModesError::Inertia)?;
     let a = l
         .solve_lower_triangular(&x.transpose())
         .ok_or(ModesError::Inertia)?;
@@ -166,7 +182,7 @@ pub fn natural_modes(params: &CableParams, eq: &Equilibrium) -> Result<Vec<Mode>
     for &i in &order {
         let u = eig.eigenvectors.column(i).into_owned();
         let mut v = lt.solve_upper_triangular(&u).ok_or(ModesError::Inertia)?;
-        if let Some(z) = &lin.basis {
+        if let Some(z) = basis {
             v = z * v;
         }
         let mut shape = vec![0.0; d];
