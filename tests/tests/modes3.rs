@@ -57,7 +57,9 @@ fn every_in_plane_mode_of_the_hanging_chain_has_an_out_of_plane_twin() {
         .fold(0.0f64, f64::max);
     let g_w: f64 = 9.81 * (1.0 - 1025.0 / 7850.0);
     let bessel = |k: usize| 0.5 * J0_ZEROS[k] * (g_w / 240.0).sqrt();
-    let off: Vec<f64> = (0..5).map(|k| outside[k].omega() / bessel(k) - 1.0).collect();
+    let off: Vec<f64> = (0..5)
+        .map(|k| outside[k].omega() / bessel(k) - 1.0)
+        .collect();
     eprintln!("twins within {worst:.1e}; out of plane against Bessel: {off:?}");
     assert!(worst <= 1e-9, "{worst:e}");
     for (k, e) in off.iter().enumerate() {
@@ -143,4 +145,3 @@ fn out_of_plane_modes_match_the_3d_models_accelerations() {
     assert!(fixed <= 1e-4, "{fixed:e}");
     let _ = SpatialCable::links(&DynamicCable3::new(&p).unwrap());
 }
-

@@ -64,23 +64,44 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         eprintln!("{note}");
     }
     let eq = statics::solve(&s, &params, false)?;
-    let all = modes::natural_modes(&params, &eq).map_err(|cause| Error::Modes {
+    let three = s.dimensions() == 3;
+    let failed = |cause| Error::Modes {
         scenario: s.name.clone(),
         cause,
-    })?;
+    };
+    // In 3D, the in-plane modes and those out of the equilibrium's plane,
+    // together in ascending order (`out` marks the latter).
+    let mut all: Vec<(Mode, bool)> = modes::natural_modes(&params, &eq)
+        .map_err(failed)?
+        .into_iter()
+        .map(|m| (m, false))
+        .collect();
+    if three {
+        let outside =
+            cable_runtime::analysis::modes3::out_of_plane_modes(&params, &eq).map_err(failed)?;
+        all.extend(outside.into_iter().map(|m| (m, true)));
+        all.sort_by(|a, b| a.0.omega2.total_cmp(&b.0.omega2));
+    }
+    let name = |m: &Mode, out: bool| {
+        if out {
+            format!("psi{}", m.main_dof)
+        } else {
+            files::dof_name(m.main_dof)
+        }
+    };
     let count = (*m.get_one::<u32>("count").expect("default") as usize).min(all.len());
-    let shown = &all[..count];
+    let shown_all = &all[..count];
     let aside = crate::output::begin(&out, "modes")?;
     let dir = aside.path();
 
     let mut csv = Csv::new();
     csv.header(&files::MODES_COLUMNS);
-    for (i, mode) in shown.iter().enumerate() {
+    for (i, (mode, out)) in shown_all.iter().enumerate() {
         csv.int(i + 1);
         csv.display(mode.omega());
         csv.display(mode.period());
         csv.display(mode.frequency());
-        csv.field(&files::dof_name(mode.main_dof));
+        csv.field(&name(mode, *out));
         csv.display(mode.share);
         csv.end_row();
     }
@@ -92,29 +113,71 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     for (j, q) in eq.q.iter().enumerate() {
         csv.field(&files::dof_name(j));
         csv.display(tidy(*q));
-        for mode in shown {
-            csv.display(tidy(mode.shape[j]));
+        for (mode, out) in shown_all {
+            csv.display(if *out { 0.0 } else { tidy(mode.shape[j]) });
+        }
+        csv.end_row();
+    }
+    // Out of the plane (3D): psi_i turns link i out of the equilibrium's plane.
+    for j in (1..eq.q.len()).filter(|_| three) {
+        csv.field(&format!("psi{j}"));
+        csv.display(0.0);
+        for (mode, out) in shown_all {
+            csv.display(if *out { tidy(mode.shape[j]) } else { 0.0 });
         }
         csv.end_row();
     }
     statics::write(dir, files::MODE_SHAPES_CSV, csv.as_str())?;
 
     let nodes = eq.nodes(&params);
-    let moved: Vec<Vec<[f64; 2]>> = shown
+    // Node displacements in the solving plane (x, out of plane, z).
+    let moved: Vec<Vec<[f64; 3]>> = shown_all
         .iter()
-        .map(|md| md.node_shape(&params, &eq.q))
+        .map(|(md, out)| {
+            if *out {
+                let mut y = 0.0;
+                std::iter::once([0.0; 3])
+                    .chain(params.links.iter().enumerate().map(|(i, l)| {
+                        y += l.length * md.shape[i + 1];
+                        [0.0, y, 0.0]
+                    }))
+                    .collect()
+            } else {
+                md.node_shape(&params, &eq.q)
+                    .into_iter()
+                    .map(|[dx, dz]| [dx, 0.0, dz])
+                    .collect()
+            }
+        })
         .collect();
+    let heading = statics::plane_heading(&s)?.to_radians();
+    let world = |[a, b, c]: [f64; 3]| {
+        let (sn, cs) = heading.sin_cos();
+        [tidy(cs * a - sn * b), tidy(sn * a + cs * b), tidy(c)]
+    };
     csv.clear();
-    csv.field(&files::mode_nodes_header(count));
+    if three {
+        csv.field(&files::mode_nodes_header_3d(count));
+    } else {
+        csv.field(&files::mode_nodes_header(count));
+    }
     csv.end_row();
     for (k, [x, z]) in nodes.iter().enumerate() {
         csv.int(k);
-        csv.display(tidy(*x));
-        csv.display(tidy(*z));
+        if three {
+            world([*x, 0.0, *z]).iter().for_each(|v| csv.display(*v));
+        } else {
+            csv.display(tidy(*x));
+            csv.display(tidy(*z));
+        }
         for shape in &moved {
-            let [dx, dz] = shape[k];
-            csv.display(tidy(dx));
-            csv.display(tidy(dz));
+            let [dx, dy, dz] = shape[k];
+            if three {
+                world([dx, dy, dz]).iter().for_each(|v| csv.display(*v));
+            } else {
+                csv.display(tidy(dx));
+                csv.display(tidy(dz));
+            }
         }
         csv.end_row();
     }
@@ -133,14 +196,14 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         "{:>5} {:>12} {:>12} {:>12}  {:<9} {:>6}",
         "mode", "ω (rad/s)", "period (s)", "f (Hz)", "main DOF", "share"
     );
-    for (i, mode) in shown.iter().enumerate() {
+    for (i, (mode, out)) in shown_all.iter().enumerate() {
         println!(
             "{:>5} {} {:>12.4} {:>12.6}  {:<9} {:>5.1}%",
             i + 1,
             omega_text(mode),
             mode.period(),
             mode.frequency(),
-            mode.main_dof_name(),
+            name(mode, *out),
             100.0 * mode.share
         );
     }

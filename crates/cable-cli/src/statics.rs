@@ -140,10 +140,48 @@ pub fn load(m: &ArgMatches) -> Result<(String, Scenario, CableParams), Error> {
             ))
         })?;
     }
+    // A 3D scenario's equilibrium lies in a vertical plane (the current's,
+    // or the initial shape's): it is solved there, then turned into it.
     let params = s
-        .params()
+        .planar_params()
         .map_err(|e| run::Error::Scenario(ScenarioError::single(arg, None, e.to_string())))?;
     Ok((arg.clone(), s, params))
+}
+
+/// The heading, degrees, of the vertical plane a 3D scenario's equilibrium
+/// lies in: the current's, in a current (a free end hangs downstream), else
+/// the initial shape's. A fixed end anchored off the current's plane would
+/// be pulled out of its plane: not supported (exit 2).
+pub fn plane_heading(s: &Scenario) -> Result<f64, Error> {
+    if !s.has_current() {
+        return Ok(s.shape_heading());
+    }
+    let current = s.water.current_heading;
+    let anchored_off = s.end_kind() == End::Fixed
+        && ((s.shape_heading() - current).rem_euclid(360.0))
+            .min((current - s.shape_heading()).rem_euclid(360.0))
+            > 1e-9;
+    if s.dimensions() == 3 && anchored_off {
+        return Err(run::Error::Scenario(ScenarioError::single(
+            &s.name,
+            Some("water.current_heading"),
+            format!(
+                "the current (heading {current}°) crosses the vertical plane of the anchored \
+                 cable (heading {}°): its equilibrium would leave that plane, which the static \
+                 solver does not handle yet; set `[initial] heading = {current}`",
+                s.shape_heading()
+            ),
+        ))
+        .into());
+    }
+    Ok(current)
+}
+
+/// A point `[x, z]` of the solving plane in the world frame: turned about
+/// `z` to `heading` (degrees), `[x, 0, z]` at heading 0.
+pub fn turned(heading: f64) -> impl Fn([f64; 2]) -> [f64; 3] {
+    let (sn, cs) = heading.to_radians().sin_cos();
+    move |[x, z]| [tidy(cs * x), tidy(sn * x), tidy(z)]
 }
 
 /// The static equilibrium of a loaded scenario: in its current (the steady
@@ -245,25 +283,47 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     let aside = crate::output::begin(&out, "static")?;
     let dir = aside.path();
     let nodes = eq.nodes(&params);
+    let three = s.dimensions() == 3;
+    let heading = plane_heading(&s)?;
+    let turn = turned(heading);
     let mut csv = Csv::new();
-    csv.header(&files::SHAPE_COLUMNS);
-    for (i, [x, z]) in nodes.iter().enumerate() {
+    if three {
+        csv.header(&files::SHAPE_COLUMNS_3D);
+    } else {
+        csv.header(&files::SHAPE_COLUMNS);
+    }
+    for (i, &[x, z]) in nodes.iter().enumerate() {
         csv.int(i);
-        csv.display(tidy(*x));
-        csv.display(tidy(*z));
+        if three {
+            turn([x, z]).iter().for_each(|v| csv.display(*v));
+        } else {
+            csv.display(tidy(x));
+            csv.display(tidy(z));
+        }
         csv.end_row();
     }
     write(dir, files::SHAPE_CSV, csv.as_str())?;
     let t = &eq.tensions;
     csv.clear();
-    csv.header(&files::STATIC_TENSIONS_COLUMNS);
+    if three {
+        csv.header(&files::STATIC_TENSIONS_COLUMNS_3D);
+    } else {
+        csv.header(&files::STATIC_TENSIONS_COLUMNS);
+    }
     for k in 1..=params.n() {
         let [x, z] = nodes[k - 1];
         let [fx, fz] = t.joints[k - 1];
         csv.int(k);
-        for v in [tidy(x), tidy(z), tidy(fx), tidy(fz), t.tension(k)] {
-            csv.display(v);
+        if three {
+            let mut values = turn([x, z]).to_vec();
+            values.extend(turn([fx, fz]));
+            values.iter().for_each(|v| csv.display(*v));
+        } else {
+            for v in [tidy(x), tidy(z), tidy(fx), tidy(fz)] {
+                csv.display(v);
+            }
         }
+        csv.display(t.tension(k));
         csv.display(tidy(t.axial(&eq.q, k)));
         csv.display(tidy(t.direction(k)));
         csv.end_row();
@@ -296,6 +356,8 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
             "shear_per_s": params.hydro.current.shear,
         },
         "initial_shape_was_static": s.initial.shape == Shape::Static,
+        "dimensions": s.dimensions(),
+        "plane_heading_deg": heading,
     });
     write(
         dir,

@@ -217,6 +217,33 @@ pub fn mode_shapes_header(modes: usize) -> String {
     h
 }
 
+/// [`SHAPE_COLUMNS`] of a 3D scenario.
+pub const SHAPE_COLUMNS_3D: [&str; 4] = ["node", "x", "y", "z"];
+
+/// [`STATIC_TENSIONS_COLUMNS`] of a 3D scenario: `direction` is the force's
+/// angle from the upward vertical.
+pub const STATIC_TENSIONS_COLUMNS_3D: [&str; 10] = [
+    "joint",
+    "x",
+    "y",
+    "z",
+    "fx",
+    "fy",
+    "fz",
+    "tension",
+    "axial",
+    "direction",
+];
+
+/// [`mode_nodes_header`] of a 3D scenario: `node,x,y,z,dx1,dy1,dz1,…`.
+pub fn mode_nodes_header_3d(modes: usize) -> String {
+    let mut h = String::from("node,x,y,z");
+    for i in 1..=modes {
+        h.push_str(&format!(",dx{i},dy{i},dz{i}"));
+    }
+    h
+}
+
 /// The header of [`MODE_NODES_CSV`] for `modes` modes: `node,x,z,dx1,dz1,…`.
 pub fn mode_nodes_header(modes: usize) -> String {
     let mut h = String::from("node,x,z");
