@@ -3,7 +3,9 @@
 //! Morison drag in the current, and the added mass's velocity terms.
 
 use super::coefficients::Coefficients3;
-use super::vec3::{V3, add, angle_over_sine, at, axpy, cross, dot, norm, put, scale, sub};
+use super::vec3::{
+    V3, add, angle_over_sine, at, axpy, cross, dot, near_unit, norm, put, scale, sub,
+};
 
 /// What the sweep leaves per link `i` (1-based), in flat arrays of 3-vectors:
 /// the unit direction `e_i`, its rate `ė_i` (normal to `e_i`), the force at the
@@ -22,8 +24,9 @@ pub struct Applied<'a> {
 
 /// Fills `out` from the state `(q, q̇)` (layout of [`super::SpatialCable`])
 /// and returns the end body's applied force. The directions are normalised
-/// and their rates projected normal to them first, so that the equations
-/// see a point of the state space whatever the integrator's round-off.
+/// ([`near_unit`]: the integrator keeps them within its tolerance of unit
+/// length) and their rates projected normal to them first, so that the
+/// equations see a point of the state space whatever the round-off.
 pub fn sweep(k: &Coefficients3, q: &[f64], qd: &[f64], out: &mut Applied<'_>) -> V3 {
     let n = k.n;
     let mut p = at(q, 0);
@@ -32,15 +35,18 @@ pub fn sweep(k: &Coefficients3, q: &[f64], qd: &[f64], out: &mut Applied<'_>) ->
     let mut w_up: V3 = [0.0; 3];
     for i in 1..=n {
         let j = i - 1;
-        let raw = at(q, i);
-        let e = scale(1.0 / norm(raw), raw);
+        let e = near_unit(at(q, i));
         let ud = at(qd, i);
         let u = axpy(ud, -dot(ud, e), e);
         let l = k.l[j];
         let omega = cross(e, u);
         let mut force: V3 = [0.0, 0.0, -k.weight[j]];
         // The paper's drag couple, −γ (l²/4) |ω| ω.
-        let mut couple = scale(-k.paper[j] * norm(omega), omega);
+        let mut couple = if k.paper[j] != 0.0 {
+            scale(-k.paper[j] * norm(omega), omega)
+        } else {
+            [0.0; 3]
+        };
         // Joint i bends e_{i−1} towards e_i by β; its spring's couple on link i
         // is −k β (e_{i−1} × e_i)/sin β, its damper's −c (ω_i − ω_{i−1}).
         let axis = cross(e_up, e);

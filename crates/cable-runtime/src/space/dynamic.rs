@@ -158,6 +158,8 @@ pub fn backward_link(
     // explicit inverse. Below a fixed end's 8e8 kg anchor, D is nearly of
     // rank one off the anchor link's plane; 1/det would cancel there and the
     // Schur update below would multiply that error by m_c².
+    // Δ_2 = d22 − ℓ d12, not det/d11: the latter's products cancel worse
+    // (the out-of-plane modes above an anchor lost 5e-3 of ω² to it).
     let r1 = 1.0 / d11;
     let ell = d12 * r1;
     let r2 = 1.0 / (d22 - ell * d12);
@@ -179,7 +181,11 @@ pub fn backward_link(
     let b = axpy(b, -w2, axpy(scale(l, ae), 0.5 * l * m, ei));
     // A + m_n I − m^a e eᵀ − hᵀ D⁻¹ h.
     let a = [a[0] + mn, a[1], a[2], a[3] + mn, a[4], a[5] + mn];
-    let a = sym_add_outer(a, -k.added[j], ei, ei);
+    let a = if k.added[j] != 0.0 {
+        sym_add_outer(a, -k.added[j], ei, ei)
+    } else {
+        a
+    };
     let a = sym_add_outer(a, -r1, h1, h1);
     let a = sym_add_outer(a, -r2, k2, k2);
     put(s.basis, 2 * j, n1);

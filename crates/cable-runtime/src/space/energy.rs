@@ -1,7 +1,7 @@
 //! Energies, power and node positions of a spatial state, in O(n).
 
 use super::coefficients::Coefficients3;
-use super::vec3::{V3, angle_over_sine, at, axpy, cross, dot, norm, scale, sub};
+use super::vec3::{V3, angle_over_sine, at, axpy, cross, dot, near_unit, norm, scale, sub};
 use crate::model::params::{CableParams, Motion};
 use crate::physics::energy::Energy;
 
@@ -22,10 +22,10 @@ pub fn node_positions(p: &CableParams, q: &[f64], out: &mut [[f64; 3]]) {
     }
 }
 
-/// `(e_i, ė_i)` as the equations see them: normalised, the rate projected.
+/// `(e_i, ė_i)` as the equations see them: normalised ([`near_unit`]), the
+/// rate projected.
 fn direction(q: &[f64], qd: &[f64], i: usize) -> (V3, V3) {
-    let raw = at(q, i);
-    let e = scale(1.0 / norm(raw), raw);
+    let e = near_unit(at(q, i));
     let ud = at(qd, i);
     (e, axpy(ud, -dot(ud, e), e))
 }

@@ -112,3 +112,12 @@ pub fn angle_over_sine(s: f64, c: f64) -> f64 {
     let exact = crate::kernel::atan::angle(s, c) / s;
     if s < 1e-4 && c > 0.0 { series } else { exact }
 }
+
+/// `a / |a|` for `|a|` within a few 1e-8 of 1, as the integrator keeps the
+/// directions: one Newton step of `1/√x` from 1, `a (3 − |a|²)/2`, off the
+/// exact quotient by `3δ²/8` for `|a|² = 1 + δ` (4e-21 at δ = 1e-10), with
+/// no square root and no division.
+#[inline(always)]
+pub fn near_unit(a: V3) -> V3 {
+    scale(0.5 * (3.0 - dot(a, a)), a)
+}
