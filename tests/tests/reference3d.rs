@@ -106,7 +106,7 @@ fn check(name: &str, duration: f64) {
                 }
                 checked_heave += 1;
             }
-            if k % 5 == 0 {
+            if k.is_multiple_of(5) {
                 let row = &nodes_ref[k / 5];
                 assert!((row[0] - f.t).abs() < 1e-9);
                 for (i, node) in f.nodes.iter().enumerate() {

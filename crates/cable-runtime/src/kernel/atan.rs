@@ -84,8 +84,7 @@ mod tests {
             let u = (x >> 11) as f64 / (1u64 << 53) as f64;
             let a = if i % 4 == 0 {
                 // Near the octant edges and the ends.
-                [0.0, 0.392_699, 0.785_398, 1.570_796, 2.356_194, 3.141_592][i % 6]
-                    + (u - 0.5) * 1e-6
+                [0.0, 0.125, 0.25, 0.5, 0.75, 1.0][i % 6] * std::f64::consts::PI + (u - 0.5) * 1e-6
             } else {
                 u * std::f64::consts::PI
             };
