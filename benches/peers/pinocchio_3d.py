@@ -103,13 +103,20 @@ def one_dof():
     return model
 
 
-def time_aba(model, batches, calls, rng):
+def time_aba(model, batches, calls, rng, convention=None):
     data = model.createData()
     # Moderate angles and rates; the prismatic coordinate is a few metres.
     q = rng.uniform(-0.5, 0.5, model.nq)
     v = rng.uniform(-1.0, 1.0, model.nv)
     tau = rng.uniform(-100.0, 100.0, model.nv)
-    aba = pin.aba
+    if convention is None:
+        aba = pin.aba
+    else:
+
+        # The wrapper adds one Python call, about 0.1 us.
+        def aba(model, data, q, v, tau):
+            return pin.aba(model, data, q, v, tau, convention)
+
     ddq = aba(model, data, q, v, tau)
     if not np.all(np.isfinite(ddq)):
         raise RuntimeError("ABA returned a non-finite acceleration")
@@ -136,16 +143,21 @@ def main():
     print(f"{args.links} links, median of {args.batches} batches of {args.calls} calls")
     rng = np.random.default_rng(args.seed)
 
-    models = [
-        ("universal (3D)", chain(args.links, "universal")),
-        ("two-revolute (3D)", chain(args.links, "two-revolute")),
-        ("planar", chain(args.links, "planar")),
-        ("binding floor", one_dof()),
+    universal = chain(args.links, "universal")
+    revolute = chain(args.links, "two-revolute")
+    planar = chain(args.links, "planar")
+    # The default call (LOCAL convention) first; the WORLD convention is an
+    # alternative Pinocchio offers and is shown for reference.
+    runs = [
+        ("universal (3D)", universal, None),
+        ("two-revolute (3D)", revolute, None),
+        ("planar", planar, None),
+        ("universal, WORLD", universal, pin.Convention.WORLD),
+        ("planar, WORLD", planar, pin.Convention.WORLD),
+        ("binding floor", one_dof(), None),
     ]
-    results = {}
-    for name, model in models:
-        median, best, ddq = time_aba(model, args.batches, args.calls, rng)
-        results[name] = (model, ddq)
+    for name, model, convention in runs:
+        median, best, _ = time_aba(model, args.batches, args.calls, rng, convention)
         print(
             f"{name:>18}: {model.nv:4d} DOF, {model.njoints - 1:4d} joints, "
             f"aba {median * 1e6:8.3f} us/call median ({best * 1e6:.3f} best)"
@@ -153,9 +165,8 @@ def main():
 
     # The two 3D models are the same mechanism: check they agree at one state.
     # The mass matrix's condition number is about 4e8 at 80 links, so a
-    # relative difference around 1e-8 is rounding, not a modelling mismatch.
-    universal, _ = results["universal (3D)"]
-    revolute, _ = results["two-revolute (3D)"]
+    # relative difference up to about 1e-7 (eps times that) is rounding, not a
+    # modelling mismatch.
     q = rng.uniform(-0.5, 0.5, universal.nq)
     v = rng.uniform(-1.0, 1.0, universal.nv)
     tau = rng.uniform(-100.0, 100.0, universal.nv)

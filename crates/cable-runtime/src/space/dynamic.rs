@@ -4,7 +4,7 @@ use super::SpatialCable;
 use super::applied::{self, Applied};
 use super::coefficients::Coefficients3;
 use super::vec3::{
-    Sym3, V3, at, axpy, cross, dot, normal_to, put, scale, sub, sym_add_outer, sym_identity,
+    Sym3, V3, at, axpy, cross, dot, normal_to, put, scale, sub, sym_add_rank1, sym_identity,
     sym_mul,
 };
 use crate::model::params::{CableParams, Motion, ParamError};
@@ -182,12 +182,12 @@ pub fn backward_link(
     // A + m_n I − m^a e eᵀ − hᵀ D⁻¹ h.
     let a = [a[0] + mn, a[1], a[2], a[3] + mn, a[4], a[5] + mn];
     let a = if k.added[j] != 0.0 {
-        sym_add_outer(a, -k.added[j], ei, ei)
+        sym_add_rank1(a, -k.added[j], ei)
     } else {
         a
     };
-    let a = sym_add_outer(a, -r1, h1, h1);
-    let a = sym_add_outer(a, -r2, k2, k2);
+    let a = sym_add_rank1(a, -r1, h1);
+    let a = sym_add_rank1(a, -r2, k2);
     put(s.basis, 2 * j, n1);
     put(s.basis, 2 * j + 1, n2);
     put(s.gain, 2 * j, h1);

@@ -75,18 +75,18 @@ pub fn sym_identity(k: f64) -> Sym3 {
     [k, 0.0, 0.0, k, 0.0, k]
 }
 
-/// `S + k a bᵀ + k b aᵀ` halved onto the symmetric part: `S + k (a bᵀ + b aᵀ)/2`.
-/// With `a = b` it is the rank-one update `S + k a aᵀ`.
+/// `S + k a aᵀ`, the rank-one update: `k a` once, then one product and a
+/// sum per entry.
 #[inline(always)]
-pub fn sym_add_outer(s: Sym3, k: f64, a: V3, b: V3) -> Sym3 {
-    let h = 0.5 * k;
+pub fn sym_add_rank1(s: Sym3, k: f64, a: V3) -> Sym3 {
+    let ka = scale(k, a);
     [
-        s[0] + k * a[0] * b[0],
-        s[1] + h * (a[0] * b[1] + b[0] * a[1]),
-        s[2] + h * (a[0] * b[2] + b[0] * a[2]),
-        s[3] + k * a[1] * b[1],
-        s[4] + h * (a[1] * b[2] + b[1] * a[2]),
-        s[5] + k * a[2] * b[2],
+        s[0] + ka[0] * a[0],
+        s[1] + ka[0] * a[1],
+        s[2] + ka[0] * a[2],
+        s[3] + ka[1] * a[1],
+        s[4] + ka[1] * a[2],
+        s[5] + ka[2] * a[2],
     ]
 }
 
