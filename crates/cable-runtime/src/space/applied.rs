@@ -20,6 +20,10 @@ pub struct Applied<'a> {
     pub force: &'a mut [f64],
     /// The couple on link `i`.
     pub couple: &'a mut [f64],
+    /// Per joint, `|e_{i−1} × e_i|²` then `β_i / sin β_i` (first `n`), and
+    /// `e_{i−1}·e_i` (next `n`): the bending angles, computed for every joint
+    /// in one loop that the compiler vectorises.
+    pub bend: &'a mut [f64],
 }
 
 /// Fills `out` from the state `(q, q̇)` (layout of [`super::SpatialCable`])
@@ -29,15 +33,30 @@ pub struct Applied<'a> {
 /// equations see a point of the state space whatever the round-off.
 pub fn sweep(k: &Coefficients3, q: &[f64], qd: &[f64], out: &mut Applied<'_>) -> V3 {
     let n = k.n;
+    // The directions and rates, and each joint's bend.
+    let mut e_up: V3 = [0.0, 0.0, -1.0];
+    let (sines, cosines) = out.bend.split_at_mut(n);
+    for j in 0..n {
+        let e = near_unit(at(q, j + 1));
+        let ud = at(qd, j + 1);
+        put(out.e, j, e);
+        put(out.u, j, axpy(ud, -dot(ud, e), e));
+        let axis = cross(e_up, e);
+        sines[j] = dot(axis, axis);
+        cosines[j] = dot(e_up, e);
+        e_up = e;
+    }
+    // β/sin β of every joint at once: a square root, a division and a
+    // polynomial each, without branches.
+    for (s2, c) in sines.iter_mut().zip(cosines.iter()) {
+        *s2 = angle_over_sine(s2.sqrt(), *c);
+    }
     let mut p = at(q, 0);
     let mut v = at(qd, 0);
     let mut e_up: V3 = [0.0, 0.0, -1.0];
     let mut w_up: V3 = [0.0; 3];
-    for i in 1..=n {
-        let j = i - 1;
-        let e = near_unit(at(q, i));
-        let ud = at(qd, i);
-        let u = axpy(ud, -dot(ud, e), e);
+    for j in 0..n {
+        let (e, u) = (at(out.e, j), at(out.u, j));
         let l = k.l[j];
         let omega = cross(e, u);
         let mut force: V3 = [0.0, 0.0, -k.weight[j]];
@@ -47,12 +66,11 @@ pub fn sweep(k: &Coefficients3, q: &[f64], qd: &[f64], out: &mut Applied<'_>) ->
         } else {
             [0.0; 3]
         };
-        // Joint i bends e_{i−1} towards e_i by β; its spring's couple on link i
-        // is −k β (e_{i−1} × e_i)/sin β, its damper's −c (ω_i − ω_{i−1}).
+        // Joint j + 1 bends e_j towards e_{j+1} by β; its spring's couple on
+        // link j + 1 is −k β (e_j × e_{j+1})/sin β, its damper's −c (ω_{j+1} − ω_j).
         let axis = cross(e_up, e);
-        let ratio = angle_over_sine(norm(axis), dot(e_up, e));
         let joint = add(
-            scale(-k.spring[j] * ratio, axis),
+            scale(-k.spring[j] * sines[j], axis),
             scale(-k.damper[j], sub(omega, w_up)),
         );
         couple = add(couple, joint);
@@ -76,8 +94,6 @@ pub fn sweep(k: &Coefficients3, q: &[f64], qd: &[f64], out: &mut Applied<'_>) ->
             force = add(force, scale(k.added[j], axpy(scale(dot(u, vg), e), s, u)));
             couple = axpy(couple, -k.added[j] * s, cross(e, vg));
         }
-        put(out.e, j, e);
-        put(out.u, j, u);
         put(out.force, j, force);
         put(out.couple, j, couple);
         p = axpy(p, l, e);
