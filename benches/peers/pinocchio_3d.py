@@ -105,14 +105,13 @@ def one_dof():
 
 def time_aba(model, batches, calls, rng, convention=None):
     data = model.createData()
-    # Moderate angles and rates; the prismatic coordinate is a few metres.
+    # Angles (and the heave) within +-0.5, rates within +-1: a generic state.
     q = rng.uniform(-0.5, 0.5, model.nq)
     v = rng.uniform(-1.0, 1.0, model.nv)
     tau = rng.uniform(-100.0, 100.0, model.nv)
     if convention is None:
         aba = pin.aba
     else:
-
         # The wrapper adds one Python call, about 0.1 us.
         def aba(model, data, q, v, tau):
             return pin.aba(model, data, q, v, tau, convention)

@@ -22,7 +22,8 @@ pub struct Applied<'a> {
     pub couple: &'a mut [f64],
     /// Per joint, `|e_{i−1} × e_i|²` then `β_i / sin β_i` (first `n`), and
     /// `e_{i−1}·e_i` (next `n`): the bending angles, computed for every joint
-    /// in one loop that the compiler vectorises.
+    /// in one loop that the compiler vectorises; then `|ė_i|² ` and `|ω_i|`
+    /// (last `n`).
     pub bend: &'a mut [f64],
 }
 
@@ -31,25 +32,30 @@ pub struct Applied<'a> {
 /// ([`near_unit`]: the integrator keeps them within its tolerance of unit
 /// length) and their rates projected normal to them first, so that the
 /// equations see a point of the state space whatever the round-off.
+#[inline(always)]
 pub fn sweep(k: &Coefficients3, q: &[f64], qd: &[f64], out: &mut Applied<'_>) -> V3 {
     let n = k.n;
     // The directions and rates, and each joint's bend.
     let mut e_up: V3 = [0.0, 0.0, -1.0];
-    let (sines, cosines) = out.bend.split_at_mut(n);
+    let (sines, rest) = out.bend.split_at_mut(n);
+    let (cosines, rates) = rest.split_at_mut(n);
     for j in 0..n {
         let e = near_unit(at(q, j + 1));
         let ud = at(qd, j + 1);
+        let u = axpy(ud, -dot(ud, e), e);
         put(out.e, j, e);
-        put(out.u, j, axpy(ud, -dot(ud, e), e));
+        put(out.u, j, u);
         let axis = cross(e_up, e);
         sines[j] = dot(axis, axis);
         cosines[j] = dot(e_up, e);
+        rates[j] = dot(u, u);
         e_up = e;
     }
-    // β/sin β of every joint at once: a square root, a division and a
-    // polynomial each, without branches.
-    for (s2, c) in sines.iter_mut().zip(cosines.iter()) {
+    // β/sin β of every joint at once (a square root, a division and a
+    // polynomial each, without branches), and |ω| = |ė|.
+    for ((s2, c), w) in sines.iter_mut().zip(cosines.iter()).zip(rates.iter_mut()) {
         *s2 = angle_over_sine(s2.sqrt(), *c);
+        *w = w.sqrt();
     }
     let mut p = at(q, 0);
     let mut v = at(qd, 0);
@@ -62,7 +68,7 @@ pub fn sweep(k: &Coefficients3, q: &[f64], qd: &[f64], out: &mut Applied<'_>) ->
         let mut force: V3 = [0.0, 0.0, -k.weight[j]];
         // The paper's drag couple, −γ (l²/4) |ω| ω.
         let mut couple = if k.paper[j] != 0.0 {
-            scale(-k.paper[j] * norm(omega), omega)
+            scale(-k.paper[j] * rates[j], omega)
         } else {
             [0.0; 3]
         };

@@ -30,10 +30,10 @@ impl DynamicCable3 {
     }
 }
 
-/// Values per link in the scratch: e, u, force, couple (3 each) and the
-/// joint's bend (2); then the forward sweep's n1, n2, h1, h2 (3 each), D⁻¹
-/// (3) and β (2).
-pub const PER_LINK: usize = 31;
+/// Values per link in the scratch: e, u, force, couple and the joint's bend
+/// (3 each); then the forward sweep's n1, n2, h1, h2 (3 each), D⁻¹ (3) and
+/// β (2).
+pub const PER_LINK: usize = 32;
 
 impl SpatialCable for DynamicCable3 {
     fn params(&self) -> &CableParams {
@@ -80,7 +80,7 @@ impl<'a> Sweeps<'a> {
         let (u, rest) = rest.split_at_mut(3 * n);
         let (force, rest) = rest.split_at_mut(3 * n);
         let (couple, rest) = rest.split_at_mut(3 * n);
-        let (bend, rest) = rest.split_at_mut(2 * n);
+        let (bend, rest) = rest.split_at_mut(3 * n);
         let (basis, rest) = rest.split_at_mut(6 * n);
         let (gain, rest) = rest.split_at_mut(6 * n);
         let (inv, rest) = rest.split_at_mut(3 * n);

@@ -61,7 +61,7 @@ pub fn of_state<M: SpatialCable + ?Sized>(model: &M, t: f64, q: &[f64], qd: &[f6
     let n = k.n;
     let mut qdd = vec![0.0; q.len()];
     model.accelerations(t, q, qd, &mut qdd);
-    let mut buf = vec![0.0; 14 * n];
+    let mut buf = vec![0.0; 15 * n];
     let (e, rest) = buf.split_at_mut(3 * n);
     let (u, rest) = rest.split_at_mut(3 * n);
     let (force, rest) = rest.split_at_mut(3 * n);
