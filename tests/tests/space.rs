@@ -226,3 +226,42 @@ mod generated {
         assert!(err.to_string().contains("7 links"), "{err}");
     }
 }
+
+/// The 3D joint forces are the planar ones at planar states (every term on,
+/// free end), and at rest hanging straight down each carries the wet weight
+/// below its node.
+#[test]
+fn joint_forces_in_space_are_the_planar_ones() {
+    use cable_runtime::physics::tension;
+    use cable_runtime::space::tension as tension3;
+    let mut worst = 0.0f64;
+    for n in [1, 4, 9] {
+        for s in 0..10 {
+            let p = random_ocean_params(n, End::Free, &mut Rng::new(70 + s));
+            let (mut q, qd) = Rng::new(s).state(n);
+            for i in 1..=n {
+                let up = if i == 1 { 0.0 } else { q[i - 1] };
+                q[i] = up + 0.9 * (q[i] - up).sin().asin();
+            }
+            let planar = tension::of_state(&DynamicCable::new(&p).unwrap(), 0.4, &q, &qd);
+            let (q3, qd3) = from_planar(&q, &qd);
+            let space = tension3::of_state(&DynamicCable3::new(&p).unwrap(), 0.4, &q3, &qd3);
+            let scale = planar.magnitudes().iter().fold(1.0f64, |m, t| m.max(*t));
+            for k in 1..=n {
+                let [fx, fz] = planar.joints[k - 1];
+                let f = space.joints[k - 1];
+                worst = worst.max((f[0] - fx).abs().max((f[2] - fz).abs()).max(f[1].abs()) / scale);
+            }
+            let [ex, ez] = planar.end;
+            worst = worst.max((space.end[0] - ex).abs().max((space.end[2] - ez).abs()) / scale);
+        }
+    }
+    eprintln!("3D joint forces against the planar ones: {worst:.1e}");
+    assert!(worst <= 1e-12, "{worst:e}");
+    let p = cable_runtime::CableParams::paper(6, End::Free);
+    let (q3, qd3) = from_planar(&[0.0; 7], &[0.0; 7]);
+    let t = tension3::of_state(&DynamicCable3::new(&p).unwrap(), 0.0, &q3, &qd3);
+    let wet: f64 = p.links.iter().map(|l| l.wet_mass).sum::<f64>() + p.terminal.wet_mass;
+    assert!((t.top_tension() - p.gravity * wet).abs() <= 1e-9 * p.gravity * wet);
+    assert!((t.hang_off()[2] + p.gravity * wet).abs() <= 1e-9 * p.gravity * wet);
+}
