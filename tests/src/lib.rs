@@ -144,6 +144,7 @@ pub fn random_params(n: usize, end: End, rng: &mut Rng) -> CableParams {
         terminal,
         gravity: 9.81,
         hydro: Hydro::default(),
+        seabed: None,
     }
 }
 

@@ -134,6 +134,7 @@ fn a_single_link_is_a_compound_pendulum_exactly() {
                     },
                     gravity: 9.81,
                     hydro: cable_runtime::Hydro::default(),
+                    seabed: None,
                 };
                 let alpha_w = w1 / 2.0 + w_c;
                 let inertia = (m1 / 3.0 + a1 / 3.0 + m_c + a_c) * l1 * l1;

@@ -7,6 +7,7 @@ pub use super::error::ParamError;
 pub use super::error::{finite, non_negative, positive};
 pub use super::path::{Path, Track, TrackError};
 use crate::physics::sea::Waves;
+pub use crate::physics::seabed::Seabed;
 
 /// One rigid link `i` and the joint at its upper end (joint 1 is the hang-off).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -213,6 +214,8 @@ pub struct CableParams {
     pub gravity: f64,
     /// Water, drag law and current.
     pub hydro: Hydro,
+    /// The seabed, if the cable can reach one.
+    pub seabed: Option<Seabed>,
 }
 
 /// The most links a cable may have, everywhere: scenarios, `DynamicCable`
@@ -321,6 +324,9 @@ impl CableParams {
         finite("current.surface", None, h.current.surface)?;
         finite("current.shear", None, h.current.shear)?;
         finite("current.heading", None, h.current.heading)?;
+        if let Some(bed) = &self.seabed {
+            bed.validate()?;
+        }
         Ok(())
     }
 
@@ -425,6 +431,7 @@ pub struct CableBuilder {
     terminal: Terminal,
     hydro: Hydro,
     gravity: f64,
+    seabed: Option<Seabed>,
 }
 
 impl CableBuilder {
@@ -444,7 +451,14 @@ impl CableBuilder {
             terminal: Terminal::default(),
             hydro: Hydro::default(),
             gravity: GRAVITY,
+            seabed: None,
         }
+    }
+
+    /// A seabed under the cable.
+    pub fn seabed(mut self, seabed: Seabed) -> Self {
+        self.seabed = Some(seabed);
+        self
     }
 
     /// Appends a stretch of cable below the ones already added.
@@ -542,6 +556,7 @@ impl CableBuilder {
             terminal: self.terminal,
             gravity: self.gravity,
             hydro: self.hydro,
+            seabed: self.seabed,
         };
         params.validate()?;
         Ok(params)

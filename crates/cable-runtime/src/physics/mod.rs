@@ -5,6 +5,7 @@
 pub mod energy;
 pub mod hydro;
 pub mod sea;
+pub mod seabed;
 pub mod tension;
 
 pub use hydro::Hydrodynamics;

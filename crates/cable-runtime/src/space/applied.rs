@@ -61,6 +61,7 @@ pub fn sweep(k: &Coefficients3, q: &[f64], qd: &[f64], out: &mut Applied<'_>) ->
     let mut v = at(qd, 0);
     let mut e_up: V3 = [0.0, 0.0, -1.0];
     let mut w_up: V3 = [0.0; 3];
+    let mut end_contact: V3 = [0.0; 3];
     for j in 0..n {
         let (e, u) = (at(out.e, j), at(out.u, j));
         let l = k.l[j];
@@ -100,14 +101,30 @@ pub fn sweep(k: &Coefficients3, q: &[f64], qd: &[f64], out: &mut Applied<'_>) ->
             force = add(force, scale(k.added[j], axpy(scale(dot(u, vg), e), s, u)));
             couple = axpy(couple, -k.added[j] * s, cross(e, vg));
         }
-        put(out.force, j, force);
-        put(out.couple, j, couple);
         p = axpy(p, l, e);
         v = axpy(v, l, u);
+        if let Some(bed) = &k.seabed {
+            // The seabed at node P_{j+1}, the link's lower end: at the end
+            // body for the last, else a force at the centre and its couple.
+            let tangent = if j + 1 < n {
+                add(e, at(out.e, j + 1))
+            } else {
+                e
+            };
+            let f = bed.contact(p, v, k.node_area[j], tangent).force;
+            if j + 1 < n {
+                force = add(force, f);
+                couple = axpy(couple, 0.5 * l, cross(e, f));
+            } else {
+                end_contact = f;
+            }
+        }
+        put(out.force, j, force);
+        put(out.couple, j, couple);
         e_up = e;
         w_up = omega;
     }
-    let mut end: V3 = [0.0, 0.0, -k.end_weight];
+    let mut end: V3 = add([0.0, 0.0, -k.end_weight], end_contact);
     if k.end_drag != 0.0 {
         let w = sub(v, k.current_at(p[2]));
         end = axpy(end, -k.end_drag * norm(w), w);

@@ -44,6 +44,20 @@ pub struct Coefficients3 {
     pub current: (f64, f64),
     /// Whether the current is non-zero anywhere.
     pub any_current: bool,
+    /// The seabed, if any.
+    pub seabed: Option<crate::physics::seabed::Seabed>,
+    /// Node `j`'s contact area (`j = 1..n`, at index `j − 1`).
+    pub node_area: Vec<f64>,
+}
+
+/// Every node's contact area ([`crate::physics::seabed::node_area`]).
+pub fn node_areas(p: &CableParams) -> Vec<f64> {
+    let l: Vec<f64> = p.links.iter().map(|k| k.length).collect();
+    let d: Vec<f64> = p.links.iter().map(|k| k.diameter).collect();
+    let end = p.seabed.and_then(|b| b.end_area);
+    (1..=p.n())
+        .map(|j| crate::physics::seabed::node_area(&l, &d, j, end))
+        .collect()
 }
 
 impl Coefficients3 {
@@ -90,6 +104,8 @@ impl Coefficients3 {
             current_dir: [cur.heading.cos(), cur.heading.sin(), 0.0],
             current: (cur.surface, cur.shear),
             any_current: cur.surface != 0.0 || cur.shear != 0.0,
+            seabed: p.seabed,
+            node_area: node_areas(p),
         }
     }
 

@@ -67,7 +67,42 @@ pub fn energy(p: &CableParams, q: &[f64], qd: &[f64]) -> Energy {
     }
     kinetic += 0.5 * (p.terminal.mass + p.terminal.added_mass) * dot(v, v);
     potential += p.gravity * p.terminal.wet_mass * (dz + depth);
+    // The contact springs' elastic energy is potential.
+    potential += seabed_sweep(p, None, q, qd).0;
     Energy { kinetic, potential }
+}
+
+/// The seabed's contact energy and the power contact and friction take out,
+/// summed over the nodes (zeros without a seabed).
+fn seabed_sweep(p: &CableParams, areas: Option<&[f64]>, q: &[f64], qd: &[f64]) -> (f64, f64) {
+    let Some(bed) = &p.seabed else {
+        return (0.0, 0.0);
+    };
+    let own;
+    let areas = match areas {
+        Some(a) => a,
+        None => {
+            own = super::coefficients::node_areas(p);
+            &own
+        }
+    };
+    let n = p.n();
+    let (mut pos, mut v) = (at(q, 0), at(qd, 0));
+    let (mut energy, mut power) = (0.0, 0.0);
+    for (j, link) in p.links.iter().enumerate() {
+        let (e, u) = direction(q, qd, j + 1);
+        pos = axpy(pos, link.length, e);
+        v = axpy(v, link.length, u);
+        let tangent = if j + 1 < n {
+            super::vec3::add(e, direction(q, qd, j + 2).0)
+        } else {
+            e
+        };
+        let c = bed.contact(pos, v, areas[j], tangent);
+        energy += c.energy;
+        power += c.dissipated;
+    }
+    (energy, power)
 }
 
 /// The power the dampers and the drag take out, less what the platform's
@@ -108,5 +143,5 @@ pub fn dissipated_power(k: &Coefficients3, p: &CableParams, t: f64, q: &[f64], q
         let w = sub(v, k.current_at(z));
         power += k.end_drag * norm(w) * dot(w, v);
     }
-    power
+    power + seabed_sweep(p, Some(&k.node_area), q, qd).1
 }

@@ -31,7 +31,20 @@ impl<M: SpatialCable + ?Sized> System for Dissipating3<'_, M> {
         let d = self.len;
         let (q, rest) = y.split_at(d);
         let qd = &rest[..d];
-        dy[..d].copy_from_slice(qd);
+        // q moves with the rates the equations see: each ė_i projected normal
+        // to e_i, so that |e_i| is an invariant of the flow even when the
+        // state's rates have drifted off the tangent plane.
+        dy[..3].copy_from_slice(&qd[..3]);
+        for (out, (e, u)) in dy[3..d]
+            .chunks_exact_mut(3)
+            .zip(q[3..].chunks_exact(3).zip(qd[3..].chunks_exact(3)))
+        {
+            let along = (u[0] * e[0] + u[1] * e[1] + u[2] * e[2])
+                / (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+            for k in 0..3 {
+                out[k] = u[k] - along * e[k];
+            }
+        }
         self.model.accelerations(t, q, qd, &mut dy[d..2 * d]);
         dy[2 * d] = self.model.dissipated_power(t, q, qd);
     }
