@@ -4,7 +4,7 @@
 use cable_runtime::integrate::Integrator;
 use cable_runtime::model::params::{Motion, Path, Seabed, Track};
 use cable_runtime::simulate::Schedule;
-use cable_runtime::space::{self, DynamicCable3, tension};
+use cable_runtime::space::{self, DynamicCable3, SpatialCable, tension};
 use cable_runtime::{CableParams, End};
 
 /// The paper's steel in `n` links of `length` m total, no terminal mass.
@@ -148,4 +148,118 @@ fn sliding_friction_is_coulomb_along_and_across() {
         );
         assert!((pull / want - 1.0).abs() <= 0.01, "{pull} against {want}");
     }
+}
+
+/// The planar model's contact is the 3D model's in the plane: at random
+/// planar states with nodes in the bed, above it and sliding on it (friction
+/// and contact damping on, a sloped bed), the planar `q̈` mapped into space
+/// is the 3D one.
+#[test]
+fn the_planar_contact_is_the_3d_contact_in_the_plane() {
+    use cable_runtime::space::from_planar;
+    use cable_runtime::{CableModel, DynamicCable};
+    use cable_tests::{Rng, random_params, rel_diff};
+    let mut worst = 0.0f64;
+    let mut in_contact = 0;
+    for n in [2, 5, 9] {
+        for case in 0..20u64 {
+            let mut p = random_params(n, End::Free, &mut Rng::new(500 + case));
+            let mut rng = Rng::new(900 + case);
+            let (mut q, qd) = rng.state(n);
+            for i in 1..=n {
+                let up = if i == 1 { 0.0 } else { q[i - 1] };
+                q[i] = up + 0.9 * (q[i] - up).sin().asin();
+            }
+            // A bed through the middle of the cable's depth range.
+            let nodes = {
+                let mut out = vec![[0.0; 2]; n + 1];
+                cable_runtime::node_positions(&p, &q, &mut out);
+                out
+            };
+            let zs: Vec<f64> = nodes.iter().map(|v| v[1]).collect();
+            let (lo, hi) = zs
+                .iter()
+                .fold((f64::MAX, f64::MIN), |(a, b), z| (a.min(*z), b.max(*z)));
+            p.seabed = Some(Seabed {
+                depth: -(lo + 0.4 * (hi - lo)),
+                slope: [rng.range(-0.2, 0.2), 0.0],
+                friction: rng.range(0.0, 1.0),
+                friction_axial: rng.range(0.0, 1.0),
+                stiffness: 1e4,
+                damping: 1e3,
+                ..Seabed::default()
+            });
+            in_contact += zs.iter().filter(|z| **z < lo + 0.4 * (hi - lo)).count();
+            let mut planar = vec![0.0; n + 1];
+            DynamicCable::new(&p)
+                .unwrap()
+                .accelerations(0.2, &q, &qd, &mut planar);
+            let mut want = vec![0.0; 3 * (n + 1)];
+            want[2] = -planar[0];
+            for i in 1..=n {
+                let (s, c) = q[i].sin_cos();
+                let w2 = qd[i] * qd[i];
+                want[3 * i] = planar[i] * c - w2 * s;
+                want[3 * i + 2] = planar[i] * s + w2 * c;
+            }
+            let (q3, qd3) = from_planar(&q, &qd);
+            let mut got = vec![0.0; 3 * (n + 1)];
+            DynamicCable3::new(&p)
+                .unwrap()
+                .accelerations(0.2, &q3, &qd3, &mut got);
+            let d = rel_diff(&got, &want);
+            assert!(d <= 1e-10, "n = {n}, case {case}: {d:e}");
+            worst = worst.max(d);
+        }
+    }
+    eprintln!("planar against 3D with contact: {worst:.1e} ({in_contact} nodes in the bed)");
+    assert!(in_contact > 50);
+}
+
+/// The planar model keeps the energy with contact too.
+#[test]
+fn the_planar_contact_keeps_the_energy_balance() {
+    use cable_runtime::simulate;
+    use cable_runtime::{CableModel, DynamicCable};
+    let mut p = line(10, 40.0);
+    for k in &mut p.links {
+        k.drag = 0.0;
+        k.damping = 0.0;
+    }
+    p.platform.damping = 0.0;
+    p.seabed = Some(Seabed {
+        depth: 20.0,
+        damping: 0.0,
+        ..Seabed::default()
+    });
+    let q: Vec<f64> = std::iter::once(0.0).chain((0..10).map(|_| 1.0)).collect();
+    let qd = vec![0.0; 11];
+    let model = DynamicCable::new(&p).unwrap();
+    let (mut first, mut worst, mut scale, mut deepest) = (None, 0.0f64, 0.0f64, 0.0f64);
+    simulate::run(
+        &model,
+        &Integrator::dop853(1e-11, 1e-11),
+        Schedule {
+            duration: 20.0,
+            frame_dt: 0.05,
+        },
+        &q,
+        &qd,
+        |f| -> Result<(), ()> {
+            let e = f.energy.total() + f.dissipated;
+            let e0 = *first.get_or_insert(e);
+            worst = worst.max((e - e0).abs());
+            scale = scale.max(f.energy.kinetic).max(f.energy.potential.abs());
+            deepest = deepest.min(f.nodes.iter().map(|v| v[1]).fold(0.0f64, f64::min));
+            Ok(())
+        },
+    )
+    .unwrap();
+    eprintln!(
+        "planar balance {:.2e} of {scale:.3e} J, deepest node {deepest:.4} m",
+        worst / scale
+    );
+    assert!(deepest < -20.0, "the line must reach the bed");
+    assert!(worst <= 1e-7 * scale, "{worst:e} of {scale:e}");
+    let _ = model.links();
 }

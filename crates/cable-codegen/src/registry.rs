@@ -269,6 +269,10 @@ fn cli_models() -> Result<String, syn::Error> {
         /// one: an ocean model for parameters that need ocean physics, a
         /// paper model otherwise.
         pub fn compiled(p: &CableParams) -> Option<Chosen> {
+            // A seabed runs on DynamicCable (the generated planar models have none).
+            if p.seabed.is_some() {
+                return None;
+            }
             Some(match (p.n(), p.end, p.needs_ocean().is_some()) {
                 #(#arms)*
                 _ => return None,

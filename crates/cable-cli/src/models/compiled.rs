@@ -34,6 +34,9 @@ pub const COMPILED: &str = "free: 10, 20, 40, 60, 80, 100, 160, 320; fixed: 20, 
 /// one: an ocean model for parameters that need ocean physics, a
 /// paper model otherwise.
 pub fn compiled(p: &CableParams) -> Option<Chosen> {
+    if p.seabed.is_some() {
+        return None;
+    }
     Some(
         match (p.n(), p.end, p.needs_ocean().is_some()) {
             (60, End::Free, false) => generated::<Cable60>(p, "Cable60"),

@@ -233,6 +233,9 @@ pub fn for_compiled<const N: usize>(
     ocean: bool,
 ) -> Result<FixedCoefficients<N>, crate::ParamError> {
     params.validate_planar()?;
+    if params.seabed.is_some() {
+        return Err(crate::ParamError::SeabedUnsupported);
+    }
     if let (false, Some(feature)) = (ocean, params.needs_ocean()) {
         return Err(crate::ParamError::Unsupported { feature });
     }

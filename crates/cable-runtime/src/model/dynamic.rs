@@ -13,9 +13,19 @@ pub struct DynamicCable {
     params: CableParams,
     coef: Coefficients,
     hydro: Hydrodynamics,
+    /// Each node's seabed contact area (empty without a seabed).
+    areas: Vec<f64>,
 }
 
 impl DynamicCable {
+    /// The chain the seabed acts on.
+    pub fn seabed_chain(&self) -> crate::physics::seabed::PlanarChain<'_> {
+        crate::physics::seabed::PlanarChain {
+            lengths: &self.coef.l,
+            areas: &self.areas,
+        }
+    }
+
     /// The coefficients in use.
     pub fn coefficients(&self) -> &Coefficients {
         &self.coef
@@ -46,6 +56,10 @@ impl CableModel for DynamicCable {
             params: params.clone(),
             coef: Coefficients::new(params),
             hydro: Hydrodynamics::new(params),
+            areas: match params.seabed {
+                Some(_) => crate::space::Coefficients3::new(params).node_area,
+                None => Vec::new(),
+            },
         })
     }
 
@@ -150,7 +164,8 @@ impl CableModel for DynamicCable {
     /// mass's velocity terms arrive as generalised forces. The generated models
     /// run the same operations in the same order.
     fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) {
-        crate::kernel::scratch::with(7 * (self.coef.n + 1), |scratch| {
+        let n = self.coef.n;
+        crate::kernel::scratch::with(7 * (n + 1) + 2 * n, |scratch| {
             self.recursion(t, q, qd, qdd, scratch)
         });
     }
@@ -168,12 +183,16 @@ impl DynamicCable {
         let (rec_hx, rest) = rest.split_at_mut(d);
         let (rec_hd, rest) = rest.split_at_mut(d);
         let (rec_beta, rest) = rest.split_at_mut(d);
-        let rec_inv_d = &mut rest[..d];
+        let (rec_inv_d, rest) = rest.split_at_mut(d);
         let (mut a_xx, mut a_xd, mut a_dd) = (k.m_c, 0.0, k.m_c);
         let (mut b_x, mut b_d) = (0.0, 0.0);
         let mut jm_below = 0.0;
         crate::kernel::trig::sin_cos_slice(&q[1..=n], &mut s[1..], &mut c[1..]);
         self.hydro.applied(q[0], s, c, qd, tq);
+        if let Some(bed) = &self.params.seabed {
+            self.seabed_chain()
+                .add_generalised_forces(bed, q, qd, s, c, &mut rest[..2 * n], tq);
+        }
         for i in (1..=n).rev() {
             let j = i - 1;
             let (l, half, half_n, ma) = (k.l[j], k.m_l_half[j], k.inertia_l_half[j], k.added[j]);

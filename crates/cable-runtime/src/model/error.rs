@@ -68,6 +68,12 @@ pub enum ParamError {
     /// Segment or link counts that do not add up.
     #[error("{0}")]
     Layout(String),
+    /// A generated planar model given a seabed.
+    #[error(
+        "this generated planar model has no seabed; a seabed runs on DynamicCable or \
+         on the 3D models"
+    )]
+    SeabedUnsupported,
     /// A planar model asked for what only the 3D model has.
     #[error("the planar model cannot take {feature}: that needs the 3D model (`dimensions = 3`)")]
     NeedsSpace {

@@ -75,6 +75,10 @@ fn sweep(p: &CableParams, q: &[f64], qd: &[f64], mut nodes: Option<&mut [[f64; 2
         potential += p.gravity * alpha_wet * link.length * (1.0 - c);
     }
     kinetic += 0.5 * (p.terminal.mass + p.terminal.added_mass) * (vx * vx + vd * vd);
+    if p.seabed.is_some() {
+        // The contact springs' elastic energy is potential.
+        potential += crate::physics::seabed::planar_energy_and_power(p, q, qd).0;
+    }
     Energy { kinetic, potential }
 }
 

@@ -164,6 +164,107 @@ pub fn node_area(lengths: &[f64], diameters: &[f64], j: usize, end_area: Option<
     }
 }
 
+/// The planar model's contact: node `j`'s position, velocity and force in
+/// the world frame (`y = 0`), from the angles' sines `s` and cosines `c`
+/// (index `i` for `θ_i`), `q[0] = y` (positive down).
+#[derive(Debug, Clone, Copy)]
+pub struct PlanarChain<'a> {
+    /// `l_i` at index `i − 1`.
+    pub lengths: &'a [f64],
+    /// Node `j`'s contact area at index `j − 1`.
+    pub areas: &'a [f64],
+}
+
+impl PlanarChain<'_> {
+    /// Calls `each(j, contact)` for nodes `j = 1..n` from the platform down.
+    pub fn contacts(
+        &self,
+        bed: &Seabed,
+        q: &[f64],
+        qd: &[f64],
+        s: &[f64],
+        c: &[f64],
+        mut each: impl FnMut(usize, Contact),
+    ) {
+        let n = self.lengths.len();
+        let (mut x, mut z) = (0.0, -q[0]);
+        let (mut vx, mut vz) = (0.0, -qd[0]);
+        for j in 1..=n {
+            let l = self.lengths[j - 1];
+            x += l * s[j];
+            z -= l * c[j];
+            vx += l * c[j] * qd[j];
+            vz += l * s[j] * qd[j];
+            let (ts, tc) = if j < n {
+                (s[j] + s[j + 1], c[j] + c[j + 1])
+            } else {
+                (s[j], c[j])
+            };
+            let contact = bed.contact(
+                [x, 0.0, z],
+                [vx, 0.0, vz],
+                self.areas[j - 1],
+                [ts, 0.0, -tc],
+            );
+            each(j, contact);
+        }
+    }
+
+    /// Adds the contact forces' generalised forces to `out` (`dof` long):
+    /// `Q_0 += Σ F_D`, `Q_k += l_k n_k · Σ_{j≥k} F_j` with `n_k = (cos θ_k, −sin θ_k)`
+    /// in `(x, D)`, by a suffix sum kept in `buf` (`2 n` values).
+    #[allow(clippy::too_many_arguments)]
+    pub fn add_generalised_forces(
+        &self,
+        bed: &Seabed,
+        q: &[f64],
+        qd: &[f64],
+        s: &[f64],
+        c: &[f64],
+        buf: &mut [f64],
+        out: &mut [f64],
+    ) {
+        let n = self.lengths.len();
+        self.contacts(bed, q, qd, s, c, |j, contact| {
+            buf[2 * (j - 1)] = contact.force[0];
+            buf[2 * (j - 1) + 1] = -contact.force[2];
+        });
+        let (mut sx, mut sd) = (0.0, 0.0);
+        for k in (1..=n).rev() {
+            sx += buf[2 * (k - 1)];
+            sd += buf[2 * (k - 1) + 1];
+            out[k] += self.lengths[k - 1] * (c[k] * sx - s[k] * sd);
+        }
+        out[0] += sd;
+    }
+}
+
+/// The planar model's contact energy and dissipated power at `(q, q̇)`
+/// (zeros without a seabed). Allocates: for frames and checks, and for the
+/// dissipated work's integrand until it shares the recursion's sweep.
+pub fn planar_energy_and_power(p: &crate::CableParams, q: &[f64], qd: &[f64]) -> (f64, f64) {
+    let Some(bed) = &p.seabed else {
+        return (0.0, 0.0);
+    };
+    let n = p.n();
+    let (mut s, mut c) = (vec![0.0; n + 1], vec![0.0; n + 1]);
+    for i in 1..=n {
+        (s[i], c[i]) = q[i].sin_cos();
+    }
+    let lengths: Vec<f64> = p.links.iter().map(|l| l.length).collect();
+    let areas = crate::space::coefficients_node_areas(p);
+    let chain = PlanarChain {
+        lengths: &lengths,
+        areas: &areas,
+    };
+    let (mut energy, mut power) = (0.0, 0.0);
+    chain.contacts(bed, q, qd, &s, &c, |_, contact| {
+        energy += contact.energy;
+        power += contact.dissipated;
+    });
+    (energy, power)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -24,6 +24,7 @@ pub mod tension;
 mod vec3;
 
 pub use coefficients::Coefficients3;
+pub use coefficients::node_areas as coefficients_node_areas;
 pub use dynamic::DynamicCable3;
 pub use energy::{dissipated_power, energy, node_positions};
 pub use simulate::{Dissipating3, run, run_counted};
