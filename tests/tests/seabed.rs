@@ -263,3 +263,4 @@ fn the_planar_contact_keeps_the_energy_balance() {
     assert!(worst <= 1e-7 * scale, "{worst:e} of {scale:e}");
     let _ = model.links();
 }
+
