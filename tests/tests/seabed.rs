@@ -264,3 +264,76 @@ fn the_planar_contact_keeps_the_energy_balance() {
     let _ = model.links();
 }
 
+/// `cable static`'s solver with a seabed against the inextensible catenary
+/// with touchdown (MODEL3D.md; no joint springs, platform held, μ = 0): with
+/// `H` the horizontal tension, the suspended length is `L_s = √(h² + 2hH/w)`,
+/// its span `(H/w) asinh(w L_s/H)`, the rest lies on the bottom; top tension
+/// `H + w h`, anchor tension `H`. At n = 200 and the default contact
+/// stiffness, mostly suspended to mostly grounded.
+#[test]
+fn statics_find_the_touchdown_of_the_catenary() {
+    use cable_runtime::analysis::statics;
+    let (length, h) = (240.0, 100.0);
+    for x_anchor in [160.0, 190.0, 205.0] {
+        let mut p = line(200, length);
+        p.end = End::Fixed;
+        p.terminal = cable_runtime::Terminal {
+            mass: cable_runtime::model::params::ANCHOR_MASS,
+            ..Default::default()
+        };
+        for k in &mut p.links {
+            k.stiffness = 0.0;
+        }
+        p.platform.motion = Motion::Fixed;
+        p.seabed = Some(Seabed {
+            depth: h,
+            ..Seabed::default()
+        });
+        let w: f64 = p.links.iter().map(|k| k.wet_mass).sum::<f64>() * p.gravity / length;
+        // H from the span: X = (L − L_s) + (H/w) asinh(w L_s / H), by bisection.
+        let span = |hh: f64| {
+            let ls = (h * h + 2.0 * h * hh / w).sqrt();
+            (length - ls) + (hh / w) * (w * ls / hh).asinh()
+        };
+        let (mut lo, mut hi) = (1e-3, 1e6);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if span(mid) < x_anchor {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        let hh = 0.5 * (lo + hi);
+        let ls = (h * h + 2.0 * h * hh / w).sqrt();
+        let touchdown = x_anchor - (length - ls);
+        let eq = statics::solve(&p, 0.0, Some([x_anchor, -h])).unwrap();
+        let nodes = eq.nodes(&p);
+        let top = eq.tensions.top_tension();
+        let anchor = eq.anchor_tension().unwrap();
+        // The length on the bottom is the weight the bed carries over w, and
+        // the half link at the anchor, which the anchor holds up (its node
+        // sits on the bed's surface); the touchdown is that far from the
+        // anchor along the flat bottom.
+        let bed = p.seabed.unwrap();
+        let areas = cable_runtime::space::coefficients_node_areas(&p);
+        let carried: f64 = nodes[1..]
+            .iter()
+            .zip(&areas)
+            .map(|(&[x, z], &a)| bed.contact([x, 0.0, z], [0.0; 3], a, [1.0, 0.0, 0.0]).force[2])
+            .sum();
+        let found = x_anchor - (carried / w + 0.5 * p.links[p.n() - 1].length);
+        let errors = [
+            top / (hh + w * h) - 1.0,
+            anchor / hh - 1.0,
+            found / touchdown - 1.0,
+        ];
+        eprintln!(
+            "X = {x_anchor}: H {hh:.2} N, top {top:.2} N, anchor {anchor:.2} N, touchdown {found:.3} (closed form {touchdown:.3}) m, on the bottom {:.1} m; errors {errors:?}",
+            length - ls
+        );
+        for e in errors {
+            assert!(e.abs() <= 0.005, "X = {x_anchor}: {errors:?}");
+        }
+    }
+}

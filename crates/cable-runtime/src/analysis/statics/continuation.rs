@@ -10,6 +10,10 @@ use super::types::{Count, Equilibrium, Failure, Options, Stage, StaticsError};
 use super::newton::{self, Converged, NewtonError};
 use super::problem::Problem;
 
+/// The seabed's stiffness the continuation starts from, as a fraction of
+/// its own: soft enough that the line hangs through it nearly as without it.
+const BED_START: f64 = 1e-6;
+
 /// How one continuation step ended.
 enum Step {
     /// Newton's method converged on a stable equilibrium.
@@ -61,6 +65,7 @@ impl Problem<'_> {
             springs: t,
             anchor: self.anchor,
             current: 0.0,
+            bed: BED_START,
         };
         self.continuation(z, path, o, count)
     }
@@ -85,6 +90,29 @@ impl Problem<'_> {
                 from[1] + t * (target[1] - from[1]),
             ]),
             current: 0.0,
+            bed: BED_START,
+        };
+        self.continuation(z, path, o, count)
+    }
+
+    /// From an equilibrium on a seabed softer by [`BED_START`], the bed's
+    /// stiffness raised to its own by continuation in its logarithm (the
+    /// line sinks into the soft bed and rises as it stiffens); nothing to do
+    /// without a seabed.
+    pub(super) fn onto_seabed(
+        &self,
+        z: Vec<f64>,
+        o: &Options,
+        count: &mut Count,
+    ) -> Result<Vec<f64>, Failure> {
+        if self.p.seabed.is_none() {
+            return Ok(z);
+        }
+        let path = |t: f64| Stage {
+            springs: 1.0,
+            anchor: self.anchor,
+            current: 0.0,
+            bed: BED_START.powf(1.0 - t),
         };
         self.continuation(z, path, o, count)
     }
@@ -104,6 +132,7 @@ impl Problem<'_> {
             springs: 1.0,
             anchor: self.anchor,
             current: t,
+            bed: 1.0,
         };
         match self.continuation(z, path, o, &mut count) {
             Ok(z) => {

@@ -112,7 +112,10 @@ pub fn solve_with(
     problem.check_reachable()?;
     let mut count = Count::default();
     // 1. The flexible start, then the springs switched on.
-    let first = match problem.start_flexible(options, &mut count) {
+    let first = match problem
+        .start_flexible(options, &mut count)
+        .and_then(|z| problem.onto_seabed(z, options, &mut count))
+    {
         Ok(z) => return problem.in_current(z, options, count),
         Err(e) => e,
     };
@@ -121,7 +124,10 @@ pub fn solve_with(
     // equilibrium with its end where it lies, moving the anchor into place
     // while the springs are switched on.
     let failure = match problem.anchor {
-        Some(target) => match problem.start_taut(target, options, &mut count) {
+        Some(target) => match problem
+            .start_taut(target, options, &mut count)
+            .and_then(|z| problem.onto_seabed(z, options, &mut count))
+        {
             Ok(z) => return problem.in_current(z, options, count),
             Err(e) => Failure {
                 residual: first.residual.min(e.residual),

@@ -90,6 +90,28 @@ impl<'a> Problem<'a> {
         out
     }
 
+    /// The seabed's contact forces at rest in (X, D): node `j`'s at index
+    /// `j − 1` (link `j`'s, the last the terminal body's), or `None` without
+    /// a seabed.
+    pub(super) fn contact_forces(&self, q: &[f64]) -> Option<Vec<[f64; 2]>> {
+        let bed = self.p.seabed.as_ref()?;
+        let n = self.n();
+        let (mut sn, mut cs) = (vec![0.0; n + 1], vec![0.0; n + 1]);
+        for i in 1..=n {
+            (sn[i], cs[i]) = q[i].sin_cos();
+        }
+        let areas = crate::space::coefficients_node_areas(self.p);
+        let chain = crate::physics::seabed::PlanarChain {
+            lengths: &self.coef.l,
+            areas: &areas,
+        };
+        let mut out = vec![[0.0; 2]; n + 1];
+        chain.contacts(bed, q, &vec![0.0; q.len()], &sn, &cs, |j, c| {
+            out[if j == n { n } else { j - 1 }] = [c.force[0], -c.force[2]];
+        });
+        Some(out)
+    }
+
     /// The drag forces at rest (each link's, then the terminal body's) in
     /// (X, D), as [`Hydrodynamics::point_forces`], or `None` without a current;
     /// from the same angles as the residual's drag.
@@ -206,12 +228,48 @@ impl<'a> Problem<'a> {
                 r[off + k] -= drag[k + 1];
             }
         }
+        if self.p.seabed.is_some() {
+            let bed = self.seabed_forces(&q, stage.bed);
+            if self.y_free {
+                r[0] -= bed[0];
+            }
+            for k in 0..n {
+                r[off + k] -= bed[k + 1];
+            }
+        }
         if let Some([xa, da]) = stage.anchor {
             r[off + n] = x - xa;
             r[off + n + 1] = d - da;
         }
         let scaled = self.scaled(&r, lam);
         (r, scaled)
+    }
+
+    /// The seabed's generalised forces on the cable at rest at `q` (zeros
+    /// without one): its contact springs (friction and damping vanish at rest).
+    fn seabed_forces(&self, q: &[f64], scale: f64) -> Vec<f64> {
+        let mut out = vec![0.0; q.len()];
+        let Some(bed) = &self.p.seabed else {
+            return out;
+        };
+        let bed = &crate::physics::seabed::Seabed {
+            stiffness: bed.stiffness * scale,
+            ..*bed
+        };
+        let n = self.n();
+        let (mut sn, mut cs) = (vec![0.0; n + 1], vec![0.0; n + 1]);
+        for i in 1..=n {
+            (sn[i], cs[i]) = q[i].sin_cos();
+        }
+        let areas = crate::space::coefficients_node_areas(self.p);
+        let chain = crate::physics::seabed::PlanarChain {
+            lengths: &self.coef.l,
+            areas: &areas,
+        };
+        let rest = vec![0.0; q.len()];
+        let mut buf = vec![0.0; 2 * n];
+        chain.add_generalised_forces(bed, q, &rest, &sn, &cs, &mut buf, &mut out);
+        out
     }
 
     /// The residual `r` in dimensionless form (module docs): moment rows by
@@ -270,7 +328,36 @@ impl<'a> Problem<'a> {
             }
         }
         self.drag_jacobian(&q, stage.current, &mut jac);
+        self.seabed_jacobian(&q, stage.bed, &mut jac);
         jac
+    }
+
+    /// Subtracts `∂Q_seabed/∂q` by central differences, as the drag's. The
+    /// contact law is piecewise smooth: a node at the bed's surface gets the
+    /// mean of the two sides.
+    fn seabed_jacobian(&self, q: &[f64], scale: f64, jac: &mut DMatrix<f64>) {
+        if self.p.seabed.is_none() {
+            return;
+        }
+        let (n, off) = (self.n(), self.off());
+        let mut q = q.to_vec();
+        let columns = (1 - off..=n).map(|i| (i, if i == 0 { 0 } else { off + i - 1 }));
+        for (i, col) in columns {
+            let h = 1e-7 * (1.0 + q[i].abs());
+            let q_i = q[i];
+            q[i] = q_i + h;
+            let plus = self.seabed_forces(&q, scale);
+            q[i] = q_i - h;
+            let minus = self.seabed_forces(&q, scale);
+            q[i] = q_i;
+            for (j, (a, b)) in plus.iter().zip(&minus).enumerate() {
+                if j == 0 && !self.y_free {
+                    continue;
+                }
+                let row = if j == 0 { 0 } else { off + j - 1 };
+                jac[(row, col)] -= (a - b) / (2.0 * h);
+            }
+        }
     }
 
     /// Subtracts `∂T_drag/∂q` from the moment (and platform) rows, by central

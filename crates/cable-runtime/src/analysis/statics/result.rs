@@ -14,6 +14,7 @@ impl Problem<'_> {
             springs: 1.0,
             anchor: self.anchor,
             current: 1.0,
+            bed: 1.0,
         }
     }
 
@@ -32,7 +33,19 @@ impl Problem<'_> {
         let w_c = self.p.terminal.wet_mass;
         // Link n holds the terminal body, which the anchor holds with λ (zero
         // for a free end) and the water pushes with its drag.
-        let tensions = match self.rest_forces(&q, 1.0) {
+        // The seabed's contact forces act at the nodes, each on the link it
+        // ends (the last on the end body), as the 3D recursion takes them.
+        let forces = match (self.rest_forces(&q, 1.0), self.contact_forces(&q)) {
+            (Some(mut drag), Some(bed)) => {
+                drag.iter_mut().zip(&bed).for_each(|(d, b)| {
+                    d[0] += b[0];
+                    d[1] += b[1];
+                });
+                Some(drag)
+            }
+            (drag, bed) => drag.or(bed),
+        };
+        let tensions = match forces {
             Some(forces) => {
                 let f_c = forces[n];
                 let end = [-lam[0] - f_c[0], -lam[1] - f_c[1] - g * w_c];

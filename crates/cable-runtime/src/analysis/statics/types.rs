@@ -207,4 +207,6 @@ pub(super) struct Stage {
     pub(super) springs: f64,
     pub(super) anchor: Option<[f64; 2]>,
     pub(super) current: f64,
+    /// The seabed's contact stiffness as a fraction of its own.
+    pub(super) bed: f64,
 }
