@@ -272,6 +272,19 @@ pub fn still_water_note(s: &Scenario, params: &CableParams, modes: bool) -> Opti
     }
 }
 
+/// Where a static line first touches the seabed: the first node in contact
+/// (from the hang-off), its position `[x, z]`, and the length of line from
+/// it to the end. `None` without a seabed or contact.
+fn touchdown(params: &CableParams, nodes: &[[f64; 2]]) -> Option<(usize, [f64; 2], f64)> {
+    let bed = params.seabed.as_ref()?;
+    let j = (1..nodes.len()).find(|&j| {
+        let [x, z] = nodes[j];
+        bed.penetration([x, 0.0, z]) > 0.0
+    })?;
+    let below: f64 = params.links[j..].iter().map(|l| l.length).sum();
+    Some((j, nodes[j], below))
+}
+
 /// `cable static`.
 pub fn run(m: &ArgMatches) -> Result<(), Error> {
     let (_, s, params) = load(m)?;
@@ -356,6 +369,9 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
             "shear_per_s": params.hydro.current.shear,
         },
         "initial_shape_was_static": s.initial.shape == Shape::Static,
+        "touchdown": touchdown(&params, &nodes).map(|(node, [x, z], bottom)| serde_json::json!({
+            "node": node, "x": x, "z": z, "length_on_bottom_m": bottom,
+        })),
         "dimensions": s.dimensions(),
         "plane_heading_deg": heading,
     });
@@ -376,6 +392,12 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         .map(|a| format!(", anchor tension {a:.3} N"))
         .unwrap_or_default();
     println!("  top tension {:.3} N{anchor}", t.top_tension());
+    if let Some(td) = touchdown(&params, &nodes) {
+        println!(
+            "  on the seabed from node {} at ({:.3}, {:.3}) m: {:.3} m of line on the bottom",
+            td.0, td.1[0], td.1[1], td.2
+        );
+    }
     let current = params.hydro.current;
     if current != cable_runtime::Current::default()
         && matches!(params.hydro.drag, cable_runtime::DragLaw::Morison { .. })
