@@ -590,6 +590,8 @@ fn presets_are_listed_and_init_prints_a_commented_valid_file() {
         "tether-current",
         "tether-crossflow",
         "paper-free-3d",
+        "mooring-seabed",
+        "mooring-seabed-3d",
     ] {
         let init = cable(&["init", preset]);
         expect_code(&init, 0, &format!("cable init {preset}"));

@@ -591,3 +591,6 @@ fn every_problem_of_the_3d_keys_is_listed_with_its_line() {
         );
     }
 }
+
+#[path = "scenario/seabed.rs"]
+mod seabed;

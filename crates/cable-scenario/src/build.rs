@@ -58,7 +58,7 @@ impl Scenario {
     pub fn end_kind(&self) -> End {
         match self.end {
             EndSpec::Free { .. } => End::Free,
-            EndSpec::Fixed => End::Fixed,
+            EndSpec::Fixed { .. } => End::Fixed,
         }
     }
 
@@ -69,12 +69,13 @@ impl Scenario {
                 density,
                 added_mass,
                 drag_area,
+                ..
             } => Terminal {
                 added_mass,
                 drag_area,
                 ..Terminal::of_density(mass, density, self.water.density)
             },
-            EndSpec::Fixed => Terminal {
+            EndSpec::Fixed { .. } => Terminal {
                 mass: ANCHOR_MASS,
                 ..Terminal::default()
             },
@@ -117,7 +118,8 @@ impl Scenario {
     }
 
     /// The model parameters this scenario describes: in 3D with the
-    /// current's heading (rad) and a prescribed platform's [`Scenario::path`].
+    /// current's heading (rad) and a prescribed platform's [`Scenario::path`];
+    /// with `[seabed]`, its seabed (and `[end] contact_area` its `end_area`).
     pub fn params(&self) -> Result<CableParams, ParamError> {
         let c = &self.cable;
         let (gamma, drag, diameter) = match self.drag {
@@ -133,7 +135,11 @@ impl Scenario {
                 diameter,
             ),
         };
-        CableBuilder::new(self.end_kind())
+        let mut builder = CableBuilder::new(self.end_kind());
+        if let Some(bed) = &self.seabed {
+            builder = builder.seabed(bed.seabed(self.end.contact_area()));
+        }
+        builder
             .segment(Segment {
                 length: c.length,
                 links: c.links,

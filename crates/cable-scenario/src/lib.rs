@@ -9,7 +9,7 @@
 //! - [`error`]: reading a file into a [`Scenario`] or a [`ScenarioError`];
 //! - [`build`]: the runtime's parameters, initial state, integrator and schedule;
 //!   the 3D model's initial state and anchor in `build3d`, the 3D keys' checks
-//!   in `validate3d`;
+//!   in `validate3d`, the seabed's in `validate_seabed`;
 //! - [`track`]: the CSV file of a hang-off's path in space;
 //! - [`presets`]: the built-in scenarios;
 //! - [`output`]: the output files' names, columns and number format, shared by
@@ -26,14 +26,15 @@ pub mod span;
 pub mod track;
 pub mod validate;
 mod validate3d;
+mod validate_seabed;
 
 pub use error::{Diagnostic, ScenarioError};
 pub use limits::{BYTES_PER_VALUE, MAX_FRAMES, MAX_OUTPUT_BYTES, MAX_RK4_STEPS};
 pub use presets::{PRESETS, preset_toml};
 pub use schema::{
     CableSpec, Drag, DragModel, EndSpec, ForcingSpec, HarmonicSpec, HeaveSpec, Initial,
-    IntegratorKind, Joints, JonswapSpec, Output, PlatformMotion, PlatformSpec, Scenario, Shape,
-    Simulation, Water,
+    IntegratorKind, Joints, JonswapSpec, Output, PlatformMotion, PlatformSpec, Scenario,
+    SeabedSpec, Shape, Simulation, Water,
 };
 pub use validate::{MAX_NAME_LEN, Problem, RunFlags};
 

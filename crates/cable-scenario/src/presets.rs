@@ -24,6 +24,14 @@ pub const PRESETS: &[(&str, &str)] = &[
         "paper-free-3d",
         "3D: paper-free nudged out of its plane (swing_rate = 0.01 rad/s): is the planar motion stable?",
     ),
+    (
+        "mooring-seabed",
+        "a 240 m steel mooring line from a heaving platform to an anchor on a seabed 100 m down, friction 0.5, JONSWAP sea, 60 s",
+    ),
+    (
+        "mooring-seabed-3d",
+        "3D: mooring-seabed with the platform swaying across the line's plane and heaving with the sea, 60 s",
+    ),
 ];
 
 /// A preset as a commented TOML file, ready to edit.
@@ -34,6 +42,8 @@ pub fn preset_toml(name: &str) -> Option<&'static str> {
         "tether-current" => Some(include_str!("../presets/tether-current.toml")),
         "tether-crossflow" => Some(include_str!("../presets/tether-crossflow.toml")),
         "paper-free-3d" => Some(include_str!("../presets/paper-free-3d.toml")),
+        "mooring-seabed" => Some(include_str!("../presets/mooring-seabed.toml")),
+        "mooring-seabed-3d" => Some(include_str!("../presets/mooring-seabed-3d.toml")),
         _ => None,
     }
 }

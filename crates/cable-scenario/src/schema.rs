@@ -1,9 +1,11 @@
 //! The scenario file's schema: the serde types, one per table, with their
 //! defaults. Unknown keys are errors everywhere, and every enum table
 //! (`platform.forcing`, `platform.heave`, `[drag]`, `[end]`) accepts only the
-//! keys of its own kind. The `[platform]` tables are in `schema/platform.rs`.
+//! keys of its own kind. The `[platform]` tables are in `schema/platform.rs`,
+//! `[seabed]` in `schema/seabed.rs`.
 
 mod platform;
+mod seabed;
 
 use std::fmt;
 use std::path::PathBuf;
@@ -15,6 +17,7 @@ use cable_runtime::model::params::{GRAVITY, SEA_WATER_DENSITY, STEEL_DENSITY};
 pub use platform::{
     ForcingSpec, HarmonicSpec, HeaveSpec, JonswapSpec, PlatformMotion, PlatformSpec,
 };
+pub use seabed::SeabedSpec;
 
 /// A whole scenario, as read from TOML.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -44,6 +47,9 @@ pub struct Scenario {
     pub drag: Drag,
     /// The far end.
     pub end: EndSpec,
+    /// The seabed, if the cable can reach one (none if not given).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seabed: Option<SeabedSpec>,
     /// The state at `t = 0`.
     #[serde(default)]
     pub initial: Initial,
@@ -305,9 +311,27 @@ pub enum EndSpec {
         /// Its drag area `C_d A`, m² (Morison drag only).
         #[serde(default, skip_serializing_if = "is_zero")]
         drag_area: f64,
+        /// Its contact area on the seabed, m² (with `[seabed]` only); the
+        /// last node's own, `d l_n / 2` (`d` the diameter), if not given.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        contact_area: Option<f64>,
     },
     /// Held at the ground where the initial shape ends (docs/model.md's heavy-mass anchor).
-    Fixed,
+    Fixed {
+        /// The anchor body's contact area on the seabed, m² (with
+        /// `[seabed]` only); the last node's own if not given.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        contact_area: Option<f64>,
+    },
+}
+
+impl EndSpec {
+    /// `[end] contact_area`, if given.
+    pub fn contact_area(&self) -> Option<f64> {
+        match self {
+            EndSpec::Free { contact_area, .. } | EndSpec::Fixed { contact_area } => *contact_area,
+        }
+    }
 }
 
 /// `[end]` as written, one table for both kinds. An internally tagged enum
@@ -321,6 +345,7 @@ struct EndTable {
     density: Option<f64>,
     added_mass: Option<f64>,
     drag_area: Option<f64>,
+    contact_area: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -345,9 +370,12 @@ impl TryFrom<EndTable> for EndSpec {
                 density: density.unwrap_or(STEEL_DENSITY),
                 added_mass: end.added_mass.unwrap_or(0.0),
                 drag_area: end.drag_area.unwrap_or(0.0),
+                contact_area: end.contact_area,
             }),
             (EndKind::Free, None, _) => Err("missing field `mass`".into()),
-            (EndKind::Fixed, None, None) => Ok(EndSpec::Fixed),
+            (EndKind::Fixed, None, None) => Ok(EndSpec::Fixed {
+                contact_area: end.contact_area,
+            }),
             (EndKind::Fixed, Some(_), _) => {
                 Err("unknown field `mass`: a fixed end has no terminal mass".into())
             }

@@ -105,11 +105,11 @@ impl Checks {
         }
     }
 
-    fn positive(&mut self, field: &str, v: f64) -> bool {
+    pub(crate) fn positive(&mut self, field: &str, v: f64) -> bool {
         self.runtime(field, params::positive("", None, v))
     }
 
-    fn non_negative(&mut self, field: &str, v: f64) -> bool {
+    pub(crate) fn non_negative(&mut self, field: &str, v: f64) -> bool {
         self.runtime(field, params::non_negative("", None, v))
     }
 
@@ -149,6 +149,7 @@ impl Scenario {
         self.check_platform(&mut c);
         self.check_joints_and_drag(&mut c);
         self.check_end(&mut c);
+        self.check_seabed(&mut c);
         self.check_initial(&mut c);
         self.check_space(&mut c);
         self.check_simulation(&mut c);
@@ -321,6 +322,7 @@ impl Scenario {
             density,
             added_mass,
             drag_area,
+            ..
         } = self.end
         {
             c.non_negative("end.mass", mass);
@@ -393,13 +395,21 @@ impl Scenario {
     }
 
     /// The derived quantities, through the runtime's own validation of the
-    /// parameters (which stops at its first problem).
+    /// parameters (which stops at its first problem); then where the start
+    /// lies against the seabed ([`crate::validate_seabed`]).
     fn check_derived(&self, c: &mut Checks) {
         let e = match self.params() {
-            Ok(p) => return self.check_link_terms(c, &p),
+            Ok(p) => {
+                self.check_link_terms(c, &p);
+                return self.check_seabed_start(c, &p);
+            }
             Err(e) => e,
         };
-        let (field, what) = match runtime_field(&e).unwrap_or("") {
+        let field = runtime_field(&e).unwrap_or("");
+        if field.starts_with("seabed.") || field == "end.contact_area" {
+            return c.fail(field, runtime_message(&e));
+        }
+        let (field, what) = match field {
             "length" | "segment.length" => (
                 "cable.length",
                 "the link length (cable.length / cable.links)",

@@ -1,0 +1,131 @@
+//! `[seabed]` and `[end] contact_area`: `cable check` refuses each bad value
+//! and each start that does not fit the bed with exit code 2, naming the
+//! field; the seabed presets check.
+
+use super::{check, preset, rejected, set};
+use crate::common::{cable, expect_code, text};
+
+/// `text` with `[seabed]`'s `key = …` line replaced by `new`.
+fn set_bed(text: &str, key: &str, new: &str) -> String {
+    let bed = text.find("\n[seabed]\n").expect("a [seabed] table") + 1;
+    let (head, tail) = text.split_at(bed);
+    head.to_string() + &set(tail, &format!("{key} = "), new)
+}
+
+#[test]
+fn the_seabed_presets_check() {
+    for name in ["mooring-seabed", "mooring-seabed-3d"] {
+        let out = cable(&["check", name]);
+        expect_code(&out, 0, &format!("cable check {name}"));
+        assert!(text(&out.stdout).contains(&format!("ok: `{name}`")));
+        expect_code(&check(name, &preset(name)).1, 0, "its init file");
+    }
+}
+
+#[test]
+fn bad_values_of_the_bed_are_rejected_naming_each() {
+    let base = preset("mooring-seabed");
+    for (tag, key, new, field, says) in [
+        (
+            "bed-stiffness",
+            "stiffness",
+            "stiffness = -3e6",
+            "seabed.stiffness",
+            "must be finite and not negative, got -3000000",
+        ),
+        (
+            "bed-slope",
+            "slope",
+            "slope = [nan, 0.0]",
+            "seabed.slope",
+            "must be finite, got [NaN, 0]",
+        ),
+        (
+            "bed-friction",
+            "friction",
+            "friction = -0.5",
+            "seabed.friction",
+            "must be finite and not negative, got -0.5",
+        ),
+        (
+            "bed-friction-velocity",
+            "friction_velocity",
+            "friction_velocity = 0.0",
+            "seabed.friction_velocity",
+            "must be positive and finite, got 0",
+        ),
+        (
+            "bed-slope-y",
+            "slope",
+            "slope = [0.0, 0.1]",
+            "seabed.slope",
+            "dimensions = 3",
+        ),
+        (
+            "bed-unknown",
+            "damping",
+            "dampening = 3e5",
+            "seabed.dampening",
+            "unknown field",
+        ),
+    ] {
+        let stderr = rejected(tag, &set_bed(&base, key, new), field);
+        assert!(stderr.contains(says), "{tag}: {stderr}");
+    }
+}
+
+#[test]
+fn an_anchor_above_the_bed_is_rejected_with_its_height() {
+    // paper-fixed's L ends at (120, −120): 30 m above a bed 150 m down.
+    let toml = preset("paper-fixed") + "\n[seabed]\ndepth = 150.0\n";
+    let stderr = rejected("bed-anchor", &toml, "initial");
+    assert!(
+        stderr.contains("at (x, z) = (120, -120) m, is 30 m above the seabed"),
+        "{stderr}"
+    );
+    let on_bed = preset("paper-fixed") + "\n[seabed]\ndepth = 120.0\n";
+    expect_code(
+        &check("bed-anchor-on", &on_bed).1,
+        0,
+        "an anchor on the bed",
+    );
+}
+
+#[test]
+fn a_start_below_the_bed_is_rejected_naming_the_first_node() {
+    // 1 m higher, the bed buries the touchdown (node 37) and every node after it.
+    let toml = set_bed(&preset("mooring-seabed"), "depth", "depth = 99.0");
+    let stderr = rejected("bed-buried", &toml, "initial.shape");
+    assert!(
+        stderr.contains("node 37 (nodes 0 to 60 from the hang-off) is at (x, z) = (108, -100) m, 1 m below the bed"),
+        "{stderr}"
+    );
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+}
+
+#[test]
+fn the_static_shape_with_a_bed_is_rejected() {
+    let toml = set(&preset("paper-fixed"), "shape = ", r#"shape = "static""#);
+    let toml = set(
+        &toml,
+        "angle_rate = ",
+        "angle_rate = 0.0\nanchor = [120.0, -120.0]",
+    );
+    let toml = toml + "\n[seabed]\ndepth = 120.0\n";
+    let stderr = rejected("bed-static", &toml, "initial.shape");
+    assert!(
+        stderr.contains("the static solver does not take the seabed yet"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn a_contact_area_without_a_bed_is_rejected() {
+    let toml = set(
+        &preset("paper-fixed"),
+        "kind = \"fixed\"",
+        "kind = \"fixed\"\ncontact_area = 0.5",
+    );
+    let stderr = rejected("bed-area", &toml, "end.contact_area");
+    assert!(stderr.contains("[seabed]"), "{stderr}");
+}

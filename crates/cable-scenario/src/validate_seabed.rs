@@ -1,0 +1,190 @@
+//! The checks of `[seabed]` and `[end] contact_area` (docs/model3d.md,
+//! "Seabed"): first each value on its own, with the other problems; then,
+//! once the whole scenario is good, where the start lies against the bed: a
+//! fixed end's anchor on or in it, and no node of the line more than
+//! [`BURIED`] below it. Heights and depths are measured normal to the bed,
+//! as the contact measures its penetration.
+
+use cable_runtime::CableParams;
+use cable_runtime::model::params::{End, Seabed};
+
+use crate::limits::num;
+use crate::schema::{Scenario, Shape};
+use crate::validate::Checks;
+
+/// How far above the bed a fixed end's anchor may start, m: it is held
+/// where it starts, so it should sit on or in the bed.
+pub(crate) const ANCHOR_ABOVE: f64 = 1e-6;
+
+/// How far below the bed a node of the line may start, m.
+pub(crate) const BURIED: f64 = 0.1;
+
+/// A length as a message shows it: to six significant digits.
+fn metres(v: f64) -> String {
+    num(format!("{v:.5e}").parse().unwrap_or(v))
+}
+
+/// A point as a message shows it: `(x, z)` in 2D, `(x, y, z)` in 3D.
+fn point(p: [f64; 3], dimensions: u8) -> String {
+    let [x, y, z] = p.map(metres);
+    if dimensions == 3 {
+        format!("(x, y, z) = ({x}, {y}, {z}) m")
+    } else {
+        format!("(x, z) = ({x}, {z}) m")
+    }
+}
+
+impl Scenario {
+    /// `[seabed]`'s values and the keys that go with it, collected with the
+    /// other problems.
+    pub(crate) fn check_seabed(&self, c: &mut Checks) {
+        let area = self.end.contact_area();
+        let Some(bed) = &self.seabed else {
+            if area.is_some() {
+                c.fail(
+                    "end.contact_area",
+                    "applies with a `[seabed]` only: it is the end's contact area on the bed",
+                );
+            }
+            return;
+        };
+        if let Some(a) = area {
+            c.non_negative("end.contact_area", a);
+        }
+        let depth = c.positive("seabed.depth", bed.depth);
+        let [gx, gy] = bed.slope;
+        let slope = gx.is_finite() && gy.is_finite();
+        if !slope {
+            c.fail(
+                "seabed.slope",
+                format!("must be finite, got [{}, {}]", num(gx), num(gy)),
+            );
+        } else if self.dimensions == 2 && gy != 0.0 {
+            c.fail(
+                "seabed.slope",
+                format!(
+                    "the planar model lies in the x–z plane, where only the bed's gradient \
+                     along x (the first number) is seen, got ∂z/∂y = {}: make it [{}, 0], or \
+                     set `dimensions = 3` for a bed sloping along y",
+                    num(gy),
+                    num(gx)
+                ),
+            );
+        }
+        c.non_negative("seabed.stiffness", bed.stiffness);
+        c.non_negative("seabed.damping", bed.damping);
+        c.non_negative("seabed.friction", bed.friction);
+        if let Some(mu) = bed.friction_axial {
+            c.non_negative("seabed.friction_axial", mu);
+        }
+        c.positive("seabed.friction_velocity", bed.friction_velocity);
+        if self.initial.shape != Shape::Static {
+            return;
+        }
+        c.fail(
+            "initial.shape",
+            "the static solver does not take the seabed yet: with `[seabed]` start from a \
+             geometric shape (`\"angles\"`, `\"l\"`, `\"vertical\"`, `\"horizontal\"`, or in 3D \
+             `\"directions\"`) that ends on the bed",
+        );
+        // Where the anchor is held is known without a solve.
+        let anchor = match self.dimensions {
+            3 => self.anchor_3d(),
+            _ => self.anchor().map(|[x, z]| [x, 0.0, z]),
+        };
+        if let (true, true, Some(a)) = (depth, slope, anchor) {
+            self.check_anchor(c, &bed.seabed(None), a, "initial.anchor");
+        }
+    }
+
+    /// A fixed end's anchor at `a` no more than [`ANCHOR_ABOVE`] above the bed.
+    fn check_anchor(&self, c: &mut Checks, bed: &Seabed, a: [f64; 3], field: &str) {
+        let above = -bed.penetration(a);
+        if above > ANCHOR_ABOVE {
+            c.fail(
+                field,
+                format!(
+                    "the fixed end's anchor, at {}, is {} m above the seabed: it is held where \
+                     it starts, so it must start on or in the bed (within {} m); end the \
+                     initial shape on the bed, or change `seabed.depth`",
+                    point(a, self.dimensions),
+                    metres(above),
+                    num(ANCHOR_ABOVE)
+                ),
+            );
+        }
+    }
+
+    /// The nodes `P_0..P_n` at `t = 0` in space (`y = 0` in 2D), or `None`
+    /// if the initial state cannot be built (another check says why).
+    fn start_nodes(&self, p: &CableParams) -> Option<Vec<[f64; 3]>> {
+        let n = self.cable.links;
+        if self.dimensions == 3 {
+            let (q, _) = self.initial_state_3d().ok()?;
+            let mut out = vec![[0.0; 3]; n + 1];
+            cable_runtime::space::node_positions(p, &q, &mut out);
+            return Some(out);
+        }
+        let (q, _) = self.initial_state().ok()?;
+        let mut out = vec![[0.0; 2]; n + 1];
+        cable_runtime::node_positions(p, &q, &mut out);
+        Some(out.into_iter().map(|[x, z]| [x, 0.0, z]).collect())
+    }
+
+    /// Where the start lies against the bed, for the geometric shapes (the
+    /// static one is refused with a seabed, [`Scenario::check_seabed`]): a
+    /// fixed end's anchor, the last node, on or in it (field `initial`), and
+    /// the first node of the line, if any, more than [`BURIED`] below it
+    /// (field `initial.shape`, or `initial.directions`). The anchor itself
+    /// may lie deeper: it is held there.
+    pub(crate) fn check_seabed_start(&self, c: &mut Checks, p: &CableParams) {
+        let Some(bed) = &p.seabed else {
+            return;
+        };
+        if self.initial.shape == Shape::Static {
+            return;
+        }
+        let Some(nodes) = self.start_nodes(p) else {
+            return;
+        };
+        let n = self.cable.links;
+        let fixed = self.end_kind() == End::Fixed;
+        if fixed {
+            self.check_anchor(c, bed, nodes[n], "initial");
+        }
+        let line = if fixed { &nodes[..n] } else { &nodes[..] };
+        let Some((j, depth)) = line
+            .iter()
+            .map(|&node| bed.penetration(node))
+            .enumerate()
+            .find(|&(_, d)| d > BURIED)
+        else {
+            return;
+        };
+        let field = match self.initial.shape {
+            Shape::Directions => "initial.directions",
+            _ => "initial.shape",
+        };
+        let which = match j {
+            0 => "node 0, the hang-off,".to_string(),
+            j if j == n => format!("node {n}, the end,"),
+            j => format!("node {j}"),
+        };
+        c.fail(
+            field,
+            format!(
+                "starts below the seabed: {which} (nodes 0 to {n} from the hang-off) is at {}, \
+                 {} m below the bed, more than the {} m allowed (the first such node); start \
+                 the line on or above the bed (`seabed.depth` is measured down from the \
+                 hang-off's equilibrium)",
+                point(nodes[j], self.dimensions),
+                metres(depth),
+                num(BURIED)
+            ),
+        );
+    }
+}
+
+#[cfg(test)]
+#[path = "validate_seabed_tests.rs"]
+mod tests;
