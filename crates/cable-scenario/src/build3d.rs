@@ -232,8 +232,60 @@ impl Scenario {
         if let Some((p, v)) = self.prescribed_start()? {
             q[..3].copy_from_slice(&p);
             qd[..3].copy_from_slice(&v);
+            if self.end_kind() == End::Fixed {
+                self.hold_the_anchor(&q, &mut qd);
+            }
         }
         Ok((q, qd))
+    }
+
+    /// A fixed end's anchor at rest while the hang-off starts moving at
+    /// `Ṗ_0`: the links' rates that give the end node no velocity, the
+    /// smallest (in `Σ |ė_i|²`): `ė_i = l_i (1 − e_i e_iᵀ) w` with
+    /// `Σ l_i² (1 − e_i e_iᵀ) w = −Ṗ_0 − Σ l_i ė_i` of the rates already
+    /// given. Without it the 8e8 kg anchor would keep the hang-off's start
+    /// velocity. A line straight along one direction cannot take motion
+    /// along itself: then nothing is changed.
+    fn hold_the_anchor(&self, q: &[f64], qd: &mut [f64]) {
+        let n = (q.len() / 3) - 1;
+        let l = self.cable.length / n as f64;
+        let mut a = [[0.0; 3]; 3];
+        let mut v = [qd[0], qd[1], qd[2]];
+        for i in 1..=n {
+            let e = [q[3 * i], q[3 * i + 1], q[3 * i + 2]];
+            for r in 0..3 {
+                v[r] += l * qd[3 * i + r];
+                for c in 0..3 {
+                    a[r][c] += l * l * (f64::from(u8::from(r == c)) - e[r] * e[c]);
+                }
+            }
+        }
+        let det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
+            - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+            + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+        let scale = a[0][0] + a[1][1] + a[2][2];
+        if det.abs() <= 1e-9 * scale * scale * scale {
+            return;
+        }
+        // w = A⁻¹ (−v) by Cramer's rule.
+        let solve = |k: usize| {
+            let mut m = a;
+            for r in 0..3 {
+                m[r][k] = -v[r];
+            }
+            (m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+                - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+                + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]))
+                / det
+        };
+        let w = [solve(0), solve(1), solve(2)];
+        for i in 1..=n {
+            let e = [q[3 * i], q[3 * i + 1], q[3 * i + 2]];
+            let ew = e[0] * w[0] + e[1] * w[1] + e[2] * w[2];
+            for r in 0..3 {
+                qd[3 * i + r] += l * (w[r] - ew * e[r]);
+            }
+        }
     }
 
     /// Where a fixed end is held, `[x, y, z]` (m, world frame, `z` up): the

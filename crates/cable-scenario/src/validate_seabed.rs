@@ -81,13 +81,8 @@ impl Scenario {
         if self.initial.shape != Shape::Static {
             return;
         }
-        c.fail(
-            "initial.shape",
-            "the static solver does not take the seabed yet: with `[seabed]` start from a \
-             geometric shape (`\"angles\"`, `\"l\"`, `\"vertical\"`, `\"horizontal\"`, or in 3D \
-             `\"directions\"`) that ends on the bed",
-        );
-        // Where the anchor is held is known without a solve.
+        // The static shape's touchdown is solved for; where the anchor is
+        // held is known without a solve.
         let anchor = match self.dimensions {
             3 => self.anchor_3d(),
             _ => self.anchor().map(|[x, z]| [x, 0.0, z]),

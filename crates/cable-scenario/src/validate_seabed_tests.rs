@@ -365,19 +365,16 @@ fn a_start_below_the_bed_names_the_first_node_and_its_depth() {
 }
 
 #[test]
-fn the_static_shape_is_refused_with_a_bed_and_its_anchor_checked() {
+fn the_static_shape_with_a_bed_has_its_anchor_checked() {
     let mut s = on_bed("paper-fixed", 120.0);
     s.initial.shape = Shape::Static;
     s.initial.anchor = Some([120.0, -120.0]);
-    assert_eq!(fields(&s), ["initial.shape"]);
-    assert!(
-        messages(&s, "initial.shape")[0].contains("the static solver does not take the seabed yet")
-    );
+    assert!(fields(&s).is_empty(), "{:?}", fields(&s));
     s.initial.anchor = Some([120.0, -100.0]);
-    assert_eq!(fields(&s), ["initial.shape", "initial.anchor"]);
+    assert_eq!(fields(&s), ["initial.anchor"]);
     assert!(messages(&s, "initial.anchor")[0].contains("20 m above the seabed"));
     s.dimensions = 3;
-    assert_eq!(fields(&s), ["initial.shape", "initial.anchor"]);
+    assert_eq!(fields(&s), ["initial.anchor"]);
 }
 
 #[test]

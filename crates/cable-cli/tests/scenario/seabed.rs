@@ -104,19 +104,16 @@ fn a_start_below_the_bed_is_rejected_naming_the_first_node() {
 }
 
 #[test]
-fn the_static_shape_with_a_bed_is_rejected() {
+fn a_static_shape_anchored_above_the_bed_is_rejected() {
     let toml = set(&preset("paper-fixed"), "shape = ", r#"shape = "static""#);
     let toml = set(
         &toml,
         "angle_rate = ",
-        "angle_rate = 0.0\nanchor = [120.0, -120.0]",
+        "angle_rate = 0.0\nanchor = [120.0, -100.0]",
     );
     let toml = toml + "\n[seabed]\ndepth = 120.0\n";
-    let stderr = rejected("bed-static", &toml, "initial.shape");
-    assert!(
-        stderr.contains("the static solver does not take the seabed yet"),
-        "{stderr}"
-    );
+    let stderr = rejected("bed-static", &toml, "initial.anchor");
+    assert!(stderr.contains("20 m above the seabed"), "{stderr}");
 }
 
 #[test]
