@@ -34,7 +34,7 @@ fn dissipated_power_into<M: CableModel + ?Sized>(
     }
     model.drag(q, qd, drag);
     if p.seabed.is_some() {
-        power += crate::physics::seabed::planar_energy_and_power(p, q, qd).1;
+        power += crate::physics::contact::planar_energy_and_power(p, q, qd).1;
     }
     power - drag.iter().zip(qd).map(|(f, v)| f * v).sum::<f64>()
 }

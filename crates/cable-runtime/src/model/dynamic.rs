@@ -57,7 +57,7 @@ impl CableModel for DynamicCable {
             coef: Coefficients::new(params),
             hydro: Hydrodynamics::new(params),
             areas: match params.seabed {
-                Some(_) => crate::space::Coefficients3::new(params).node_area,
+                Some(_) => crate::physics::contact::node_areas(params),
                 None => Vec::new(),
             },
         })

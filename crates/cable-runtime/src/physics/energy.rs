@@ -77,7 +77,7 @@ fn sweep(p: &CableParams, q: &[f64], qd: &[f64], mut nodes: Option<&mut [[f64; 2
     kinetic += 0.5 * (p.terminal.mass + p.terminal.added_mass) * (vx * vx + vd * vd);
     if p.seabed.is_some() {
         // The contact springs' elastic energy is potential.
-        potential += crate::physics::seabed::planar_energy_and_power(p, q, qd).0;
+        potential += crate::physics::contact::planar_energy_and_power(p, q, qd).0;
     }
     Energy { kinetic, potential }
 }

@@ -2,6 +2,7 @@
 //! (drag, added mass, current), the sea that drives the platform, the
 //! tensions recovered from a motion, and the energy of a state.
 
+pub mod contact;
 pub mod energy;
 pub mod hydro;
 pub mod sea;

@@ -4,7 +4,9 @@
 //! act at the nodes and enter both models by virtual work.
 
 use crate::model::ParamError;
-use crate::model::params::{finite, non_negative, positive};
+use crate::model::params::finite;
+use crate::model::params::non_negative;
+use crate::model::params::positive;
 
 /// A plane seabed `h` below the hang-off's equilibrium, optionally sloped.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -237,32 +239,6 @@ impl PlanarChain<'_> {
         }
         out[0] += sd;
     }
-}
-
-/// The planar model's contact energy and dissipated power at `(q, q̇)`
-/// (zeros without a seabed). Allocates: for frames and checks, and for the
-/// dissipated work's integrand until it shares the recursion's sweep.
-pub fn planar_energy_and_power(p: &crate::CableParams, q: &[f64], qd: &[f64]) -> (f64, f64) {
-    let Some(bed) = &p.seabed else {
-        return (0.0, 0.0);
-    };
-    let n = p.n();
-    let (mut s, mut c) = (vec![0.0; n + 1], vec![0.0; n + 1]);
-    for i in 1..=n {
-        (s[i], c[i]) = q[i].sin_cos();
-    }
-    let lengths: Vec<f64> = p.links.iter().map(|l| l.length).collect();
-    let areas = crate::space::coefficients_node_areas(p);
-    let chain = PlanarChain {
-        lengths: &lengths,
-        areas: &areas,
-    };
-    let (mut energy, mut power) = (0.0, 0.0);
-    chain.contacts(bed, q, qd, &s, &c, |_, contact| {
-        energy += contact.energy;
-        power += contact.dissipated;
-    });
-    (energy, power)
 }
 
 #[cfg(test)]

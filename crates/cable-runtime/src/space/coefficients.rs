@@ -50,16 +50,6 @@ pub struct Coefficients3 {
     pub node_area: Vec<f64>,
 }
 
-/// Every node's contact area ([`crate::physics::seabed::node_area`]).
-pub fn node_areas(p: &CableParams) -> Vec<f64> {
-    let l: Vec<f64> = p.links.iter().map(|k| k.length).collect();
-    let d: Vec<f64> = p.links.iter().map(|k| k.diameter).collect();
-    let end = p.seabed.and_then(|b| b.end_area);
-    (1..=p.n())
-        .map(|j| crate::physics::seabed::node_area(&l, &d, j, end))
-        .collect()
-}
-
 impl Coefficients3 {
     /// The factors of `p` (validated by the caller).
     pub fn new(p: &CableParams) -> Self {
@@ -105,7 +95,7 @@ impl Coefficients3 {
             current: (cur.surface, cur.shear),
             any_current: cur.surface != 0.0 || cur.shear != 0.0,
             seabed: p.seabed,
-            node_area: node_areas(p),
+            node_area: crate::physics::contact::node_areas(p),
         }
     }
 

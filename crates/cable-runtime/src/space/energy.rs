@@ -82,7 +82,7 @@ fn seabed_sweep(p: &CableParams, areas: Option<&[f64]>, q: &[f64], qd: &[f64]) -
     let areas = match areas {
         Some(a) => a,
         None => {
-            own = super::coefficients::node_areas(p);
+            own = crate::physics::contact::node_areas(p);
             &own
         }
     };

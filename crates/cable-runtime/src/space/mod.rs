@@ -23,8 +23,8 @@ mod simulate;
 pub mod tension;
 mod vec3;
 
+pub use crate::physics::contact::node_areas as coefficients_node_areas;
 pub use coefficients::Coefficients3;
-pub use coefficients::node_areas as coefficients_node_areas;
 pub use dynamic::DynamicCable3;
 pub use energy::{dissipated_power, energy, node_positions};
 pub use simulate::{Dissipating3, run, run_counted};

@@ -100,7 +100,7 @@ impl<'a> Problem<'a> {
         for i in 1..=n {
             (sn[i], cs[i]) = q[i].sin_cos();
         }
-        let areas = crate::space::coefficients_node_areas(self.p);
+        let areas = crate::physics::contact::node_areas(self.p);
         let chain = crate::physics::seabed::PlanarChain {
             lengths: &self.coef.l,
             areas: &areas,
@@ -261,7 +261,7 @@ impl<'a> Problem<'a> {
         for i in 1..=n {
             (sn[i], cs[i]) = q[i].sin_cos();
         }
-        let areas = crate::space::coefficients_node_areas(self.p);
+        let areas = crate::physics::contact::node_areas(self.p);
         let chain = crate::physics::seabed::PlanarChain {
             lengths: &self.coef.l,
             areas: &areas,
