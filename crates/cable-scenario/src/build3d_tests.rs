@@ -324,3 +324,24 @@ fn the_3d_keys_round_trip_through_toml() {
         assert!(!text.contains(key), "{key} in\n{text}");
     }
 }
+
+/// A fixed end with a prescribed hang-off starts with its anchor at rest:
+/// the links' start rates cancel the hang-off's start velocity at the end
+/// node, and stay normal to their links.
+#[test]
+fn a_prescribed_start_leaves_the_anchor_at_rest() {
+    let s = preset("mooring-seabed-3d");
+    let (q, qd) = s.initial_state_3d().unwrap();
+    let n = q.len() / 3 - 1;
+    let l = s.cable.length / n as f64;
+    let mut v = [qd[0], qd[1], qd[2]];
+    assert!(v.iter().any(|x| x.abs() > 0.1), "the hang-off starts moving: {v:?}");
+    for i in 1..=n {
+        let (e, u) = (link(&q, i), link(&qd, i));
+        assert!((e[0] * u[0] + e[1] * u[1] + e[2] * u[2]).abs() < 1e-12);
+        for k in 0..3 {
+            v[k] += l * u[k];
+        }
+    }
+    assert!(v.iter().all(|x| x.abs() < 1e-12), "the anchor moves at {v:?}");
+}
