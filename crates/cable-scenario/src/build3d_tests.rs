@@ -335,7 +335,10 @@ fn a_prescribed_start_leaves_the_anchor_at_rest() {
     let n = q.len() / 3 - 1;
     let l = s.cable.length / n as f64;
     let mut v = [qd[0], qd[1], qd[2]];
-    assert!(v.iter().any(|x| x.abs() > 0.1), "the hang-off starts moving: {v:?}");
+    assert!(
+        v.iter().any(|x| x.abs() > 0.1),
+        "the hang-off starts moving: {v:?}"
+    );
     for i in 1..=n {
         let (e, u) = (link(&q, i), link(&qd, i));
         assert!((e[0] * u[0] + e[1] * u[1] + e[2] * u[2]).abs() < 1e-12);
@@ -343,5 +346,8 @@ fn a_prescribed_start_leaves_the_anchor_at_rest() {
             v[k] += l * u[k];
         }
     }
-    assert!(v.iter().all(|x| x.abs() < 1e-12), "the anchor moves at {v:?}");
+    assert!(
+        v.iter().all(|x| x.abs() < 1e-12),
+        "the anchor moves at {v:?}"
+    );
 }
