@@ -296,13 +296,9 @@ fn cli_models() -> Result<String, syn::Error> {
     )
 }
 
-/// `10, 20, …`: the 3D models' sizes.
-fn sizes_3d() -> String {
-    let mut n: Vec<usize> = MODELS
-        .iter()
-        .filter(|m| m.dimensions == 3)
-        .map(|m| m.links)
-        .collect();
+/// The sorted sizes of the registered models that `keep` selects, `10, 20, …`.
+fn sizes(keep: impl Fn(&Registered) -> bool) -> String {
+    let mut n: Vec<usize> = MODELS.iter().filter(|m| keep(m)).map(|m| m.links).collect();
     n.sort_unstable();
     n.iter()
         .map(usize::to_string)
@@ -310,20 +306,13 @@ fn sizes_3d() -> String {
         .join(", ")
 }
 
+/// `10, 20, …`: the 3D models' sizes.
+fn sizes_3d() -> String {
+    sizes(|m| m.dimensions == 3)
+}
+
 /// `free: 10, 20, …; fixed: …; ocean physics, free: …`.
 fn summary() -> String {
-    let sizes = |end: EndKind, ocean: bool| {
-        let mut n: Vec<usize> = MODELS
-            .iter()
-            .filter(|m| m.end == end && m.ocean == ocean && m.dimensions == 2)
-            .map(|m| m.links)
-            .collect();
-        n.sort_unstable();
-        n.iter()
-            .map(usize::to_string)
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
     let mut parts = Vec::new();
     for (end, ocean, label) in [
         (Free, false, "free"),
@@ -331,7 +320,7 @@ fn summary() -> String {
         (Free, true, "ocean physics, free"),
         (Fixed, true, "ocean physics, fixed"),
     ] {
-        let s = sizes(end, ocean);
+        let s = sizes(|m| m.end == end && m.ocean == ocean && m.dimensions == 2);
         if !s.is_empty() {
             parts.push(format!("{label}: {s}"));
         }

@@ -13,19 +13,9 @@ pub struct DynamicCable {
     params: CableParams,
     coef: Coefficients,
     hydro: Hydrodynamics,
-    /// Each node's seabed contact area (empty without a seabed).
-    areas: Vec<f64>,
 }
 
 impl DynamicCable {
-    /// The chain the seabed acts on.
-    pub fn seabed_chain(&self) -> crate::physics::seabed::PlanarChain<'_> {
-        crate::physics::seabed::PlanarChain {
-            lengths: &self.coef.l,
-            areas: &self.areas,
-        }
-    }
-
     /// The coefficients in use.
     pub fn coefficients(&self) -> &Coefficients {
         &self.coef
@@ -56,10 +46,6 @@ impl CableModel for DynamicCable {
             params: params.clone(),
             coef: Coefficients::new(params),
             hydro: Hydrodynamics::new(params),
-            areas: match params.seabed {
-                Some(_) => crate::physics::contact::node_areas(params),
-                None => Vec::new(),
-            },
         })
     }
 
@@ -190,8 +176,15 @@ impl DynamicCable {
         crate::kernel::trig::sin_cos_slice(&q[1..=n], &mut s[1..], &mut c[1..]);
         self.hydro.applied(q[0], s, c, qd, tq);
         if let Some(bed) = &self.params.seabed {
-            self.seabed_chain()
-                .add_generalised_forces(bed, q, qd, s, c, &mut rest[..2 * n], tq);
+            crate::physics::contact::PlanarChain::of(&self.params).add_generalised_forces(
+                bed,
+                q,
+                qd,
+                s,
+                c,
+                &mut rest[..2 * n],
+                tq,
+            );
         }
         for i in (1..=n).rev() {
             let j = i - 1;

@@ -68,37 +68,34 @@ pub fn energy(p: &CableParams, q: &[f64], qd: &[f64]) -> Energy {
     kinetic += 0.5 * (p.terminal.mass + p.terminal.added_mass) * dot(v, v);
     potential += p.gravity * p.terminal.wet_mass * (dz + depth);
     // The contact springs' elastic energy is potential.
-    potential += seabed_sweep(p, None, q, qd).0;
+    potential += seabed_sweep(p, q, qd).0;
     Energy { kinetic, potential }
 }
 
 /// The seabed's contact energy and the power contact and friction take out,
 /// summed over the nodes (zeros without a seabed).
-fn seabed_sweep(p: &CableParams, areas: Option<&[f64]>, q: &[f64], qd: &[f64]) -> (f64, f64) {
+fn seabed_sweep(p: &CableParams, q: &[f64], qd: &[f64]) -> (f64, f64) {
     let Some(bed) = &p.seabed else {
         return (0.0, 0.0);
     };
-    let own;
-    let areas = match areas {
-        Some(a) => a,
-        None => {
-            own = crate::physics::contact::node_areas(p);
-            &own
-        }
-    };
     let n = p.n();
+    let end_area = bed.end_area;
     let (mut pos, mut v) = (at(q, 0), at(qd, 0));
     let (mut energy, mut power) = (0.0, 0.0);
+    let mut here = direction(q, qd, 1);
     for (j, link) in p.links.iter().enumerate() {
-        let (e, u) = direction(q, qd, j + 1);
+        let (e, u) = here;
         pos = axpy(pos, link.length, e);
         v = axpy(v, link.length, u);
+        // The node's tangent from its two links, `e_n` alone at the end.
         let tangent = if j + 1 < n {
-            super::vec3::add(e, direction(q, qd, j + 2).0)
+            here = direction(q, qd, j + 2);
+            super::vec3::add(e, here.0)
         } else {
             e
         };
-        let c = bed.contact(pos, v, areas[j], tangent);
+        let area = crate::physics::contact::node_area(&p.links, j + 1, end_area);
+        let c = bed.contact(pos, v, area, tangent);
         energy += c.energy;
         power += c.dissipated;
     }
@@ -143,5 +140,5 @@ pub fn dissipated_power(k: &Coefficients3, p: &CableParams, t: f64, q: &[f64], q
         let w = sub(v, k.current_at(z));
         power += k.end_drag * norm(w) * dot(w, v);
     }
-    power + seabed_sweep(p, Some(&k.node_area), q, qd).1
+    power + seabed_sweep(p, q, qd).1
 }

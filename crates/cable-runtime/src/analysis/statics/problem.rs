@@ -100,11 +100,7 @@ impl<'a> Problem<'a> {
         for i in 1..=n {
             (sn[i], cs[i]) = q[i].sin_cos();
         }
-        let areas = crate::physics::contact::node_areas(self.p);
-        let chain = crate::physics::seabed::PlanarChain {
-            lengths: &self.coef.l,
-            areas: &areas,
-        };
+        let chain = crate::physics::contact::PlanarChain::of(self.p);
         let mut out = vec![[0.0; 2]; n + 1];
         chain.contacts(bed, q, &vec![0.0; q.len()], &sn, &cs, |j, c| {
             out[if j == n { n } else { j - 1 }] = [c.force[0], -c.force[2]];
@@ -261,11 +257,7 @@ impl<'a> Problem<'a> {
         for i in 1..=n {
             (sn[i], cs[i]) = q[i].sin_cos();
         }
-        let areas = crate::physics::contact::node_areas(self.p);
-        let chain = crate::physics::seabed::PlanarChain {
-            lengths: &self.coef.l,
-            areas: &areas,
-        };
+        let chain = crate::physics::contact::PlanarChain::of(self.p);
         let rest = vec![0.0; q.len()];
         let mut buf = vec![0.0; 2 * n];
         chain.add_generalised_forces(bed, q, &rest, &sn, &cs, &mut buf, &mut out);
