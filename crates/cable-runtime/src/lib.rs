@@ -9,6 +9,7 @@
 //! - [`analysis`]: dense terms, statics, modes.
 //! - [`integrate`]: RK4, DOPRI5, DOP853 with dense output.
 //! - [`simulate`]: a run of a model, with its energy balance, frame by frame.
+//! - [`coupling`]: [`Coupled`], the cable stepped by a vessel simulator.
 //! - [`space`]: the cable in three dimensions (docs/model3d.md).
 //! - [`generated`]: the checked-in generated models.
 
@@ -16,6 +17,7 @@
 extern crate self as cable_runtime;
 
 pub mod analysis;
+pub mod coupling;
 pub mod generated;
 pub mod integrate;
 mod kernel;
@@ -29,6 +31,7 @@ pub use model::{
     DynamicCable, End, Energy, FixedCoefficients, Forcing, Hydro, Link, Motion, ParamError,
     Platform, Segment, SolveError, Terminal, node_positions,
 };
+pub use coupling::{Coupled, CouplingError};
 pub use physics::{Hydrodynamics, Jonswap, Wave, Waves};
 
 /// Everything the generated code names, and nothing else names from outside:

@@ -9,7 +9,8 @@
 //! - [`error`]: reading a file into a [`Scenario`] or a [`ScenarioError`];
 //! - [`build`]: the runtime's parameters, initial state, integrator and schedule;
 //!   the 3D model's initial state and anchor in `build3d`, the 3D keys' checks
-//!   in `validate3d`, the seabed's in `validate_seabed`;
+//!   in `validate3d`, the seabed's in `validate_seabed`; the coupling
+//!   stepper of a scenario in `coupled` ([`Scenario::coupled`]);
 //! - [`track`]: the CSV file of a hang-off's path in space;
 //! - [`presets`]: the built-in scenarios;
 //! - [`output`]: the output files' names, columns and number format, shared by
@@ -17,6 +18,7 @@
 
 pub mod build;
 mod build3d;
+mod coupled;
 pub mod error;
 pub mod limits;
 pub mod output;

@@ -2,7 +2,7 @@
 
 use crate::model::CableModel;
 use crate::model::coefficients::Coefficients;
-use crate::model::params::{CableParams, ParamError};
+use crate::model::params::{CableParams, Motion, ParamError};
 use crate::physics::hydro::Hydrodynamics;
 
 /// A cable model for any number of links: the fallback for sizes not compiled
@@ -19,6 +19,18 @@ impl DynamicCable {
     /// The coefficients in use.
     pub fn coefficients(&self) -> &Coefficients {
         &self.coef
+    }
+
+    /// Replaces how the platform moves (no coefficient depends on it): what
+    /// the coupling stepper does at every step. Refuses what the planar
+    /// model cannot follow, leaving the model as it was.
+    pub fn set_motion(&mut self, motion: Motion) -> Result<(), ParamError> {
+        let old = std::mem::replace(&mut self.params.platform.motion, motion);
+        if let Err(e) = self.params.validate_planar() {
+            self.params.platform.motion = old;
+            return Err(e);
+        }
+        Ok(())
     }
 }
 

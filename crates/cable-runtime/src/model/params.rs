@@ -5,7 +5,7 @@ use std::f64::consts::PI;
 pub use super::end::End;
 pub use super::error::ParamError;
 pub use super::error::{finite, non_negative, positive};
-pub use super::path::{Path, Track, TrackError};
+pub use super::path::{Hermite, Path, Track, TrackError};
 use crate::physics::sea::Waves;
 pub use crate::physics::seabed::Seabed;
 
@@ -331,11 +331,12 @@ impl CableParams {
     }
 
     /// What in the parameters only the 3D model can take, if anything: a
-    /// current off the `x` axis, or a hang-off moving in space.
+    /// current off the `x` axis, or a hang-off moving in space (a path that
+    /// stays on the vertical is a heave, which the planar model follows).
     pub fn needs_space(&self) -> Option<&'static str> {
         if self.hydro.current.heading != 0.0 {
             Some("a current heading")
-        } else if matches!(self.platform.motion, Motion::Path(_)) {
+        } else if matches!(&self.platform.motion, Motion::Path(p) if !p.is_vertical()) {
             Some("a hang-off moving in space")
         } else {
             None

@@ -1,6 +1,7 @@
 //! A hang-off point that moves in space on a prescribed path: per-axis
-//! signals, or a table of `t, x, y, z` through a natural cubic spline
-//! (docs/model3d.md, "Platform").
+//! signals, a table of `t, x, y, z` through a natural cubic spline
+//! (docs/model3d.md, "Platform"), or one cubic Hermite piece, which the
+//! coupling stepper sets step by step (docs/coupling.md).
 
 use crate::model::ParamError;
 use crate::physics::sea::Waves;
@@ -21,6 +22,8 @@ pub enum Path {
     },
     /// A table interpolated by a natural cubic spline.
     Track(Track),
+    /// One cubic through given positions and velocities at two times.
+    Hermite(Hermite),
 }
 
 impl Path {
@@ -31,6 +34,7 @@ impl Path {
                 [surge.value(t), sway.value(t), -heave.value(t)]
             }
             Path::Track(tr) => tr.eval(t).0,
+            Path::Hermite(h) => h.eval(t).0,
         }
     }
 
@@ -39,6 +43,7 @@ impl Path {
         match self {
             Path::Signals { surge, sway, heave } => [surge.rate(t), sway.rate(t), -heave.rate(t)],
             Path::Track(tr) => tr.eval(t).1,
+            Path::Hermite(h) => h.eval(t).1,
         }
     }
 
@@ -51,6 +56,7 @@ impl Path {
                 -heave.acceleration(t),
             ],
             Path::Track(tr) => tr.eval(t).2,
+            Path::Hermite(h) => h.eval(t).2,
         }
     }
 
@@ -63,7 +69,7 @@ impl Path {
                 sway.validate("platform.sway")?;
                 heave.validate("platform.heave")
             }
-            Path::Track(_) => Ok(()),
+            Path::Track(_) | Path::Hermite(_) => Ok(()),
         }
     }
 
@@ -72,7 +78,103 @@ impl Path {
         match self {
             Path::Signals { sway, .. } => sway.components().iter().all(|w| w.amplitude == 0.0),
             Path::Track(tr) => tr.points.iter().all(|p| p[1] == 0.0),
+            Path::Hermite(h) => h.axis_is_still(1),
         }
+    }
+
+    /// Whether the path stays on the vertical through the origin (no surge,
+    /// no sway): a heave, which the planar model can follow.
+    pub fn is_vertical(&self) -> bool {
+        match self {
+            Path::Signals { surge, .. } => {
+                self.is_planar() && surge.components().iter().all(|w| w.amplitude == 0.0)
+            }
+            Path::Track(tr) => tr.points.iter().all(|p| p[0] == 0.0 && p[1] == 0.0),
+            Path::Hermite(h) => h.axis_is_still(0) && h.axis_is_still(1),
+        }
+    }
+}
+
+/// The cubic Hermite curve on `[t0, t1]` through `p0, v0` at `t0` and
+/// `p1, v1` at `t1`, continued beyond `t1` with its end acceleration held
+/// (and before `t0` likewise), so that the path is defined everywhere.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hermite {
+    t0: f64,
+    t1: f64,
+    p0: [f64; 3],
+    v0: [f64; 3],
+    p1: [f64; 3],
+    v1: [f64; 3],
+}
+
+impl Hermite {
+    /// The cubic through `(p0, v0)` at `t0` and `(p1, v1)` at `t1 > t0`.
+    pub fn new(t0: f64, t1: f64, p0: [f64; 3], v0: [f64; 3], p1: [f64; 3], v1: [f64; 3]) -> Self {
+        Hermite {
+            t0,
+            t1,
+            p0,
+            v0,
+            p1,
+            v1,
+        }
+    }
+
+    /// The path from `t0` on with the constant acceleration `a0`: the cubic
+    /// whose end values over one second are `p0 + v0 + a0/2` and `v0 + a0`.
+    pub fn accelerating(t0: f64, p0: [f64; 3], v0: [f64; 3], a0: [f64; 3]) -> Self {
+        let p1 = std::array::from_fn(|k| p0[k] + v0[k] + 0.5 * a0[k]);
+        let v1 = std::array::from_fn(|k| v0[k] + a0[k]);
+        Hermite::new(t0, t0 + 1.0, p0, v0, p1, v1)
+    }
+
+    fn axis_is_still(&self, k: usize) -> bool {
+        self.p0[k] == 0.0 && self.v0[k] == 0.0 && self.p1[k] == 0.0 && self.v1[k] == 0.0
+    }
+
+    /// Position, velocity and acceleration at `t`: with `h = t1 − t0`,
+    /// `s = (t − t0)/h`, `p = h00 p0 + h h10 v0 + h01 p1 + h h11 v1`.
+    fn eval(&self, t: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
+        let h = self.t1 - self.t0;
+        let (s, tau) = if t < self.t0 {
+            (0.0, t - self.t0)
+        } else if t > self.t1 {
+            (1.0, t - self.t1)
+        } else {
+            ((t - self.t0) / h, 0.0)
+        };
+        let (s2, s3) = (s * s, s * s * s);
+        // The basis, its first and second derivatives in s.
+        let (h00, h10, h01, h11) = (
+            2.0 * s3 - 3.0 * s2 + 1.0,
+            s3 - 2.0 * s2 + s,
+            -2.0 * s3 + 3.0 * s2,
+            s3 - s2,
+        );
+        let (d00, d10, d01, d11) = (
+            6.0 * s2 - 6.0 * s,
+            3.0 * s2 - 4.0 * s + 1.0,
+            -6.0 * s2 + 6.0 * s,
+            3.0 * s2 - 2.0 * s,
+        );
+        let (a00, a10, a01, a11) = (12.0 * s - 6.0, 6.0 * s - 4.0, 6.0 - 12.0 * s, 6.0 * s - 2.0);
+        let (mut p, mut v, mut a) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+        for k in 0..3 {
+            let (p0, v0, p1, v1) = (self.p0[k], self.v0[k], self.p1[k], self.v1[k]);
+            p[k] = h00 * p0 + h * h10 * v0 + h01 * p1 + h * h11 * v1;
+            v[k] = (d00 * p0 + d01 * p1) / h + d10 * v0 + d11 * v1;
+            a[k] = (a00 * p0 + a01 * p1) / (h * h) + (a10 * v0 + a11 * v1) / h;
+        }
+        // Outside [t0, t1]: the end's position and velocity carried on with
+        // its acceleration.
+        if tau != 0.0 {
+            for k in 0..3 {
+                p[k] += v[k] * tau + 0.5 * a[k] * tau * tau;
+                v[k] += a[k] * tau;
+            }
+        }
+        (p, v, a)
     }
 }
 

@@ -28,6 +28,18 @@ impl DynamicCable3 {
             coef: Coefficients3::new(params),
         })
     }
+
+    /// Replaces how the platform moves (no coefficient depends on it): what
+    /// the coupling stepper does at every step. Refuses invalid signals,
+    /// leaving the model as it was.
+    pub fn set_motion(&mut self, motion: Motion) -> Result<(), ParamError> {
+        let old = std::mem::replace(&mut self.params.platform.motion, motion);
+        if let Err(e) = self.params.validate() {
+            self.params.platform.motion = old;
+            return Err(e);
+        }
+        Ok(())
+    }
 }
 
 /// Values per link in the scratch: e, u, force, couple and the joint's bend
