@@ -26,12 +26,12 @@ pub mod physics;
 pub mod simulate;
 pub mod space;
 
+pub use coupling::{Coupled, CouplingError};
 pub use model::{
     CableBuilder, CableModel, CableParams, Coefficients, CompiledCable, Current, DragLaw,
     DynamicCable, End, Energy, FixedCoefficients, Forcing, Hydro, Link, Motion, ParamError,
     Platform, Segment, SolveError, Terminal, node_positions,
 };
-pub use coupling::{Coupled, CouplingError};
 pub use physics::{Hydrodynamics, Jonswap, Wave, Waves};
 
 /// Everything the generated code names, and nothing else names from outside:

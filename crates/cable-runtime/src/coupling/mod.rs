@@ -250,7 +250,10 @@ impl Coupled {
         let (p0, v0) = self.hang_off(&y0);
         let t1 = t + dt;
         let mut cable = self.cable.clone();
-        set_path(&mut cable, Path::Hermite(Hermite::new(t, t1, p0, v0, pos, vel)))?;
+        set_path(
+            &mut cable,
+            Path::Hermite(Hermite::new(t, t1, p0, v0, pos, vel)),
+        )?;
         let mut y = y0.clone();
         let out = &mut y;
         let deliver = |tf: f64, yf: &[f64]| {
@@ -283,7 +286,10 @@ impl Coupled {
                 y[d..d + 3].copy_from_slice(&vel);
             }
         }
-        set_path(&mut cable, Path::Hermite(Hermite::accelerating(t1, pos, vel, acc)))?;
+        set_path(
+            &mut cable,
+            Path::Hermite(Hermite::accelerating(t1, pos, vel, acc)),
+        )?;
         let mut next = Coupled {
             cable,
             integrator: self.integrator,
@@ -356,10 +362,7 @@ impl Coupled {
         let d = self.coordinates();
         match self.cable {
             Cable::Planar(_) => ([0.0, 0.0, -y[0]], [0.0, 0.0, -y[d]]),
-            Cable::Spatial(_) => (
-                [y[0], y[1], y[2]],
-                [y[d], y[d + 1], y[d + 2]],
-            ),
+            Cable::Spatial(_) => ([y[0], y[1], y[2]], [y[d], y[d + 1], y[d + 2]]),
         }
     }
 

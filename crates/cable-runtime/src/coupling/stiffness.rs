@@ -118,7 +118,12 @@ impl Coupled {
         let mut out = vec![0.0; d * d];
         let h = STIFFNESS_STEP;
         for (j, &k) in axes.iter().enumerate() {
-            let (p1, m1, p2, m2) = (force(k, h)?, force(k, -h)?, force(k, 2.0 * h)?, force(k, -2.0 * h)?);
+            let (p1, m1, p2, m2) = (
+                force(k, h)?,
+                force(k, -h)?,
+                force(k, 2.0 * h)?,
+                force(k, -2.0 * h)?,
+            );
             for (i, &c) in axes.iter().enumerate() {
                 let df = (8.0 * (p1[c] - m1[c]) - (p2[c] - m2[c])) / (12.0 * h);
                 out[i * d + j] = -df;
@@ -140,7 +145,11 @@ impl Coupled {
         let (model, q, qd) = match &self.cable {
             Cable::Planar(m) => {
                 let (q, qd) = crate::space::from_planar(self.q(), self.qd());
-                (DynamicCable3::new(crate::model::CableModel::params(m))?, q, qd)
+                (
+                    DynamicCable3::new(crate::model::CableModel::params(m))?,
+                    q,
+                    qd,
+                )
             }
             Cable::Spatial(m) => (m.clone(), self.q().to_vec(), self.qd().to_vec()),
         };

@@ -1,0 +1,379 @@
+//! The coupling stepper (docs/coupling.md): the same physics as a run with
+//! the hang-off prescribed, repeatable steps, exact checkpoints, and a
+//! stiffness that agrees with the static solver and with the catenary.
+
+use cable_runtime::analysis::statics;
+use cable_runtime::coupling::{Coupled, CouplingError, static_fairlead_force_3d};
+use cable_runtime::integrate::Integrator;
+use cable_runtime::model::params::{Motion, Path, Track};
+use cable_runtime::simulate::{self, Schedule};
+use cable_runtime::space::{self, DynamicCable3};
+use cable_runtime::{CableModel, CableParams, DynamicCable, End};
+
+/// Knots of the hang-off's track, s apart: also the coupling step.
+const KNOT: f64 = 0.1;
+/// The RK4 step of both the run and the stepper.
+const RK4_DT: f64 = 0.01;
+
+/// A track through smooth surge, sway and heave, knots every [`KNOT`] s over
+/// `[0, duration]` (`sway` and `surge` scale those axes).
+fn track(duration: f64, surge: f64, sway: f64) -> Track {
+    let k = (duration / KNOT).round() as usize;
+    let times: Vec<f64> = (0..=k).map(|i| i as f64 * KNOT).collect();
+    let points = times
+        .iter()
+        .map(|&t| {
+            [
+                surge * (1.5 * (0.7 * t).sin() + 0.3 * (1.9 * t).cos() - 0.3),
+                sway * 0.8 * (1.1 * t).sin(),
+                -0.9 * (0.9 * t + 0.4).sin() + 0.9 * 0.4f64.sin(),
+            ]
+        })
+        .collect();
+    Track::new(times, points).unwrap()
+}
+
+/// Drives `c` along `path` at the knots, calling `each` after every step.
+fn drive(c: &mut Coupled, path: &Path, steps: usize, mut each: impl FnMut(usize, &Coupled)) {
+    for k in 1..=steps {
+        let t1 = k as f64 * KNOT;
+        let (t, pick) = (c.time(), |v: [f64; 3]| -> Vec<f64> {
+            if c.dimensions() == 2 {
+                vec![v[0], v[2]]
+            } else {
+                v.to_vec()
+            }
+        });
+        let (p, v, a) = (
+            pick(path.position(t1)),
+            pick(path.velocity(t1)),
+            pick(path.acceleration(t1)),
+        );
+        c.step(t, t1 - t, &p, &v, &a).unwrap();
+        each(k, c);
+    }
+}
+
+fn max_distance(a: &[[f64; 3]], b: &[[f64; 3]]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(p, q)| {
+            ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
+        })
+        .fold(0.0, f64::max)
+}
+
+/// A natural cubic spline is cubic between its knots and C¹ at them, so
+/// Hermite steps on its knots move the hang-off exactly as the run's path
+/// does (to rounding), and RK4 with the same step crosses each frame
+/// interval with the same substeps: the nodes agree to rounding, far inside
+/// 1e-9 m, in space and in the plane.
+#[test]
+fn the_stepper_reproduces_a_prescribed_run_in_space() {
+    let duration = 3.0;
+    let mut p = CableParams::paper(10, End::Free);
+    let path = Path::Track(track(duration, 1.0, 1.0));
+    p.platform.motion = Motion::Path(path.clone());
+    let (mut q0, mut qd0) = space::from_planar(&vec![0.0; 11], &vec![0.0; 11]);
+    q0[..3].copy_from_slice(&path.position(0.0));
+    qd0[..3].copy_from_slice(&path.velocity(0.0));
+    let integrator = Integrator::rk4(RK4_DT);
+    let mut frames = Vec::new();
+    let model = DynamicCable3::new(&p).unwrap();
+    let schedule = Schedule {
+        duration,
+        frame_dt: KNOT,
+    };
+    space::run(
+        &model,
+        &integrator,
+        schedule,
+        &q0,
+        &qd0,
+        |f| -> Result<(), ()> {
+            frames.push(f.nodes.to_vec());
+            Ok(())
+        },
+    )
+    .unwrap();
+    let mut c = Coupled::spatial(&p, integrator, &q0, &qd0).unwrap();
+    let mut worst: f64 = 0.0;
+    drive(&mut c, &path, frames.len() - 1, |k, c| {
+        worst = worst.max(max_distance(&c.nodes(), &frames[k]));
+    });
+    // The tip moves by metres: the comparison is not trivially zero.
+    assert!(max_distance(&frames[0], &frames[frames.len() - 1]) > 0.5);
+    assert!(worst < 1e-9, "largest node deviation {worst:e} m");
+    eprintln!("space: largest node deviation {worst:e} m");
+}
+
+#[test]
+fn the_stepper_reproduces_a_prescribed_heave_in_the_plane() {
+    let duration = 3.0;
+    let mut p = CableParams::paper(10, End::Free);
+    let path = Path::Track(track(duration, 0.0, 0.0));
+    p.platform.motion = Motion::Path(path.clone());
+    let mut q0 = vec![0.3; 11];
+    q0[0] = -path.position(0.0)[2];
+    let mut qd0 = vec![0.0; 11];
+    qd0[0] = -path.velocity(0.0)[2];
+    let integrator = Integrator::rk4(RK4_DT);
+    let model = DynamicCable::new(&p).unwrap();
+    let mut frames = Vec::new();
+    let schedule = Schedule {
+        duration,
+        frame_dt: KNOT,
+    };
+    simulate::run(
+        &model,
+        &integrator,
+        schedule,
+        &q0,
+        &qd0,
+        |f| -> Result<(), ()> {
+            frames.push(
+                f.nodes
+                    .iter()
+                    .map(|&[x, z]| [x, 0.0, z])
+                    .collect::<Vec<_>>(),
+            );
+            Ok(())
+        },
+    )
+    .unwrap();
+    let mut c = Coupled::planar(&p, integrator, &q0, &qd0).unwrap();
+    let mut worst: f64 = 0.0;
+    drive(&mut c, &path, frames.len() - 1, |k, c| {
+        worst = worst.max(max_distance(&c.nodes(), &frames[k]));
+    });
+    assert!(max_distance(&frames[0], &frames[frames.len() - 1]) > 0.5);
+    assert!(worst < 1e-9, "largest node deviation {worst:e} m");
+    eprintln!("plane: largest node deviation {worst:e} m");
+}
+
+fn spatial_stepper() -> (Coupled, Path) {
+    let mut p = CableParams::paper(8, End::Free);
+    let path = Path::Track(track(2.0, 1.0, 1.0));
+    p.platform.motion = Motion::Path(path.clone());
+    let (mut q0, qd0) = space::from_planar(&vec![0.2; 9], &vec![0.0; 9]);
+    q0[..3].copy_from_slice(&path.position(0.0));
+    let c = Coupled::spatial(&p, Integrator::dopri5(1e-9, 1e-9), &q0, &qd0).unwrap();
+    (c, path)
+}
+
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
+/// A correction step (the same `t` again, other kinematics) restarts from
+/// the saved start: repeating with the first guess gives the first result
+/// bit for bit, and the run goes on as if no correction had been tried.
+#[test]
+fn a_repeated_step_starts_again_from_the_saved_start() {
+    let (mut a, path) = spatial_stepper();
+    let mut b = a.clone();
+    drive(&mut a, &path, 5, |_, _| {});
+    drive(&mut b, &path, 4, |_, _| {});
+    let t = b.time();
+    let t1 = 5.0 * KNOT;
+    let (p, v, acc) = (path.position(t1), path.velocity(t1), path.acceleration(t1));
+    let first = b.step(t, t1 - t, &p, &v, &acc).unwrap();
+    let state = b.state();
+    let guess = [p[0] + 0.3, p[1] - 0.2, p[2] + 0.1];
+    let other = b.step(t, t1 - t, &guess, &v, &acc).unwrap();
+    assert_ne!(bits(&other), bits(&first));
+    let again = b.step(t, t1 - t, &p, &v, &acc).unwrap();
+    assert_eq!(bits(&again), bits(&first));
+    assert_eq!(bits(&b.state()), bits(&state));
+    assert_eq!(bits(&b.state()), bits(&a.state()));
+}
+
+/// A checkpoint restores the cable exactly: the state reads back the same
+/// bits, and the steps after it are the same bits as without it.
+#[test]
+fn a_state_round_trips_bit_for_bit() {
+    let (mut a, path) = spatial_stepper();
+    drive(&mut a, &path, 3, |_, _| {});
+    let saved = a.state();
+    assert_eq!(saved.len(), a.state_len());
+    let (mut b, _) = spatial_stepper();
+    b.set_state(&saved).unwrap();
+    assert_eq!(bits(&b.state()), bits(&saved));
+    let (mut fa, mut fb) = (Vec::new(), Vec::new());
+    let steps = 8;
+    let mut go = |c: &mut Coupled, out: &mut Vec<u64>| {
+        for k in 4..=steps {
+            let t1 = k as f64 * KNOT;
+            let t = c.time();
+            let f = c
+                .step(
+                    t,
+                    t1 - t,
+                    &path.position(t1),
+                    &path.velocity(t1),
+                    &path.acceleration(t1),
+                )
+                .unwrap();
+            out.extend(bits(&f));
+        }
+        out.extend(bits(&c.state()));
+    };
+    go(&mut a, &mut fa);
+    go(&mut b, &mut fb);
+    assert_eq!(fa, fb);
+}
+
+#[test]
+fn bad_calls_are_errors_that_leave_the_cable_as_it_was() {
+    let (mut c, path) = spatial_stepper();
+    let state = c.state();
+    let (p, v, a) = (
+        path.position(0.1),
+        path.velocity(0.1),
+        path.acceleration(0.1),
+    );
+    for dt in [0.0, -0.1, f64::NAN, f64::INFINITY] {
+        let e = c.step(0.0, dt, &p, &v, &a).unwrap_err();
+        assert!(matches!(e, CouplingError::BadStep(_)), "{e}");
+    }
+    let nan = [p[0], f64::NAN, p[2]];
+    let e = c.step(0.0, 0.1, &nan, &v, &a).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            CouplingError::NotFinite {
+                what: "pos",
+                index: 1,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let e = c.step(0.0, 0.1, &p[..2], &v, &a).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            CouplingError::Length {
+                what: "pos",
+                expected: 3,
+                found: 2
+            }
+        ),
+        "{e}"
+    );
+    let e = c.step(0.5, 0.1, &p, &v, &a).unwrap_err();
+    assert!(e.to_string().contains("the cable is at t = 0"), "{e}");
+    let e = c.set_state(&state[1..]).unwrap_err();
+    assert!(matches!(e, CouplingError::StateLength { .. }), "{e}");
+    assert_eq!(bits(&c.state()), bits(&state));
+    // The planar model's hang-off moves only vertically.
+    let p2 = CableParams::paper(4, End::Free);
+    let mut planar = Coupled::planar(&p2, Integrator::rk4(0.01), &[0.0; 5], &[0.0; 5]).unwrap();
+    let e = planar
+        .step(0.0, 0.1, &[0.2, 0.0], &[0.0, 0.0], &[0.0, 0.0])
+        .unwrap_err();
+    assert!(e.to_string().contains("moves only vertically"), "{e}");
+    let e = Coupled::planar(&p2, Integrator::rk4(-1.0), &[0.0; 5], &[0.0; 5]).unwrap_err();
+    assert!(e.to_string().contains("dt"), "{e}");
+}
+
+/// The paper's fixed-end cable (joint springs scaled by `k`) with the anchor
+/// at `anchor` and the hang-off held at the origin, at its static equilibrium.
+fn anchored(n: usize, anchor: [f64; 2], k: f64) -> (CableParams, Vec<f64>) {
+    let mut p = CableParams::paper(n, End::Fixed);
+    p.platform.motion = Motion::Fixed;
+    for l in &mut p.links {
+        l.stiffness *= k;
+    }
+    let eq = statics::solve(&p, 0.0, Some(anchor)).unwrap();
+    (p, eq.q)
+}
+
+/// `K` against central differences of the static fairlead force with a
+/// 1e-4 m step (the solver's residual, ~1e-11 of the 5 kN weight, gives
+/// them ~1e-3 N/m of noise, against stiffnesses of tens to thousands of
+/// N/m): within 1e-4 of the largest entry, in the plane and in space.
+#[test]
+fn the_stiffness_is_the_derivative_of_the_static_fairlead_force() {
+    let (p, q) = anchored(20, [160.0, -150.0], 1.0);
+    let planar = Coupled::planar(&p, Integrator::rk4(0.01), &q, &vec![0.0; q.len()]).unwrap();
+    let (q3, qd3) = space::from_planar(&q, &vec![0.0; q.len()]);
+    let spatial = Coupled::spatial(&p, Integrator::rk4(0.01), &q3, &qd3).unwrap();
+    let anchor = Some(spatial.nodes()[20]);
+    let h = 1e-4;
+    for c in [&planar, &spatial] {
+        let k = c.stiffness().unwrap();
+        let d = c.dimensions();
+        let axes: &[usize] = if d == 2 { &[0, 2] } else { &[0, 1, 2] };
+        let scale = k.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for (j, &a) in axes.iter().enumerate() {
+            let (mut plus, mut minus) = (c.nodes()[0], c.nodes()[0]);
+            plus[a] += h;
+            minus[a] -= h;
+            let fp = static_fairlead_force_3d(&p, plus, anchor).unwrap();
+            let fm = static_fairlead_force_3d(&p, minus, anchor).unwrap();
+            for (i, &b) in axes.iter().enumerate() {
+                let fd = -(fp[b] - fm[b]) / (2.0 * h);
+                let err = (k[i * d + j] - fd).abs() / scale;
+                assert!(
+                    err < 1e-4,
+                    "K[{i}][{j}] = {} vs {fd}: {err:e}",
+                    k[i * d + j]
+                );
+            }
+        }
+        // A line pulls back: positive along the line and upward.
+        assert!(k[0] > 0.0 && k[d * d - 1] > 0.0, "{k:?}");
+    }
+    // Sideways the line turns about its anchor: K_yy = H / ρ (ρ = 160 m).
+    let k3 = spatial.stiffness().unwrap();
+    let h_pull = spatial.force()[0];
+    let ratio = k3[4] / (h_pull / 160.0);
+    assert!((ratio - 1.0).abs() < 1e-6, "K_yy / (H/ρ) = {ratio}");
+}
+
+/// MoorPy's inextensible catenary (`catenary` with `EA → ∞`, no seabed):
+/// with `H`, `V` the fairlead's horizontal and vertical pull, `w` the wet
+/// weight per metre and `V_a = V − w L`, `s = √(1 + (V/H)²)`, `s_a = √(1 +
+/// (V_a/H)²)`, the spans are `X = (H/w)(asinh(V/H) − asinh(V_a/H))`,
+/// `Z = (H/w)(s − s_a)`, and the stiffness is the inverse of their
+/// Jacobian in `(H, V)`: `K_xx = (∂Z/∂V) / det J`.
+fn catenary_horizontal_stiffness(h: f64, v: f64, w: f64, l: f64) -> f64 {
+    let va = v - w * l;
+    let (r, ra) = (v / h, va / h);
+    let (s, sa) = ((1.0 + r * r).sqrt(), (1.0 + ra * ra).sqrt());
+    let dx_dh = (r.asinh() - ra.asinh() - r / s + ra / sa) / w;
+    let dx_dv = (1.0 / s - 1.0 / sa) / w;
+    let dz_dh = dx_dv;
+    let dz_dv = (r / s - ra / sa) / w;
+    dz_dv / (dx_dh * dz_dv - dx_dv * dz_dh)
+}
+
+/// For the inextensible catenary (no joint springs) the horizontal
+/// stiffness of the chain of rigid links converges on the catenary's as the
+/// links shorten (second order: the chain's weights act at the link centres).
+#[test]
+fn the_catenary_stiffness_is_moorpys() {
+    let mut errors = Vec::new();
+    for n in [25, 50, 100] {
+        let (p, q) = anchored(n, [200.0, -120.0], 0.0);
+        let c = Coupled::planar(&p, Integrator::rk4(0.01), &q, &vec![0.0; q.len()]).unwrap();
+        let k = c.stiffness().unwrap();
+        let anchor = Some([200.0, 0.0, -120.0]);
+        let [fx, _, fz] = static_fairlead_force_3d(&p, [0.0; 3], anchor).unwrap();
+        let w = p.gravity * p.links.iter().map(|l| l.wet_mass).sum::<f64>() / p.length();
+        // The fairlead's pull on the line is the force on the vessel, reversed.
+        let exact = catenary_horizontal_stiffness(fx, -fz, w, p.length());
+        let err = (k[0] - exact).abs() / exact;
+        eprintln!(
+            "n = {n}: K_xx = {} N/m, catenary {exact} N/m, relative {err:e}",
+            k[0]
+        );
+        errors.push(err);
+    }
+    assert!(errors[2] < 2e-3, "{errors:?}");
+    assert!(
+        errors[1] < errors[0] / 3.0 && errors[2] < errors[1] / 3.0,
+        "{errors:?}"
+    );
+}
