@@ -2,7 +2,9 @@
 //! suite needs and a fresh Debian machine lacks, then runs the whole suite.
 //!
 //! Needed beyond Rust: headless Chromium, which tests `viewer.html`
-//! (Debian's `chromium` package, installed with apt-get when missing).
+//! (Debian's `chromium` package, installed with apt-get when missing), and
+//! a C compiler `cc` for the C API's test program (Debian's `gcc`; Rust's
+//! linker usually needs it already).
 
 use std::path::Path;
 use std::process::{Command, ExitCode};
@@ -12,6 +14,7 @@ use anyhow::{Context, Result, bail};
 /// Installs what is missing, then runs `cargo test --workspace` with `args`.
 pub fn test(root: &Path, args: Vec<String>) -> Result<ExitCode> {
     ensure_chromium()?;
+    ensure_cc()?;
     let status = Command::new(env!("CARGO"))
         .current_dir(root)
         .args(["test", "--workspace"])
@@ -42,6 +45,19 @@ fn ensure_chromium() -> Result<()> {
     apt_install(&["chromium"])?;
     if !runs("chromium") {
         bail!("chromium was installed but does not run");
+    }
+    Ok(())
+}
+
+/// A C compiler for crates/cable-capi/tests/c, from Debian's packages.
+fn ensure_cc() -> Result<()> {
+    if runs("cc") {
+        return Ok(());
+    }
+    eprintln!("xtask test: cc is missing; installing Debian's gcc");
+    apt_install(&["gcc", "libc6-dev"])?;
+    if !runs("cc") {
+        bail!("gcc was installed but `cc` does not run");
     }
     Ok(())
 }
