@@ -74,7 +74,7 @@ fn the_stepper_reproduces_a_prescribed_run_in_space() {
     let mut p = CableParams::paper(10, End::Free);
     let path = Path::Track(track(duration, 1.0, 1.0));
     p.platform.motion = Motion::Path(path.clone());
-    let (mut q0, mut qd0) = space::from_planar(&vec![0.0; 11], &vec![0.0; 11]);
+    let (mut q0, mut qd0) = space::from_planar(&[0.0; 11], &[0.0; 11]);
     q0[..3].copy_from_slice(&path.position(0.0));
     qd0[..3].copy_from_slice(&path.velocity(0.0));
     let integrator = Integrator::rk4(RK4_DT);
@@ -155,7 +155,7 @@ fn spatial_stepper() -> (Coupled, Path) {
     let mut p = CableParams::paper(8, End::Free);
     let path = Path::Track(track(2.0, 1.0, 1.0));
     p.platform.motion = Motion::Path(path.clone());
-    let (mut q0, qd0) = space::from_planar(&vec![0.2; 9], &vec![0.0; 9]);
+    let (mut q0, qd0) = space::from_planar(&[0.2; 9], &[0.0; 9]);
     q0[..3].copy_from_slice(&path.position(0.0));
     let c = Coupled::spatial(&p, Integrator::dopri5(1e-9, 1e-9), &q0, &qd0).unwrap();
     (c, path)
@@ -201,7 +201,7 @@ fn a_state_round_trips_bit_for_bit() {
     assert_eq!(bits(&b.state()), bits(&saved));
     let (mut fa, mut fb) = (Vec::new(), Vec::new());
     let steps = 8;
-    let mut go = |c: &mut Coupled, out: &mut Vec<u64>| {
+    let go = |c: &mut Coupled, out: &mut Vec<u64>| {
         for k in 4..=steps {
             let t1 = k as f64 * KNOT;
             let t = c.time();

@@ -35,7 +35,7 @@ pub enum CouplingError {
     /// Horizontal motion given to the planar model.
     #[error(
         "the planar model's hang-off moves only vertically: {what}[0] (x) must be 0, got \
-         {value}; use the 3D model (dimensions = 3) for surge"
+         {value} (the 3D model, dimensions = 3, takes surge and sway)"
     )]
     Surge {
         /// `pos`, `vel` or `acc`.

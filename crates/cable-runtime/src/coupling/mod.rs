@@ -49,8 +49,8 @@ pub struct Coupled {
     acc: [f64; 3],
     /// The force on the vessel at `time`.
     force: [f64; 3],
-    /// The last step's start `(t, y, acc, force)`, to repeat it from.
-    start: Option<(f64, Vec<f64>, [f64; 3], [f64; 3])>,
+    /// The last step's start, to repeat it from.
+    start: Option<Start>,
     /// Where a fixed end is held: its end node at construction, world frame.
     anchor: Option<[f64; 3]>,
 }
@@ -237,12 +237,12 @@ impl Coupled {
             (self.y.clone(), self.acc, self.force)
         } else {
             match &self.start {
-                Some((t0, y0, a0, f0)) if *t0 == t => (y0.clone(), *a0, *f0),
+                Some(s) if s.t == t => (s.y.clone(), s.acc, s.force),
                 _ => {
                     return Err(CouplingError::Time {
                         t,
                         now: self.time,
-                        repeatable: self.start.as_ref().map(|s| s.0),
+                        repeatable: self.start.as_ref().map(|s| s.t),
                     });
                 }
             }
@@ -301,7 +301,12 @@ impl Coupled {
             anchor: self.anchor,
         };
         next.force = next.force_now()?;
-        next.start = Some((t, y0, acc0, force0));
+        next.start = Some(Start {
+            t,
+            y: y0,
+            acc: acc0,
+            force: force0,
+        });
         *self = next;
         Ok(self.force())
     }
@@ -421,6 +426,16 @@ impl Coupled {
         }
         Ok(f)
     }
+}
+
+/// Where a step started: its time, `y`, and the hang-off acceleration and
+/// force there.
+#[derive(Debug, Clone)]
+struct Start {
+    t: f64,
+    y: Vec<f64>,
+    acc: [f64; 3],
+    force: [f64; 3],
 }
 
 /// Held at `p` moving with `v`, not accelerating: the motion before the
