@@ -367,6 +367,48 @@ mod tests {
         }
     }
 
+    /// The Hermite piece is the cubic through its end values: it reproduces
+    /// any cubic, and beyond its ends it carries on with the end's
+    /// acceleration; `accelerating` starts with the acceleration asked for.
+    #[test]
+    fn a_hermite_piece_is_the_cubic_through_its_ends() {
+        let cubic = |t: f64| {
+            (
+                [1.0 + 2.0 * t - 0.5 * t * t + 0.25 * t * t * t, -t, 0.3 * t * t],
+                [2.0 - t + 0.75 * t * t, -1.0, 0.6 * t],
+                [-1.0 + 1.5 * t, 0.0, 0.6],
+            )
+        };
+        let (t0, t1) = (0.4, 1.3);
+        let (p0, v0, _) = cubic(t0);
+        let (p1, v1, a1) = cubic(t1);
+        let h = Path::Hermite(Hermite::new(t0, t1, p0, v0, p1, v1));
+        for j in 0..=10 {
+            let t = t0 + (t1 - t0) * j as f64 / 10.0;
+            let (p, v, a) = cubic(t);
+            for k in 0..3 {
+                assert!((h.position(t)[k] - p[k]).abs() < 1e-14, "p {t} {k}");
+                assert!((h.velocity(t)[k] - v[k]).abs() < 1e-13, "v {t} {k}");
+                assert!((h.acceleration(t)[k] - a[k]).abs() < 1e-12, "a {t} {k}");
+            }
+        }
+        let after = t1 + 0.5;
+        for k in 0..3 {
+            let p = p1[k] + v1[k] * 0.5 + 0.5 * a1[k] * 0.25;
+            assert!((h.position(after)[k] - p).abs() < 1e-13, "{k}");
+            assert!((h.acceleration(after)[k] - a1[k]).abs() < 1e-12, "{k}");
+        }
+        let a0 = [0.3, -2.0, 9.0];
+        let g = Path::Hermite(Hermite::accelerating(2.0, p0, v0, a0));
+        for k in 0..3 {
+            assert!((g.acceleration(2.0)[k] - a0[k]).abs() < 1e-14, "{k}");
+            assert_eq!(g.position(2.0)[k], p0[k]);
+        }
+        assert!(!h.is_planar() && !h.is_vertical());
+        let heave = Hermite::new(0.0, 1.0, [0.0, 0.0, 1.0], [0.0; 3], [0.0, 0.0, 2.0], [0.0; 3]);
+        assert!(Path::Hermite(heave).is_vertical());
+    }
+
     #[test]
     fn bad_tables_are_named() {
         assert_eq!(
