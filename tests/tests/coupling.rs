@@ -349,6 +349,25 @@ fn catenary_horizontal_stiffness(h: f64, v: f64, w: f64, l: f64) -> f64 {
     dz_dv / (dx_dh * dz_dv - dx_dv * dz_dh)
 }
 
+/// The catenary's `(H, V)` with spans `(x, z)`, by Newton's method on the
+/// spans above with their exact Jacobian.
+fn catenary_pull(x: f64, z: f64, w: f64, l: f64) -> (f64, f64) {
+    let (mut h, mut v) = (0.5 * w * l, w * l);
+    for _ in 0..100 {
+        let va = v - w * l;
+        let (r, ra) = (v / h, va / h);
+        let (s, sa) = ((1.0 + r * r).sqrt(), (1.0 + ra * ra).sqrt());
+        let (ex, ez) = (h / w * (r.asinh() - ra.asinh()) - x, h / w * (s - sa) - z);
+        let a = (r.asinh() - ra.asinh() - r / s + ra / sa) / w;
+        let b = (1.0 / s - 1.0 / sa) / w;
+        let d = (r / s - ra / sa) / w;
+        let det = a * d - b * b;
+        h -= (d * ex - b * ez) / det;
+        v -= (a * ez - b * ex) / det;
+    }
+    (h, v)
+}
+
 /// For the inextensible catenary (no joint springs) the horizontal
 /// stiffness of the chain of rigid links converges on the catenary's as the
 /// links shorten (second order: the chain's weights act at the link centres).
@@ -371,9 +390,60 @@ fn the_catenary_stiffness_is_moorpys() {
         );
         errors.push(err);
     }
+    // The catenary of the same geometry (MoorPy's `catenary` gives
+    // 307.27824 N/m here with EA = 1e15).
+    let w = 9.81 * (7850.0 - 1025.0) * std::f64::consts::PI * 1e-4;
+    let (h, v) = catenary_pull(200.0, 120.0, w, 240.0);
+    let exact = catenary_horizontal_stiffness(h, v, w, 240.0);
+    assert!((exact - 307.27824).abs() < 1e-4, "{exact}");
+    let (p, q) = anchored(100, [200.0, -120.0], 0.0);
+    let c = Coupled::planar(&p, Integrator::rk4(0.01), &q, &vec![0.0; q.len()]).unwrap();
+    let k = c.stiffness().unwrap()[0];
+    let err = (k - exact).abs() / exact;
+    eprintln!("n = 100 against the catenary of the same geometry: {k} vs {exact}: {err:e}");
+    assert!(err < 1e-4, "{k} vs {exact}");
     assert!(errors[2] < 2e-3, "{errors:?}");
     assert!(
         errors[1] < errors[0] / 3.0 && errors[2] < errors[1] / 3.0,
         "{errors:?}"
     );
+}
+
+/// A scenario's stepper: the planar and the 3D presets build, step and
+/// give a stiffness. A free end's line moves with its hang-off, so no
+/// horizontal step of the hang-off changes the static force.
+#[test]
+fn scenarios_build_steppers() {
+    for name in ["paper-free", "tether-crossflow"] {
+        let mut s = cable_scenario::Scenario::preset(name).unwrap();
+        s.cable.links = 12;
+        let mut c = s.coupled().unwrap();
+        let d = c.dimensions();
+        assert_eq!(d, if name == "paper-free" { 2 } else { 3 });
+        let start = c.nodes()[0];
+        let pick = |v: [f64; 3]| if d == 2 { vec![v[0], v[2]] } else { v.to_vec() };
+        let f = c
+            .step(0.0, 0.05, &pick(start), &pick([0.0; 3]), &pick([0.0; 3]))
+            .unwrap();
+        assert!(f.iter().all(|x| x.is_finite()) && f[d - 1] < 0.0, "{f:?}");
+        let k = c.stiffness().unwrap();
+        for i in 0..d {
+            for j in 0..d - 1 {
+                assert!(k[i * d + j].abs() < 1e-3, "{name}: K = {k:?}");
+            }
+        }
+        assert!(c.damping().unwrap().iter().all(|x| x.is_finite()));
+    }
+}
+
+/// The damping is the drag of the line translated through the water: in a
+/// current it resists the hang-off's motion along and across (positive).
+#[test]
+fn the_damping_is_the_drag_of_the_translated_line() {
+    let mut s = cable_scenario::Scenario::preset("tether-current").unwrap();
+    s.cable.links = 12;
+    let c = s.coupled().unwrap();
+    let b = c.damping().unwrap();
+    eprintln!("tether-current damping {b:?}");
+    assert!(b[0] > 0.0 && b[3] > 0.0, "{b:?}");
 }

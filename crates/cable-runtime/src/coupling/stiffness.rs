@@ -134,10 +134,14 @@ impl Coupled {
 
     /// The line's damping at the hang-off `B = −∂F/∂Ṗ`, N s/m,
     /// `dimensions × dimensions`, row-major: how the force on the vessel
-    /// changes with the hang-off's velocity at the present state, every link
-    /// direction and rate and the hang-off's acceleration held (drag on the
-    /// whole line and seabed contact; joint dampers do not see a
-    /// translation). By central differences of [`DAMPING_STEP`].
+    /// changes with the hang-off's velocity at this instant, the links'
+    /// directions and rates and the hang-off's acceleration held (the
+    /// Jacobian a linearised coupling needs). The drag on the translated line
+    /// and the seabed's damping change; of that, only what the joints
+    /// transmit reaches the vessel at once, since the links' accelerations
+    /// answer too. Joint dampers do not see a translation, and the paper's
+    /// drag law (on rotation rates) gives 0. By central differences of
+    /// [`DAMPING_STEP`].
     pub fn damping(&self) -> Result<Vec<f64>, CouplingError> {
         let d = self.dimensions();
         // The planar model's hang-off has no horizontal velocity to vary: its
