@@ -84,7 +84,8 @@ void cable_destroy(CableCoupled *cable);
  (`[x, y, z]`).
 
  # Safety
- Pointers are null or valid as described in `cable.h`.
+ `cable` is null or a live handle; `out` is null or writable; `err` is
+ null or `errlen` writable bytes.
  */
 int32_t cable_dimensions(const CableCoupled *cable, size_t *out, char *err, size_t errlen);
 
@@ -121,7 +122,8 @@ int32_t cable_step(CableCoupled *cable,
  `*out` = the number of doubles in the cable's state.
 
  # Safety
- Pointers are null or valid as described in `cable.h`.
+ `cable` is null or a live handle; `out` is null or writable; `err` is
+ null or `errlen` writable bytes.
  */
 int32_t cable_state_len(const CableCoupled *cable, size_t *out, char *err, size_t errlen);
 

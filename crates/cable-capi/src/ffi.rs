@@ -85,7 +85,7 @@ fn length(what: &str, len: usize, expected: usize) -> Result<(), Failure> {
     }
 }
 
-/// Writes `size` into `*out`.
+/// Writes `value` into `*out`.
 fn put<T>(what: &str, out: *mut T, value: T) -> Result<(), Failure> {
     if out.is_null() {
         return Err(Failure::null(what));
@@ -158,7 +158,8 @@ pub unsafe extern "C" fn cable_destroy(cable: *mut CableCoupled) {
 /// (`[x, y, z]`).
 ///
 /// # Safety
-/// Pointers are null or valid as described in `cable.h`.
+/// `cable` is null or a live handle; `out` is null or writable; `err` is
+/// null or `errlen` writable bytes.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn cable_dimensions(
     cable: *const CableCoupled,
@@ -220,7 +221,8 @@ pub unsafe extern "C" fn cable_step(
 /// `*out` = the number of doubles in the cable's state.
 ///
 /// # Safety
-/// Pointers are null or valid as described in `cable.h`.
+/// `cable` is null or a live handle; `out` is null or writable; `err` is
+/// null or `errlen` writable bytes.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn cable_state_len(
     cable: *const CableCoupled,

@@ -474,3 +474,16 @@ fn check_state(what: &'static str, v: &[f64], expected: usize) -> Result<(), Cou
 fn integration(e: IntegrateError) -> CouplingError {
     CouplingError::Integrate(e.to_string())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A front may move a stepper to another thread (Python releases the GIL).
+    #[test]
+    fn a_stepper_can_move_between_threads() {
+        fn send_sync<T: Send + Sync>() {}
+        send_sync::<Coupled>();
+        send_sync::<CouplingError>();
+    }
+}
