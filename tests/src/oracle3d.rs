@@ -12,6 +12,7 @@
 //! They meet in coordinate-free quantities: node accelerations, energies and
 //! power.
 
+use cable_runtime::model::params::Seabed;
 use cable_runtime::{CableParams, DragLaw};
 use nalgebra::{DMatrix, DVector};
 use num_dual::{Dual64, DualNum, HyperDual64};
@@ -209,7 +210,7 @@ fn potential<D: DualNum<Primitive = f64> + Copy>(p: &CableParams, charts: &[Char
         v += bend_squared(above, k.e[i]) * (0.5 * link.stiffness);
         above = k.e[i];
     }
-    v + (k.points[p.n()][2] - z0) * (p.gravity * p.terminal.wet_mass)
+    v + (k.points[p.n()][2] - z0) * (p.gravity * p.terminal.wet_mass) + bed_energy(p, charts, x)
 }
 
 /// Rayleigh's `R = ½ c_m ẏ² + Σ ½ c_i |ω_i − ω_{i−1}|²`, `ω_i = e_i × ė_i`, `ω_0 = 0`.
@@ -244,6 +245,9 @@ pub struct Applied {
     pub end: [f64; 3],
     /// Platform forcing along `y` (down).
     pub heave: f64,
+    /// The seabed's force on nodes `P_1..P_n` beyond its springs (whose
+    /// energy is in `V`): the normal force's damping part and the friction.
+    pub bed: Vec<[f64; 3]>,
 }
 
 /// Every applied force of MODEL3D.md from its definition, at time `t`.
@@ -255,6 +259,7 @@ pub fn applied(p: &CableParams, charts: &[Chart], t: f64, x: &[f64], xd: &[f64])
         couples: vec![[0.0; 3]; n],
         end: [0.0; 3],
         heave: p.platform.forcing.force(t),
+        bed: bed_forces(p, charts, x, xd),
     };
     match p.hydro.drag {
         DragLaw::Paper => {
@@ -308,7 +313,105 @@ fn virtual_power<D: DualNum<Primitive = f64> + Copy>(
         power += dot(lift(a.forces[i]), k.velocities[i]);
         power += dot(lift(a.couples[i]), cross(k.e[i], k.ed[i]));
     }
+    let (_, rates) = node_motion(p, charts, x, xd);
+    for (f, v) in a.bed.iter().zip(&rates[1..]) {
+        power += dot(lift(*f), *v);
+    }
     power + dot(lift(a.end), k.velocities[p.n()])
+}
+
+/// Nodes `P_0..P_n` and their velocities.
+fn node_motion<D: DualNum<Primitive = f64> + Copy>(
+    p: &CableParams,
+    charts: &[Chart],
+    x: &[D],
+    xd: &[D],
+) -> (Vec<V3<D>>, Vec<V3<D>>) {
+    let (e, ed) = directions(charts, x, xd);
+    let mut node = [D::from(0.0), D::from(0.0), -x[0]];
+    let mut v = [D::from(0.0), D::from(0.0), -xd[0]];
+    let (mut points, mut rates) = (vec![node], vec![v]);
+    for ((ei, edi), link) in e.iter().zip(&ed).zip(&p.links) {
+        node = add(node, times(*ei, link.length));
+        v = add(v, times(*edi, link.length));
+        points.push(node);
+        rates.push(v);
+    }
+    (points, rates)
+}
+
+/// The seabed plane's upward unit normal `ν` and the penetration of `P`,
+/// `δ = ν·(B − P)` for `B` on the plane under the hang-off's equilibrium.
+fn penetration<D: DualNum<Primitive = f64> + Copy>(bed: &Seabed, point: V3<D>) -> (V3<f64>, D) {
+    let [gx, gy] = bed.slope;
+    let size = (1.0 + gx * gx + gy * gy).sqrt();
+    let up = [-gx / size, -gy / size, 1.0 / size];
+    let on_bed = [D::from(0.0), D::from(0.0), D::from(-bed.depth)];
+    (up, dot(sub(on_bed, point), up.map(D::from)))
+}
+
+/// Node `j`'s contact area `d λ_j` (`j = 1..n`): half of each link it joins,
+/// the end body's `contact_area` at `P_n` if given.
+fn contact_area(p: &CableParams, bed: &Seabed, j: usize) -> f64 {
+    let half = |l: &cable_runtime::Link| 0.5 * l.diameter * l.length;
+    match p.links.get(j) {
+        Some(next) => half(&p.links[j - 1]) + half(next),
+        None => bed.end_area.unwrap_or(half(&p.links[j - 1])),
+    }
+}
+
+/// The contact springs' energy `Σ ½ k_b a_j δ_j²` over the nodes below the bed.
+fn bed_energy<D: DualNum<Primitive = f64> + Copy>(p: &CableParams, charts: &[Chart], x: &[D]) -> D {
+    let Some(bed) = p.seabed else {
+        return D::from(0.0);
+    };
+    let (points, _) = node_motion(p, charts, x, x);
+    let mut v = D::from(0.0);
+    for (j, point) in points.iter().enumerate().skip(1) {
+        let (_, delta) = penetration(&bed, *point);
+        if delta.re() > 0.0 {
+            v += delta * delta * (0.5 * bed.stiffness * contact_area(p, &bed, j));
+        }
+    }
+    v
+}
+
+/// MODEL3D.md's seabed at `P_1..P_n`, less the springs: the normal force
+/// `N = max(0, k_b δ + c_b δ̇) a` minus `k_b δ a`, and the friction
+/// `−μ N v_s/√(|v_s|² + v_ε²)` resolved along the node's tangent (the
+/// bed-plane projection of `e_j + e_{j+1}`, `e_n` at the end) with `μ_axial`
+/// and across it with `μ`.
+fn bed_forces(p: &CableParams, charts: &[Chart], x: &[f64], xd: &[f64]) -> Vec<[f64; 3]> {
+    let n = p.n();
+    let Some(bed) = p.seabed else {
+        return vec![[0.0; 3]; n];
+    };
+    let (points, rates) = node_motion(p, charts, x, xd);
+    let (e, _) = directions(charts, x, xd);
+    let mut out = Vec::with_capacity(n);
+    for j in 1..=n {
+        let (up, delta) = penetration(&bed, points[j]);
+        if delta <= 0.0 {
+            out.push([0.0; 3]);
+            continue;
+        }
+        let a = contact_area(p, &bed, j);
+        let v = rates[j];
+        let sink = -dot(v, up);
+        let normal = (bed.stiffness * delta + bed.damping * sink).max(0.0) * a;
+        let mut f = times(up, normal - bed.stiffness * delta * a);
+        let slide = sub(v, times(up, dot(v, up)));
+        let along = if j < n { add(e[j - 1], e[j]) } else { e[j - 1] };
+        let flat = sub(along, times(up, dot(along, up)));
+        let tangent = times(flat, 1.0 / dot(flat, flat).sqrt());
+        let axial = times(tangent, dot(slide, tangent));
+        let across = sub(slide, axial);
+        let scale = normal / (dot(slide, slide) + bed.friction_velocity.powi(2)).sqrt();
+        f = sub(f, times(axial, scale * bed.friction_axial));
+        f = sub(f, times(across, scale * bed.friction));
+        out.push(f);
+    }
+    out
 }
 
 /// How the oracle solves for `ẍ`.

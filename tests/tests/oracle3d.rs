@@ -3,7 +3,8 @@
 //! and solved densely): node accelerations, energies and dissipated power,
 //! at random 3D states and at the configurations the model's direction
 //! vectors find hardest (horizontal links, nearly parallel and nearly folded
-//! neighbours, links hanging straight down).
+//! neighbours, links hanging straight down), and with a sloped seabed under
+//! which some nodes lie, some sliding inside friction's smoothing band.
 //!
 //! Free end: agreement to a few 1e-14 everywhere. Fixed end: to 1e-7 (the
 //! bound asserted is 1e-6). The 8e8 kg anchor makes the anchor link's
@@ -15,6 +16,7 @@
 //! these tests caught, and the recursion now factors `D = L Δ Lᵀ`. The
 //! oracle's own answer moves by 1e-14 under a 1-ulp change of the state.
 
+use cable_runtime::model::params::Seabed;
 use cable_runtime::space::{DynamicCable3, SpatialCable, dissipated_power, energy};
 use cable_runtime::{CableParams, End, Forcing};
 use cable_tests::oracle3d::{Chart, IDENTITY, Oracle3, Solve, TILTED, angles};
@@ -573,4 +575,127 @@ fn dissipated_power_matches_the_oracle() {
         worst = worst.max(err);
     });
     eprintln!("dissipated power: {worst:.1e}");
+}
+
+/// A seabed through the state's nodes: random slope, contact and friction,
+/// placed so that about half of the nodes are below it. The stiffness is
+/// small enough that penetrations of metres give forces of gravity's size
+/// (the law is MoorDyn's at any stiffness), and `v_ε` is of the nodes'
+/// speeds, so that some slide inside the smoothing band and some beyond it.
+fn with_seabed(p: &mut CableParams, st: &State, rng: &mut Rng) {
+    let (q, _) = Oracle3::new(p, st.charts.clone()).model_state(&st.x, &st.xd);
+    let slope = [rng.range(-0.3, 0.3), rng.range(-0.3, 0.3)];
+    let mut node = [q[0], q[1], q[2]];
+    let mut heights = Vec::new();
+    for (i, link) in p.links.iter().enumerate() {
+        node = [0, 1, 2].map(|k| node[k] + link.length * q[3 + 3 * i + k]);
+        heights.push(node[2] - slope[0] * node[0] - slope[1] * node[1]);
+    }
+    heights.sort_by(f64::total_cmp);
+    let m = heights.len() / 2;
+    let level = if heights.len() == 1 {
+        heights[0] + rng.range(-0.5, 0.5)
+    } else {
+        0.5 * (heights[m - 1] + heights[m])
+    };
+    p.seabed = Some(Seabed {
+        depth: -level,
+        slope,
+        stiffness: rng.range(1e2, 1e4),
+        damping: rng.range(10.0, 1e3),
+        friction: rng.range(0.1, 1.0),
+        friction_axial: rng.range(0.1, 1.0),
+        friction_velocity: rng.range(0.05, 2.0),
+        end_area: (rng.unit() < 0.5).then(|| rng.range(0.01, 0.5)),
+    });
+}
+
+/// Every state of the seabed comparisons: random and hard, both ends, both
+/// families, with [`with_seabed`]; how many nodes were in contact, in the
+/// friction's smoothing band and free is counted and printed.
+fn for_every_bed_state(mut check: impl FnMut(&CableParams, &State, f64)) {
+    let (mut below, mut band, mut free) = (0, 0, 0);
+    for end in [End::Free, End::Fixed] {
+        for (f, family) in FAMILIES.into_iter().enumerate() {
+            for n in 1..=6 {
+                for s in 0..16 {
+                    let mut rng = seed(n, 1000 + s, f, end);
+                    let mut p = params(n, end, family, &mut rng);
+                    let st = if s % 2 == 0 {
+                        random_state(n, &mut rng)
+                    } else {
+                        hard(n, s / 2, &mut rng)
+                    };
+                    with_seabed(&mut p, &st, &mut rng);
+                    let bed = p.seabed.unwrap();
+                    let (q, qd) = Oracle3::new(&p, st.charts.clone()).model_state(&st.x, &st.xd);
+                    let (mut node, mut rate) = ([q[0], q[1], q[2]], [qd[0], qd[1], qd[2]]);
+                    for (i, link) in p.links.iter().enumerate() {
+                        node = [0, 1, 2].map(|k| node[k] + link.length * q[3 + 3 * i + k]);
+                        rate = [0, 1, 2].map(|k| rate[k] + link.length * qd[3 + 3 * i + k]);
+                        if bed.penetration(node) <= 0.0 {
+                            free += 1;
+                        } else if rate[0].hypot(rate[1]) < bed.friction_velocity {
+                            band += 1;
+                        } else {
+                            below += 1;
+                        }
+                    }
+                    check(&p, &st, rng.range(0.0, 100.0));
+                }
+            }
+        }
+    }
+    eprintln!("nodes: {below} sliding in contact, {band} in the smoothing band, {free} free");
+    assert!(below > 50 && band > 20 && free > 50);
+}
+
+/// The seabed's forces through the oracle's own node Jacobians: node
+/// accelerations as tight as without a bed (free end 1e-12, fixed end the
+/// anchor's bound of 1e-6).
+#[test]
+fn seabed_contact_matches_the_oracle() {
+    let (mut free, mut fixed) = (0.0f64, 0.0f64);
+    for_every_bed_state(|p, st, t| {
+        let err = acceleration_error(p, st, t);
+        let (worst, tol) = match p.end {
+            End::Free => (&mut free, 1e-12),
+            End::Fixed => (&mut fixed, 1e-6),
+        };
+        assert!(err <= tol, "{err:e} ({}): {st:?}, {:?}", p.end, p.seabed);
+        *worst = worst.max(err);
+    });
+    eprintln!("with a seabed: free end {free:.1e}, fixed end {fixed:.1e}");
+}
+
+/// The contact springs' energy is potential, and the contact damping and
+/// friction are in the dissipated power, as the oracle has them.
+#[test]
+fn seabed_energy_and_power_match_the_oracle() {
+    let (mut worst_v, mut worst_p) = (0.0f64, 0.0f64);
+    for_every_bed_state(|p, st, t| {
+        let bare = CableParams {
+            seabed: None,
+            ..p.clone()
+        };
+        let (q, qd) = Oracle3::new(p, st.charts.clone()).model_state(&st.x, &st.xd);
+        let got = energy(p, &q, &qd).potential - energy(&bare, &q, &qd).potential;
+        let oracle = Oracle3::new(p, st.charts.clone());
+        let want =
+            oracle.potential(&st.x) - Oracle3::new(&bare, st.charts.clone()).potential(&st.x);
+        let scale = want.abs() + energy(&bare, &q, &qd).potential.abs();
+        let ev = (got - want).abs() / scale;
+        assert!(ev < 1e-13, "contact energy {got} against {want}");
+        let model = DynamicCable3::new(p).unwrap();
+        let power = dissipated_power(model.coefficients(), p, t, &q, &qd);
+        let q_nc = oracle
+            .terms(t, &st.x, &st.xd, Solve::Dense)
+            .non_conservative();
+        let parts: Vec<f64> = q_nc.iter().zip(&st.xd).map(|(a, b)| -a * b).collect();
+        let want: f64 = parts.iter().sum();
+        let ep = (power - want).abs() / parts.iter().map(|v| v.abs()).sum::<f64>();
+        assert!(ep < 1e-13, "dissipated power {power} against {want}");
+        (worst_v, worst_p) = (worst_v.max(ev), worst_p.max(ep));
+    });
+    eprintln!("with a seabed: contact energy {worst_v:.1e}, dissipated power {worst_p:.1e}");
 }
