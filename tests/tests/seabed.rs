@@ -80,8 +80,9 @@ fn contact_keeps_the_energy_balance() {
 /// A line lying on a flat bed through the hang-off, pulled along its own
 /// axis by its end at 0.1 m/s: once sliding, the pull is
 /// `μ_axial · (wet weight on the bottom) · v/√(v² + v_ε²)` within 1 %
-/// (the lateral law and the linear regime below `v_ε` are tested on the
-/// contact law itself, `cable_runtime::physics::seabed`).
+/// (friction across the line is `seabed_runs.rs`'s slope test, the linear
+/// regime below `v_ε` is tested on the contact law itself,
+/// `cable_runtime::physics::seabed`).
 #[test]
 fn sliding_friction_is_coulomb_along_and_across() {
     let (n, length, v) = (20, 40.0, 0.1);

@@ -1,0 +1,345 @@
+//! Runs on the seabed (docs/model3d.md, "Seabed"): a line dropped onto the
+//! bed settles into the static solver's equilibrium, the planar and the 3D
+//! model agree on an in-plane run with contact and friction, a sloped bed
+//! turned about `z` gives the turned motion, and friction across the line
+//! holds it on a slope as Coulomb's law says.
+
+use cable_runtime::analysis::statics;
+use cable_runtime::integrate::Integrator;
+use cable_runtime::model::params::{ANCHOR_MASS, Motion, Path, Seabed, Track};
+use cable_runtime::simulate::{self, Schedule};
+use cable_runtime::space::{self, DynamicCable3, from_planar, tension};
+use cable_runtime::{CableModel, CableParams, DynamicCable, End, Forcing, Terminal};
+
+/// The paper's steel in `n` links of `length` m total, no terminal mass.
+fn line(n: usize, length: f64) -> CableParams {
+    let mut p = CableParams::paper(n, End::Free);
+    let l = length / n as f64;
+    for k in &mut p.links {
+        let scale = l / k.length;
+        k.length = l;
+        k.mass *= scale;
+        k.wet_mass *= scale;
+    }
+    p.terminal = Terminal::default();
+    p
+}
+
+/// A mooring line of `n` links from the hang-off to an anchor on a flat bed
+/// `h` down and `x` out, as the `mooring-seabed` preset is built: `grounded`
+/// links straight to the anchor from a touchdown `lift` m above the bed, the
+/// rest suspended with angles from the vertical growing linearly,
+/// `θ_i = α + (i − 1) β`, solved by Newton's method so that the suspended
+/// part ends at the touchdown.
+fn mooring(
+    n: usize,
+    length: f64,
+    [h, x, lift]: [f64; 3],
+    grounded: usize,
+) -> (CableParams, Vec<f64>) {
+    let mut p = line(n, length);
+    p.end = End::Fixed;
+    p.terminal = Terminal {
+        mass: ANCHOR_MASS,
+        ..Default::default()
+    };
+    p.platform.motion = Motion::Fixed;
+    p.seabed = Some(Seabed {
+        depth: h,
+        ..Seabed::default()
+    });
+    let l = length / n as f64;
+    let hung = n - grounded;
+    let run = grounded as f64 * l;
+    let along = (run * run - lift * lift).sqrt();
+    let reach = x - along;
+    let h = h - lift;
+    // At β = 0 both unknowns turn a straight line alike: start bent.
+    let (mut a, mut b) = ((reach / h).atan(), 0.01);
+    for _ in 0..50 {
+        let (mut fx, mut fz, mut jx, mut jz) = (-reach, -h, [0.0; 2], [0.0; 2]);
+        for i in 0..hung {
+            let (s, c) = (a + i as f64 * b).sin_cos();
+            fx += l * s;
+            fz += l * c;
+            jx = [jx[0] + l * c, jx[1] + l * c * i as f64];
+            jz = [jz[0] - l * s, jz[1] - l * s * i as f64];
+        }
+        let det = jx[0] * jz[1] - jx[1] * jz[0];
+        a -= (fx * jz[1] - fz * jx[1]) / det;
+        b -= (jx[0] * fz - jz[0] * fx) / det;
+    }
+    let mut q = vec![0.0];
+    q.extend((0..hung).map(|i| a + i as f64 * b));
+    q.extend((0..grounded).map(|_| along.atan2(lift)));
+    (p, q)
+}
+
+/// Dropped from the geometric shape (a sagging suspended part meeting the
+/// bed at a corner), with μ = 0 so that the rest state is unique, the line
+/// settles into `cable static`'s equilibrium: every node within 1e-3 m and
+/// the anchor tension within 0.1 %.
+#[test]
+fn a_dropped_line_settles_into_the_static_equilibrium() {
+    let (length, h, x) = (120.0, 50.0, 100.0);
+    let (mut p, q) = mooring(24, length, [h, x, 3.0], 8);
+    // Dampers that bring it to rest in half a minute (the rest state does
+    // not depend on them); the paper's quadratic drag fades at small motion.
+    for k in &mut p.links {
+        k.damping = 8000.0;
+    }
+    let model = DynamicCable::new(&p).unwrap();
+    let mut last = (Vec::new(), Vec::new(), Vec::new(), 0.0);
+    let report = simulate::run(
+        &model,
+        &Integrator::dopri5(1e-8, 1e-8),
+        Schedule {
+            duration: 40.0,
+            frame_dt: 1.0,
+        },
+        &q,
+        &vec![0.0; q.len()],
+        |f| -> Result<(), ()> {
+            last = (f.nodes.to_vec(), f.q.to_vec(), f.qd.to_vec(), f.t);
+            Ok(())
+        },
+    )
+    .unwrap();
+    let (nodes, q_end, qd, t) = last;
+    // The 8e8 kg anchor body (docs/model.md) is not quite fixed: the line's
+    // pull of 1.2 kN moves it by ½ (T/m_c) t² ≈ 1e-3 m in 40 s, so the rest
+    // shape is compared with the equilibrium for the anchor where it is.
+    let [ax, az] = nodes[p.n()];
+    let eq = statics::solve(&p, 0.0, Some([ax, az])).unwrap();
+    let want = eq.nodes(&p);
+    let off = nodes
+        .iter()
+        .zip(&want)
+        .map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]))
+        .fold(0.0f64, f64::max);
+    let start = {
+        let mut out = vec![[0.0; 2]; p.n() + 1];
+        cable_runtime::node_positions(&p, &q, &mut out);
+        out.iter()
+            .zip(&want)
+            .map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]))
+            .fold(0.0f64, f64::max)
+    };
+    let pull = cable_runtime::physics::tension::of_state(&model, t, &q_end, &qd).end;
+    let anchor = pull[0].hypot(pull[1]);
+    let static_anchor = eq.anchor_tension().unwrap();
+    eprintln!(
+        "dropped {start:.2} m from the equilibrium; after {t} s ({} steps) within {off:.1e} m; \
+         anchor {anchor:.2} N against {static_anchor:.2} N; the anchor moved {:.1e} m",
+        report.accepted,
+        (ax - x).hypot(az + h)
+    );
+    assert!(start > 1.0, "the drop must start away from the rest shape");
+    assert!(off <= 1e-3, "{off:e} m from the static shape");
+    assert!((anchor / static_anchor - 1.0).abs() <= 1e-3);
+}
+
+/// The planar and the 3D model on the same in-plane run, the line lifting
+/// off and touching down as the platform heaves, with friction and the
+/// contact's damping: the nodes agree within 1e-6 m.
+#[test]
+fn planar_and_3d_agree_on_the_bed() {
+    let (mut p, q) = mooring(12, 60.0, [25.0, 50.0, 0.0], 4);
+    p.platform.motion = Motion::Heave;
+    p.platform.forcing = Forcing::Harmonic {
+        amplitude: 3000.0,
+        omega: 1.2,
+        phase: 0.0,
+    };
+    if let Some(bed) = &mut p.seabed {
+        bed.friction = 0.5;
+        bed.friction_axial = 0.3;
+    }
+    let schedule = Schedule {
+        duration: 8.0,
+        frame_dt: 0.5,
+    };
+    let tight = Integrator::dopri5(1e-10, 1e-10);
+    let mut planar = Vec::new();
+    simulate::run(
+        &DynamicCable::new(&p).unwrap(),
+        &tight,
+        schedule,
+        &q,
+        &vec![0.0; q.len()],
+        |f| -> Result<(), ()> {
+            planar.push(f.nodes.to_vec());
+            Ok(())
+        },
+    )
+    .unwrap();
+    let (q3, qd3) = from_planar(&q, &vec![0.0; q.len()]);
+    let mut worst = 0.0f64;
+    let mut frame = 0;
+    space::run(
+        &DynamicCable3::new(&p).unwrap(),
+        &tight,
+        schedule,
+        &q3,
+        &qd3,
+        |f| -> Result<(), ()> {
+            for (a, b) in f.nodes.iter().zip(&planar[frame]) {
+                worst = worst.max((a[0] - b[0]).hypot(a[2] - b[1]).hypot(a[1]));
+            }
+            frame += 1;
+            Ok(())
+        },
+    )
+    .unwrap();
+    eprintln!("planar against 3D on the bed: {worst:.1e} m over {frame} frames");
+    assert_eq!(frame, planar.len());
+    assert!(worst <= 1e-6, "{worst:e} m");
+}
+
+fn turn(v: [f64; 3], a: f64) -> [f64; 3] {
+    let (s, c) = a.sin_cos();
+    [c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]]
+}
+
+/// A bed sloping in the line's plane and across it, the line sliding with
+/// friction as the platform heaves; the same scenario turned by 40° about
+/// `z` (the slope's gradient, the line) moves turned, to the integrator's
+/// tolerance.
+#[test]
+fn a_turned_sloped_bed_gives_the_turned_motion() {
+    let (mut p, q) = mooring(12, 60.0, [25.0, 50.0, 0.0], 4);
+    p.end = End::Free;
+    p.terminal = Terminal::default();
+    p.platform.motion = Motion::Heave;
+    p.platform.forcing = Forcing::Harmonic {
+        amplitude: 3000.0,
+        omega: 1.2,
+        phase: 0.0,
+    };
+    let slope = [0.08, -0.05];
+    let (q3, qd3) = from_planar(&q, &vec![0.0; q.len()]);
+    let angle = 40f64.to_radians();
+    let mut runs = Vec::new();
+    for a in [0.0, angle] {
+        let mut p = p.clone();
+        if let Some(bed) = &mut p.seabed {
+            bed.friction = 0.5;
+            bed.friction_axial = 0.3;
+            // The gradient is a covector: it turns with the plane.
+            let g = turn([slope[0], slope[1], 0.0], a);
+            bed.slope = [g[0], g[1]];
+            // Deeper by the slope's rise under the initial anchor point.
+            bed.depth = 25.0 + slope[0] * 50.0;
+        }
+        let mut q = q3.clone();
+        for e in q[3..].chunks_mut(3) {
+            e.copy_from_slice(&turn([e[0], e[1], e[2]], a));
+        }
+        let mut frames = Vec::new();
+        space::run(
+            &DynamicCable3::new(&p).unwrap(),
+            &Integrator::dopri5(1e-11, 1e-11),
+            Schedule {
+                duration: 6.0,
+                frame_dt: 0.5,
+            },
+            &q,
+            &qd3,
+            |f| -> Result<(), ()> {
+                frames.push(f.nodes.to_vec());
+                Ok(())
+            },
+        )
+        .unwrap();
+        runs.push(frames);
+    }
+    let (mut worst, mut moved) = (0.0f64, 0.0f64);
+    for (a, b) in runs[0].iter().zip(&runs[1]) {
+        for (u, v) in a.iter().zip(b) {
+            let u = turn(*u, angle);
+            worst = worst.max((0..3).map(|k| (u[k] - v[k]).abs()).fold(0.0, f64::max));
+        }
+        moved = moved.max((a.last().unwrap()[1]).abs());
+    }
+    eprintln!("turned by 40°: {worst:.1e} m; the end moved {moved:.3} m across the plane");
+    assert!(
+        moved > 0.01,
+        "the cross slope must move the line out of its plane"
+    );
+    assert!(worst <= 1e-7, "{worst:e} m");
+}
+
+/// Friction across the line: on a bed sloping across it at `tan θ = μ v /
+/// √(v² + v_ε²)` (the regularised law's factor at the sliding speed `v`),
+/// the line sliding down the slope at `v` is in balance, so that the
+/// hang-off dragging it at `v` pulls almost nothing across the line; with
+/// the axial coefficient used across instead (`μ_axial` = μ/4 here), the
+/// pull would be ¾ μ of the weight on the bottom.
+#[test]
+fn friction_across_the_line_holds_it_on_its_slope() {
+    let (n, length, v, mu) = (20, 40.0, 0.1, 0.4);
+    let factor = v / (v * v + 0.01f64 * 0.01).sqrt();
+    let grade = mu * factor;
+    let (sin, cos) = (grade / grade.hypot(1.0), 1.0 / grade.hypot(1.0));
+    let mut p = line(n, length);
+    p.links[0].stiffness = 0.0;
+    p.seabed = Some(Seabed {
+        depth: 0.0,
+        slope: [0.0, -grade],
+        friction: mu,
+        friction_axial: mu / 4.0,
+        ..Seabed::default()
+    });
+    // Down the slope, across the line, which lies along +x on the bed.
+    let down = [0.0, cos, -sin];
+    let to = down.map(|c| c * v * 100.0);
+    p.platform.motion = Motion::Path(Path::Track(
+        Track::new(vec![0.0, 100.0], vec![[0.0; 3], to]).unwrap(),
+    ));
+    let mut q = vec![0.0; 3];
+    let mut qd = down.map(|c| c * v).to_vec();
+    for _ in 0..n {
+        q.extend([1.0, 0.0, 0.0]);
+        qd.extend([0.0; 3]);
+    }
+    let model = DynamicCable3::new(&p).unwrap();
+    let up = [0.0, sin, cos];
+    let (mut across, mut held, mut count, mut turned) = (0.0, 0.0, 0.0, 0.0f64);
+    space::run(
+        &model,
+        &Integrator::dopri5(1e-8, 1e-8),
+        Schedule {
+            duration: 20.0,
+            frame_dt: 0.5,
+        },
+        &q,
+        &qd,
+        |f| -> Result<(), ()> {
+            if f.t >= 10.0 {
+                let h = tension::of_state(&model, f.t, f.q, f.qd).hang_off();
+                across += h[0] * down[0] + h[1] * down[1] + h[2] * down[2];
+                held -= h[0] * up[0] + h[1] * up[1] + h[2] * up[2];
+                count += 1.0;
+                let e = &f.q[3 * n..];
+                turned = turned.max(e[1].abs());
+            }
+            Ok(())
+        },
+    )
+    .unwrap();
+    let (across, held) = (across / count, held / count);
+    // The hang-off holds up half of link 1, whose weight's share down the
+    // slope no friction balances.
+    let want = held * sin / cos;
+    let wet: f64 = p.links.iter().map(|k| k.wet_mass).sum::<f64>() * p.gravity;
+    let coulomb = mu * factor * wet * cos;
+    eprintln!(
+        "pull down the slope {across:.4} N against {want:.4} N for the weight the hang-off holds; \
+         μ N on the bottom {coulomb:.3} N; the far link turned by {turned:.1e}"
+    );
+    assert!(
+        (across - want).abs() <= 0.01 * coulomb,
+        "{across} N against {want} N"
+    );
+    assert!(turned <= 1e-3);
+}
