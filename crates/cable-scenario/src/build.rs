@@ -174,10 +174,33 @@ impl Scenario {
     /// of the static shape ([`Scenario::shape_heading`]): the current's
     /// heading turned to `+x` (the static shape lies in the current's plane,
     /// see [`Scenario::initial_state_3d`]), and a hang-off on a path in
-    /// space held where it is. The same as [`Scenario::params`] in 2D.
+    /// space held where it is, and a sloped seabed's gradient resolved in
+    /// that plane (a gradient across it is an error: the equilibrium would
+    /// leave the plane). The same as [`Scenario::params`] in 2D.
     pub fn planar_params(&self) -> Result<CableParams, ParamError> {
         let mut p = self.params()?;
         p.hydro.current.heading = 0.0;
+        if let Some(bed) = &mut p.seabed {
+            let heading = if self.has_current() {
+                self.water.current_heading
+            } else {
+                self.shape_heading()
+            };
+            let (s, c) = heading.to_radians().sin_cos();
+            let [gx, gy] = bed.slope;
+            let (along, across) = (c * gx + s * gy, c * gy - s * gx);
+            if across.abs() > 1e-12 * (1.0 + along.abs()) {
+                return Err(ParamError::Layout(format!(
+                    "`seabed.slope` = [{gx}, {gy}] rises by {across} across the vertical plane of \
+                     the static shape (heading {heading}°): the equilibrium would leave that \
+                     plane, which the static solver does not handle yet; slope the bed along \
+                     the plane, [{}, {}]",
+                    along * c,
+                    along * s
+                )));
+            }
+            bed.slope = [along, 0.0];
+        }
         if let Motion::Path(_) = p.platform.motion {
             p.platform.motion = Motion::Fixed;
         }

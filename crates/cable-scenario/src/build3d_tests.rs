@@ -351,3 +351,32 @@ fn a_prescribed_start_leaves_the_anchor_at_rest() {
         "the anchor moves at {v:?}"
     );
 }
+
+/// A 3D mooring turned to 30° on a bed sloping along its plane solves the
+/// planar equilibrium of the unturned one; a slope across the plane is an
+/// error naming the field.
+#[test]
+fn a_sloped_bed_turns_with_the_static_plane() {
+    let mut two = preset("mooring-seabed");
+    two.initial.shape = Shape::Static;
+    two.initial.anchor = Some([200.0, -100.0 + 0.05 * 200.0]);
+    two.seabed.as_mut().unwrap().slope = [0.05, 0.0];
+    let mut three = two.clone();
+    three.dimensions = 3;
+    three.initial.heading = Some(30.0);
+    let (s, c) = 30f64.to_radians().sin_cos();
+    three.seabed.as_mut().unwrap().slope = [0.05 * c, 0.05 * s];
+    let slope = three.planar_params().unwrap().seabed.unwrap().slope;
+    assert!(
+        (slope[0] - 0.05).abs() < 1e-16 && slope[1] == 0.0,
+        "{slope:?}"
+    );
+    let (a, b) = (two.equilibrium().unwrap(), three.equilibrium().unwrap());
+    assert!(close(&a.q, &b.q, 1e-12), "{:?} against {:?}", a.q, b.q);
+    three.seabed.as_mut().unwrap().slope = [0.05, 0.0];
+    let err = three.planar_params().unwrap_err().to_string();
+    assert!(
+        err.contains("seabed.slope") && err.contains("across"),
+        "{err}"
+    );
+}
