@@ -5,7 +5,7 @@
 use cable_runtime::analysis::statics;
 use cable_runtime::coupling::{Coupled, CouplingError, static_fairlead_force_3d};
 use cable_runtime::integrate::Integrator;
-use cable_runtime::model::params::{Motion, Path, Track};
+use cable_runtime::model::params::{Motion, Path, Seabed, Track};
 use cable_runtime::simulate::{self, Schedule};
 use cable_runtime::space::{self, DynamicCable3};
 use cable_runtime::{CableModel, CableParams, DynamicCable, End};
@@ -287,6 +287,68 @@ fn anchored(n: usize, anchor: [f64; 2], k: f64) -> (CableParams, Vec<f64>) {
     }
     let eq = statics::solve(&p, 0.0, Some(anchor)).unwrap();
     (p, eq.q)
+}
+
+/// `K` of `c` against central differences of the static force with a
+/// `h` m step, within `tol` of the largest entry; returns `K`.
+/// (`y` is left out on a sloped bed, where its steps leave the solver's plane.)
+fn check_stiffness(
+    c: &Coupled,
+    p: &CableParams,
+    anchor: Option<[f64; 3]>,
+    h: f64,
+    tol: f64,
+) -> Vec<f64> {
+    let k = c.stiffness().unwrap();
+    let d = c.dimensions();
+    let sloped = p.seabed.is_some_and(|b| b.slope != [0.0, 0.0]);
+    let axes: &[usize] = if d == 2 || sloped {
+        &[0, 2]
+    } else {
+        &[0, 1, 2]
+    };
+    let column = |a: usize| if d == 2 { a / 2 } else { a };
+    let scale = k.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    for &a in axes {
+        let (mut plus, mut minus) = (c.nodes()[0], c.nodes()[0]);
+        plus[a] += h;
+        minus[a] -= h;
+        let fp = static_fairlead_force_3d(p, plus, anchor).unwrap();
+        let fm = static_fairlead_force_3d(p, minus, anchor).unwrap();
+        for &b in axes {
+            let fd = -(fp[b] - fm[b]) / (2.0 * h);
+            let (r, s) = (column(b), column(a));
+            let err = (k[r * d + s] - fd).abs() / scale;
+            assert!(err < tol, "K[{r}][{s}] = {} vs {fd}: {err:e}", k[r * d + s]);
+        }
+    }
+    k
+}
+
+/// On a sloped seabed (the bed moves with the hang-off in the static solve,
+/// as seen from it) the stiffness is the static force's derivative too, in
+/// the plane and in space; the contact's penalty makes the force less
+/// smooth, hence 1e-3.
+#[test]
+fn the_stiffness_on_a_sloped_seabed() {
+    let mut p = CableParams::paper(30, End::Fixed);
+    p.platform.motion = Motion::Fixed;
+    p.seabed = Some(Seabed {
+        depth: 100.0,
+        slope: [0.02, 0.0],
+        ..Seabed::default()
+    });
+    let anchor = [200.0, -100.0 + 0.02 * 200.0];
+    let q = statics::solve(&p, 0.0, Some(anchor)).unwrap().q;
+    let qd = vec![0.0; q.len()];
+    let planar = Coupled::planar(&p, Integrator::rk4(0.01), &q, &qd).unwrap();
+    let (q3, qd3) = space::from_planar(&q, &qd);
+    let spatial = Coupled::spatial(&p, Integrator::rk4(0.01), &q3, &qd3).unwrap();
+    let a3 = Some([anchor[0], 0.0, anchor[1]]);
+    let k2 = check_stiffness(&planar, &p, a3, 1e-4, 1e-3);
+    let k3 = check_stiffness(&spatial, &p, a3, 1e-4, 1e-3);
+    eprintln!("seabed: K = {k2:?} (plane), {k3:?} (space)");
+    assert!((k3[0] - k2[0]).abs() < 1e-9 * k2[0] && k2[0] > 0.0);
 }
 
 /// `K` against central differences of the static fairlead force with a

@@ -16,7 +16,12 @@
 //! `x–z`), and the force is turned back into space. A sideways step of the
 //! hang-off turns that plane, which is how the transverse stiffness
 //! `H / ρ` of a line (`H` its horizontal pull, `ρ` the horizontal distance
-//! to the anchor) comes out of the differences.
+//! to the anchor) comes out of the differences. A sloped seabed moves with
+//! the hang-off into the plane's axes; one that slopes across the plane, or
+//! a current across it, is an error (the equilibrium would leave the plane).
+//! Only the sideways steps see a bed sloping across their turned plane
+//! (by the slope times `δ/ρ`), and leave that out: on a sloped bed the
+//! transverse stiffness lacks the bed's sideways push.
 
 use super::{Cable, Coupled, CouplingError};
 use crate::analysis::statics;
@@ -54,6 +59,18 @@ pub fn static_fairlead_force_3d(
     fairlead: [f64; 3],
     anchor: Option<[f64; 3]>,
 ) -> Result<[f64; 3], CouplingError> {
+    static_force(params, fairlead, anchor, false)
+}
+
+/// [`static_fairlead_force_3d`]; with `turned`, a seabed slope across the
+/// plane is left out rather than refused (a sideways step turns the plane
+/// off the slope's direction by `δ/ρ`).
+fn static_force(
+    params: &CableParams,
+    fairlead: [f64; 3],
+    anchor: Option<[f64; 3]>,
+    turned: bool,
+) -> Result<[f64; 3], CouplingError> {
     let c = params.hydro.current;
     let flowing = matches!(params.hydro.drag, DragLaw::Morison { .. })
         && (c.surface != 0.0 || c.shear != 0.0);
@@ -87,13 +104,21 @@ pub fn static_fairlead_force_3d(
         }
     }
     if let Some(bed) = &mut p.seabed {
-        // The bed as seen from the hang-off, in the plane's axes.
+        // The bed as seen from the hang-off, in the plane's axes; the planar
+        // solve has no slope across its plane.
         let s = bed.slope;
-        bed.depth -= s[0] * fairlead[0] + s[1] * fairlead[1];
-        bed.slope = [
+        let (along, off) = (
             s[0] * u[0] + s[1] * u[1],
             s[0] * across[0] + s[1] * across[1],
-        ];
+        );
+        if !turned && off.abs() > 1e-12 * (1.0 + along.abs()) {
+            return Err(CouplingError::Stiffness(format!(
+                "the seabed rises by {off} across the line's vertical plane (heading {:.6} rad),                  where the static solve is planar",
+                u[1].atan2(u[0])
+            )));
+        }
+        bed.depth -= s[0] * fairlead[0] + s[1] * fairlead[1];
+        bed.slope = [along, 0.0];
     }
     let eq = statics::solve(&p, -fairlead[2], anchor.map(|a| [rho, a[2]]))?;
     let [fu, fz] = eq.tensions.hang_off();
@@ -110,10 +135,12 @@ impl Coupled {
         let p = self.hang_off(&self.y).0;
         let axes: Vec<usize> = if d == 2 { vec![0, 2] } else { vec![0, 1, 2] };
         let params = self.params();
+        // The present position's own plane must be one the solve can take.
+        static_fairlead_force_3d(params, p, self.anchor)?;
         let force = |k: usize, h: f64| {
             let mut at = p;
             at[k] += h;
-            static_fairlead_force_3d(params, at, self.anchor)
+            static_force(params, at, self.anchor, true)
         };
         let mut out = vec![0.0; d * d];
         let h = STIFFNESS_STEP;
