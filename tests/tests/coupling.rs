@@ -8,7 +8,7 @@ use cable_runtime::integrate::Integrator;
 use cable_runtime::model::params::{Motion, Path, Seabed, Track};
 use cable_runtime::simulate::{self, Schedule};
 use cable_runtime::space::{self, DynamicCable3};
-use cable_runtime::{CableModel, CableParams, DynamicCable, End};
+use cable_runtime::{CableModel, CableParams, DynamicCable, End, Waves};
 
 /// Knots of the hang-off's track, s apart: also the coupling step.
 const KNOT: f64 = 0.1;
@@ -149,6 +149,68 @@ fn the_stepper_reproduces_a_prescribed_heave_in_the_plane() {
     assert!(max_distance(&frames[0], &frames[frames.len() - 1]) > 0.5);
     assert!(worst < 1e-9, "largest node deviation {worst:e} m");
     eprintln!("plane: largest node deviation {worst:e} m");
+}
+
+/// Kinematics that are not a spline (a harmonic surge and heave) are only
+/// sampled at the steps: between them the Hermite cubic is off by `O(dt⁴)`
+/// in position and `O(dt²)` in acceleration, but the acceleration's error
+/// averages out over a step: the nodes converge at fourth order (7.4e-7 m
+/// at 0.1 s steps, 4.7e-8 m at 0.05 s, for 2 m of surge).
+#[test]
+fn hermite_steps_converge_on_a_harmonic_motion() {
+    let duration = 4.0;
+    let mut p = CableParams::paper(10, End::Free);
+    let path = Path::Signals {
+        surge: Waves::regular(2.0, 1.2, 0.3),
+        sway: Waves::new(Vec::new()),
+        heave: Waves::regular(1.0, 0.9, 0.0),
+    };
+    p.platform.motion = Motion::Path(path.clone());
+    let (mut q0, mut qd0) = space::from_planar(&[0.0; 11], &[0.0; 11]);
+    q0[..3].copy_from_slice(&path.position(0.0));
+    qd0[..3].copy_from_slice(&path.velocity(0.0));
+    let integrator = Integrator::rk4(RK4_DT);
+    let model = DynamicCable3::new(&p).unwrap();
+    let mut frames = Vec::new();
+    let schedule = Schedule {
+        duration,
+        frame_dt: KNOT,
+    };
+    space::run(
+        &model,
+        &integrator,
+        schedule,
+        &q0,
+        &qd0,
+        |f| -> Result<(), ()> {
+            frames.push(f.nodes.to_vec());
+            Ok(())
+        },
+    )
+    .unwrap();
+    let deviation = |per_knot: usize| {
+        let mut c = Coupled::spatial(&p, integrator, &q0, &qd0).unwrap();
+        let mut worst: f64 = 0.0;
+        for k in 1..=(frames.len() - 1) * per_knot {
+            let t1 = k as f64 * KNOT / per_knot as f64;
+            let t = c.time();
+            c.step(
+                t,
+                t1 - t,
+                &path.position(t1),
+                &path.velocity(t1),
+                &path.acceleration(t1),
+            )
+            .unwrap();
+            if k % per_knot == 0 {
+                worst = worst.max(max_distance(&c.nodes(), &frames[k / per_knot]));
+            }
+        }
+        worst
+    };
+    let (coarse, fine) = (deviation(1), deviation(2));
+    eprintln!("harmonic: largest node deviation {coarse:e} m (dt 0.1 s), {fine:e} m (dt 0.05 s)");
+    assert!(fine < coarse / 8.0 && coarse < 1e-5, "{coarse:e} {fine:e}");
 }
 
 fn spatial_stepper() -> (Coupled, Path) {
