@@ -370,6 +370,7 @@ fn check_stiffness(
         &[0, 1, 2]
     };
     let column = |a: usize| if d == 2 { a / 2 } else { a };
+    let mut worst: f64 = 0.0;
     let scale = k.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     for &a in axes {
         let (mut plus, mut minus) = (c.nodes()[0], c.nodes()[0]);
@@ -382,8 +383,10 @@ fn check_stiffness(
             let (r, s) = (column(b), column(a));
             let err = (k[r * d + s] - fd).abs() / scale;
             assert!(err < tol, "K[{r}][{s}] = {} vs {fd}: {err:e}", k[r * d + s]);
+            worst = worst.max(err);
         }
     }
+    eprintln!("K against differences of {h} m: {worst:e} of the largest entry");
     k
 }
 
@@ -420,33 +423,15 @@ fn the_stiffness_on_a_sloped_seabed() {
 #[test]
 fn the_stiffness_is_the_derivative_of_the_static_fairlead_force() {
     let (p, q) = anchored(20, [160.0, -150.0], 1.0);
-    let planar = Coupled::planar(&p, Integrator::rk4(0.01), &q, &vec![0.0; q.len()]).unwrap();
-    let (q3, qd3) = space::from_planar(&q, &vec![0.0; q.len()]);
+    let qd = vec![0.0; q.len()];
+    let planar = Coupled::planar(&p, Integrator::rk4(0.01), &q, &qd).unwrap();
+    let (q3, qd3) = space::from_planar(&q, &qd);
     let spatial = Coupled::spatial(&p, Integrator::rk4(0.01), &q3, &qd3).unwrap();
     let anchor = Some(spatial.nodes()[20]);
-    let h = 1e-4;
     for c in [&planar, &spatial] {
-        let k = c.stiffness().unwrap();
-        let d = c.dimensions();
-        let axes: &[usize] = if d == 2 { &[0, 2] } else { &[0, 1, 2] };
-        let scale = k.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        for (j, &a) in axes.iter().enumerate() {
-            let (mut plus, mut minus) = (c.nodes()[0], c.nodes()[0]);
-            plus[a] += h;
-            minus[a] -= h;
-            let fp = static_fairlead_force_3d(&p, plus, anchor).unwrap();
-            let fm = static_fairlead_force_3d(&p, minus, anchor).unwrap();
-            for (i, &b) in axes.iter().enumerate() {
-                let fd = -(fp[b] - fm[b]) / (2.0 * h);
-                let err = (k[i * d + j] - fd).abs() / scale;
-                assert!(
-                    err < 1e-4,
-                    "K[{i}][{j}] = {} vs {fd}: {err:e}",
-                    k[i * d + j]
-                );
-            }
-        }
+        let k = check_stiffness(c, &p, anchor, 1e-4, 1e-4);
         // A line pulls back: positive along the line and upward.
+        let d = c.dimensions();
         assert!(k[0] > 0.0 && k[d * d - 1] > 0.0, "{k:?}");
     }
     // Sideways the line turns about its anchor: K_yy = H / ρ (ρ = 160 m).
