@@ -313,7 +313,8 @@ impl Coupled {
 
     /// The whole state, to restore with [`Coupled::set_state`]: `[t,
     /// P̈_0 (3), q, q̇, W, F (3)]`, [`Coupled::state_len`] numbers. The
-    /// hang-off acceleration and force at `t` are those of the last step.
+    /// hang-off acceleration and force at `t` are those of the last step,
+    /// as `[x, y, z]` also for a planar cable (`y = 0`).
     pub fn state(&self) -> Vec<f64> {
         let mut s = Vec::with_capacity(self.state_len());
         s.push(self.time);
