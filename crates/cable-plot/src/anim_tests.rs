@@ -25,6 +25,7 @@ fn swinging() -> RunData {
         nodes,
         positions,
         series: crate::data::Series::default(),
+        seabed: None,
     }
 }
 

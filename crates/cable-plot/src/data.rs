@@ -4,6 +4,7 @@ use std::fs;
 use std::io;
 use std::path::Path;
 
+use crate::bed::Bed;
 use crate::csv::{
     BEYOND_LIMIT, Table, check_times, input_error, parse_frames, parse_series, read_frames,
     within_limit,
@@ -36,6 +37,8 @@ pub struct RunData {
     pub positions: Vec<f64>,
     /// The columns of `series.csv` after `t`, by header name, and its times.
     pub series: Series,
+    /// `scenario.seabed` from `run.json` (its depth and slope), if the run has one.
+    pub seabed: Option<Bed>,
 }
 
 impl RunData {
@@ -93,7 +96,7 @@ impl RunData {
     /// `frames.csv` before that of `series.csv`, and `run.json`'s
     /// [`DIMENSIONS`] checked against the header of `frames.csv` between them.
     fn assemble(
-        (name, end, status, frame_dt_recorded, dimensions): RunJson,
+        (name, end, status, frame_dt_recorded, dimensions, seabed): RunJson,
         frames: (&str, Result<Table, PlotError>),
         series: Option<std::thread::Result<Result<Series, PlotError>>>,
     ) -> Result<RunData, PlotError> {
@@ -107,6 +110,7 @@ impl RunData {
             nodes,
             positions,
             series: Series::default(),
+            seabed,
         };
         let found = run.dimensions();
         if dimensions.unwrap_or(2) != found {
@@ -195,6 +199,21 @@ impl RunData {
                     files::node_columns_3d(k / 3)[k % 3].clone()
                 };
                 number(&frames, row, &column, v)?;
+            }
+        }
+        if let Some(bed) = &self.seabed {
+            let values = [
+                ("depth", bed.depth),
+                ("slope[0]", bed.slope[0]),
+                ("slope[1]", bed.slope[1]),
+            ];
+            if let Some((field, v)) = values.into_iter().find(|&(_, v)| !within_limit(v)) {
+                return Err(input_error(
+                    &dir.join(RUN_JSON).display().to_string(),
+                    format!(
+                        "`scenario.seabed.{field}`: {v} is not a finite number within {MAX_MAGNITUDE:e}"
+                    ),
+                ));
             }
         }
         for (i, &t) in self.series.t.iter().enumerate() {
@@ -323,6 +342,19 @@ impl RunData {
             nodes: self.nodes,
             positions,
             series: Series::default(),
+            seabed: self.seabed,
+        }
+    }
+
+    /// The touchdown of each of `rows` (see [`crate::bed`]): the first node
+    /// on the seabed, if there is a seabed and a node on it.
+    pub fn touchdowns(&self, rows: &[usize]) -> Vec<Option<usize>> {
+        match &self.seabed {
+            Some(bed) => rows
+                .iter()
+                .map(|&i| bed.touchdown(self.nodes, |k| self.point(i, k)))
+                .collect(),
+            None => vec![None; rows.len()],
         }
     }
 
@@ -358,8 +390,16 @@ impl RunData {
 /// 3D run, none (or `2`) for a planar one.
 pub const DIMENSIONS: &str = "dimensions";
 
-/// `name`, `end`, `status`, `frame_dt` and [`DIMENSIONS`] (if given) of `run.json`.
-type RunJson = (String, End, Option<String>, Option<f64>, Option<usize>);
+/// `name`, `end`, `status`, `frame_dt`, [`DIMENSIONS`] (if given) and the
+/// seabed of `run.json`.
+type RunJson = (
+    String,
+    End,
+    Option<String>,
+    Option<f64>,
+    Option<usize>,
+    Option<Bed>,
+);
 
 /// The result of parsing `series.csv` on its thread (`None`: not read).
 fn series_result(
@@ -409,7 +449,43 @@ fn parse_run_json(path: &str, text: &str) -> Result<RunJson, PlotError> {
             }
         },
     };
-    Ok((name, end, status, frame_dt, dimensions))
+    let seabed = parse_seabed(path, &json)?;
+    Ok((name, end, status, frame_dt, dimensions, seabed))
+}
+
+/// `scenario.seabed` of `run.json`: its `depth` and `slope` (`[0, 0]` if
+/// not given), each finite and within [`MAX_MAGNITUDE`].
+fn parse_seabed(path: &str, json: &serde_json::Value) -> Result<Option<Bed>, PlotError> {
+    let Some(bed) = json.pointer("/scenario/seabed").filter(|v| !v.is_null()) else {
+        return Ok(None);
+    };
+    let number = |v: Option<&serde_json::Value>, field: &str| {
+        v.and_then(|v| v.as_f64())
+            .filter(|&v| within_limit(v))
+            .ok_or_else(|| {
+                input_error(
+                    path,
+                    format!(
+                        "`scenario.seabed.{field}` is {}, expected a finite number",
+                        v.map_or("missing".to_string(), |v| format!("`{v}`"))
+                    ),
+                )
+            })
+    };
+    let depth = number(bed.get("depth"), "depth")?;
+    let slope = match bed.get("slope") {
+        None => [0.0, 0.0],
+        Some(s) => match s.as_array().map(Vec::as_slice) {
+            Some([gx, gy]) => [number(Some(gx), "slope[0]")?, number(Some(gy), "slope[1]")?],
+            _ => {
+                return Err(input_error(
+                    path,
+                    format!("`scenario.seabed.slope` is `{s}`, expected [∂z/∂x, ∂z/∂y]"),
+                ));
+            }
+        },
+    };
+    Ok(Some(Bed { depth, slope }))
 }
 #[cfg(test)]
 #[path = "data_tests.rs"]

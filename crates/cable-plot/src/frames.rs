@@ -3,6 +3,7 @@
 
 use plotters::prelude::*;
 
+use crate::bed::Bed;
 use crate::chart::{self, Area, Chart, Frame, Pass, message};
 use crate::data::{End, RunData};
 use crate::style::{self, colour, seconds, time_colour};
@@ -90,6 +91,7 @@ fn draw(
     let side_width = 200.min(w / 3) * s;
     let (plot, side) = body.split_horizontally(w * s - side_width);
     let b = run.bounds(rows.iter().copied());
+    let b = run.seabed.map_or(b, |bed| bed.extend_planar(b));
     let x = style::padded(b.0, b.1, 0.04, 1.0);
     let z = style::padded(b.2, b.3, 0.04, 1.0);
     let layout = Frame {
@@ -112,8 +114,12 @@ fn draw(
             0.0
         }
     };
-    draw_configurations(&mut chart, run, rows, &fraction, s)?;
-    draw_side(&side, run.end, &times_of(run, rows), fraction, s)?;
+    if let Some(bed) = &run.seabed {
+        draw_bed_side(&mut chart, bed, &view, s)?;
+    }
+    let touchdowns = run.touchdowns(rows);
+    draw_configurations(&mut chart, run, rows, &touchdowns, &fraction, s)?;
+    draw_side(&side, legend(run), &times_of(run, rows), fraction, s)?;
     root.present().map_err(message)?;
     Ok(view)
 }
@@ -121,13 +127,76 @@ fn draw(
 /// The axes of a planar run, as the line under the title names them.
 const PLANAR_AXES: &str = "x horizontal, z up, origin at the hang-off";
 
+/// What the legend beside the colour bar shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Legend {
+    /// The terminal mass or the anchor.
+    pub end: End,
+    /// The seabed and the touchdown marker.
+    pub seabed: bool,
+}
+
+/// The legend of `run`'s pictures.
+pub fn legend(run: &RunData) -> Legend {
+    Legend {
+        end: run.end,
+        seabed: run.seabed.is_some(),
+    }
+}
+
+/// The seabed seen from the side, on a chart whose pixel map is `view`:
+/// the sandy ground below its line, and the line.
+pub fn draw_bed_side(
+    chart: &mut Chart<'_, '_>,
+    bed: &Bed,
+    view: &View,
+    s: u32,
+) -> Result<(), String> {
+    let (line, ground) = bed.side(view.x_range, view.z_range);
+    if ground.len() >= 3 {
+        chart
+            .draw_series([Polygon::new(ground, colour::SEABED.filled())])
+            .map_err(message)?;
+    }
+    if let Some([a, b]) = line {
+        chart
+            .draw_series(LineSeries::new(
+                [a, b],
+                colour::SEABED_LINE.stroke_width(2 * s),
+            ))
+            .map_err(message)?;
+    }
+    Ok(())
+}
+
+/// The touchdown marker at `p` on `chart`: a diamond in
+/// [`colour::TOUCHDOWN`], edged in `edge`; `s` pixels per final pixel.
+pub fn draw_touchdown(
+    chart: &mut Chart<'_, '_>,
+    p: (f64, f64),
+    edge: RGBColor,
+    s: u32,
+) -> Result<(), String> {
+    let r = 6 * s as i32;
+    let diamond = vec![(0, -r), (r, 0), (0, r), (-r, 0)];
+    let mut outline = diamond.clone();
+    outline.push((0, -r));
+    let marker = EmptyElement::at(p)
+        + Polygon::new(diamond, colour::TOUCHDOWN.filled())
+        + PathElement::new(outline, edge.stroke_width(s));
+    chart.draw_series([marker]).map_err(message)?;
+    Ok(())
+}
+
 /// The configurations of `rows` on `chart`, each in the colour of
-/// `fraction` of its time, and over them the platform and the terminal mass
-/// or anchor; `s` pixels per final pixel.
+/// `fraction` of its time, and over them the touchdown points
+/// (`touchdowns`, one for each of `rows`, or none), the platform and the
+/// terminal mass or anchor; `s` pixels per final pixel.
 pub fn draw_configurations(
     chart: &mut Chart<'_, '_>,
     run: &RunData,
     rows: &[usize],
+    touchdowns: &[Option<usize>],
     fraction: &dyn Fn(f64) -> f64,
     s: u32,
 ) -> Result<(), String> {
@@ -140,6 +209,12 @@ pub fn draw_configurations(
                 c.stroke_width(2 * s),
             ))
             .map_err(message)?;
+    }
+    for (&i, td) in rows.iter().zip(touchdowns) {
+        if let Some(k) = *td {
+            let c = time_colour(fraction(run.t[i]));
+            draw_touchdown(chart, run.node(i, k), c, s)?;
+        }
     }
     // Markers on top of every line: the platform (a box at the hang-off) and
     // the terminal mass (a disc), in each configuration's colour.
@@ -207,7 +282,7 @@ pub fn times_of(run: &RunData, rows: &[usize]) -> Vec<f64> {
 /// The colour bar of the times shown, and the legend of the markers.
 pub fn draw_side(
     side: &Area<'_>,
-    end: End,
+    legend: Legend,
     times: &[f64],
     fraction: impl Fn(f64) -> f64,
     s: u32,
@@ -273,7 +348,7 @@ pub fn draw_side(
     )?;
     text("platform".into(), (left + 32, y - 8))?;
     y += 30;
-    match end {
+    match legend.end {
         End::Free => {
             side.draw(&Circle::new(at((left + 8, y)), 6 * si, swatch.filled()))
                 .map_err(message)?;
@@ -294,6 +369,34 @@ pub fn draw_side(
             .map_err(message)?;
             text("anchor".into(), (left + 32, y - 8))?;
         }
+    }
+    if legend.seabed {
+        y += 30;
+        rect(
+            (left - 4, y - 2),
+            (left + 20, y + 8),
+            colour::SEABED.filled(),
+        )?;
+        side.draw(&PathElement::new(
+            vec![at((left - 4, y - 2)), at((left + 20, y - 2))],
+            colour::SEABED_LINE.stroke_width(2 * s),
+        ))
+        .map_err(message)?;
+        text("seabed".into(), (left + 32, y - 8))?;
+        y += 30;
+        let r = 6 * si;
+        let c = at((left + 8, y));
+        side.draw(&Polygon::new(
+            vec![
+                (c.0, c.1 - r),
+                (c.0 + r, c.1),
+                (c.0, c.1 + r),
+                (c.0 - r, c.1),
+            ],
+            colour::TOUCHDOWN.filled(),
+        ))
+        .map_err(message)?;
+        text("touchdown".into(), (left + 32, y - 8))?;
     }
     Ok(())
 }

@@ -7,11 +7,12 @@
 use plotters::prelude::*;
 
 use crate::axes3::{self, Box3};
-use crate::chart::{self, Area, Frame, Pass, message};
+use crate::bed::Bed;
+use crate::chart::{self, Area, Chart, Frame, Pass, message};
 use crate::data::RunData;
-use crate::frames::{draw_configurations, draw_head, draw_side, times_of};
+use crate::frames::{draw_bed_side, draw_configurations, draw_head, draw_side, legend, times_of};
 use crate::projection::{OBLIQUE_VIEW, Pane, Projection};
-use crate::style;
+use crate::style::{self, colour};
 use crate::{FRAMES_PNG, PlotError, PlotOptions, raster};
 
 /// The views, left to right and top to bottom, with their titles and the
@@ -104,12 +105,16 @@ pub fn render(
     big: &mut Vec<u8>,
 ) -> Result<Picture, PlotError> {
     let times = times_of(run, rows);
+    let bounds = run.bounds_3d(rows.iter().copied());
+    let bed = run.seabed.filter(|b| b.is_near_bounds(bounds));
     let scene = Scene {
         run,
         rows,
         interval,
-        cube: Box3::around(run.bounds_3d(rows.iter().copied())),
+        cube: Box3::around(bed.map_or(bounds, |b| b.extend(bounds))),
         flat: views().map(|(p, _, _)| run.projected(rows, &p)),
+        bed,
+        touchdowns: run.touchdowns(rows),
     };
     let (w, h) = opts.frames_size;
     let s = style::SUPERSAMPLE;
@@ -148,6 +153,10 @@ struct Scene<'a> {
     cube: Box3,
     /// The rows as each of [`views`] shows them.
     flat: [RunData; 3],
+    /// The seabed, when it is near enough the cable to be drawn.
+    bed: Option<Bed>,
+    /// The touchdown of each of `rows`.
+    touchdowns: Vec<Option<usize>>,
 }
 
 impl Scene<'_> {
@@ -204,7 +213,7 @@ impl Scene<'_> {
             panes.push(pane);
         }
         if pass == Pass::Rest {
-            draw_side(&side, self.run.end, times, fraction, s)?;
+            draw_side(&side, legend(self.run), times, fraction, s)?;
         }
         root.present().map_err(message)?;
         Ok(panes)
@@ -255,13 +264,101 @@ impl Scene<'_> {
                 axes3::draw(root, &self.cube, projection, &|p| pane.to_pixel(p), 13, s)?
             }
             (Pass::Rest, _) => {
+                if let Some(bed) = &self.bed {
+                    self.draw_bed(&mut chart, bed, k, &pane, s)?;
+                }
                 let flat = &self.flat[k];
                 let rows: Vec<usize> = (0..flat.rows()).collect();
-                draw_configurations(&mut chart, flat, &rows, fraction, s)?;
+                draw_configurations(&mut chart, flat, &rows, &self.touchdowns, fraction, s)?;
             }
         }
         Ok(pane)
     }
+}
+
+impl Scene<'_> {
+    /// The seabed in the `k`th of [`views`]: from the side its trace, the
+    /// ground below it (and, if it slopes across y, its far edge); from
+    /// above nothing (the touchdown is marked); in the oblique view the
+    /// patch of it under the box, tinted, outlined and ruled.
+    fn draw_bed(
+        &self,
+        chart: &mut Chart<'_, '_>,
+        bed: &Bed,
+        k: usize,
+        pane: &Pane,
+        s: u32,
+    ) -> Result<(), String> {
+        let (x, y) = (
+            (self.cube.lo[0], self.cube.hi[0]),
+            (self.cube.lo[1], self.cube.hi[1]),
+        );
+        match k {
+            0 => {
+                let (top, low) = bed.seen_from_side(y);
+                draw_bed_side(chart, &top, &pane.view, s)?;
+                if low < -top.depth {
+                    let edge = Bed { depth: -low, ..top };
+                    if let (Some([a, b]), _) = edge.side(pane.view.x_range, pane.view.z_range) {
+                        chart
+                            .draw_series(LineSeries::new(
+                                [a, b],
+                                colour::SEABED_LINE.mix(0.6).stroke_width(s),
+                            ))
+                            .map_err(message)?;
+                    }
+                }
+                Ok(())
+            }
+            1 => Ok(()),
+            _ => draw_patch(chart, bed, x, y, &pane.projection, s),
+        }
+    }
+}
+
+/// The patch of `bed` under `x` by `y` on `chart`, whose plane is that of
+/// `projection`: a light tint, ruled eight times each way, and its outline.
+pub fn draw_patch(
+    chart: &mut Chart<'_, '_>,
+    bed: &Bed,
+    x: (f64, f64),
+    y: (f64, f64),
+    projection: &Projection,
+    s: u32,
+) -> Result<(), String> {
+    const RULES: usize = 8;
+    let corners = bed.patch(x, y).map(|p| projection.project(p));
+    chart
+        .draw_series([Polygon::new(
+            corners.to_vec(),
+            colour::SEABED.mix(0.45).filled(),
+        )])
+        .map_err(message)?;
+    let at = |u: f64, v: f64| {
+        let a = x.0 + u * (x.1 - x.0);
+        let b = y.0 + v * (y.1 - y.0);
+        projection.project([a, b, bed.elevation(a, b)])
+    };
+    for r in 1..RULES {
+        let f = r as f64 / RULES as f64;
+        for line in [[at(f, 0.0), at(f, 1.0)], [at(0.0, f), at(1.0, f)]] {
+            chart
+                .draw_series(LineSeries::new(
+                    line,
+                    colour::SEABED_LINE.mix(0.45).stroke_width(s),
+                ))
+                .map_err(message)?;
+        }
+    }
+    let mut outline = corners.to_vec();
+    outline.push(corners[0]);
+    chart
+        .draw_series(LineSeries::new(
+            outline,
+            colour::SEABED_LINE.stroke_width(s),
+        ))
+        .map_err(message)?;
+    Ok(())
 }
 
 #[cfg(test)]

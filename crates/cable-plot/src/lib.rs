@@ -39,6 +39,7 @@
 mod anim;
 mod aside;
 mod axes3;
+pub mod bed;
 mod chart;
 mod csv;
 mod data;
@@ -58,6 +59,7 @@ use std::io;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
+pub use bed::Bed;
 pub use data::{DIMENSIONS, End, MAX_MAGNITUDE, RunData, Series};
 pub use projection::{OBLIQUE_VIEW, Pane, Projection};
 

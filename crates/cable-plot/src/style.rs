@@ -50,6 +50,12 @@ pub mod colour {
     pub const MASS: RGBColor = RGBColor(204, 0, 0);
     /// The anchor of a fixed end.
     pub const ANCHOR: RGBColor = RGBColor(153, 102, 0);
+    /// The ground under the seabed's line, a sandy band.
+    pub const SEABED: RGBColor = RGBColor(255, 204, 153);
+    /// The seabed's line (its trace, or the outline and grid of its patch).
+    pub const SEABED_LINE: RGBColor = RGBColor(153, 102, 51);
+    /// The touchdown point: the first node on the seabed.
+    pub const TOUCHDOWN: RGBColor = RGBColor(204, 0, 153);
     /// Lines of the time-series panels, in order.
     pub const LINES: [RGBColor; 6] = [
         RGBColor(31, 119, 180),

@@ -434,6 +434,7 @@ fn in_memory(t: Vec<f64>, nodes: usize, positions: Vec<f64>, series: Series) -> 
         nodes,
         positions,
         series,
+        seabed: None,
     }
 }
 

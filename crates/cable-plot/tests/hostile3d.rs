@@ -281,6 +281,7 @@ fn a_3d_run_built_in_memory_is_checked_before_drawing() {
         nodes,
         positions,
         series: Series::default(),
+        seabed: None,
     };
     let mut nan = vec![0.0, 0.0, 0.0, 1.0, 1.0, -1.0, 0.0, 0.0, 0.0, 1.0, 2.0, -1.0];
     nan[10] = f64::NAN;
