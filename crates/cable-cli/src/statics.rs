@@ -111,7 +111,9 @@ pub fn command() -> Command {
                  along the link, positive in tension; direction: rad from the upward \
                  vertical)\n  \
                  static.json   residuals, iterations, platform y, top and anchor forces, \
-                 stability, q\n\n\
+                 stability, q (and the touchdown, with a seabed)\n  \
+                 shape.png     the shape from the side (a 3D shape in its vertical plane), \
+                 the seabed and the touchdown marked\n\n\
                  ERRORS: exit code 2 when the solve cannot converge (for example an \
                  anchor farther away than the cable is long), with the residual reached; \
                  nothing is written then.\n\n\
@@ -215,8 +217,8 @@ pub fn tidy(v: f64) -> f64 {
     v + 0.0
 }
 
-/// Writes `text` to `dir/name`.
-pub fn write(dir: &Path, name: &str, text: &str) -> Result<(), Error> {
+/// Writes `text` (or any bytes) to `dir/name`.
+pub fn write(dir: &Path, name: &str, text: impl AsRef<[u8]>) -> Result<(), Error> {
     let path = dir.join(name);
     fs::write(&path, text).map_err(|cause| Error::Output {
         path: path.display().to_string(),
@@ -283,6 +285,43 @@ fn touchdown(params: &CableParams, nodes: &[[f64; 2]]) -> Option<(usize, [f64; 2
     })?;
     let below: f64 = params.links[j..].iter().map(|l| l.length).sum();
     Some((j, nodes[j], below))
+}
+
+/// `shape.png`: the static shape from the side (in its own vertical plane,
+/// for a 3D scenario), with the seabed and the touchdown.
+fn shape_png(
+    s: &Scenario,
+    params: &CableParams,
+    eq: &Equilibrium,
+    nodes: &[[f64; 2]],
+) -> Result<Vec<u8>, cable_plot::PlotError> {
+    let plane = if s.dimensions() == 3 {
+        format!(
+            ", in its vertical plane (heading {}°)",
+            plane_heading(s).unwrap_or(0.0)
+        )
+    } else {
+        String::new()
+    };
+    let anchor = eq
+        .anchor_tension()
+        .map(|a| format!(", anchor tension {a:.1} N"))
+        .unwrap_or_default();
+    let shape = cable_plot::shape::StaticShape {
+        name: s.name.clone(),
+        caption: format!(
+            "{}; top tension {:.1} N{anchor}{plane}",
+            describe(params, eq),
+            eq.tensions.top_tension()
+        ),
+        end: params.end,
+        nodes: nodes.to_vec(),
+        bed: params.seabed.as_ref().map(|b| cable_plot::Bed {
+            depth: b.depth,
+            slope: b.slope,
+        }),
+    };
+    cable_plot::shape::render(&shape, (1200, 800)).map(|(png, _)| png)
 }
 
 /// `cable static`.
@@ -380,6 +419,11 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         files::STATIC_JSON,
         &(serde_json::to_string_pretty(&json).unwrap_or_default() + "\n"),
     )?;
+    let png = shape_png(&s, &params, &eq, &nodes).map_err(|e| Error::Output {
+        path: out.join(files::SHAPE_PNG).display().to_string(),
+        cause: io::Error::other(e.to_string()),
+    })?;
+    write(dir, files::SHAPE_PNG, png)?;
     aside.publish(true)?;
     println!("{}: static equilibrium, {}", s.name, describe(&params, &eq));
     println!(
@@ -427,7 +471,7 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         if eq.stable { "stable" } else { "UNSTABLE" }
     );
     println!(
-        "  wrote {}/{{shape.csv,tensions.csv,static.json}}",
+        "  wrote {}/{{shape.csv,tensions.csv,static.json,shape.png}}",
         out.display()
     );
     if !eq.stable {

@@ -13,13 +13,16 @@
 use plotters::prelude::*;
 
 use crate::axes3::{self, Box3};
+use crate::bed::Bed;
 use crate::chart::{self, Area, Chart, Frame, message};
 use crate::data::{End, RunData};
 use crate::gif_frame::{Palette, Rect, TRANSPARENT, changed, compare, thick_line, unpack};
 use crate::glyphs::Label;
 use crate::projection::Projection;
 use crate::style::{self, FONT, colour};
-use crate::{ANIMATION_GIF, Animation, PlotError, PlotOptions, Progress, Stage, View, lzw};
+use crate::{
+    ANIMATION_GIF, Animation, PlotError, PlotOptions, Progress, Stage, View, frames, frames3, lzw,
+};
 
 /// The rendered GIF file.
 pub struct Output {
@@ -34,12 +37,13 @@ pub struct Output {
     pub projection: Projection,
 }
 
-/// The axes drawn behind the frames.
+/// The axes drawn behind the frames, and the seabed on them when it is
+/// near enough the cable to be drawn.
 enum Axes {
     /// A planar run's: x and z on a chart's mesh.
-    Planar,
+    Planar(Option<Bed>),
     /// A 3D run's, drawn as the projection shows it: the box around it.
-    Oblique(Box3, Projection),
+    Oblique(Box3, Projection, Option<Bed>),
 }
 
 const HEADER: u32 = 30;
@@ -131,9 +135,15 @@ impl Layout {
     }
 
     /// Boxes around what [`draw_frame`] and [`Label::draw`] draw for `row`
-    /// besides the cable: the platform, the terminal mass or anchor, and the
-    /// time (`label_width` pixels wide).
-    fn boxes(&self, run: &RunData, row: usize, label_width: i32) -> [Rect; 3] {
+    /// besides the cable: the platform, the terminal mass or anchor, the
+    /// time (`label_width` pixels wide) and the touchdown (node `touchdown`).
+    fn boxes(
+        &self,
+        run: &RunData,
+        row: usize,
+        label_width: i32,
+        touchdown: Option<usize>,
+    ) -> [Rect; 4] {
         let marker = |p| Rect::around([self.pixel(p)], MARKER + PAD);
         let half = label_width / 2 + PAD as i32 + 1;
         let time = Rect {
@@ -142,7 +152,13 @@ impl Layout {
             x1: self.time_x + half + 1,
             y1: HEADER as i32,
         };
-        [marker(run.node(row, 0)), marker(run.tip(row)), time]
+        let touchdown = touchdown.map_or(Rect::EMPTY, |k| marker(run.node(row, k)));
+        [
+            marker(run.node(row, 0)),
+            marker(run.tip(row)),
+            time,
+            touchdown,
+        ]
     }
 }
 
@@ -159,20 +175,26 @@ pub fn render(
     opts: &PlotOptions,
     progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<Output, PlotError> {
+    let all: Vec<usize> = (0..run.rows()).collect();
+    let touchdowns = run.touchdowns(&all);
     if run.dimensions() == 3 {
         let projection = Projection::oblique_view();
-        let all: Vec<usize> = (0..run.rows()).collect();
-        let cube = Box3::around(run.bounds_3d(all.iter().copied()));
+        let bounds = run.bounds_3d(all.iter().copied());
+        let bed = run.seabed.filter(|b| b.is_near_bounds(bounds));
+        let cube = Box3::around(bed.map_or(bounds, |b| b.extend(bounds)));
         let flat = run.projected(&all, &projection);
-        return render_of(&flat, &Axes::Oblique(cube, projection), opts, progress);
+        let axes = Axes::Oblique(cube, projection, bed);
+        return render_of(&flat, &axes, &touchdowns, opts, progress);
     }
-    render_of(run, &Axes::Planar, opts, progress)
+    render_of(run, &Axes::Planar(run.seabed), &touchdowns, opts, progress)
 }
 
-/// [`render`] of a planar run (a 3D one projected), with `axes` behind it.
+/// [`render`] of a planar run (a 3D one projected), with `axes` behind it
+/// and the touchdown of each of its rows.
 fn render_of(
     run: &RunData,
     axes: &Axes,
+    touchdowns: &[Option<usize>],
     opts: &PlotOptions,
     progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<Output, PlotError> {
@@ -216,7 +238,7 @@ fn render_of(
         let label = Layout::label(run.t[row]);
         let label_width = time.width(&label).map_err(draw_error)?;
         new.cable.clear();
-        new.boxes = layout.boxes(run, row, label_width);
+        new.boxes = layout.boxes(run, row, label_width, touchdowns[row]);
         let tip = run.tip(row);
         let mut trail = None;
         if let Some(from) = last_tip {
@@ -236,7 +258,15 @@ fn render_of(
                 work[line.clone()].copy_from_slice(&background[line]);
             }
         }
-        draw_frame(run, row, &mut work, &layout, &mut new.cable).map_err(draw_error)?;
+        draw_frame(
+            run,
+            row,
+            touchdowns[row],
+            &mut work,
+            &layout,
+            &mut new.cable,
+        )
+        .map_err(draw_error)?;
         time.draw(
             &mut work,
             (w, h),
@@ -283,8 +313,8 @@ fn render_of(
         animation,
         view: layout.view,
         projection: match axes {
-            Axes::Planar => Projection::SIDE,
-            Axes::Oblique(_, projection) => *projection,
+            Axes::Planar(_) => Projection::SIDE,
+            Axes::Oblique(_, projection, _) => *projection,
         },
     })
 }
@@ -294,7 +324,7 @@ fn render_of(
 #[derive(Default)]
 struct Drawn {
     cable: Vec<u32>,
-    boxes: [Rect; 3],
+    boxes: [Rect; 4],
 }
 
 /// The three bands of the picture: title and time, chart, note.
@@ -325,7 +355,7 @@ fn background(
     animation: &Animation,
     opts: &PlotOptions,
 ) -> Result<(Vec<u8>, Layout), String> {
-    background_of(run, animation, opts, &Axes::Planar)
+    background_of(run, animation, opts, &Axes::Planar(run.seabed))
 }
 
 /// The first background, with `axes`, and where things go in every frame.
@@ -337,14 +367,15 @@ fn background_of(
 ) -> Result<(Vec<u8>, Layout), String> {
     let (w, h) = opts.gif_size;
     let (x, z) = match axes {
-        Axes::Planar => {
+        Axes::Planar(bed) => {
             let b = run.bounds(0..run.rows());
+            let b = bed.map_or(b, |bed| bed.extend_planar(b));
             (
                 style::padded(b.0, b.1, 0.04, 1.0),
                 style::padded(b.2, b.3, 0.04, 1.0),
             )
         }
-        Axes::Oblique(cube, projection) => {
+        Axes::Oblique(cube, projection, _) => {
             let (u, v) = cube.plane_ranges(projection);
             (
                 style::padded(u.0, u.1, 0.1, 1.0),
@@ -371,16 +402,23 @@ fn draw_background(
     let (head, plot, foot) = bands(&root, h);
     let (mut chart, view) = chart::equal_aspect(&plot, LAYOUT, x, z)?;
     let seen = match axes {
-        Axes::Planar => {
+        Axes::Planar(bed) => {
             chart::draw_mesh(&mut chart, "x (m)", "z (m)", 12, (10, 8), 1)?;
+            if let Some(bed) = bed {
+                frames::draw_bed_side(&mut chart, bed, &view, 1)?;
+            }
             ""
         }
-        Axes::Oblique(cube, projection) => {
+        Axes::Oblique(cube, projection, bed) => {
             let pixel = |p| {
                 let (u, v) = projection.project(p);
                 view.to_pixel(u, v)
             };
             axes3::draw(&root, cube, projection, &pixel, 11, 1)?;
+            if let Some(bed) = bed {
+                let extent = ((cube.lo[0], cube.hi[0]), (cube.lo[1], cube.hi[1]));
+                frames3::draw_patch(&mut chart, bed, extent, projection, 1, false)?;
+            }
             ", oblique view"
         }
     };
@@ -469,6 +507,7 @@ fn draw_trail(
 fn draw_frame(
     run: &RunData,
     row: usize,
+    touchdown: Option<usize>,
     rgb: &mut [u8],
     layout: &Layout,
     cable: &mut Vec<u32>,
@@ -491,6 +530,14 @@ fn draw_frame(
     let root = BitMapBackend::with_buffer(rgb, (w, h)).into_drawing_area();
     let (_, plot, _) = bands(&root, h);
     let mut chart = chart_on(&plot, layout.view.x_range, layout.view.z_range)?;
+    if let Some(k) = touchdown {
+        let diamond = EmptyElement::at(run.node(row, k))
+            + Polygon::new(
+                vec![(0, -5), (5, 0), (0, 5), (-5, 0)],
+                colour::TOUCHDOWN.filled(),
+            );
+        chart.draw_series([diamond]).map_err(message)?;
+    }
     let platform = EmptyElement::at(run.node(row, 0))
         + Rectangle::new([(-7, -4), (7, 4)], colour::PLATFORM.filled());
     chart.draw_series([platform]).map_err(message)?;

@@ -91,7 +91,10 @@ impl Bed {
     /// and the ground below it, a polygon clipped to the picture.
     pub fn side(&self, x: (f64, f64), z: (f64, f64)) -> (Option<[(f64, f64); 2]>, Vec<(f64, f64)>) {
         let at = |x: f64| self.elevation(x, 0.0);
-        let ground = [(x.0, at(x.0)), (x.1, at(x.1)), (x.1, z.0), (x.0, z.0)];
+        // Down to the picture's bottom, or to the bed if it is lower still
+        // (then clipped away).
+        let bottom = z.0.min(at(x.0)).min(at(x.1));
+        let ground = [(x.0, at(x.0)), (x.1, at(x.1)), (x.1, bottom), (x.0, bottom)];
         let ground = clip(&ground, x, z);
         (clip_segment([(x.0, at(x.0)), (x.1, at(x.1))], z), ground)
     }

@@ -311,29 +311,36 @@ impl Scene<'_> {
                 Ok(())
             }
             1 => Ok(()),
-            _ => draw_patch(chart, bed, x, y, &pane.projection, s),
+            _ => draw_patch(chart, bed, (x, y), &pane.projection, s, true),
         }
     }
 }
 
 /// The patch of `bed` under `x` by `y` on `chart`, whose plane is that of
-/// `projection`: a light tint, ruled eight times each way, and its outline.
+/// `projection`: a light tint (if `tint`), ruled eight times each way, and
+/// its outline. Without the tint every colour is opaque and on the
+/// animation's palette.
 pub fn draw_patch(
     chart: &mut Chart<'_, '_>,
     bed: &Bed,
-    x: (f64, f64),
-    y: (f64, f64),
+    (x, y): ((f64, f64), (f64, f64)),
     projection: &Projection,
     s: u32,
+    tint: bool,
 ) -> Result<(), String> {
     const RULES: usize = 8;
     let corners = bed.patch(x, y).map(|p| projection.project(p));
-    chart
-        .draw_series([Polygon::new(
-            corners.to_vec(),
-            colour::SEABED.mix(0.45).filled(),
-        )])
-        .map_err(message)?;
+    let rule = if tint {
+        colour::SEABED_LINE.mix(0.45)
+    } else {
+        colour::SEABED.to_rgba()
+    };
+    if tint {
+        let fill = colour::SEABED.mix(0.45).filled();
+        chart
+            .draw_series([Polygon::new(corners.to_vec(), fill)])
+            .map_err(message)?;
+    }
     let at = |u: f64, v: f64| {
         let a = x.0 + u * (x.1 - x.0);
         let b = y.0 + v * (y.1 - y.0);
@@ -343,10 +350,7 @@ pub fn draw_patch(
         let f = r as f64 / RULES as f64;
         for line in [[at(f, 0.0), at(f, 1.0)], [at(0.0, f), at(1.0, f)]] {
             chart
-                .draw_series(LineSeries::new(
-                    line,
-                    colour::SEABED_LINE.mix(0.45).stroke_width(s),
-                ))
+                .draw_series(LineSeries::new(line, rule.stroke_width(s)))
                 .map_err(message)?;
         }
     }

@@ -51,6 +51,7 @@ mod lzw;
 mod projection;
 mod raster;
 mod series;
+pub mod shape;
 mod style;
 mod viewer;
 

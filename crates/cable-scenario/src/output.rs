@@ -37,6 +37,8 @@ pub const SHAPE_CSV: &str = "shape.csv";
 pub const STATIC_TENSIONS_CSV: &str = "tensions.csv";
 /// `cable static`: residuals, iterations, forces, `q`.
 pub const STATIC_JSON: &str = "static.json";
+/// `cable static`: the shape seen from the side, the seabed and the touchdown marked.
+pub const SHAPE_PNG: &str = "shape.png";
 
 /// `cable modes`: one row a mode, [`MODES_COLUMNS`].
 pub const MODES_CSV: &str = "modes.csv";
