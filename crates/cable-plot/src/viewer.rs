@@ -6,7 +6,9 @@
 //! planar run, `xyz` for a 3D one. The page draws a 3D run through its own
 //! orthographic projection, [`Projection::oblique`](crate::Projection::oblique)
 //! at the azimuth and elevation it starts at (`view`), then wherever
-//! dragging the mouse turns it.
+//! dragging the mouse turns it. With a seabed, the data has its `depth` and
+//! `slope` (and whether it is `near` enough the cable to be drawn in a 3D
+//! view) and the touchdown node of every frame (`-1` for none).
 
 use std::io::Write;
 
@@ -105,12 +107,14 @@ fn millimetres(v: f64) -> i64 {
 fn data_json(run: &RunData, interval: f64, out: &mut dyn Write) -> std::io::Result<()> {
     let dimensions = run.dimensions();
     // x_min, x_max, (y_min, y_max,) z_min, z_max.
+    // Down to the seabed where it is near the cable, as in frames.png.
+    let b = run.bounds_3d(0..run.rows());
+    let near = run.seabed.filter(|bed| bed.is_near_bounds(b));
+    let b = near.map_or(b, |bed| bed.extend(b));
     let bounds: Vec<f64> = if dimensions == 3 {
-        let b = run.bounds_3d(0..run.rows());
         b.iter().flat_map(|&(lo, hi)| [lo, hi]).collect()
     } else {
-        let b = run.bounds(0..run.rows());
-        vec![b.0, b.1, b.2, b.3]
+        vec![b[0].0, b[0].1, b[2].0, b[2].1]
     };
     let end = match run.end {
         End::Free => "free",
@@ -138,6 +142,25 @@ fn data_json(run: &RunData, interval: f64, out: &mut dyn Write) -> std::io::Resu
             out.write_all(b",")?;
         }
         number(out, v)?;
+    }
+    if let Some(bed) = &run.seabed {
+        out.write_all(b"],\"seabed\":{\"depth\":")?;
+        number(out, bed.depth)?;
+        out.write_all(b",\"slope\":[")?;
+        number(out, bed.slope[0])?;
+        out.write_all(b",")?;
+        number(out, bed.slope[1])?;
+        write!(out, "],\"near\":{}}},\"touchdown\":[", near.is_some())?;
+        let all: Vec<usize> = (0..run.rows()).collect();
+        for (i, td) in run.touchdowns(&all).into_iter().enumerate() {
+            if i > 0 {
+                out.write_all(b",")?;
+            }
+            match td {
+                Some(k) => write!(out, "{k}")?,
+                None => out.write_all(b"-1")?,
+            }
+        }
     }
     out.write_all(b"],\"t\":[")?;
     for (k, &t) in run.t.iter().enumerate() {
