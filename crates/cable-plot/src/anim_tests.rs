@@ -2,6 +2,7 @@
 //! as plotters draws it.
 
 use super::*;
+use crate::bed::Bed;
 
 /// A cable of 20 links swinging and bending, its tip moving.
 fn swinging() -> RunData {
@@ -54,8 +55,37 @@ fn shown_frames(bytes: &[u8]) -> Vec<Vec<u8>> {
 
 #[test]
 fn each_frame_is_the_picture_drawn_afresh() {
+    each_frame_is_drawn_afresh(swinging());
+}
+
+#[test]
+fn each_frame_is_drawn_afresh_with_the_seabed_and_a_touchdown_that_comes_and_goes() {
+    // A bed 80 m down, sloping up to +x, that the swinging cable reaches
+    // into in some frames, at nodes that change, and clears in others.
+    let mut run = swinging();
+    let bed = Bed {
+        depth: 80.0,
+        slope: [0.1, 0.0],
+    };
+    run.seabed = Some(bed);
+    let all: Vec<usize> = (0..run.rows()).collect();
+    let touchdowns = run.touchdowns(&all);
+    let mut seen: Vec<Option<usize>> = touchdowns.clone();
+    seen.sort();
+    seen.dedup();
+    assert!(
+        seen.contains(&None) && seen.len() >= 4,
+        "the touchdown should come, move and go: {seen:?}"
+    );
+    each_frame_is_drawn_afresh(run);
+}
+
+/// Every frame of the GIF of `run` as shown (each over the last) equals
+/// the picture drawn afresh on the background.
+fn each_frame_is_drawn_afresh(run: RunData) {
     style::register_fonts();
-    let run = swinging();
+    let all: Vec<usize> = (0..run.rows()).collect();
+    let touchdowns = run.touchdowns(&all);
     let opts = PlotOptions {
         gif_size: (320, 240),
         gif_fps: 20.0,
@@ -66,6 +96,33 @@ fn each_frame_is_the_picture_drawn_afresh() {
     let (animation, rows) = plan(&run, &opts);
     assert_eq!(shown.len(), rows.len());
     assert!(rows.len() > 40);
+    // The ground under the bed in every frame, and the touchdown marker in
+    // those that have one; neither without a bed.
+    let count = |frame: &[u8], c: RGBColor| {
+        frame
+            .chunks_exact(3)
+            .filter(|p| *p == [c.0, c.1, c.2])
+            .count()
+    };
+    for (k, &row) in rows.iter().enumerate() {
+        let ground = count(&shown[k], colour::SEABED);
+        let marker = count(&shown[k], colour::TOUCHDOWN);
+        if run.seabed.is_some() {
+            assert!(ground > 2000, "frame {k}: {ground} pixels of ground");
+            // (At the tip, the terminal mass is drawn over it.)
+            let visible = touchdowns[row].is_some_and(|n| n + 1 < run.nodes);
+            assert_eq!(visible, marker > 20, "frame {k}: {marker}");
+        } else {
+            assert_eq!((ground, marker), (0, 0), "frame {k}");
+        }
+    }
+    if run.seabed.is_some() {
+        let marked = rows
+            .iter()
+            .filter(|&&r| touchdowns[r].is_some_and(|n| n + 1 < run.nodes))
+            .count();
+        assert!(marked > 5, "only {marked} frames with a touchdown marked");
+    }
     let palette = Palette::new();
     let (mut background, layout) = background(&run, &animation, &opts).unwrap();
     let mut time = Label::new();
@@ -75,7 +132,15 @@ fn each_frame_is_the_picture_drawn_afresh() {
             draw_trail(&mut background, &layout, from, to).unwrap();
         }
         let mut afresh = background.clone();
-        draw_frame(&run, row, &mut afresh, &layout, &mut Vec::new()).unwrap();
+        draw_frame(
+            &run,
+            row,
+            touchdowns[row],
+            &mut afresh,
+            &layout,
+            &mut Vec::new(),
+        )
+        .unwrap();
         let label = Layout::label(run.t[row]);
         let width = time.width(&label).unwrap();
         time.draw(

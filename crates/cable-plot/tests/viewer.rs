@@ -355,3 +355,76 @@ fn the_3d_viewer_turns_when_the_mouse_drags_and_reports_every_frame() {
         first.len()
     );
 }
+
+#[test]
+fn the_viewer_draws_the_seabed_and_the_touchdown_of_the_frame_shown() {
+    use common::bed::{ROWS, touchdown, write_run};
+    for three in [false, true] {
+        let what = if three { "3D" } else { "planar" };
+        let dir = TempDir::new(if three { "viewer-bed3" } else { "viewer-bed" });
+        write_run(dir.path(), three, true);
+        let r = cable_plot::render(dir.path(), &PlotOptions::default()).unwrap();
+        let page = r.viewer_html.canonicalize().unwrap();
+        let mut marks = Vec::new();
+        for i in [0, ROWS - 1] {
+            let fragment = format!("frame={i}");
+            let dom = run_chromium(
+                &format!("file://{}#{fragment}", page.display()),
+                &["--dump-dom".into(), "--window-size=800,600".into()],
+            );
+            // The touchdown the page drew is the one cable-plot finds.
+            assert_eq!(
+                body_attribute(&dom, "data-touchdown"),
+                touchdown(i).to_string(),
+                "{what}, frame {i}"
+            );
+            let shot = screenshot(&page, &fragment, &dir.path().join("bed.png"));
+            // The marker (`#cc0099`): one diamond, 6 px from its centre.
+            let marker = shot.find(|c| distance(c, [204, 0, 153]) < 30);
+            let n = marker.len() as f64;
+            assert!(
+                (40.0..200.0).contains(&n),
+                "{what}, frame {i}: {n} marker pixels"
+            );
+            let at = marker
+                .iter()
+                .fold((0.0, 0.0), |a, p| (a.0 + p.0 / n, a.1 + p.1 / n));
+            let spread = marker
+                .iter()
+                .map(|p| (p.0 - at.0).abs().max((p.1 - at.1).abs()));
+            assert!(
+                spread.fold(0.0, f64::max) < 7.5,
+                "{what}, frame {i}: more than a marker"
+            );
+            // The ground (planar: `#ffcc99` below the line) or the patch's
+            // tint (3D: the sand at 45 % over white).
+            let ground = if three {
+                [255, 232, 209]
+            } else {
+                [255, 204, 153]
+            };
+            let sand = shot.find(|c| distance(c, ground) < 12);
+            assert!(
+                sand.len() > 3000,
+                "{what}, frame {i}: {} pixels of seabed",
+                sand.len()
+            );
+            if !three {
+                // On the bed's line: the top of the ground in its column.
+                let top = sand
+                    .iter()
+                    .filter(|p| (p.0 - at.0).abs() < 0.5 + 8.0)
+                    .map(|p| p.1)
+                    .fold(f64::INFINITY, f64::min);
+                assert!(
+                    (top - at.1).abs() < 4.0,
+                    "{what}, frame {i}: marker at {at:?}, bed at row {top}"
+                );
+            }
+            marks.push(at.0);
+        }
+        // The marker moved out with the touchdown (x grows to the right
+        // in both views): 16 m here.
+        assert!(marks[1] > marks[0] + 20.0, "{what}: markers at {marks:?}");
+    }
+}

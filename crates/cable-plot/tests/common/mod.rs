@@ -309,3 +309,81 @@ pub fn write_png(path: &Path, image: &Image) {
     let mut writer = encoder.write_header().unwrap();
     writer.write_image_data(&image.rgb).unwrap();
 }
+
+/// A line down to a bed 60 m down and along it, its touchdown moving out by
+/// two nodes a second, written as a run with `[seabed]` (or without).
+pub mod bed {
+    use std::fs;
+    use std::path::Path;
+
+    pub const DEPTH: f64 = 60.0;
+    pub const NODES: usize = 25;
+    pub const ROWS: usize = 5;
+
+    /// The touchdown node of row `i`.
+    pub fn touchdown(i: usize) -> usize {
+        8 + 2 * i
+    }
+
+    /// Node `k` of row `i` along the line, `(r, z)`: straight down to the bed
+    /// at node `touchdown(i)`, then on it (exactly), 5 m apart horizontally.
+    pub fn node(i: usize, k: usize) -> (f64, f64) {
+        let m = touchdown(i);
+        let r = 5.0 * k as f64;
+        let z = if k < m {
+            -DEPTH * k as f64 / m as f64
+        } else {
+            -DEPTH
+        };
+        (r, z)
+    }
+
+    /// The heading of the 3D line, degrees.
+    pub const HEADING: f64 = 30.0;
+
+    pub fn point3(i: usize, k: usize) -> [f64; 3] {
+        let (r, z) = node(i, k);
+        let (s, c) = HEADING.to_radians().sin_cos();
+        [r * c, r * s, z]
+    }
+
+    /// Writes the run into `dir`, with `[seabed]` in its `run.json` if `bed`.
+    pub fn write_run(dir: &Path, three: bool, bed: bool) {
+        let mut frames = String::from("t");
+        for k in 0..NODES {
+            if three {
+                frames += &format!(",x{k},y{k},z{k}");
+            } else {
+                frames += &format!(",x{k},z{k}");
+            }
+        }
+        frames.push('\n');
+        let mut series = String::from("t,y\n");
+        for i in 0..ROWS {
+            frames += &format!("{i}");
+            for k in 0..NODES {
+                if three {
+                    let [x, y, z] = point3(i, k);
+                    frames += &format!(",{x},{y},{z}");
+                } else {
+                    let (x, z) = node(i, k);
+                    frames += &format!(",{x},{z}");
+                }
+            }
+            frames.push('\n');
+            series += &format!("{i},0\n");
+        }
+        let seabed = if bed {
+            format!(r#","seabed":{{"depth":{DEPTH},"friction":0.5}}"#)
+        } else {
+            String::new()
+        };
+        let dimensions = if three { r#""dimensions":3,"# } else { "" };
+        let json = format!(
+            r#"{{"name":"bed",{dimensions}"scenario":{{"end":{{"kind":"fixed"}},"simulation":{{"frame_dt":1.0}}{seabed}}}}}"#
+        );
+        fs::write(dir.join("frames.csv"), frames).unwrap();
+        fs::write(dir.join("series.csv"), series).unwrap();
+        fs::write(dir.join("run.json"), json).unwrap();
+    }
+}
