@@ -321,7 +321,7 @@ fn shape_png(
             slope: b.slope,
         }),
     };
-    cable_plot::shape::render(&shape, (1200, 800)).map(|(png, _)| png)
+    cable_plot::shape::render(&shape, cable_plot::shape::SIZE).map(|(png, _)| png)
 }
 
 /// `cable static`.

@@ -125,3 +125,52 @@ fn run_draws_the_pictures_by_default() {
     }
     assert_eq!(&fs::read(out.join("frames.png")).unwrap()[..4], b"\x89PNG");
 }
+
+/// `cable run` of the `mooring-seabed` preset draws its seabed: the ground
+/// (`#ffcc99`) under the bed's line across frames.png and the bed in the
+/// viewer's data; `cable plot` draws it again the same from `run.json`.
+#[test]
+fn run_draws_the_seabed_of_a_scenario_that_has_one() {
+    const GROUND: [u8; 3] = [255, 204, 153];
+    let dir = TempDir::new("run-seabed");
+    let out = dir.0.join("out");
+    let run = cable(&[
+        "run",
+        "mooring-seabed",
+        "--duration",
+        "1",
+        "--out",
+        arg(&out),
+        "--quiet",
+    ]);
+    expect_code(&run, 0, "cable run mooring-seabed");
+    let ground_rows = |path: &std::path::Path| {
+        let file = fs::File::open(path).unwrap();
+        let mut reader = png::Decoder::new(std::io::BufReader::new(file))
+            .read_info()
+            .unwrap();
+        let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+        let info = reader.next_frame(&mut buf).unwrap();
+        let w = info.width as usize;
+        // Rows in which most of the plot (the middle half of the picture)
+        // is ground.
+        buf[..info.buffer_size()]
+            .chunks_exact(3 * w)
+            .filter(|row| {
+                let middle = &row[3 * (w / 4)..3 * (3 * w / 4)];
+                middle.chunks_exact(3).filter(|p| *p == GROUND).count() > w / 2 - 8
+            })
+            .count()
+    };
+    let rows = ground_rows(&out.join("frames.png"));
+    assert!(rows > 40, "{rows} rows of ground in frames.png");
+    let page = fs::read_to_string(out.join("viewer.html")).unwrap();
+    assert!(
+        page.contains("\"seabed\":{\"depth\":100,"),
+        "no seabed in the page"
+    );
+    // Drawn again by `cable plot`: the same picture.
+    let before = fs::read(out.join("frames.png")).unwrap();
+    expect_code(&cable(&["plot", arg(&out), "--quiet"]), 0, "cable plot");
+    assert_eq!(fs::read(out.join("frames.png")).unwrap(), before);
+}

@@ -279,3 +279,83 @@ fn cable_static_solves_the_steady_shape_in_a_current() {
         text(&run.stderr)
     );
 }
+
+/// The colours of `shape.png`'s pixels, with its width.
+fn decode_png(path: &Path) -> (usize, Vec<[u8; 3]>) {
+    let file = fs::File::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!(info.color_type, png::ColorType::Rgb);
+    let pixels = buf[..info.buffer_size()]
+        .chunks_exact(3)
+        .map(|p| [p[0], p[1], p[2]])
+        .collect();
+    (info.width as usize, pixels)
+}
+
+#[test]
+fn static_draws_shape_png_with_the_seabed_and_its_touchdown() {
+    const GROUND: [u8; 3] = [255, 204, 153];
+    const TOUCHDOWN: [u8; 3] = [204, 0, 153];
+    let dir = TempDir::new("shape-png");
+    let out = dir.join("moor");
+    let run = cable(&["static", "mooring-seabed", "--out", arg(&out)]);
+    expect_code(&run, 0, "static mooring-seabed");
+    assert!(
+        text(&run.stdout).contains("shape.png"),
+        "{}",
+        text(&run.stdout)
+    );
+    let manifest = fs::read_to_string(out.join(".cable-output")).unwrap();
+    assert!(manifest.contains("\"shape.png\""), "{manifest}");
+    let json: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("static.json")).unwrap()).unwrap();
+    let td = &json["touchdown"];
+    let (node, x, z) = (
+        td["node"].as_u64().unwrap() as usize,
+        td["x"].as_f64().unwrap(),
+        td["z"].as_f64().unwrap(),
+    );
+    // The picture's map from metres to pixels: the same shape drawn again
+    // (the map depends on the nodes, the bed and the size alone).
+    let (_, rows) = csv(&out.join("shape.csv"));
+    let shape = cable_plot::shape::StaticShape {
+        name: String::new(),
+        caption: String::new(),
+        end: cable_runtime::End::Fixed,
+        nodes: rows.iter().map(|r| [r[1], r[2]]).collect(),
+        bed: Some(cable_plot::Bed {
+            depth: 100.0,
+            slope: [0.0, 0.0],
+        }),
+    };
+    // The marker's node is static.json's touchdown: the first node pressing
+    // on the bed is also the first within a millimetre of it.
+    assert_eq!(shape.touchdown(), Some(node));
+    let (_, view) = cable_plot::shape::render(&shape, cable_plot::shape::SIZE).unwrap();
+    let (w, pixels) = decode_png(&out.join("shape.png"));
+    assert_eq!(pixels.len(), w * cable_plot::shape::SIZE.1 as usize);
+    let at = |(px, py): (f64, f64)| pixels[py.round() as usize * w + px.round() as usize];
+    assert_eq!(
+        at(view.to_pixel(x, z)),
+        TOUCHDOWN,
+        "touchdown at ({x}, {z})"
+    );
+    // Along the bed before the touchdown, the line; under it, the ground.
+    assert_eq!(at(view.to_pixel(0.5 * x, -103.0)), GROUND);
+    assert_ne!(at(view.to_pixel(x - 20.0, -90.0)), GROUND);
+
+    // Without a seabed: the picture, but no ground and no touchdown.
+    let file = static_scenario(&dir, "[200.0, -100.0]");
+    let out = dir.join("plain");
+    expect_code(
+        &cable(&["static", arg(&file), "--out", arg(&out)]),
+        0,
+        "static paper-fixed",
+    );
+    let (_, pixels) = decode_png(&out.join("shape.png"));
+    assert!(!pixels.contains(&GROUND) && !pixels.contains(&TOUCHDOWN));
+}

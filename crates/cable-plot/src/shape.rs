@@ -12,6 +12,9 @@ use crate::{PlotError, View, raster};
 
 pub use cable_scenario::output::SHAPE_PNG;
 
+/// The size of `shape.png` that `cable static` draws, pixels.
+pub const SIZE: (u32, u32) = (1200, 800);
+
 /// A static shape to draw.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StaticShape {
