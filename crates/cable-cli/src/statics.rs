@@ -295,11 +295,13 @@ fn shape_png(
     eq: &Equilibrium,
     nodes: &[[f64; 2]],
 ) -> Result<Vec<u8>, cable_plot::PlotError> {
+    let held = eq
+        .anchor
+        .map(|[x, z]| format!(" held at ({x:.2}, {z:.2}) m"))
+        .unwrap_or_default();
     let plane = if s.dimensions() == 3 {
-        format!(
-            ", in its vertical plane (heading {}°)",
-            plane_heading(s).unwrap_or(0.0)
-        )
+        let heading = plane_heading(s).unwrap_or(0.0);
+        format!("; in its plane, heading {heading}°")
     } else {
         String::new()
     };
@@ -307,11 +309,17 @@ fn shape_png(
         .anchor_tension()
         .map(|a| format!(", anchor tension {a:.1} N"))
         .unwrap_or_default();
+    let bottom = touchdown(params, nodes)
+        .map(|(_, [x, _], length)| {
+            format!("; touchdown at x = {x:.1} m, {length:.1} m on the bottom")
+        })
+        .unwrap_or_default();
     let shape = cable_plot::shape::StaticShape {
         name: s.name.clone(),
         caption: format!(
-            "{}; top tension {:.1} N{anchor}{plane}",
-            describe(params, eq),
+            "{} links, {} end{held}; top tension {:.1} N{anchor}{bottom}{plane}",
+            params.n(),
+            params.end,
             eq.tensions.top_tension()
         ),
         end: params.end,

@@ -89,7 +89,7 @@ impl Bed {
     /// The bed in a planar picture whose axes span `x` and `z`: the line
     /// `z = −depth + g_x x` across it (`None` if it misses the picture),
     /// and the ground below it, a polygon clipped to the picture.
-    pub fn side(&self, x: (f64, f64), z: (f64, f64)) -> (Option<[(f64, f64); 2]>, Vec<(f64, f64)>) {
+    pub fn side(&self, x: (f64, f64), z: (f64, f64)) -> (Option<Segment>, Vec<(f64, f64)>) {
         let at = |x: f64| self.elevation(x, 0.0);
         // Down to the picture's bottom, or to the bed if it is lower still
         // (then clipped away).
@@ -119,9 +119,12 @@ impl Bed {
     }
 }
 
+/// A line between two points `(x, z)` of a picture.
+pub type Segment = [(f64, f64); 2];
+
 /// The part of `segment` (a line across the picture, from its left edge to
 /// its right) between `z.0` and `z.1`.
-fn clip_segment([a, b]: [(f64, f64); 2], z: (f64, f64)) -> Option<[(f64, f64); 2]> {
+fn clip_segment([a, b]: Segment, z: (f64, f64)) -> Option<Segment> {
     let (mut t0, mut t1) = (0.0f64, 1.0f64);
     let dz = b.1 - a.1;
     for (edge, sign) in [(z.0, 1.0), (z.1, -1.0)] {
