@@ -30,6 +30,10 @@ pub fn command() -> Command {
              frames per second at most, the time on every frame\n  \
              viewer.html    a self-contained page (no network) that plays every frame, \
              with play/pause, a scrub slider, a speed control, the time and the frame number\n\
+             With a [seabed] in run.json's scenario, each picture draws the bed and marks \
+             the touchdown (the first node within 1 mm of the bed or in it).\n\
+             Of an output of `cable static` (shape.csv and static.json, no frames.csv) \
+             it draws shape.png again.\n\
              The pictures are drawn in a directory beside DIR and renamed into it \
              when all are done; a picture already in DIR is replaced only if cable drew \
              it (DIR's .cable-output lists it), and the new ones are added to that list.\n\n\
@@ -124,10 +128,42 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         }
         .into());
     }
+    if is_static_output(dir) {
+        return redraw_shape(dir, m.get_flag("quiet"));
+    }
     let opts = options(m);
     let aside = crate::output::begin_into(dir, &PICTURES)?;
     render_pictures_into(dir, aside.path(), dir, &opts, m.get_flag("quiet"))?;
     aside.publish_into(&PICTURES)?;
+    Ok(())
+}
+
+/// Whether `dir` is an output of `cable static`: its `shape.csv` and
+/// `static.json`, and no `frames.csv`.
+fn is_static_output(dir: &Path) -> bool {
+    use cable_scenario::output::{FRAMES_CSV, SHAPE_CSV, STATIC_JSON};
+    dir.join(SHAPE_CSV).is_file()
+        && dir.join(STATIC_JSON).is_file()
+        && !dir.join(FRAMES_CSV).exists()
+}
+
+/// `cable plot` of a `cable static` output: its `shape.png` drawn again
+/// from `shape.csv` and `static.json`, and put in place as the pictures of
+/// a run are.
+fn redraw_shape(dir: &Path, quiet: bool) -> Result<(), Error> {
+    use cable_plot::shape::{self, SHAPE_PNG};
+    let names = [SHAPE_PNG];
+    let aside = crate::output::begin_into(dir, &names)?;
+    let (png, _) = shape::render(&shape::load(dir)?, shape::SIZE)?;
+    let path = aside.path().join(SHAPE_PNG);
+    std::fs::write(&path, png).map_err(|cause| PlotError::Output {
+        path: dir.join(SHAPE_PNG).display().to_string(),
+        cause,
+    })?;
+    aside.publish_into(&names)?;
+    if !quiet {
+        eprintln!("picture in {}: {SHAPE_PNG}", dir.display());
+    }
     Ok(())
 }
 

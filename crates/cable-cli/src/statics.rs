@@ -295,33 +295,18 @@ fn shape_png(
     eq: &Equilibrium,
     nodes: &[[f64; 2]],
 ) -> Result<Vec<u8>, cable_plot::PlotError> {
-    let held = eq
-        .anchor
-        .map(|[x, z]| format!(" held at ({x:.2}, {z:.2}) m"))
-        .unwrap_or_default();
-    let plane = if s.dimensions() == 3 {
-        let heading = plane_heading(s).unwrap_or(0.0);
-        format!("; in its plane, heading {heading}°")
-    } else {
-        String::new()
+    let caption = cable_plot::shape::Caption {
+        links: params.n(),
+        end: params.end,
+        anchor: eq.anchor,
+        top_tension: eq.tensions.top_tension(),
+        anchor_tension: eq.anchor_tension(),
+        touchdown: touchdown(params, nodes).map(|(_, [x, _], length)| (x, length)),
+        heading: (s.dimensions() == 3).then(|| plane_heading(s).unwrap_or(0.0)),
     };
-    let anchor = eq
-        .anchor_tension()
-        .map(|a| format!(", anchor tension {a:.1} N"))
-        .unwrap_or_default();
-    let bottom = touchdown(params, nodes)
-        .map(|(_, [x, _], length)| {
-            format!("; touchdown at x = {x:.1} m, {length:.1} m on the bottom")
-        })
-        .unwrap_or_default();
     let shape = cable_plot::shape::StaticShape {
         name: s.name.clone(),
-        caption: format!(
-            "{} links, {} end{held}; top tension {:.1} N{anchor}{bottom}{plane}",
-            params.n(),
-            params.end,
-            eq.tensions.top_tension()
-        ),
+        caption: caption.text(),
         end: params.end,
         nodes: nodes.to_vec(),
         bed: params.seabed.as_ref().map(|b| cable_plot::Bed {
@@ -421,6 +406,10 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         })),
         "dimensions": s.dimensions(),
         "plane_heading_deg": heading,
+        // In the shape's plane (for `cable plot` to draw shape.png again).
+        "seabed": params.seabed.as_ref().map(|b| serde_json::json!({
+            "depth": b.depth, "slope": b.slope,
+        })),
     });
     write(
         dir,

@@ -348,6 +348,23 @@ fn static_draws_shape_png_with_the_seabed_and_its_touchdown() {
     assert_eq!(at(view.to_pixel(0.5 * x, -103.0)), GROUND);
     assert_ne!(at(view.to_pixel(x - 20.0, -90.0)), GROUND);
 
+    // `cable plot` draws it again from shape.csv and static.json (the seabed
+    // in the shape's plane): the same picture, also once it is gone.
+    let drawn = fs::read(out.join("shape.png")).unwrap();
+    for remove in [false, true] {
+        if remove {
+            fs::remove_file(out.join("shape.png")).unwrap();
+        }
+        expect_code(&cable(&["plot", arg(&out), "--quiet"]), 0, "cable plot");
+        assert_eq!(
+            fs::read(out.join("shape.png")).unwrap(),
+            drawn,
+            "removed {remove}"
+        );
+    }
+    let manifest = fs::read_to_string(out.join(".cable-output")).unwrap();
+    assert!(manifest.contains("\"shape.png\""), "{manifest}");
+
     // Without a seabed: the picture, but no ground and no touchdown.
     let file = static_scenario(&dir, "[200.0, -100.0]");
     let out = dir.join("plain");

@@ -28,6 +28,15 @@
 //! `viewer.html` starts at the oblique view and turns as the mouse drags it.
 //! A planar run is drawn as it always was.
 //!
+//! With a seabed (`run.json`'s `scenario.seabed`: [`Bed`]), every picture
+//! draws it and marks the touchdown, the first node on the bed (see
+//! [`bed`]): `frames.png` from the side as its line over sandy ground (in
+//! a 3D run's plan view not at all, in its oblique view as a ruled patch
+//! under the box), with each configuration's touchdown; `animation.gif` and
+//! `viewer.html` likewise, with the touchdown of the frame shown. The axes
+//! reach down to a bed near the cable. [`shape::render`] draws the
+//! `shape.png` of `cable static` the same way.
+//!
 //! Everything is drawn in Rust (plotters into an RGB buffer, the font embedded,
 //! `png` and `gif` for the files): no system libraries. Each file is written
 //! beside its target (`.frames.png.tmp-PID`, ...) and all four are renamed

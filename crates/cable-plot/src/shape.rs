@@ -1,6 +1,9 @@
 //! `shape.png` of `cable static`: the static shape seen from the side (in
 //! the shape's vertical plane), the seabed and the touchdown marked.
 
+use std::fs;
+use std::path::Path;
+
 use plotters::prelude::*;
 
 use crate::bed::Bed;
@@ -11,6 +14,9 @@ use crate::style::{self, colour};
 use crate::{PlotError, View, raster};
 
 pub use cable_scenario::output::SHAPE_PNG;
+use cable_scenario::output::{SHAPE_CSV, STATIC_JSON};
+
+use crate::csv::input_error;
 
 /// The size of `shape.png` that `cable static` draws, pixels.
 pub const SIZE: (u32, u32) = (1200, 800);
@@ -40,6 +46,150 @@ impl StaticShape {
             [x, 0.0, z]
         })
     }
+}
+
+/// What the line under the title of `shape.png` says.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Caption {
+    /// Links of the cable.
+    pub links: usize,
+    /// How the far end is held.
+    pub end: End,
+    /// Where a held end is, `[x, z]` in the shape's plane.
+    pub anchor: Option<[f64; 2]>,
+    /// The tension at the hang-off, N.
+    pub top_tension: f64,
+    /// The anchor's tension, N, for a held end.
+    pub anchor_tension: Option<f64>,
+    /// The touchdown's `x` and the length of line on the bottom, m.
+    pub touchdown: Option<(f64, f64)>,
+    /// The heading of a 3D shape's vertical plane, degrees.
+    pub heading: Option<f64>,
+}
+
+impl Caption {
+    /// The line.
+    pub fn text(&self) -> String {
+        let held = self
+            .anchor
+            .map(|[x, z]| format!(" held at ({x:.2}, {z:.2}) m"))
+            .unwrap_or_default();
+        let anchor = self
+            .anchor_tension
+            .map(|a| format!(", anchor tension {a:.1} N"))
+            .unwrap_or_default();
+        let bottom = self
+            .touchdown
+            .map(|(x, length)| format!("; touchdown at x = {x:.1} m, {length:.1} m on the bottom"))
+            .unwrap_or_default();
+        let plane = self
+            .heading
+            .map(|h| format!("; in its plane, heading {h}°"))
+            .unwrap_or_default();
+        format!(
+            "{} links, {} end{held}; top tension {:.1} N{anchor}{bottom}{plane}",
+            self.links, self.end, self.top_tension
+        )
+    }
+}
+
+/// The shape of a `cable static` output directory, read from its
+/// `shape.csv` and `static.json` (which has the seabed in the shape's
+/// plane), to draw its `shape.png` again.
+pub fn load(dir: &Path) -> Result<StaticShape, PlotError> {
+    let shown = |name: &str| dir.join(name).display().to_string();
+    let read = |name: &str| {
+        fs::read_to_string(dir.join(name))
+            .map_err(|e| input_error(&shown(name), format!("cannot read it: {e}")))
+    };
+    let json_path = shown(STATIC_JSON);
+    let json: serde_json::Value = serde_json::from_str(&read(STATIC_JSON)?)
+        .map_err(|e| input_error(&json_path, format!("not JSON: {e}")))?;
+    let field = |key: &str| json.get(key).filter(|v| !v.is_null());
+    let number = |v: Option<&serde_json::Value>, key: &str| {
+        v.and_then(serde_json::Value::as_f64)
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| input_error(&json_path, format!("`{key}` is not a finite number")))
+    };
+    let end = field("end")
+        .and_then(serde_json::Value::as_str)
+        .and_then(|e| e.parse::<End>().ok())
+        .ok_or_else(|| input_error(&json_path, "`end` is not `free` or `fixed`"))?;
+    let pair = |key: &str| -> Result<Option<[f64; 2]>, PlotError> {
+        match field(key) {
+            None => Ok(None),
+            Some(v) => Ok(Some([
+                number(v.get(0), &format!("{key}[0]"))?,
+                number(v.get(1), &format!("{key}[1]"))?,
+            ])),
+        }
+    };
+    let bed = match field("seabed") {
+        None => None,
+        Some(b) => Some(Bed {
+            depth: number(b.get("depth"), "seabed.depth")?,
+            slope: [
+                number(b.pointer("/slope/0"), "seabed.slope[0]")?,
+                number(b.pointer("/slope/1"), "seabed.slope[1]")?,
+            ],
+        }),
+    };
+    let three = field("dimensions").and_then(serde_json::Value::as_u64) == Some(3);
+    let heading = number(field("plane_heading_deg"), "plane_heading_deg").unwrap_or(0.0);
+    let (sn, cs) = heading.to_radians().sin_cos();
+    // The nodes, back in the shape's plane.
+    let csv_path = shown(SHAPE_CSV);
+    let mut nodes = Vec::new();
+    for (i, line) in read(SHAPE_CSV)?.lines().enumerate().skip(1) {
+        let values: Result<Vec<f64>, _> = line.split(',').map(str::parse::<f64>).collect();
+        let node = match (values, three) {
+            (Ok(v), false) if v.len() == 3 => [v[1], v[2]],
+            (Ok(v), true) if v.len() == 4 => [cs * v[1] + sn * v[2], v[3]],
+            _ => {
+                return Err(input_error(
+                    &csv_path,
+                    format!(
+                        "line {}: expected node,x,{}z of numbers",
+                        i + 1,
+                        if three { "y," } else { "" }
+                    ),
+                ));
+            }
+        };
+        if !node.iter().all(|v| v.is_finite()) {
+            return Err(input_error(
+                &csv_path,
+                format!("line {}: not finite", i + 1),
+            ));
+        }
+        nodes.push(node);
+    }
+    let caption = Caption {
+        links: nodes.len().saturating_sub(1),
+        end,
+        anchor: pair("anchor")?,
+        top_tension: number(field("top_tension"), "top_tension")?,
+        anchor_tension: field("anchor_tension").and_then(serde_json::Value::as_f64),
+        touchdown: match field("touchdown") {
+            None => None,
+            // In the shape's plane, as `cable static` finds it.
+            Some(td) => Some((
+                number(td.get("x"), "touchdown.x")?,
+                number(td.get("length_on_bottom_m"), "touchdown.length_on_bottom_m")?,
+            )),
+        },
+        heading: three.then_some(heading),
+    };
+    Ok(StaticShape {
+        name: field("name")
+            .and_then(serde_json::Value::as_str)
+            .unwrap_or("static")
+            .to_string(),
+        caption: caption.text(),
+        end,
+        nodes,
+        bed,
+    })
 }
 
 /// The bytes of `shape.png`, `size` pixels, and where metres land in it.
@@ -166,6 +316,51 @@ mod tests {
         let info = reader.next_frame(&mut rgb).unwrap();
         let at = 3 * (y * info.width as usize + x);
         [rgb[at], rgb[at + 1], rgb[at + 2]]
+    }
+
+    #[test]
+    fn a_static_output_is_read_back_and_bad_input_is_named() {
+        let dir = std::env::temp_dir().join(format!("cable-shape-load-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        let json = r#"{"name":"m","end":"fixed","anchor":[20.0,-10.0],"top_tension":12.5,
+            "anchor_tension":3.0,"touchdown":{"node":2,"x":10.0,"z":-10.0,"length_on_bottom_m":10.0},
+            "dimensions":3,"plane_heading_deg":90.0,"seabed":{"depth":10.0,"slope":[0.0,0.0]}}"#;
+        fs::write(dir.join(STATIC_JSON), json).unwrap();
+        // A 3D shape along +y (heading 90°): back in its plane, x = y.
+        fs::write(
+            dir.join(SHAPE_CSV),
+            "node,x,y,z\n0,0,0,0\n1,0,5,-5\n2,0,10,-10\n3,0,20,-10\n",
+        )
+        .unwrap();
+        let shape = load(&dir).unwrap();
+        let xs: Vec<f64> = shape.nodes.iter().map(|n| n[0].round()).collect();
+        assert_eq!(xs, [0.0, 5.0, 10.0, 20.0]);
+        assert_eq!(shape.touchdown(), Some(2));
+        assert_eq!(
+            shape.bed,
+            Some(Bed {
+                depth: 10.0,
+                slope: [0.0, 0.0]
+            })
+        );
+        assert_eq!(
+            shape.caption,
+            "3 links, fixed end held at (20.00, -10.00) m; top tension 12.5 N, anchor tension 3.0 N; \
+             touchdown at x = 10.0 m, 10.0 m on the bottom; in its plane, heading 90°"
+        );
+        fs::write(dir.join(SHAPE_CSV), "node,x,y,z\n0,0,0,0\n1,0,oops,-5\n").unwrap();
+        let err = load(&dir).unwrap_err();
+        assert_eq!(err.exit_code(), 2);
+        assert!(err.to_string().contains("shape.csv: line 3"), "{err}");
+        fs::write(dir.join(STATIC_JSON), r#"{"end":"fixed","dimensions":3}"#).unwrap();
+        fs::write(dir.join(SHAPE_CSV), "node,x,y,z\n0,0,0,0\n").unwrap();
+        let err = load(&dir).unwrap_err().to_string();
+        assert!(
+            err.contains("static.json") && err.contains("top_tension"),
+            "{err}"
+        );
+        fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
