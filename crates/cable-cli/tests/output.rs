@@ -225,7 +225,13 @@ fn static_and_modes_replace_an_older_output_whole() {
     expect_code(&st, 0, "cable static");
     assert_eq!(
         names(&out),
-        [".cable-output", "shape.csv", "static.json", "tensions.csv"]
+        [
+            ".cable-output",
+            "shape.csv",
+            "shape.png",
+            "static.json",
+            "tensions.csv"
+        ]
     );
     assert_eq!(manifest(&out)["kind"], "static");
     // Over the older output, the new one alone: no mix of old and new files.
