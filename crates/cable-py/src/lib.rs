@@ -1,0 +1,33 @@
+//! The Python package `cable` (module `cable._cable`, wrapped by
+//! `python/cable/__init__.py`): scenarios, the model's terms, statics and
+//! modes, and runs, with NumPy arrays handed over without a copy.
+//!
+//! - [`scenario`]: `Scenario` and `ScenarioError`;
+//! - [`model`]: `Model`, the terms of Eq. 9 one state or a batch at a time;
+//! - [`analysis`]: `static` and `modes`, the CLI's `cable static` / `cable modes` data;
+//! - [`arrays`]: NumPy in and out, with the expected shapes in errors;
+//! - [`guard`]: Rust panics turned into Python exceptions.
+
+pub mod analysis;
+pub mod arrays;
+pub mod guard;
+pub mod model;
+pub mod scenario;
+
+use pyo3::prelude::*;
+
+/// The extension module `cable._cable`.
+#[pymodule(name = "_cable")]
+fn cable_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("ScenarioError", py.get_type::<scenario::ScenarioError>())?;
+    m.add("InternalError", py.get_type::<guard::InternalError>())?;
+    m.add_class::<scenario::PyScenario>()?;
+    m.add_class::<model::PyModel>()?;
+    m.add_function(wrap_pyfunction!(scenario::presets, m)?)?;
+    m.add_function(wrap_pyfunction!(analysis::statics, m)?)?;
+    m.add_function(wrap_pyfunction!(analysis::modes, m)?)?;
+    m.add_function(wrap_pyfunction!(guard::panic_for_tests, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
