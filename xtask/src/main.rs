@@ -4,8 +4,10 @@
 //!   (`--links N …`) or every file made from cable-codegen's registry
 //!   (`--all`); `--check` fails naming each stale file instead.
 //! - `compile-time`: times a release build of one generated model.
-//! - `test`: the whole test suite, with the set-up a fresh machine lacks.
+//! - `test`: the whole test suite, with the set-up a fresh machine lacks
+//!   (the Python package's tests after the Rust ones: see `python`).
 
+mod python;
 mod setup;
 
 use std::path::{Path, PathBuf};

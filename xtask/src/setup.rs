@@ -2,31 +2,58 @@
 //! suite needs and a fresh Debian machine lacks, then runs the whole suite.
 //!
 //! Needed beyond Rust: headless Chromium, which tests `viewer.html`
-//! (Debian's `chromium` package, installed with apt-get when missing).
+//! (Debian's `chromium` package, installed with apt-get when missing), and
+//! Python 3 with `venv` for the Python package (`crates/cable-py`): its tests
+//! run with pytest in a virtual environment made at `target/py-venv` (kept
+//! and reused), into which pip installs maturin, NumPy, pytest and
+//! dask.distributed, and maturin builds the package (`maturin develop`, the
+//! dev profile, so that it reuses the workspace's artifacts).
 
 use std::path::Path;
 use std::process::{Command, ExitCode};
 
 use anyhow::{Context, Result, bail};
 
-/// Installs what is missing, then runs `cargo test --workspace` with `args`.
+/// Installs what is missing, then runs `cargo test --workspace` with `args`,
+/// then the Python package's tests.
 pub fn test(root: &Path, args: Vec<String>) -> Result<ExitCode> {
     ensure_chromium()?;
+    let python = ensure_python()?;
     let status = Command::new(env!("CARGO"))
         .current_dir(root)
         .args(["test", "--workspace"])
         .args(&args)
         .status()
         .context("running cargo test")?;
-    Ok(if status.success() {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::FAILURE
-    })
+    if !status.success() {
+        return Ok(ExitCode::FAILURE);
+    }
+    crate::python::test(root, &python)
+}
+
+/// A Python 3 that can make a virtual environment, from Debian's packages
+/// (python3, python3-venv, python3-dev) when missing.
+fn ensure_python() -> Result<String> {
+    let python = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
+    let venv_works = |p: &str| {
+        Command::new(p)
+            .args(["-c", "import venv, ensurepip"])
+            .output()
+            .is_ok_and(|o| o.status.success())
+    };
+    if runs(&python) && venv_works(&python) {
+        return Ok(python);
+    }
+    eprintln!("xtask test: Python 3 with venv is missing; installing Debian's packages");
+    apt_install(&["python3", "python3-venv", "python3-dev", "python3-pip"])?;
+    if !venv_works("python3") {
+        bail!("python3 with venv was installed but `import venv, ensurepip` fails");
+    }
+    Ok("python3".into())
 }
 
 /// `true` when `program` runs with `--version`.
-fn runs(program: &str) -> bool {
+pub fn runs(program: &str) -> bool {
     Command::new(program)
         .arg("--version")
         .output()
@@ -47,7 +74,7 @@ fn ensure_chromium() -> Result<()> {
 }
 
 /// `apt-get install -y PACKAGES`, as root or through `sudo -n`.
-fn apt_install(packages: &[&str]) -> Result<()> {
+pub fn apt_install(packages: &[&str]) -> Result<()> {
     let root = Command::new("id")
         .arg("-u")
         .output()

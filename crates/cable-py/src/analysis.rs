@@ -1,12 +1,325 @@
-//! `cable.static` and `cable.modes`: placeholder until written.
-use pyo3::prelude::*;
+//! `cable.static` and `cable.modes`: the data `cable static` and `cable modes`
+//! write (crates/cable-cli/src/statics.rs, modes.rs), as NumPy arrays and a
+//! dict for static.json, computed the same way.
 
-#[pyfunction(name = "static")]
-pub fn statics() -> PyResult<()> {
-    Ok(())
+use cable_runtime::analysis::modes::{self as modal, Mode};
+use cable_runtime::analysis::statics::{Equilibrium, Options};
+use cable_runtime::{CableParams, End};
+use cable_scenario::output as files;
+use cable_scenario::{Scenario, Shape};
+use numpy::IntoPyArray;
+use pyo3::exceptions::PyRuntimeError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::arrays::output;
+use crate::guard::guarded;
+use crate::scenario::{PyScenario, single_error};
+
+/// `v` with `-0` written as `0`, as the CLI writes it.
+fn tidy(v: f64) -> f64 {
+    v + 0.0
 }
 
+/// The planar parameters and the heading (degrees) of the plane the
+/// equilibrium lies in, as `cable static` finds them.
+fn prepare(py: Python<'_>, sc: &PyScenario) -> PyResult<(CableParams, f64)> {
+    let s = &sc.inner;
+    let params = s
+        .planar_params()
+        .map_err(|e| single_error(py, &sc.origin, None, e.to_string()))?;
+    Ok((params, plane_heading(py, sc)?))
+}
+
+/// The current's heading in a current, else the initial shape's (see
+/// `cable_cli::statics::plane_heading`).
+fn plane_heading(py: Python<'_>, sc: &PyScenario) -> PyResult<f64> {
+    let s = &sc.inner;
+    if !s.has_current() {
+        return Ok(s.shape_heading());
+    }
+    let current = s.water.current_heading;
+    let anchored_off = s.end_kind() == End::Fixed
+        && ((s.shape_heading() - current).rem_euclid(360.0))
+            .min((current - s.shape_heading()).rem_euclid(360.0))
+            > 1e-9;
+    if s.dimensions() == 3 && anchored_off {
+        return Err(single_error(
+            py,
+            &s.name,
+            Some("water.current_heading"),
+            format!(
+                "the current (heading {current}°) crosses the vertical plane of the anchored \
+                 cable (heading {}°): its equilibrium would leave that plane, which the static \
+                 solver does not handle yet; set `[initial] heading = {current}`",
+                s.shape_heading()
+            ),
+        ));
+    }
+    Ok(current)
+}
+
+fn solve(
+    py: Python<'_>,
+    s: &Scenario,
+    params: &CableParams,
+    current: bool,
+) -> PyResult<Equilibrium> {
+    let options = Options {
+        current,
+        ..Default::default()
+    };
+    py.detach(|| {
+        guarded(|| {
+            cable_runtime::analysis::statics::solve_with(params, s.initial.y, s.anchor(), &options)
+                .map_err(|cause| {
+                    PyRuntimeError::new_err(format!("{}: {cause}; nothing written", s.name))
+                })
+        })
+    })
+}
+
+/// Turns `[x, z]` of the solving plane to `heading` (degrees) about z.
+fn turned(heading: f64) -> impl Fn([f64; 2]) -> [f64; 3] {
+    let (sn, cs) = heading.to_radians().sin_cos();
+    move |[x, z]| [tidy(cs * x), tidy(sn * x), tidy(z)]
+}
+
+fn json<'py>(py: Python<'py>, value: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+    py.import("json")?
+        .call_method1("loads", (value.to_string(),))
+}
+
+/// Columns as a dict of arrays, in order.
+fn columns<'py>(
+    py: Python<'py>,
+    names: &[&str],
+    rows: &[Vec<f64>],
+) -> PyResult<Bound<'py, PyDict>> {
+    let dict = PyDict::new(py);
+    for (j, name) in names.iter().enumerate() {
+        let column: Vec<f64> = rows.iter().map(|r| r[j]).collect();
+        dict.set_item(*name, output(py, column, &[rows.len()])?)?;
+    }
+    Ok(dict)
+}
+
+/// The static equilibrium, as `cable static` writes it: `nodes` (shape.csv's
+/// positions, (n + 1, 2 or 3)), `tensions` (tensions.csv's columns as
+/// arrays), `info` (static.json as a dict). Raises RuntimeError when the
+/// solve does not converge.
+#[pyfunction(name = "static")]
+pub fn statics<'py>(py: Python<'py>, scenario: &PyScenario) -> PyResult<Bound<'py, PyDict>> {
+    let s = &scenario.inner;
+    let (params, heading) = prepare(py, scenario)?;
+    let eq = solve(py, s, &params, true)?;
+    let nodes = eq.nodes(&params);
+    let three = s.dimensions() == 3;
+    let turn = turned(heading);
+    let d = if three { 3 } else { 2 };
+    let mut flat = Vec::with_capacity(nodes.len() * d);
+    for &[x, z] in &nodes {
+        if three {
+            flat.extend(turn([x, z]));
+        } else {
+            flat.extend([tidy(x), tidy(z)]);
+        }
+    }
+    let t = &eq.tensions;
+    let rows: Vec<Vec<f64>> = (1..=params.n())
+        .map(|k| {
+            let [x, z] = nodes[k - 1];
+            let [fx, fz] = t.joints[k - 1];
+            let mut row = vec![k as f64];
+            if three {
+                row.extend(turn([x, z]));
+                row.extend(turn([fx, fz]));
+            } else {
+                row.extend([tidy(x), tidy(z), tidy(fx), tidy(fz)]);
+            }
+            row.extend([t.tension(k), tidy(t.axial(&eq.q, k)), tidy(t.direction(k))]);
+            row
+        })
+        .collect();
+    let names: &[&str] = if three {
+        &files::STATIC_TENSIONS_COLUMNS_3D
+    } else {
+        &files::STATIC_TENSIONS_COLUMNS
+    };
+    let info = serde_json::json!({
+        "name": s.name,
+        "cable_version": env!("CARGO_PKG_VERSION"),
+        "converged": true,
+        "links": params.n(),
+        "end": params.end.name(),
+        "residual": {
+            "scaled": eq.residual,
+            "force_n_m": eq.force_residual,
+            "position_m": eq.position_residual,
+        },
+        "iterations": eq.iterations,
+        "continuation_steps": eq.continuation_steps,
+        "stable": eq.stable,
+        "platform": { "y": eq.q[0], "solved": eq.platform_free },
+        "top_tension": t.top_tension(),
+        "hang_off_force": t.hang_off(),
+        "end_tension": t.end_tension(),
+        "anchor": eq.anchor,
+        "anchor_force": eq.anchor_force,
+        "anchor_tension": eq.anchor_tension(),
+        "q": eq.q,
+        "current": {
+            "surface_m_s": params.hydro.current.surface,
+            "shear_per_s": params.hydro.current.shear,
+        },
+        "initial_shape_was_static": s.initial.shape == Shape::Static,
+        "touchdown": touchdown(&params, &nodes).map(|(node, [x, z], bottom)| serde_json::json!({
+            "node": node, "x": x, "z": z, "length_on_bottom_m": bottom,
+        })),
+        "dimensions": s.dimensions(),
+        "plane_heading_deg": heading,
+    });
+    let out = PyDict::new(py);
+    out.set_item("nodes", output(py, flat, &[nodes.len(), d])?)?;
+    out.set_item("tensions", columns(py, names, &rows)?)?;
+    out.set_item("q", output(py, eq.q.clone(), &[eq.q.len()])?)?;
+    out.set_item("info", json(py, &info)?)?;
+    Ok(out)
+}
+
+/// The first node on the seabed, its position and the line's length below it.
+fn touchdown(params: &CableParams, nodes: &[[f64; 2]]) -> Option<(usize, [f64; 2], f64)> {
+    let bed = params.seabed.as_ref()?;
+    let j = (1..nodes.len()).find(|&j| {
+        let [x, z] = nodes[j];
+        bed.penetration([x, 0.0, z]) > 0.0
+    })?;
+    let below: f64 = params.links[j..].iter().map(|l| l.length).sum();
+    Some((j, nodes[j], below))
+}
+
+/// The lowest `count` natural modes about the still-water equilibrium, as
+/// `cable modes` writes them: `modes` (modes.csv's columns; `main_dof` a
+/// list of names), `dofs` (mode_shapes.csv's row names), `q` (the static
+/// q), `shapes` ((rows, count): mode_shapes.csv's mode columns), `nodes`
+/// (the static nodes) and `node_shapes` ((count, n + 1, 2 or 3): each
+/// mode's node displacements, mode_nodes.csv's dx, (dy,) dz).
 #[pyfunction]
-pub fn modes() -> PyResult<()> {
-    Ok(())
+#[pyo3(signature = (scenario, count = 10))]
+pub fn modes<'py>(
+    py: Python<'py>,
+    scenario: &PyScenario,
+    count: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    let s = &scenario.inner;
+    if count == 0 {
+        return Err(pyo3::exceptions::PyValueError::new_err(
+            "count must be at least 1",
+        ));
+    }
+    let (params, heading) = prepare(py, scenario)?;
+    let eq = solve(py, s, &params, false)?;
+    let three = s.dimensions() == 3;
+    let failed = |cause: modal::ModesError| PyRuntimeError::new_err(format!("{}: {cause}", s.name));
+    let all: Vec<(Mode, bool)> = py.detach(|| {
+        guarded(|| {
+            let mut all: Vec<(Mode, bool)> = modal::natural_modes(&params, &eq)
+                .map_err(failed)?
+                .into_iter()
+                .map(|m| (m, false))
+                .collect();
+            if three {
+                let outside = cable_runtime::analysis::modes3::out_of_plane_modes(&params, &eq)
+                    .map_err(failed)?;
+                all.extend(outside.into_iter().map(|m| (m, true)));
+                all.sort_by(|a, b| a.0.omega2.total_cmp(&b.0.omega2));
+            }
+            Ok(all)
+        })
+    })?;
+    let count = count.min(all.len());
+    let shown = &all[..count];
+    let name = |m: &Mode, out: bool| {
+        if out {
+            format!("psi{}", m.main_dof)
+        } else {
+            files::dof_name(m.main_dof)
+        }
+    };
+    let table = PyDict::new(py);
+    let col = |f: &dyn Fn(&Mode) -> f64| -> PyResult<Bound<'py, PyAny>> {
+        output(py, shown.iter().map(|(m, _)| f(m)).collect(), &[count])
+    };
+    let numbers: Vec<i64> = (1..=count as i64).collect();
+    table.set_item("mode", numbers.into_pyarray(py))?;
+    table.set_item("omega", col(&Mode::omega)?)?;
+    table.set_item("period", col(&Mode::period)?)?;
+    table.set_item("frequency", col(&Mode::frequency)?)?;
+    table.set_item(
+        "main_dof",
+        shown.iter().map(|(m, o)| name(m, *o)).collect::<Vec<_>>(),
+    )?;
+    table.set_item("share", col(&|m| m.share)?)?;
+
+    // mode_shapes.csv: in-plane rows, then (3D) psi_i out of the plane.
+    let mut dofs: Vec<String> = (0..eq.q.len()).map(files::dof_name).collect();
+    let mut q: Vec<f64> = eq.q.iter().map(|v| tidy(*v)).collect();
+    let mut shapes: Vec<Vec<f64>> = (0..eq.q.len())
+        .map(|j| {
+            shown
+                .iter()
+                .map(|(m, out)| if *out { 0.0 } else { tidy(m.shape[j]) })
+                .collect()
+        })
+        .collect();
+    for j in (1..eq.q.len()).filter(|_| three) {
+        dofs.push(format!("psi{j}"));
+        q.push(0.0);
+        shapes.push(
+            shown
+                .iter()
+                .map(|(m, out)| if *out { tidy(m.shape[j]) } else { 0.0 })
+                .collect(),
+        );
+    }
+    let rows = shapes.len();
+    let d = if three { 3 } else { 2 };
+    let nodes = eq.nodes(&params);
+    let (sn, cs) = heading.to_radians().sin_cos();
+    let world = |[a, b, c]: [f64; 3]| [tidy(cs * a - sn * b), tidy(sn * a + cs * b), tidy(c)];
+    let pick = |v: [f64; 3]| -> Vec<f64> {
+        if three {
+            world(v).to_vec()
+        } else {
+            vec![tidy(v[0]), tidy(v[2])]
+        }
+    };
+    let static_nodes: Vec<f64> = nodes.iter().flat_map(|&[x, z]| pick([x, 0.0, z])).collect();
+    let mut moved = Vec::with_capacity(count * nodes.len() * d);
+    for (md, out) in shown {
+        let shape: Vec<[f64; 3]> = if *out {
+            let mut y = 0.0;
+            std::iter::once([0.0; 3])
+                .chain(params.links.iter().enumerate().map(|(i, l)| {
+                    y += l.length * md.shape[i + 1];
+                    [0.0, y, 0.0]
+                }))
+                .collect()
+        } else {
+            md.node_shape(&params, &eq.q)
+                .into_iter()
+                .map(|[dx, dz]| [dx, 0.0, dz])
+                .collect()
+        };
+        moved.extend(shape.into_iter().flat_map(pick));
+    }
+    let out = PyDict::new(py);
+    out.set_item("modes", table)?;
+    out.set_item("dofs", dofs)?;
+    out.set_item("q", output(py, q, &[rows])?)?;
+    out.set_item("shapes", output(py, shapes.concat(), &[rows, count])?)?;
+    out.set_item("nodes", output(py, static_nodes, &[nodes.len(), d])?)?;
+    out.set_item("node_shapes", output(py, moved, &[count, nodes.len(), d])?)?;
+    out.set_item("stable", eq.stable)?;
+    Ok(out)
 }

@@ -58,11 +58,18 @@ pub fn single_error(py: Python<'_>, file: &str, field: Option<&str>, message: St
 
 /// A scenario, validated; immutable (`set` returns a new one).
 #[pyclass(name = "Scenario", module = "cable", frozen, eq)]
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct PyScenario {
     pub inner: Scenario,
     /// Where it came from (a preset's name, a file, `<string>`), for errors.
     pub origin: String,
+}
+
+/// Equal when they run the same, wherever they came from.
+impl PartialEq for PyScenario {
+    fn eq(&self, other: &Self) -> bool {
+        self.inner == other.inner
+    }
 }
 
 impl PyScenario {
@@ -163,6 +170,20 @@ impl PyScenario {
         Ok(out)
     }
 
+    /// `(q(0), q̇(0))` as `cable run` starts them (a static initial shape is
+    /// solved for): arrays of the model's dof.
+    fn initial_state<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let (q, qd) = initial(py, self)?;
+        let n = q.len();
+        Ok((
+            crate::arrays::output(py, q, &[n])?,
+            crate::arrays::output(py, qd, &[n])?,
+        ))
+    }
+
     /// The scenario's name.
     #[getter]
     fn name(&self) -> &str {
@@ -207,6 +228,28 @@ impl PyScenario {
         let args = PyTuple::new(py, [me.inner.to_toml(), me.origin.clone()])?;
         PyTuple::new(py, [from_toml, args.into_any()])
     }
+}
+
+/// `(q(0), q̇(0))`, or the CLI's error for a static shape with no equilibrium.
+pub fn initial(py: Python<'_>, s: &PyScenario) -> PyResult<(Vec<f64>, Vec<f64>)> {
+    let inner = &s.inner;
+    py.detach(|| {
+        crate::guard::guarded(|| {
+            Ok(if inner.dimensions() == 3 {
+                inner.initial_state_3d()
+            } else {
+                inner.initial_state()
+            })
+        })
+    })?
+    .map_err(|e| {
+        single_error(
+            py,
+            &s.origin,
+            Some("initial.shape"),
+            format!("no static initial shape: {e}"),
+        )
+    })
 }
 
 /// A Python value as a TOML value.

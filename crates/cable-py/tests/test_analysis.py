@@ -1,0 +1,61 @@
+"""cable.static and cable.modes give the CLI's `cable static` / `cable modes` data."""
+
+import numpy as np
+import pytest
+
+import cable
+from conftest import numeric, read_csv, read_json, same_bits
+
+
+@pytest.mark.parametrize("preset", ["paper-fixed", "mooring-seabed", "tether-crossflow"])
+def test_static_is_the_clis(cli, tmp_path, preset):
+    s = cable.Scenario.preset(preset)
+    got = cable.static(s)
+    out = tmp_path / "static"
+    cli("static", preset, "--out", out)
+    header, shape = numeric(out / "shape.csv")
+    assert same_bits(got["nodes"], shape[:, 1:])
+    header, tensions = numeric(out / "tensions.csv")
+    assert list(got["tensions"]) == header
+    for j, name in enumerate(header):
+        assert same_bits(got["tensions"][name], tensions[:, j]), name
+    expected = read_json(out / "static.json")
+    assert got["info"] == expected
+    assert same_bits(got["q"], expected["q"])
+
+
+@pytest.mark.parametrize("preset", ["paper-free", "paper-free-3d"])
+def test_modes_are_the_clis(cli, tmp_path, preset):
+    s = cable.Scenario.preset(preset).set("cable.links", 12)
+    path = tmp_path / "s.toml"
+    path.write_text(s.to_toml())
+    got = cable.modes(s, 4)
+    out = tmp_path / "modes"
+    cli("modes", path, "-k", 4, "--out", out)
+    header, rows = read_csv(out / "modes.csv")
+    assert list(got["modes"]) == header
+    for j, name in enumerate(header):
+        column = [r[j] for r in rows]
+        if name == "main_dof":
+            assert got["modes"][name] == column
+        else:
+            assert same_bits(got["modes"][name], [float(v) for v in column]), name
+    header, shapes = read_csv(out / "mode_shapes.csv")
+    assert got["dofs"] == [r[0] for r in shapes]
+    values = np.array([[float(v) for v in r[1:]] for r in shapes])
+    assert same_bits(got["q"], values[:, 0])
+    assert same_bits(got["shapes"], values[:, 1:])
+    _, nodes = numeric(out / "mode_nodes.csv")
+    d = s.dimensions
+    assert same_bits(got["nodes"], nodes[:, 1 : 1 + d])
+    for k in range(4):
+        assert same_bits(got["node_shapes"][k], nodes[:, 1 + d * (k + 1) : 1 + d * (k + 2)]), k
+    # The lowest mode of a hanging chain is slow and stable.
+    assert got["stable"] and 0 < got["modes"]["omega"][0] < got["modes"]["omega"][1]
+
+
+def test_no_equilibrium_is_an_error():
+    s = cable.Scenario.preset("paper-fixed")
+    text = s.to_toml().replace('shape = "l"', 'shape = "static"\nanchor = [250.0, -10.0]')
+    with pytest.raises((RuntimeError, cable.ScenarioError), match="equilibrium"):
+        cable.static(cable.Scenario.from_toml(text))

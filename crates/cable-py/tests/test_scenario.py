@@ -1,0 +1,77 @@
+"""Scenarios: presets, files, TOML text, `set`, and errors that carry the CLI's message."""
+
+import pickle
+
+import pytest
+
+import cable
+
+
+def test_presets_are_the_clis(cli):
+    listed = [line.split()[0] for line in cli("presets").stdout.splitlines() if line.strip()]
+    assert [name for name, _ in cable.presets()] == listed
+
+
+def test_every_preset_reads_back_from_its_toml():
+    for name, _ in cable.presets():
+        s = cable.Scenario.preset(name)
+        assert cable.Scenario.from_toml(s.to_toml()) == s, name
+
+
+def test_set_returns_a_new_validated_scenario():
+    s = cable.Scenario.preset("paper-free")
+    t = s.set("cable.links", 40)
+    assert (s.links, t.links) == (60, 40)
+    assert t != s
+    # An int for a float field is taken as a float.
+    assert "duration = 2.0" in s.set("simulation.duration", 2).to_toml()
+
+
+def test_a_bad_value_names_the_field():
+    s = cable.Scenario.preset("paper-free")
+    with pytest.raises(cable.ScenarioError) as e:
+        s.set("cable.length", -5.0)
+    assert e.value.field == "cable.length"
+    assert e.value.file.startswith("paper-free with cable.length")
+    assert e.value.line is None
+    assert "cable.length" in str(e.value)
+    with pytest.raises(cable.ScenarioError) as e:
+        s.set("cable.linkz", 3)
+    assert e.value.field == "cable.linkz"
+    assert "unknown field" in str(e.value)
+    # A ScenarioError is a ValueError.
+    with pytest.raises(ValueError):
+        s.set("cable.links", "many")
+
+
+def test_a_bad_file_gives_file_line_field_and_the_clis_message(cli, tmp_path):
+    text = cable.Scenario.preset("paper-free").to_toml()
+    lines = text.splitlines()
+    at = next(i for i, l in enumerate(lines) if l.startswith("length ="))
+    lines[at] = "length = -240.0"
+    path = tmp_path / "bad.toml"
+    path.write_text("\n".join(lines) + "\n")
+    with pytest.raises(cable.ScenarioError) as e:
+        cable.Scenario.load(path)
+    assert e.value.file == str(path)
+    assert e.value.line == at + 1
+    assert e.value.field == "cable.length"
+    done = cli("check", path, check=False)
+    assert done.returncode == 2
+    assert done.stderr.strip() == f"error: {e.value}"
+    assert [d[:2] for d in e.value.diagnostics] == [(at + 1, "cable.length")]
+
+
+def test_malformed_toml_and_unknown_presets():
+    with pytest.raises(cable.ScenarioError) as e:
+        cable.Scenario.from_toml('name = "x"\n[cable]\nlinks = [\n', file="x.toml")
+    assert e.value.file == "x.toml" and e.value.line is not None
+    with pytest.raises(cable.ScenarioError, match="no preset named `nope`"):
+        cable.Scenario.preset("nope")
+    with pytest.raises(cable.ScenarioError, match="cannot read"):
+        cable.Scenario.load("/nonexistent/scenario.toml")
+
+
+def test_scenarios_pickle_as_their_toml():
+    s = cable.Scenario.preset("tether-current").set("simulation.duration", 3)
+    assert pickle.loads(pickle.dumps(s)) == s
