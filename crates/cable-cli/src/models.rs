@@ -7,10 +7,31 @@
 //! Morison drag, a current) run on the `ocean = true` models or on
 //! `DynamicCable`.
 
+#[cfg(feature = "compiled-models")]
 #[rustfmt::skip]
 mod compiled;
 
+#[cfg(feature = "compiled-models")]
 pub use compiled::{COMPILED, COMPILED_3D, compiled, compiled_3d};
+
+/// Built without the `compiled-models` feature: no generated model.
+#[cfg(not(feature = "compiled-models"))]
+pub const COMPILED: &str = "none (built without the `compiled-models` feature)";
+/// Built without the `compiled-models` feature: no generated 3D model.
+#[cfg(not(feature = "compiled-models"))]
+pub const COMPILED_3D: &str = COMPILED;
+
+/// Built without the `compiled-models` feature: always `None`.
+#[cfg(not(feature = "compiled-models"))]
+pub fn compiled(_: &CableParams) -> Option<Chosen> {
+    None
+}
+
+/// Built without the `compiled-models` feature: always `None`.
+#[cfg(not(feature = "compiled-models"))]
+pub fn compiled_3d(_: &CableParams) -> Option<Chosen3> {
+    None
+}
 
 use cable_runtime::space::{DynamicCable3, SpatialCable};
 use cable_runtime::{CableModel, CableParams, DynamicCable, ParamError};
@@ -27,6 +48,7 @@ pub struct ModelInfo {
 /// A model ready to run, and which one it is.
 pub type Chosen = Result<(Box<dyn CableModel>, ModelInfo), ParamError>;
 
+#[cfg_attr(not(feature = "compiled-models"), allow(dead_code))]
 pub(crate) fn generated<M: CableModel + 'static>(p: &CableParams, name: &'static str) -> Chosen {
     Ok((
         Box::new(M::new(p)?),
@@ -40,6 +62,7 @@ pub(crate) fn generated<M: CableModel + 'static>(p: &CableParams, name: &'static
 /// A 3D model ready to run, and which one it is.
 pub type Chosen3 = Result<(Box<dyn SpatialCable>, ModelInfo), ParamError>;
 
+#[cfg_attr(not(feature = "compiled-models"), allow(dead_code))]
 pub(crate) fn spatial<M: SpatialCable + 'static>(
     model: Result<M, ParamError>,
     name: &'static str,

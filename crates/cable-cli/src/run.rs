@@ -6,76 +6,22 @@
 //! old and new files, and `--out` replaces only an earlier output of `cable`.
 
 use std::fs;
-use std::io;
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
-use cable_runtime::CableModel;
-use cable_runtime::integrate::{IntegrateError, Stats, Stopped};
-use cable_runtime::model::params::Motion;
-use cable_runtime::simulate;
-use cable_runtime::space::{self, SpatialCable};
-use cable_scenario::output::{self as files, frame_decimals};
+use cable_scenario::output as files;
 use cable_scenario::{
     MAX_FRAMES, MAX_LINKS, MAX_OUTPUT_BYTES, MAX_RK4_STEPS, PRESETS, RunFlags, Scenario,
     ScenarioError, preset_toml,
 };
 use clap::{Arg, ArgAction, ArgMatches, Command};
 
-/// Why a command failed; each kind has its exit code.
-#[derive(Debug, thiserror::Error)]
-pub enum Error {
-    /// The scenario is malformed or non-physical (exit 2, nothing written).
-    ///
-    /// Transparent, so that the message is not repeated as its own cause.
-    #[error(transparent)]
-    Scenario(#[from] ScenarioError),
-    /// A command-line value that is not allowed (exit 2).
-    #[error("{0}")]
-    Usage(String),
-    /// The outputs cannot be written (exit 1).
-    #[error("{path}: {cause}")]
-    Output {
-        /// File or directory.
-        path: String,
-        /// What failed.
-        cause: io::Error,
-    },
-    /// The output directory may not be replaced (exit 2) or cannot be written (exit 1).
-    #[error(transparent)]
-    Target(#[from] crate::output::Error),
-    /// The pictures could not be drawn (exit 1); the run's data was written.
-    #[error("the run's data is written, but its pictures are not: {0}")]
-    Pictures(String),
-    /// The simulation blew up (exit 3): the cause and time, and where the
-    /// frames up to then are kept.
-    #[error("the simulation blew up: {reason}; {kept}")]
-    BlowUp {
-        /// The integrator's error, with the time.
-        reason: String,
-        /// Where the frames up to then are, or why they are not kept.
-        kept: String,
-    },
-}
+use crate::record::{json_text, run_json};
+use crate::simulation::{Halt, Hooks, Prepared, Status, prepare, stream};
+use crate::writers::Writers;
 
-impl Error {
-    /// 2 for bad input, 1 for output that cannot be written, 3 for a blow-up.
-    pub fn exit_code(&self) -> u8 {
-        match self {
-            Error::Scenario(_) | Error::Usage(_) => 2,
-            Error::Target(e) => e.exit_code(),
-            Error::Output { .. } | Error::Pictures(_) => 1,
-            Error::BlowUp { .. } => 3,
-        }
-    }
-}
-
-pub(crate) fn output_error(path: &Path) -> impl FnOnce(io::Error) -> Error + '_ {
-    move |cause| Error::Output {
-        path: path.display().to_string(),
-        cause,
-    }
-}
+pub use crate::simulation::Error;
+pub(crate) use crate::simulation::output_error;
 
 fn scenario_arg() -> Arg {
     Arg::new("scenario")
@@ -322,9 +268,6 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     };
     let mut scenario = load_with(arg, &flags)?;
     apply_overrides(&mut scenario, m, arg, &flags)?;
-    let params = scenario
-        .params()
-        .map_err(|e| ScenarioError::single(arg, None, e.to_string()))?;
     let out = m
         .get_one::<String>("out")
         .map(PathBuf::from)
@@ -335,82 +278,24 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
             out.display()
         )));
     }
-    let three = scenario.dimensions() == 3;
-    // Solved once, here, so that a static shape that has no equilibrium is bad
-    // input (exit 2, nothing written).
-    let initial = if three {
-        scenario.initial_state_3d()
-    } else {
-        scenario.initial_state()
-    }
-    .map_err(|e| {
-        ScenarioError::single(
-            arg,
-            Some("initial.shape"),
-            format!("no static initial shape: {e}"),
-        )
-    })?;
-    let quiet = m.get_flag("quiet");
+    let prepared = prepare(&scenario, arg, m.get_flag("tensions"))?;
     let options = RunOptions {
-        initial,
-        quiet,
+        quiet: m.get_flag("quiet"),
         keep_partial: m.get_flag("keep-partial"),
-        tensions: m.get_flag("tensions") || scenario.output.tensions,
         pictures: (scenario.output.pictures && !m.get_flag("no-pictures"))
             .then(|| crate::plot::options(m)),
     };
-    let usage = |e: cable_runtime::ParamError| Error::Usage(e.to_string());
-    if three {
-        let (model, info) = crate::models::best_3d(&params).map_err(usage)?;
-        execute(
-            Chain::Spatial(model.as_ref()),
-            info,
-            &scenario,
-            &out,
-            &options,
-        )
-    } else {
-        let (model, info) = crate::models::best(&params).map_err(usage)?;
-        execute(
-            Chain::Planar(model.as_ref()),
-            info,
-            &scenario,
-            &out,
-            &options,
-        )
-    }
+    execute(&prepared, &out, &options)
 }
 
-/// The model a run integrates: planar or in space.
-#[derive(Clone, Copy)]
-enum Chain<'a> {
-    Planar(&'a dyn CableModel),
-    Spatial(&'a dyn SpatialCable),
-}
-
-impl Chain<'_> {
-    fn params(&self) -> &cable_runtime::CableParams {
-        match self {
-            Chain::Planar(m) => m.params(),
-            Chain::Spatial(m) => m.params(),
-        }
-    }
-}
-
-/// The run's start and what `cable run` writes besides frames, series and run.json.
+/// What `cable run` writes besides frames, series and run.json.
 struct RunOptions {
-    /// `(q(0), q̇(0))`.
-    initial: (Vec<f64>, Vec<f64>),
     quiet: bool,
     /// After a blow-up, the partial frames in place rather than in `OUT.failed`.
     keep_partial: bool,
-    tensions: bool,
     /// `None` with `--no-pictures`.
     pictures: Option<cable_plot::PlotOptions>,
 }
-
-use crate::models::ModelInfo;
-use crate::writers::{Layout, Writers};
 
 /// Simulated time against the duration.
 struct Progress {
@@ -454,18 +339,12 @@ fn failed_sibling(out: &Path) -> PathBuf {
     out.with_file_name(name)
 }
 
-fn execute(
-    model: Chain<'_>,
-    info: ModelInfo,
-    scenario: &Scenario,
-    out: &Path,
-    options: &RunOptions,
-) -> Result<(), Error> {
+fn execute(p: &Prepared<'_>, out: &Path, options: &RunOptions) -> Result<(), Error> {
     use crate::output::{self, Existing};
     let started = Instant::now();
     let quiet = options.quiet;
     let aside = output::begin(out, "run")?;
-    match write_outputs(model, info, scenario, aside.path(), options, started)? {
+    match write_outputs(p, aside.path(), quiet, started)? {
         None => {
             // Pictures are drawn before publishing, so the directory appears whole;
             // if they fail, the run's data is still published and the error reported.
@@ -506,145 +385,53 @@ fn execute(
     }
 }
 
-/// Simulates into `dir`; `Some(cause)` when the simulation blew up (the frames
-/// up to then and run.json are written all the same).
+/// Simulates into `dir`, streaming the frames to the CSV files; `Some(cause)`
+/// when the simulation blew up (the frames up to then and run.json are
+/// written all the same).
 fn write_outputs(
-    model: Chain<'_>,
-    info: ModelInfo,
-    scenario: &Scenario,
+    p: &Prepared<'_>,
     dir: &Path,
-    options: &RunOptions,
+    quiet: bool,
     started: Instant,
 ) -> Result<Option<String>, Error> {
-    let (quiet, tensions) = (options.quiet, options.tensions);
-    let (q0, qd0) = &options.initial;
-    let sim = &scenario.simulation;
-    let layout = match model {
-        Chain::Planar(_) => Layout::Planar,
-        Chain::Spatial(m) => Layout::Spatial {
-            moving: matches!(m.params().platform.motion, Motion::Path(_)),
-        },
+    let mut writers = Writers::create(dir, &p.columns)?;
+    let mut progress = Progress::new(p.scenario.simulation.duration, quiet);
+    let mut at = |t| progress.at(t);
+    let hooks = Hooks {
+        cancel: None,
+        progress: Some(&mut at),
     };
-    let mut writers = Writers::create(
-        dir,
-        model.params(),
-        layout,
-        scenario.end_kind(),
-        tensions,
-        frame_decimals(sim.frame_dt, sim.duration),
-    )?;
-    let mut progress = Progress::new(scenario.simulation.duration, quiet);
-    let mut output_time = Duration::ZERO;
-    let sim_start = Instant::now();
-    let (integrator, schedule) = (scenario.integrator(), scenario.schedule());
-    let outcome = match model {
-        Chain::Planar(m) => simulate::run_counted(m, &integrator, schedule, q0, qd0, |frame| {
-            let t0 = Instant::now();
-            let r = writers.frame(m, &frame);
-            progress.at(frame.t);
-            output_time += t0.elapsed();
-            r
-        }),
-        Chain::Spatial(m) => space::run_counted(m, &integrator, schedule, q0, qd0, |frame| {
-            let t0 = Instant::now();
-            let r = writers.frame_3d(m, &frame);
-            progress.at(frame.t);
-            output_time += t0.elapsed();
-            r
-        }),
-    };
-    let integrate_time = sim_start.elapsed();
+    let streamed = stream(p, &mut writers, hooks);
     progress.done();
     let frames = writers.finish().map_err(output_error(dir))?;
-    let (stats, failure) = match outcome {
-        Ok(stats) => (stats, None),
-        Err(Stopped {
-            error: IntegrateError::Observer { source, .. },
-            ..
-        }) => return Err(output_error(dir)(source)),
-        Err(Stopped { error, stats }) => (stats, Some((error.to_string(), failure_time(&error)))),
+    let outcome = match streamed {
+        Ok(outcome) => outcome,
+        Err(Halt::Sink(cause)) => return Err(output_error(dir)(cause)),
+        Err(Halt::Cancelled { t }) => return Err(Error::Cancelled { t }),
     };
-    let record = RunRecord {
-        name: &scenario.name,
-        version: env!("CARGO_PKG_VERSION"),
-        failure: failure.as_ref().map(|(cause, t)| (cause.as_str(), *t)),
-        model_kind: info.kind,
-        model_name: info.name,
-        frames,
-        stats,
-        simulation_s: integrate_time.saturating_sub(output_time).as_secs_f64(),
-        total_s: started.elapsed().as_secs_f64(),
-        scenario,
-    };
+    debug_assert_eq!(frames, outcome.frames);
+    let record = run_json(p, &outcome, started.elapsed().as_secs_f64());
     let path = dir.join(files::RUN_JSON);
-    fs::write(&path, record.to_json()).map_err(output_error(&path))?;
+    fs::write(&path, json_text(&record)).map_err(output_error(&path))?;
     if !quiet {
+        let info = p.info;
+        let stats = outcome.stats;
         eprintln!(
             "{}: {} frames, model {} ({}), {} steps ({} rejected), {} evaluations, \
              simulation {:.3} s, total {:.3} s",
-            scenario.name,
+            p.scenario.name,
             frames,
             info.name,
             info.kind,
             stats.accepted,
             stats.rejected,
             stats.rhs_evals,
-            record.simulation_s,
-            record.total_s
+            outcome.simulation.as_secs_f64(),
+            record["wall_time_s"]["total"].as_f64().unwrap_or_default(),
         );
     }
-    Ok(failure.map(|(cause, _)| cause))
-}
-
-/// When the integration stopped, where the error says.
-fn failure_time<E>(e: &IntegrateError<E>) -> Option<f64> {
-    match e {
-        IntegrateError::NonFinite { t, .. }
-        | IntegrateError::StepTooSmall { t, .. }
-        | IntegrateError::TooManySteps { t, .. }
-        | IntegrateError::Observer { t, .. } => Some(*t),
-        IntegrateError::Invalid { .. } | IntegrateError::Dimension { .. } => None,
-    }
-}
-
-/// What `run.json` records.
-struct RunRecord<'a> {
-    name: &'a str,
-    version: &'a str,
-    /// `None` for a completed run; the cause and time of a blow-up.
-    failure: Option<(&'a str, Option<f64>)>,
-    model_kind: &'a str,
-    model_name: &'a str,
-    frames: usize,
-    stats: Stats,
-    simulation_s: f64,
-    total_s: f64,
-    scenario: &'a Scenario,
-}
-
-impl RunRecord<'_> {
-    fn to_json(&self) -> String {
-        let mut value = serde_json::json!({
-            "name": self.name,
-            "cable_version": self.version,
-            "status": if self.failure.is_some() { "failed" } else { "completed" },
-            "model": { "kind": self.model_kind, "type": self.model_name },
-            "dimensions": self.scenario.dimensions(),
-            "frames": self.frames,
-            "integrator": {
-                "accepted_steps": self.stats.accepted,
-                "rejected_steps": self.stats.rejected,
-                "rhs_evaluations": self.stats.rhs_evals,
-            },
-            "wall_time_s": { "simulation": self.simulation_s, "total": self.total_s },
-            "scenario": self.scenario,
-        });
-        if let (Some((cause, t)), Some(map)) = (self.failure, value.as_object_mut()) {
-            map.insert(
-                "failure".into(),
-                serde_json::json!({ "cause": cause, "t": t }),
-            );
-        }
-        serde_json::to_string_pretty(&value).unwrap_or_default() + "\n"
-    }
+    Ok(match outcome.status {
+        Status::Completed => None,
+        Status::Failed { cause, .. } => Some(cause),
+    })
 }

@@ -8,26 +8,9 @@ use std::path::Path;
 use std::sync::mpsc;
 use std::thread;
 
-use cable_runtime::physics::tension::TensionRecovery;
-use cable_runtime::simulate::Frame;
-use cable_runtime::space::{self, SpatialCable};
-use cable_runtime::{CableModel, CableParams, End};
 use cable_scenario::output::{self as files, Csv};
 
-use crate::run::{Error, output_error};
-
-/// What the rows hold besides the nodes: a planar run's series, or a 3D
-/// run's (with the hang-off's position when it moves on a path).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Layout {
-    /// `frames.csv` `t,x0,z0,…`; series.csv [`files::series_columns`].
-    Planar,
-    /// `frames.csv` `t,x0,y0,z0,…`; series.csv [`files::series_columns_3d`].
-    Spatial {
-        /// The hang-off follows a prescribed path: its `x, y, z` are written.
-        moving: bool,
-    },
-}
+use crate::simulation::{Columns, Error, Sink, output_error};
 
 /// The CSV files being written.
 pub struct Writers {
@@ -39,12 +22,15 @@ pub struct Writers {
     thread: Option<thread::JoinHandle<io::Result<()>>>,
     /// The frames not yet handed over.
     batch: Vec<f64>,
-    anchored: bool,
-    tensions: bool,
-    layout: Layout,
-    /// Planar runs' joint forces, built once.
-    recovery: Option<TensionRecovery>,
     count: usize,
+}
+
+impl std::fmt::Debug for Writers {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Writers")
+            .field("count", &self.count)
+            .finish_non_exhaustive()
+    }
 }
 
 /// About the bytes of rows gathered between writes to a file.
@@ -57,32 +43,15 @@ const BATCH: usize = 64;
 const QUEUE: usize = 4;
 
 /// The writing thread's files and layout. Frames come in batches, each frame
-/// [`Rows::width`] numbers: `t`, the nodes' coordinates, the series' values
-/// after `t`, then `T1, …, Tn, T_end` with tensions.
+/// [`Columns::width`] numbers.
 struct Rows {
-    frames: Sink,
-    series: Sink,
-    tensions: Option<Sink>,
-    /// Coordinates of every node: 2 or 3 per node.
-    node_values: usize,
-    /// series.csv's columns after `t`.
-    series_values: usize,
-    links: usize,
-    /// Decimals that print every frame time on its grid exactly.
-    decimals: Option<usize>,
+    frames: File,
+    series: File,
+    tensions: Option<File>,
+    columns: Columns,
 }
 
 impl Rows {
-    /// The numbers of one frame.
-    fn width(&self) -> usize {
-        let tensions = if self.tensions.is_some() {
-            self.links + 1
-        } else {
-            0
-        };
-        1 + self.node_values + self.series_values + tensions
-    }
-
     /// Writes every frame that arrives, handing the vectors back, until the
     /// simulation hangs up; then flushes.
     fn write(
@@ -91,14 +60,13 @@ impl Rows {
         spare: mpsc::SyncSender<Vec<f64>>,
     ) -> io::Result<()> {
         let mut time = Csv::new();
-        let width = self.width();
+        let width = self.columns.width();
         for batch in rows {
             for row in batch.chunks_exact(width) {
+                let (t, positions, values, tensions) = self.columns.split(row);
                 time.clear();
-                time.time(row[0], self.decimals);
+                time.time(t, self.columns.decimals);
                 let time = time.as_str();
-                let (positions, rest) = row[1..].split_at(self.node_values);
-                let (values, tensions) = rest.split_at(self.series_values);
                 self.frames.row(time, positions)?;
                 self.series.row(time, values)?;
                 if let Some(out) = &mut self.tensions {
@@ -119,14 +87,14 @@ impl Rows {
 
 /// One CSV file, its rows gathered in a [`Csv`] and written in pieces of
 /// about [`BUFFER`] bytes.
-struct Sink {
+struct File {
     file: fs::File,
     text: Csv,
 }
 
-impl Sink {
-    fn create(path: &Path) -> io::Result<Sink> {
-        Ok(Sink {
+impl File {
+    fn create(path: &Path) -> io::Result<File> {
+        Ok(File {
             file: fs::File::create(path)?,
             text: Csv::new(),
         })
@@ -157,51 +125,29 @@ impl Sink {
 }
 
 impl Writers {
-    /// Opens the files in `dir` and starts the writing thread.
-    pub fn create(
-        dir: &Path,
-        params: &CableParams,
-        layout: Layout,
-        end: End,
-        tensions: bool,
-        decimals: Option<usize>,
-    ) -> Result<Self, Error> {
-        let n = params.n();
+    /// Opens the files in `dir` for frames laid out as `columns` and starts
+    /// the writing thread.
+    pub fn create(dir: &Path, columns: &Columns) -> Result<Self, Error> {
         let open = |name: &str| {
             let path = dir.join(name);
-            Sink::create(&path).map_err(output_error(&path))
-        };
-        let (frames_header, series, dims) = match layout {
-            Layout::Planar => (
-                files::frames_header(n),
-                files::series_columns(end).to_vec(),
-                2,
-            ),
-            Layout::Spatial { moving } => (
-                files::frames_header_3d(n),
-                files::series_columns_3d(end, moving),
-                3,
-            ),
+            File::create(&path).map_err(output_error(&path))
         };
         let mut sinks = Rows {
             frames: open(files::FRAMES_CSV)?,
             series: open(files::SERIES_CSV)?,
-            tensions: if tensions {
+            tensions: if columns.tensions {
                 Some(open(files::TENSIONS_CSV)?)
             } else {
                 None
             },
-            node_values: dims * (n + 1),
-            series_values: series.len() - 1,
-            links: n,
-            decimals,
+            columns: columns.clone(),
         };
-        sinks.frames.header(&frames_header);
-        sinks.series.header(&series.join(","));
+        sinks.frames.header(&columns.frames_header());
+        sinks.series.header(&columns.series.join(","));
         if let Some(t) = &mut sinks.tensions {
-            t.header(&files::tensions_header(n));
+            t.header(&files::tensions_header(columns.links));
         }
-        let width = sinks.width();
+        let width = columns.width();
         let (rows, received) = mpsc::sync_channel(QUEUE);
         let (give_back, spare) = mpsc::sync_channel(QUEUE + 2);
         let thread = thread::Builder::new()
@@ -213,74 +159,13 @@ impl Writers {
             spare,
             thread: Some(thread),
             batch: Vec::with_capacity(BATCH * width),
-            anchored: end == End::Fixed,
-            tensions,
-            layout,
-            recovery: (layout == Layout::Planar).then(|| TensionRecovery::new(params)),
             count: 0,
         })
     }
 
-    /// A planar run's frame.
-    pub fn frame<M: CableModel + ?Sized>(&mut self, model: &M, f: &Frame<'_>) -> io::Result<()> {
-        let row = &mut self.batch;
-        row.push(f.t);
-        row.extend(f.nodes.iter().flatten());
-        let [tip_x, tip_z] = f.nodes[f.nodes.len() - 1];
-        let recovery = self.recovery.as_mut().expect("a planar run's writers");
-        let tensions = recovery.of_state(model, f.t, f.q, f.qd);
-        row.extend([
-            f.q[0],
-            f.qd[0],
-            tip_x,
-            tip_z,
-            f.energy.kinetic,
-            f.energy.potential,
-            f.dissipated,
-            tensions.top_tension(),
-        ]);
-        if self.anchored {
-            row.push(tensions.end_tension());
-        }
-        if self.tensions {
-            row.extend((1..=tensions.len()).map(|k| tensions.tension(k)));
-            row.push(tensions.end_tension());
-        }
-        self.done_frame()
-    }
-
-    /// A 3D run's frame: `y` is the heave (positive down, `−z` of the hang-off).
-    pub fn frame_3d<M: SpatialCable + ?Sized>(
-        &mut self,
-        model: &M,
-        f: &Frame<'_, 3>,
-    ) -> io::Result<()> {
-        let row = &mut self.batch;
-        row.push(f.t);
-        row.extend(f.nodes.iter().flatten());
-        let [tip_x, tip_y, tip_z] = f.nodes[f.nodes.len() - 1];
-        let tensions = space::tension::of_state(model, f.t, f.q, f.qd);
-        row.extend([
-            -f.q[2],
-            -f.qd[2],
-            tip_x,
-            tip_y,
-            tip_z,
-            f.energy.kinetic,
-            f.energy.potential,
-            f.dissipated,
-            tensions.top_tension(),
-        ]);
-        if self.anchored {
-            row.push(tensions.end_tension());
-        }
-        if self.layout == (Layout::Spatial { moving: true }) {
-            row.extend(f.nodes[0]);
-        }
-        if self.tensions {
-            row.extend((1..=model.links()).map(|k| tensions.tension(k)));
-            row.push(tensions.end_tension());
-        }
+    /// One frame's row (see [`Columns`]).
+    pub fn frame(&mut self, row: &[f64]) -> io::Result<()> {
+        self.batch.extend_from_slice(row);
         self.done_frame()
     }
 
@@ -328,5 +213,11 @@ impl Writers {
         }
         self.stop()?;
         Ok(self.count)
+    }
+}
+
+impl Sink for Writers {
+    fn frame(&mut self, row: &[f64]) -> io::Result<()> {
+        Writers::frame(self, row)
     }
 }
