@@ -19,6 +19,7 @@ mod record;
 pub mod run;
 pub mod simulation;
 mod statics;
+pub mod sweep;
 mod writers;
 
 pub use cable_plot::PlotOptions;
@@ -39,7 +40,8 @@ pub fn cli() -> Command {
              Exit codes: 0 ok; 1 the output cannot be written; 2 bad input or \
              usage (nothing written), including an --out that cable did not write \
              (it replaces only its own earlier outputs, marked by .cable-output); 3 the \
-             simulation blew up (the frames up to then under OUT.failed); 130, 143, \
+             simulation blew up (the frames up to then under OUT.failed); 4 some \
+             cases of a sweep failed or are invalid (its summary written); 130, 143, \
              129 interrupted by SIGINT, SIGTERM, SIGHUP (nothing left behind).",
         )
         .after_help("Run `cable <COMMAND> --help` for a command's input, output and errors.")
@@ -54,6 +56,7 @@ pub fn cli() -> Command {
         .subcommand(plot::command())
         .subcommand(statics::command())
         .subcommand(modes::command())
+        .subcommand(sweep::command())
 }
 
 /// `cable`'s `main`: parses the command line, runs the subcommand, prints
@@ -69,6 +72,7 @@ pub fn main() -> ExitCode {
         Some((plot::NAME, m)) => plot::run(m).map_err(anyhow::Error::from),
         Some((statics::NAME, m)) => statics::run(m).map_err(anyhow::Error::from),
         Some((modes::NAME, m)) => modes::run(m).map_err(anyhow::Error::from),
+        Some((sweep::NAME, m)) => sweep::run(m).map_err(anyhow::Error::from),
         Some(("run", m)) => run::run(m).map_err(anyhow::Error::from),
         Some(("check", m)) => run::check(m).map_err(anyhow::Error::from),
         Some(("presets", _)) => run::presets().map_err(anyhow::Error::from),
@@ -96,6 +100,9 @@ fn exit_code(err: &anyhow::Error) -> u8 {
         return e.exit_code();
     }
     if let Some(e) = err.downcast_ref::<output::Error>() {
+        return e.exit_code();
+    }
+    if let Some(e) = err.downcast_ref::<sweep::Error>() {
         return e.exit_code();
     }
     if let Some(e) = err.downcast_ref::<statics::Error>() {

@@ -1,0 +1,355 @@
+//! `cable sweep`: a base scenario run for every combination of the values
+//! given to some of its keys, in parallel (rayon), into one summary.csv.
+//!
+//! Each case is [`run_case`]: the run core reduced to a [`SummaryRow`]. The
+//! rows are in case order and, wall time apart, the same whatever `--jobs`
+//! and `--shard`. `--shard I/N` runs the cases `k ≡ I (mod N)` and writes
+//! `summary-I-of-N.csv`, so the shards of a job array share one `--out`, and
+//! their rows together are the unsharded summary's.
+
+mod case;
+pub mod values;
+
+pub use case::{
+    Base, CaseStatus, SUMMARY_COLUMNS, SummaryRow, csv_line, run_case, set_key, summary_header,
+    toml_value,
+};
+pub use values::{Axis, Shard, parse_set, parse_values, product};
+
+use std::fs;
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use clap::{Arg, ArgAction, ArgMatches, Command};
+use rayon::prelude::*;
+
+use crate::simulation::Error as RunError;
+
+/// The subcommand's name.
+pub const NAME: &str = "sweep";
+
+/// The file in a sweep's directory that says `cable sweep` made it.
+pub const MARKER: &str = ".cable-sweep";
+
+/// Exit code of a sweep some of whose cases failed or are invalid (its
+/// summary written).
+pub const INCOMPLETE: u8 = 4;
+
+/// Why a sweep failed.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// Before any case ran: bad usage or base (2), or output (1).
+    #[error(transparent)]
+    Run(#[from] RunError),
+    /// Every case ran and the summary is written, but some did not complete (4).
+    #[error("{failed} failed and {invalid} invalid of {cases} cases; see {summary}")]
+    Incomplete {
+        /// Blown up or unwritable.
+        failed: usize,
+        /// Not run: their scenario is invalid.
+        invalid: usize,
+        /// The cases run.
+        cases: usize,
+        /// The summary written.
+        summary: String,
+    },
+}
+
+impl Error {
+    /// 2 for bad usage, 1 for output that cannot be written, [`INCOMPLETE`]
+    /// when some case did not complete.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Error::Run(e) => e.exit_code(),
+            Error::Incomplete { .. } => INCOMPLETE,
+        }
+    }
+}
+
+/// `cable sweep`.
+pub fn command() -> Command {
+    Command::new(NAME)
+        .about("Run a scenario for every combination of some keys' values, into summary.csv")
+        .long_about(
+            "Runs the base scenario (a preset or a TOML file) once for every combination \
+             of the values given with --set, in parallel, and writes DIR/summary.csv: one \
+             row per case, in case order, with\n  \
+             case  the case's index (0-based; the first --set varies slowest)\n  \
+             KEY…  the values set, one column per --set\n  \
+             status  completed, failed (blew up, or its files could not be written) or \
+             invalid (its scenario is not valid; not run)\n  \
+             max_top_tension, min_top_tension  N, series.csv's top_tension\n  \
+             max_anchor_tension  N, for a fixed end (empty otherwise)\n  \
+             max_tip_excursion  m, the largest distance of the end node from where it \
+             was at t = 0\n  \
+             frames, t_end  the frames simulated and the last one's time, s\n  \
+             wall_time_s  the case's wall time (the only column that varies between runs)\n  \
+             error  why it failed or is invalid\n\
+             The extremes are over the frames simulated (up to the blow-up of a failed \
+             case). A failed or invalid case never stops the sweep.\n\n\
+             VALUES is a comma list of TOML values (0.5, 3, true, \"text\"; a bare word \
+             is a string), integer ranges a..b with both ends included (1..200 is 200 \
+             values; a..=b is the same) and number ranges a..b:step (0.5..1.5:0.25).\n\n\
+             --shard I/N runs only the cases k with k mod N = I and writes \
+             DIR/summary-I-of-N.csv instead: with a Slurm job array, --array=0-(N-1) and \
+             --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT. The shards' rows \
+             together are the whole summary's (each file has the header).\n\n\
+             DIR is created, or must be empty or a directory of cable sweep (it has \
+             .cable-sweep); the summary is written aside and renamed into place. With \
+             --keep each case's files are in DIR/cases/K as `cable run --no-pictures` \
+             writes them (a failed case's marked incomplete).\n\n\
+             EXIT CODES: 0 every case completed; 4 some failed or are invalid (the \
+             summary is written); 1 the output cannot be written; 2 bad usage, base or \
+             key (nothing run); 130, 143, 129 interrupted (nothing half-written left).",
+        )
+        .arg(
+            Arg::new("scenario")
+                .value_name("PRESET|FILE")
+                .required(true)
+                .help("The base scenario: a preset name or a scenario TOML file"),
+        )
+        .arg(
+            Arg::new("set")
+                .long("set")
+                .value_name("KEY=VALUES")
+                .action(ArgAction::Append)
+                .help("A dotted key of the scenario and its values, e.g. water.current=0.5,1.0"),
+        )
+        .arg(
+            Arg::new("jobs")
+                .long("jobs")
+                .short('j')
+                .value_name("N")
+                .value_parser(clap::value_parser!(u16).range(1..))
+                .help("Cases run at once [default: the number of CPUs]"),
+        )
+        .arg(
+            Arg::new("shard")
+                .long("shard")
+                .value_name("I/N")
+                .help("Run only the cases k with k mod N = I"),
+        )
+        .arg(
+            Arg::new("out")
+                .long("out")
+                .value_name("DIR")
+                .help("Output directory [default: out/<name>-sweep]"),
+        )
+        .arg(
+            Arg::new("keep")
+                .long("keep")
+                .action(ArgAction::SetTrue)
+                .help("Keep each case's files, in DIR/cases/K"),
+        )
+        .arg(
+            Arg::new("quiet")
+                .long("quiet")
+                .short('q')
+                .action(ArgAction::SetTrue)
+                .help("No progress on stderr"),
+        )
+}
+
+/// The cases of a sweep this process runs: index and settings.
+pub type Cases = Vec<(usize, Vec<(String, String)>)>;
+
+/// The cases of `axes` over `base` that `shard` runs; a key that `base` has
+/// not is a usage error.
+pub fn plan(base: &Base, axes: &[Axis], shard: Shard) -> Result<Cases, RunError> {
+    for (i, axis) in axes.iter().enumerate() {
+        if axes[..i].iter().any(|a| a.key == axis.key) {
+            return Err(RunError::Usage(format!(
+                "--set {}: the key is set twice",
+                axis.key
+            )));
+        }
+        base.check_key(&axis.key, &axis.values[0])
+            .map_err(RunError::Usage)?;
+    }
+    let cases = product(axes).map_err(RunError::Usage)?;
+    Ok(cases
+        .into_iter()
+        .enumerate()
+        .filter(|(k, _)| shard.runs(*k))
+        .collect())
+}
+
+/// `cable sweep`.
+pub fn run(m: &ArgMatches) -> Result<(), Error> {
+    let arg = m.get_one::<String>("scenario").expect("required");
+    let axes = m
+        .get_many::<String>("set")
+        .into_iter()
+        .flatten()
+        .map(|s| parse_set(s))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(RunError::Usage)?;
+    let shard = match m.get_one::<String>("shard") {
+        Some(s) => Shard::parse(s).map_err(RunError::Usage)?,
+        None => Shard::ALL,
+    };
+    let jobs = match m.get_one::<u16>("jobs") {
+        Some(&j) => usize::from(j),
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let base = Base::load(arg)?;
+    let cases = plan(&base, &axes, shard)?;
+    let out = match m.get_one::<String>("out") {
+        Some(o) => PathBuf::from(o),
+        None => Path::new("out").join(format!("{}-sweep", base.name())),
+    };
+    prepare_dir(&out)?;
+    let summary = out.join(if shard == Shard::ALL {
+        "summary.csv".to_owned()
+    } else {
+        format!("summary-{}-of-{}.csv", shard.index, shard.count)
+    });
+    let keep = m.get_flag("keep").then(|| out.join("cases"));
+    let quiet = m.get_flag("quiet");
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| RunError::Usage(format!("--jobs {jobs}: {e}")))?;
+    let progress = Mutex::new(crate::progress::Progress::new(
+        "{bar:40} {pos}/{len} cases, {elapsed} elapsed, ~{eta} left",
+        cases.len() as u64,
+        quiet,
+    ));
+    let done = Mutex::new(0usize);
+    let rows: Vec<SummaryRow> = pool.install(|| {
+        cases
+            .par_iter()
+            .map(|(k, settings)| {
+                let dir = keep.as_ref().map(|d| d.join(k.to_string()));
+                let row = run_case(&base, *k, settings, dir.as_deref());
+                report(&progress, &done, cases.len(), &row);
+                row
+            })
+            .collect()
+    });
+    if let Ok(p) = progress.lock() {
+        p.done();
+    }
+    let keys: Vec<&str> = axes.iter().map(|a| a.key.as_str()).collect();
+    write_summary(&summary, &keys, &rows)?;
+    let failed = rows
+        .iter()
+        .filter(|r| r.status == CaseStatus::Failed)
+        .count();
+    let invalid = rows
+        .iter()
+        .filter(|r| r.status == CaseStatus::Invalid)
+        .count();
+    if !quiet {
+        eprintln!(
+            "{}: {} cases, {} completed, {failed} failed, {invalid} invalid",
+            summary.display(),
+            rows.len(),
+            rows.len() - failed - invalid
+        );
+    }
+    if failed + invalid > 0 {
+        return Err(Error::Incomplete {
+            failed,
+            invalid,
+            cases: rows.len(),
+            summary: summary.display().to_string(),
+        });
+    }
+    Ok(())
+}
+
+/// One case done: the bar, or a line at every tenth; a line for each case
+/// that did not complete.
+fn report(
+    progress: &Mutex<crate::progress::Progress>,
+    done: &Mutex<usize>,
+    total: usize,
+    row: &SummaryRow,
+) {
+    let Ok(mut p) = progress.lock() else { return };
+    let Ok(mut n) = done.lock() else { return };
+    *n += 1;
+    if let Some(bar) = &p.bar {
+        bar.set_position(*n as u64);
+        if row.status != CaseStatus::Completed {
+            bar.println(format!(
+                "case {}: {}: {}",
+                row.case,
+                row.status.name(),
+                row.error
+            ));
+        }
+        return;
+    }
+    let count = *n;
+    p.tenths(count as f64 / total as f64, |percent| {
+        format!("{count} of {total} cases done ({percent}%)")
+    });
+}
+
+/// Creates `out` or checks that it is empty or a sweep's directory, and
+/// marks it.
+fn prepare_dir(out: &Path) -> Result<(), RunError> {
+    let refused = |reason: String| {
+        RunError::Target(crate::output::Error::Refused {
+            path: out.display().to_string(),
+            reason,
+        })
+    };
+    let io_err = |path: &Path| {
+        let path = path.display().to_string();
+        move |cause| RunError::Output { path, cause }
+    };
+    match fs::symlink_metadata(out) {
+        Ok(meta) if !meta.is_dir() => {
+            return Err(refused("exists and is not a directory".into()));
+        }
+        Ok(_) => {
+            let marked = out.join(MARKER).is_file();
+            let empty = fs::read_dir(out).map_err(io_err(out))?.next().is_none();
+            if !marked && !empty {
+                return Err(refused(format!(
+                    "is not empty and has no {MARKER}, so it is not a directory of cable \
+                     sweep; cable writes only into its own"
+                )));
+            }
+        }
+        Err(e) if e.kind() == io::ErrorKind::NotFound => {
+            fs::create_dir_all(out).map_err(io_err(out))?;
+        }
+        Err(e) => return Err(io_err(out)(e)),
+    }
+    let marker = out.join(MARKER);
+    match fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&marker)
+    {
+        Ok(mut f) => f.write_all(b"cable-sweep/1\n").map_err(io_err(&marker))?,
+        // Another shard's, or an earlier sweep's.
+        Err(e) if e.kind() == io::ErrorKind::AlreadyExists => {}
+        Err(e) => return Err(io_err(&marker)(e)),
+    }
+    Ok(())
+}
+
+/// summary.csv: the header and the rows, written aside and renamed into place.
+fn write_summary(path: &Path, keys: &[&str], rows: &[SummaryRow]) -> Result<(), RunError> {
+    let mut text = csv_line(&summary_header(keys));
+    text.push('\n');
+    for row in rows {
+        text.push_str(&row.csv_line());
+        text.push('\n');
+    }
+    let mut file = crate::output::begin_file(path)?;
+    file.file()
+        .write_all(text.as_bytes())
+        .map_err(|cause| RunError::Output {
+            path: path.display().to_string(),
+            cause,
+        })?;
+    file.commit()?;
+    Ok(())
+}

@@ -1,0 +1,324 @@
+//! `cable sweep` end to end: shards that add up to the whole, invalid and
+//! blown-up cases reported without stopping the rest, the summary's
+//! extremes against the kept cases' own files, and usage errors before
+//! anything runs.
+
+mod common;
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use cable_cli::sweep::{Base, run_case};
+use common::{TempDir, arg, cable, expect_code, text};
+
+/// A short run of `preset`: 10 links, 2 s in frames of 0.05 s, and `edits`.
+fn base(dir: &TempDir, preset: &str, edits: &[(&str, &str)]) -> PathBuf {
+    let init = cable(&["init", preset]);
+    let mut edits: Vec<(&str, &str)> = edits.to_vec();
+    edits.extend([
+        ("links", "10"),
+        ("duration", "2.0"),
+        ("frame_dt", "0.05"),
+        ("pictures", "false"),
+    ]);
+    let toml: String = text(&init.stdout)
+        .lines()
+        .map(|l| {
+            let key = l.split('=').next().unwrap_or("").trim();
+            match edits.iter().find(|(k, _)| *k == key) {
+                Some((k, v)) if !l.trim_start().starts_with('#') => format!("{k} = {v}\n"),
+                _ => format!("{l}\n"),
+            }
+        })
+        .collect();
+    let file = dir.join("base.toml");
+    fs::write(&file, toml).unwrap();
+    file
+}
+
+/// A CSV file's rows as fields (no field here holds a quoted comma but `error`, the last).
+fn rows(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_owned)
+        .collect();
+    let n = header.len();
+    let rows = lines
+        .map(|l| {
+            let mut f: Vec<String> = l.splitn(n, ',').map(str::to_owned).collect();
+            f.resize(n, String::new());
+            f
+        })
+        .collect();
+    (header, rows)
+}
+
+/// The rows without their wall time.
+fn without_wall_time(header: &[String], rows: &[Vec<String>]) -> Vec<Vec<String>> {
+    let w = header.iter().position(|h| h == "wall_time_s").unwrap();
+    rows.iter()
+        .map(|r| {
+            let mut r = r.clone();
+            r.remove(w);
+            r
+        })
+        .collect()
+}
+
+fn column<'a>(header: &[String], row: &'a [String], name: &str) -> &'a str {
+    &row[header.iter().position(|h| h == name).unwrap()]
+}
+
+const SETS: [&str; 4] = ["--set", "end.mass=20,60", "--set", "joints.damping=1..3"];
+
+#[test]
+fn the_shards_add_up_to_the_whole_summary() {
+    let dir = TempDir::new("shards");
+    let file = base(&dir, "paper-free", &[]);
+    let whole = dir.join("whole");
+    let mut args = vec![
+        "sweep",
+        arg(&file),
+        "--out",
+        arg(&whole),
+        "-q",
+        "--jobs",
+        "2",
+    ];
+    args.extend(SETS);
+    expect_code(&cable(&args), 0, "the whole sweep");
+    let (header, all) = rows(&whole.join("summary.csv"));
+    assert_eq!(
+        header[..3],
+        ["case", "end.mass", "joints.damping"].map(String::from)
+    );
+    assert_eq!(all.len(), 6);
+    assert!(
+        all.iter()
+            .all(|r| column(&header, r, "status") == "completed")
+    );
+    // The cases differ: the product is really run.
+    let tops: std::collections::BTreeSet<&str> = all
+        .iter()
+        .map(|r| column(&header, r, "max_top_tension"))
+        .collect();
+    assert_eq!(tops.len(), 6, "{all:?}");
+
+    let shards = dir.join("shards");
+    let mut union = Vec::new();
+    for i in 0..3 {
+        let shard = format!("{i}/3");
+        let mut args = vec![
+            "sweep",
+            arg(&file),
+            "--out",
+            arg(&shards),
+            "-q",
+            "--jobs",
+            "1",
+        ];
+        args.extend(["--shard", &shard]);
+        args.extend(SETS);
+        expect_code(&cable(&args), 0, "a shard");
+        let (h, r) = rows(&shards.join(format!("summary-{i}-of-3.csv")));
+        assert_eq!(h, header, "the same header in every shard");
+        assert_eq!(r.len(), 2);
+        union.extend(r);
+    }
+    union.sort_by_key(|r| r[0].parse::<usize>().unwrap());
+    assert_eq!(
+        without_wall_time(&header, &union),
+        without_wall_time(&header, &all)
+    );
+
+    // The library's case is the command's row.
+    let base = Base::load(arg(&file)).unwrap();
+    let settings = [
+        ("end.mass".to_string(), "60".to_string()),
+        ("joints.damping".to_string(), "2".to_string()),
+    ];
+    let row = run_case(&base, 4, &settings, None);
+    let mut fields = row.fields();
+    fields.remove(header.iter().position(|h| h == "wall_time_s").unwrap());
+    assert_eq!(fields, without_wall_time(&header, &all)[4]);
+}
+
+#[test]
+fn an_invalid_case_is_a_row_and_the_rest_run() {
+    let dir = TempDir::new("invalid");
+    let file = base(&dir, "paper-free", &[]);
+    let out = dir.join("out");
+    let run = cable(&[
+        "sweep",
+        arg(&file),
+        "--out",
+        arg(&out),
+        "-q",
+        "--set",
+        "end.mass=20,-5,60",
+    ]);
+    expect_code(&run, 4, "a sweep with an invalid case");
+    assert!(
+        text(&run.stderr).contains("1 invalid of 3 cases"),
+        "{}",
+        text(&run.stderr)
+    );
+    let (header, all) = rows(&out.join("summary.csv"));
+    let status: Vec<&str> = all.iter().map(|r| column(&header, r, "status")).collect();
+    assert_eq!(status, ["completed", "invalid", "completed"]);
+    let error = column(&header, &all[1], "error");
+    assert!(error.contains("end.mass"), "{error}");
+    assert!(error.contains("end.mass=-5"), "the case named: {error}");
+    assert_eq!(column(&header, &all[1], "max_top_tension"), "");
+    assert_eq!(column(&header, &all[0], "error"), "");
+    assert_eq!(column(&header, &all[2], "t_end"), "2");
+}
+
+#[test]
+fn a_blown_up_case_is_a_row_with_its_cause() {
+    let dir = TempDir::new("blow-up");
+    let file = base(
+        &dir,
+        "paper-free",
+        &[
+            ("integrator", "\"rk4\""),
+            ("frame_dt", "0.5"),
+            ("duration", "10.0"),
+            ("links", "20"),
+        ],
+    );
+    let out = dir.join("out");
+    let run = cable(&[
+        "sweep",
+        arg(&file),
+        "--out",
+        arg(&out),
+        "-q",
+        "--keep",
+        "--set",
+        "simulation.dt=0.005,0.5",
+    ]);
+    expect_code(&run, 4, "a sweep with a blow-up");
+    let (header, all) = rows(&out.join("summary.csv"));
+    assert_eq!(column(&header, &all[0], "status"), "completed");
+    assert_eq!(column(&header, &all[1], "status"), "failed");
+    let error = column(&header, &all[1], "error");
+    assert!(error.contains("blew up"), "{error}");
+    // Its frames up to the blow-up are kept, marked incomplete.
+    let manifest = fs::read_to_string(out.join("cases/1/.cable-output")).unwrap();
+    assert!(manifest.contains("\"complete\": false"), "{manifest}");
+    let json = fs::read_to_string(out.join("cases/1/run.json")).unwrap();
+    assert!(json.contains("\"status\": \"failed\""));
+}
+
+/// The largest of a CSV column.
+fn max_of(path: &Path, name: &str) -> f64 {
+    let (header, rows) = rows(path);
+    let j = header.iter().position(|h| h == name).unwrap();
+    rows.iter()
+        .map(|r| r[j].parse::<f64>().unwrap())
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+#[test]
+fn the_summary_is_the_extremes_of_the_kept_files() {
+    let dir = TempDir::new("keep");
+    let harmonic = "{ kind = \"harmonic\", amplitude = 1e4, omega = 0.6, phase = 0.0 }";
+    let file = base(&dir, "paper-fixed", &[("forcing", harmonic)]);
+    let out = dir.join("out");
+    let run = cable(&[
+        "sweep",
+        arg(&file),
+        "--out",
+        arg(&out),
+        "-q",
+        "--keep",
+        "--set",
+        "joints.stiffness=50.0..150:50",
+    ]);
+    expect_code(&run, 0, "a kept sweep");
+    let (header, all) = rows(&out.join("summary.csv"));
+    assert_eq!(all.len(), 3);
+    for row in &all {
+        let case = out.join("cases").join(&row[0]);
+        let series = case.join("series.csv");
+        let summary = |name| column(&header, row, name).parse::<f64>().unwrap();
+        assert_eq!(summary("max_top_tension"), max_of(&series, "top_tension"));
+        let neg = |p: &Path, n| {
+            let (h, r) = rows(p);
+            let j = h.iter().position(|c| c == n).unwrap();
+            r.iter()
+                .map(|r| r[j].parse::<f64>().unwrap())
+                .fold(f64::INFINITY, f64::min)
+        };
+        assert_eq!(summary("min_top_tension"), neg(&series, "top_tension"));
+        assert_eq!(
+            summary("max_anchor_tension"),
+            max_of(&series, "anchor_tension")
+        );
+        // The tip's excursion from frames.csv's last node.
+        let (h, frames) = rows(&case.join("frames.csv"));
+        let n = (h.len() - 1) / 2 - 1;
+        let tip = |r: &Vec<String>| {
+            let x: f64 = r[1 + 2 * n].parse().unwrap();
+            let z: f64 = r[2 + 2 * n].parse().unwrap();
+            (x, z)
+        };
+        let (x0, z0) = tip(&frames[0]);
+        let excursion = frames
+            .iter()
+            .map(|r| {
+                let (x, z) = tip(r);
+                ((x - x0).powi(2) + (z - z0).powi(2)).sqrt()
+            })
+            .fold(0.0, f64::max);
+        let summary_excursion = summary("max_tip_excursion");
+        assert!(
+            (summary_excursion - excursion).abs() <= 1e-12 * excursion.max(1.0),
+            "{summary_excursion} vs {excursion}"
+        );
+        assert_eq!(column(&header, row, "frames"), frames.len().to_string());
+    }
+    assert_eq!(column(&header, &all[2], "joints.stiffness"), "150.0");
+}
+
+#[test]
+fn an_unknown_key_is_a_usage_error_before_anything_runs() {
+    let dir = TempDir::new("usage");
+    let file = base(&dir, "paper-free", &[]);
+    let out = dir.join("out");
+    for (set, says) in [
+        ("cable.lenght=100", "unknown field `lenght`"),
+        ("cable.links.x=1", "`cable.links` is a value"),
+        ("cable.links=", "an empty value"),
+        ("joints.damping=3..1", "empty"),
+    ] {
+        let run = cable(&["sweep", arg(&file), "--out", arg(&out), "--set", set]);
+        expect_code(&run, 2, set);
+        assert!(
+            text(&run.stderr).contains(says),
+            "{set}: {}",
+            text(&run.stderr)
+        );
+        assert!(!out.exists(), "{set}: nothing written");
+    }
+    let run = cable(&["sweep", arg(&file), "--shard", "3/3", "--set", "end.mass=1"]);
+    expect_code(&run, 2, "a shard past the count");
+    // A directory that is not a sweep's is not written into.
+    fs::create_dir_all(&out).unwrap();
+    fs::write(out.join("thesis.tex"), "mine").unwrap();
+    let run = cable(&[
+        "sweep",
+        arg(&file),
+        "--out",
+        arg(&out),
+        "--set",
+        "end.mass=20",
+    ]);
+    expect_code(&run, 2, "a foreign directory");
+    assert_eq!(fs::read_dir(&out).unwrap().count(), 1);
+}
