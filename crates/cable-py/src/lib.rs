@@ -4,6 +4,8 @@
 //!
 //! - [`scenario`]: `Scenario` and `ScenarioError`;
 //! - [`model`]: `Model`, the terms of Eq. 9 one state or a batch at a time;
+//! - [`run`]: `run` and `Run`, the CLI's run core in memory;
+//! - [`sweep`]: one case of `cable.sweep`, as `cable sweep` runs it;
 //! - [`analysis`]: `static` and `modes`, the CLI's `cable static` / `cable modes` data;
 //! - [`arrays`]: NumPy in and out, with the expected shapes in errors;
 //! - [`guard`]: Rust panics turned into Python exceptions.
@@ -12,7 +14,9 @@ pub mod analysis;
 pub mod arrays;
 pub mod guard;
 pub mod model;
+pub mod run;
 pub mod scenario;
+pub mod sweep;
 
 use pyo3::prelude::*;
 
@@ -20,14 +24,19 @@ use pyo3::prelude::*;
 #[pymodule(name = "_cable")]
 fn cable_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
+    guard::keep_python_signals(py)?;
     m.add("ScenarioError", py.get_type::<scenario::ScenarioError>())?;
     m.add("InternalError", py.get_type::<guard::InternalError>())?;
     m.add_class::<scenario::PyScenario>()?;
     m.add_class::<model::PyModel>()?;
+    m.add_class::<run::PyRun>()?;
+    m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::presets, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::statics, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::modes, m)?)?;
     m.add_function(wrap_pyfunction!(guard::panic_for_tests, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::run_case, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::toml_text, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -253,7 +253,7 @@ pub fn initial(py: Python<'_>, s: &PyScenario) -> PyResult<(Vec<f64>, Vec<f64>)>
 }
 
 /// A Python value as a TOML value.
-fn to_toml_value(v: &Bound<'_, PyAny>) -> Result<toml::Value, String> {
+pub fn to_toml_value(v: &Bound<'_, PyAny>) -> Result<toml::Value, String> {
     if v.is_instance_of::<PyBool>() {
         return Ok(toml::Value::Boolean(
             v.extract::<bool>().map_err(|e| e.to_string())?,

@@ -12,21 +12,27 @@ parts that are plain Python (plotting, sweeps over executors).
 from ._cable import (
     InternalError,
     Model,
+    Run,
     Scenario,
     ScenarioError,
     __version__,
     modes,
     presets,
+    run,
 )
 from ._cable import static  # noqa: F401  (a keyword-like name, exported as is)
+from ._sweep import sweep
 
 __all__ = [
     "InternalError",
     "Model",
+    "Run",
     "Scenario",
     "ScenarioError",
     "__version__",
     "modes",
     "presets",
+    "run",
     "static",
+    "sweep",
 ]

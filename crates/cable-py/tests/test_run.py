@@ -1,0 +1,131 @@
+"""cable.run: the CLI's run, bit for bit, in NumPy arrays."""
+
+import json
+import signal
+import threading
+import time
+import warnings
+
+import numpy as np
+import pytest
+
+import cable
+from conftest import numeric, read_json, same_bits
+
+
+def short(preset, duration=2.0):
+    return cable.Scenario.preset(preset).set("simulation.duration", duration)
+
+
+def cli_run(cli, tmp_path, scenario, *flags):
+    path = tmp_path / "scenario.toml"
+    path.write_text(scenario.to_toml())
+    out = tmp_path / "cli"
+    cli("run", path, "--no-pictures", "--quiet", "--out", out, *flags)
+    return out
+
+
+def without_wall_times_and_model(info):
+    info = dict(info)
+    info.pop("wall_time_s")
+    info.pop("model")
+    return info
+
+
+@pytest.mark.parametrize("preset", ["paper-free", "mooring-seabed-3d"])
+def test_a_run_is_the_clis_frames_and_series_bit_for_bit(cli, tmp_path, preset):
+    s = short(preset)
+    run = cable.run(s, progress=False)
+    out = cli_run(cli, tmp_path, s)
+    header, frames = numeric(out / "frames.csv")
+    d = s.dimensions
+    assert run.nodes.shape == (len(frames), s.links + 1, d)
+    assert same_bits(run.t, frames[:, 0])
+    assert same_bits(run.nodes.reshape(len(frames), -1), frames[:, 1:])
+    header, series = numeric(out / "series.csv")
+    assert list(run.series) == header
+    for j, name in enumerate(header):
+        assert same_bits(run.series[name], series[:, j]), name
+    cli_info = read_json(out / "run.json")
+    assert without_wall_times_and_model(run.info) == without_wall_times_and_model(cli_info)
+    assert run.status == "completed" and run.frames == len(frames)
+    # Read-only arrays over Rust's own buffer (rust-numpy's container), not copies.
+    for array in [run.t, run.nodes, *run.series.values()]:
+        assert not array.flags.writeable
+        assert type(array.base).__name__ == "PySliceContainer"
+
+
+def test_tensions_when_asked(cli, tmp_path):
+    s = short("paper-fixed", 1.0)
+    run = cable.run(s, progress=False, tensions=True)
+    assert cable.run(s, progress=False).tensions is None
+    out = cli_run(cli, tmp_path, s, "--tensions")
+    _, tensions = numeric(out / "tensions.csv")
+    assert run.tensions.shape == (len(run.t), s.links + 1)
+    assert same_bits(run.tensions, tensions[:, 1:])
+
+
+def test_save_writes_the_clis_files(cli, tmp_path):
+    s = short("tether-current", 1.0)
+    run = cable.run(s, progress=False)
+    mine = tmp_path / "mine"
+    run.save(mine)
+    out = cli_run(cli, tmp_path, s)
+    names = sorted(p.name for p in out.iterdir())
+    assert sorted(p.name for p in mine.iterdir()) == names
+    for name in names:
+        if name == "run.json":
+            a, b = read_json(mine / name), read_json(out / name)
+            assert without_wall_times_and_model(a) == without_wall_times_and_model(b)
+        else:
+            assert (mine / name).read_bytes() == (out / name).read_bytes(), name
+    # Saved again over its own output: allowed; over anything else: refused.
+    run.save(mine)
+    foreign = tmp_path / "foreign"
+    foreign.mkdir()
+    (foreign / "notes.txt").write_text("mine")
+    with pytest.raises(OSError, match="cable"):
+        run.save(foreign)
+    assert (foreign / "notes.txt").read_text() == "mine"
+
+
+def test_progress_goes_to_stderr(capsys):
+    cable.run(short("paper-free", 0.5), progress=True)
+    err = capsys.readouterr().err
+    assert "paper-free: t = 0.50 s of 0.5 s (100%)" in err
+
+
+def test_a_bad_scenario_raises_before_running():
+    s = cable.Scenario.preset("paper-free")
+    with pytest.raises(cable.ScenarioError) as e:
+        s.set("simulation.frame_dt", -1.0)
+    assert e.value.field == "simulation.frame_dt"
+
+
+def test_ctrl_c_interrupts_a_long_run(tmp_path):
+    """SIGINT during a run: KeyboardInterrupt, well before the run would end,
+    also after a save (the CLI's output code, which in `cable` exits on SIGINT)."""
+    cable.run(short("paper-free", 0.2), progress=False).save(tmp_path / "saved")
+    s = cable.Scenario.preset("paper-free").set("simulation.duration", 3000)
+    timer = threading.Timer(0.5, signal.raise_signal, (signal.SIGINT,))
+    start = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        cable.run(s, progress=False)
+    assert time.monotonic() - start < 20
+    timer.cancel()
+
+
+def test_plot_without_matplotlib_says_how_to_get_it():
+    run = cable.run(short("paper-free", 0.2), progress=False)
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        with pytest.raises(ImportError, match="pip install matplotlib"):
+            run.plot()
+    else:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        fig = run.plot()
+        assert len(fig.axes) == 2
