@@ -3,11 +3,13 @@
 //!
 //! Needed beyond Rust: headless Chromium, which tests `viewer.html`
 //! (Debian's `chromium` package, installed with apt-get when missing), and
-//! Python 3 with `venv` for the Python package (`crates/cable-py`): its tests
-//! run with pytest in a virtual environment made at `target/py-venv` (kept
-//! and reused), into which pip installs maturin, NumPy, pytest and
-//! dask.distributed, and maturin builds the package (`maturin develop`, the
-//! dev profile, so that it reuses the workspace's artifacts).
+//! a C compiler `cc` for the C API's test program (Debian's `gcc`; Rust's
+//! linker usually needs it already), and Python 3 with `venv` for the Python
+//! package (`crates/cable-py`): its tests run with pytest in a virtual
+//! environment made at `target/py-venv` (kept and reused), into which pip
+//! installs maturin, NumPy, pytest and dask.distributed, and maturin builds
+//! the package (`maturin develop`, the dev profile, so that it reuses the
+//! workspace's artifacts).
 
 use std::path::Path;
 use std::process::{Command, ExitCode};
@@ -18,6 +20,7 @@ use anyhow::{Context, Result, bail};
 /// then the Python package's tests.
 pub fn test(root: &Path, args: Vec<String>) -> Result<ExitCode> {
     ensure_chromium()?;
+    ensure_cc()?;
     let python = ensure_python()?;
     let status = Command::new(env!("CARGO"))
         .current_dir(root)
@@ -69,6 +72,19 @@ fn ensure_chromium() -> Result<()> {
     apt_install(&["chromium"])?;
     if !runs("chromium") {
         bail!("chromium was installed but does not run");
+    }
+    Ok(())
+}
+
+/// A C compiler for crates/cable-capi/tests/c, from Debian's packages.
+fn ensure_cc() -> Result<()> {
+    if runs("cc") {
+        return Ok(());
+    }
+    eprintln!("xtask test: cc is missing; installing Debian's gcc");
+    apt_install(&["gcc", "libc6-dev"])?;
+    if !runs("cc") {
+        bail!("gcc was installed but `cc` does not run");
     }
     Ok(())
 }
