@@ -6,12 +6,14 @@
 //! - [`model`]: `Model`, the terms of Eq. 9 one state or a batch at a time;
 //! - [`run`]: `run` and `Run`, the CLI's run core in memory;
 //! - [`sweep`]: one case of `cable.sweep`, as `cable sweep` runs it;
+//! - [`coupled`]: `Coupled`, the coupling stepper for vessel simulators;
 //! - [`analysis`]: `static` and `modes`, the CLI's `cable static` / `cable modes` data;
 //! - [`arrays`]: NumPy in and out, with the expected shapes in errors;
 //! - [`guard`]: Rust panics turned into Python exceptions.
 
 pub mod analysis;
 pub mod arrays;
+pub mod coupled;
 pub mod guard;
 pub mod model;
 pub mod run;
@@ -30,6 +32,7 @@ fn cable_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scenario::PyScenario>()?;
     m.add_class::<model::PyModel>()?;
     m.add_class::<run::PyRun>()?;
+    m.add_class::<coupled::PyCoupled>()?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::presets, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::statics, m)?)?;

@@ -10,6 +10,7 @@ parts that are plain Python (plotting, sweeps over executors).
 """
 
 from ._cable import (
+    Coupled,
     InternalError,
     Model,
     Run,
@@ -24,6 +25,7 @@ from ._cable import static  # noqa: F401  (a keyword-like name, exported as is)
 from ._sweep import sweep
 
 __all__ = [
+    "Coupled",
     "InternalError",
     "Model",
     "Run",
