@@ -483,3 +483,44 @@ fn fill(row: &mut SummaryRow, e: &Extremes) {
     t.time(e.t_end, e.decimals);
     row.t_end = Some(t.as_str().parse().unwrap_or(e.t_end));
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_scenario_read_back_as_a_base_is_itself() {
+        for (name, _) in cable_scenario::PRESETS {
+            let s = Scenario::preset(name).unwrap();
+            let base = Base::from_scenario(&s).unwrap();
+            let again = base.with(&[], &RunFlags::default()).unwrap();
+            assert_eq!(again, s, "{name}");
+        }
+    }
+
+    #[test]
+    fn settings_reach_the_scenario() {
+        let base = Base::load("paper-free").unwrap();
+        let set = |k: &str, v: &str| (k.to_string(), v.to_string());
+        let s = base
+            .with(
+                &[
+                    set("cable.links", "12"),
+                    set("water.current", "1"),
+                    set("initial.shape", "vertical"),
+                ],
+                &RunFlags::default(),
+            )
+            .unwrap();
+        assert_eq!(s.cable.links, 12);
+        assert_eq!(s.water.current, 1.0);
+        let err = base
+            .with(&[set("cable.links", "1.5")], &RunFlags::default())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.starts_with("paper-free with cable.links=1.5: `cable.links`: invalid type"),
+            "{err}"
+        );
+    }
+}

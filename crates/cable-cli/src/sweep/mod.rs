@@ -207,27 +207,15 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     });
     let keep = m.get_flag("keep").then(|| out.join("cases"));
     let quiet = m.get_flag("quiet");
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs)
-        .build()
-        .map_err(|e| RunError::Usage(format!("--jobs {jobs}: {e}")))?;
     let progress = Mutex::new(crate::progress::Progress::new(
         "{bar:40} {pos}/{len} cases, {elapsed} elapsed, ~{eta} left",
         cases.len() as u64,
         quiet,
     ));
     let done = Mutex::new(0usize);
-    let rows: Vec<SummaryRow> = pool.install(|| {
-        cases
-            .par_iter()
-            .map(|(k, settings)| {
-                let dir = keep.as_ref().map(|d| d.join(k.to_string()));
-                let row = run_case(&base, *k, settings, dir.as_deref());
-                report(&progress, &done, cases.len(), &row);
-                row
-            })
-            .collect()
-    });
+    let rows = run_cases(&base, &cases, jobs, keep.as_deref(), &|row| {
+        report(&progress, &done, cases.len(), row);
+    })?;
     if let Ok(p) = progress.lock() {
         p.done();
     }
@@ -258,6 +246,33 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         });
     }
     Ok(())
+}
+
+/// Runs `cases` of `base` on `jobs` threads (each case on one), calling
+/// `done` as each ends; the rows in the order of `cases`. With `keep`, case
+/// `K`'s files go to `keep/K`.
+pub fn run_cases(
+    base: &Base,
+    cases: &[(usize, Vec<(String, String)>)],
+    jobs: usize,
+    keep: Option<&Path>,
+    done: &(dyn Fn(&SummaryRow) + Sync),
+) -> Result<Vec<SummaryRow>, RunError> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| RunError::Usage(format!("--jobs {jobs}: {e}")))?;
+    Ok(pool.install(|| {
+        cases
+            .par_iter()
+            .map(|(k, settings)| {
+                let dir = keep.map(|d| d.join(k.to_string()));
+                let row = run_case(base, *k, settings, dir.as_deref());
+                done(&row);
+                row
+            })
+            .collect()
+    }))
 }
 
 /// One case done: the bar, or a line at every tenth; a line for each case
