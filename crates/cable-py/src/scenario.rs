@@ -133,20 +133,40 @@ impl PyScenario {
     }
 
     /// A new scenario with the dotted `field` set to `value` (bool, int,
-    /// float, str, or a list of them), validated again.
-    fn set(&self, py: Python<'_>, field: &str, value: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let value = to_toml_value(value).map_err(|why| {
-            single_error(
-                py,
-                &self.origin,
-                Some(field),
-                format!("cannot set it: {why}"),
-            )
-        })?;
-        let shown = value.to_string();
-        let file = format!("{} with {field} = {shown}", self.origin);
-        let text = with_field(&self.inner.to_toml(), field, value)
-            .map_err(|why| single_error(py, &file, Some(field), why))?;
+    /// float, str, or a list of them), validated again; or with every
+    /// `{field: value}` of a dict set, then validated once (for fields that
+    /// must change together).
+    #[pyo3(signature = (field, value = None))]
+    fn set(
+        &self,
+        py: Python<'_>,
+        field: &Bound<'_, PyAny>,
+        value: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let changes: Vec<(String, Bound<'_, PyAny>)> = match (field.cast::<PyDict>(), value) {
+            (Ok(dict), None) => dict
+                .iter()
+                .map(|(k, v)| Ok((k.extract::<String>()?, v)))
+                .collect::<PyResult<_>>()?,
+            (Err(_), Some(v)) => vec![(field.extract::<String>()?, v.clone())],
+            _ => {
+                return Err(pyo3::exceptions::PyTypeError::new_err(
+                    "set(field, value) or set({field: value, ...})",
+                ));
+            }
+        };
+        let mut text = self.inner.to_toml();
+        let mut shown = Vec::new();
+        for (field, value) in &changes {
+            let value = to_toml_value(value).map_err(|why| {
+                single_error(py, &self.origin, Some(field), format!("cannot set it: {why}"))
+            })?;
+            shown.push(format!("{field} = {value}"));
+            let file = format!("{} with {}", self.origin, shown.join(", "));
+            text = with_field(&text, field, value)
+                .map_err(|why| single_error(py, &file, Some(field), why))?;
+        }
+        let file = format!("{} with {}", self.origin, shown.join(", "));
         let mut inner = Scenario::parse(&text, &file).map_err(|e| {
             // The line would be of the regenerated text: leave it out.
             let e = match e {

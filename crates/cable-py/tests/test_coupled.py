@@ -10,9 +10,9 @@ from conftest import same_bits
 @pytest.fixture()
 def moored():
     """paper-fixed, 10 links, from its static shape to an anchor 150 m out and down."""
-    text = cable.Scenario.preset("paper-fixed").set("cable.links", 10).to_toml()
-    text = text.replace('shape = "l"', 'shape = "static"\nanchor = [150.0, -150.0]')
-    return cable.Scenario.from_toml(text)
+    return cable.Scenario.preset("paper-fixed").set(
+        {"cable.links": 10, "initial.shape": "static", "initial.anchor": [150.0, -150.0]}
+    )
 
 
 def test_the_force_at_rest_is_the_static_hang_off_force(moored):

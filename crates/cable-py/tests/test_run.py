@@ -1,6 +1,7 @@
 """cable.run: the CLI's run, bit for bit, in NumPy arrays."""
 
 import json
+import os
 import signal
 import threading
 import time
@@ -106,14 +107,21 @@ def test_ctrl_c_interrupts_a_long_run(tmp_path):
     """SIGINT during a run: KeyboardInterrupt, well before the run would end,
     also after a save (the CLI's output code, which in `cable` exits on SIGINT)."""
     cable.run(short("paper-free", 0.2), progress=False).save(tmp_path / "saved")
-    s = cable.Scenario.preset("paper-free").set("simulation.duration", 3000)
-    timer = threading.Timer(0.5, signal.raise_signal, (signal.SIGINT,))
-    start = time.monotonic()
-    timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        cable.run(s, progress=False)
-    assert time.monotonic() - start < 20
-    timer.cancel()
+    # Minutes of work: the seabed's contact is stiff.
+    s = cable.Scenario.preset("mooring-seabed").set("simulation.duration", 2000)
+    # Python's own handler, also where the suite was started with SIGINT ignored
+    # (a background job); the run must leave it in charge.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
+    try:
+        start = time.monotonic()
+        timer.start()
+        with pytest.raises(KeyboardInterrupt):
+            cable.run(s, progress=False)
+        assert time.monotonic() - start < 10
+    finally:
+        timer.cancel()
+        signal.signal(signal.SIGINT, previous)
 
 
 def test_plot_without_matplotlib_says_how_to_get_it():

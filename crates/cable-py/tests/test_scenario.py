@@ -23,6 +23,12 @@ def test_set_returns_a_new_validated_scenario():
     t = s.set("cable.links", 40)
     assert (s.links, t.links) == (60, 40)
     assert t != s
+    # Fields that must change together, at once.
+    fixed = cable.Scenario.preset("paper-fixed")
+    with pytest.raises(cable.ScenarioError, match="initial.anchor"):
+        fixed.set("initial.shape", "static")
+    both = fixed.set({"initial.shape": "static", "initial.anchor": [150.0, -150.0]})
+    assert 'anchor = [150.0, -150.0]' in both.to_toml()
     # An int for a float field is taken as a float.
     assert "duration = 2.0" in s.set("simulation.duration", 2).to_toml()
 
