@@ -22,9 +22,11 @@ pub fn test(root: &Path, args: Vec<String>) -> Result<ExitCode> {
     ensure_chromium()?;
     ensure_cc()?;
     let python = ensure_python()?;
+    // cable-py has no Rust tests: maturin builds it next, with PyO3 set for
+    // an extension module, so building it here too would build PyO3 twice.
     let status = Command::new(env!("CARGO"))
         .current_dir(root)
-        .args(["test", "--workspace"])
+        .args(["test", "--workspace", "--exclude", "cable-py"])
         .args(&args)
         .status()
         .context("running cargo test")?;

@@ -159,7 +159,12 @@ impl PyScenario {
         let mut shown = Vec::new();
         for (field, value) in &changes {
             let value = to_toml_value(value).map_err(|why| {
-                single_error(py, &self.origin, Some(field), format!("cannot set it: {why}"))
+                single_error(
+                    py,
+                    &self.origin,
+                    Some(field),
+                    format!("cannot set it: {why}"),
+                )
             })?;
             shown.push(format!("{field} = {value}"));
             let file = format!("{} with {}", self.origin, shown.join(", "));

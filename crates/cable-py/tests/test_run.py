@@ -137,3 +137,28 @@ def test_plot_without_matplotlib_says_how_to_get_it():
         matplotlib.use("Agg")
         fig = run.plot()
         assert len(fig.axes) == 2
+
+
+def test_the_gil_is_released_while_rust_works():
+    """Another Python thread keeps running during a run: its 1 ms sleeps are
+    not held up (were the GIL held, each would wait for the run to let go of
+    it, at best at its 50 ms signal polls)."""
+    stamps, done = [], threading.Event()
+
+    def tick():
+        while not done.is_set():
+            stamps.append(time.monotonic())
+            time.sleep(0.001)
+
+    ticker = threading.Thread(target=tick)
+    ticker.start()
+    try:
+        start = time.monotonic()
+        cable.run(cable.Scenario.preset("mooring-seabed").set("simulation.duration", 4), progress=False)
+        end = time.monotonic()
+    finally:
+        done.set()
+        ticker.join()
+    during = np.array([s for s in stamps if start <= s <= end])
+    assert end - start > 0.1 and len(during) > 10
+    assert np.median(np.diff(during)) < 0.02

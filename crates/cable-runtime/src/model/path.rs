@@ -374,7 +374,11 @@ mod tests {
     fn a_hermite_piece_is_the_cubic_through_its_ends() {
         let cubic = |t: f64| {
             (
-                [1.0 + 2.0 * t - 0.5 * t * t + 0.25 * t * t * t, -t, 0.3 * t * t],
+                [
+                    1.0 + 2.0 * t - 0.5 * t * t + 0.25 * t * t * t,
+                    -t,
+                    0.3 * t * t,
+                ],
                 [2.0 - t + 0.75 * t * t, -1.0, 0.6 * t],
                 [-1.0 + 1.5 * t, 0.0, 0.6],
             )
@@ -405,7 +409,14 @@ mod tests {
             assert_eq!(g.position(2.0)[k], p0[k]);
         }
         assert!(!h.is_planar() && !h.is_vertical());
-        let heave = Hermite::new(0.0, 1.0, [0.0, 0.0, 1.0], [0.0; 3], [0.0, 0.0, 2.0], [0.0; 3]);
+        let heave = Hermite::new(
+            0.0,
+            1.0,
+            [0.0, 0.0, 1.0],
+            [0.0; 3],
+            [0.0, 0.0, 2.0],
+            [0.0; 3],
+        );
         assert!(Path::Hermite(heave).is_vertical());
     }
 
