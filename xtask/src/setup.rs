@@ -22,11 +22,13 @@ pub fn test(root: &Path, args: Vec<String>) -> Result<ExitCode> {
     ensure_chromium()?;
     ensure_cc()?;
     let python = ensure_python()?;
-    // cable-py has no Rust tests: maturin builds it next, with PyO3 set for
-    // an extension module, so building it here too would build PyO3 twice.
+    // cable-py is built here too (it has no Rust tests): left out, the
+    // features of the crates it shares with the rest (syn's, through PyO3's
+    // macros) would differ, and maturin's build would rebuild them and
+    // everything above them, cable-runtime included.
     let status = Command::new(env!("CARGO"))
         .current_dir(root)
-        .args(["test", "--workspace", "--exclude", "cable-py"])
+        .args(["test", "--workspace"])
         .args(&args)
         .status()
         .context("running cargo test")?;

@@ -209,6 +209,16 @@ impl PyScenario {
         ))
     }
 
+    /// The directory its relative paths (`platform.track`) are read from:
+    /// the file's for `load`, else None (the current directory).
+    #[getter]
+    fn source_dir(&self) -> Option<String> {
+        self.inner
+            .source_dir
+            .as_ref()
+            .map(|d| d.display().to_string())
+    }
+
     /// The scenario's name.
     #[getter]
     fn name(&self) -> &str {
@@ -244,14 +254,28 @@ impl PyScenario {
         )
     }
 
-    /// Pickled as its TOML text (for executors in other processes).
+    /// Pickled as its TOML text, origin and source directory (for executors
+    /// in other processes).
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
         let py = slf.py();
         let me = slf.get();
-        let cls = py.get_type::<PyScenario>();
-        let from_toml = cls.getattr("from_toml")?;
-        let args = PyTuple::new(py, [me.inner.to_toml(), me.origin.clone()])?;
-        PyTuple::new(py, [from_toml, args.into_any()])
+        let restore = py.get_type::<PyScenario>().getattr("_restore")?;
+        let dir = me.inner.source_dir.as_ref().map(|d| d.display().to_string());
+        let args = (me.inner.to_toml(), me.origin.clone(), dir).into_pyobject(py)?;
+        PyTuple::new(py, [restore, args.into_any()])
+    }
+
+    /// The inverse of `__reduce__`.
+    #[staticmethod]
+    fn _restore(py: Python<'_>, text: &str, origin: &str, source_dir: Option<PathBuf>) -> PyResult<Self> {
+        let mut inner = Scenario::parse(text, origin).map_err(|e| scenario_error(py, &e))?;
+        inner.source_dir = source_dir;
+        let out = PyScenario {
+            inner,
+            origin: origin.to_string(),
+        };
+        out.validated(py, &RunFlags::default())?;
+        Ok(out)
     }
 }
 

@@ -9,21 +9,33 @@ use pyo3::types::PyDict;
 use crate::guard::guarded;
 use crate::scenario::scenario_error;
 
-/// One case: `base` (scenario TOML text, named `source` in errors) with
-/// `settings` (key, TOML value text) applied, simulated and summarised.
-/// Never raises for a bad case: its row says `invalid` or `failed`.
+/// One case: `base` (scenario TOML text, named `source` in errors, its
+/// relative paths read from `source_dir`) with `settings` (key, TOML value
+/// text) applied, simulated and summarised. Never raises for a bad case:
+/// its row says `invalid` or `failed`.
 #[pyfunction(name = "_run_case")]
+#[pyo3(signature = (base, source, case, settings, source_dir = None))]
 pub fn run_case<'py>(
     py: Python<'py>,
     base: &str,
     source: &str,
     case: usize,
     settings: Vec<(String, String)>,
+    source_dir: Option<std::path::PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let base = Base::from_toml(base, source).map_err(|e| match e {
+    let bad = |e| match e {
         cable_cli::simulation::Error::Scenario(e) => scenario_error(py, &e),
         other => pyo3::exceptions::PyValueError::new_err(other.to_string()),
-    })?;
+    };
+    let base = match source_dir {
+        None => Base::from_toml(base, source).map_err(bad)?,
+        Some(dir) => {
+            let mut scenario = cable_scenario::Scenario::parse(base, source)
+                .map_err(|e| scenario_error(py, &e))?;
+            scenario.source_dir = Some(dir);
+            Base::from_scenario(&scenario).map_err(bad)?
+        }
+    };
     let row = py.detach(|| guarded(|| Ok(cli_case(&base, case, &settings, None))))?;
     let dict = PyDict::new(py);
     dict.set_item("case", row.case)?;

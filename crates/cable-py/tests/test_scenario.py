@@ -78,6 +78,14 @@ def test_malformed_toml_and_unknown_presets():
         cable.Scenario.load("/nonexistent/scenario.toml")
 
 
-def test_scenarios_pickle_as_their_toml():
+def test_scenarios_pickle_as_their_toml(tmp_path):
     s = cable.Scenario.preset("tether-current").set("simulation.duration", 3)
     assert pickle.loads(pickle.dumps(s)) == s
+    # A file's directory goes along: its relative paths (platform.track) still resolve.
+    (tmp_path / "sub").mkdir()
+    path = tmp_path / "sub" / "s.toml"
+    path.write_text(s.to_toml())
+    loaded = cable.Scenario.load(path)
+    assert loaded.source_dir == str(tmp_path / "sub") and s.source_dir is None
+    again = pickle.loads(pickle.dumps(loaded))
+    assert again == loaded and again.source_dir == loaded.source_dir

@@ -7,7 +7,7 @@ from . import _cable
 
 
 def run_case(task):
-    """One task: (base TOML, source, case index, [(key, TOML text), ...]).
+    """One task: (base TOML, source, case index, [(key, TOML text), ...], source dir).
 
     A module-level function of plain strings, so that it pickles to other
     processes and machines (dask.distributed, Ray, ProcessPoolExecutor).
@@ -33,10 +33,10 @@ def sweep(base, settings, executor=None):
     """
     keys = list(settings)
     axes = [list(settings[k]) for k in keys]
-    text, source = base.to_toml(), base.name
+    text, source, where = base.to_toml(), base.name, base.source_dir
     cases = list(itertools.product(*axes))
     tasks = [
-        (text, source, i, [(k, _cable._toml_text(v)) for k, v in zip(keys, values)])
+        (text, source, i, [(k, _cable._toml_text(v)) for k, v in zip(keys, values)], where)
         for i, values in enumerate(cases)
     ]
     if executor is None:
