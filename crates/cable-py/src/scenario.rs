@@ -260,14 +260,23 @@ impl PyScenario {
         let py = slf.py();
         let me = slf.get();
         let restore = py.get_type::<PyScenario>().getattr("_restore")?;
-        let dir = me.inner.source_dir.as_ref().map(|d| d.display().to_string());
+        let dir = me
+            .inner
+            .source_dir
+            .as_ref()
+            .map(|d| d.display().to_string());
         let args = (me.inner.to_toml(), me.origin.clone(), dir).into_pyobject(py)?;
         PyTuple::new(py, [restore, args.into_any()])
     }
 
     /// The inverse of `__reduce__`.
     #[staticmethod]
-    fn _restore(py: Python<'_>, text: &str, origin: &str, source_dir: Option<PathBuf>) -> PyResult<Self> {
+    fn _restore(
+        py: Python<'_>,
+        text: &str,
+        origin: &str,
+        source_dir: Option<PathBuf>,
+    ) -> PyResult<Self> {
         let mut inner = Scenario::parse(text, origin).map_err(|e| scenario_error(py, &e))?;
         inner.source_dir = source_dir;
         let out = PyScenario {
