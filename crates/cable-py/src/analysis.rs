@@ -8,7 +8,7 @@ use cable_runtime::{CableParams, End};
 use cable_scenario::output as files;
 use cable_scenario::{Scenario, Shape};
 use numpy::IntoPyArray;
-use pyo3::exceptions::PyRuntimeError;
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -72,9 +72,7 @@ fn solve(
     py.detach(|| {
         guarded(|| {
             cable_runtime::analysis::statics::solve_with(params, s.initial.y, s.anchor(), &options)
-                .map_err(|cause| {
-                    PyRuntimeError::new_err(format!("{}: {cause}; nothing written", s.name))
-                })
+                .map_err(|cause| PyValueError::new_err(format!("{}: {cause}", s.name)))
         })
     })
 }
@@ -106,8 +104,8 @@ fn columns<'py>(
 
 /// The static equilibrium, as `cable static` writes it: `nodes` (shape.csv's
 /// positions, (n + 1, 2 or 3)), `tensions` (tensions.csv's columns as
-/// arrays), `info` (static.json as a dict). Raises RuntimeError when the
-/// solve does not converge.
+/// arrays), `info` (static.json as a dict). Raises ValueError when there is
+/// no equilibrium (the CLI's exit 2, bad input).
 #[pyfunction(name = "static")]
 pub fn statics<'py>(py: Python<'py>, scenario: &PyScenario) -> PyResult<Bound<'py, PyDict>> {
     let s = &scenario.inner;
@@ -213,14 +211,12 @@ pub fn modes<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = &scenario.inner;
     if count == 0 {
-        return Err(pyo3::exceptions::PyValueError::new_err(
-            "count must be at least 1",
-        ));
+        return Err(PyValueError::new_err("count must be at least 1"));
     }
     let (params, heading) = prepare(py, scenario)?;
     let eq = solve(py, s, &params, false)?;
     let three = s.dimensions() == 3;
-    let failed = |cause: modal::ModesError| PyRuntimeError::new_err(format!("{}: {cause}", s.name));
+    let failed = |cause: modal::ModesError| PyValueError::new_err(format!("{}: {cause}", s.name));
     let all: Vec<(Mode, bool)> = py.detach(|| {
         guarded(|| {
             let mut all: Vec<(Mode, bool)> = modal::natural_modes(&params, &eq)

@@ -57,5 +57,5 @@ def test_modes_are_the_clis(cli, tmp_path, preset):
 def test_no_equilibrium_is_an_error():
     s = cable.Scenario.preset("paper-fixed")
     text = s.to_toml().replace('shape = "l"', 'shape = "static"\nanchor = [250.0, -10.0]')
-    with pytest.raises((RuntimeError, cable.ScenarioError), match="equilibrium"):
+    with pytest.raises(ValueError, match="no static equilibrium"):
         cable.static(cable.Scenario.from_toml(text))
