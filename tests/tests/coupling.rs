@@ -5,10 +5,10 @@
 use cable_runtime::analysis::statics;
 use cable_runtime::coupling::{Coupled, CouplingError, static_fairlead_force_3d};
 use cable_runtime::integrate::Integrator;
-use cable_runtime::model::params::{Motion, Path, Track};
+use cable_runtime::model::params::{Motion, Path, Seabed, Track};
 use cable_runtime::simulate::{self, Schedule};
 use cable_runtime::space::{self, DynamicCable3};
-use cable_runtime::{CableModel, CableParams, DynamicCable, End};
+use cable_runtime::{CableModel, CableParams, DynamicCable, End, Waves};
 
 /// Knots of the hang-off's track, s apart: also the coupling step.
 const KNOT: f64 = 0.1;
@@ -151,6 +151,68 @@ fn the_stepper_reproduces_a_prescribed_heave_in_the_plane() {
     eprintln!("plane: largest node deviation {worst:e} m");
 }
 
+/// Kinematics that are not a spline (a harmonic surge and heave) are only
+/// sampled at the steps: between them the Hermite cubic is off by `O(dt⁴)`
+/// in position and `O(dt²)` in acceleration, but the acceleration's error
+/// averages out over a step: the nodes converge at fourth order (7.4e-7 m
+/// at 0.1 s steps, 4.7e-8 m at 0.05 s, for 2 m of surge).
+#[test]
+fn hermite_steps_converge_on_a_harmonic_motion() {
+    let duration = 4.0;
+    let mut p = CableParams::paper(10, End::Free);
+    let path = Path::Signals {
+        surge: Waves::regular(2.0, 1.2, 0.3),
+        sway: Waves::new(Vec::new()),
+        heave: Waves::regular(1.0, 0.9, 0.0),
+    };
+    p.platform.motion = Motion::Path(path.clone());
+    let (mut q0, mut qd0) = space::from_planar(&[0.0; 11], &[0.0; 11]);
+    q0[..3].copy_from_slice(&path.position(0.0));
+    qd0[..3].copy_from_slice(&path.velocity(0.0));
+    let integrator = Integrator::rk4(RK4_DT);
+    let model = DynamicCable3::new(&p).unwrap();
+    let mut frames = Vec::new();
+    let schedule = Schedule {
+        duration,
+        frame_dt: KNOT,
+    };
+    space::run(
+        &model,
+        &integrator,
+        schedule,
+        &q0,
+        &qd0,
+        |f| -> Result<(), ()> {
+            frames.push(f.nodes.to_vec());
+            Ok(())
+        },
+    )
+    .unwrap();
+    let deviation = |per_knot: usize| {
+        let mut c = Coupled::spatial(&p, integrator, &q0, &qd0).unwrap();
+        let mut worst: f64 = 0.0;
+        for k in 1..=(frames.len() - 1) * per_knot {
+            let t1 = k as f64 * KNOT / per_knot as f64;
+            let t = c.time();
+            c.step(
+                t,
+                t1 - t,
+                &path.position(t1),
+                &path.velocity(t1),
+                &path.acceleration(t1),
+            )
+            .unwrap();
+            if k % per_knot == 0 {
+                worst = worst.max(max_distance(&c.nodes(), &frames[k / per_knot]));
+            }
+        }
+        worst
+    };
+    let (coarse, fine) = (deviation(1), deviation(2));
+    eprintln!("harmonic: largest node deviation {coarse:e} m (dt 0.1 s), {fine:e} m (dt 0.05 s)");
+    assert!(fine < coarse / 8.0 && coarse < 1e-5, "{coarse:e} {fine:e}");
+}
+
 fn spatial_stepper() -> (Coupled, Path) {
     let mut p = CableParams::paper(8, End::Free);
     let path = Path::Track(track(2.0, 1.0, 1.0));
@@ -289,6 +351,71 @@ fn anchored(n: usize, anchor: [f64; 2], k: f64) -> (CableParams, Vec<f64>) {
     (p, eq.q)
 }
 
+/// `K` of `c` against central differences of the static force with a
+/// `h` m step, within `tol` of the largest entry; returns `K`.
+/// (`y` is left out on a sloped bed, where its steps leave the solver's plane.)
+fn check_stiffness(
+    c: &Coupled,
+    p: &CableParams,
+    anchor: Option<[f64; 3]>,
+    h: f64,
+    tol: f64,
+) -> Vec<f64> {
+    let k = c.stiffness().unwrap();
+    let d = c.dimensions();
+    let sloped = p.seabed.is_some_and(|b| b.slope != [0.0, 0.0]);
+    let axes: &[usize] = if d == 2 || sloped {
+        &[0, 2]
+    } else {
+        &[0, 1, 2]
+    };
+    let column = |a: usize| if d == 2 { a / 2 } else { a };
+    let mut worst: f64 = 0.0;
+    let scale = k.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    for &a in axes {
+        let (mut plus, mut minus) = (c.nodes()[0], c.nodes()[0]);
+        plus[a] += h;
+        minus[a] -= h;
+        let fp = static_fairlead_force_3d(p, plus, anchor).unwrap();
+        let fm = static_fairlead_force_3d(p, minus, anchor).unwrap();
+        for &b in axes {
+            let fd = -(fp[b] - fm[b]) / (2.0 * h);
+            let (r, s) = (column(b), column(a));
+            let err = (k[r * d + s] - fd).abs() / scale;
+            assert!(err < tol, "K[{r}][{s}] = {} vs {fd}: {err:e}", k[r * d + s]);
+            worst = worst.max(err);
+        }
+    }
+    eprintln!("K against differences of {h} m: {worst:e} of the largest entry");
+    k
+}
+
+/// On a sloped seabed (the bed moves with the hang-off in the static solve,
+/// as seen from it) the stiffness is the static force's derivative too, in
+/// the plane and in space; the contact's penalty makes the force less
+/// smooth, hence 1e-3.
+#[test]
+fn the_stiffness_on_a_sloped_seabed() {
+    let mut p = CableParams::paper(30, End::Fixed);
+    p.platform.motion = Motion::Fixed;
+    p.seabed = Some(Seabed {
+        depth: 100.0,
+        slope: [0.02, 0.0],
+        ..Seabed::default()
+    });
+    let anchor = [200.0, -100.0 + 0.02 * 200.0];
+    let q = statics::solve(&p, 0.0, Some(anchor)).unwrap().q;
+    let qd = vec![0.0; q.len()];
+    let planar = Coupled::planar(&p, Integrator::rk4(0.01), &q, &qd).unwrap();
+    let (q3, qd3) = space::from_planar(&q, &qd);
+    let spatial = Coupled::spatial(&p, Integrator::rk4(0.01), &q3, &qd3).unwrap();
+    let a3 = Some([anchor[0], 0.0, anchor[1]]);
+    let k2 = check_stiffness(&planar, &p, a3, 1e-4, 1e-3);
+    let k3 = check_stiffness(&spatial, &p, a3, 1e-4, 1e-3);
+    eprintln!("seabed: K = {k2:?} (plane), {k3:?} (space)");
+    assert!((k3[0] - k2[0]).abs() < 1e-9 * k2[0] && k2[0] > 0.0);
+}
+
 /// `K` against central differences of the static fairlead force with a
 /// 1e-4 m step (the solver's residual, ~1e-11 of the 5 kN weight, gives
 /// them ~1e-3 N/m of noise, against stiffnesses of tens to thousands of
@@ -296,33 +423,15 @@ fn anchored(n: usize, anchor: [f64; 2], k: f64) -> (CableParams, Vec<f64>) {
 #[test]
 fn the_stiffness_is_the_derivative_of_the_static_fairlead_force() {
     let (p, q) = anchored(20, [160.0, -150.0], 1.0);
-    let planar = Coupled::planar(&p, Integrator::rk4(0.01), &q, &vec![0.0; q.len()]).unwrap();
-    let (q3, qd3) = space::from_planar(&q, &vec![0.0; q.len()]);
+    let qd = vec![0.0; q.len()];
+    let planar = Coupled::planar(&p, Integrator::rk4(0.01), &q, &qd).unwrap();
+    let (q3, qd3) = space::from_planar(&q, &qd);
     let spatial = Coupled::spatial(&p, Integrator::rk4(0.01), &q3, &qd3).unwrap();
     let anchor = Some(spatial.nodes()[20]);
-    let h = 1e-4;
     for c in [&planar, &spatial] {
-        let k = c.stiffness().unwrap();
-        let d = c.dimensions();
-        let axes: &[usize] = if d == 2 { &[0, 2] } else { &[0, 1, 2] };
-        let scale = k.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        for (j, &a) in axes.iter().enumerate() {
-            let (mut plus, mut minus) = (c.nodes()[0], c.nodes()[0]);
-            plus[a] += h;
-            minus[a] -= h;
-            let fp = static_fairlead_force_3d(&p, plus, anchor).unwrap();
-            let fm = static_fairlead_force_3d(&p, minus, anchor).unwrap();
-            for (i, &b) in axes.iter().enumerate() {
-                let fd = -(fp[b] - fm[b]) / (2.0 * h);
-                let err = (k[i * d + j] - fd).abs() / scale;
-                assert!(
-                    err < 1e-4,
-                    "K[{i}][{j}] = {} vs {fd}: {err:e}",
-                    k[i * d + j]
-                );
-            }
-        }
+        let k = check_stiffness(c, &p, anchor, 1e-4, 1e-4);
         // A line pulls back: positive along the line and upward.
+        let d = c.dimensions();
         assert!(k[0] > 0.0 && k[d * d - 1] > 0.0, "{k:?}");
     }
     // Sideways the line turns about its anchor: K_yy = H / ρ (ρ = 160 m).
@@ -349,6 +458,25 @@ fn catenary_horizontal_stiffness(h: f64, v: f64, w: f64, l: f64) -> f64 {
     dz_dv / (dx_dh * dz_dv - dx_dv * dz_dh)
 }
 
+/// The catenary's `(H, V)` with spans `(x, z)`, by Newton's method on the
+/// spans above with their exact Jacobian.
+fn catenary_pull(x: f64, z: f64, w: f64, l: f64) -> (f64, f64) {
+    let (mut h, mut v) = (0.5 * w * l, w * l);
+    for _ in 0..100 {
+        let va = v - w * l;
+        let (r, ra) = (v / h, va / h);
+        let (s, sa) = ((1.0 + r * r).sqrt(), (1.0 + ra * ra).sqrt());
+        let (ex, ez) = (h / w * (r.asinh() - ra.asinh()) - x, h / w * (s - sa) - z);
+        let a = (r.asinh() - ra.asinh() - r / s + ra / sa) / w;
+        let b = (1.0 / s - 1.0 / sa) / w;
+        let d = (r / s - ra / sa) / w;
+        let det = a * d - b * b;
+        h -= (d * ex - b * ez) / det;
+        v -= (a * ez - b * ex) / det;
+    }
+    (h, v)
+}
+
 /// For the inextensible catenary (no joint springs) the horizontal
 /// stiffness of the chain of rigid links converges on the catenary's as the
 /// links shorten (second order: the chain's weights act at the link centres).
@@ -371,9 +499,60 @@ fn the_catenary_stiffness_is_moorpys() {
         );
         errors.push(err);
     }
+    // The catenary of the same geometry (MoorPy's `catenary` gives
+    // 307.27824 N/m here with EA = 1e15).
+    let w = 9.81 * (7850.0 - 1025.0) * std::f64::consts::PI * 1e-4;
+    let (h, v) = catenary_pull(200.0, 120.0, w, 240.0);
+    let exact = catenary_horizontal_stiffness(h, v, w, 240.0);
+    assert!((exact - 307.27824).abs() < 1e-4, "{exact}");
+    let (p, q) = anchored(100, [200.0, -120.0], 0.0);
+    let c = Coupled::planar(&p, Integrator::rk4(0.01), &q, &vec![0.0; q.len()]).unwrap();
+    let k = c.stiffness().unwrap()[0];
+    let err = (k - exact).abs() / exact;
+    eprintln!("n = 100 against the catenary of the same geometry: {k} vs {exact}: {err:e}");
+    assert!(err < 1e-4, "{k} vs {exact}");
     assert!(errors[2] < 2e-3, "{errors:?}");
     assert!(
         errors[1] < errors[0] / 3.0 && errors[2] < errors[1] / 3.0,
         "{errors:?}"
     );
+}
+
+/// A scenario's stepper: the planar and the 3D presets build, step and
+/// give a stiffness. A free end's line moves with its hang-off, so no
+/// horizontal step of the hang-off changes the static force.
+#[test]
+fn scenarios_build_steppers() {
+    for name in ["paper-free", "tether-crossflow"] {
+        let mut s = cable_scenario::Scenario::preset(name).unwrap();
+        s.cable.links = 12;
+        let mut c = s.coupled().unwrap();
+        let d = c.dimensions();
+        assert_eq!(d, if name == "paper-free" { 2 } else { 3 });
+        let start = c.nodes()[0];
+        let pick = |v: [f64; 3]| if d == 2 { vec![v[0], v[2]] } else { v.to_vec() };
+        let f = c
+            .step(0.0, 0.05, &pick(start), &pick([0.0; 3]), &pick([0.0; 3]))
+            .unwrap();
+        assert!(f.iter().all(|x| x.is_finite()) && f[d - 1] < 0.0, "{f:?}");
+        let k = c.stiffness().unwrap();
+        for i in 0..d {
+            for j in 0..d - 1 {
+                assert!(k[i * d + j].abs() < 1e-3, "{name}: K = {k:?}");
+            }
+        }
+        assert!(c.damping().unwrap().iter().all(|x| x.is_finite()));
+    }
+}
+
+/// The damping is the drag of the line translated through the water: in a
+/// current it resists the hang-off's motion along and across (positive).
+#[test]
+fn the_damping_is_the_drag_of_the_translated_line() {
+    let mut s = cable_scenario::Scenario::preset("tether-current").unwrap();
+    s.cable.links = 12;
+    let c = s.coupled().unwrap();
+    let b = c.damping().unwrap();
+    eprintln!("tether-current damping {b:?}");
+    assert!(b[0] > 0.0 && b[3] > 0.0, "{b:?}");
 }

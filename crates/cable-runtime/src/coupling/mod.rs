@@ -313,7 +313,8 @@ impl Coupled {
 
     /// The whole state, to restore with [`Coupled::set_state`]: `[t,
     /// P̈_0 (3), q, q̇, W, F (3)]`, [`Coupled::state_len`] numbers. The
-    /// hang-off acceleration and force at `t` are those of the last step.
+    /// hang-off acceleration and force at `t` are those of the last step,
+    /// as `[x, y, z]` also for a planar cable (`y = 0`).
     pub fn state(&self) -> Vec<f64> {
         let mut s = Vec::with_capacity(self.state_len());
         s.push(self.time);
@@ -473,4 +474,17 @@ fn check_state(what: &'static str, v: &[f64], expected: usize) -> Result<(), Cou
 
 fn integration(e: IntegrateError) -> CouplingError {
     CouplingError::Integrate(e.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A front may move a stepper to another thread (Python releases the GIL).
+    #[test]
+    fn a_stepper_can_move_between_threads() {
+        fn send_sync<T: Send + Sync>() {}
+        send_sync::<Coupled>();
+        send_sync::<CouplingError>();
+    }
 }
