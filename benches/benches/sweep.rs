@@ -1,5 +1,5 @@
 //! `cable sweep`'s throughput: the same 20 cases of a short paper-free run
-//! (20 links, 10 s in frames of 0.05 s, harmonic forcing of 20 amplitudes)
+//! (40 links, its 30 s in frames of 0.05 s, harmonic forcing of 20 amplitudes)
 //! on 1 and on 2 threads. The ratio of the two times is the speed-up.
 
 use std::hint::black_box;
@@ -7,30 +7,9 @@ use std::hint::black_box;
 use cable_cli::sweep::{Base, CaseStatus, run_cases};
 use criterion::{Criterion, criterion_group, criterion_main};
 
-/// The 20 cases: every setting of one case written out, as `--set` gives them.
-fn cases() -> Vec<(usize, Vec<(String, String)>)> {
-    (1..=20)
-        .map(|k| {
-            let forcing = format!(
-                "{{ kind = \"harmonic\", amplitude = {}, omega = 0.6, phase = 0.0 }}",
-                1000 * k
-            );
-            let settings = [
-                ("cable.links", "20".to_string()),
-                ("simulation.duration", "10.0".to_string()),
-                ("simulation.frame_dt", "0.05".to_string()),
-                ("platform.forcing", forcing),
-            ];
-            (
-                k - 1,
-                settings
-                    .into_iter()
-                    .map(|(key, v)| (key.to_string(), v))
-                    .collect(),
-            )
-        })
-        .collect()
-}
+#[path = "sweep_cases.rs"]
+mod sweep_cases;
+use sweep_cases::cases;
 
 fn sweep(c: &mut Criterion) {
     let base = Base::load("paper-free").unwrap();

@@ -706,6 +706,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg(feature = "compiled-models")]
     fn generated_models_are_used_where_they_fit() {
         let name = |n, end| {
             Model::for_params(&CableParams::paper(n, end))
