@@ -18,7 +18,7 @@ mod progress;
 mod record;
 pub mod run;
 pub mod simulation;
-mod statics;
+pub mod statics;
 pub mod sweep;
 mod writers;
 

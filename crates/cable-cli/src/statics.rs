@@ -274,6 +274,55 @@ pub fn still_water_note(s: &Scenario, params: &CableParams, modes: bool) -> Opti
     }
 }
 
+/// `static.json` of an equilibrium of `s` (in its solving plane, turned to
+/// `heading` degrees in 3D): the same for `cable static` and the Python front.
+pub fn static_json(
+    s: &Scenario,
+    params: &CableParams,
+    eq: &Equilibrium,
+    nodes: &[[f64; 2]],
+    heading: f64,
+) -> serde_json::Value {
+    let t = &eq.tensions;
+    serde_json::json!({
+        "name": s.name,
+        "cable_version": env!("CARGO_PKG_VERSION"),
+        "converged": true,
+        "links": params.n(),
+        "end": params.end.name(),
+        "residual": {
+            "scaled": eq.residual,
+            "force_n_m": eq.force_residual,
+            "position_m": eq.position_residual,
+        },
+        "iterations": eq.iterations,
+        "continuation_steps": eq.continuation_steps,
+        "stable": eq.stable,
+        "platform": { "y": eq.q[0], "solved": eq.platform_free },
+        "top_tension": t.top_tension(),
+        "hang_off_force": t.hang_off(),
+        "end_tension": t.end_tension(),
+        "anchor": eq.anchor,
+        "anchor_force": eq.anchor_force,
+        "anchor_tension": eq.anchor_tension(),
+        "q": eq.q,
+        "current": {
+            "surface_m_s": params.hydro.current.surface,
+            "shear_per_s": params.hydro.current.shear,
+        },
+        "initial_shape_was_static": s.initial.shape == Shape::Static,
+        "touchdown": touchdown(params, nodes).map(|(node, [x, z], bottom)| serde_json::json!({
+            "node": node, "x": x, "z": z, "length_on_bottom_m": bottom,
+        })),
+        "dimensions": s.dimensions(),
+        "plane_heading_deg": heading,
+        // In the shape's plane (for `cable plot` to draw shape.png again).
+        "seabed": params.seabed.as_ref().map(|b| serde_json::json!({
+            "depth": b.depth, "slope": b.slope,
+        })),
+    })
+}
+
 /// Where a static line first touches the seabed: the first node in contact
 /// (from the hang-off), its position `[x, z]`, and the length of line from
 /// it to the end. `None` without a seabed or contact.
@@ -374,43 +423,7 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         csv.end_row();
     }
     write(dir, files::STATIC_TENSIONS_CSV, csv.as_str())?;
-    let json = serde_json::json!({
-        "name": s.name,
-        "cable_version": env!("CARGO_PKG_VERSION"),
-        "converged": true,
-        "links": params.n(),
-        "end": params.end.name(),
-        "residual": {
-            "scaled": eq.residual,
-            "force_n_m": eq.force_residual,
-            "position_m": eq.position_residual,
-        },
-        "iterations": eq.iterations,
-        "continuation_steps": eq.continuation_steps,
-        "stable": eq.stable,
-        "platform": { "y": eq.q[0], "solved": eq.platform_free },
-        "top_tension": t.top_tension(),
-        "hang_off_force": t.hang_off(),
-        "end_tension": t.end_tension(),
-        "anchor": eq.anchor,
-        "anchor_force": eq.anchor_force,
-        "anchor_tension": eq.anchor_tension(),
-        "q": eq.q,
-        "current": {
-            "surface_m_s": params.hydro.current.surface,
-            "shear_per_s": params.hydro.current.shear,
-        },
-        "initial_shape_was_static": s.initial.shape == Shape::Static,
-        "touchdown": touchdown(&params, &nodes).map(|(node, [x, z], bottom)| serde_json::json!({
-            "node": node, "x": x, "z": z, "length_on_bottom_m": bottom,
-        })),
-        "dimensions": s.dimensions(),
-        "plane_heading_deg": heading,
-        // In the shape's plane (for `cable plot` to draw shape.png again).
-        "seabed": params.seabed.as_ref().map(|b| serde_json::json!({
-            "depth": b.depth, "slope": b.slope,
-        })),
-    });
+    let json = static_json(&s, &params, &eq, &nodes, heading);
     write(
         dir,
         files::STATIC_JSON,

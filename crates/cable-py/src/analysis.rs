@@ -5,8 +5,8 @@
 use cable_runtime::analysis::modes::{self as modal, Mode};
 use cable_runtime::analysis::statics::{Equilibrium, Options};
 use cable_runtime::{CableParams, End};
+use cable_scenario::Scenario;
 use cable_scenario::output as files;
-use cable_scenario::{Scenario, Shape};
 use numpy::IntoPyArray;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -144,56 +144,13 @@ pub fn statics<'py>(py: Python<'py>, scenario: &PyScenario) -> PyResult<Bound<'p
     } else {
         &files::STATIC_TENSIONS_COLUMNS
     };
-    let info = serde_json::json!({
-        "name": s.name,
-        "cable_version": env!("CARGO_PKG_VERSION"),
-        "converged": true,
-        "links": params.n(),
-        "end": params.end.name(),
-        "residual": {
-            "scaled": eq.residual,
-            "force_n_m": eq.force_residual,
-            "position_m": eq.position_residual,
-        },
-        "iterations": eq.iterations,
-        "continuation_steps": eq.continuation_steps,
-        "stable": eq.stable,
-        "platform": { "y": eq.q[0], "solved": eq.platform_free },
-        "top_tension": t.top_tension(),
-        "hang_off_force": t.hang_off(),
-        "end_tension": t.end_tension(),
-        "anchor": eq.anchor,
-        "anchor_force": eq.anchor_force,
-        "anchor_tension": eq.anchor_tension(),
-        "q": eq.q,
-        "current": {
-            "surface_m_s": params.hydro.current.surface,
-            "shear_per_s": params.hydro.current.shear,
-        },
-        "initial_shape_was_static": s.initial.shape == Shape::Static,
-        "touchdown": touchdown(&params, &nodes).map(|(node, [x, z], bottom)| serde_json::json!({
-            "node": node, "x": x, "z": z, "length_on_bottom_m": bottom,
-        })),
-        "dimensions": s.dimensions(),
-        "plane_heading_deg": heading,
-    });
+    let info = cable_cli::statics::static_json(s, &params, &eq, &nodes, heading);
     let out = PyDict::new(py);
     out.set_item("nodes", output(py, flat, &[nodes.len(), d])?)?;
     out.set_item("tensions", columns(py, names, &rows)?)?;
     out.set_item("q", output(py, eq.q.clone(), &[eq.q.len()])?)?;
     out.set_item("info", json(py, &info)?)?;
     Ok(out)
-}
-
-/// The first node on the seabed, its position and the line's length below it.
-fn touchdown(params: &CableParams, nodes: &[[f64; 2]]) -> Option<(usize, [f64; 2], f64)> {
-    let bed = params.seabed.as_ref()?;
-    let j = (1..nodes.len()).find(|&j| {
-        let [x, z] = nodes[j];
-        bed.penetration([x, 0.0, z]) > 0.0
-    })?;
-    let below: f64 = params.links[j..].iter().map(|l| l.length).sum();
-    Some((j, nodes[j], below))
 }
 
 /// The lowest `count` natural modes about the still-water equilibrium, as
