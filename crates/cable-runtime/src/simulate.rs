@@ -64,6 +64,10 @@ impl<M: CableModel + ?Sized> System for Dissipating<'_, M> {
         2 * self.dof + 1
     }
 
+    fn second_order(&self) -> Option<(usize, usize)> {
+        Some((self.dof, 1))
+    }
+
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
         let d = self.dof;
         let (q, rest) = y.split_at(d);

@@ -486,7 +486,8 @@ pub struct Simulation {
     pub duration: f64,
     /// Interval between frames, s.
     pub frame_dt: f64,
-    /// `"dop853"` or `"dopri5"` (adaptive), or `"rk4"` (fixed step).
+    /// `"dop853"` or `"dopri5"` (adaptive, explicit), `"sdirk4"` (adaptive,
+    /// implicit: for stiff seabed contact), or `"rk4"` (fixed step).
     pub integrator: IntegratorKind,
     /// Relative tolerance (adaptive).
     pub rtol: f64,
@@ -519,4 +520,6 @@ pub enum IntegratorKind {
     Dopri5,
     /// Classic fixed-step Runge–Kutta.
     Rk4,
+    /// SDIRK4, adaptive and implicit: for stiff seabed contact.
+    Sdirk4,
 }

@@ -56,6 +56,11 @@ pub(super) trait Scheme {
     fn dense(&self, theta: f64, y: &[f64], out: &mut [f64]);
     /// First same as last: `f(t + h, y_new)` becomes the next step's block 0.
     fn accept(&mut self);
+    /// Evaluations beyond [`Scheme::STEP_EVALS`] since the last call (an
+    /// implicit method's vary from step to step).
+    fn take_evals(&mut self) -> u64 {
+        0
+    }
 }
 
 /// Hairer's starting step (`hinit` in DOPRI5/DOP853): a step whose first-order
@@ -179,7 +184,7 @@ where
             });
         }
         let err = sc.attempt(system, t, h, &y, &mut y_new, opts);
-        stats.rhs_evals += Sc::STEP_EVALS;
+        stats.rhs_evals += Sc::STEP_EVALS + sc.take_evals();
         nonfinite = if err.is_finite()
             && first_nonfinite(&y_new).is_none()
             && first_nonfinite(sc.f_new()).is_none()

@@ -1,5 +1,6 @@
-//! Time integration of `y' = f(t, y)`: classic RK4, Dormand–Prince 5(4) and
-//! DOP853, for any [`System`]; [`CableSystem`] turns a [`CableModel`] into one.
+//! Time integration of `y' = f(t, y)`: classic RK4, Dormand–Prince 5(4),
+//! DOP853 and, for stiff problems (a cable on the seabed), the implicit
+//! SDIRK4, for any [`System`]; [`CableSystem`] turns a [`CableModel`] into one.
 //!
 //! Results reach the caller through an observer called at *frames*: at `t0` and
 //! at `t0 + k·frame_dt` (each computed from `k`, never accumulated, so frame
@@ -32,7 +33,9 @@ mod adaptive;
 mod dop853;
 mod dopri5;
 mod frames;
+mod newton;
 mod rk4;
+mod sdirk4;
 mod trajectory;
 
 mod outcome;
@@ -73,6 +76,17 @@ pub enum Integrator {
     /// hold a frame; step control with safety 0.9 and ratio in `[1/3, 6]`. The
     /// choice for tight tolerances.
     Dop853(Adaptive),
+    /// SDIRK4 (Hairer and Wanner's L-stable, stiffly accurate five-stage
+    /// method of order 4 with an embedded order 3): implicit, so its step is
+    /// set by accuracy alone, not by the fastest decaying motion. The choice
+    /// for stiff contact (a seabed at MoorDyn's default stiffness and
+    /// damping). Each stage is solved by simplified Newton iterations with a
+    /// forward-difference Jacobian, kept while they converge fast and reduced
+    /// to `dof × dof` for mechanical systems ([`System::second_order`]); the
+    /// error estimate is the stiffly filtered one; frames come from the cubic
+    /// Hermite interpolant of each step (3rd order). Counts the Jacobian's
+    /// and Newton's evaluations in [`Stats::rhs_evals`].
+    Sdirk4(Adaptive),
 }
 
 impl Integrator {
@@ -89,6 +103,11 @@ impl Integrator {
     /// [`Integrator::Dop853`] with [`Adaptive::new`].
     pub fn dop853(rtol: f64, atol: f64) -> Self {
         Integrator::Dop853(Adaptive::new(rtol, atol))
+    }
+
+    /// [`Integrator::Sdirk4`] with [`Adaptive::new`].
+    pub fn sdirk4(rtol: f64, atol: f64) -> Self {
+        Integrator::Sdirk4(Adaptive::new(rtol, atol))
     }
 
     /// Integrates `system` from `(t0, y0)` forward to `t_end`, calling
@@ -179,6 +198,12 @@ impl Integrator {
             Integrator::Dop853(opts) => {
                 opts.validate()?;
                 adaptive::<dop853::Dop853, _, _, _>(
+                    opts, system, t0, y0, t_end, frame_dt, observer, stats,
+                )
+            }
+            Integrator::Sdirk4(opts) => {
+                opts.validate()?;
+                adaptive::<sdirk4::Sdirk4, _, _, _>(
                     opts, system, t0, y0, t_end, frame_dt, observer, stats,
                 )
             }

@@ -16,6 +16,16 @@ pub trait System {
     /// which the integrators report as [`IntegrateError::NonFinite`] with the
     /// time and component.
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]);
+
+    /// `Some((dof, tail))` for a mechanical system `y = [q, q̇, w]`: `q`
+    /// moves with `q̇` (exactly, or up to a projection that an implicit
+    /// method's Newton iterations may neglect) and the `tail` components `w`
+    /// (integrals such as the work dissipated) feed back into nothing. Lets
+    /// [`Integrator::Sdirk4`](super::Integrator::Sdirk4) factor `dof × dof`
+    /// matrices instead of `dim × dim`.
+    fn second_order(&self) -> Option<(usize, usize)> {
+        None
+    }
 }
 
 /// A cable model as a first-order system: `y = [q, q̇]` (`2·dof` entries) and
@@ -67,6 +77,10 @@ impl<M: CableModel + ?Sized> fmt::Debug for CableSystem<'_, M> {
 impl<M: CableModel + ?Sized> System for CableSystem<'_, M> {
     fn dim(&self) -> usize {
         2 * self.dof
+    }
+
+    fn second_order(&self) -> Option<(usize, usize)> {
+        Some((self.dof, 0))
     }
 
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {

@@ -434,3 +434,53 @@ fn methods_agree_on_a_damped_cable() {
     eprintln!("dopri5 vs dop853 at t = 10: {diff:.2e}");
     assert!(diff < 1e-8, "{diff}");
 }
+
+/// SDIRK4's global error follows its tolerance: its steps grow as
+/// `tol^(1/4)` (a 3rd-order estimate) for a 4th-order solution, so two
+/// decades of `rtol` cut the error by about 100^(5/4)/100^(1/4) = 100.
+#[test]
+fn sdirk4_error_follows_rtol() {
+    let err = |tol: f64| {
+        let (traj, stats) = run(Integrator::sdirk4(tol, tol), 0.0, 10.0, 0.5);
+        let e = max_error(&traj);
+        eprintln!(
+            "sdirk4 rtol {tol:.0e}: error {e:.3e} ({:.2}·rtol), {stats:?}",
+            e / tol
+        );
+        e
+    };
+    let (coarse, fine) = (err(1e-6), err(1e-8));
+    let ratio = coarse / fine;
+    eprintln!("sdirk4: ratio {ratio:.1}");
+    assert!(ratio >= 40.0, "ratio {ratio}");
+    assert!(coarse < 30.0 * 1e-6 && fine < 30.0 * 1e-8);
+}
+
+/// Prothero and Robinson's stiff test, `y' = λ (y − sin t) + cos t` with
+/// `λ = −10⁶`: the solution `sin t` is smooth, but an explicit method must
+/// keep `h < 3.3/|λ|` (three million steps over 10 s). SDIRK4, L-stable,
+/// steps as the smooth solution allows and stays accurate.
+#[test]
+fn sdirk4_steps_over_stiffness() {
+    let lambda = -1e6;
+    let sys = FnSystem::new(1, move |t: f64, y: &[f64], dy: &mut [f64]| {
+        dy[0] = lambda * (y[0] - t.sin()) + t.cos();
+    });
+    let mut worst = 0.0f64;
+    let stats = Integrator::sdirk4(1e-8, 1e-8)
+        .integrate(
+            &sys,
+            0.0,
+            &[0.0],
+            10.0,
+            0.1,
+            |t, y: &[f64]| -> Result<(), ()> {
+                worst = worst.max((y[0] - t.sin()).abs());
+                Ok(())
+            },
+        )
+        .unwrap();
+    eprintln!("Prothero–Robinson: error {worst:.2e}, {stats:?}");
+    assert!(stats.accepted < 2000, "{stats:?}");
+    assert!(worst < 1e-7, "{worst:e}");
+}

@@ -27,6 +27,12 @@ impl<M: SpatialCable + ?Sized> System for Dissipating3<'_, M> {
         2 * self.len + 1
     }
 
+    /// `q` moves with `q̇` projected normal to each `e_i`, which is `q̇`
+    /// itself on the tangent space the state stays on.
+    fn second_order(&self) -> Option<(usize, usize)> {
+        Some((self.len, 1))
+    }
+
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
         let d = self.len;
         let (q, rest) = y.split_at(d);
