@@ -42,7 +42,7 @@ impl Scenario {
         match sim.integrator {
             IntegratorKind::Dopri5 => Integrator::dopri5(sim.rtol, sim.atol),
             IntegratorKind::Dop853 => Integrator::dop853(sim.rtol, sim.atol),
-            IntegratorKind::Sdirk4 => Integrator::sdirk4(sim.rtol, sim.atol),
+            IntegratorKind::Radau5 => Integrator::radau5(sim.rtol, sim.atol),
             IntegratorKind::Rk4 => Integrator::rk4(sim.dt),
         }
     }

@@ -40,7 +40,7 @@ impl Scenario {
     pub fn fixed_steps(&self) -> Option<f64> {
         match self.simulation.integrator {
             IntegratorKind::Rk4 => Some((self.simulation.duration / self.simulation.dt).ceil()),
-            IntegratorKind::Dop853 | IntegratorKind::Dopri5 | IntegratorKind::Sdirk4 => None,
+            IntegratorKind::Dop853 | IntegratorKind::Dopri5 | IntegratorKind::Radau5 => None,
         }
     }
 

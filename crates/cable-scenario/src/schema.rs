@@ -486,7 +486,7 @@ pub struct Simulation {
     pub duration: f64,
     /// Interval between frames, s.
     pub frame_dt: f64,
-    /// `"dop853"` or `"dopri5"` (adaptive, explicit), `"sdirk4"` (adaptive,
+    /// `"dop853"` or `"dopri5"` (adaptive, explicit), `"radau5"` (adaptive,
     /// implicit: for stiff seabed contact), or `"rk4"` (fixed step).
     pub integrator: IntegratorKind,
     /// Relative tolerance (adaptive).
@@ -520,6 +520,6 @@ pub enum IntegratorKind {
     Dopri5,
     /// Classic fixed-step Runge–Kutta.
     Rk4,
-    /// SDIRK4, adaptive and implicit: for stiff seabed contact.
-    Sdirk4,
+    /// Radau IIA of order 5, adaptive and implicit: for stiff seabed contact.
+    Radau5,
 }

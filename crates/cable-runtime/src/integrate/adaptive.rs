@@ -1,4 +1,4 @@
-//! The adaptive step loop shared by DOPRI5 and DOP853: error control, the
+//! The adaptive step loop shared by DOPRI5, DOP853 and Radau IIA: error control, the
 //! starting step, and frames sampled from each method's continuous extension.
 
 use super::frames::{Frames, combine, first_nonfinite, locate};
@@ -60,6 +60,11 @@ pub(super) trait Scheme {
     /// implicit method's vary from step to step).
     fn take_evals(&mut self) -> u64 {
         0
+    }
+    /// The next step after an attempt of `h` with error `err`, accepted or
+    /// not, for a method with its own step control; `None` for the shared one.
+    fn control(&mut self, _h: f64, _err: f64, _accepted: bool) -> Option<f64> {
+        None
     }
 }
 
@@ -204,9 +209,14 @@ where
         }
         let fac11 = err.powf(Sc::EXPONENT);
         if err <= 1.0 {
-            let fac = (fac11 / err_old.powf(Sc::BETA) / SAFETY)
-                .clamp(1.0 / Sc::FAC_MAX, 1.0 / Sc::FAC_MIN);
-            let mut h_new = (h / fac).min(h_max);
+            let mut h_new = sc
+                .control(h, err, true)
+                .unwrap_or_else(|| {
+                    let fac = (fac11 / err_old.powf(Sc::BETA) / SAFETY)
+                        .clamp(1.0 / Sc::FAC_MAX, 1.0 / Sc::FAC_MIN);
+                    h / fac
+                })
+                .min(h_max);
             if rejected_last {
                 h_new = h_new.min(h);
             }
@@ -245,7 +255,9 @@ where
             rejected_last = false;
         } else {
             // `min` also maps a NaN `fac11` (an overflowed norm) to the largest cut.
-            h /= (fac11 / SAFETY).min(1.0 / Sc::FAC_MIN);
+            h = sc
+                .control(h, err, false)
+                .unwrap_or_else(|| h / (fac11 / SAFETY).min(1.0 / Sc::FAC_MIN));
             stats.rejected += 1;
             rejected_last = true;
         }

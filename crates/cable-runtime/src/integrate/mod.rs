@@ -1,6 +1,6 @@
 //! Time integration of `y' = f(t, y)`: classic RK4, Dormand–Prince 5(4),
 //! DOP853 and, for stiff problems (a cable on the seabed), the implicit
-//! SDIRK4, for any [`System`]; [`CableSystem`] turns a [`CableModel`] into one.
+//! Radau IIA of order 5, for any [`System`]; [`CableSystem`] turns a [`CableModel`] into one.
 //!
 //! Results reach the caller through an observer called at *frames*: at `t0` and
 //! at `t0 + k·frame_dt` (each computed from `k`, never accumulated, so frame
@@ -34,8 +34,8 @@ mod dop853;
 mod dopri5;
 mod frames;
 mod newton;
+mod radau5;
 mod rk4;
-mod sdirk4;
 mod trajectory;
 
 mod outcome;
@@ -76,17 +76,19 @@ pub enum Integrator {
     /// hold a frame; step control with safety 0.9 and ratio in `[1/3, 6]`. The
     /// choice for tight tolerances.
     Dop853(Adaptive),
-    /// SDIRK4 (Hairer and Wanner's L-stable, stiffly accurate five-stage
-    /// method of order 4 with an embedded order 3): implicit, so its step is
-    /// set by accuracy alone, not by the fastest decaying motion. The choice
-    /// for stiff contact (a seabed at MoorDyn's default stiffness and
-    /// damping). Each stage is solved by simplified Newton iterations with a
-    /// forward-difference Jacobian, kept while they converge fast and reduced
-    /// to `dof × dof` for mechanical systems ([`System::second_order`]); the
-    /// error estimate is the stiffly filtered one; frames come from the cubic
-    /// Hermite interpolant of each step (3rd order). Counts the Jacobian's
-    /// and Newton's evaluations in [`Stats::rhs_evals`].
-    Sdirk4(Adaptive),
+    /// Radau IIA of order 5 (Hairer and Wanner's RADAU5: three stages,
+    /// stage order 3, L-stable): implicit, so its step is set by accuracy
+    /// alone, not by the fastest decaying motion. The choice for stiff contact
+    /// (a seabed at MoorDyn's default stiffness and damping). The stages are
+    /// solved by simplified Newton iterations with a forward-difference
+    /// Jacobian, kept while they converge fast and reduced to `dof × dof`
+    /// for mechanical systems ([`System::second_order`]); the error estimate
+    /// is Hairer's stiffly filtered one, the step control Gustafsson's; the
+    /// tolerances are scaled as in RADAU5 (`0.1 rtol^(2/3)`) so that the
+    /// global error comes out near `rtol`; frames come from the collocation
+    /// polynomial (3rd order). Counts the Jacobian's and Newton's
+    /// evaluations in [`Stats::rhs_evals`].
+    Radau5(Adaptive),
 }
 
 impl Integrator {
@@ -105,9 +107,9 @@ impl Integrator {
         Integrator::Dop853(Adaptive::new(rtol, atol))
     }
 
-    /// [`Integrator::Sdirk4`] with [`Adaptive::new`].
-    pub fn sdirk4(rtol: f64, atol: f64) -> Self {
-        Integrator::Sdirk4(Adaptive::new(rtol, atol))
+    /// [`Integrator::Radau5`] with [`Adaptive::new`].
+    pub fn radau5(rtol: f64, atol: f64) -> Self {
+        Integrator::Radau5(Adaptive::new(rtol, atol))
     }
 
     /// Integrates `system` from `(t0, y0)` forward to `t_end`, calling
@@ -201,9 +203,9 @@ impl Integrator {
                     opts, system, t0, y0, t_end, frame_dt, observer, stats,
                 )
             }
-            Integrator::Sdirk4(opts) => {
+            Integrator::Radau5(opts) => {
                 opts.validate()?;
-                adaptive::<sdirk4::Sdirk4, _, _, _>(
+                adaptive::<radau5::Radau5, _, _, _>(
                     opts, system, t0, y0, t_end, frame_dt, observer, stats,
                 )
             }

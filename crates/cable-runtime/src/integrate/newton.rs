@@ -1,24 +1,100 @@
-//! The linear algebra of the implicit method: the Jacobian of `f` by
-//! forward differences, and solves with `I − hγJ`, either dense or, for a
-//! mechanical system `y = [q, q̇, W]`, reduced to the `dof × dof` matrix
-//! `I − hγB − (hγ)²A` (`A = ∂q̈/∂q`, `B = ∂q̈/∂q̇`), eight times cheaper to
-//! factor than the whole.
+//! The linear algebra of the implicit method: the Jacobian `J` of `f` by
+//! forward differences, and solves with `s I − J` for a real and a complex
+//! shift `s`. Dense, or, for a mechanical system `y = [q, q̇, w]` where
+//! `J = [[0, I, 0], [A, B, 0], [C₁, C₂, 0]]`, reduced to the `dof × dof`
+//! matrix `s² I − s B − A` (`A = ∂q̈/∂q`, `B = ∂q̈/∂q̇`), eight times
+//! cheaper to factor than the whole.
+
+use std::ops::{Add, Div, Mul, Sub};
 
 use super::system::System;
 
+/// A complex number, for the shift `(α + iβ)/h` and what it multiplies.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(super) struct Complex {
+    pub(super) re: f64,
+    pub(super) im: f64,
+}
+
+impl Complex {
+    pub(super) const fn new(re: f64, im: f64) -> Self {
+        Complex { re, im }
+    }
+}
+
+impl Add for Complex {
+    type Output = Self;
+    fn add(self, o: Self) -> Self {
+        Complex::new(self.re + o.re, self.im + o.im)
+    }
+}
+
+impl Sub for Complex {
+    type Output = Self;
+    fn sub(self, o: Self) -> Self {
+        Complex::new(self.re - o.re, self.im - o.im)
+    }
+}
+
+impl Mul for Complex {
+    type Output = Self;
+    fn mul(self, o: Self) -> Self {
+        Complex::new(
+            self.re * o.re - self.im * o.im,
+            self.re * o.im + self.im * o.re,
+        )
+    }
+}
+
+impl Div for Complex {
+    type Output = Self;
+    /// Smith's algorithm: no overflow from squaring the divisor.
+    fn div(self, o: Self) -> Self {
+        if o.re.abs() >= o.im.abs() {
+            let r = o.im / o.re;
+            let d = o.re + o.im * r;
+            Complex::new((self.re + self.im * r) / d, (self.im - self.re * r) / d)
+        } else {
+            let r = o.re / o.im;
+            let d = o.re * r + o.im;
+            Complex::new((self.re * r + self.im) / d, (self.im * r - self.re) / d)
+        }
+    }
+}
+
+/// What [`Lu`] factors over: `f64` or [`Complex`].
+trait Scalar:
+    Copy + Default + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self>
+{
+    /// A magnitude for pivoting (`|re| + |im|` suffices).
+    fn size(self) -> f64;
+}
+
+impl Scalar for f64 {
+    fn size(self) -> f64 {
+        self.abs()
+    }
+}
+
+impl Scalar for Complex {
+    fn size(self) -> f64 {
+        self.re.abs() + self.im.abs()
+    }
+}
+
 /// A dense LU factorisation with partial pivoting, row-major, in place.
 #[derive(Debug, Clone)]
-pub(super) struct Lu {
+struct Lu<T> {
     n: usize,
-    a: Vec<f64>,
+    a: Vec<T>,
     pivots: Vec<usize>,
 }
 
-impl Lu {
+impl<T: Scalar> Lu<T> {
     fn new(n: usize) -> Self {
         Lu {
             n,
-            a: vec![0.0; n * n],
+            a: vec![T::default(); n * n],
             pivots: vec![0; n],
         }
     }
@@ -30,12 +106,13 @@ impl Lu {
         for k in 0..n {
             let mut p = k;
             for i in k + 1..n {
-                if a[i * n + k].abs() > a[p * n + k].abs() {
+                if a[i * n + k].size() > a[p * n + k].size() {
                     p = i;
                 }
             }
             self.pivots[k] = p;
-            if a[p * n + k] == 0.0 || !a[p * n + k].is_finite() {
+            let size = a[p * n + k].size();
+            if size == 0.0 || !size.is_finite() {
                 return false;
             }
             if p != k {
@@ -43,15 +120,15 @@ impl Lu {
                     a.swap(k * n + j, p * n + j);
                 }
             }
-            let inv = 1.0 / a[k * n + k];
+            let pivot = a[k * n + k];
             let (upper, lower) = a.split_at_mut((k + 1) * n);
             let pivot_row = &upper[k * n + k + 1..k * n + n];
             for row in lower.chunks_exact_mut(n) {
-                let m = row[k] * inv;
+                let m = row[k] / pivot;
                 row[k] = m;
-                if m != 0.0 {
+                if m.size() != 0.0 {
                     for (x, &u) in row[k + 1..].iter_mut().zip(pivot_row) {
-                        *x -= m * u;
+                        *x = *x - m * u;
                     }
                 }
             }
@@ -60,24 +137,30 @@ impl Lu {
     }
 
     /// Solves in place with the factors.
-    fn solve(&self, x: &mut [f64]) {
+    fn solve(&self, x: &mut [T]) {
         let n = self.n;
         let a = &self.a;
         for k in 0..n {
             x.swap(k, self.pivots[k]);
         }
         for i in 0..n {
-            let s: f64 = (0..i).map(|j| a[i * n + j] * x[j]).sum();
-            x[i] -= s;
+            let mut s = x[i];
+            for j in 0..i {
+                s = s - a[i * n + j] * x[j];
+            }
+            x[i] = s;
         }
         for i in (0..n).rev() {
-            let s: f64 = (i + 1..n).map(|j| a[i * n + j] * x[j]).sum();
-            x[i] = (x[i] - s) / a[i * n + i];
+            let mut s = x[i];
+            for j in i + 1..n {
+                s = s - a[i * n + j] * x[j];
+            }
+            x[i] = s / a[i * n + i];
         }
     }
 }
 
-/// `J ≈ ∂f/∂y` at a point, and `I − hγJ` factored for one `hγ`.
+/// `J ≈ ∂f/∂y` at a point, and `s I − J` factored for a real and a complex `s`.
 #[derive(Debug, Clone)]
 pub(super) struct Newton {
     dim: usize,
@@ -86,12 +169,14 @@ pub(super) struct Newton {
     /// Dense: `J`, `dim × dim`. Mechanical: the rows of `q̈` and of the tail
     /// over the columns `q, q̇`, `(dof + tail) × 2 dof`.
     jac: Vec<f64>,
-    lu: Lu,
-    /// The `hγ` the factors are for (NaN for none).
-    pub(super) factored: f64,
+    real: Lu<f64>,
+    complex: Lu<Complex>,
+    /// The shifts the factors are for (NaN for none).
+    shifts: (f64, Complex),
+    /// The complex right-hand side, `dof` or `dim` long.
+    work: Vec<Complex>,
     column: Vec<f64>,
     shifted: Vec<f64>,
-    base: Vec<f64>,
 }
 
 impl Newton {
@@ -106,21 +191,24 @@ impl Newton {
             dim,
             shape,
             jac: vec![0.0; rows * cols],
-            lu: Lu::new(lu),
-            factored: f64::NAN,
+            real: Lu::new(lu),
+            complex: Lu::new(lu),
+            shifts: (f64::NAN, Complex::new(f64::NAN, f64::NAN)),
+            work: vec![Complex::default(); lu],
             column: vec![0.0; dim],
             shifted: vec![0.0; dim],
-            base: vec![0.0; dim],
         }
     }
 
-    /// Forward differences of `f` about `(t, y)`; the number of evaluations
-    /// it took. `f(t, y)` is evaluated here: the caller's is an implicit
-    /// method's Newton iterate, off by its convergence tolerance, which a
-    /// difference quotient would divide by the tiny step.
-    pub(super) fn jacobian<S: System + ?Sized>(&mut self, system: &S, t: f64, y: &[f64]) -> u64 {
-        let mut f0 = std::mem::take(&mut self.base);
-        system.rhs(t, y, &mut f0);
+    /// Forward differences of `f` about `(t, y)`, given `f0 = f(t, y)`
+    /// exactly; the number of evaluations it took.
+    pub(super) fn jacobian<S: System + ?Sized>(
+        &mut self,
+        system: &S,
+        t: f64,
+        y: &[f64],
+        f0: &[f64],
+    ) -> u64 {
         let cols = match self.shape {
             Some((dof, _)) => 2 * dof,
             None => self.dim,
@@ -132,87 +220,144 @@ impl Newton {
             let step = self.shifted[j] - y[j];
             system.rhs(t, &self.shifted, &mut self.column);
             self.shifted[j] = y[j];
-            match self.shape {
-                Some((dof, tail)) => {
-                    for i in 0..dof + tail {
-                        self.jac[i * cols + j] = (self.column[dof + i] - f0[dof + i]) / step;
-                    }
-                }
-                None => {
-                    for i in 0..self.dim {
-                        self.jac[i * cols + j] = (self.column[i] - f0[i]) / step;
-                    }
-                }
+            let first = match self.shape {
+                Some((dof, _)) => dof,
+                None => 0,
+            };
+            for i in first..self.dim {
+                self.jac[(i - first) * cols + j] = (self.column[i] - f0[i]) / step;
             }
         }
-        self.base = f0;
-        self.factored = f64::NAN;
-        cols as u64 + 1
+        self.shifts.0 = f64::NAN;
+        cols as u64
     }
 
-    /// Factors `I − hγJ` for `hg = hγ`; `false` if it is singular.
-    pub(super) fn factor(&mut self, hg: f64) -> bool {
-        let n = self.lu.n;
+    /// Whether the factors are for these shifts.
+    pub(super) fn factored_for(&self, real: f64, complex: Complex) -> bool {
+        self.shifts == (real, complex)
+    }
+
+    /// Factors `real·I − J` and `complex·I − J`; `false` if either is singular.
+    pub(super) fn factor(&mut self, real: f64, complex: Complex) -> bool {
+        let ok = self.factor_one(real, complex);
+        self.shifts = if ok {
+            (real, complex)
+        } else {
+            (f64::NAN, Complex::new(f64::NAN, f64::NAN))
+        };
+        ok
+    }
+
+    fn factor_one(&mut self, real: f64, complex: Complex) -> bool {
+        let n = self.real.n;
         match self.shape {
             Some((dof, _)) => {
-                // I − hγ B − (hγ)² A, from the rows of q̈.
+                // s² I − s B − A, from the rows of q̈.
                 let cols = 2 * dof;
+                let s2 = complex * complex;
                 for i in 0..dof {
                     for j in 0..dof {
                         let a = self.jac[i * cols + j];
                         let b = self.jac[i * cols + dof + j];
-                        self.lu.a[i * n + j] = -hg * b - hg * hg * a;
+                        self.real.a[i * n + j] = -real * b - a;
+                        self.complex.a[i * n + j] =
+                            Complex::new(-complex.re * b - a, -complex.im * b);
                     }
-                    self.lu.a[i * n + i] += 1.0;
+                    self.real.a[i * n + i] += real * real;
+                    self.complex.a[i * n + i] = self.complex.a[i * n + i] + s2;
                 }
             }
             None => {
-                for (w, &j) in self.lu.a.iter_mut().zip(&self.jac) {
-                    *w = -hg * j;
+                for ((r, c), &j) in self
+                    .real
+                    .a
+                    .iter_mut()
+                    .zip(self.complex.a.iter_mut())
+                    .zip(&self.jac)
+                {
+                    *r = -j;
+                    *c = Complex::new(-j, 0.0);
                 }
                 for i in 0..n {
-                    self.lu.a[i * n + i] += 1.0;
+                    self.real.a[i * n + i] += real;
+                    self.complex.a[i * n + i] = self.complex.a[i * n + i] + complex;
                 }
             }
         }
-        let ok = self.lu.factor();
-        self.factored = if ok { hg } else { f64::NAN };
-        ok
+        self.real.factor() && self.complex.factor()
     }
 
-    /// Solves `(I − hγJ) x = r` in place, with the factors of [`Newton::factor`].
-    pub(super) fn solve(&mut self, r: &mut [f64]) {
-        let hg = self.factored;
+    /// `Σ_j row_j x_j` over the first `x.len()` entries of `row`.
+    fn dot(row: &[f64], x: &[f64]) -> f64 {
+        row.iter().zip(x).map(|(a, b)| a * b).sum()
+    }
+
+    /// Solves `(s I − J) x = r` in place for the real shift `s` of [`Newton::factor`].
+    pub(super) fn solve_real(&self, r: &mut [f64]) {
+        let s = self.shifts.0;
         match self.shape {
-            None => self.lu.solve(r),
+            None => self.real.solve(r),
             Some((dof, tail)) => {
-                // x₁ − hγ x₂ = r₁ and −hγ(A x₁ + B x₂) + x₂ = r₂ give
-                // (I − hγB − (hγ)²A) x₂ = r₂ + hγ A r₁, then x₁ = r₁ + hγ x₂;
-                // the tail's rows, x_w = r_w + hγ (C₁ x₁ + C₂ x₂).
+                // s x₁ − x₂ = r₁ and −A x₁ + (s − B) x₂ = r₂ give
+                // (s² − s B − A) x₁ = r₂ + (s − B) r₁, then x₂ = s x₁ − r₁;
+                // the tail's rows, s x_w − C₁ x₁ − C₂ x₂ = r_w.
                 let cols = 2 * dof;
                 let (r1, rest) = r.split_at_mut(dof);
                 let (r2, rw) = rest.split_at_mut(dof);
                 for (i, x) in r2.iter_mut().enumerate() {
-                    let row = &self.jac[i * cols..i * cols + dof];
-                    *x += hg * row.iter().zip(r1.iter()).map(|(a, b)| a * b).sum::<f64>();
+                    let b = &self.jac[i * cols + dof..(i + 1) * cols];
+                    *x += s * r1[i] - Self::dot(b, r1);
                 }
-                self.lu.solve(r2);
-                for (x1, &x2) in r1.iter_mut().zip(r2.iter()) {
-                    *x1 += hg * x2;
+                self.real.solve(r2);
+                for (x1, x2) in r1.iter_mut().zip(r2.iter_mut()) {
+                    let v = *x2;
+                    *x2 = s * v - *x1;
+                    *x1 = v;
                 }
                 for (k, x) in rw.iter_mut().enumerate().take(tail) {
                     let row = &self.jac[(dof + k) * cols..(dof + k + 1) * cols];
-                    let s: f64 = row[..dof]
-                        .iter()
-                        .zip(r1.iter())
-                        .map(|(a, b)| a * b)
-                        .sum::<f64>()
-                        + row[dof..]
-                            .iter()
-                            .zip(r2.iter())
-                            .map(|(a, b)| a * b)
-                            .sum::<f64>();
-                    *x += hg * s;
+                    let c = Self::dot(&row[..dof], r1) + Self::dot(&row[dof..], r2);
+                    *x = (*x + c) / s;
+                }
+            }
+        }
+    }
+
+    /// Solves `(s I − J)(x + i x') = r + i r'` in place for the complex shift
+    /// `s` of [`Newton::factor`], `re` holding `r` then `x`, `im` `r'` then `x'`.
+    pub(super) fn solve_complex(&mut self, re: &mut [f64], im: &mut [f64]) {
+        let s = self.shifts.1;
+        match self.shape {
+            None => {
+                for ((w, &a), &b) in self.work.iter_mut().zip(re.iter()).zip(im.iter()) {
+                    *w = Complex::new(a, b);
+                }
+                self.complex.solve(&mut self.work);
+                for ((w, a), b) in self.work.iter().zip(re.iter_mut()).zip(im.iter_mut()) {
+                    (*a, *b) = (w.re, w.im);
+                }
+            }
+            Some((dof, tail)) => {
+                let cols = 2 * dof;
+                for (i, w) in self.work.iter_mut().enumerate() {
+                    let b = &self.jac[i * cols + dof..(i + 1) * cols];
+                    let r1 = Complex::new(re[i], im[i]);
+                    let r2 = Complex::new(re[dof + i], im[dof + i]);
+                    let br1 = Complex::new(Self::dot(b, &re[..dof]), Self::dot(b, &im[..dof]));
+                    *w = r2 + s * r1 - br1;
+                }
+                self.complex.solve(&mut self.work);
+                for (i, &x1) in self.work.iter().enumerate() {
+                    let x2 = s * x1 - Complex::new(re[i], im[i]);
+                    (re[i], im[i]) = (x1.re, x1.im);
+                    (re[dof + i], im[dof + i]) = (x2.re, x2.im);
+                }
+                for k in 0..tail {
+                    let row = &self.jac[(dof + k) * cols..(dof + k + 1) * cols];
+                    let c = Complex::new(Self::dot(row, &re[..cols]), Self::dot(row, &im[..cols]));
+                    let w = 2 * dof + k;
+                    let x = (Complex::new(re[w], im[w]) + c) / s;
+                    (re[w], im[w]) = (x.re, x.im);
                 }
             }
         }

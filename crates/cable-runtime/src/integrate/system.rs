@@ -21,7 +21,7 @@ pub trait System {
     /// moves with `q̇` (exactly, or up to a projection that an implicit
     /// method's Newton iterations may neglect) and the `tail` components `w`
     /// (integrals such as the work dissipated) feed back into nothing. Lets
-    /// [`Integrator::Sdirk4`](super::Integrator::Sdirk4) factor `dof × dof`
+    /// [`Integrator::Radau5`](super::Integrator::Radau5) factor `dof × dof`
     /// matrices instead of `dim × dim`.
     fn second_order(&self) -> Option<(usize, usize)> {
         None

@@ -1,0 +1,487 @@
+//! Radau IIA of order 5 (three stages, stage order 3, L-stable), after
+//! Hairer and Wanner's RADAU5 (*Solving ODEs II*, IV.8), for stiff problems:
+//! the seabed's contact springs and dampers put eigenvalues of −10³…−10⁴ s⁻¹
+//! into a cable that otherwise moves on seconds, and an explicit method must
+//! resolve them. Stage order 3 keeps its accuracy on driven stiff components
+//! (a grounded node's penetration follows the line's load), where a stage
+//! order 1 method such as SDIRK4 loses it.
+//!
+//! The stage increments `Z = h (A ⊗ I) F(y + Z)` are solved by simplified
+//! Newton iterations in the variables `W = (T⁻¹ ⊗ I) Z`, where
+//! `T⁻¹ A⁻¹ T = diag(γ, [[α, −β], [β, α]])`: each iteration solves one real
+//! system with `γ/h − J` and one complex with `(α + iβ)/h − J`. `J` comes
+//! from forward differences and is kept across steps while Newton converges
+//! fast (the method needs `J` only for convergence, not for its order).
+//! The error estimate is Hairer's, filtered through `(γ/h − J)⁻¹`, and again
+//! after a rejection; the step control is Gustafsson's predictive one.
+//! Frames come from the collocation polynomial (3rd order).
+
+use super::adaptive::Scheme;
+use super::newton::{Complex, Newton};
+use super::settings::Adaptive;
+use super::system::System;
+
+const SQ6: f64 = 2.449_489_742_783_178;
+/// Nodes `c_i`: `(4 ∓ √6)/10` and 1.
+pub(super) const C: [f64; 3] = [(4.0 - SQ6) / 10.0, (4.0 + SQ6) / 10.0, 1.0];
+/// The Butcher matrix.
+pub(super) const A: [[f64; 3]; 3] = [
+    [
+        (88.0 - 7.0 * SQ6) / 360.0,
+        (296.0 - 169.0 * SQ6) / 1800.0,
+        (-2.0 + 3.0 * SQ6) / 225.0,
+    ],
+    [
+        (296.0 + 169.0 * SQ6) / 1800.0,
+        (88.0 + 7.0 * SQ6) / 360.0,
+        (-2.0 - 3.0 * SQ6) / 225.0,
+    ],
+    [(16.0 - SQ6) / 36.0, (16.0 + SQ6) / 36.0, 1.0 / 9.0],
+];
+/// The eigenvectors of `A⁻¹` (real, then the real and imaginary parts of the
+/// complex pair's), Hairer's `T`.
+pub(super) const T: [[f64; 3]; 3] = [
+    [
+        9.123_239_487_089_294_279e-2,
+        -0.141_255_295_020_954_208_43,
+        -3.002_919_410_514_742_449_2e-2,
+    ],
+    [
+        0.241_717_932_707_107_018_96,
+        0.204_129_352_293_799_931_99,
+        0.382_942_112_757_261_937_79,
+    ],
+    [0.966_048_182_615_092_936_19, 1.0, 0.0],
+];
+/// `T⁻¹`.
+pub(super) const TI: [[f64; 3]; 3] = [
+    [
+        4.325_579_890_063_155_351,
+        0.339_199_251_815_809_869_54,
+        0.541_770_539_935_874_871_19,
+    ],
+    [
+        -4.178_718_591_551_904_727_3,
+        -0.327_682_820_761_062_387_08,
+        0.476_623_554_500_550_451_96,
+    ],
+    [
+        -0.502_872_634_945_786_875_95,
+        2.571_926_949_855_605_429_2,
+        -0.596_039_204_828_224_924_97,
+    ],
+];
+
+/// `γ`, `α`, `β`: the eigenvalues `γ` and `α ± iβ` of `A⁻¹`.
+pub(super) fn eigenvalues() -> (f64, f64, f64) {
+    let (c81, c9) = (81f64.cbrt(), 9f64.cbrt());
+    let u1 = (6.0 + c81 - c9) / 30.0;
+    let (alpha, beta) = ((12.0 - c81 + c9) / 60.0, (c81 + c9) * 3f64.sqrt() / 60.0);
+    let cno = alpha * alpha + beta * beta;
+    (1.0 / u1, alpha / cno, beta / cno)
+}
+
+/// The error estimate's weights on `Z`, `e/γ₀` (`γ₀ = 1/γ`).
+const DD: [f64; 3] = [
+    -(13.0 + 7.0 * SQ6) / 3.0,
+    (-13.0 + 7.0 * SQ6) / 3.0,
+    -1.0 / 3.0,
+];
+/// Newton iterations per step before it is given up.
+const NIT: usize = 7;
+/// `J` is kept for the next step when Newton contracted by this or better
+/// (Hairer's `thet`, 0.1 for Jacobians as dear as ours: `2 dof` evaluations).
+const THET: f64 = 0.1;
+const SAFE: f64 = 0.9;
+/// Step ratio limits per step: `h/5 ≤ h_new ≤ 8 h`.
+const FACL: f64 = 5.0;
+const FACR: f64 = 0.125;
+/// A new step within `[1, 1.2]·h` keeps `h` and the factors.
+const QUOT2: f64 = 1.2;
+
+pub(super) struct Radau5 {
+    n: usize,
+    /// `f(t, y)`, `F(y + Z_i)` at the latest iterate, `f(t + h, y_new)`.
+    f: Vec<f64>,
+    /// Stage increments `Z_i`, three blocks; their transforms `W`; the Newton update.
+    z: Vec<f64>,
+    w: Vec<f64>,
+    dw: Vec<f64>,
+    /// The collocation polynomial of the last accepted step (`y_new` and
+    /// three divided differences), and of the attempt being accepted.
+    cont: Vec<f64>,
+    cont_new: Vec<f64>,
+    scal: Vec<f64>,
+    stage: Vec<f64>,
+    err: Vec<f64>,
+    newton: Option<Newton>,
+    evals: u64,
+    /// `J` was formed at the current step's start; it must be formed anew.
+    caljac: bool,
+    need_jac: bool,
+    /// An attempt since the last accepted step (so it was rejected).
+    pending: bool,
+    /// No step accepted yet.
+    first: bool,
+    /// The last accepted step, for the starting values.
+    h_old: f64,
+    /// Newton's contraction and its `θ/(1 − θ)`.
+    theta: f64,
+    faccon: f64,
+    /// Iterations of the last attempt; the cut of `h` after Newton failed.
+    newt: usize,
+    newton_cut: Option<f64>,
+    /// Gustafsson's memory: the last accepted step and its error.
+    accepted: u64,
+    h_acc: f64,
+    err_acc: f64,
+}
+
+impl Radau5 {
+    /// Hairer's tolerances for the order-3 estimate: `rtol' = 0.1 rtol^(2/3)`,
+    /// and `atol` scaled alike, so the global error comes out near `rtol`.
+    fn scaled(tol: &Adaptive) -> (f64, f64) {
+        let base = if tol.rtol > 0.0 { tol.rtol } else { tol.atol };
+        let k = 0.1 * base.powf(-1.0 / 3.0);
+        (tol.rtol * k, tol.atol * k)
+    }
+
+    /// `Σ_k m[k] · v_k` over the three blocks of `v`, at entry `i`.
+    fn mix(m: &[f64; 3], v: &[f64], n: usize, i: usize) -> f64 {
+        m[0] * v[i] + m[1] * v[n + i] + m[2] * v[2 * n + i]
+    }
+
+    fn rms(&self, v: &[f64]) -> f64 {
+        let n = self.n;
+        let sum: f64 = v
+            .iter()
+            .enumerate()
+            .map(|(i, x)| (x / self.scal[i % n]).powi(2))
+            .sum();
+        (sum / v.len() as f64).sqrt()
+    }
+
+    /// Starting values: the last step's collocation polynomial extrapolated.
+    fn start(&mut self, h: f64) {
+        let n = self.n;
+        if self.first || self.h_old == 0.0 {
+            self.z.fill(0.0);
+            self.w.fill(0.0);
+            return;
+        }
+        let q = h / self.h_old;
+        let (c1m1, c2m1) = (C[0] - 1.0, C[1] - 1.0);
+        for i in 0..n {
+            let (a1, a2, a3) = (self.cont[n + i], self.cont[2 * n + i], self.cont[3 * n + i]);
+            for (k, &c) in C.iter().enumerate() {
+                let s = c * q;
+                self.z[k * n + i] = s * (a1 + (s - c2m1) * (a2 + (s - c1m1) * a3));
+            }
+        }
+        for i in 0..n {
+            for k in 0..3 {
+                self.w[k * n + i] = Self::mix(&TI[k], &self.z, n, i);
+            }
+        }
+    }
+
+    /// Simplified Newton on the stages; `Err(cut)` with the factor for `h`
+    /// if it fails.
+    #[allow(clippy::too_many_arguments)]
+    fn iterate<S: System + ?Sized>(
+        &mut self,
+        system: &S,
+        newton: &mut Newton,
+        t: f64,
+        h: f64,
+        y: &[f64],
+        fnewt: f64,
+        shifts: (f64, Complex),
+    ) -> Result<(), f64> {
+        let n = self.n;
+        let (g, ab) = shifts;
+        self.faccon = self.faccon.max(f64::EPSILON).powf(0.8);
+        self.theta = THET;
+        let (mut dynold, mut thqold) = (0.0, 0.0);
+        self.newt = 0;
+        loop {
+            if self.newt >= NIT {
+                return Err(0.5);
+            }
+            for (k, &c) in C.iter().enumerate() {
+                for ((s, &yv), &zv) in self.stage.iter_mut().zip(y).zip(&self.z[k * n..]) {
+                    *s = yv + zv;
+                }
+                let fk = &mut self.f[(k + 1) * n..(k + 2) * n];
+                system.rhs(t + c * h, &self.stage, fk);
+            }
+            self.evals += 3;
+            let fs = &self.f[n..4 * n];
+            for i in 0..n {
+                let (w1, w2, w3) = (self.w[i], self.w[n + i], self.w[2 * n + i]);
+                self.dw[i] = Self::mix(&TI[0], fs, n, i) - g * w1;
+                self.dw[n + i] = Self::mix(&TI[1], fs, n, i) - (ab.re * w2 - ab.im * w3);
+                self.dw[2 * n + i] = Self::mix(&TI[2], fs, n, i) - (ab.im * w2 + ab.re * w3);
+            }
+            let (d1, rest) = self.dw.split_at_mut(n);
+            let (d2, d3) = rest.split_at_mut(n);
+            newton.solve_real(d1);
+            newton.solve_complex(d2, d3);
+            self.newt += 1;
+            let dyno = self.rms(&self.dw);
+            if !dyno.is_finite() {
+                return Err(0.5);
+            }
+            if self.newt > 1 && self.newt < NIT {
+                let thq = dyno / dynold;
+                self.theta = if self.newt == 2 {
+                    thq
+                } else {
+                    (thq * thqold).sqrt()
+                };
+                thqold = thq;
+                if self.theta >= 0.99 {
+                    return Err(0.5);
+                }
+                self.faccon = self.theta / (1.0 - self.theta);
+                let left = (NIT - 1 - self.newt) as i32;
+                let dyth = self.faccon * dyno * self.theta.powi(left) / fnewt;
+                if dyth >= 1.0 {
+                    // It would not converge within NIT: cut h by the predicted shortfall.
+                    let q = dyth.clamp(1e-4, 20.0);
+                    return Err(0.8 * q.powf(-1.0 / (4.0 + f64::from(left))));
+                }
+            }
+            dynold = dyno.max(f64::EPSILON);
+            for (w, &d) in self.w.iter_mut().zip(&self.dw) {
+                *w += d;
+            }
+            for i in 0..n {
+                for k in 0..3 {
+                    self.z[k * n + i] = Self::mix(&T[k], &self.w, n, i);
+                }
+            }
+            if self.newt >= 2 && self.faccon * dyno <= fnewt {
+                return Ok(());
+            }
+        }
+    }
+
+    /// Hairer's estimate `(γ/h − J)⁻¹ (f(t, y) + Σ DD_k Z_k / h)`, filtered
+    /// once more through `f` at the estimate after a rejection (or on the
+    /// first step), where transients of stiff components would leak into it.
+    fn estimate<S: System + ?Sized>(
+        &mut self,
+        system: &S,
+        newton: &Newton,
+        t: f64,
+        h: f64,
+        y: &[f64],
+    ) -> f64 {
+        let n = self.n;
+        // `cont_new`'s first block holds the Z-combination meanwhile.
+        for i in 0..n {
+            let e = Self::mix(&DD, &self.z, n, i) / h;
+            self.cont_new[i] = e;
+            self.err[i] = self.f[i] + e;
+        }
+        newton.solve_real(&mut self.err);
+        let mut err = self.rms(&self.err).max(1e-10);
+        if err >= 1.0 && (self.first || self.pending) {
+            for ((s, &yv), &e) in self.stage.iter_mut().zip(y).zip(&self.err) {
+                *s = yv + e;
+            }
+            system.rhs(t, &self.stage, &mut self.err);
+            self.evals += 1;
+            for (e, &c) in self.err.iter_mut().zip(&self.cont_new[..n]) {
+                *e += c;
+            }
+            newton.solve_real(&mut self.err);
+            err = self.rms(&self.err).max(1e-10);
+        }
+        err
+    }
+}
+
+impl Scheme for Radau5 {
+    const EXPONENT: f64 = 0.25;
+    const BETA: f64 = 0.0;
+    const FAC_MIN: f64 = 0.2;
+    const FAC_MAX: f64 = 8.0;
+    const ORDER: f64 = 5.0;
+    const STEP_EVALS: u64 = 0;
+    const DENSE_EVALS: u64 = 0;
+
+    fn new(n: usize) -> Self {
+        Radau5 {
+            n,
+            f: vec![0.0; 5 * n],
+            z: vec![0.0; 3 * n],
+            w: vec![0.0; 3 * n],
+            dw: vec![0.0; 3 * n],
+            cont: vec![0.0; 4 * n],
+            cont_new: vec![0.0; 4 * n],
+            scal: vec![0.0; n],
+            stage: vec![0.0; n],
+            err: vec![0.0; n],
+            newton: None,
+            evals: 0,
+            caljac: false,
+            need_jac: true,
+            pending: false,
+            first: true,
+            h_old: 0.0,
+            theta: 0.0,
+            faccon: 1.0,
+            newt: 0,
+            newton_cut: None,
+            accepted: 0,
+            h_acc: 0.0,
+            err_acc: 0.0,
+        }
+    }
+
+    fn f0(&mut self) -> &mut [f64] {
+        &mut self.f[..self.n]
+    }
+
+    fn f_new(&self) -> &[f64] {
+        &self.f[4 * self.n..]
+    }
+
+    fn stages(&self) -> (&[f64], &[f64]) {
+        const NODES: [f64; 4] = [0.0, C[0], C[1], C[2]];
+        (&self.f[..4 * self.n], &NODES)
+    }
+
+    fn take_evals(&mut self) -> u64 {
+        std::mem::take(&mut self.evals)
+    }
+
+    fn attempt<S: System + ?Sized>(
+        &mut self,
+        system: &S,
+        t: f64,
+        h: f64,
+        y: &[f64],
+        y_new: &mut [f64],
+        tol: &Adaptive,
+    ) -> f64 {
+        let n = self.n;
+        let mut newton = self.newton.take().unwrap_or_else(|| Newton::new(system));
+        if self.pending && !self.caljac {
+            self.need_jac = true;
+        }
+        self.pending = true;
+        self.newton_cut = None;
+        if self.need_jac {
+            let (f0, _) = self.f.split_at(n);
+            self.evals += newton.jacobian(system, t, y, f0);
+            self.caljac = true;
+            self.need_jac = false;
+        }
+        let (rtol, atol) = Self::scaled(tol);
+        for (s, &yv) in self.scal.iter_mut().zip(y) {
+            *s = atol + rtol * yv.abs();
+        }
+        let fnewt = (10.0 * f64::EPSILON / rtol).max(0.03f64.min(rtol.sqrt()));
+        let (g, a, b) = eigenvalues();
+        let shifts = (g / h, Complex::new(a / h, b / h));
+        if !newton.factored_for(shifts.0, shifts.1) && !newton.factor(shifts.0, shifts.1) {
+            self.newton = Some(newton);
+            self.newton_cut = Some(0.5);
+            return f64::INFINITY;
+        }
+        self.start(h);
+        if let Err(cut) = self.iterate(system, &mut newton, t, h, y, fnewt, shifts) {
+            self.newton = Some(newton);
+            self.newton_cut = Some(cut);
+            return f64::INFINITY;
+        }
+        for ((yn, &yv), &z3) in y_new.iter_mut().zip(y).zip(&self.z[2 * n..]) {
+            *yn = yv + z3;
+        }
+        for (i, s) in self.scal.iter_mut().enumerate() {
+            *s = atol + rtol * y[i].abs().max(y_new[i].abs());
+        }
+        let err = self.estimate(system, &newton, t, h, y);
+        self.newton = Some(newton);
+        if err <= 1.0 {
+            let (_, f_new) = self.f.split_at_mut(4 * n);
+            system.rhs(t + h, y_new, f_new);
+            self.evals += 1;
+            // The collocation polynomial, in Newton form from the step's end.
+            let (c1m1, c2m1, c1mc2) = (C[0] - 1.0, C[1] - 1.0, C[0] - C[1]);
+            for i in 0..n {
+                let (z1, z2, z3) = (self.z[i], self.z[n + i], self.z[2 * n + i]);
+                let d1 = (z2 - z3) / c2m1;
+                let ak = (z1 - z2) / c1mc2;
+                let a3 = (ak - z1 / C[0]) / C[1];
+                let d2 = (ak - d1) / c1m1;
+                self.cont_new[i] = y_new[i];
+                self.cont_new[n + i] = d1;
+                self.cont_new[2 * n + i] = d2;
+                self.cont_new[3 * n + i] = d2 - a3;
+            }
+        }
+        err
+    }
+
+    fn control(&mut self, h: f64, err: f64, accepted: bool) -> Option<f64> {
+        if let Some(cut) = self.newton_cut.take() {
+            return Some(h * cut);
+        }
+        let cfac = SAFE * (1 + 2 * NIT) as f64;
+        let fac = SAFE.min(cfac / (self.newt + 2 * NIT) as f64);
+        let mut quot = (err.powf(0.25) / fac).clamp(FACR, FACL);
+        if !accepted {
+            return Some(if self.first { 0.1 * h } else { h / quot });
+        }
+        if self.accepted > 0 {
+            let gus = (self.h_acc / h) * (err * err / self.err_acc).powf(0.25) / SAFE;
+            quot = quot.max(gus.clamp(FACR, FACL));
+        }
+        self.accepted += 1;
+        self.h_acc = h;
+        self.err_acc = err.max(1e-2);
+        let h_new = h / quot;
+        let ratio = h_new / h;
+        Some(if self.theta <= THET && (1.0..=QUOT2).contains(&ratio) {
+            h
+        } else {
+            h_new
+        })
+    }
+
+    fn prepare_dense<S: System + ?Sized>(
+        &mut self,
+        _system: &S,
+        _t: f64,
+        _h: f64,
+        _y: &[f64],
+        _y_new: &[f64],
+    ) {
+    }
+
+    fn dense(&self, theta: f64, _y: &[f64], out: &mut [f64]) {
+        let n = self.n;
+        let s = theta - 1.0;
+        let (c1m1, c2m1) = (C[0] - 1.0, C[1] - 1.0);
+        let c = &self.cont_new;
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = c[i] + s * (c[n + i] + (s - c2m1) * (c[2 * n + i] + (s - c1m1) * c[3 * n + i]));
+        }
+    }
+
+    fn accept(&mut self) {
+        let n = self.n;
+        self.f.copy_within(4 * n..5 * n, 0);
+        std::mem::swap(&mut self.cont, &mut self.cont_new);
+        // h_old is the step just accepted: recover it from the control's memory.
+        self.h_old = self.h_acc;
+        self.first = false;
+        self.pending = false;
+        self.caljac = false;
+        self.need_jac = self.theta > THET;
+    }
+}
