@@ -384,7 +384,11 @@ impl Scheme for Radau5 {
         for (s, &yv) in self.scal.iter_mut().zip(y) {
             *s = atol + rtol * yv.abs();
         }
-        let fnewt = (10.0 * f64::EPSILON / rtol).max(0.03f64.min(rtol.sqrt()));
+        // Hairer's `fnewt` is `min(0.03, √rtol')`: a hundredth of it here. The
+        // stages' remaining Newton error passes into `y_new` unfiltered and
+        // adds up over the steps; at Hairer's value it was 30× the
+        // truncation error on the `mooring-seabed` preset.
+        let fnewt = (10.0 * f64::EPSILON / rtol).max(0.01 * 0.03f64.min(rtol.sqrt()));
         let (g, a, b) = eigenvalues();
         let shifts = (g / h, Complex::new(a / h, b / h));
         if !newton.factored_for(shifts.0, shifts.1) && !newton.factor(shifts.0, shifts.1) {

@@ -507,9 +507,9 @@ fn radau5_error_follows_rtol() {
 /// stage order 1 (SDIRK4) loses its order on it: its stages put `u²` off by
 /// `O(h²)`, which `p` follows. Radau IIA, L-stable with stage order 3, steps
 /// as the smooth solution allows and ends within a few `rtol` (measured
-/// 3.1e-7 and 6.1e-9 at 1e-6 and 1e-8, in 53 and 112 steps). Between the
+/// 2.9e-7 and 6.0e-9 at 1e-6 and 1e-8, in 57 and 115 steps). Between the
 /// steps the cubic collocation polynomial cannot follow `sin² t` as
-/// closely: 16 and 53·rtol.
+/// closely: 12 and 53·rtol.
 #[test]
 fn radau5_steps_over_stiffness() {
     let lambda = -1e6;
@@ -549,7 +549,7 @@ fn radau5_steps_over_stiffness() {
 /// A planar line of 12 links hanging from a heaving platform with its lower
 /// third on the seabed (MoorDyn's default contact, μ = 0.5): Radau IIA at
 /// rtol 1e-7 follows a DOP853 1e-10 run at every node and frame (measured
-/// 2.3e-6 m, against 1.0e-7 m for DOPRI5 1e-7), in 27× fewer steps and 8.6×
+/// 4.2e-7 m, against 1.0e-7 m for DOPRI5 1e-7), in 27× fewer steps and 7×
 /// fewer evaluations than DOPRI5, which the contact damping's fast root
 /// holds to its stability bound.
 #[test]
@@ -615,7 +615,7 @@ fn radau5_follows_a_cable_on_the_seabed() {
          DOPRI5 1e-7 {e_dopri:.2e} m, {dopri_stats:?}; Radau5 1e-7 {e_radau:.2e} m, {radau_stats:?}"
     );
     assert!(grounded >= 3, "the line lies on the bed: {grounded} nodes");
-    assert!(e_radau < 30.0 * 1e-7, "Radau5 off by {e_radau:e} m");
+    assert!(e_radau < 10.0 * 1e-7, "Radau5 off by {e_radau:e} m");
     assert!(
         radau_stats.accepted * 5 < dopri_stats.accepted,
         "{radau_stats:?} against {dopri_stats:?}"
