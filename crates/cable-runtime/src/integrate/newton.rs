@@ -171,6 +171,8 @@ pub(super) struct Newton {
     jac: Vec<f64>,
     real: Lu<f64>,
     complex: Lu<Complex>,
+    /// The `[0, I]` rows of a mechanical system have been checked.
+    checked: bool,
     /// The shifts the factors are for (NaN for none).
     shifts: (f64, Complex),
     /// The complex right-hand side, `dof` or `dim` long.
@@ -193,6 +195,7 @@ impl Newton {
             jac: vec![0.0; rows * cols],
             real: Lu::new(lu),
             complex: Lu::new(lu),
+            checked: shape.is_none(),
             shifts: (f64::NAN, Complex::new(f64::NAN, f64::NAN)),
             work: vec![Complex::default(); lu],
             column: vec![0.0; dim],
@@ -202,6 +205,15 @@ impl Newton {
 
     /// Forward differences of `f` about `(t, y)`, given `f0 = f(t, y)`
     /// exactly; the number of evaluations it took.
+    ///
+    /// A system declared mechanical whose `q` rows are not `[0, I]` (the 3D
+    /// cable moves `e_i` with `ė_i` projected normal to it, and that
+    /// projection's Jacobian is not the identity off the tangent space) would
+    /// get Newton matrices for another system, on which the iterations
+    /// diverge: the first Jacobian checks those rows, and if they are off by
+    /// more than round-off, the factorisations become dense from then on
+    /// (allocated once, here).
+    #[allow(clippy::needless_range_loop)]
     pub(super) fn jacobian<S: System + ?Sized>(
         &mut self,
         system: &S,
@@ -209,10 +221,11 @@ impl Newton {
         y: &[f64],
         f0: &[f64],
     ) -> u64 {
-        let cols = match self.shape {
-            Some((dof, _)) => 2 * dof,
-            None => self.dim,
+        let (cols, first) = match self.shape {
+            Some((dof, _)) => (2 * dof, dof),
+            None => (self.dim, 0),
         };
+        let mut off = 0.0f64;
         self.shifted.copy_from_slice(y);
         for j in 0..cols {
             let step = (f64::EPSILON * y[j].abs().max(1e-5)).sqrt();
@@ -220,15 +233,28 @@ impl Newton {
             let step = self.shifted[j] - y[j];
             system.rhs(t, &self.shifted, &mut self.column);
             self.shifted[j] = y[j];
-            let first = match self.shape {
-                Some((dof, _)) => dof,
-                None => 0,
-            };
             for i in first..self.dim {
                 self.jac[(i - first) * cols + j] = (self.column[i] - f0[i]) / step;
             }
+            if self.checked {
+                continue;
+            }
+            for i in 0..first {
+                let want = if j == first + i { 1.0 } else { 0.0 };
+                off = off.max(((self.column[i] - f0[i]) / step - want).abs());
+            }
         }
         self.shifts.0 = f64::NAN;
+        self.checked = true;
+        if off > 1e-6 {
+            let n = self.dim;
+            self.shape = None;
+            self.jac = vec![0.0; n * n];
+            self.real = Lu::new(n);
+            self.complex = Lu::new(n);
+            self.work = vec![Complex::default(); n];
+            return cols as u64 + self.jacobian(system, t, y, f0);
+        }
         cols as u64
     }
 

@@ -24,7 +24,8 @@ use super::system::System;
 const SQ6: f64 = 2.449_489_742_783_178;
 /// Nodes `c_i`: `(4 ∓ √6)/10` and 1.
 pub(super) const C: [f64; 3] = [(4.0 - SQ6) / 10.0, (4.0 + SQ6) / 10.0, 1.0];
-/// The Butcher matrix.
+/// The Butcher matrix (the method uses it through `T`, `TI` and `DD`).
+#[cfg(test)]
 pub(super) const A: [[f64; 3]; 3] = [
     [
         (88.0 - 7.0 * SQ6) / 360.0,
@@ -39,7 +40,8 @@ pub(super) const A: [[f64; 3]; 3] = [
     [(16.0 - SQ6) / 36.0, (16.0 + SQ6) / 36.0, 1.0 / 9.0],
 ];
 /// The eigenvectors of `A⁻¹` (real, then the real and imaginary parts of the
-/// complex pair's), Hairer's `T`.
+/// complex pair's), Hairer's `T`, with his digits.
+#[allow(clippy::excessive_precision)]
 pub(super) const T: [[f64; 3]; 3] = [
     [
         9.123_239_487_089_294_279e-2,
@@ -54,6 +56,7 @@ pub(super) const T: [[f64; 3]; 3] = [
     [0.966_048_182_615_092_936_19, 1.0, 0.0],
 ];
 /// `T⁻¹`.
+#[allow(clippy::excessive_precision)]
 pub(super) const TI: [[f64; 3]; 3] = [
     [
         4.325_579_890_063_155_351,
@@ -112,6 +115,8 @@ pub(super) struct Radau5 {
     cont: Vec<f64>,
     cont_new: Vec<f64>,
     scal: Vec<f64>,
+    /// The components that feed back into `f`: all but a mechanical tail.
+    fed_back: usize,
     stage: Vec<f64>,
     err: Vec<f64>,
     newton: Option<Newton>,
@@ -159,6 +164,19 @@ impl Radau5 {
             .map(|(i, x)| (x / self.scal[i % n]).powi(2))
             .sum();
         (sum / v.len() as f64).sqrt()
+    }
+
+    /// The size of a Newton update over the components that feed back: a
+    /// mechanical system's tail (the work dissipated) follows the others'
+    /// iterates exactly and is left out.
+    fn newton_norm(&self) -> f64 {
+        let n = self.n;
+        let m = self.fed_back;
+        let sum: f64 = (0..3)
+            .flat_map(|k| (0..m).map(move |i| (k, i)))
+            .map(|(k, i)| (self.dw[k * n + i] / self.scal[i]).powi(2))
+            .sum();
+        (sum / (3 * m) as f64).sqrt()
     }
 
     /// Starting values: the last step's collocation polynomial extrapolated.
@@ -228,7 +246,7 @@ impl Radau5 {
             newton.solve_real(d1);
             newton.solve_complex(d2, d3);
             self.newt += 1;
-            let dyno = self.rms(&self.dw);
+            let dyno = self.newton_norm();
             if !dyno.is_finite() {
                 return Err(0.5);
             }
@@ -322,6 +340,7 @@ impl Scheme for Radau5 {
             cont: vec![0.0; 4 * n],
             cont_new: vec![0.0; 4 * n],
             scal: vec![0.0; n],
+            fed_back: n,
             stage: vec![0.0; n],
             err: vec![0.0; n],
             newton: None,
@@ -369,6 +388,9 @@ impl Scheme for Radau5 {
     ) -> f64 {
         let n = self.n;
         let mut newton = self.newton.take().unwrap_or_else(|| Newton::new(system));
+        if let Some((dof, _)) = system.second_order() {
+            self.fed_back = 2 * dof;
+        }
         if self.pending && !self.caljac {
             self.need_jac = true;
         }

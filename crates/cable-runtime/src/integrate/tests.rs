@@ -549,7 +549,7 @@ fn radau5_steps_over_stiffness() {
 /// A planar line of 12 links hanging from a heaving platform with its lower
 /// third on the seabed (MoorDyn's default contact, μ = 0.5): Radau IIA at
 /// rtol 1e-7 follows a DOP853 1e-10 run at every node and frame (measured
-/// 4.2e-7 m, against 1.0e-7 m for DOPRI5 1e-7), in 27× fewer steps and 7×
+/// 6.8e-7 m, against 1.0e-7 m for DOPRI5 1e-7), in 27× fewer steps and 7.6×
 /// fewer evaluations than DOPRI5, which the contact damping's fast root
 /// holds to its stability bound.
 #[test]
