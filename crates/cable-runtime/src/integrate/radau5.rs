@@ -197,8 +197,8 @@ impl Radau5 {
             }
         }
         for i in 0..n {
-            for k in 0..3 {
-                self.w[k * n + i] = Self::mix(&TI[k], &self.z, n, i);
+            for (k, ti) in TI.iter().enumerate() {
+                self.w[k * n + i] = Self::mix(ti, &self.z, n, i);
             }
         }
     }
@@ -275,8 +275,8 @@ impl Radau5 {
                 *w += d;
             }
             for i in 0..n {
-                for k in 0..3 {
-                    self.z[k * n + i] = Self::mix(&T[k], &self.w, n, i);
+                for (k, tk) in T.iter().enumerate() {
+                    self.z[k * n + i] = Self::mix(tk, &self.w, n, i);
                 }
             }
             if self.newt >= 2 && self.faccon * dyno <= fnewt {
@@ -438,13 +438,13 @@ impl Scheme for Radau5 {
             self.evals += 1;
             // The collocation polynomial, in Newton form from the step's end.
             let (c1m1, c2m1, c1mc2) = (C[0] - 1.0, C[1] - 1.0, C[0] - C[1]);
-            for i in 0..n {
+            for (i, &yn) in y_new.iter().enumerate() {
                 let (z1, z2, z3) = (self.z[i], self.z[n + i], self.z[2 * n + i]);
                 let d1 = (z2 - z3) / c2m1;
                 let ak = (z1 - z2) / c1mc2;
                 let a3 = (ak - z1 / C[0]) / C[1];
                 let d2 = (ak - d1) / c1m1;
-                self.cont_new[i] = y_new[i];
+                self.cont_new[i] = yn;
                 self.cont_new[n + i] = d1;
                 self.cont_new[2 * n + i] = d2;
                 self.cont_new[3 * n + i] = d2 - a3;
