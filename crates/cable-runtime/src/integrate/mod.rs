@@ -214,4 +214,6 @@ impl Integrator {
 }
 
 #[cfg(test)]
+mod radau5_tests;
+#[cfg(test)]
 mod tests;

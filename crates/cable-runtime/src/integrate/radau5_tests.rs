@@ -1,0 +1,193 @@
+//! Unit tests of Radau IIA: its constants, its order, a stiff driven
+//! problem, and a cable on the seabed against DOP853 and DOPRI5.
+
+use super::tests::{max_error, run};
+use super::{FnSystem, Integrator};
+use crate::{CableModel, CableParams, DynamicCable, End};
+
+/// `T` diagonalises `A⁻¹` into `diag(γ, [[α, −β], [β, α]])` and `TI` is its
+/// inverse, to round-off: the constants behind every Newton iteration.
+#[test]
+fn radau5_transformation_diagonalises_a() {
+    use super::radau5::{A, T, TI, eigenvalues};
+    let mul = |x: &[[f64; 3]; 3], y: &[[f64; 3]; 3]| {
+        let mut p = [[0.0; 3]; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                p[i][j] = (0..3).map(|k| x[i][k] * y[k][j]).sum();
+            }
+        }
+        p
+    };
+    let (g, a, b) = eigenvalues();
+    let lambda = [[g, 0.0, 0.0], [0.0, a, -b], [0.0, b, a]];
+    // A T Λ = T, i.e. T⁻¹ A⁻¹ T = Λ.
+    let atl = mul(&mul(&A, &T), &lambda);
+    let id = mul(&T, &TI);
+    for i in 0..3 {
+        for j in 0..3 {
+            assert!((atl[i][j] - T[i][j]).abs() < 1e-14, "A T Λ − T at {i},{j}");
+            let want = if i == j { 1.0 } else { 0.0 };
+            assert!((id[i][j] - want).abs() < 1e-14, "T TI − I at {i},{j}");
+        }
+    }
+    // The collocation conditions: Σ_j a_ij c_j^(k−1) = c_i^k / k, k ≤ 3.
+    use super::radau5::C;
+    for i in 0..3 {
+        for k in 1..=3 {
+            let lhs: f64 = (0..3).map(|j| A[i][j] * C[j].powi(k - 1)).sum();
+            assert!((lhs - C[i].powi(k) / f64::from(k)).abs() < 1e-15);
+        }
+    }
+}
+
+/// Radau IIA's global error follows its tolerance. With Hairer's scaled
+/// tolerance `0.1 rtol^(2/3)` and an order-3 estimate the step error should
+/// go as `rtol^(5/6)`, 46 for two decades; measured at the steps (the last
+/// frame) 3.7e-7 and 1.5e-8 at rtol 1e-6 and 1e-8 (ratio 24), both within
+/// 2·rtol. The frames between steps come from the 3rd-order collocation
+/// polynomial, whose error goes as `h⁴`: it dominates at tight tolerances
+/// (1.7 and 13.5·rtol, ratio 12).
+#[test]
+fn radau5_error_follows_rtol() {
+    let err = |tol: f64, frame_dt: f64| {
+        let (traj, stats) = run(Integrator::radau5(tol, tol), 0.0, 10.0, frame_dt);
+        let e = max_error(&traj);
+        eprintln!(
+            "radau5 rtol {tol:.0e}, frames {frame_dt}: error {e:.3e} ({:.2}·rtol), {stats:?}",
+            e / tol
+        );
+        e
+    };
+    let (coarse, fine) = (err(1e-6, f64::INFINITY), err(1e-8, f64::INFINITY));
+    let ratio = coarse / fine;
+    eprintln!("radau5: ratio {ratio:.1}");
+    assert!(ratio >= 15.0, "ratio {ratio}");
+    assert!(coarse < 3.0 * 1e-6 && fine < 3.0 * 1e-8);
+    let (coarse, fine) = (err(1e-6, 0.5), err(1e-8, 0.5));
+    assert!(coarse / fine >= 8.0, "dense ratio {}", coarse / fine);
+    assert!(coarse < 20.0 * 1e-6 && fine < 20.0 * 1e-8);
+}
+
+/// Prothero and Robinson's stiff test, driven: `p' = λ (p − u²) + 2uv` with
+/// `λ = −10⁶`, where `(u, v) = (sin t, cos t)` is itself integrated
+/// (`u' = v`, `v' = −u`), as a grounded node's penetration follows the
+/// line's load. The solution `p = sin² t` is smooth, but an explicit method
+/// must keep `h < 3.3/|λ|` (three million steps over 10 s), and a method of
+/// stage order 1 (SDIRK4) loses its order on it: its stages put `u²` off by
+/// `O(h²)`, which `p` follows. Radau IIA, L-stable with stage order 3, steps
+/// as the smooth solution allows and ends within a few `rtol` (measured
+/// 2.9e-7 and 6.0e-9 at 1e-6 and 1e-8, in 57 and 115 steps). Between the
+/// steps the cubic collocation polynomial cannot follow `sin² t` as
+/// closely: 12 and 53·rtol.
+#[test]
+fn radau5_steps_over_stiffness() {
+    let lambda = -1e6;
+    let sys = FnSystem::new(3, move |_t: f64, y: &[f64], dy: &mut [f64]| {
+        dy[0] = y[1];
+        dy[1] = -y[0];
+        dy[2] = lambda * (y[2] - y[0] * y[0]) + 2.0 * y[0] * y[1];
+    });
+    for (tol, frame_dt, bound) in [
+        (1e-6, f64::INFINITY, 3.0),
+        (1e-8, f64::INFINITY, 3.0),
+        (1e-6, 0.1, 100.0),
+        (1e-8, 0.1, 100.0),
+    ] {
+        let mut worst = 0.0f64;
+        let stats = Integrator::radau5(tol, tol)
+            .integrate(
+                &sys,
+                0.0,
+                &[0.0, 1.0, 0.0],
+                10.0,
+                frame_dt,
+                |t, y: &[f64]| -> Result<(), ()> {
+                    worst = worst.max((y[2] - t.sin().powi(2)).abs());
+                    Ok(())
+                },
+            )
+            .unwrap();
+        eprintln!(
+            "Prothero–Robinson rtol {tol:.0e}, frames {frame_dt}: error {worst:.2e}, {stats:?}"
+        );
+        assert!(stats.accepted < 200, "{stats:?}");
+        assert!(worst < bound * tol, "{worst:e}");
+    }
+}
+
+/// A planar line of 12 links hanging from a heaving platform with its lower
+/// third on the seabed (MoorDyn's default contact, μ = 0.5): Radau IIA at
+/// rtol 1e-7 follows a DOP853 1e-10 run at every node and frame (measured
+/// 6.8e-7 m, against 1.0e-7 m for DOPRI5 1e-7), in 27× fewer steps and 7.6×
+/// fewer evaluations than DOPRI5, which the contact damping's fast root
+/// holds to its stability bound.
+#[test]
+fn radau5_follows_a_cable_on_the_seabed() {
+    use crate::model::params::Seabed;
+    use crate::simulate::{Schedule, run as simulate};
+    let (n, l) = (12, 5.0);
+    let mut p = CableParams::paper(n, End::Free);
+    for k in &mut p.links {
+        let scale = l / k.length;
+        k.length = l;
+        k.mass *= scale;
+        k.wet_mass *= scale;
+    }
+    p.terminal = crate::Terminal::default();
+    p.platform.forcing = crate::Forcing::Harmonic {
+        amplitude: 3000.0,
+        omega: 1.0,
+        phase: 0.0,
+    };
+    p.seabed = Some(Seabed {
+        depth: 40.0,
+        friction: 0.5,
+        friction_axial: 0.5,
+        ..Seabed::default()
+    });
+    // Eight links down to 1 cm above the bed, four along it.
+    let alpha = (39.99f64 / 40.0).acos();
+    let mut q = vec![0.0];
+    q.extend((0..8).map(|i| alpha * (1.0 + i as f64 / 8.0)));
+    q.extend([std::f64::consts::FRAC_PI_2; 4]);
+    let model = DynamicCable::new(&p).expect("valid parameters");
+    let qd = vec![0.0; q.len()];
+    let schedule = Schedule {
+        duration: 3.0,
+        frame_dt: 0.05,
+    };
+    let nodes = |m: Integrator| {
+        let mut all = Vec::new();
+        let stats = simulate(&model, &m, schedule, &q, &qd, |f| -> Result<(), ()> {
+            all.extend_from_slice(f.nodes);
+            Ok(())
+        })
+        .expect("integrates");
+        (all, stats)
+    };
+    let (want, reference) = nodes(Integrator::dop853(1e-10, 1e-10));
+    let (dopri, dopri_stats) = nodes(Integrator::dopri5(1e-7, 1e-7));
+    let (radau, radau_stats) = nodes(Integrator::radau5(1e-7, 1e-7));
+    let off = |got: &[[f64; 2]]| {
+        got.iter()
+            .zip(&want)
+            .map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]))
+            .fold(0.0f64, f64::max)
+    };
+    let grounded = want[want.len() - n - 1..]
+        .iter()
+        .filter(|node| node[1] < -39.95)
+        .count();
+    let (e_dopri, e_radau) = (off(&dopri), off(&radau));
+    eprintln!(
+        "seabed, {grounded} nodes on the bed at the end: DOP853 1e-10 {reference:?}; \
+         DOPRI5 1e-7 {e_dopri:.2e} m, {dopri_stats:?}; Radau5 1e-7 {e_radau:.2e} m, {radau_stats:?}"
+    );
+    assert!(grounded >= 3, "the line lies on the bed: {grounded} nodes");
+    assert!(e_radau < 10.0 * 1e-7, "Radau5 off by {e_radau:e} m");
+    assert!(
+        radau_stats.accepted * 5 < dopri_stats.accepted,
+        "{radau_stats:?} against {dopri_stats:?}"
+    );
+}
