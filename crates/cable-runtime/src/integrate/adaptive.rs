@@ -1,4 +1,4 @@
-//! The adaptive step loop shared by DOPRI5 and DOP853: error control, the
+//! The adaptive step loop shared by DOPRI5, DOP853 and Radau IIA: error control, the
 //! starting step, and frames sampled from each method's continuous extension.
 
 use super::frames::{Frames, combine, first_nonfinite, locate};
@@ -56,6 +56,16 @@ pub(super) trait Scheme {
     fn dense(&self, theta: f64, y: &[f64], out: &mut [f64]);
     /// First same as last: `f(t + h, y_new)` becomes the next step's block 0.
     fn accept(&mut self);
+    /// Evaluations beyond [`Scheme::STEP_EVALS`] since the last call (an
+    /// implicit method's vary from step to step).
+    fn take_evals(&mut self) -> u64 {
+        0
+    }
+    /// The next step after an attempt of `h` with error `err`, accepted or
+    /// not, for a method with its own step control; `None` for the shared one.
+    fn control(&mut self, _h: f64, _err: f64, _accepted: bool) -> Option<f64> {
+        None
+    }
 }
 
 /// Hairer's starting step (`hinit` in DOPRI5/DOP853): a step whose first-order
@@ -179,7 +189,7 @@ where
             });
         }
         let err = sc.attempt(system, t, h, &y, &mut y_new, opts);
-        stats.rhs_evals += Sc::STEP_EVALS;
+        stats.rhs_evals += Sc::STEP_EVALS + sc.take_evals();
         nonfinite = if err.is_finite()
             && first_nonfinite(&y_new).is_none()
             && first_nonfinite(sc.f_new()).is_none()
@@ -199,9 +209,14 @@ where
         }
         let fac11 = err.powf(Sc::EXPONENT);
         if err <= 1.0 {
-            let fac = (fac11 / err_old.powf(Sc::BETA) / SAFETY)
-                .clamp(1.0 / Sc::FAC_MAX, 1.0 / Sc::FAC_MIN);
-            let mut h_new = (h / fac).min(h_max);
+            let mut h_new = sc
+                .control(h, err, true)
+                .unwrap_or_else(|| {
+                    let fac = (fac11 / err_old.powf(Sc::BETA) / SAFETY)
+                        .clamp(1.0 / Sc::FAC_MAX, 1.0 / Sc::FAC_MIN);
+                    h / fac
+                })
+                .min(h_max);
             if rejected_last {
                 h_new = h_new.min(h);
             }
@@ -240,7 +255,9 @@ where
             rejected_last = false;
         } else {
             // `min` also maps a NaN `fac11` (an overflowed norm) to the largest cut.
-            h /= (fac11 / SAFETY).min(1.0 / Sc::FAC_MIN);
+            h = sc
+                .control(h, err, false)
+                .unwrap_or_else(|| h / (fac11 / SAFETY).min(1.0 / Sc::FAC_MIN));
             stats.rejected += 1;
             rejected_last = true;
         }

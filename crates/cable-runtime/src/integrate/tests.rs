@@ -24,7 +24,7 @@ fn exact(t: f64) -> [f64; 2] {
 }
 
 /// Runs `method` on the oscillator from `t0` and returns the frames and the stats.
-fn run(method: Integrator, t0: f64, t_end: f64, frame_dt: f64) -> (Trajectory, Stats) {
+pub(super) fn run(method: Integrator, t0: f64, t_end: f64, frame_dt: f64) -> (Trajectory, Stats) {
     let mut traj = Trajectory::new(2);
     let stats = method
         .integrate(
@@ -40,7 +40,7 @@ fn run(method: Integrator, t0: f64, t_end: f64, frame_dt: f64) -> (Trajectory, S
 }
 
 /// Largest deviation from the exact solution over all frames.
-fn max_error(traj: &Trajectory) -> f64 {
+pub(super) fn max_error(traj: &Trajectory) -> f64 {
     traj.iter()
         .flat_map(|(t, y)| {
             let want = exact(t);
