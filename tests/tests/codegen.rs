@@ -73,18 +73,22 @@ fn function_bodies(tokens: TokenStream, bodies: &mut Vec<(String, TokenStream)>)
 }
 
 /// Emitted functions are straight-line: no loops, no conditionals, with and
-/// without ocean physics (whose drag law is picked at run time, in the runtime).
+/// without ocean physics (whose drag law is picked at run time, in the runtime)
+/// and the seabed (whose presence is the runtime's test too).
 #[test]
 fn emitted_functions_have_no_branches() {
     for n in [1, 2, 3, 7, 40] {
-        for (end, ocean) in [
-            (EndKind::Free, false),
-            (EndKind::Fixed, false),
-            (EndKind::Free, true),
-            (EndKind::Fixed, true),
+        for (end, ocean, seabed) in [
+            (EndKind::Free, false, false),
+            (EndKind::Fixed, false, false),
+            (EndKind::Free, true, false),
+            (EndKind::Fixed, true, false),
+            (EndKind::Fixed, false, true),
+            (EndKind::Free, true, true),
         ] {
             let mut bodies = Vec::new();
-            function_bodies(generate(&spec(n, end).with_ocean(ocean)), &mut bodies);
+            let spec = spec(n, end).with_ocean(ocean).with_seabed(seabed);
+            function_bodies(generate(&spec), &mut bodies);
             for (name, body) in &bodies {
                 let mut found = Vec::new();
                 keywords(body.clone(), &mut found);
@@ -207,6 +211,25 @@ fn generated_ocean_code_snapshot() {
         "code_ocean_free_n2",
         generate_file(&spec(2, EndKind::Free).with_ocean(true)).unwrap()
     );
+}
+
+/// The seabed model's code, for review: the drag law from the runtime and
+/// the contact's generalised forces added to it before the sweep.
+#[test]
+fn generated_seabed_code_snapshot() {
+    insta::assert_snapshot!(
+        "code_seabed_fixed_n2",
+        generate_file(&spec(2, EndKind::Fixed).with_seabed(true)).unwrap()
+    );
+}
+
+/// The seabed's term is named in the equations, only for a seabed model.
+#[test]
+fn seabed_equations_name_the_contact_term() {
+    let term = "T += T^b(q, q̇)";
+    let with = render_equations(&spec(3, EndKind::Fixed).with_seabed(true));
+    assert!(with.contains(term), "{with}");
+    assert!(!render_equations(&spec(3, EndKind::Fixed)).contains(term));
 }
 
 /// The 3D model's equations and code at n = 2, for review.

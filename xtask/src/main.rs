@@ -40,6 +40,10 @@ fn cli() -> Command {
             .long("ocean")
             .action(ArgAction::SetTrue)
             .help("Ocean physics: added mass, Morison drag in a current"),
+        Arg::new("seabed")
+            .long("seabed")
+            .action(ArgAction::SetTrue)
+            .help("The seabed's contact and friction in the recursion"),
         Arg::new("unroll")
             .long("unroll")
             .value_name("full|N")
@@ -137,18 +141,23 @@ fn spec(m: &ArgMatches) -> Result<ModelSpec> {
     let dense = *m.get_one::<bool>("dense").unwrap_or(&true);
     let three = m.get_one::<String>("dimensions").map(String::as_str) == Some("3");
     let planar_only = |id: &str| {
-        m.value_source(id) == Some(clap::parser::ValueSource::CommandLine) || m.get_flag("ocean")
+        m.value_source(id) == Some(clap::parser::ValueSource::CommandLine)
+            || m.get_flag("ocean")
+            || m.get_flag("seabed")
     };
     let base = if three {
         if planar_only("end") || planar_only("dense") {
             bail!(
-                "--end, --dense and --ocean apply to planar models only: a 3D model takes \
+                "--end, --dense, --ocean and --seabed apply to planar models only: a 3D model takes \
                  either end and every term at run time"
             );
         }
         ModelSpec::spatial(links)
     } else {
-        ModelSpec::with_dense(links, end, dense).map(|s| s.with_ocean(m.get_flag("ocean")))
+        ModelSpec::with_dense(links, end, dense).map(|s| {
+            s.with_ocean(m.get_flag("ocean"))
+                .with_seabed(m.get_flag("seabed"))
+        })
     };
     let mut spec = base.map_err(anyhow::Error::msg)?.with_unroll(
         m.get_one::<Unroll>("unroll")
@@ -300,12 +309,13 @@ fn compile_time(spec: &ModelSpec) -> Result<ExitCode> {
         None => "fully unrolled".into(),
     };
     println!(
-        "n = {}, {}D, {} end, dense = {}, ocean = {}, recursion {}: {} lines, release build {:.2} s",
+        "n = {}, {}D, {} end, dense = {}, ocean = {}, seabed = {}, recursion {}: {} lines, release build {:.2} s",
         spec.links,
         spec.dimensions,
         spec.end.name(),
         spec.dense,
         spec.ocean,
+        spec.seabed,
         recursion,
         text.lines().count(),
         start.elapsed().as_secs_f64()

@@ -5,7 +5,8 @@
 //! by `cargo xtask gen --all`). Any other size runs on `DynamicCable`.
 //! Parameters that need more than the paper's literal model (added mass,
 //! Morison drag, a current) run on the `ocean = true` models or on
-//! `DynamicCable`.
+//! `DynamicCable`; a seabed on the `seabed = true` model (the
+//! `mooring-seabed` preset's 60 links, fixed end) or on `DynamicCable`.
 
 #[rustfmt::skip]
 mod compiled;

@@ -548,6 +548,8 @@ fn run_json_names_the_model_that_ran() {
         ("tether-current", "50", "OceanFree50", "generated"),
         ("tether-current", "60", "DynamicCable", "dynamic"),
         ("tether-current", "100", "OceanFree100", "generated"),
+        // A seabed: the paper's models refuse it; the seabed model takes it.
+        ("mooring-seabed", "60", "SeabedFixed60", "generated"),
     ] {
         let out = dir.join(&format!("{preset}-{links}"));
         let run = cable(&[

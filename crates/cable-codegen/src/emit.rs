@@ -351,8 +351,10 @@ impl At {
 
 /// The backward sweep's statements for one link: its articulated inertia and
 /// bias, folded into the running `a_*`, `b_*` of everything below it. Link 1
-/// (`top`) hangs from the platform, which moves vertically only.
-fn backward_link(at: At, top: bool, ocean: bool) -> TokenStream {
+/// (`top`) hangs from the platform, which moves vertically only. With `tq`
+/// the applied couple is `tq[i]` (drag, added mass and contact, summed before
+/// the sweep); otherwise the paper's drag, in line.
+fn backward_link(at: At, top: bool, ocean: bool, tq: bool) -> TokenStream {
     let (qi, k) = at.indices();
     let joint = if top {
         quote! { jm = self.coef.spring[0] * q[1] + self.coef.damper[0] * qd[1]; }
@@ -360,10 +362,14 @@ fn backward_link(at: At, top: bool, ocean: bool) -> TokenStream {
         quote! { jm = self.coef.spring[#k] * (q[#qi] - q[#k]) + self.coef.damper[#k] * (qd[#qi] - qd[#k]); }
     };
     // With ocean physics the link's inertia is the tensor m I + m^a n nᵀ.
-    let (normal, applied, link_dd, link_xx, link_xd) = if ocean {
+    let applied = if tq {
+        quote! { tq[#qi] }
+    } else {
+        quote! { -self.coef.drag[#k] * qd[#qi] * qd[#qi].abs() }
+    };
+    let (normal, link_dd, link_xx, link_xd) = if ocean {
         (
             quote! { half_n },
-            quote! { tq[#qi] },
             quote! { (self.coef.m[#k] + ma * (s[#qi] * s[#qi])) },
             quote! { (self.coef.m[#k] + ma * (c[#qi] * c[#qi])) },
             quote! { a_xd = (a_xd - ma * (c[#qi] * s[#qi])) - h_x[#qi] * h_d[#qi] * inv_d[#qi]; },
@@ -371,7 +377,6 @@ fn backward_link(at: At, top: bool, ocean: bool) -> TokenStream {
     } else {
         (
             quote! { half },
-            quote! { -self.coef.drag[#k] * qd[#qi] * qd[#qi].abs() },
             quote! { self.coef.m[#k] },
             quote! { self.coef.m[#k] },
             quote! { a_xd -= h_x[#qi] * h_d[#qi] * inv_d[#qi]; },
@@ -447,6 +452,8 @@ fn loop_blocks(n: usize, b: Option<usize>) -> usize {
 pub fn accelerations(spec: &ModelSpec) -> TokenStream {
     let n = spec.links;
     let ocean = spec.ocean;
+    // The applied generalised forces in an array, summed before the sweep.
+    let tq = spec.ocean || spec.seabed;
     let dof = idx(spec.dof());
     let block = spec.recursion_block();
     let blocks = loop_blocks(n, block);
@@ -462,14 +469,20 @@ pub fn accelerations(spec: &ModelSpec) -> TokenStream {
         format_ident!("beta"),
         format_ident!("inv_d"),
     ];
-    if ocean {
+    if tq {
         names.push(format_ident!("tq"));
     }
     let arrays = names.len();
+    // The contact's suffix sums, 2 n values, after the arrays.
+    let (bed_len, bed_buf) = if spec.seabed {
+        (2 * n, quote! { scratch })
+    } else {
+        (0, quote! { _ })
+    };
     let last = names.pop();
     let mut body = quote! {
         #(let (#names, scratch) = scratch.split_first_chunk_mut::<#dof>().expect("n + 1 values per array");)*
-        let (#last, _) = scratch.split_first_chunk_mut::<#dof>().expect("n + 1 values per array");
+        let (#last, #bed_buf) = scratch.split_first_chunk_mut::<#dof>().expect("n + 1 values per array");
         let mut a_xx = self.coef.m_c;
         let mut a_xd = 0.0;
         let mut a_dd = self.coef.m_c;
@@ -484,20 +497,29 @@ pub fn accelerations(spec: &ModelSpec) -> TokenStream {
         quote! { ::cable_runtime::__private::trig::sin_cos_slice(&q[1..], &mut s[1..], &mut c[1..]); },
     );
     if ocean {
+        body.extend(quote! { let (mut half_n, mut ma); });
+    }
+    if tq {
         // Drag and the added mass's velocity terms, as generalised forces.
+        body.extend(quote! { self.hydro.applied(q[0], s, c, qd, tq); });
+    }
+    if spec.seabed {
+        // The contact forces at the nodes (none without a seabed), mapped by
+        // virtual work in one sweep: `DynamicCable`'s own call, in its place.
+        let len = idx(bed_len);
         body.extend(quote! {
-            let (mut half_n, mut ma);
-            self.hydro.applied(q[0], s, c, qd, tq);
+            let (buf, _) = scratch.split_first_chunk_mut::<#len>().expect("2 n values for the contact");
+            ::cable_runtime::__private::add_seabed_forces(&self.params, q, qd, s, c, buf, tq);
         });
     }
     let looped = first..first + blocks * b;
     for i in (looped.end..=n).rev() {
-        body.extend(backward_link(At::Link(i), i == 1, ocean));
+        body.extend(backward_link(At::Link(i), i == 1, ocean, tq));
     }
     if blocks > 0 {
         let links = (0..b)
             .rev()
-            .map(|j| backward_link(At::InBlock(j), false, ocean));
+            .map(|j| backward_link(At::InBlock(j), false, ocean, tq));
         let (first, blocks, b) = (idx(first), idx(blocks), idx(b));
         body.extend(quote! {
             for block in (0..#blocks).rev() {
@@ -507,9 +529,9 @@ pub fn accelerations(spec: &ModelSpec) -> TokenStream {
         });
     }
     for i in (1..looped.start).rev() {
-        body.extend(backward_link(At::Link(i), i == 1, ocean));
+        body.extend(backward_link(At::Link(i), i == 1, ocean, tq));
     }
-    let forcing = if ocean {
+    let forcing = if tq {
         quote! { (self.params.platform.forcing.force(t) + tq[0]) }
     } else {
         quote! { self.params.platform.forcing.force(t) }
@@ -550,7 +572,7 @@ pub fn accelerations(spec: &ModelSpec) -> TokenStream {
         }
     };
     // Fixed-size arrays: every index, the loop's too, is checked at compile time.
-    let scratch_len = idx(arrays * spec.dof());
+    let scratch_len = idx(arrays * spec.dof() + bed_len);
     let slices = quote! {
         let q: &[f64; #dof] = q[..#dof].try_into().expect("q has n + 1 entries");
         let qd: &[f64; #dof] = qd[..#dof].try_into().expect("q̇ has n + 1 entries");
@@ -581,11 +603,20 @@ pub fn model_struct(spec: &ModelSpec) -> TokenStream {
          unrolled, branch-free terms of Eq. 9 and an O(n) recursion for `q̈`{}.",
         spec.links,
         spec.end.name(),
-        if spec.ocean {
-            "; with added mass, and the drag law (Morison in a current, or the paper's) \
-             chosen at run time"
-        } else {
-            ""
+        match (spec.ocean, spec.seabed) {
+            (true, false) => {
+                "; with added mass, and the drag law (Morison in a current, or the paper's) \
+                 chosen at run time"
+            }
+            (true, true) => {
+                "; with added mass, the drag law (Morison in a current, or the paper's) \
+                 chosen at run time, and the seabed's contact when the parameters have one"
+            }
+            (false, true) => {
+                "; with the seabed's contact when the parameters have one, and the paper's \
+                 drag through the runtime's drag law"
+            }
+            (false, false) => "",
         }
     );
     let mut loops = if spec.dense {
@@ -596,7 +627,7 @@ pub fn model_struct(spec: &ModelSpec) -> TokenStream {
             dynamic: ::cable_runtime::__private::DynamicCable,
         }
     };
-    if spec.ocean {
+    if spec.ocean || spec.seabed {
         loops.extend(quote! {
             /// Drag law, current and the added mass's velocity terms, in O(n).
             hydro: ::cable_runtime::__private::Hydrodynamics,
@@ -697,10 +728,10 @@ pub fn model_impl(spec: &ModelSpec) -> TokenStream {
             quote! { dynamic: <::cable_runtime::__private::DynamicCable as ::cable_runtime::__private::CableModel>::new(params)?, },
         )
     };
-    if spec.ocean {
+    if spec.ocean || spec.seabed {
         dynamic.extend(quote! { hydro: ::cable_runtime::__private::Hydrodynamics::new(params), });
     }
-    let ocean = spec.ocean;
+    let (ocean, seabed) = (spec.ocean, spec.seabed);
     let joints = joint_matrices(spec);
     let vectors = vector_terms(spec);
     let helpers = if mass_helpers.is_empty() {
@@ -721,7 +752,7 @@ pub fn model_impl(spec: &ModelSpec) -> TokenStream {
         #[automatically_derived]
         impl ::cable_runtime::__private::CableModel for #name {
             fn new(params: &::cable_runtime::__private::CableParams) -> ::core::result::Result<Self, ::cable_runtime::__private::ParamError> {
-                let c = ::cable_runtime::__private::for_compiled::<#n>(params, #end, #ocean)?;
+                let c = ::cable_runtime::__private::for_compiled::<#n>(params, #end, #ocean, #seabed)?;
                 ::core::result::Result::Ok(Self { params: params.clone(), coef: c, #dynamic })
             }
 

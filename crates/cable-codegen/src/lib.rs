@@ -42,6 +42,9 @@ pub fn gen_command(spec: &ModelSpec) -> String {
     if spec.ocean {
         cmd.push_str(" --ocean");
     }
+    if spec.seabed {
+        cmd.push_str(" --seabed");
+    }
     match spec.unroll {
         Unroll::Auto => {}
         Unroll::Full => cmd.push_str(" --unroll full"),
@@ -86,6 +89,7 @@ pub fn expand(args: TokenStream) -> TokenStream {
                         name,
                         dense: true,
                         ocean: false,
+                        seabed: false,
                         unroll: Unroll::Auto,
                         dimensions: 2,
                     });

@@ -33,6 +33,8 @@ pub struct Registered {
     pub dense: bool,
     /// Ocean physics ([`ModelSpec::ocean`]).
     pub ocean: bool,
+    /// The seabed's contact ([`ModelSpec::seabed`]).
+    pub seabed: bool,
     /// Where it is compiled.
     pub home: Home,
     /// 2, or 3 for the cable in space (either end, every term at run time).
@@ -46,6 +48,7 @@ const fn model(name: &'static str, links: usize, end: EndKind, home: Home) -> Re
         end,
         dense: matches!(home, Home::CheckedIn),
         ocean: false,
+        seabed: false,
         home,
         dimensions: 2,
     }
@@ -63,6 +66,13 @@ const fn ocean(name: &'static str, links: usize) -> Registered {
     Registered {
         ocean: true,
         ..model(name, links, EndKind::Free, Home::Cli)
+    }
+}
+
+const fn seabed(name: &'static str, links: usize, end: EndKind) -> Registered {
+    Registered {
+        seabed: true,
+        ..model(name, links, end, Home::Cli)
     }
 }
 
@@ -90,6 +100,7 @@ pub const MODELS: &[Registered] = &[
     model("Fixed320", 320, Fixed, Cli),
     ocean("OceanFree50", 50),
     ocean("OceanFree100", 100),
+    seabed("SeabedFixed60", 60, Fixed),
     space("Space80", 80, CheckedIn),
     space("Space10", 10, Cli),
     space("Space20", 20, Cli),
@@ -112,7 +123,8 @@ impl Registered {
         }
         let mut spec = ModelSpec::with_dense(self.links, self.end, self.dense)
             .expect("registered models are within the generator's limits")
-            .with_ocean(self.ocean);
+            .with_ocean(self.ocean)
+            .with_seabed(self.seabed);
         spec.name = self.name.to_string();
         spec
     }
@@ -130,10 +142,11 @@ impl Registered {
         let end = (self.end == Fixed).then(|| quote! { end = fixed, });
         let dense = (!self.dense).then(|| quote! { dense = false, });
         let ocean = self.ocean.then(|| quote! { ocean = true, });
+        let seabed = self.seabed.then(|| quote! { seabed = true, });
         if self.dimensions == 3 {
             return quote! { cable_model!(n = #n, dimensions = 3, name = #name); };
         }
-        quote! { cable_model!(n = #n, #end #dense #ocean name = #name); }
+        quote! { cable_model!(n = #n, #end #dense #ocean #seabed name = #name); }
     }
 }
 
@@ -143,16 +156,17 @@ pub const GENERATED_DIR: &str = "crates/cable-runtime/src/generated";
 /// The CLI's list of compiled-in models, from the workspace root.
 pub const CLI_MODELS: &str = "crates/cable-cli/src/models/compiled.rs";
 
-/// A checked-in model's file name: `cable<n>_<end>[_ocean].rs`.
+/// A checked-in model's file name: `cable<n>_<end>[_ocean][_seabed].rs`.
 pub fn file_name(spec: &ModelSpec) -> String {
     if spec.dimensions == 3 {
         return format!("space{}.rs", spec.links);
     }
     format!(
-        "cable{}_{}{}.rs",
+        "cable{}_{}{}{}.rs",
         spec.links,
         spec.end.name(),
-        if spec.ocean { "_ocean" } else { "" }
+        if spec.ocean { "_ocean" } else { "" },
+        if spec.seabed { "_seabed" } else { "" }
     )
 }
 
@@ -240,10 +254,10 @@ fn cli_models() -> Result<String, syn::Error> {
             Free => quote! { End::Free },
             Fixed => quote! { End::Fixed },
         };
-        let ocean = m.ocean;
+        let (ocean, seabed) = (m.ocean, m.seabed);
         let name = Ident::new(m.name, Span::call_site());
         let text = m.name;
-        quote! { (#n, #end, #ocean) => generated::<#name>(p, #text), }
+        quote! { (#n, #end, #ocean, #seabed) => generated::<#name>(p, #text), }
     });
     let arms_3d = MODELS.iter().filter(|m| m.dimensions == 3).map(|m| {
         let n = proc_macro2::Literal::usize_unsuffixed(m.links);
@@ -267,13 +281,9 @@ fn cli_models() -> Result<String, syn::Error> {
 
         /// The compiled-in generated model for these parameters, if there is
         /// one: an ocean model for parameters that need ocean physics, a
-        /// paper model otherwise.
+        /// seabed model for parameters with a seabed, a paper model otherwise.
         pub fn compiled(p: &CableParams) -> Option<Chosen> {
-            // A seabed runs on DynamicCable (the generated planar models have none).
-            if p.seabed.is_some() {
-                return None;
-            }
-            Some(match (p.n(), p.end, p.needs_ocean().is_some()) {
+            Some(match (p.n(), p.end, p.needs_ocean().is_some(), p.seabed.is_some()) {
                 #(#arms)*
                 _ => return None,
             })
@@ -314,13 +324,16 @@ fn sizes_3d() -> String {
 /// `free: 10, 20, …; fixed: …; ocean physics, free: …`.
 fn summary() -> String {
     let mut parts = Vec::new();
-    for (end, ocean, label) in [
-        (Free, false, "free"),
-        (Fixed, false, "fixed"),
-        (Free, true, "ocean physics, free"),
-        (Fixed, true, "ocean physics, fixed"),
+    for (end, ocean, seabed, label) in [
+        (Free, false, false, "free"),
+        (Fixed, false, false, "fixed"),
+        (Free, true, false, "ocean physics, free"),
+        (Fixed, true, false, "ocean physics, fixed"),
+        (Free, false, true, "seabed, free"),
+        (Fixed, false, true, "seabed, fixed"),
     ] {
-        let s = sizes(|m| m.end == end && m.ocean == ocean && m.dimensions == 2);
+        let s =
+            sizes(|m| m.end == end && m.ocean == ocean && m.seabed == seabed && m.dimensions == 2);
         if !s.is_empty() {
             parts.push(format!("{label}: {s}"));
         }
@@ -338,8 +351,8 @@ mod tests {
             for b in &MODELS[i + 1..] {
                 assert_ne!(a.name, b.name);
                 assert!(
-                    (a.links, a.end, a.ocean, a.dimensions)
-                        != (b.links, b.end, b.ocean, b.dimensions),
+                    (a.links, a.end, a.ocean, a.seabed, a.dimensions)
+                        != (b.links, b.end, b.ocean, b.seabed, b.dimensions),
                     "{} and {} are the same model",
                     a.name,
                     b.name
@@ -353,7 +366,7 @@ mod tests {
         assert_eq!(
             summary(),
             "free: 10, 20, 40, 60, 80, 100, 160, 320; fixed: 20, 40, 60, 80, 100, 160, 320; \
-             ocean physics, free: 50, 100"
+             ocean physics, free: 50, 100; seabed, fixed: 60"
         );
     }
 

@@ -85,6 +85,11 @@ pub struct ModelSpec {
     /// current, or the paper's). Without it (the default) the model is the
     /// paper's literal one and refuses parameters that need more.
     pub ocean: bool,
+    /// The seabed's contact forces (docs/model3d.md, "Seabed") in the
+    /// recursion, as generalised forces from one O(n) sweep; the model then
+    /// takes the drag law at run time too. Given no seabed it runs without
+    /// contact; without it (the default) the model refuses a seabed.
+    pub seabed: bool,
     /// How the recursion is unrolled.
     pub unroll: Unroll,
     /// 2 for the planar model (docs/model.md), 3 for the cable in space
@@ -108,6 +113,7 @@ impl ModelSpec {
             name: format!("Cable{links}"),
             dense,
             ocean: false,
+            seabed: false,
             unroll: Unroll::Auto,
             dimensions: 2,
         })
@@ -133,6 +139,12 @@ impl ModelSpec {
     /// The same spec with ocean physics on or off.
     pub fn with_ocean(mut self, ocean: bool) -> Self {
         self.ocean = ocean;
+        self
+    }
+
+    /// The same spec with the seabed's contact on or off.
+    pub fn with_seabed(mut self, seabed: bool) -> Self {
+        self.seabed = seabed;
         self
     }
 
@@ -267,6 +279,7 @@ fn validate(args: Vec<Arg>) -> Result<ModelSpec, syn::Error> {
     let mut name = Slot::Absent;
     let mut dense = Slot::Absent;
     let mut ocean = Slot::Absent;
+    let mut seabed = Slot::Absent;
     let mut unroll = Slot::Absent;
     let mut dimensions = Slot::Absent;
     for arg in &args {
@@ -276,6 +289,7 @@ fn validate(args: Vec<Arg>) -> Result<ModelSpec, syn::Error> {
             "name" => name.set(arg, &mut errors, name_value),
             "dense" => dense.set(arg, &mut errors, dense_value),
             "ocean" => ocean.set(arg, &mut errors, ocean_value),
+            "seabed" => seabed.set(arg, &mut errors, seabed_value),
             "unroll" => unroll.set(arg, &mut errors, unroll_value),
             "dimensions" => dimensions.set(arg, &mut errors, dimensions_value),
             other => errors.push(unknown_key(&arg.key, other)),
@@ -300,13 +314,13 @@ fn validate(args: Vec<Arg>) -> Result<ModelSpec, syn::Error> {
         // and every term at run time, and has no dense terms.
         for arg in &args {
             let key = arg.key.to_string();
-            if matches!(key.as_str(), "end" | "dense" | "ocean") {
+            if matches!(key.as_str(), "end" | "dense" | "ocean" | "seabed") {
                 errors.push(syn::Error::new(
                     arg.key.span(),
                     format!(
                         "`{key}` applies to planar models only: a `dimensions = 3` model takes \
-                         either end and every term (drag law, current, added mass) at run time; \
-                         remove `{key}`"
+                         either end and every term (drag law, current, added mass, seabed) at \
+                         run time; remove `{key}`"
                     ),
                 ));
             }
@@ -340,11 +354,17 @@ fn validate(args: Vec<Arg>) -> Result<ModelSpec, syn::Error> {
         Slot::Absent => Some(false),
         Slot::Given(ocean) => ocean,
     };
+    let seabed = match seabed {
+        Slot::Absent => Some(false),
+        Slot::Given(seabed) => seabed,
+    };
     let unroll = match unroll {
         Slot::Absent => Some(Unroll::Auto),
         Slot::Given(unroll) => unroll,
     };
-    match (errors.0, links, end, name, dense, ocean, unroll, dimensions) {
+    match (
+        errors.0, links, end, name, dense, ocean, seabed, unroll, dimensions,
+    ) {
         (Some(e), ..) => Err(e),
         (
             None,
@@ -353,6 +373,7 @@ fn validate(args: Vec<Arg>) -> Result<ModelSpec, syn::Error> {
             Some(name),
             Some(dense),
             Some(ocean),
+            Some(seabed),
             Some(unroll),
             Some(dimensions),
         ) => Ok(ModelSpec {
@@ -361,6 +382,7 @@ fn validate(args: Vec<Arg>) -> Result<ModelSpec, syn::Error> {
             name,
             dense,
             ocean,
+            seabed,
             unroll,
             dimensions,
         }),
@@ -381,6 +403,9 @@ fn unknown_key(key: &Ident, other: &str) -> syn::Error {
         "added_mass" | "morison" | "current" | "hydro" => {
             "; added mass and Morison drag come with `ocean = true`"
         }
+        "bed" | "bottom" | "contact" | "ground" => {
+            "; the seabed's contact comes with `seabed = true`"
+        }
         "dim" | "dims" | "dimension" | "space" | "three_d" => "; a 3D model is `dimensions = 3`",
         _ => "",
     };
@@ -388,7 +413,7 @@ fn unknown_key(key: &Ident, other: &str) -> syn::Error {
         key.span(),
         format!(
             "unknown argument `{other}`: expected `n`, `end`, `name`, `dense`, `ocean`, \
-             `unroll` or `dimensions`{hint}"
+             `seabed`, `unroll` or `dimensions`{hint}"
         ),
     )
 }
@@ -471,7 +496,14 @@ fn ocean_value(value: &Expr) -> Result<bool, syn::Error> {
     )
 }
 
-/// `unroll`: `full`, or a positive integer, the links per block of the loop.
+fn seabed_value(value: &Expr) -> Result<bool, syn::Error> {
+    bool_value(
+        value,
+        "`seabed` must be `true` (the seabed's contact and friction, given at run time) or \
+         `false` (no seabed, the default)",
+    )
+}
+
 fn dimensions_value(value: &Expr) -> Result<u8, syn::Error> {
     match value {
         Expr::Lit(syn::ExprLit {
@@ -490,6 +522,7 @@ fn dimensions_value(value: &Expr) -> Result<u8, syn::Error> {
     }
 }
 
+/// `unroll`: `full`, or a positive integer, the links per block of the loop.
 fn unroll_value(value: &Expr) -> Result<Unroll, syn::Error> {
     let err = || {
         syn::Error::new_spanned(

@@ -462,6 +462,15 @@ pub fn render_equations(spec: &crate::ModelSpec) -> String {
              tangential ½·ρw·C_dt·π·d·l·|vt|·vt, mapped by virtual work."
         );
     }
+    if spec.seabed {
+        let _ = writeln!(
+            out,
+            "\nT += T^b(q, q̇), the seabed's contact and friction at nodes P1..P{n} when the \
+             parameters have a seabed, O(n) (cable_runtime::physics::contact): with F_j the \
+             force on node P_j in (x, D) and n_k = (cos θk, −sin θk), \
+             T^b[0] = Σ_j F_j,D and T^b[k] = lk·n_k·Σ_(j≥k) F_j."
+        );
+    }
     let _ = writeln!(
         out,
         "\nT[0] = F_wave(t). I, C and K are symmetric: only the upper triangle is listed. Every entry not listed is 0."

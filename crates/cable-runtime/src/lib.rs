@@ -45,6 +45,7 @@ pub mod __private {
         CableModel, CableParams, CompiledCable, DynamicCable, End, FixedCoefficients, ParamError,
     };
     pub use crate::physics::Hydrodynamics;
+    pub use crate::physics::contact::add_seabed_forces;
 
     /// What the generated 3D models call.
     pub mod space {

@@ -20,6 +20,7 @@ cable_model!(n = 160, end = fixed, dense = false, name = Fixed160);
 cable_model!(n = 320, end = fixed, dense = false, name = Fixed320);
 cable_model!(n = 50, dense = false, ocean = true, name = OceanFree50);
 cable_model!(n = 100, dense = false, ocean = true, name = OceanFree100);
+cable_model!(n = 60, end = fixed, dense = false, seabed = true, name = SeabedFixed60);
 cable_model!(n = 10, dimensions = 3, name = Space10);
 cable_model!(n = 20, dimensions = 3, name = Space20);
 cable_model!(n = 40, dimensions = 3, name = Space40);
@@ -29,33 +30,33 @@ cable_model!(n = 100, dimensions = 3, name = Space100);
 cable_model!(n = 160, dimensions = 3, name = Space160);
 cable_model!(n = 320, dimensions = 3, name = Space320);
 /// The sizes with a compiled-in model, for messages.
-pub const COMPILED: &str = "free: 10, 20, 40, 60, 80, 100, 160, 320; fixed: 20, 40, 60, 80, 100, 160, 320; ocean physics, free: 50, 100";
+pub const COMPILED: &str = "free: 10, 20, 40, 60, 80, 100, 160, 320; fixed: 20, 40, 60, 80, 100, 160, 320; ocean physics, free: 50, 100; seabed, fixed: 60";
 /// The compiled-in generated model for these parameters, if there is
 /// one: an ocean model for parameters that need ocean physics, a
-/// paper model otherwise.
+/// seabed model for parameters with a seabed, a paper model otherwise.
 pub fn compiled(p: &CableParams) -> Option<Chosen> {
-    if p.seabed.is_some() {
-        return None;
-    }
     Some(
-        match (p.n(), p.end, p.needs_ocean().is_some()) {
-            (60, End::Free, false) => generated::<Cable60>(p, "Cable60"),
-            (80, End::Fixed, false) => generated::<Cable80>(p, "Cable80"),
-            (10, End::Free, false) => generated::<Free10>(p, "Free10"),
-            (20, End::Free, false) => generated::<Free20>(p, "Free20"),
-            (40, End::Free, false) => generated::<Free40>(p, "Free40"),
-            (80, End::Free, false) => generated::<Free80>(p, "Free80"),
-            (100, End::Free, false) => generated::<Free100>(p, "Free100"),
-            (160, End::Free, false) => generated::<Free160>(p, "Free160"),
-            (320, End::Free, false) => generated::<Free320>(p, "Free320"),
-            (20, End::Fixed, false) => generated::<Fixed20>(p, "Fixed20"),
-            (40, End::Fixed, false) => generated::<Fixed40>(p, "Fixed40"),
-            (60, End::Fixed, false) => generated::<Fixed60>(p, "Fixed60"),
-            (100, End::Fixed, false) => generated::<Fixed100>(p, "Fixed100"),
-            (160, End::Fixed, false) => generated::<Fixed160>(p, "Fixed160"),
-            (320, End::Fixed, false) => generated::<Fixed320>(p, "Fixed320"),
-            (50, End::Free, true) => generated::<OceanFree50>(p, "OceanFree50"),
-            (100, End::Free, true) => generated::<OceanFree100>(p, "OceanFree100"),
+        match (p.n(), p.end, p.needs_ocean().is_some(), p.seabed.is_some()) {
+            (60, End::Free, false, false) => generated::<Cable60>(p, "Cable60"),
+            (80, End::Fixed, false, false) => generated::<Cable80>(p, "Cable80"),
+            (10, End::Free, false, false) => generated::<Free10>(p, "Free10"),
+            (20, End::Free, false, false) => generated::<Free20>(p, "Free20"),
+            (40, End::Free, false, false) => generated::<Free40>(p, "Free40"),
+            (80, End::Free, false, false) => generated::<Free80>(p, "Free80"),
+            (100, End::Free, false, false) => generated::<Free100>(p, "Free100"),
+            (160, End::Free, false, false) => generated::<Free160>(p, "Free160"),
+            (320, End::Free, false, false) => generated::<Free320>(p, "Free320"),
+            (20, End::Fixed, false, false) => generated::<Fixed20>(p, "Fixed20"),
+            (40, End::Fixed, false, false) => generated::<Fixed40>(p, "Fixed40"),
+            (60, End::Fixed, false, false) => generated::<Fixed60>(p, "Fixed60"),
+            (100, End::Fixed, false, false) => generated::<Fixed100>(p, "Fixed100"),
+            (160, End::Fixed, false, false) => generated::<Fixed160>(p, "Fixed160"),
+            (320, End::Fixed, false, false) => generated::<Fixed320>(p, "Fixed320"),
+            (50, End::Free, true, false) => generated::<OceanFree50>(p, "OceanFree50"),
+            (100, End::Free, true, false) => generated::<OceanFree100>(p, "OceanFree100"),
+            (60, End::Fixed, false, true) => {
+                generated::<SeabedFixed60>(p, "SeabedFixed60")
+            }
             _ => return None,
         },
     )

@@ -4082,7 +4082,7 @@ impl ::cable_runtime::__private::CableModel for Cable60 {
     ) -> ::core::result::Result<Self, ::cable_runtime::__private::ParamError> {
         let c = ::cable_runtime::__private::for_compiled::<
             60,
-        >(params, ::cable_runtime::__private::End::Free, false)?;
+        >(params, ::cable_runtime::__private::End::Free, false, false)?;
         ::core::result::Result::Ok(Self {
             params: params.clone(),
             coef: c,

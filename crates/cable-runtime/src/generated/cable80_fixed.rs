@@ -7082,7 +7082,7 @@ impl ::cable_runtime::__private::CableModel for Cable80 {
     ) -> ::core::result::Result<Self, ::cable_runtime::__private::ParamError> {
         let c = ::cable_runtime::__private::for_compiled::<
             80,
-        >(params, ::cable_runtime::__private::End::Fixed, false)?;
+        >(params, ::cable_runtime::__private::End::Fixed, false, false)?;
         ::core::result::Result::Ok(Self {
             params: params.clone(),
             coef: c,

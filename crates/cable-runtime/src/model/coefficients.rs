@@ -225,15 +225,17 @@ impl<const N: usize> FixedCoefficients<N> {
 }
 
 /// What a generated model's `new` calls: validates `params`, checks they are for
-/// `N` links, the model's end kind and, for a model generated without `ocean`,
-/// the paper's literal physics; then lays the coefficients out in arrays.
+/// `N` links, the model's end kind, for a model generated without `ocean` the
+/// paper's literal physics and without `seabed` no seabed; then lays the
+/// coefficients out in arrays.
 pub fn for_compiled<const N: usize>(
     params: &CableParams,
     end: crate::End,
     ocean: bool,
+    seabed: bool,
 ) -> Result<FixedCoefficients<N>, crate::ParamError> {
     params.validate_planar()?;
-    if params.seabed.is_some() {
+    if !seabed && params.seabed.is_some() {
         return Err(crate::ParamError::SeabedUnsupported);
     }
     if let (false, Some(feature)) = (ocean, params.needs_ocean()) {

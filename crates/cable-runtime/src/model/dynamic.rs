@@ -187,17 +187,15 @@ impl DynamicCable {
         let mut jm_below = 0.0;
         crate::kernel::trig::sin_cos_slice(&q[1..=n], &mut s[1..], &mut c[1..]);
         self.hydro.applied(q[0], s, c, qd, tq);
-        if let Some(bed) = &self.params.seabed {
-            crate::physics::contact::PlanarChain::of(&self.params).add_generalised_forces(
-                bed,
-                q,
-                qd,
-                s,
-                c,
-                &mut rest[..2 * n],
-                tq,
-            );
-        }
+        crate::physics::contact::add_seabed_forces(
+            &self.params,
+            q,
+            qd,
+            s,
+            c,
+            &mut rest[..2 * n],
+            tq,
+        );
         for i in (1..=n).rev() {
             let j = i - 1;
             let (l, half, half_n, ma) = (k.l[j], k.m_l_half[j], k.inertia_l_half[j], k.added[j]);

@@ -68,10 +68,10 @@ pub enum ParamError {
     /// Segment or link counts that do not add up.
     #[error("{0}")]
     Layout(String),
-    /// A generated planar model given a seabed.
+    /// A generated planar model given a seabed it was not generated for.
     #[error(
-        "this generated planar model has no seabed; a seabed runs on DynamicCable or \
-         on the 3D models"
+        "this generated planar model has no seabed; generate it with `seabed = true`, or \
+         run the seabed on DynamicCable or the 3D models"
     )]
     SeabedUnsupported,
     /// A planar model asked for what only the 3D model has.

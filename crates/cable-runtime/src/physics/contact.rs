@@ -102,6 +102,24 @@ impl<'a> PlanarChain<'a> {
     }
 }
 
+/// The seabed's generalised forces added to `out`, if `p` has a seabed (else
+/// nothing): the step the O(n) recursion takes after the drag, shared by
+/// `DynamicCable` and the generated `seabed = true` models (the same bits).
+/// `buf` holds `2 n` values.
+pub fn add_seabed_forces(
+    p: &CableParams,
+    q: &[f64],
+    qd: &[f64],
+    s: &[f64],
+    c: &[f64],
+    buf: &mut [f64],
+    out: &mut [f64],
+) {
+    if let Some(bed) = &p.seabed {
+        PlanarChain::of(p).add_generalised_forces(bed, q, qd, s, c, buf, out);
+    }
+}
+
 /// The planar model's contact energy and dissipated power at `(q, q̇)`
 /// (zeros without a seabed). Allocates the angles' sines and cosines: for
 /// frames and checks, and for the dissipated work's integrand until it
