@@ -18,6 +18,13 @@ cable_model!(n = 80, end = fixed, name = G80Fixed);
 cable_model!(n = 160, dense = false, name = G160);
 cable_model!(n = 320, dense = false, name = G320);
 cable_model!(n = 50, dense = false, ocean = true, name = G50Ocean);
+cable_model!(
+    n = 60,
+    end = fixed,
+    dense = false,
+    seabed = true,
+    name = G60Seabed
+);
 
 fn variants<M: CableModel>(c: &mut Criterion, label: &str, n: usize, end: End) {
     with_params::<M>(c, label, &CableParams::paper(n, end));
@@ -63,6 +70,25 @@ fn accelerations(c: &mut Criterion) {
         .params()
         .unwrap();
     with_params::<G50Ocean>(c, "ocean", &tether);
+    seabed(c);
+}
+
+/// mooring-seabed at its start, 23 of its 60 links on the bed with friction.
+fn seabed(c: &mut Criterion) {
+    let s = cable_scenario::Scenario::preset("mooring-seabed").unwrap();
+    let p = s.params().unwrap();
+    let (q, qd) = s.initial_state().unwrap();
+    let generated = G60Seabed::new(&p).unwrap();
+    let dynamic = DynamicCable::new(&p).unwrap();
+    let mut qdd = vec![0.0; p.n() + 1];
+    let mut g = c.benchmark_group("accelerations/seabed");
+    g.bench_function(BenchmarkId::new("generated", 60), |b| {
+        b.iter(|| generated.accelerations(0.0, black_box(&q), black_box(&qd), &mut qdd))
+    });
+    g.bench_function(BenchmarkId::new("dynamic", 60), |b| {
+        b.iter(|| dynamic.accelerations(0.0, black_box(&q), black_box(&qd), &mut qdd))
+    });
+    g.finish();
 }
 
 criterion_group! {
