@@ -169,6 +169,8 @@ fn seabed_models_give_dynamic_cables_bits_in_contact() {
     same_bits_on_a_bed::<Seabed12x5>(|r| random_params(12, End::Fixed, r), &mut rng);
     same_bits_on_a_bed::<SeabedFree7>(|r| random_params(7, End::Free, r), &mut rng);
     same_bits_on_a_bed::<OceanSeabed9x3>(|r| random_ocean_params(9, End::Free, r), &mut rng);
+    // The paper's drag and no added mass through the ocean code path.
+    same_bits_on_a_bed::<OceanSeabed9x3>(|r| random_params(9, End::Free, r), &mut rng);
 }
 
 /// Given no seabed, a `seabed = true` model runs without contact: the bits
