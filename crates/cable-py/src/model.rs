@@ -5,7 +5,7 @@
 use cable_runtime::generated::{Cable60, Cable80, Space80};
 use cable_runtime::space::{DynamicCable3, SpatialCable};
 use cable_runtime::{CableModel, CableParams, DynamicCable, End, ParamError};
-use pyo3::exceptions::{PyNotImplementedError, PyValueError};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -178,18 +178,15 @@ impl PyModel {
         output(py, out, &q.shape)
     }
 
-    /// The mass matrix I(q), (dof, dof), of a planar model.
+    /// The mass matrix, (dof, dof): I(q) of a planar model; in 3D `∂²T/∂q̇²`
+    /// in the model's rates `[Ṗ_0, ė_1..ė_n]`, from the kinetic energy by
+    /// polarisation (it is quadratic in q̇). In 3D it is singular along each
+    /// `e_i`: the energy sees `ė_i` normal to `e_i` only.
     fn mass_matrix<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let Chain::Planar(m) = &self.chain else {
-            return Err(PyNotImplementedError::new_err(
-                "the 3D model has no dense mass matrix: its accelerations come from an O(n) \
-                 recursion (docs/model3d.md)",
-            ));
-        };
         let dof = self.dof;
         let q = read(q, "q")?;
         if q.shape != [dof] {
@@ -200,7 +197,30 @@ impl PyModel {
         }
         let mut out = vec![0.0; dof * dof];
         guarded(|| {
-            m.mass_matrix(q.values(), &mut out);
+            match &self.chain {
+                Chain::Planar(m) => m.mass_matrix(q.values(), &mut out),
+                Chain::Spatial(m) => {
+                    let q = q.values();
+                    let mut u = vec![0.0; dof];
+                    let kinetic = |u: &[f64]| m.energy(q, u).kinetic;
+                    let mut own = vec![0.0; dof];
+                    for i in 0..dof {
+                        u[i] = 1.0;
+                        own[i] = kinetic(&u);
+                        u[i] = 0.0;
+                    }
+                    for i in 0..dof {
+                        out[i * dof + i] = 2.0 * own[i];
+                        for j in i + 1..dof {
+                            (u[i], u[j]) = (1.0, 1.0);
+                            let mij = kinetic(&u) - own[i] - own[j];
+                            (u[i], u[j]) = (0.0, 0.0);
+                            out[i * dof + j] = mij;
+                            out[j * dof + i] = mij;
+                        }
+                    }
+                }
+            }
             Ok(())
         })?;
         output(py, out, &[dof, dof])

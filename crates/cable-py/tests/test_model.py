@@ -99,8 +99,41 @@ def test_the_start_is_the_clis_first_frame(cli, tmp_path):
         assert batch.shape == (2, m.links + 1, m.dimensions)
 
 
-def test_the_3d_model_has_no_dense_mass_matrix():
+def test_the_3d_mass_matrix_gives_the_kinetic_energy():
+    """In 3D, ½ q̇ᵀ M q̇ is the kinetic energy for rates normal to the links."""
     m = cable.Model(cable.Scenario.preset("paper-free-3d"))
     assert m.dimensions == 3 and m.dof == 3 * (m.links + 1)
-    with pytest.raises(NotImplementedError):
-        m.mass_matrix(np.zeros(m.dof))
+    rng = np.random.default_rng(5)
+    q = np.zeros(m.dof)
+    q[:3] = rng.normal(size=3)
+    e = rng.normal(size=(m.links, 3))
+    e /= np.linalg.norm(e, axis=1, keepdims=True)
+    q[3:] = e.ravel()
+    mass = m.mass_matrix(q)
+    assert np.allclose(mass, mass.T, rtol=0, atol=1e-12 * np.abs(mass).max())
+    for _ in range(3):
+        ed = rng.normal(size=(m.links, 3))
+        ed -= np.sum(ed * e, axis=1, keepdims=True) * e
+        qd = np.concatenate([rng.normal(size=3), ed.ravel()])
+        kinetic = 0.5 * qd @ mass @ qd
+        assert m.energy(q, qd)["kinetic"] == pytest.approx(kinetic, rel=1e-10)
+
+
+def test_the_3d_mass_matrix_reduces_to_the_planar_one():
+    """In the x–z plane, Gᵀ M₃ G is the planar I(q), G mapping (ẏ, θ̇) to the 3D rates."""
+    planar = cable.Model(cable.Scenario.preset("paper-free"))
+    space = cable.Model(cable.Scenario.preset("paper-free").set("dimensions", 3))
+    n = planar.links
+    rng = np.random.default_rng(11)
+    q = np.concatenate([[rng.normal()], rng.uniform(-1.2, 1.2, n)])
+    q3 = np.zeros(space.dof)
+    q3[2] = -q[0]
+    g = np.zeros((space.dof, planar.dof))
+    g[2, 0] = -1.0
+    for i in range(1, n + 1):
+        s, c = np.sin(q[i]), np.cos(q[i])
+        q3[3 * i : 3 * i + 3] = [s, 0.0, -c]
+        g[3 * i : 3 * i + 3, i] = [c, 0.0, s]
+    want = planar.mass_matrix(q)
+    got = g.T @ space.mass_matrix(q3) @ g
+    assert np.abs(got - want).max() <= 1e-9 * np.abs(want).max()
