@@ -2,9 +2,11 @@
 //! write (crates/cable-cli/src/statics.rs, modes.rs), as NumPy arrays and a
 //! dict for static.json, computed the same way.
 
+use cable_cli::run;
+use cable_cli::statics::{Error as StaticError, plane_heading, tidy, turned};
+use cable_runtime::CableParams;
 use cable_runtime::analysis::modes::{self as modal, Mode};
 use cable_runtime::analysis::statics::{Equilibrium, Options};
-use cable_runtime::{CableParams, End};
 use cable_scenario::Scenario;
 use cable_scenario::output as files;
 use numpy::IntoPyArray;
@@ -14,12 +16,7 @@ use pyo3::types::PyDict;
 
 use crate::arrays::output;
 use crate::guard::guarded;
-use crate::scenario::{PyScenario, single_error};
-
-/// `v` with `-0` written as `0`, as the CLI writes it.
-fn tidy(v: f64) -> f64 {
-    v + 0.0
-}
+use crate::scenario::{PyScenario, scenario_error, single_error};
 
 /// The planar parameters and the heading (degrees) of the plane the
 /// equilibrium lies in, as `cable static` finds them.
@@ -28,35 +25,11 @@ fn prepare(py: Python<'_>, sc: &PyScenario) -> PyResult<(CableParams, f64)> {
     let params = s
         .planar_params()
         .map_err(|e| single_error(py, &sc.origin, None, e.to_string()))?;
-    Ok((params, plane_heading(py, sc)?))
-}
-
-/// The current's heading in a current, else the initial shape's (see
-/// `cable_cli::statics::plane_heading`).
-fn plane_heading(py: Python<'_>, sc: &PyScenario) -> PyResult<f64> {
-    let s = &sc.inner;
-    if !s.has_current() {
-        return Ok(s.shape_heading());
-    }
-    let current = s.water.current_heading;
-    let anchored_off = s.end_kind() == End::Fixed
-        && ((s.shape_heading() - current).rem_euclid(360.0))
-            .min((current - s.shape_heading()).rem_euclid(360.0))
-            > 1e-9;
-    if s.dimensions() == 3 && anchored_off {
-        return Err(single_error(
-            py,
-            &s.name,
-            Some("water.current_heading"),
-            format!(
-                "the current (heading {current}°) crosses the vertical plane of the anchored \
-                 cable (heading {}°): its equilibrium would leave that plane, which the static \
-                 solver does not handle yet; set `[initial] heading = {current}`",
-                s.shape_heading()
-            ),
-        ));
-    }
-    Ok(current)
+    let heading = plane_heading(s).map_err(|e| match e {
+        StaticError::Input(run::Error::Scenario(e)) => scenario_error(py, &e),
+        other => PyValueError::new_err(other.to_string()),
+    })?;
+    Ok((params, heading))
 }
 
 fn solve(
@@ -75,12 +48,6 @@ fn solve(
                 .map_err(|cause| PyValueError::new_err(format!("{}: {cause}", s.name)))
         })
     })
-}
-
-/// Turns `[x, z]` of the solving plane to `heading` (degrees) about z.
-fn turned(heading: f64) -> impl Fn([f64; 2]) -> [f64; 3] {
-    let (sn, cs) = heading.to_radians().sin_cos();
-    move |[x, z]| [tidy(cs * x), tidy(sn * x), tidy(z)]
 }
 
 fn json<'py>(py: Python<'py>, value: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
