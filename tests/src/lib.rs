@@ -64,6 +64,21 @@ use cable_runtime::{
     Platform, Segment, Terminal,
 };
 
+/// The paper's steel in `n` equal links of `length` m in all, free end, no
+/// terminal mass: the line the seabed tests lay on the bed.
+pub fn steel_line(n: usize, length: f64) -> CableParams {
+    let mut p = CableParams::paper(n, End::Free);
+    let l = length / n as f64;
+    for k in &mut p.links {
+        let scale = l / k.length;
+        k.length = l;
+        k.mass *= scale;
+        k.wet_mass *= scale;
+    }
+    p.terminal = Terminal::default();
+    p
+}
+
 /// A small deterministic generator (SplitMix64): reproducible states without a dependency.
 #[derive(Debug, Clone)]
 pub struct Rng(u64);

@@ -1,25 +1,12 @@
 //! The seabed in the 3D model (docs/model3d.md, "Seabed"): contact energy
 //! and dissipation balance, and Coulomb friction against its closed form.
 
+use cable_runtime::End;
 use cable_runtime::integrate::Integrator;
 use cable_runtime::model::params::{Motion, Path, Seabed, Track};
 use cable_runtime::simulate::Schedule;
 use cable_runtime::space::{self, DynamicCable3, SpatialCable, tension};
-use cable_runtime::{CableParams, End};
-
-/// The paper's steel in `n` links of `length` m total, no terminal mass.
-fn line(n: usize, length: f64) -> CableParams {
-    let mut p = CableParams::paper(n, End::Free);
-    let l = length / n as f64;
-    for k in &mut p.links {
-        let scale = l / k.length;
-        k.length = l;
-        k.mass *= scale;
-        k.wet_mass *= scale;
-    }
-    p.terminal = cable_runtime::Terminal::default();
-    p
-}
+use cable_tests::steel_line;
 
 /// Dropped from a slant onto a flat bed with friction off and the contact
 /// undamped (the contact damping's force jumps at touchdown, which an
@@ -28,7 +15,7 @@ fn line(n: usize, length: f64) -> CableParams {
 /// included) stays constant.
 #[test]
 fn contact_keeps_the_energy_balance() {
-    let mut p = line(10, 40.0);
+    let mut p = steel_line(10, 40.0);
     for k in &mut p.links {
         k.drag = 0.0;
         k.damping = 0.0;
@@ -87,7 +74,7 @@ fn contact_keeps_the_energy_balance() {
 fn sliding_friction_is_coulomb_along_and_across() {
     let (n, length, v) = (20, 40.0, 0.1);
     for (axial, mu_axial, mu) in [(true, 0.5, 0.8)] {
-        let mut p = line(n, length);
+        let mut p = steel_line(n, length);
         // A pinned hang-off: its spring against the vertical would press
         // the first link into the bed.
         p.links[0].stiffness = 0.0;
@@ -222,7 +209,7 @@ fn the_planar_contact_is_the_3d_contact_in_the_plane() {
 fn the_planar_contact_keeps_the_energy_balance() {
     use cable_runtime::simulate;
     use cable_runtime::{CableModel, DynamicCable};
-    let mut p = line(10, 40.0);
+    let mut p = steel_line(10, 40.0);
     for k in &mut p.links {
         k.drag = 0.0;
         k.damping = 0.0;
@@ -276,7 +263,7 @@ fn statics_find_the_touchdown_of_the_catenary() {
     use cable_runtime::analysis::statics;
     let (length, h) = (240.0, 100.0);
     for x_anchor in [160.0, 190.0, 205.0] {
-        let mut p = line(200, length);
+        let mut p = steel_line(200, length);
         p.end = End::Fixed;
         p.terminal = cable_runtime::Terminal {
             mass: cable_runtime::model::params::ANCHOR_MASS,

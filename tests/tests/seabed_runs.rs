@@ -10,20 +10,7 @@ use cable_runtime::model::params::{ANCHOR_MASS, Motion, Path, Seabed, Track};
 use cable_runtime::simulate::{self, Schedule};
 use cable_runtime::space::{self, DynamicCable3, from_planar, tension};
 use cable_runtime::{CableModel, CableParams, DynamicCable, End, Forcing, Terminal};
-
-/// The paper's steel in `n` links of `length` m total, no terminal mass.
-fn line(n: usize, length: f64) -> CableParams {
-    let mut p = CableParams::paper(n, End::Free);
-    let l = length / n as f64;
-    for k in &mut p.links {
-        let scale = l / k.length;
-        k.length = l;
-        k.mass *= scale;
-        k.wet_mass *= scale;
-    }
-    p.terminal = Terminal::default();
-    p
-}
+use cable_tests::steel_line;
 
 /// A mooring line of `n` links from the hang-off to an anchor on a flat bed
 /// `h` down and `x` out, as the `mooring-seabed` preset is built: `grounded`
@@ -37,7 +24,7 @@ fn mooring(
     [h, x, lift]: [f64; 3],
     grounded: usize,
 ) -> (CableParams, Vec<f64>) {
-    let mut p = line(n, length);
+    let mut p = steel_line(n, length);
     p.end = End::Fixed;
     p.terminal = Terminal {
         mass: ANCHOR_MASS,
@@ -281,7 +268,7 @@ fn friction_across_the_line_holds_it_on_its_slope() {
     let factor = v / (v * v + 0.01f64 * 0.01).sqrt();
     let grade = mu * factor;
     let (sin, cos) = (grade / grade.hypot(1.0), 1.0 / grade.hypot(1.0));
-    let mut p = line(n, length);
+    let mut p = steel_line(n, length);
     p.links[0].stiffness = 0.0;
     p.seabed = Some(Seabed {
         depth: 0.0,
