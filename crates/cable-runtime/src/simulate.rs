@@ -2,7 +2,7 @@
 //! together so that the energy balance is kept to the integrator's tolerance.
 
 use crate::integrate::{IntegrateError, Integrator, Stats, Stopped, System};
-use crate::model::{CableModel, Energy};
+use crate::model::{CableModel, CableParams, Energy};
 
 /// Power taken out of the cable by dampers and drag, less the work the wave
 /// force does on the platform, W: `q̇ᵀ C q̇ − T·q̇`. In a current the drag can
@@ -46,15 +46,27 @@ pub struct Dissipating<'a, M: ?Sized> {
     dof: usize,
     /// The drag, for the dissipated power.
     drag: std::cell::RefCell<Vec<f64>>,
+    /// With a seabed, the same cable without it: the smooth part of the
+    /// equations, for an implicit method's Jacobian.
+    smooth: Option<crate::DynamicCable>,
 }
 
 impl<'a, M: CableModel + ?Sized> Dissipating<'a, M> {
     /// Wraps a model.
     pub fn new(model: &'a M) -> Self {
+        let p = model.params();
+        let smooth = p.seabed.and_then(|_| {
+            let bare = CableParams {
+                seabed: None,
+                ..p.clone()
+            };
+            crate::DynamicCable::new(&bare).ok()
+        });
         Dissipating {
             model,
             dof: model.dof(),
             drag: std::cell::RefCell::new(vec![0.0; model.dof()]),
+            smooth,
         }
     }
 }
@@ -66,6 +78,50 @@ impl<M: CableModel + ?Sized> System for Dissipating<'_, M> {
 
     fn second_order(&self) -> Option<(usize, usize)> {
         Some((self.dof, 1))
+    }
+
+    fn splits_stiff_forces(&self) -> bool {
+        self.smooth.is_some()
+    }
+
+    fn rhs_smooth(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+        let Some(smooth) = &self.smooth else {
+            return self.rhs(t, y, dy);
+        };
+        let d = self.dof;
+        let (q, rest) = y.split_at(d);
+        let qd = &rest[..d];
+        dy[..d].copy_from_slice(qd);
+        smooth.accelerations(t, q, qd, &mut dy[d..2 * d]);
+        dy[2 * d] = dissipated_power_into(smooth, t, q, qd, &mut self.drag.borrow_mut());
+    }
+
+    fn mass_matrix(&self, y: &[f64], out: &mut [f64]) {
+        self.model.mass_matrix(&y[..self.dof], out);
+    }
+
+    fn stiff_jacobian(&self, _t: f64, y: &[f64], dq: &mut [f64], dqd: &mut [f64]) {
+        let p = self.model.params();
+        if let Some(bed) = &p.seabed {
+            let (q, rest) = y.split_at(self.dof);
+            crate::physics::contact::PlanarChain::of(p).force_jacobian(
+                bed,
+                q,
+                &rest[..self.dof],
+                dq,
+                dqd,
+            );
+        }
+    }
+
+    /// The nodes' penetrations into the seabed, if there is one.
+    fn switches(&self) -> usize {
+        let p = self.model.params();
+        if p.seabed.is_some() { p.n() } else { 0 }
+    }
+
+    fn switch_values(&self, y: &[f64], g: &mut [f64]) {
+        crate::physics::contact::planar_penetrations(self.model.params(), &y[..self.dof], g);
     }
 
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {

@@ -4,6 +4,7 @@
 use super::frames::{Frames, combine, first_nonfinite, locate};
 use super::outcome::{IntegrateError, Stats};
 use super::settings::Adaptive;
+use super::switches::{Before, Switches};
 use super::system::System;
 
 /// An embedded Runge–Kutta pair with a continuous extension, driven by
@@ -24,6 +25,9 @@ pub(super) trait Scheme {
     const STEP_EVALS: u64;
     /// Extra evaluations to prepare the continuous extension.
     const DENSE_EVALS: u64;
+    /// Whether steps end at switching functions' zeros ([`super::switches`]);
+    /// needs [`Scheme::dense_attempt`].
+    const LOCATES_SWITCHES: bool = false;
 
     fn new(n: usize) -> Self;
     /// `f(t, y)` at the start of the step, block 0.
@@ -66,6 +70,16 @@ pub(super) trait Scheme {
     fn control(&mut self, _h: f64, _err: f64, _accepted: bool) -> Option<f64> {
         None
     }
+    /// Whether [`Scheme::dense`] holds for the last attempt, accepted or not.
+    fn dense_attempt(&self) -> bool {
+        false
+    }
+    /// The last attempt is retaken shorter to end before a crossing: not a
+    /// rejection by the error control.
+    fn retarget(&mut self) {}
+    /// The state was carried across a crossing outside a step; `f(t, y)` is
+    /// in [`Scheme::f0`] anew.
+    fn resume(&mut self) {}
 }
 
 /// Hairer's starting step (`hinit` in DOPRI5/DOP853): a step whose first-order
@@ -114,6 +128,139 @@ fn initial_step<S: System + ?Sized>(
     (100.0 * h).min(h1).min(h_max)
 }
 
+/// Safety factor of the shared step control.
+const SAFETY: f64 = 0.9;
+
+/// The step after an accepted one of `h` with error `err`: the method's own
+/// control, or the shared PI law.
+fn next_step<Sc: Scheme>(sc: &mut Sc, h: f64, err: f64, err_old: f64) -> f64 {
+    sc.control(h, err, true).unwrap_or_else(|| {
+        let fac = (err.powf(Sc::EXPONENT) / err_old.powf(Sc::BETA) / SAFETY)
+            .clamp(1.0 / Sc::FAC_MAX, 1.0 / Sc::FAC_MIN);
+        h / fac
+    })
+}
+
+/// `f(t0, y0)` into the scheme, and the first step.
+#[allow(clippy::too_many_arguments)]
+fn start<Sc: Scheme, S: System + ?Sized, E>(
+    sc: &mut Sc,
+    opts: &Adaptive,
+    system: &S,
+    (t0, y): (f64, &[f64]),
+    h_max: f64,
+    (y_new, out): (&mut [f64], &mut [f64]),
+    stats: &mut Stats,
+) -> Result<f64, IntegrateError<E>> {
+    system.rhs(t0, y, sc.f0());
+    stats.rhs_evals += 1;
+    if let Some(index) = first_nonfinite(sc.f0()) {
+        return Err(IntegrateError::NonFinite { t: t0, index });
+    }
+    Ok(match opts.h_init {
+        Some(h) => h.min(h_max),
+        None => {
+            stats.rhs_evals += 1;
+            let f0 = &*sc.f0();
+            initial_step(system, t0, y, f0, y_new, out, opts, Sc::ORDER, h_max)
+        }
+    })
+}
+
+/// The frames that fall in the accepted step `[t, t_new]` (`t_new = t + h`
+/// but for the last), from the method's continuous extension.
+#[allow(clippy::too_many_arguments)]
+fn step_frames<Sc, S, E, O>(
+    sc: &mut Sc,
+    system: &S,
+    frames: &mut Frames,
+    observer: &mut O,
+    (t, h, t_new): (f64, f64, f64),
+    y: &[f64],
+    y_new: &[f64],
+    out: &mut [f64],
+    stats: &mut Stats,
+) -> Result<(), IntegrateError<E>>
+where
+    Sc: Scheme,
+    S: System + ?Sized,
+    O: FnMut(f64, &[f64]) -> Result<(), E>,
+{
+    let mut dense_ready = false;
+    while let Some(tf) = frames.peek() {
+        if tf > t_new {
+            break;
+        }
+        let frame = if tf == t_new {
+            y_new
+        } else {
+            if !dense_ready {
+                sc.prepare_dense(system, t, h, y, y_new);
+                stats.rhs_evals += Sc::DENSE_EVALS;
+                dense_ready = true;
+            }
+            sc.dense((tf - t) / h, y, out);
+            if let Some(index) = first_nonfinite(out) {
+                return Err(IntegrateError::NonFinite { t: tf, index });
+            }
+            &*out
+        };
+        observer(tf, frame).map_err(|source| IntegrateError::Observer { t: tf, source })?;
+        frames.advance();
+    }
+    Ok(())
+}
+
+/// Before a step of `h` at `t`: the step shortened to end short of a
+/// crossing ([`super::switches`]), or `y` carried across one by an explicit
+/// Euler step, with the frames inside it, `f(t, y)` renewed and `Ok(true)`.
+#[allow(clippy::too_many_arguments)]
+fn switch<Sc, S, E, O>(
+    sw: &mut Switches,
+    sc: &mut Sc,
+    system: &S,
+    frames: &mut Frames,
+    observer: &mut O,
+    (t, h, t_end): (&mut f64, &mut f64, f64),
+    y: &mut [f64],
+    out: &mut [f64],
+    stats: &mut Stats,
+) -> Result<bool, IntegrateError<E>>
+where
+    Sc: Scheme,
+    S: System + ?Sized,
+    O: FnMut(f64, &[f64]) -> Result<(), E>,
+{
+    let (tau, resume) = match sw.before(system, *t, y, sc.f0(), *h) {
+        Before::Step(planned) => {
+            *h = planned;
+            return Ok(false);
+        }
+        Before::Sliver { tau, resume } => (tau, resume),
+    };
+    *h = resume;
+    if *t + tau >= t_end {
+        return Ok(false);
+    }
+    while let Some(tf) = frames.peek() {
+        if tf > *t + tau {
+            break;
+        }
+        combine(out, y, tf - *t, &[1.0], sc.f0());
+        observer(tf, out).map_err(|source| IntegrateError::Observer { t: tf, source })?;
+        frames.advance();
+    }
+    combine(out, y, tau, &[1.0], sc.f0());
+    y.copy_from_slice(out);
+    *t += tau;
+    system.rhs(*t, y, sc.f0());
+    sc.resume();
+    sw.reset(system, y);
+    stats.rhs_evals += 1;
+    stats.accepted += 1;
+    Ok(true)
+}
+
 #[allow(clippy::too_many_arguments)]
 pub(super) fn adaptive<Sc, S, E, O>(
     opts: &Adaptive,
@@ -130,7 +277,6 @@ where
     S: System + ?Sized,
     O: FnMut(f64, &[f64]) -> Result<(), E>,
 {
-    const SAFETY: f64 = 0.9;
     let n = y0.len();
     let mut sc = Sc::new(n);
     let mut y = y0.to_vec();
@@ -141,32 +287,19 @@ where
     if frames.peek().is_none() {
         return Ok(());
     }
-    system.rhs(t0, &y, sc.f0());
-    stats.rhs_evals += 1;
-    if let Some(index) = first_nonfinite(sc.f0()) {
-        return Err(IntegrateError::NonFinite { t: t0, index });
-    }
     let span = t_end - t0;
     let h_max = opts.h_max.min(span);
-    let mut h = match opts.h_init {
-        Some(h) => h.min(h_max),
-        None => {
-            stats.rhs_evals += 1;
-            let f0 = &*sc.f0();
-            initial_step(
-                system,
-                t0,
-                &y,
-                f0,
-                &mut y_new,
-                &mut out,
-                opts,
-                Sc::ORDER,
-                h_max,
-            )
-        }
-    };
+    let mut h = start(
+        &mut sc,
+        opts,
+        system,
+        (t0, &y),
+        h_max,
+        (&mut y_new, &mut out),
+        stats,
+    )?;
     let mut t = t0;
+    let mut switches = Switches::new(system, &y).filter(|_| Sc::LOCATES_SWITCHES);
     let mut err_old: f64 = 1e-4;
     let mut rejected_last = false;
     // The failure behind the latest rejection, if it was a non-finite value.
@@ -175,6 +308,21 @@ where
         let steps = stats.accepted + stats.rejected;
         if steps >= opts.max_steps {
             return Err(IntegrateError::TooManySteps { t, steps });
+        }
+        if let Some(sw) = switches.as_mut()
+            && switch(
+                sw,
+                &mut sc,
+                system,
+                &mut frames,
+                observer,
+                (&mut t, &mut h, t_end),
+                &mut y,
+                &mut out,
+                stats,
+            )?
+        {
+            continue;
         }
         // Take the rest in one step when it is barely longer than `h`, so the
         // last step is never a sliver.
@@ -207,44 +355,42 @@ where
             h *= Sc::FAC_MIN;
             continue;
         }
+        if let Some(sw) = switches.as_mut()
+            && let Some(theta) = sw.crossing(
+                system,
+                &y_new,
+                err.is_finite() && sc.dense_attempt(),
+                |theta, out| sc.dense(theta, &y, out),
+            )
+        {
+            stats.rejected += 1;
+            h = sw.retake(h, theta);
+            sc.retarget();
+            continue;
+        }
         let fac11 = err.powf(Sc::EXPONENT);
         if err <= 1.0 {
-            let mut h_new = sc
-                .control(h, err, true)
-                .unwrap_or_else(|| {
-                    let fac = (fac11 / err_old.powf(Sc::BETA) / SAFETY)
-                        .clamp(1.0 / Sc::FAC_MAX, 1.0 / Sc::FAC_MIN);
-                    h / fac
-                })
-                .min(h_max);
+            let mut h_new = next_step(&mut sc, h, err, err_old).min(h_max);
             if rejected_last {
                 h_new = h_new.min(h);
             }
             err_old = err.max(1e-4);
             let t_new = if last { t_end } else { t + h };
-            let mut dense_ready = false;
-            while let Some(tf) = frames.peek() {
-                if tf > t_new {
-                    break;
-                }
-                let frame = if tf == t_new {
-                    &y_new
-                } else {
-                    if !dense_ready {
-                        sc.prepare_dense(system, t, h, &y, &y_new);
-                        stats.rhs_evals += Sc::DENSE_EVALS;
-                        dense_ready = true;
-                    }
-                    sc.dense((tf - t) / h, &y, &mut out);
-                    if let Some(index) = first_nonfinite(&out) {
-                        return Err(IntegrateError::NonFinite { t: tf, index });
-                    }
-                    &out
-                };
-                observer(tf, frame).map_err(|source| IntegrateError::Observer { t: tf, source })?;
-                frames.advance();
-            }
+            step_frames(
+                &mut sc,
+                system,
+                &mut frames,
+                observer,
+                (t, h, t_new),
+                &y,
+                &y_new,
+                &mut out,
+                stats,
+            )?;
             sc.accept();
+            if let Some(sw) = switches.as_mut() {
+                sw.accept();
+            }
             std::mem::swap(&mut y, &mut y_new);
             t = t_new;
             stats.accepted += 1;

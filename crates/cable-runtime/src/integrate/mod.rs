@@ -36,6 +36,7 @@ mod frames;
 mod newton;
 mod radau5;
 mod rk4;
+mod switches;
 mod trajectory;
 
 mod outcome;

@@ -179,6 +179,58 @@ pub(super) struct Newton {
     work: Vec<Complex>,
     column: Vec<f64>,
     shifted: Vec<f64>,
+    /// For a system that splits off stiff forces: the Newton matrix in the
+    /// mass-weighted form, see [`Weighted`].
+    weighted: Option<Weighted>,
+}
+
+/// `M (s² I − s B − A) = s² M − s (M B_s + G_v) − (M A_s + G_p)`: `A_s`, `B_s`
+/// from differences of the smooth part, with `M` at the same point, kept
+/// while Newton converges; `G_p = ∂Q_s/∂q`, `G_v = ∂Q_s/∂q̇` exact at every
+/// factorisation, so that a node that touched down or lifted off since the
+/// last Jacobian is in the matrix at once. Solves take `M r`.
+#[derive(Debug, Clone)]
+struct Weighted {
+    mass: Vec<f64>,
+    ma: Vec<f64>,
+    mb: Vec<f64>,
+    gp: Vec<f64>,
+    gv: Vec<f64>,
+    /// `M B_s + G_v` of the current factors, for the right-hand sides.
+    mbg: Vec<f64>,
+    f0: Vec<f64>,
+    m_r1: Vec<f64>,
+    m_r2: Vec<f64>,
+}
+
+/// `out = a · b` for `dof × dof` row-major matrices, `b` read as the
+/// columns `offset..offset + dof` of rows `cols` long.
+fn product(out: &mut [f64], a: &[f64], b: &[f64], dof: usize, cols: usize, offset: usize) {
+    out.fill(0.0);
+    for i in 0..dof {
+        let row = &mut out[i * dof..(i + 1) * dof];
+        for k in 0..dof {
+            let aik = a[i * dof + k];
+            if aik != 0.0 {
+                let bk = &b[k * cols + offset..k * cols + offset + dof];
+                for (o, &bv) in row.iter_mut().zip(bk) {
+                    *o += aik * bv;
+                }
+            }
+        }
+    }
+}
+
+/// `out = m · x`.
+fn apply(out: &mut [f64], m: &[f64], x: &[f64]) {
+    let n = x.len();
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = m[i * n..(i + 1) * n]
+            .iter()
+            .zip(x)
+            .map(|(a, b)| a * b)
+            .sum();
+    }
 }
 
 impl Newton {
@@ -200,7 +252,30 @@ impl Newton {
             work: vec![Complex::default(); lu],
             column: vec![0.0; dim],
             shifted: vec![0.0; dim],
+            weighted: match shape {
+                Some((dof, _)) if system.splits_stiff_forces() => {
+                    let m = vec![0.0; dof * dof];
+                    Some(Weighted {
+                        mass: m.clone(),
+                        ma: m.clone(),
+                        mb: m.clone(),
+                        gp: m.clone(),
+                        gv: m.clone(),
+                        mbg: m,
+                        f0: vec![0.0; dim],
+                        m_r1: vec![0.0; dof],
+                        m_r2: vec![0.0; dof],
+                    })
+                }
+                _ => None,
+            },
         }
+    }
+
+    /// Whether the factors must be renewed at every step (the stiff forces'
+    /// derivatives change with the state).
+    pub(super) fn refactors_each_step(&self) -> bool {
+        self.weighted.is_some()
     }
 
     /// Forward differences of `f` about `(t, y)`, given `f0 = f(t, y)`
@@ -219,19 +294,34 @@ impl Newton {
         system: &S,
         t: f64,
         y: &[f64],
-        f0: &[f64],
+        f_full: &[f64],
     ) -> u64 {
         let (cols, first) = match self.shape {
             Some((dof, _)) => (2 * dof, dof),
             None => (self.dim, 0),
         };
         let mut off = 0.0f64;
+        let mut evals = 0;
+        let mut weighted = self.weighted.take();
+        let smooth = weighted.is_some();
+        let f0 = match weighted.as_mut() {
+            Some(w) => {
+                system.rhs_smooth(t, y, &mut w.f0);
+                evals += 1;
+                &w.f0[..]
+            }
+            None => f_full,
+        };
         self.shifted.copy_from_slice(y);
         for j in 0..cols {
             let step = (f64::EPSILON * y[j].abs().max(1e-5)).sqrt();
             self.shifted[j] = y[j] + step;
             let step = self.shifted[j] - y[j];
-            system.rhs(t, &self.shifted, &mut self.column);
+            if smooth {
+                system.rhs_smooth(t, &self.shifted, &mut self.column);
+            } else {
+                system.rhs(t, &self.shifted, &mut self.column);
+            }
             self.shifted[j] = y[j];
             for i in first..self.dim {
                 self.jac[(i - first) * cols + j] = (self.column[i] - f0[i]) / step;
@@ -246,16 +336,25 @@ impl Newton {
         }
         self.shifts.0 = f64::NAN;
         self.checked = true;
+        if let (Some(w), Some((dof, _))) = (weighted.as_mut(), self.shape)
+            && off <= 1e-6
+        {
+            system.mass_matrix(y, &mut w.mass);
+            product(&mut w.ma, &w.mass, &self.jac, dof, 2 * dof, 0);
+            product(&mut w.mb, &w.mass, &self.jac, dof, 2 * dof, dof);
+        }
+        self.weighted = weighted;
         if off > 1e-6 {
+            self.weighted = None;
             let n = self.dim;
             self.shape = None;
             self.jac = vec![0.0; n * n];
             self.real = Lu::new(n);
             self.complex = Lu::new(n);
             self.work = vec![Complex::default(); n];
-            return cols as u64 + self.jacobian(system, t, y, f0);
+            return evals + cols as u64 + self.jacobian(system, t, y, f_full);
         }
-        cols as u64
+        evals + cols as u64
     }
 
     /// Whether the factors are for these shifts.
@@ -263,8 +362,20 @@ impl Newton {
         self.shifts == (real, complex)
     }
 
-    /// Factors `real·I − J` and `complex·I − J`; `false` if either is singular.
-    pub(super) fn factor(&mut self, real: f64, complex: Complex) -> bool {
+    /// Factors `real·I − J` and `complex·I − J`; `false` if either is
+    /// singular. A system with stiff forces has their derivatives taken at
+    /// `(t, y)` first.
+    pub(super) fn factor<S: System + ?Sized>(
+        &mut self,
+        system: &S,
+        t: f64,
+        y: &[f64],
+        real: f64,
+        complex: Complex,
+    ) -> bool {
+        if let Some(w) = self.weighted.as_mut() {
+            system.stiff_jacobian(t, y, &mut w.gp, &mut w.gv);
+        }
         let ok = self.factor_one(real, complex);
         self.shifts = if ok {
             (real, complex)
@@ -276,6 +387,20 @@ impl Newton {
 
     fn factor_one(&mut self, real: f64, complex: Complex) -> bool {
         let n = self.real.n;
+        if let Some(w) = self.weighted.as_mut() {
+            // s² M − s (M B_s + G_v) − (M A_s + G_p).
+            let s2 = complex * complex;
+            for k in 0..n * n {
+                let b = w.mb[k] + w.gv[k];
+                let a = w.ma[k] + w.gp[k];
+                let m = w.mass[k];
+                w.mbg[k] = b;
+                self.real.a[k] = real * real * m - real * b - a;
+                self.complex.a[k] =
+                    Complex::new(s2.re * m - complex.re * b - a, s2.im * m - complex.im * b);
+            }
+            return self.real.factor() && self.complex.factor();
+        }
         match self.shape {
             Some((dof, _)) => {
                 // s² I − s B − A, from the rows of q̈.
@@ -319,7 +444,7 @@ impl Newton {
     }
 
     /// Solves `(s I − J) x = r` in place for the real shift `s` of [`Newton::factor`].
-    pub(super) fn solve_real(&self, r: &mut [f64]) {
+    pub(super) fn solve_real(&mut self, r: &mut [f64]) {
         let s = self.shifts.0;
         match self.shape {
             None => self.real.solve(r),
@@ -330,9 +455,21 @@ impl Newton {
                 let cols = 2 * dof;
                 let (r1, rest) = r.split_at_mut(dof);
                 let (r2, rw) = rest.split_at_mut(dof);
-                for (i, x) in r2.iter_mut().enumerate() {
-                    let b = &self.jac[i * cols + dof..(i + 1) * cols];
-                    *x += s * r1[i] - Self::dot(b, r1);
+                if let Some(w) = self.weighted.as_mut() {
+                    // M (r₂ + s r₁) − (M B_s + G_v) r₁.
+                    for (x, &v) in r2.iter_mut().zip(r1.iter()) {
+                        *x += s * v;
+                    }
+                    apply(&mut w.m_r1, &w.mass, r2);
+                    apply(&mut w.m_r2, &w.mbg, r1);
+                    for ((x, &a), &b) in r2.iter_mut().zip(&w.m_r1).zip(&w.m_r2) {
+                        *x = a - b;
+                    }
+                } else {
+                    for (i, x) in r2.iter_mut().enumerate() {
+                        let b = &self.jac[i * cols + dof..(i + 1) * cols];
+                        *x += s * r1[i] - Self::dot(b, r1);
+                    }
                 }
                 self.real.solve(r2);
                 for (x1, x2) in r1.iter_mut().zip(r2.iter_mut()) {
@@ -365,12 +502,38 @@ impl Newton {
             }
             Some((dof, tail)) => {
                 let cols = 2 * dof;
-                for (i, w) in self.work.iter_mut().enumerate() {
-                    let b = &self.jac[i * cols + dof..(i + 1) * cols];
-                    let r1 = Complex::new(re[i], im[i]);
-                    let r2 = Complex::new(re[dof + i], im[dof + i]);
-                    let br1 = Complex::new(Self::dot(b, &re[..dof]), Self::dot(b, &im[..dof]));
-                    *w = r2 + s * r1 - br1;
+                if let Some(w) = self.weighted.as_mut() {
+                    // M (r₂ + s r₁) − (M B_s + G_v) r₁, real and imaginary parts.
+                    for part in 0..2 {
+                        let (v, other) = if part == 0 {
+                            (&*re, &*im)
+                        } else {
+                            (&*im, &*re)
+                        };
+                        // Part of r₂ + s r₁: Re = r₂ + s.re r₁ − s.im r₁', Im = r₂' + s.re r₁' + s.im r₁.
+                        let sign = if part == 0 { -1.0 } else { 1.0 };
+                        for i in 0..dof {
+                            w.m_r1[i] = v[dof + i] + s.re * v[i] + sign * s.im * other[i];
+                        }
+                        apply(&mut w.m_r2, &w.mass, &w.m_r1);
+                        apply(&mut w.m_r1, &w.mbg, &v[..dof]);
+                        for (k, x) in self.work.iter_mut().enumerate() {
+                            let val = w.m_r2[k] - w.m_r1[k];
+                            if part == 0 {
+                                x.re = val;
+                            } else {
+                                x.im = val;
+                            }
+                        }
+                    }
+                } else {
+                    for (i, w) in self.work.iter_mut().enumerate() {
+                        let b = &self.jac[i * cols + dof..(i + 1) * cols];
+                        let r1 = Complex::new(re[i], im[i]);
+                        let r2 = Complex::new(re[dof + i], im[dof + i]);
+                        let br1 = Complex::new(Self::dot(b, &re[..dof]), Self::dot(b, &im[..dof]));
+                        *w = r2 + s * r1 - br1;
+                    }
                 }
                 self.complex.solve(&mut self.work);
                 for (i, &x1) in self.work.iter().enumerate() {

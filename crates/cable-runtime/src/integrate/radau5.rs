@@ -91,7 +91,7 @@ const DD: [f64; 3] = [
     -1.0 / 3.0,
 ];
 /// Newton iterations per step before it is given up.
-const NIT: usize = 7;
+const NIT: usize = 10;
 /// `J` is kept for the next step when Newton contracted by this or better
 /// (Hairer's `thet`, 0.1 for Jacobians as dear as ours: `2 dof` evaluations).
 const THET: f64 = 0.1;
@@ -136,6 +136,8 @@ pub(super) struct Radau5 {
     /// Iterations of the last attempt; the cut of `h` after Newton failed.
     newt: usize,
     newton_cut: Option<f64>,
+    /// `cont_new` holds the last attempt's collocation polynomial.
+    dense_ready: bool,
     /// Gustafsson's memory: the last accepted step and its error.
     accepted: u64,
     h_acc: f64,
@@ -291,7 +293,7 @@ impl Radau5 {
     fn estimate<S: System + ?Sized>(
         &mut self,
         system: &S,
-        newton: &Newton,
+        newton: &mut Newton,
         t: f64,
         h: f64,
         y: &[f64],
@@ -329,6 +331,7 @@ impl Scheme for Radau5 {
     const ORDER: f64 = 5.0;
     const STEP_EVALS: u64 = 0;
     const DENSE_EVALS: u64 = 0;
+    const LOCATES_SWITCHES: bool = true;
 
     fn new(n: usize) -> Self {
         Radau5 {
@@ -354,6 +357,7 @@ impl Scheme for Radau5 {
             faccon: 1.0,
             newt: 0,
             newton_cut: None,
+            dense_ready: false,
             accepted: 0,
             h_acc: 0.0,
             err_acc: 0.0,
@@ -396,6 +400,7 @@ impl Scheme for Radau5 {
         }
         self.pending = true;
         self.newton_cut = None;
+        self.dense_ready = false;
         if self.need_jac {
             let (f0, _) = self.f.split_at(n);
             self.evals += newton.jacobian(system, t, y, f0);
@@ -413,7 +418,8 @@ impl Scheme for Radau5 {
         let fnewt = (10.0 * f64::EPSILON / rtol).max(0.01 * 0.03f64.min(rtol.sqrt()));
         let (g, a, b) = eigenvalues();
         let shifts = (g / h, Complex::new(a / h, b / h));
-        if !newton.factored_for(shifts.0, shifts.1) && !newton.factor(shifts.0, shifts.1) {
+        let renew = newton.refactors_each_step() || !newton.factored_for(shifts.0, shifts.1);
+        if renew && !newton.factor(system, t, y, shifts.0, shifts.1) {
             self.newton = Some(newton);
             self.newton_cut = Some(0.5);
             return f64::INFINITY;
@@ -430,27 +436,45 @@ impl Scheme for Radau5 {
         for (i, s) in self.scal.iter_mut().enumerate() {
             *s = atol + rtol * y[i].abs().max(y_new[i].abs());
         }
-        let err = self.estimate(system, &newton, t, h, y);
+        let err = self.estimate(system, &mut newton, t, h, y);
         self.newton = Some(newton);
+        // The collocation polynomial, in Newton form from the step's end.
+        let (c1m1, c2m1, c1mc2) = (C[0] - 1.0, C[1] - 1.0, C[0] - C[1]);
+        for (i, &yn) in y_new.iter().enumerate() {
+            let (z1, z2, z3) = (self.z[i], self.z[n + i], self.z[2 * n + i]);
+            let d1 = (z2 - z3) / c2m1;
+            let ak = (z1 - z2) / c1mc2;
+            let a3 = (ak - z1 / C[0]) / C[1];
+            let d2 = (ak - d1) / c1m1;
+            self.cont_new[i] = yn;
+            self.cont_new[n + i] = d1;
+            self.cont_new[2 * n + i] = d2;
+            self.cont_new[3 * n + i] = d2 - a3;
+        }
+        self.dense_ready = true;
         if err <= 1.0 {
             let (_, f_new) = self.f.split_at_mut(4 * n);
             system.rhs(t + h, y_new, f_new);
             self.evals += 1;
-            // The collocation polynomial, in Newton form from the step's end.
-            let (c1m1, c2m1, c1mc2) = (C[0] - 1.0, C[1] - 1.0, C[0] - C[1]);
-            for (i, &yn) in y_new.iter().enumerate() {
-                let (z1, z2, z3) = (self.z[i], self.z[n + i], self.z[2 * n + i]);
-                let d1 = (z2 - z3) / c2m1;
-                let ak = (z1 - z2) / c1mc2;
-                let a3 = (ak - z1 / C[0]) / C[1];
-                let d2 = (ak - d1) / c1m1;
-                self.cont_new[i] = yn;
-                self.cont_new[n + i] = d1;
-                self.cont_new[2 * n + i] = d2;
-                self.cont_new[3 * n + i] = d2 - a3;
-            }
         }
         err
+    }
+
+    fn dense_attempt(&self) -> bool {
+        self.dense_ready
+    }
+
+    fn retarget(&mut self) {
+        // Not a failure: no new Jacobian for it.
+        self.pending = false;
+        self.newton_cut = None;
+    }
+
+    fn resume(&mut self) {
+        // The last polynomial is from the other side of a jump in `f`: no
+        // starting values from it, and no step prediction from the slivers.
+        self.h_old = 0.0;
+        self.accepted = 0;
     }
 
     fn control(&mut self, h: f64, err: f64, accepted: bool) -> Option<f64> {

@@ -119,9 +119,10 @@ fn radau5_steps_over_stiffness() {
 /// A planar line of 12 links hanging from a heaving platform with its lower
 /// third on the seabed (MoorDyn's default contact, μ = 0.5): Radau IIA at
 /// rtol 1e-7 follows a DOP853 1e-10 run at every node and frame (measured
-/// 6.8e-7 m, against 1.0e-7 m for DOPRI5 1e-7), in 27× fewer steps and 7.6×
+/// 5.8e-7 m, against 1.0e-7 m for DOPRI5 1e-7), in 33× fewer steps and 10×
 /// fewer evaluations than DOPRI5, which the contact damping's fast root
-/// holds to its stability bound.
+/// holds to its stability bound. The nodes that reach the bed during the
+/// run are met by steps that end at their touchdown.
 #[test]
 fn radau5_follows_a_cable_on_the_seabed() {
     use crate::model::params::Seabed;

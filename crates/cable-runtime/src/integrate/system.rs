@@ -26,6 +26,40 @@ pub trait System {
     fn second_order(&self) -> Option<(usize, usize)> {
         None
     }
+
+    /// Whether the system splits off stiff local forces `Q_s` (the seabed's
+    /// contact): then [`System::rhs_smooth`], [`System::mass_matrix`] and
+    /// [`System::stiff_jacobian`] describe a mechanical system
+    /// ([`System::second_order`]) as `M(q) q̈ = Q(q, q̇) + Q_s(q, q̇)`, and an
+    /// implicit method builds its Newton matrix from a difference Jacobian
+    /// of the smooth part, which it may keep for many steps, and the exact
+    /// derivatives of `Q_s` at each step. Differences of the whole `f` would
+    /// straddle the contact's switches and kinks near a touchdown.
+    fn splits_stiff_forces(&self) -> bool {
+        false
+    }
+
+    /// `f` without the stiff forces `Q_s`.
+    fn rhs_smooth(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.rhs(t, y, dy);
+    }
+
+    /// `M(q)`, `dof × dof` row-major.
+    fn mass_matrix(&self, _y: &[f64], _out: &mut [f64]) {}
+
+    /// `∂Q_s/∂q` and `∂Q_s/∂q̇`, `dof × dof` row-major each.
+    fn stiff_jacobian(&self, _t: f64, _y: &[f64], _dq: &mut [f64], _dqd: &mut [f64]) {}
+
+    /// How many switching functions `g_k(y)` [`System::switch_values`] gives.
+    fn switches(&self) -> usize {
+        0
+    }
+
+    /// The switching functions `g_k(y)`: where one crosses zero upwards at
+    /// a nonzero rate, `f` jumps (a node reaching the seabed meets the
+    /// contact damping's `c_b δ̇` at once). An implicit method ends a step
+    /// there instead of cutting its step down onto the jump.
+    fn switch_values(&self, _y: &[f64], _g: &mut [f64]) {}
 }
 
 /// A cable model as a first-order system: `y = [q, q̇]` (`2·dof` entries) and

@@ -154,6 +154,90 @@ impl Seabed {
     }
 }
 
+/// `∂F/∂p` and `∂F/∂v` of [`Seabed::contact`]'s force, row-major 3×3, with
+/// the tangent held: what an implicit integrator's Newton matrix needs of
+/// the contact, exact wherever the law is smooth (one-sided at its kinks, as
+/// the contact set at `(p, v)` has it, and in contact on its boundary).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactJacobian {
+    /// `∂F_i/∂p_j` at `[i][j]`.
+    pub position: [[f64; 3]; 3],
+    /// `∂F_i/∂v_j` at `[i][j]`.
+    pub velocity: [[f64; 3]; 3],
+}
+
+impl Seabed {
+    /// The derivatives of [`Seabed::contact`]'s force at `(p, v)`; zero off
+    /// the bed or where the bed does not push.
+    pub fn contact_jacobian(
+        &self,
+        p: [f64; 3],
+        v: [f64; 3],
+        area: f64,
+        tangent: [f64; 3],
+    ) -> ContactJacobian {
+        let mut out = ContactJacobian::default();
+        let delta = self.penetration(p);
+        // On the bed's surface at rest, the side the node is about to take.
+        if delta < 0.0 {
+            return out;
+        }
+        let (nrm, _) = self.normal();
+        let vn = v[0] * nrm[0] + v[1] * nrm[1] + v[2] * nrm[2];
+        let pressure = self.stiffness * delta - self.damping * vn;
+        if pressure < 0.0 {
+            return out;
+        }
+        let normal_force = pressure * area;
+        // N = (k_b δ − c_b v·n) a with ∂δ/∂p = −n: ∂N/∂p = −k_b a n, ∂N/∂v = −c_b a n.
+        let (dn_dp, dn_dv) = (-self.stiffness * area, -self.damping * area);
+        for i in 0..3 {
+            for j in 0..3 {
+                out.position[i][j] = nrm[i] * dn_dp * nrm[j];
+                out.velocity[i][j] = nrm[i] * dn_dv * nrm[j];
+            }
+        }
+        if self.friction <= 0.0 && self.friction_axial <= 0.0 {
+            return out;
+        }
+        // F_f = −N K v / ρ, K = μ_a t tᵀ + μ (P − t tᵀ), P = I − n nᵀ, ρ = √(|P v|² + v_ε²).
+        let tn = tangent[0] * nrm[0] + tangent[1] * nrm[1] + tangent[2] * nrm[2];
+        let t = [
+            tangent[0] - tn * nrm[0],
+            tangent[1] - tn * nrm[1],
+            tangent[2] - tn * nrm[2],
+        ];
+        let tl = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt();
+        let t = if tl > 1e-12 {
+            [t[0] / tl, t[1] / tl, t[2] / tl]
+        } else {
+            [0.0; 3]
+        };
+        let mut k = [[0.0; 3]; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                let proj = f64::from(u8::from(i == j)) - nrm[i] * nrm[j];
+                k[i][j] = self.friction_axial * t[i] * t[j] + self.friction * (proj - t[i] * t[j]);
+            }
+        }
+        let vs = [v[0] - vn * nrm[0], v[1] - vn * nrm[1], v[2] - vn * nrm[2]];
+        let rho = (vs[0] * vs[0]
+            + vs[1] * vs[1]
+            + vs[2] * vs[2]
+            + self.friction_velocity * self.friction_velocity)
+            .sqrt();
+        let kv = [0, 1, 2].map(|i| k[i][0] * v[0] + k[i][1] * v[1] + k[i][2] * v[2]);
+        for i in 0..3 {
+            for j in 0..3 {
+                out.position[i][j] -= kv[i] / rho * dn_dp * nrm[j];
+                out.velocity[i][j] -= kv[i] / rho * dn_dv * nrm[j]
+                    + normal_force * (k[i][j] / rho - kv[i] * vs[j] / (rho * rho * rho));
+            }
+        }
+        out
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -246,6 +330,50 @@ mod tests {
             (-0.1 / len) * f[2] - f[0] / len,
         ];
         assert!(cross[0].abs() < 1e-9 && cross[1].abs() < 1e-9, "{f:?}");
+    }
+
+    /// The Jacobian against central differences of the force, on a sloped bed
+    /// with unequal friction, sliding in and below the smoothing band.
+    #[test]
+    fn the_contact_jacobian_is_the_forces_derivative() {
+        let b = Seabed {
+            slope: [0.1, -0.2],
+            ..bed()
+        };
+        let tangent = [0.8, 0.3, 0.1];
+        for v in [[0.3, -0.2, -0.01], [0.004, 0.002, -0.001]] {
+            let p = [3.0, 4.0, b.elevation(3.0, 4.0) - 0.002];
+            let jac = b.contact_jacobian(p, v, 0.05, tangent);
+            for j in 0..3 {
+                for (which, h) in [(0, 1e-7), (1, 1e-7)] {
+                    let (mut up, mut down) = ((p, v), (p, v));
+                    if which == 0 {
+                        up.0[j] += h;
+                        down.0[j] -= h;
+                    } else {
+                        up.1[j] += h;
+                        down.1[j] -= h;
+                    }
+                    let fu = b.contact(up.0, up.1, 0.05, tangent).force;
+                    let fd = b.contact(down.0, down.1, 0.05, tangent).force;
+                    for i in 0..3 {
+                        let fd_ij = (fu[i] - fd[i]) / (2.0 * h);
+                        let got = if which == 0 {
+                            jac.position[i][j]
+                        } else {
+                            jac.velocity[i][j]
+                        };
+                        let scale = 1e-6 * (1.0 + fd_ij.abs().max(b.stiffness * 0.05));
+                        assert!(
+                            (got - fd_ij).abs() <= scale,
+                            "{which} {i} {j}: {got} {fd_ij}"
+                        );
+                    }
+                }
+            }
+        }
+        let above = b.contact_jacobian([0.0, 0.0, -9.0], [0.0; 3], 0.05, tangent);
+        assert_eq!(above, ContactJacobian::default());
     }
 
     #[test]

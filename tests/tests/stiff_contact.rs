@@ -1,0 +1,101 @@
+//! The seabed's stiff contact in the implicit integrator: the exact
+//! derivatives of the contact's generalised forces that its Newton matrix
+//! takes, and runs that step onto the bed at touchdowns.
+
+use cable_runtime::CableParams;
+use cable_runtime::End;
+use cable_runtime::model::params::Seabed;
+use cable_runtime::physics::contact::PlanarChain;
+use cable_tests::{Rng, steel_line};
+
+/// A line of `n` links sloping down onto a bed so that its last third
+/// penetrates it by up to a few millimetres, moving at random rates.
+fn on_the_bed(n: usize, rng: &mut Rng) -> (CableParams, Vec<f64>, Vec<f64>) {
+    let mut p = steel_line(n, 60.0);
+    p.end = End::Free;
+    let mut bed = Seabed {
+        depth: 0.0,
+        slope: [0.05, 0.0],
+        friction: 0.6,
+        friction_axial: 0.4,
+        ..Seabed::default()
+    };
+    let mut q = vec![0.3 * (rng.unit() - 0.5)];
+    q.extend((0..n).map(|i| 0.9 + 0.6 * i as f64 / n as f64 + 0.05 * rng.unit()));
+    // The bed through the node two thirds down, so that later nodes are in it.
+    let (mut x, mut z) = (0.0, -q[0]);
+    let l = p.links[0].length;
+    for th in &q[1..=2 * n / 3] {
+        x += l * th.sin();
+        z -= l * th.cos();
+    }
+    bed.depth = -(z - bed.slope[0] * x) - 0.001;
+    p.seabed = Some(bed);
+    // Rates: some nodes slide fast, some within the friction's band.
+    let qd = (0..=n)
+        .map(|i| if i % 3 == 0 { 1e-4 } else { 0.02 } * (rng.unit() - 0.5))
+        .collect();
+    (p, q, qd)
+}
+
+fn forces(p: &CableParams, q: &[f64], qd: &[f64]) -> Vec<f64> {
+    let n = p.n();
+    let (mut s, mut c) = (vec![0.0; n + 1], vec![0.0; n + 1]);
+    for i in 1..=n {
+        (s[i], c[i]) = q[i].sin_cos();
+    }
+    let mut out = vec![0.0; n + 1];
+    let mut buf = vec![0.0; 2 * n];
+    PlanarChain::of(p).add_generalised_forces(
+        p.seabed.as_ref().unwrap(),
+        q,
+        qd,
+        &s,
+        &c,
+        &mut buf,
+        &mut out,
+    );
+    out
+}
+
+/// `∂Q/∂q` and `∂Q/∂q̇` against central differences at states where nodes
+/// are off the bed, in it, sliding and within the friction's smoothing band.
+#[test]
+fn the_contact_force_jacobian_is_exact() {
+    let mut rng = Rng::new(7);
+    for _ in 0..5 {
+        let n = 12;
+        let (p, q, qd) = on_the_bed(n, &mut rng);
+        let dof = n + 1;
+        let (mut dq, mut dqd) = (vec![0.0; dof * dof], vec![0.0; dof * dof]);
+        PlanarChain::of(&p).force_jacobian(p.seabed.as_ref().unwrap(), &q, &qd, &mut dq, &mut dqd);
+        let scale = dq.iter().chain(&dqd).fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(scale > 1e3, "no node in contact: {scale}");
+        for b in 0..dof {
+            for (rates, h) in [(false, 1e-7), (true, 1e-9)] {
+                let (mut up, mut down) = ((q.clone(), qd.clone()), (q.clone(), qd.clone()));
+                if rates {
+                    up.1[b] += h;
+                    down.1[b] -= h;
+                } else {
+                    up.0[b] += h;
+                    down.0[b] -= h;
+                }
+                let (fu, fd) = (forces(&p, &up.0, &up.1), forces(&p, &down.0, &down.1));
+                for a in 0..dof {
+                    let want = (fu[a] - fd[a]) / (2.0 * h);
+                    let got = if rates {
+                        dqd[a * dof + b]
+                    } else {
+                        dq[a * dof + b]
+                    };
+                    assert!(
+                        (got - want).abs() <= 1e-5 * scale,
+                        "{} [{a}][{b}]: {got} against {want}",
+                        if rates { "dQ/dqd" } else { "dQ/dq" }
+                    );
+                }
+            }
+        }
+    }
+}
