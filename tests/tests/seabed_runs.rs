@@ -2,14 +2,15 @@
 //! bed settles into the static solver's equilibrium, the planar and the 3D
 //! model agree on an in-plane run with contact and friction, a sloped bed
 //! turned about `z` gives the turned motion, and friction across the line
-//! holds it on a slope as Coulomb's law says.
+//! holds it on a slope as Coulomb's law says; in 3D, Radau5 gets a
+//! mechanical system and agrees with a tight DOPRI5 run on the bed.
 
 use cable_runtime::analysis::statics;
-use cable_runtime::integrate::Integrator;
+use cable_runtime::integrate::{Integrator, System};
 use cable_runtime::model::params::{ANCHOR_MASS, Motion, Path, Seabed, Track};
 use cable_runtime::simulate::{self, Schedule};
-use cable_runtime::space::{self, DynamicCable3, from_planar, tension};
-use cable_runtime::{CableModel, CableParams, DynamicCable, End, Forcing, Terminal};
+use cable_runtime::space::{self, Dissipating3, DynamicCable3, from_planar, tension};
+use cable_runtime::{CableModel, CableParams, DynamicCable, End, Forcing, Terminal, Waves};
 use cable_tests::steel_line;
 
 /// A mooring line of `n` links from the hang-off to an anchor on a flat bed
@@ -329,4 +330,125 @@ fn friction_across_the_line_holds_it_on_its_slope() {
         "{across} N against {want} N"
     );
     assert!(turned <= 1e-3);
+}
+
+/// `mooring(12, …)` in 3D with its hang-off swaying across the line's plane
+/// and heaving, both from rest (so the anchor starts at rest too): the
+/// grounded part is dragged sideways with friction, and nodes near the
+/// touchdown lift off and land. Its start `(q, q̇)`.
+fn swaying_mooring() -> (CableParams, Vec<f64>, Vec<f64>) {
+    let (h, lift) = (25.0, 1.0);
+    let (mut p, q) = mooring(12, 60.0, [h, 50.0, 0.0], 4);
+    let down = -std::f64::consts::FRAC_PI_2;
+    // The heave starts at −lift (lift m up): the bed is set that much higher.
+    p.platform.motion = Motion::Path(Path::Signals {
+        surge: Waves::new(Vec::new()),
+        sway: Waves::regular(2.0, 1.0, down),
+        heave: Waves::regular(lift, 1.3, down),
+    });
+    if let Some(bed) = &mut p.seabed {
+        bed.depth = h - lift;
+        bed.friction = 0.5;
+        bed.friction_axial = 0.3;
+    }
+    let (mut q3, qd3) = from_planar(&q, &vec![0.0; q.len()]);
+    q3[..3].copy_from_slice(&[0.0, -2.0, lift]);
+    (p, q3, qd3)
+}
+
+/// What Radau5's Newton is told holds: a 3D system that calls itself
+/// mechanical has `q` rows `[0, I]` (forward differences, as Newton takes
+/// them, at a state off the tangent planes, where its iterates go), and
+/// the one Radau5 is given is mechanical. The projected flow's are not
+/// (`I − e_i e_iᵀ` in the `ė_i` columns), and it does not say it is.
+#[test]
+fn radau5_gets_a_3d_system_whose_q_rows_are_the_identity() {
+    let (p, mut q, mut qd) = swaying_mooring();
+    let model = DynamicCable3::new(&p).unwrap();
+    for (i, x) in q.iter_mut().enumerate().skip(3) {
+        *x *= 1.0 + 1e-3 * (i % 5) as f64;
+    }
+    for (i, x) in qd.iter_mut().enumerate() {
+        *x += 0.01 * (1.0 + (i % 3) as f64);
+    }
+    let radau = Integrator::radau5(1e-7, 1e-7);
+    let reduced = Dissipating3::for_integrator(&model, &radau);
+    assert_eq!(reduced.second_order(), Some((q.len(), 1)));
+    for system in [Dissipating3::new(&model), reduced] {
+        let Some((dof, _)) = system.second_order() else {
+            continue;
+        };
+        let mut y = [q.as_slice(), qd.as_slice(), &[0.0]].concat();
+        let (mut f0, mut f) = (vec![0.0; y.len()], vec![0.0; y.len()]);
+        system.rhs(0.0, &y, &mut f0);
+        let mut off = 0.0f64;
+        for j in 0..2 * dof {
+            let y0 = y[j];
+            y[j] += (f64::EPSILON * y0.abs().max(1e-5)).sqrt();
+            let step = y[j] - y0;
+            system.rhs(0.0, &y, &mut f);
+            y[j] = y0;
+            for i in 0..dof {
+                let want = if j == dof + i { 1.0 } else { 0.0 };
+                off = off.max(((f[i] - f0[i]) / step - want).abs());
+            }
+        }
+        assert!(off <= 1e-6, "q rows off [0, I] by {off:e}");
+    }
+}
+
+/// Radau5 on a 3D seabed run (contact at MoorDyn's stiffness and damping,
+/// friction, lift-off and touchdown) follows DOPRI5 at 1e-11: its nodes
+/// within 1e-6 m over 4 s, at 1e-8.
+#[test]
+fn radau5_follows_dopri5_on_the_bed_in_3d() {
+    let (p, q, qd) = swaying_mooring();
+    let model = DynamicCable3::new(&p).unwrap();
+    let schedule = Schedule {
+        duration: 4.0,
+        frame_dt: 0.25,
+    };
+    let run = |integrator: &Integrator| {
+        let mut frames = Vec::new();
+        let mut depth = 0.0f64;
+        let bed = p.seabed.unwrap();
+        let stats = space::run(
+            &model,
+            integrator,
+            schedule,
+            &q,
+            &qd,
+            |f| -> Result<(), ()> {
+                frames.push(f.nodes.to_vec());
+                for node in f.nodes {
+                    depth = depth.max(bed.penetration(*node));
+                }
+                Ok(())
+            },
+        )
+        .unwrap();
+        (frames, stats, depth)
+    };
+    let (tight, tight_stats, depth) = run(&Integrator::dopri5(1e-11, 1e-11));
+    let (radau, stats, _) = run(&Integrator::radau5(1e-8, 1e-8));
+    assert_eq!(radau.len(), tight.len());
+    let mut worst = 0.0f64;
+    for (a, b) in radau.iter().zip(&tight) {
+        for (x, y) in a.iter().zip(b) {
+            worst = worst.max((x[0] - y[0]).hypot(x[1] - y[1]).hypot(x[2] - y[2]));
+        }
+    }
+    let moved = tight[0]
+        .iter()
+        .zip(tight.last().unwrap())
+        .map(|(x, y)| (x[1] - y[1]).abs())
+        .fold(0.0f64, f64::max);
+    eprintln!(
+        "Radau5 1e-8 against DOPRI5 1e-11 on the bed in 3D: {worst:.1e} m; {} steps ({} \
+         rejected) against {}; nodes up to {depth:.1e} m into the bed, moved {moved:.2} m across",
+        stats.accepted, stats.rejected, tight_stats.accepted
+    );
+    // The run does what it is for: nodes in contact, the line dragged across.
+    assert!(depth > 1e-5 && moved > 0.5, "{depth} {moved}");
+    assert!(worst <= 1e-6, "{worst:e} m");
 }

@@ -268,8 +268,9 @@ impl Coupled {
                     .integrate(&Dissipating::new(m), t, &y0, t1, f64::INFINITY, deliver)
             }
             Cable::Spatial(m) => {
+                let system = Dissipating3::for_integrator(m, &self.integrator);
                 self.integrator
-                    .integrate(&Dissipating3::new(m), t, &y0, t1, f64::INFINITY, deliver)
+                    .integrate(&system, t, &y0, t1, f64::INFINITY, deliver)
             }
         };
         result.map_err(integration)?;
