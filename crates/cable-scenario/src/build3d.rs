@@ -18,6 +18,10 @@ use cable_runtime::space::from_planar;
 use crate::limits::num;
 use crate::schema::{Drag, HeaveSpec, PlatformMotion, Scenario, Shape};
 
+/// How near the seabed both nodes of a link must start for it to lie on the
+/// bed, m (a start on the bed is on it to rounding, ~1e-14 m).
+pub(crate) const ON_THE_BED: f64 = 1e-6;
+
 /// A direction `[x, y, z]` as a unit vector, or why it has none. Scaled by
 /// its largest component first, so that neither tiny nor huge components
 /// underflow or overflow.
@@ -246,15 +250,47 @@ impl Scenario {
     /// given. Without it the 8e8 kg anchor would keep the hang-off's start
     /// velocity. A line straight along one direction cannot take motion
     /// along itself: then nothing is changed.
+    ///
+    /// With a seabed, the links lying on it (both nodes within
+    /// [`ON_THE_BED`] of it) take no share, if the others can hold the
+    /// anchor alone: shared over all links, the grounded part would pivot
+    /// about the anchor and its nodes start into the bed at up to the
+    /// hang-off's speed (0.92 m/s in `mooring-seabed-3d`), where the
+    /// contact's damping `c_b δ̇` switches on at once, a jump of the
+    /// right-hand side that an implicit method can only step across with
+    /// steps of 1e-14 s.
     fn hold_the_anchor(&self, q: &[f64], qd: &mut [f64]) {
         let n = (q.len() / 3) - 1;
         let l = self.cable.length / n as f64;
+        let bed = self.seabed.as_ref().map(|b| b.seabed(None));
+        let mut node = [q[0], q[1], q[2]];
+        let on_bed = |p: [f64; 3]| bed.is_some_and(|b| b.penetration(p) >= -ON_THE_BED);
+        let mut grounded = vec![false; n + 1];
+        for i in 1..=n {
+            let up = on_bed(node);
+            for r in 0..3 {
+                node[r] += l * q[3 * i + r];
+            }
+            grounded[i] = up && on_bed(node);
+        }
+        if !Self::hold_with(q, qd, l, &grounded) {
+            Self::hold_with(q, qd, l, &vec![false; n + 1]);
+        }
+    }
+
+    /// [`Scenario::hold_the_anchor`] with the links not `kept` only; whether
+    /// they could (else nothing is changed).
+    fn hold_with(q: &[f64], qd: &mut [f64], l: f64, kept: &[bool]) -> bool {
+        let n = (q.len() / 3) - 1;
         let mut a = [[0.0; 3]; 3];
         let mut v = [qd[0], qd[1], qd[2]];
         for i in 1..=n {
             let e = [q[3 * i], q[3 * i + 1], q[3 * i + 2]];
             for r in 0..3 {
                 v[r] += l * qd[3 * i + r];
+                if kept[i] {
+                    continue;
+                }
                 for c in 0..3 {
                     a[r][c] += l * l * (f64::from(u8::from(r == c)) - e[r] * e[c]);
                 }
@@ -268,7 +304,7 @@ impl Scenario {
         let det = det3(&a);
         let scale = a[0][0] + a[1][1] + a[2][2];
         if det.abs() <= 1e-9 * scale * scale * scale {
-            return;
+            return false;
         }
         // w = A⁻¹ (−v) by Cramer's rule.
         let solve = |k: usize| {
@@ -279,13 +315,14 @@ impl Scenario {
             det3(&m) / det
         };
         let w = [solve(0), solve(1), solve(2)];
-        for i in 1..=n {
+        for i in (1..=n).filter(|&i| !kept[i]) {
             let e = [q[3 * i], q[3 * i + 1], q[3 * i + 2]];
             let ew = e[0] * w[0] + e[1] * w[1] + e[2] * w[2];
             for r in 0..3 {
                 qd[3 * i + r] += l * (w[r] - ew * e[r]);
             }
         }
+        true
     }
 
     /// Where a fixed end is held, `[x, y, z]` (m, world frame, `z` up): the

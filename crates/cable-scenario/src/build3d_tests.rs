@@ -352,6 +352,39 @@ fn a_prescribed_start_leaves_the_anchor_at_rest() {
     );
 }
 
+/// With a seabed, the links lying on it take no share of holding the
+/// anchor: the 23 grounded links of mooring-seabed-3d start at rest (shared
+/// over all links, their nodes started into the bed at up to 0.92 m/s), and
+/// the 37 suspended ones hold the anchor alone.
+#[test]
+fn a_line_on_the_bed_starts_at_rest_on_it() {
+    let s = preset("mooring-seabed-3d");
+    let (q, qd) = s.initial_state_3d().unwrap();
+    let n = q.len() / 3 - 1;
+    let l = s.cable.length / n as f64;
+    let mut v = [qd[0], qd[1], qd[2]];
+    let (mut z, mut resting) = (q[2], 0);
+    for i in 1..=n {
+        let on_the_bed = (z + 100.0).abs() < 1e-9;
+        z += l * q[3 * i + 2];
+        let u = link(&qd, i);
+        if on_the_bed {
+            assert_eq!(u, [0.0; 3], "link {i} lies on the bed but moves");
+            resting += 1;
+        }
+        for k in 0..3 {
+            v[k] += l * u[k];
+        }
+        if i == 37 {
+            assert!(
+                v.iter().all(|x| x.abs() < 1e-12),
+                "the touchdown moves at {v:?}"
+            );
+        }
+    }
+    assert_eq!(resting, 23);
+}
+
 /// A 3D mooring turned to 30° on a bed sloping along its plane solves the
 /// planar equilibrium of the unturned one; a slope across the plane is an
 /// error naming the field.
