@@ -18,8 +18,9 @@ pub trait System {
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]);
 
     /// `Some((dof, tail))` for a mechanical system `y = [q, q̇, w]`: `q`
-    /// moves with `q̇` (exactly, or up to a projection that an implicit
-    /// method's Newton iterations may neglect) and the `tail` components `w`
+    /// moves with `q̇` exactly (a projection, such as the 3D cable's of each
+    /// `ė_i` normal to `e_i`, cannot be neglected: Newton's matrices would be
+    /// another system's) and the `tail` components `w`
     /// (integrals such as the work dissipated) feed back into nothing. Lets
     /// [`Integrator::Radau5`](super::Integrator::Radau5) factor `dof × dof`
     /// matrices instead of `dim × dim`.
