@@ -11,19 +11,22 @@ use crate::model::{CableModel, CableParams, Energy};
 ///
 /// `q̇ᵀ C q̇ = c_m ẏ² + Σ c_i (θ̇_i − θ̇_{i−1})²` is twice the Rayleigh function.
 pub fn dissipated_power<M: CableModel + ?Sized>(model: &M, t: f64, q: &[f64], qd: &[f64]) -> f64 {
-    dissipated_power_into(model, t, q, qd, &mut vec![0.0; qd.len()])
+    dissipated_power_into(model, t, q, qd, &mut vec![0.0; 3 * qd.len()])
 }
 
-/// [`dissipated_power`] with the caller's buffer for the drag (`dof` long), so
-/// that the integrator's right-hand side allocates nothing.
+/// [`dissipated_power`] with the caller's buffer (`3 dof` long: the drag, the
+/// angles' sines and cosines), so that the integrator's right-hand side
+/// allocates nothing.
 fn dissipated_power_into<M: CableModel + ?Sized>(
     model: &M,
     t: f64,
     q: &[f64],
     qd: &[f64],
-    drag: &mut [f64],
+    buf: &mut [f64],
 ) -> f64 {
     let p = model.params();
+    let (drag, rest) = buf.split_at_mut(qd.len());
+    let (s, c) = rest.split_at_mut(qd.len());
     let mut power = p.platform.damping * qd[0] * qd[0] - p.platform.forcing.force(t) * qd[0];
     let mut above = 0.0;
     for (i, link) in p.links.iter().enumerate() {
@@ -34,7 +37,7 @@ fn dissipated_power_into<M: CableModel + ?Sized>(
     }
     model.drag(q, qd, drag);
     if p.seabed.is_some() {
-        power += crate::physics::contact::planar_energy_and_power(p, q, qd).1;
+        power += crate::physics::contact::planar_power(p, q, qd, s, c);
     }
     power - drag.iter().zip(qd).map(|(f, v)| f * v).sum::<f64>()
 }
@@ -44,7 +47,7 @@ fn dissipated_power_into<M: CableModel + ?Sized>(
 pub struct Dissipating<'a, M: ?Sized> {
     model: &'a M,
     dof: usize,
-    /// The drag, for the dissipated power.
+    /// The drag and the angles' sines and cosines, for the dissipated power.
     drag: std::cell::RefCell<Vec<f64>>,
     /// With a seabed, the same cable without it: the smooth part of the
     /// equations, for an implicit method's Jacobian.
@@ -65,7 +68,7 @@ impl<'a, M: CableModel + ?Sized> Dissipating<'a, M> {
         Dissipating {
             model,
             dof: model.dof(),
-            drag: std::cell::RefCell::new(vec![0.0; model.dof()]),
+            drag: std::cell::RefCell::new(vec![0.0; 3 * model.dof()]),
             smooth,
         }
     }

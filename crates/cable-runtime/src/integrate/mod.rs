@@ -33,6 +33,7 @@ mod adaptive;
 mod dop853;
 mod dopri5;
 mod frames;
+mod lu;
 mod newton;
 mod radau5;
 mod rk4;

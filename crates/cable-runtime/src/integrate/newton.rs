@@ -5,160 +5,8 @@
 //! matrix `s² I − s B − A` (`A = ∂q̈/∂q`, `B = ∂q̈/∂q̇`), eight times
 //! cheaper to factor than the whole.
 
-use std::ops::{Add, Div, Mul, Sub};
-
+use super::lu::{Complex, ComplexLu, Lu};
 use super::system::System;
-
-/// A complex number, for the shift `(α + iβ)/h` and what it multiplies.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub(super) struct Complex {
-    pub(super) re: f64,
-    pub(super) im: f64,
-}
-
-impl Complex {
-    pub(super) const fn new(re: f64, im: f64) -> Self {
-        Complex { re, im }
-    }
-}
-
-impl Add for Complex {
-    type Output = Self;
-    fn add(self, o: Self) -> Self {
-        Complex::new(self.re + o.re, self.im + o.im)
-    }
-}
-
-impl Sub for Complex {
-    type Output = Self;
-    fn sub(self, o: Self) -> Self {
-        Complex::new(self.re - o.re, self.im - o.im)
-    }
-}
-
-impl Mul for Complex {
-    type Output = Self;
-    fn mul(self, o: Self) -> Self {
-        Complex::new(
-            self.re * o.re - self.im * o.im,
-            self.re * o.im + self.im * o.re,
-        )
-    }
-}
-
-impl Div for Complex {
-    type Output = Self;
-    /// Smith's algorithm: no overflow from squaring the divisor.
-    fn div(self, o: Self) -> Self {
-        if o.re.abs() >= o.im.abs() {
-            let r = o.im / o.re;
-            let d = o.re + o.im * r;
-            Complex::new((self.re + self.im * r) / d, (self.im - self.re * r) / d)
-        } else {
-            let r = o.re / o.im;
-            let d = o.re * r + o.im;
-            Complex::new((self.re * r + self.im) / d, (self.im * r - self.re) / d)
-        }
-    }
-}
-
-/// What [`Lu`] factors over: `f64` or [`Complex`].
-trait Scalar:
-    Copy + Default + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self>
-{
-    /// A magnitude for pivoting (`|re| + |im|` suffices).
-    fn size(self) -> f64;
-}
-
-impl Scalar for f64 {
-    fn size(self) -> f64 {
-        self.abs()
-    }
-}
-
-impl Scalar for Complex {
-    fn size(self) -> f64 {
-        self.re.abs() + self.im.abs()
-    }
-}
-
-/// A dense LU factorisation with partial pivoting, row-major, in place.
-#[derive(Debug, Clone)]
-struct Lu<T> {
-    n: usize,
-    a: Vec<T>,
-    pivots: Vec<usize>,
-}
-
-impl<T: Scalar> Lu<T> {
-    fn new(n: usize) -> Self {
-        Lu {
-            n,
-            a: vec![T::default(); n * n],
-            pivots: vec![0; n],
-        }
-    }
-
-    /// Factors the matrix now in `self.a`; `false` if it is singular.
-    fn factor(&mut self) -> bool {
-        let n = self.n;
-        let a = &mut self.a;
-        for k in 0..n {
-            let mut p = k;
-            for i in k + 1..n {
-                if a[i * n + k].size() > a[p * n + k].size() {
-                    p = i;
-                }
-            }
-            self.pivots[k] = p;
-            let size = a[p * n + k].size();
-            if size == 0.0 || !size.is_finite() {
-                return false;
-            }
-            if p != k {
-                for j in 0..n {
-                    a.swap(k * n + j, p * n + j);
-                }
-            }
-            let pivot = a[k * n + k];
-            let (upper, lower) = a.split_at_mut((k + 1) * n);
-            let pivot_row = &upper[k * n + k + 1..k * n + n];
-            for row in lower.chunks_exact_mut(n) {
-                let m = row[k] / pivot;
-                row[k] = m;
-                if m.size() != 0.0 {
-                    for (x, &u) in row[k + 1..].iter_mut().zip(pivot_row) {
-                        *x = *x - m * u;
-                    }
-                }
-            }
-        }
-        true
-    }
-
-    /// Solves in place with the factors.
-    fn solve(&self, x: &mut [T]) {
-        let n = self.n;
-        let a = &self.a;
-        for k in 0..n {
-            x.swap(k, self.pivots[k]);
-        }
-        for i in 0..n {
-            let mut s = x[i];
-            for j in 0..i {
-                s = s - a[i * n + j] * x[j];
-            }
-            x[i] = s;
-        }
-        for i in (0..n).rev() {
-            let mut s = x[i];
-            for j in i + 1..n {
-                s = s - a[i * n + j] * x[j];
-            }
-            x[i] = s / a[i * n + i];
-        }
-    }
-}
 
 /// `J ≈ ∂f/∂y` at a point, and `s I − J` factored for a real and a complex `s`.
 #[derive(Debug, Clone)]
@@ -170,7 +18,7 @@ pub(super) struct Newton {
     /// over the columns `q, q̇`, `(dof + tail) × 2 dof`.
     jac: Vec<f64>,
     real: Lu<f64>,
-    complex: Lu<Complex>,
+    complex: ComplexLu,
     /// The `[0, I]` rows of a mechanical system have been checked.
     checked: bool,
     /// The shifts the factors are for (NaN for none).
@@ -196,6 +44,9 @@ struct Weighted {
     mb: Vec<f64>,
     gp: Vec<f64>,
     gv: Vec<f64>,
+    /// `G_p`, `G_v` of the current factors.
+    gp_f: Vec<f64>,
+    gv_f: Vec<f64>,
     /// `M B_s + G_v` of the current factors, for the right-hand sides.
     mbg: Vec<f64>,
     f0: Vec<f64>,
@@ -246,7 +97,7 @@ impl Newton {
             shape,
             jac: vec![0.0; rows * cols],
             real: Lu::new(lu),
-            complex: Lu::new(lu),
+            complex: ComplexLu::new(lu),
             checked: shape.is_none(),
             shifts: (f64::NAN, Complex::new(f64::NAN, f64::NAN)),
             work: vec![Complex::default(); lu],
@@ -261,6 +112,8 @@ impl Newton {
                         mb: m.clone(),
                         gp: m.clone(),
                         gv: m.clone(),
+                        gp_f: m.clone(),
+                        gv_f: m.clone(),
                         mbg: m,
                         f0: vec![0.0; dim],
                         m_r1: vec![0.0; dof],
@@ -272,10 +125,39 @@ impl Newton {
         }
     }
 
-    /// Whether the factors must be renewed at every step (the stiff forces'
-    /// derivatives change with the state).
-    pub(super) fn refactors_each_step(&self) -> bool {
+    /// Whether `J` is of the smooth part, the stiff forces' derivatives being
+    /// exact at each factorisation.
+    pub(super) fn splits_stiff_forces(&self) -> bool {
         self.weighted.is_some()
+    }
+
+    /// Whether the factors must be renewed for these shifts at `(t, y)`: the
+    /// shifts changed, or the stiff forces' derivatives moved by more than
+    /// a quarter of their size since the factors were made (a node touched
+    /// down or lifted off, or one slid out of the friction's band).
+    pub(super) fn needs_factor<S: System + ?Sized>(
+        &mut self,
+        system: &S,
+        t: f64,
+        y: &[f64],
+        real: f64,
+        complex: Complex,
+    ) -> bool {
+        let stale = !self.factored_for(real, complex);
+        let Some(w) = self.weighted.as_mut() else {
+            return stale;
+        };
+        system.stiff_jacobian(t, y, &mut w.gp, &mut w.gv);
+        if stale {
+            return true;
+        }
+        let moved = |now: &[f64], then: &[f64]| {
+            let size = then.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            now.iter()
+                .zip(then)
+                .any(|(a, b)| (a - b).abs() > 0.25 * size)
+        };
+        moved(&w.gp, &w.gp_f) || moved(&w.gv, &w.gv_f)
     }
 
     /// Forward differences of `f` about `(t, y)`, given `f0 = f(t, y)`
@@ -350,7 +232,7 @@ impl Newton {
             self.shape = None;
             self.jac = vec![0.0; n * n];
             self.real = Lu::new(n);
-            self.complex = Lu::new(n);
+            self.complex = ComplexLu::new(n);
             self.work = vec![Complex::default(); n];
             return evals + cols as u64 + self.jacobian(system, t, y, f_full);
         }
@@ -363,18 +245,12 @@ impl Newton {
     }
 
     /// Factors `real·I − J` and `complex·I − J`; `false` if either is
-    /// singular. A system with stiff forces has their derivatives taken at
-    /// `(t, y)` first.
-    pub(super) fn factor<S: System + ?Sized>(
-        &mut self,
-        system: &S,
-        t: f64,
-        y: &[f64],
-        real: f64,
-        complex: Complex,
-    ) -> bool {
+    /// singular. A system with stiff forces has them as the last
+    /// [`Newton::needs_factor`] found them.
+    pub(super) fn factor(&mut self, real: f64, complex: Complex) -> bool {
         if let Some(w) = self.weighted.as_mut() {
-            system.stiff_jacobian(t, y, &mut w.gp, &mut w.gv);
+            w.gp_f.copy_from_slice(&w.gp);
+            w.gv_f.copy_from_slice(&w.gv);
         }
         let ok = self.factor_one(real, complex);
         self.shifts = if ok {
@@ -396,8 +272,10 @@ impl Newton {
                 let m = w.mass[k];
                 w.mbg[k] = b;
                 self.real.a[k] = real * real * m - real * b - a;
-                self.complex.a[k] =
-                    Complex::new(s2.re * m - complex.re * b - a, s2.im * m - complex.im * b);
+                self.complex.set(
+                    k,
+                    Complex::new(s2.re * m - complex.re * b - a, s2.im * m - complex.im * b),
+                );
             }
             return self.real.factor() && self.complex.factor();
         }
@@ -411,27 +289,25 @@ impl Newton {
                         let a = self.jac[i * cols + j];
                         let b = self.jac[i * cols + dof + j];
                         self.real.a[i * n + j] = -real * b - a;
-                        self.complex.a[i * n + j] =
-                            Complex::new(-complex.re * b - a, -complex.im * b);
+                        self.complex.set(
+                            i * n + j,
+                            Complex::new(-complex.re * b - a, -complex.im * b),
+                        );
                     }
                     self.real.a[i * n + i] += real * real;
-                    self.complex.a[i * n + i] = self.complex.a[i * n + i] + s2;
+                    let d = self.complex.get(i * n + i) + s2;
+                    self.complex.set(i * n + i, d);
                 }
             }
             None => {
-                for ((r, c), &j) in self
-                    .real
-                    .a
-                    .iter_mut()
-                    .zip(self.complex.a.iter_mut())
-                    .zip(&self.jac)
-                {
-                    *r = -j;
-                    *c = Complex::new(-j, 0.0);
+                for (k, &j) in self.jac.iter().enumerate() {
+                    self.real.a[k] = -j;
+                    self.complex.set(k, Complex::new(-j, 0.0));
                 }
                 for i in 0..n {
                     self.real.a[i * n + i] += real;
-                    self.complex.a[i * n + i] = self.complex.a[i * n + i] + complex;
+                    let d = self.complex.get(i * n + i) + complex;
+                    self.complex.set(i * n + i, d);
                 }
             }
         }

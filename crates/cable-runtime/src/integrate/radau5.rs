@@ -17,7 +17,8 @@
 //! Frames come from the collocation polynomial (3rd order).
 
 use super::adaptive::Scheme;
-use super::newton::{Complex, Newton};
+use super::lu::Complex;
+use super::newton::Newton;
 use super::settings::Adaptive;
 use super::system::System;
 
@@ -95,6 +96,11 @@ const NIT: usize = 10;
 /// `J` is kept for the next step when Newton contracted by this or better
 /// (Hairer's `thet`, 0.1 for Jacobians as dear as ours: `2 dof` evaluations).
 const THET: f64 = 0.1;
+/// The same for a system that splits off its stiff forces, whose `J` is of
+/// the smooth rest: slow contraction there is the contact's nonlinearity
+/// within the step, which a new `J` does not cure (on `mooring-seabed`, 0.3
+/// takes 40 % fewer evaluations than 0.1 in about as many steps).
+const THET_SPLIT: f64 = 0.3;
 const SAFE: f64 = 0.9;
 /// Step ratio limits per step: `h/5 ≤ h_new ≤ 8 h`.
 const FACL: f64 = 5.0;
@@ -133,6 +139,10 @@ pub(super) struct Radau5 {
     /// Newton's contraction and its `θ/(1 − θ)`.
     theta: f64,
     faccon: f64,
+    /// The system splits off stiff forces; Newton failures since the last
+    /// accepted step.
+    split: bool,
+    failures: u32,
     /// Iterations of the last attempt; the cut of `h` after Newton failed.
     newt: usize,
     newton_cut: Option<f64>,
@@ -356,6 +366,8 @@ impl Scheme for Radau5 {
             theta: 0.0,
             faccon: 1.0,
             newt: 0,
+            split: false,
+            failures: 0,
             newton_cut: None,
             dense_ready: false,
             accepted: 0,
@@ -395,7 +407,12 @@ impl Scheme for Radau5 {
         if let Some((dof, _)) = system.second_order() {
             self.fed_back = 2 * dof;
         }
-        if self.pending && !self.caljac {
+        self.split = newton.splits_stiff_forces();
+        // A failure with an old J: a new one, but with the stiff forces'
+        // derivatives exact at every factorisation a failure comes from the
+        // contact set changing within the step, not from J; only a second
+        // failure in a row asks for one.
+        if self.pending && !self.caljac && (!self.split || self.failures >= 2) {
             self.need_jac = true;
         }
         self.pending = true;
@@ -418,8 +435,9 @@ impl Scheme for Radau5 {
         let fnewt = (10.0 * f64::EPSILON / rtol).max(0.01 * 0.03f64.min(rtol.sqrt()));
         let (g, a, b) = eigenvalues();
         let shifts = (g / h, Complex::new(a / h, b / h));
-        let renew = newton.refactors_each_step() || !newton.factored_for(shifts.0, shifts.1);
-        if renew && !newton.factor(system, t, y, shifts.0, shifts.1) {
+        if newton.needs_factor(system, t, y, shifts.0, shifts.1)
+            && !newton.factor(shifts.0, shifts.1)
+        {
             self.newton = Some(newton);
             self.newton_cut = Some(0.5);
             return f64::INFINITY;
@@ -428,6 +446,7 @@ impl Scheme for Radau5 {
         if let Err(cut) = self.iterate(system, &mut newton, t, h, y, fnewt, shifts) {
             self.newton = Some(newton);
             self.newton_cut = Some(cut);
+            self.failures += 1;
             return f64::INFINITY;
         }
         for ((yn, &yv), &z3) in y_new.iter_mut().zip(y).zip(&self.z[2 * n..]) {
@@ -532,6 +551,7 @@ impl Scheme for Radau5 {
         self.first = false;
         self.pending = false;
         self.caljac = false;
-        self.need_jac = self.theta > THET;
+        self.failures = 0;
+        self.need_jac = self.theta > if self.split { THET_SPLIT } else { THET };
     }
 }

@@ -164,31 +164,21 @@ impl PlanarChain<'_> {
             here.2[0] += next.2[0];
             here.2[1] += next.2[1];
         }
-        let u = |b: usize| -> [f64; 2] {
-            if b == 0 {
-                [0.0, -1.0]
-            } else {
-                let l = self.links[b - 1].length;
-                [l * c[b], l * s[b]]
-            }
-        };
-        let w = |b: usize| -> [f64; 2] {
-            if b == 0 {
-                [0.0, 0.0]
-            } else {
-                let l = self.links[b - 1].length * qd[b];
-                [-l * s[b], l * c[b]]
-            }
-        };
+        // u_b and w_b for every coordinate.
+        let mut uw = vec![([0.0, -1.0], [0.0, 0.0]); dof];
+        for (b, (u, w)) in uw.iter_mut().enumerate().skip(1) {
+            let l = self.links[b - 1].length;
+            *u = [l * c[b], l * s[b]];
+            *w = [-l * qd[b] * s[b], l * qd[b] * c[b]];
+        }
         let form = |m: &[f64; 4], a: [f64; 2], b: [f64; 2]| {
             a[0] * (m[0] * b[0] + m[1] * b[1]) + a[1] * (m[2] * b[0] + m[3] * b[1])
         };
         for a in 0..dof {
-            let ua = u(a);
-            for b in 0..dof {
+            let ua = uw[a].0;
+            for (b, &(ub, wb)) in uw.iter().enumerate() {
                 let (sp, sv, _) = &jac[a.max(b).max(1)];
-                let ub = u(b);
-                dq[a * dof + b] = form(sp, ua, ub) + form(sv, ua, w(b));
+                dq[a * dof + b] = form(sp, ua, ub) + form(sv, ua, wb);
                 dqd[a * dof + b] = form(sv, ua, ub);
             }
             if a > 0 {
@@ -238,6 +228,22 @@ pub fn planar_penetrations(p: &CableParams, q: &[f64], out: &mut [f64]) {
 /// (zeros without a seabed). Allocates the angles' sines and cosines: for
 /// frames and checks, and for the dissipated work's integrand until it
 /// shares the recursion's sweep.
+/// The power the seabed takes out of the planar model at `(q, q̇)` (0
+/// without one), with the caller's buffers for the angles' sines and
+/// cosines (`n + 1` each): the dissipated work's integrand, at every
+/// evaluation of a run's right-hand side.
+pub fn planar_power(p: &CableParams, q: &[f64], qd: &[f64], s: &mut [f64], c: &mut [f64]) -> f64 {
+    let Some(bed) = &p.seabed else {
+        return 0.0;
+    };
+    crate::kernel::trig::sin_cos_slice(&q[1..], &mut s[1..], &mut c[1..]);
+    let mut power = 0.0;
+    PlanarChain::of(p).contacts(bed, q, qd, s, c, |_, contact| {
+        power += contact.dissipated;
+    });
+    power
+}
+
 pub fn planar_energy_and_power(p: &CableParams, q: &[f64], qd: &[f64]) -> (f64, f64) {
     let Some(bed) = &p.seabed else {
         return (0.0, 0.0);

@@ -23,6 +23,34 @@ pub struct Wave {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Waves {
     components: Arc<[Wave]>,
+    last: Last,
+}
+
+/// The latest `(t, s(t))`. A JONSWAP sea is 200 sines, more than a cable's
+/// whole right-hand side; an implicit method evaluates it at the same few
+/// times over and over (every Newton iteration's stages, every column of a
+/// difference Jacobian), and a run twice per evaluation (the equations and
+/// the work the forcing does). The value is the same bits either way. Each
+/// clone has its own; a thread that finds it busy computes.
+#[derive(Default)]
+struct Last(std::sync::Mutex<Option<(u64, f64)>>);
+
+impl Clone for Last {
+    fn clone(&self) -> Self {
+        Last::default()
+    }
+}
+
+impl PartialEq for Last {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl std::fmt::Debug for Last {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Last")
+    }
 }
 
 impl Waves {
@@ -30,6 +58,7 @@ impl Waves {
     pub fn new(components: Vec<Wave>) -> Self {
         Waves {
             components: components.into(),
+            last: Last::default(),
         }
     }
 
@@ -62,10 +91,22 @@ impl Waves {
 
     /// `s(t)`.
     pub fn value(&self, t: f64) -> f64 {
-        self.components
+        let key = t.to_bits();
+        if let Ok(last) = self.last.0.try_lock()
+            && let Some((k, v)) = *last
+            && k == key
+        {
+            return v;
+        }
+        let v = self
+            .components
             .iter()
             .map(|w| w.amplitude * (w.omega * t + w.phase).sin())
-            .sum()
+            .sum();
+        if let Ok(mut last) = self.last.0.try_lock() {
+            *last = Some((key, v));
+        }
+        v
     }
 
     /// `ṡ(t)`.
