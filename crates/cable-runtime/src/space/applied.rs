@@ -1,15 +1,52 @@
 //! The applied forces of docs/model3d.md, link by link from the platform down:
 //! wet gravity, joint springs and Rayleigh dampers, the paper's drag couple,
 //! Morison drag in the current, and the added mass's velocity terms.
+//!
+//! The per-link arrays are stored by component (`[x_1..x_n, y_1..y_n,
+//! z_1..z_n]`), so that the loops without a recurrence (the directions, the
+//! joints' bends and couples) are vectorised across links by the compiler;
+//! only the drag, added mass and seabed, which need each node's position and
+//! velocity, run link by link.
 
 use super::coefficients::Coefficients3;
-use super::vec3::{
-    V3, add, angle_over_sine, at, axpy, cross, dot, near_unit, norm, put, scale, sub,
-};
+use super::vec3::{V3, add, angle_over_sine, at, axpy, cross, dot, near_unit, norm, scale, sub};
 
-/// What the sweep leaves per link `i` (1-based), in flat arrays of 3-vectors:
-/// the unit direction `e_i`, its rate `ė_i` (normal to `e_i`), the force at the
-/// centre `G_i` and the couple on the link; and the end body's force.
+/// Three components of `n` 3-vectors.
+type Parts<'s> = (&'s mut [f64], &'s mut [f64], &'s mut [f64]);
+
+/// A 3n array stored by component, split into its three parts.
+#[inline(always)]
+fn parts(s: &mut [f64], n: usize) -> Parts<'_> {
+    let (x, rest) = s[..3 * n].split_at_mut(n);
+    let (y, z) = rest.split_at_mut(n);
+    (x, y, z)
+}
+
+/// Vector `j` of a 3n array stored by component.
+#[inline(always)]
+pub fn get(s: &[f64], n: usize, j: usize) -> V3 {
+    [s[j], s[n + j], s[2 * n + j]]
+}
+
+/// Stores vector `j` of a 3n array stored by component.
+#[inline(always)]
+pub fn set(s: &mut [f64], n: usize, j: usize, v: V3) {
+    s[j] = v[0];
+    s[n + j] = v[1];
+    s[2 * n + j] = v[2];
+}
+
+#[inline(always)]
+fn set_parts(p: &mut Parts<'_>, j: usize, v: V3) {
+    p.0[j] = v[0];
+    p.1[j] = v[1];
+    p.2[j] = v[2];
+}
+
+/// What the sweep leaves per link `i` (1-based, at index `i − 1`), in 3n
+/// arrays stored by component ([`get`]): the unit direction `e_i`, its rate
+/// `ė_i` (normal to `e_i`), the force at the centre `G_i` and the couple on
+/// the link; and the end body's force.
 #[derive(Debug)]
 pub struct Applied<'a> {
     /// `e_i`, normalised.
@@ -20,11 +57,29 @@ pub struct Applied<'a> {
     pub force: &'a mut [f64],
     /// The couple on link `i`.
     pub couple: &'a mut [f64],
-    /// Per joint, `|e_{i−1} × e_i|²` then `β_i / sin β_i` (first `n`), and
-    /// `e_{i−1}·e_i` (next `n`): the bending angles, computed for every joint
-    /// in one loop that the compiler vectorises; then `|ė_i|² ` and `|ω_i|`
-    /// (last `n`).
+    /// `|ė_i|²` (first `n`, kept for the recursion), then the couple of
+    /// joint `i` on link `i` (next `3n`, by component).
     pub bend: &'a mut [f64],
+}
+
+/// Joint `j + 1` (between `e_up` and `e`): its spring's couple on link
+/// `j + 1`, `−k β (e_j × e_{j+1})/sin β`, and its damper's,
+/// `−c (ω_{j+1} − ω_j)`; and the paper's drag couple `−γ (l²/4) |ω| ω`.
+#[inline(always)]
+fn joint(k: &Coefficients3, j: usize, e_up: V3, w_up: V3, e: V3, u: V3, w2: f64) -> (V3, V3) {
+    let axis = cross(e_up, e);
+    let ratio = angle_over_sine(dot(axis, axis).sqrt(), dot(e_up, e));
+    let omega = cross(e, u);
+    let joint = add(
+        scale(-k.spring[j] * ratio, axis),
+        scale(-k.damper[j], sub(omega, w_up)),
+    );
+    let paper = if k.paper[j] != 0.0 {
+        scale(-k.paper[j] * w2.sqrt(), omega)
+    } else {
+        [0.0; 3]
+    };
+    (add(paper, joint), joint)
 }
 
 /// Fills `out` from the state `(q, q̇)` (layout of [`super::SpatialCable`])
@@ -35,56 +90,80 @@ pub struct Applied<'a> {
 #[inline(always)]
 pub fn sweep(k: &Coefficients3, q: &[f64], qd: &[f64], out: &mut Applied<'_>) -> V3 {
     let n = k.n;
-    // The directions and rates, and each joint's bend.
-    let mut e_up: V3 = [0.0, 0.0, -1.0];
-    let (sines, rest) = out.bend.split_at_mut(n);
-    let (cosines, rates) = rest.split_at_mut(n);
-    for j in 0..n {
-        let e = near_unit(at(q, j + 1));
-        let ud = at(qd, j + 1);
-        let u = axpy(ud, -dot(ud, e), e);
-        put(out.e, j, e);
-        put(out.u, j, u);
-        let axis = cross(e_up, e);
-        sines[j] = dot(axis, axis);
-        cosines[j] = dot(e_up, e);
-        rates[j] = dot(u, u);
-        e_up = e;
+    let (rates, joints) = out.bend[..4 * n].split_at_mut(n);
+    // The directions and rates.
+    {
+        let (q, qd) = (&q[3..3 * (n + 1)], &qd[3..3 * (n + 1)]);
+        let (mut e, mut u) = (parts(out.e, n), parts(out.u, n));
+        for j in 0..n {
+            let e_j = near_unit(at(q, j));
+            let ud = at(qd, j);
+            let u_j = axpy(ud, -dot(ud, e_j), e_j);
+            set_parts(&mut e, j, e_j);
+            set_parts(&mut u, j, u_j);
+            rates[j] = dot(u_j, u_j);
+        }
     }
-    // β/sin β of every joint at once (a square root, a division and a
-    // polynomial each, without branches), and |ω| = |ė|.
-    for ((s2, c), w) in sines.iter_mut().zip(cosines.iter()).zip(rates.iter_mut()) {
-        *s2 = angle_over_sine(s2.sqrt(), *c);
-        *w = w.sqrt();
+    // Every joint's couples and the paper's drag, a square root, a division
+    // and a polynomial each, without branches; then each link's couple, its
+    // own joint's less the one below.
+    let (e, u) = (&*out.e, &*out.u);
+    {
+        let mut own = parts(out.couple, n);
+        let mut jt = parts(joints, n);
+        let (c, jc) = joint(
+            k,
+            0,
+            [0.0, 0.0, -1.0],
+            [0.0; 3],
+            get(e, n, 0),
+            get(u, n, 0),
+            rates[0],
+        );
+        set_parts(&mut own, 0, c);
+        set_parts(&mut jt, 0, jc);
+        for j in 1..n {
+            let (e_up, e_j) = (get(e, n, j - 1), get(e, n, j));
+            let w_up = cross(e_up, get(u, n, j - 1));
+            let (c, jc) = joint(k, j, e_up, w_up, e_j, get(u, n, j), rates[j]);
+            set_parts(&mut own, j, c);
+            set_parts(&mut jt, j, jc);
+        }
+        for j in 0..n - 1 {
+            let below = [jt.0[j + 1], jt.1[j + 1], jt.2[j + 1]];
+            let c = sub([own.0[j], own.1[j], own.2[j]], below);
+            set_parts(&mut own, j, c);
+        }
     }
+    {
+        let (fx, rest) = out.force[..3 * n].split_at_mut(n);
+        let (fy, fz) = rest.split_at_mut(n);
+        fx.fill(0.0);
+        fy.fill(0.0);
+        for (f, w) in fz.iter_mut().zip(&k.weight) {
+            *f = -w;
+        }
+    }
+    let mut end: V3 = [0.0, 0.0, -k.end_weight];
+    if k.moving_terms {
+        end = moving(k, q, qd, out, end);
+    }
+    end
+}
+
+/// The terms that need each centre's position and velocity: Morison drag,
+/// the added mass's velocity terms and the seabed, link by link from the
+/// platform down; returns the end body's force with its drag and contact.
+fn moving(k: &Coefficients3, q: &[f64], qd: &[f64], out: &mut Applied<'_>, end: V3) -> V3 {
+    let n = k.n;
     let mut p = at(q, 0);
     let mut v = at(qd, 0);
-    let mut e_up: V3 = [0.0, 0.0, -1.0];
-    let mut w_up: V3 = [0.0; 3];
     let mut end_contact: V3 = [0.0; 3];
     for j in 0..n {
-        let (e, u) = (at(out.e, j), at(out.u, j));
+        let (e, u) = (get(out.e, n, j), get(out.u, n, j));
         let l = k.l[j];
-        let omega = cross(e, u);
-        let mut force: V3 = [0.0, 0.0, -k.weight[j]];
-        // The paper's drag couple, −γ (l²/4) |ω| ω.
-        let mut couple = if k.paper[j] != 0.0 {
-            scale(-k.paper[j] * rates[j], omega)
-        } else {
-            [0.0; 3]
-        };
-        // Joint j + 1 bends e_j towards e_{j+1} by β; its spring's couple on
-        // link j + 1 is −k β (e_j × e_{j+1})/sin β, its damper's −c (ω_{j+1} − ω_j).
-        let axis = cross(e_up, e);
-        let joint = add(
-            scale(-k.spring[j] * sines[j], axis),
-            scale(-k.damper[j], sub(omega, w_up)),
-        );
-        couple = add(couple, joint);
-        if j > 0 {
-            let up = sub(at(out.couple, j - 1), joint);
-            put(out.couple, j - 1, up);
-        }
+        let mut force = get(out.force, n, j);
+        let mut couple = get(out.couple, n, j);
         let vg = axpy(v, 0.5 * l, u);
         let zg = p[2] + 0.5 * l * e[2];
         if k.normal_drag[j] != 0.0 || k.tangential_drag[j] != 0.0 {
@@ -107,7 +186,7 @@ pub fn sweep(k: &Coefficients3, q: &[f64], qd: &[f64], out: &mut Applied<'_>) ->
             // The seabed at node P_{j+1}, the link's lower end: at the end
             // body for the last, else a force at the centre and its couple.
             let tangent = if j + 1 < n {
-                add(e, at(out.e, j + 1))
+                add(e, get(out.e, n, j + 1))
             } else {
                 e
             };
@@ -119,12 +198,10 @@ pub fn sweep(k: &Coefficients3, q: &[f64], qd: &[f64], out: &mut Applied<'_>) ->
                 end_contact = f;
             }
         }
-        put(out.force, j, force);
-        put(out.couple, j, couple);
-        e_up = e;
-        w_up = omega;
+        set(out.force, n, j, force);
+        set(out.couple, n, j, couple);
     }
-    let mut end: V3 = add([0.0, 0.0, -k.end_weight], end_contact);
+    let mut end = add(end, end_contact);
     if k.end_drag != 0.0 {
         let w = sub(v, k.current_at(p[2]));
         end = axpy(end, -k.end_drag * norm(w), w);

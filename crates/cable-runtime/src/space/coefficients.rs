@@ -46,6 +46,9 @@ pub struct Coefficients3 {
     pub any_current: bool,
     /// The seabed, if any.
     pub seabed: Option<crate::physics::seabed::Seabed>,
+    /// Whether any term needs the centres' positions and velocities (Morison
+    /// drag, added mass, the seabed): else the applied sweep skips them.
+    pub moving_terms: bool,
     /// Node `j`'s contact area (`j = 1..n`, at index `j − 1`).
     pub node_area: Vec<f64>,
 }
@@ -61,7 +64,8 @@ impl Coefficients3 {
         };
         let map = |f: &dyn Fn(&crate::Link) -> f64| p.links.iter().map(f).collect::<Vec<f64>>();
         let cur = p.hydro.current;
-        Coefficients3 {
+        let mut k = Coefficients3 {
+            moving_terms: true,
             n: p.n(),
             l: map(&|k| k.length),
             m: map(&|k| k.mass),
@@ -96,7 +100,14 @@ impl Coefficients3 {
             any_current: cur.surface != 0.0 || cur.shear != 0.0,
             seabed: p.seabed,
             node_area: crate::physics::contact::node_areas(p),
-        }
+        };
+        let nonzero = |v: &[f64]| v.iter().any(|&x| x != 0.0);
+        k.moving_terms = nonzero(&k.normal_drag)
+            || nonzero(&k.tangential_drag)
+            || nonzero(&k.added)
+            || k.end_drag != 0.0
+            || k.seabed.is_some();
+        k
     }
 
     /// The current's velocity at elevation `z` (depth `−z`).

@@ -1,11 +1,11 @@
 //! docs/model3d.md's O(n) recursion as loops, for an `n` chosen at run time.
 
 use super::SpatialCable;
-use super::applied::{self, Applied};
+use super::applied::{self, Applied, get};
 use super::coefficients::Coefficients3;
 use super::vec3::{
-    Sym3, V3, at, axpy, cross, dot, normal_to, put, scale, sub, sym_add_rank1, sym_identity,
-    sym_mul,
+    Sym3, V3, add, at, axpy, cross, dot, normal_to, put, scale, sub, sym_add_rank1, sym_identity,
+    sym_mul, sym_sub_outer,
 };
 use crate::model::params::{CableParams, Motion, ParamError};
 
@@ -42,10 +42,10 @@ impl DynamicCable3 {
     }
 }
 
-/// Values per link in the scratch: e, u, force, couple and the joint's bend
-/// (3 each); then the forward sweep's n1, n2, h1, h2 (3 each), D⁻¹ (3) and
-/// β (2).
-pub const PER_LINK: usize = 32;
+/// Values per link in the scratch: e, u, force, couple (3 each) and the
+/// joint's bend and rates (4); then the forward sweep's n1, n2 − ℓ n1, the
+/// two gains (3 each), −|ė|² e (3) and the two solved forces (2).
+pub const PER_LINK: usize = 33;
 
 impl SpatialCable for DynamicCable3 {
     fn params(&self) -> &CableParams {
@@ -74,13 +74,13 @@ impl SpatialCable for DynamicCable3 {
 pub struct Sweeps<'a> {
     /// Unit directions, rates, centre forces, couples (3 per link).
     pub applied: Applied<'a>,
-    /// The tangent basis `n_1, n_2` (6 per link).
+    /// `n_1` and `n_2 − ℓ n_1`, which turn `Lᵀ c` into `ë` (6 per link).
     pub basis: &'a mut [f64],
-    /// `h_1` and `h_2 − ℓ h_1`, the rows of `L⁻¹ h` (6 per link).
+    /// The rows of `Δ⁻¹ L⁻¹ h` (6 per link).
     pub gain: &'a mut [f64],
-    /// `D = L Δ Lᵀ` as `[1/Δ_1, ℓ, 1/Δ_2]` (3 per link).
-    pub inv: &'a mut [f64],
-    /// `L⁻¹ β` (2 per link).
+    /// `−|ė|² e`, the centripetal part of `ë` (3 per link).
+    pub radial: &'a mut [f64],
+    /// `Δ⁻¹ L⁻¹ β` (2 per link).
     pub beta: &'a mut [f64],
 }
 
@@ -92,10 +92,10 @@ impl<'a> Sweeps<'a> {
         let (u, rest) = rest.split_at_mut(3 * n);
         let (force, rest) = rest.split_at_mut(3 * n);
         let (couple, rest) = rest.split_at_mut(3 * n);
-        let (bend, rest) = rest.split_at_mut(3 * n);
+        let (bend, rest) = rest.split_at_mut(4 * n);
         let (basis, rest) = rest.split_at_mut(6 * n);
         let (gain, rest) = rest.split_at_mut(6 * n);
-        let (inv, rest) = rest.split_at_mut(3 * n);
+        let (radial, rest) = rest.split_at_mut(3 * n);
         Sweeps {
             applied: Applied {
                 e,
@@ -106,7 +106,7 @@ impl<'a> Sweeps<'a> {
             },
             basis,
             gain,
-            inv,
+            radial,
             beta: &mut rest[..2 * n],
         }
     }
@@ -159,57 +159,61 @@ pub fn backward_link(
     b: V3,
     s: &mut Sweeps<'_>,
 ) -> (Sym3, V3) {
-    let (ei, ui) = (at(s.applied.e, j), at(s.applied.u, j));
-    let (l, mn, m) = (k.l[j], k.m_normal[j], k.m[j]);
-    let w2 = dot(ui, ui);
+    let n = k.n;
+    let ei = get(s.applied.e, n, j);
+    let w2 = s.applied.bend[j];
+    let (l, mn) = (k.l[j], k.m_normal[j]);
     let n1 = normal_to(ei);
     let n2 = cross(ei, n1);
-    let (an1, an2, ae) = (sym_mul(a, n1), sym_mul(a, n2), sym_mul(a, ei));
-    let l2 = l * l;
-    let d11 = k.inertia_top[j] + l2 * dot(n1, an1);
-    let d12 = l2 * dot(n1, an2);
-    let d22 = k.inertia_top[j] + l2 * dot(n2, an2);
+    // The basis scaled by the lever: D = I_top + (l n)ᵀ A (l n), h = A (l n) + (m̄/2) (l n).
+    let (m1, m2) = (scale(l, n1), scale(l, n2));
+    let (am1, am2) = (sym_mul(a, m1), sym_mul(a, m2));
+    // The bias with the centripetal acceleration −l |ė|² e of the lower node
+    // taken in: β_k = Q_k − (l n_k)·b̃.
+    let bt = axpy(b, -(l * w2), sym_mul(a, ei));
+    let d11 = k.inertia_top[j] + dot(m1, am1);
+    let d12 = dot(m1, am2);
+    let d22 = k.inertia_top[j] + dot(m2, am2);
     // D = L Δ Lᵀ with L = [[1, 0], [ℓ, 1]]: a symmetric factorisation, not an
     // explicit inverse. Below a fixed end's 8e8 kg anchor, D is nearly of
     // rank one off the anchor link's plane; 1/det would cancel there and the
     // Schur update below would multiply that error by m_c².
     // Δ_2 = d22 − ℓ d12, not det/d11: the latter's products cancel worse
     // (the out-of-plane modes above an anchor lost 5e-3 of ω² to it).
+    // d12² r1 rather than ℓ d12: one product fewer after the division.
     let r1 = 1.0 / d11;
     let ell = d12 * r1;
-    let r2 = 1.0 / (d22 - ell * d12);
-    let h1 = axpy(scale(l, an1), 0.5 * l * mn, n1);
-    let h2 = axpy(scale(l, an2), 0.5 * l * mn, n2);
+    let r2 = 1.0 / (d22 - d12 * d12 * r1);
+    let h1 = axpy(am1, 0.5 * mn, m1);
+    let h2 = axpy(am2, 0.5 * mn, m2);
     // The second row of L⁻¹ h.
     let k2 = axpy(h2, -ell, h1);
     // Generalised forces on the two tangent rotations: the couple's
     // (τ × e)·n_k = τ·(e × n_k), and the centre force's lever l/2.
-    let (tau, f) = (at(s.applied.couple, j), at(s.applied.force, j));
-    let q1 = dot(tau, n2) + 0.5 * l * dot(f, n1);
-    let q2 = -dot(tau, n1) + 0.5 * l * dot(f, n2);
-    let beta1 = q1 - l * dot(n1, b) + l2 * w2 * dot(n1, ae);
-    let beta2 = q2 - l * dot(n2, b) + l2 * w2 * dot(n2, ae);
-    let gamma2 = beta2 - ell * beta1;
-    // Fold the link into the part below: b + hᵀ D⁻¹ β, A − hᵀ D⁻¹ h, with
-    // hᵀ D⁻¹ = (L⁻¹ h)ᵀ Δ⁻¹ L⁻¹.
-    let b = axpy(axpy(sub(b, f), beta1 * r1, h1), gamma2 * r2, k2);
-    let b = axpy(b, -w2, axpy(scale(l, ae), 0.5 * l * m, ei));
-    // A + m_n I − m^a e eᵀ − hᵀ D⁻¹ h.
+    let (tau, f) = (get(s.applied.couple, n, j), get(s.applied.force, n, j));
+    let beta1 = dot(tau, n2) + 0.5 * dot(f, m1) - dot(m1, bt);
+    let beta2 = 0.5 * dot(f, m2) - dot(tau, n1) - dot(m2, bt);
+    // Δ⁻¹ L⁻¹ β and the rows of Δ⁻¹ L⁻¹ h.
+    let (z1, z2) = (beta1 * r1, (beta2 - ell * beta1) * r2);
+    let (g1, g2) = (scale(r1, h1), scale(r2, k2));
+    // Fold the link into the part below: b̃ − F − (m l/2) |ė|² e + hᵀ D⁻¹ β
+    // and A + m_n I − m^a e eᵀ − hᵀ D⁻¹ h, with hᵀ D⁻¹ = (L⁻¹ h)ᵀ Δ⁻¹ L⁻¹.
+    let b = axpy(sub(bt, f), -(0.5 * l * k.m[j] * w2), ei);
+    let b = axpy(axpy(b, z1, h1), z2, k2);
     let a = [a[0] + mn, a[1], a[2], a[3] + mn, a[4], a[5] + mn];
     let a = if k.added[j] != 0.0 {
         sym_add_rank1(a, -k.added[j], ei)
     } else {
         a
     };
-    let a = sym_add_rank1(a, -r1, h1);
-    let a = sym_add_rank1(a, -r2, k2);
+    let a = sym_sub_outer(sym_sub_outer(a, g1, h1), g2, k2);
     put(s.basis, 2 * j, n1);
-    put(s.basis, 2 * j + 1, n2);
-    put(s.gain, 2 * j, h1);
-    put(s.gain, 2 * j + 1, k2);
-    put(s.inv, j, [r1, ell, r2]);
-    s.beta[2 * j] = beta1;
-    s.beta[2 * j + 1] = gamma2;
+    put(s.basis, 2 * j + 1, axpy(n2, -ell, n1));
+    put(s.gain, 2 * j, g1);
+    put(s.gain, 2 * j + 1, g2);
+    put(s.radial, j, scale(-w2, ei));
+    s.beta[2 * j] = z1;
+    s.beta[2 * j + 1] = z2;
     (a, b)
 }
 
@@ -217,17 +221,15 @@ pub fn backward_link(
 /// its lower node's.
 #[inline(always)]
 pub fn forward_link(k: &Coefficients3, j: usize, acc: V3, s: &Sweeps<'_>, qdd: &mut [f64]) -> V3 {
-    let (h1, k2) = (at(s.gain, 2 * j), at(s.gain, 2 * j + 1));
-    let [r1, ell, r2] = at(s.inv, j);
-    // c = L⁻ᵀ Δ⁻¹ L⁻¹ (β − h a).
-    let z1 = (s.beta[2 * j] - dot(h1, acc)) * r1;
-    let c2 = (s.beta[2 * j + 1] - dot(k2, acc)) * r2;
-    let c1 = z1 - ell * c2;
-    let ui = at(s.applied.u, j);
-    let edd = axpy(
-        axpy(scale(c1, at(s.basis, 2 * j)), c2, at(s.basis, 2 * j + 1)),
-        -dot(ui, ui),
-        at(s.applied.e, j),
+    // y = Δ⁻¹ L⁻¹ (β − h a), c = L⁻ᵀ y: ë = y_1 n_1 + y_2 (n_2 − ℓ n_1) − |ė|² e.
+    let y1 = s.beta[2 * j] - dot(at(s.gain, 2 * j), acc);
+    let y2 = s.beta[2 * j + 1] - dot(at(s.gain, 2 * j + 1), acc);
+    let edd = add(
+        add(
+            scale(y1, at(s.basis, 2 * j)),
+            scale(y2, at(s.basis, 2 * j + 1)),
+        ),
+        at(s.radial, j),
     );
     put(qdd, j + 1, edd);
     axpy(acc, k.l[j], edd)

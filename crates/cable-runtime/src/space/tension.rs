@@ -61,7 +61,7 @@ pub fn of_state<M: SpatialCable + ?Sized>(model: &M, t: f64, q: &[f64], qd: &[f6
     let n = k.n;
     let mut qdd = vec![0.0; q.len()];
     model.accelerations(t, q, qd, &mut qdd);
-    let mut buf = vec![0.0; 15 * n];
+    let mut buf = vec![0.0; 16 * n];
     let (e, rest) = buf.split_at_mut(3 * n);
     let (u, rest) = rest.split_at_mut(3 * n);
     let (force, rest) = rest.split_at_mut(3 * n);
@@ -86,11 +86,11 @@ pub fn of_state<M: SpatialCable + ?Sized>(model: &M, t: f64, q: &[f64], qd: &[f6
     let mut joints = vec![[0.0; 3]; n];
     let mut below = end;
     for j in (0..n).rev() {
-        let ej = at(sweep.e, j);
+        let ej = applied::get(sweep.e, n, j);
         let a = centre[j];
         // M a_G = (m + m^a) a_G − m^a (e·a_G) e.
         let inertia = axpy(scale(k.m_normal[j], a), -k.added[j] * dot(ej, a), ej);
-        below = add(below, sub(inertia, at(sweep.force, j)));
+        below = add(below, sub(inertia, applied::get(sweep.force, n, j)));
         joints[j] = below;
     }
     Tensions3 { joints, end }

@@ -90,6 +90,20 @@ pub fn sym_add_rank1(s: Sym3, k: f64, a: V3) -> Sym3 {
     ]
 }
 
+/// `S − g hᵀ` for `g` parallel to `h` (so symmetric up to rounding): the
+/// upper triangle, one product and a difference per entry.
+#[inline(always)]
+pub fn sym_sub_outer(s: Sym3, g: V3, h: V3) -> Sym3 {
+    [
+        s[0] - g[0] * h[0],
+        s[1] - g[0] * h[1],
+        s[2] - g[0] * h[2],
+        s[3] - g[1] * h[1],
+        s[4] - g[1] * h[2],
+        s[5] - g[2] * h[2],
+    ]
+}
+
 /// A unit vector `t` normal to the unit vector `e`, continuous except across
 /// `e_z = 0`, with no division by a small number (Duff et al., "Building an
 /// orthonormal basis, revisited", 2017). For `e = (sin θ, 0, −cos θ)`,
