@@ -26,11 +26,11 @@ fn at(block: bool, j: usize) -> TokenStream {
 }
 
 fn backward(j: TokenStream) -> TokenStream {
-    quote! { (a, b) = ::cable_runtime::__private::space::backward_link(&self.coef, #j, a, b, &mut s); }
+    quote! { (a, b) = ::cable_runtime::__private::space::backward_link(#j, a, b, &mut s); }
 }
 
 fn forward(j: TokenStream) -> TokenStream {
-    quote! { acc = ::cable_runtime::__private::space::forward_link(&self.coef, #j, acc, &s, qdd); }
+    quote! { acc = ::cable_runtime::__private::space::forward_link(#j, acc, &s, qdd); }
 }
 
 /// `accelerations`: the applied sweep, the backward sweep from link `n` to
@@ -101,7 +101,7 @@ fn accelerations(spec: &ModelSpec) -> TokenStream {
             ::cable_runtime::__private::scratch::with(
                 ::cable_runtime::__private::space::PER_LINK * #links,
                 |scratch| {
-                    let mut s = ::cable_runtime::__private::space::Sweeps::split(#links, scratch);
+                    let mut s = ::cable_runtime::__private::space::Sweeps::split(&self.coef, #links, scratch);
                     let (mut a, mut b) = ::cable_runtime::__private::space::start(&self.coef, q, qd, &mut s);
                     #body
                 },

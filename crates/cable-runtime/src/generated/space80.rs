@@ -43,6 +43,7 @@ impl ::cable_runtime::__private::space::SpatialCable for Space80 {
             ::cable_runtime::__private::space::PER_LINK * 80,
             |scratch| {
                 let mut s = ::cable_runtime::__private::space::Sweeps::split(
+                    &self.coef,
                     80,
                     scratch,
                 );
@@ -53,21 +54,18 @@ impl ::cable_runtime::__private::space::SpatialCable for Space80 {
                     &mut s,
                 );
                 (a, b) = ::cable_runtime::__private::space::backward_link(
-                    &self.coef,
                     79,
                     a,
                     b,
                     &mut s,
                 );
                 (a, b) = ::cable_runtime::__private::space::backward_link(
-                    &self.coef,
                     78,
                     a,
                     b,
                     &mut s,
                 );
                 (a, b) = ::cable_runtime::__private::space::backward_link(
-                    &self.coef,
                     77,
                     a,
                     b,
@@ -76,28 +74,24 @@ impl ::cable_runtime::__private::space::SpatialCable for Space80 {
                 for block in (0..19).rev() {
                     let o = 1 + block * 4;
                     (a, b) = ::cable_runtime::__private::space::backward_link(
-                        &self.coef,
                         o + 3,
                         a,
                         b,
                         &mut s,
                     );
                     (a, b) = ::cable_runtime::__private::space::backward_link(
-                        &self.coef,
                         o + 2,
                         a,
                         b,
                         &mut s,
                     );
                     (a, b) = ::cable_runtime::__private::space::backward_link(
-                        &self.coef,
                         o + 1,
                         a,
                         b,
                         &mut s,
                     );
                     (a, b) = ::cable_runtime::__private::space::backward_link(
-                        &self.coef,
                         o,
                         a,
                         b,
@@ -105,7 +99,6 @@ impl ::cable_runtime::__private::space::SpatialCable for Space80 {
                     );
                 }
                 (a, b) = ::cable_runtime::__private::space::backward_link(
-                    &self.coef,
                     0,
                     a,
                     b,
@@ -121,65 +114,37 @@ impl ::cable_runtime::__private::space::SpatialCable for Space80 {
                     b,
                 );
                 qdd[..3].copy_from_slice(&acc);
-                acc = ::cable_runtime::__private::space::forward_link(
-                    &self.coef,
-                    0,
-                    acc,
-                    &s,
-                    qdd,
-                );
+                acc = ::cable_runtime::__private::space::forward_link(0, acc, &s, qdd);
                 for block in 0..19 {
                     let o = 1 + block * 4;
                     acc = ::cable_runtime::__private::space::forward_link(
-                        &self.coef,
                         o,
                         acc,
                         &s,
                         qdd,
                     );
                     acc = ::cable_runtime::__private::space::forward_link(
-                        &self.coef,
                         o + 1,
                         acc,
                         &s,
                         qdd,
                     );
                     acc = ::cable_runtime::__private::space::forward_link(
-                        &self.coef,
                         o + 2,
                         acc,
                         &s,
                         qdd,
                     );
                     acc = ::cable_runtime::__private::space::forward_link(
-                        &self.coef,
                         o + 3,
                         acc,
                         &s,
                         qdd,
                     );
                 }
-                acc = ::cable_runtime::__private::space::forward_link(
-                    &self.coef,
-                    77,
-                    acc,
-                    &s,
-                    qdd,
-                );
-                acc = ::cable_runtime::__private::space::forward_link(
-                    &self.coef,
-                    78,
-                    acc,
-                    &s,
-                    qdd,
-                );
-                acc = ::cable_runtime::__private::space::forward_link(
-                    &self.coef,
-                    79,
-                    acc,
-                    &s,
-                    qdd,
-                );
+                acc = ::cable_runtime::__private::space::forward_link(77, acc, &s, qdd);
+                acc = ::cable_runtime::__private::space::forward_link(78, acc, &s, qdd);
+                acc = ::cable_runtime::__private::space::forward_link(79, acc, &s, qdd);
             },
         );
     }

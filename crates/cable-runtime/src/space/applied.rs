@@ -62,11 +62,18 @@ pub struct Applied<'a> {
     pub bend: &'a mut [f64],
 }
 
+/// The joints' and the paper drag's coefficients, as slices of exactly `n`.
+struct Joints<'a> {
+    spring: &'a [f64],
+    damper: &'a [f64],
+    paper: &'a [f64],
+}
+
 /// Joint `j + 1` (between `e_up` and `e`): its spring's couple on link
 /// `j + 1`, `−k β (e_j × e_{j+1})/sin β`, and its damper's,
 /// `−c (ω_{j+1} − ω_j)`; and the paper's drag couple `−γ (l²/4) |ω| ω`.
 #[inline(always)]
-fn joint(k: &Coefficients3, j: usize, e_up: V3, w_up: V3, e: V3, u: V3, w2: f64) -> (V3, V3) {
+fn joint(k: &Joints<'_>, j: usize, e_up: V3, w_up: V3, e: V3, u: V3, w2: f64) -> (V3, V3) {
     let axis = cross(e_up, e);
     let ratio = angle_over_sine(dot(axis, axis).sqrt(), dot(e_up, e));
     let omega = cross(e, u);
@@ -88,9 +95,13 @@ fn joint(k: &Coefficients3, j: usize, e_up: V3, w_up: V3, e: V3, u: V3, w2: f64)
 /// length) and their rates projected normal to them first, so that the
 /// equations see a point of the state space whatever the round-off.
 #[inline(always)]
-pub fn sweep(k: &Coefficients3, q: &[f64], qd: &[f64], out: &mut Applied<'_>) -> V3 {
-    let n = k.n;
+pub fn sweep(k: &Coefficients3, n: usize, q: &[f64], qd: &[f64], out: &mut Applied<'_>) -> V3 {
     let (rates, joints) = out.bend[..4 * n].split_at_mut(n);
+    let kj = Joints {
+        spring: &k.spring[..n],
+        damper: &k.damper[..n],
+        paper: &k.paper[..n],
+    };
     // The directions and rates.
     {
         let (q, qd) = (&q[3..3 * (n + 1)], &qd[3..3 * (n + 1)]);
@@ -112,7 +123,7 @@ pub fn sweep(k: &Coefficients3, q: &[f64], qd: &[f64], out: &mut Applied<'_>) ->
         let mut own = parts(out.couple, n);
         let mut jt = parts(joints, n);
         let (c, jc) = joint(
-            k,
+            &kj,
             0,
             [0.0, 0.0, -1.0],
             [0.0; 3],
@@ -125,7 +136,7 @@ pub fn sweep(k: &Coefficients3, q: &[f64], qd: &[f64], out: &mut Applied<'_>) ->
         for j in 1..n {
             let (e_up, e_j) = (get(e, n, j - 1), get(e, n, j));
             let w_up = cross(e_up, get(u, n, j - 1));
-            let (c, jc) = joint(k, j, e_up, w_up, e_j, get(u, n, j), rates[j]);
+            let (c, jc) = joint(&kj, j, e_up, w_up, e_j, get(u, n, j), rates[j]);
             set_parts(&mut own, j, c);
             set_parts(&mut jt, j, jc);
         }
@@ -140,13 +151,13 @@ pub fn sweep(k: &Coefficients3, q: &[f64], qd: &[f64], out: &mut Applied<'_>) ->
         let (fy, fz) = rest.split_at_mut(n);
         fx.fill(0.0);
         fy.fill(0.0);
-        for (f, w) in fz.iter_mut().zip(&k.weight) {
+        for (f, w) in fz.iter_mut().zip(&k.weight[..n]) {
             *f = -w;
         }
     }
     let mut end: V3 = [0.0, 0.0, -k.end_weight];
     if k.moving_terms {
-        end = moving(k, q, qd, out, end);
+        end = moving(k, n, q, qd, (out.e, out.u, out.force, out.couple), end);
     }
     end
 }
@@ -154,16 +165,24 @@ pub fn sweep(k: &Coefficients3, q: &[f64], qd: &[f64], out: &mut Applied<'_>) ->
 /// The terms that need each centre's position and velocity: Morison drag,
 /// the added mass's velocity terms and the seabed, link by link from the
 /// platform down; returns the end body's force with its drag and contact.
-fn moving(k: &Coefficients3, q: &[f64], qd: &[f64], out: &mut Applied<'_>, end: V3) -> V3 {
-    let n = k.n;
+/// Not inlined, and given the arrays rather than [`Applied`], so that the
+/// caller's arrays stay in registers.
+fn moving(
+    k: &Coefficients3,
+    n: usize,
+    q: &[f64],
+    qd: &[f64],
+    (e_all, u_all, force_all, couple_all): (&[f64], &[f64], &mut [f64], &mut [f64]),
+    end: V3,
+) -> V3 {
     let mut p = at(q, 0);
     let mut v = at(qd, 0);
     let mut end_contact: V3 = [0.0; 3];
     for j in 0..n {
-        let (e, u) = (get(out.e, n, j), get(out.u, n, j));
+        let (e, u) = (get(e_all, n, j), get(u_all, n, j));
         let l = k.l[j];
-        let mut force = get(out.force, n, j);
-        let mut couple = get(out.couple, n, j);
+        let mut force = get(force_all, n, j);
+        let mut couple = get(couple_all, n, j);
         let vg = axpy(v, 0.5 * l, u);
         let zg = p[2] + 0.5 * l * e[2];
         if k.normal_drag[j] != 0.0 || k.tangential_drag[j] != 0.0 {
@@ -186,7 +205,7 @@ fn moving(k: &Coefficients3, q: &[f64], qd: &[f64], out: &mut Applied<'_>, end: 
             // The seabed at node P_{j+1}, the link's lower end: at the end
             // body for the last, else a force at the centre and its couple.
             let tangent = if j + 1 < n {
-                add(e, get(out.e, n, j + 1))
+                add(e, get(e_all, n, j + 1))
             } else {
                 e
             };
@@ -198,8 +217,8 @@ fn moving(k: &Coefficients3, q: &[f64], qd: &[f64], out: &mut Applied<'_>, end: 
                 end_contact = f;
             }
         }
-        set(out.force, n, j, force);
-        set(out.couple, n, j, couple);
+        set(force_all, n, j, force);
+        set(couple_all, n, j, couple);
     }
     let mut end = add(end, end_contact);
     if k.end_drag != 0.0 {

@@ -4,8 +4,8 @@ use super::SpatialCable;
 use super::applied::{self, Applied, get};
 use super::coefficients::Coefficients3;
 use super::vec3::{
-    Sym3, V3, add, at, axpy, cross, dot, normal_to, put, scale, sub, sym_add_rank1, sym_identity,
-    sym_mul, sym_sub_outer,
+    Sym3, V3, add, at, axpy, dot, put, scale, sub, sym_add_rank1, sym_identity, sym_mul,
+    sym_sub_outer, tangent_basis,
 };
 use crate::model::params::{CableParams, Motion, ParamError};
 
@@ -68,10 +68,32 @@ impl SpatialCable for DynamicCable3 {
     }
 }
 
+/// The coefficients the two sweeps read per link, as slices of exactly `n`:
+/// held in registers rather than reloaded from [`Coefficients3`] after every
+/// store, and, where `n` is a constant (a generated model), free of bounds
+/// checks.
+#[derive(Debug, Clone, Copy)]
+pub struct Links<'a> {
+    /// `l_i`.
+    pub l: &'a [f64],
+    /// `m_i`.
+    pub m: &'a [f64],
+    /// `m_i + m^a_i`.
+    pub m_normal: &'a [f64],
+    /// `m^a_i`.
+    pub added: &'a [f64],
+    /// `(m_i + m^a_i) l_i²/3`.
+    pub inertia_top: &'a [f64],
+}
+
 /// The per-link arrays of the recursion, in the thread's scratch: what the
 /// applied sweep leaves, and what the backward sweep keeps for the forward one.
 #[derive(Debug)]
 pub struct Sweeps<'a> {
+    /// `n`.
+    pub n: usize,
+    /// The coefficients per link.
+    pub links: Links<'a>,
     /// Unit directions, rates, centre forces, couples (3 per link).
     pub applied: Applied<'a>,
     /// `n_1` and `n_2 − ℓ n_1`, which turn `Lᵀ c` into `ë` (6 per link).
@@ -85,10 +107,11 @@ pub struct Sweeps<'a> {
 }
 
 impl<'a> Sweeps<'a> {
-    /// Splits [`PER_LINK`]` · n` values of scratch.
+    /// Splits [`PER_LINK`]` · n` values of scratch, for the `n` links of `k`.
     #[inline(always)]
-    pub fn split(n: usize, scratch: &'a mut [f64]) -> Self {
-        let (e, rest) = scratch.split_at_mut(3 * n);
+    pub fn split(k: &'a Coefficients3, n: usize, scratch: &'a mut [f64]) -> Self {
+        // Exactly PER_LINK · n: every length below is then a multiple of n.
+        let (e, rest) = scratch[..PER_LINK * n].split_at_mut(3 * n);
         let (u, rest) = rest.split_at_mut(3 * n);
         let (force, rest) = rest.split_at_mut(3 * n);
         let (couple, rest) = rest.split_at_mut(3 * n);
@@ -97,6 +120,14 @@ impl<'a> Sweeps<'a> {
         let (gain, rest) = rest.split_at_mut(6 * n);
         let (radial, rest) = rest.split_at_mut(3 * n);
         Sweeps {
+            n,
+            links: Links {
+                l: &k.l[..n],
+                m: &k.m[..n],
+                m_normal: &k.m_normal[..n],
+                added: &k.added[..n],
+                inertia_top: &k.inertia_top[..n],
+            },
             applied: Applied {
                 e,
                 u,
@@ -130,41 +161,34 @@ pub(crate) fn recursion(
     qdd: &mut [f64],
     scratch: &mut [f64],
 ) {
-    let mut s = Sweeps::split(k.n, scratch);
+    let mut s = Sweeps::split(k, k.n, scratch);
     let (mut a, mut b) = start(k, q, qd, &mut s);
     for j in (0..k.n).rev() {
-        (a, b) = backward_link(k, j, a, b, &mut s);
+        (a, b) = backward_link(j, a, b, &mut s);
     }
     let mut acc = platform_acceleration(params, k, t, q, qd, a, b);
     put(qdd, 0, acc);
     for j in 0..k.n {
-        acc = forward_link(k, j, acc, &s, qdd);
+        acc = forward_link(j, acc, &s, qdd);
     }
 }
 
 /// The applied sweep, and the end body's articulated inertia and bias.
 #[inline(always)]
 pub fn start(k: &Coefficients3, q: &[f64], qd: &[f64], s: &mut Sweeps<'_>) -> (Sym3, V3) {
-    let end = applied::sweep(k, q, qd, &mut s.applied);
+    let end = applied::sweep(k, s.n, q, qd, &mut s.applied);
     (sym_identity(k.end_mass), scale(-1.0, end))
 }
 
 /// Link `j + 1` folded into the part below it: `(A_{j+1}, b_{j+1})` from
 /// `(A_{j+2}, b_{j+2})`, keeping what the forward sweep needs.
 #[inline(always)]
-pub fn backward_link(
-    k: &Coefficients3,
-    j: usize,
-    a: Sym3,
-    b: V3,
-    s: &mut Sweeps<'_>,
-) -> (Sym3, V3) {
-    let n = k.n;
+pub fn backward_link(j: usize, a: Sym3, b: V3, s: &mut Sweeps<'_>) -> (Sym3, V3) {
+    let (n, k) = (s.n, s.links);
     let ei = get(s.applied.e, n, j);
     let w2 = s.applied.bend[j];
     let (l, mn) = (k.l[j], k.m_normal[j]);
-    let n1 = normal_to(ei);
-    let n2 = cross(ei, n1);
+    let (n1, n2) = tangent_basis(ei);
     // The basis scaled by the lever: D = I_top + (l n)ᵀ A (l n), h = A (l n) + (m̄/2) (l n).
     let (m1, m2) = (scale(l, n1), scale(l, n2));
     let (am1, am2) = (sym_mul(a, m1), sym_mul(a, m2));
@@ -191,8 +215,9 @@ pub fn backward_link(
     // Generalised forces on the two tangent rotations: the couple's
     // (τ × e)·n_k = τ·(e × n_k), and the centre force's lever l/2.
     let (tau, f) = (get(s.applied.couple, n, j), get(s.applied.force, n, j));
-    let beta1 = dot(tau, n2) + 0.5 * dot(f, m1) - dot(m1, bt);
-    let beta2 = 0.5 * dot(f, m2) - dot(tau, n1) - dot(m2, bt);
+    let pull = sub(scale(0.5, f), bt);
+    let beta1 = dot(tau, n2) + dot(m1, pull);
+    let beta2 = dot(m2, pull) - dot(tau, n1);
     // Δ⁻¹ L⁻¹ β and the rows of Δ⁻¹ L⁻¹ h.
     let (z1, z2) = (beta1 * r1, (beta2 - ell * beta1) * r2);
     let (g1, g2) = (scale(r1, h1), scale(r2, k2));
@@ -220,7 +245,7 @@ pub fn backward_link(
 /// Link `j + 1`'s `ë` from its upper node's acceleration, into `q̈`; returns
 /// its lower node's.
 #[inline(always)]
-pub fn forward_link(k: &Coefficients3, j: usize, acc: V3, s: &Sweeps<'_>, qdd: &mut [f64]) -> V3 {
+pub fn forward_link(j: usize, acc: V3, s: &Sweeps<'_>, qdd: &mut [f64]) -> V3 {
     // y = Δ⁻¹ L⁻¹ (β − h a), c = L⁻ᵀ y: ë = y_1 n_1 + y_2 (n_2 − ℓ n_1) − |ė|² e.
     let y1 = s.beta[2 * j] - dot(at(s.gain, 2 * j), acc);
     let y2 = s.beta[2 * j + 1] - dot(at(s.gain, 2 * j + 1), acc);
@@ -232,7 +257,7 @@ pub fn forward_link(k: &Coefficients3, j: usize, acc: V3, s: &Sweeps<'_>, qdd: &
         at(s.radial, j),
     );
     put(qdd, j + 1, edd);
-    axpy(acc, k.l[j], edd)
+    axpy(acc, s.links.l[j], edd)
 }
 
 /// `a_{P0}`: the heave solved against the cable's articulated response

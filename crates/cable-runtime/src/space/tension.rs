@@ -73,7 +73,7 @@ pub fn of_state<M: SpatialCable + ?Sized>(model: &M, t: f64, q: &[f64], qd: &[f6
         couple,
         bend,
     };
-    let end_force = applied::sweep(k, q, qd, &mut sweep);
+    let end_force = applied::sweep(k, n, q, qd, &mut sweep);
     // Forward: every centre's acceleration, and the end's.
     let mut acc = at(&qdd, 0);
     let mut centre = vec![[0.0; 3]; n];

@@ -104,16 +104,20 @@ pub fn sym_sub_outer(s: Sym3, g: V3, h: V3) -> Sym3 {
     ]
 }
 
-/// A unit vector `t` normal to the unit vector `e`, continuous except across
-/// `e_z = 0`, with no division by a small number (Duff et al., "Building an
-/// orthonormal basis, revisited", 2017). For `e = (sin θ, 0, −cos θ)`,
-/// `cos θ > 0`, it is the planar model's normal `(cos θ, 0, sin θ)`.
+/// An orthonormal basis `(n_1, n_2)` of the plane normal to the unit vector
+/// `e`, with `n_2 = e × n_1`, continuous except across `e_z = 0`, with no
+/// division by a small number (Duff et al., "Building an orthonormal basis,
+/// revisited", 2017). For `e = (sin θ, 0, −cos θ)`, `cos θ > 0`, `n_1` is the
+/// planar model's normal `(cos θ, 0, sin θ)`.
 #[inline(always)]
-pub fn normal_to(e: V3) -> V3 {
+pub fn tangent_basis(e: V3) -> (V3, V3) {
     let sign = 1.0f64.copysign(e[2]);
     let a = -1.0 / (sign + e[2]);
     let b = e[0] * e[1] * a;
-    [1.0 + sign * e[0] * e[0] * a, sign * b, -sign * e[0]]
+    (
+        [1.0 + sign * e[0] * e[0] * a, sign * b, -sign * e[0]],
+        [b, sign + e[1] * e[1] * a, -e[1]],
+    )
 }
 
 /// `β / sin β` for the angle `β` between two unit vectors, given
