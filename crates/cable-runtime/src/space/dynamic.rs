@@ -43,9 +43,9 @@ impl DynamicCable3 {
 }
 
 /// Values per link in the scratch: e, u, force, couple (3 each) and the
-/// joint's bend and rates (4); then the forward sweep's n1, n2 − ℓ n1, the
-/// two gains (3 each), −|ė|² e (3) and the two solved forces (2).
-pub const PER_LINK: usize = 33;
+/// joint's couple and rate (4); then the forward sweep's n1, n2, the two
+/// gains (3 each), ℓ (1) and the two solved forces (2).
+pub const PER_LINK: usize = 31;
 
 impl SpatialCable for DynamicCable3 {
     fn params(&self) -> &CableParams {
@@ -96,12 +96,12 @@ pub struct Sweeps<'a> {
     pub links: Links<'a>,
     /// Unit directions, rates, centre forces, couples (3 per link).
     pub applied: Applied<'a>,
-    /// `n_1` and `n_2 − ℓ n_1`, which turn `Lᵀ c` into `ë` (6 per link).
+    /// The tangent basis `n_1, n_2` (6 per link).
     pub basis: &'a mut [f64],
     /// The rows of `Δ⁻¹ L⁻¹ h` (6 per link).
     pub gain: &'a mut [f64],
-    /// `−|ė|² e`, the centripetal part of `ë` (3 per link).
-    pub radial: &'a mut [f64],
+    /// `ℓ = d_12/d_11`, of `D = L Δ Lᵀ` (1 per link).
+    pub ell: &'a mut [f64],
     /// `Δ⁻¹ L⁻¹ β` (2 per link).
     pub beta: &'a mut [f64],
 }
@@ -118,7 +118,7 @@ impl<'a> Sweeps<'a> {
         let (bend, rest) = rest.split_at_mut(4 * n);
         let (basis, rest) = rest.split_at_mut(6 * n);
         let (gain, rest) = rest.split_at_mut(6 * n);
-        let (radial, rest) = rest.split_at_mut(3 * n);
+        let (ell, rest) = rest.split_at_mut(n);
         Sweeps {
             n,
             links: Links {
@@ -137,7 +137,7 @@ impl<'a> Sweeps<'a> {
             },
             basis,
             gain,
-            radial,
+            ell,
             beta: &mut rest[..2 * n],
         }
     }
@@ -233,10 +233,10 @@ pub fn backward_link(j: usize, a: Sym3, b: V3, s: &mut Sweeps<'_>) -> (Sym3, V3)
     };
     let a = sym_sub_outer(sym_sub_outer(a, g1, h1), g2, k2);
     put(s.basis, 2 * j, n1);
-    put(s.basis, 2 * j + 1, axpy(n2, -ell, n1));
+    put(s.basis, 2 * j + 1, n2);
     put(s.gain, 2 * j, g1);
     put(s.gain, 2 * j + 1, g2);
-    put(s.radial, j, scale(-w2, ei));
+    s.ell[j] = ell;
     s.beta[2 * j] = z1;
     s.beta[2 * j + 1] = z2;
     (a, b)
@@ -247,15 +247,14 @@ pub fn backward_link(j: usize, a: Sym3, b: V3, s: &mut Sweeps<'_>) -> (Sym3, V3)
 #[inline(always)]
 pub fn forward_link(j: usize, acc: V3, s: &Sweeps<'_>, qdd: &mut [f64]) -> V3 {
     // y = Δ⁻¹ L⁻¹ (β − h a), c = L⁻ᵀ y: ë = y_1 n_1 + y_2 (n_2 − ℓ n_1) − |ė|² e.
+    // What does not depend on `acc` is formed here, off the sweep's chain,
+    // rather than in the backward sweep, which is bound by its throughput.
+    let n1 = at(s.basis, 2 * j);
+    let m2 = axpy(at(s.basis, 2 * j + 1), -s.ell[j], n1);
+    let radial = scale(-s.applied.bend[j], get(s.applied.e, s.n, j));
     let y1 = s.beta[2 * j] - dot(at(s.gain, 2 * j), acc);
     let y2 = s.beta[2 * j + 1] - dot(at(s.gain, 2 * j + 1), acc);
-    let edd = add(
-        add(
-            scale(y1, at(s.basis, 2 * j)),
-            scale(y2, at(s.basis, 2 * j + 1)),
-        ),
-        at(s.radial, j),
-    );
+    let edd = add(add(scale(y1, n1), scale(y2, m2)), radial);
     put(qdd, j + 1, edd);
     axpy(acc, s.links.l[j], edd)
 }
