@@ -106,13 +106,13 @@ pub fn sweep(k: &Coefficients3, n: usize, q: &[f64], qd: &[f64], out: &mut Appli
     {
         let (q, qd) = (&q[3..3 * (n + 1)], &qd[3..3 * (n + 1)]);
         let (mut e, mut u) = (parts(out.e, n), parts(out.u, n));
-        for j in 0..n {
+        for (j, rate) in rates.iter_mut().enumerate() {
             let e_j = near_unit(at(q, j));
             let ud = at(qd, j);
             let u_j = axpy(ud, -dot(ud, e_j), e_j);
             set_parts(&mut e, j, e_j);
             set_parts(&mut u, j, u_j);
-            rates[j] = dot(u_j, u_j);
+            *rate = dot(u_j, u_j);
         }
     }
     // Every joint's couples and the paper's drag, a square root, a division
@@ -133,10 +133,10 @@ pub fn sweep(k: &Coefficients3, n: usize, q: &[f64], qd: &[f64], out: &mut Appli
         );
         set_parts(&mut own, 0, c);
         set_parts(&mut jt, 0, jc);
-        for j in 1..n {
+        for (j, &w2) in rates.iter().enumerate().skip(1) {
             let (e_up, e_j) = (get(e, n, j - 1), get(e, n, j));
             let w_up = cross(e_up, get(u, n, j - 1));
-            let (c, jc) = joint(&kj, j, e_up, w_up, e_j, get(u, n, j), rates[j]);
+            let (c, jc) = joint(&kj, j, e_up, w_up, e_j, get(u, n, j), w2);
             set_parts(&mut own, j, c);
             set_parts(&mut jt, j, jc);
         }
