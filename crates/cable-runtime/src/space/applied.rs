@@ -94,6 +94,9 @@ fn joint(k: &Joints<'_>, j: usize, e_up: V3, w_up: V3, e: V3, u: V3, w2: f64) ->
 /// ([`near_unit`]: the integrator keeps them within its tolerance of unit
 /// length) and their rates projected normal to them first, so that the
 /// equations see a point of the state space whatever the round-off.
+// Index loops: the compiler vectorises them across links, and did not the
+// same loops over `iter().enumerate()` (40 % slower at n = 80).
+#[allow(clippy::needless_range_loop)]
 #[inline(always)]
 pub fn sweep(k: &Coefficients3, n: usize, q: &[f64], qd: &[f64], out: &mut Applied<'_>) -> V3 {
     let (rates, joints) = out.bend[..4 * n].split_at_mut(n);
@@ -106,13 +109,13 @@ pub fn sweep(k: &Coefficients3, n: usize, q: &[f64], qd: &[f64], out: &mut Appli
     {
         let (q, qd) = (&q[3..3 * (n + 1)], &qd[3..3 * (n + 1)]);
         let (mut e, mut u) = (parts(out.e, n), parts(out.u, n));
-        for (j, rate) in rates.iter_mut().enumerate() {
+        for j in 0..n {
             let e_j = near_unit(at(q, j));
             let ud = at(qd, j);
             let u_j = axpy(ud, -dot(ud, e_j), e_j);
             set_parts(&mut e, j, e_j);
             set_parts(&mut u, j, u_j);
-            *rate = dot(u_j, u_j);
+            rates[j] = dot(u_j, u_j);
         }
     }
     // Every joint's couples and the paper's drag, a square root, a division
@@ -133,10 +136,10 @@ pub fn sweep(k: &Coefficients3, n: usize, q: &[f64], qd: &[f64], out: &mut Appli
         );
         set_parts(&mut own, 0, c);
         set_parts(&mut jt, 0, jc);
-        for (j, &w2) in rates.iter().enumerate().skip(1) {
+        for j in 1..n {
             let (e_up, e_j) = (get(e, n, j - 1), get(e, n, j));
             let w_up = cross(e_up, get(u, n, j - 1));
-            let (c, jc) = joint(&kj, j, e_up, w_up, e_j, get(u, n, j), w2);
+            let (c, jc) = joint(&kj, j, e_up, w_up, e_j, get(u, n, j), rates[j]);
             set_parts(&mut own, j, c);
             set_parts(&mut jt, j, jc);
         }
