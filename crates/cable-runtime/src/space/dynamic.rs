@@ -1,11 +1,11 @@
 //! docs/model3d.md's O(n) recursion as loops, for an `n` chosen at run time.
 
 use super::SpatialCable;
-use super::applied::{self, Applied};
+use super::applied::{self, Applied, get};
 use super::coefficients::Coefficients3;
 use super::vec3::{
-    Sym3, V3, at, axpy, cross, dot, normal_to, put, scale, sub, sym_add_rank1, sym_identity,
-    sym_mul,
+    Sym3, V3, add, at, axpy, dot, put, scale, sub, sym_add_rank1, sym_identity, sym_mul,
+    sym_sub_outer, tangent_basis,
 };
 use crate::model::params::{CableParams, Motion, ParamError};
 
@@ -42,10 +42,10 @@ impl DynamicCable3 {
     }
 }
 
-/// Values per link in the scratch: e, u, force, couple and the joint's bend
-/// (3 each); then the forward sweep's n1, n2, h1, h2 (3 each), D⁻¹ (3) and
-/// β (2).
-pub const PER_LINK: usize = 32;
+/// Values per link in the scratch: e, u, force, couple (3 each) and the
+/// joint's couple and rate (4); then the forward sweep's n1, n2, the two
+/// gains (3 each), ℓ (1) and the two solved forces (2).
+pub const PER_LINK: usize = 31;
 
 impl SpatialCable for DynamicCable3 {
     fn params(&self) -> &CableParams {
@@ -68,35 +68,66 @@ impl SpatialCable for DynamicCable3 {
     }
 }
 
+/// The coefficients the two sweeps read per link, as slices of exactly `n`:
+/// held in registers rather than reloaded from [`Coefficients3`] after every
+/// store, and, where `n` is a constant (a generated model), free of bounds
+/// checks.
+#[derive(Debug, Clone, Copy)]
+pub struct Links<'a> {
+    /// `l_i`.
+    pub l: &'a [f64],
+    /// `m_i`.
+    pub m: &'a [f64],
+    /// `m_i + m^a_i`.
+    pub m_normal: &'a [f64],
+    /// `m^a_i`.
+    pub added: &'a [f64],
+    /// `(m_i + m^a_i) l_i²/3`.
+    pub inertia_top: &'a [f64],
+}
+
 /// The per-link arrays of the recursion, in the thread's scratch: what the
 /// applied sweep leaves, and what the backward sweep keeps for the forward one.
 #[derive(Debug)]
 pub struct Sweeps<'a> {
+    /// `n`.
+    pub n: usize,
+    /// The coefficients per link.
+    pub links: Links<'a>,
     /// Unit directions, rates, centre forces, couples (3 per link).
     pub applied: Applied<'a>,
     /// The tangent basis `n_1, n_2` (6 per link).
     pub basis: &'a mut [f64],
-    /// `h_1` and `h_2 − ℓ h_1`, the rows of `L⁻¹ h` (6 per link).
+    /// The rows of `Δ⁻¹ L⁻¹ h` (6 per link).
     pub gain: &'a mut [f64],
-    /// `D = L Δ Lᵀ` as `[1/Δ_1, ℓ, 1/Δ_2]` (3 per link).
-    pub inv: &'a mut [f64],
-    /// `L⁻¹ β` (2 per link).
+    /// `ℓ = d_12/d_11`, of `D = L Δ Lᵀ` (1 per link).
+    pub ell: &'a mut [f64],
+    /// `Δ⁻¹ L⁻¹ β` (2 per link).
     pub beta: &'a mut [f64],
 }
 
 impl<'a> Sweeps<'a> {
-    /// Splits [`PER_LINK`]` · n` values of scratch.
+    /// Splits [`PER_LINK`]` · n` values of scratch, for the `n` links of `k`.
     #[inline(always)]
-    pub fn split(n: usize, scratch: &'a mut [f64]) -> Self {
-        let (e, rest) = scratch.split_at_mut(3 * n);
+    pub fn split(k: &'a Coefficients3, n: usize, scratch: &'a mut [f64]) -> Self {
+        // Exactly PER_LINK · n: every length below is then a multiple of n.
+        let (e, rest) = scratch[..PER_LINK * n].split_at_mut(3 * n);
         let (u, rest) = rest.split_at_mut(3 * n);
         let (force, rest) = rest.split_at_mut(3 * n);
         let (couple, rest) = rest.split_at_mut(3 * n);
-        let (bend, rest) = rest.split_at_mut(3 * n);
+        let (bend, rest) = rest.split_at_mut(4 * n);
         let (basis, rest) = rest.split_at_mut(6 * n);
         let (gain, rest) = rest.split_at_mut(6 * n);
-        let (inv, rest) = rest.split_at_mut(3 * n);
+        let (ell, rest) = rest.split_at_mut(n);
         Sweeps {
+            n,
+            links: Links {
+                l: &k.l[..n],
+                m: &k.m[..n],
+                m_normal: &k.m_normal[..n],
+                added: &k.added[..n],
+                inertia_top: &k.inertia_top[..n],
+            },
             applied: Applied {
                 e,
                 u,
@@ -106,7 +137,7 @@ impl<'a> Sweeps<'a> {
             },
             basis,
             gain,
-            inv,
+            ell,
             beta: &mut rest[..2 * n],
         }
     }
@@ -130,107 +161,102 @@ pub(crate) fn recursion(
     qdd: &mut [f64],
     scratch: &mut [f64],
 ) {
-    let mut s = Sweeps::split(k.n, scratch);
+    let mut s = Sweeps::split(k, k.n, scratch);
     let (mut a, mut b) = start(k, q, qd, &mut s);
     for j in (0..k.n).rev() {
-        (a, b) = backward_link(k, j, a, b, &mut s);
+        (a, b) = backward_link(j, a, b, &mut s);
     }
     let mut acc = platform_acceleration(params, k, t, q, qd, a, b);
     put(qdd, 0, acc);
     for j in 0..k.n {
-        acc = forward_link(k, j, acc, &s, qdd);
+        acc = forward_link(j, acc, &s, qdd);
     }
 }
 
 /// The applied sweep, and the end body's articulated inertia and bias.
 #[inline(always)]
 pub fn start(k: &Coefficients3, q: &[f64], qd: &[f64], s: &mut Sweeps<'_>) -> (Sym3, V3) {
-    let end = applied::sweep(k, q, qd, &mut s.applied);
+    let end = applied::sweep(k, s.n, q, qd, &mut s.applied);
     (sym_identity(k.end_mass), scale(-1.0, end))
 }
 
 /// Link `j + 1` folded into the part below it: `(A_{j+1}, b_{j+1})` from
 /// `(A_{j+2}, b_{j+2})`, keeping what the forward sweep needs.
 #[inline(always)]
-pub fn backward_link(
-    k: &Coefficients3,
-    j: usize,
-    a: Sym3,
-    b: V3,
-    s: &mut Sweeps<'_>,
-) -> (Sym3, V3) {
-    let (ei, ui) = (at(s.applied.e, j), at(s.applied.u, j));
-    let (l, mn, m) = (k.l[j], k.m_normal[j], k.m[j]);
-    let w2 = dot(ui, ui);
-    let n1 = normal_to(ei);
-    let n2 = cross(ei, n1);
-    let (an1, an2, ae) = (sym_mul(a, n1), sym_mul(a, n2), sym_mul(a, ei));
-    let l2 = l * l;
-    let d11 = k.inertia_top[j] + l2 * dot(n1, an1);
-    let d12 = l2 * dot(n1, an2);
-    let d22 = k.inertia_top[j] + l2 * dot(n2, an2);
+pub fn backward_link(j: usize, a: Sym3, b: V3, s: &mut Sweeps<'_>) -> (Sym3, V3) {
+    let (n, k) = (s.n, s.links);
+    let ei = get(s.applied.e, n, j);
+    let w2 = s.applied.bend[j];
+    let (l, mn) = (k.l[j], k.m_normal[j]);
+    let (n1, n2) = tangent_basis(ei);
+    // The basis scaled by the lever: D = I_top + (l n)ᵀ A (l n), h = A (l n) + (m̄/2) (l n).
+    let (m1, m2) = (scale(l, n1), scale(l, n2));
+    let (am1, am2) = (sym_mul(a, m1), sym_mul(a, m2));
+    // The bias with the centripetal acceleration −l |ė|² e of the lower node
+    // taken in: β_k = Q_k − (l n_k)·b̃.
+    let bt = axpy(b, -(l * w2), sym_mul(a, ei));
+    let d11 = k.inertia_top[j] + dot(m1, am1);
+    let d12 = dot(m1, am2);
+    let d22 = k.inertia_top[j] + dot(m2, am2);
     // D = L Δ Lᵀ with L = [[1, 0], [ℓ, 1]]: a symmetric factorisation, not an
     // explicit inverse. Below a fixed end's 8e8 kg anchor, D is nearly of
     // rank one off the anchor link's plane; 1/det would cancel there and the
     // Schur update below would multiply that error by m_c².
     // Δ_2 = d22 − ℓ d12, not det/d11: the latter's products cancel worse
     // (the out-of-plane modes above an anchor lost 5e-3 of ω² to it).
+    // d12² r1 rather than ℓ d12: one product fewer after the division.
     let r1 = 1.0 / d11;
     let ell = d12 * r1;
-    let r2 = 1.0 / (d22 - ell * d12);
-    let h1 = axpy(scale(l, an1), 0.5 * l * mn, n1);
-    let h2 = axpy(scale(l, an2), 0.5 * l * mn, n2);
+    let r2 = 1.0 / (d22 - d12 * d12 * r1);
+    let h1 = axpy(am1, 0.5 * mn, m1);
+    let h2 = axpy(am2, 0.5 * mn, m2);
     // The second row of L⁻¹ h.
     let k2 = axpy(h2, -ell, h1);
     // Generalised forces on the two tangent rotations: the couple's
     // (τ × e)·n_k = τ·(e × n_k), and the centre force's lever l/2.
-    let (tau, f) = (at(s.applied.couple, j), at(s.applied.force, j));
-    let q1 = dot(tau, n2) + 0.5 * l * dot(f, n1);
-    let q2 = -dot(tau, n1) + 0.5 * l * dot(f, n2);
-    let beta1 = q1 - l * dot(n1, b) + l2 * w2 * dot(n1, ae);
-    let beta2 = q2 - l * dot(n2, b) + l2 * w2 * dot(n2, ae);
-    let gamma2 = beta2 - ell * beta1;
-    // Fold the link into the part below: b + hᵀ D⁻¹ β, A − hᵀ D⁻¹ h, with
-    // hᵀ D⁻¹ = (L⁻¹ h)ᵀ Δ⁻¹ L⁻¹.
-    let b = axpy(axpy(sub(b, f), beta1 * r1, h1), gamma2 * r2, k2);
-    let b = axpy(b, -w2, axpy(scale(l, ae), 0.5 * l * m, ei));
-    // A + m_n I − m^a e eᵀ − hᵀ D⁻¹ h.
+    let (tau, f) = (get(s.applied.couple, n, j), get(s.applied.force, n, j));
+    let pull = sub(scale(0.5, f), bt);
+    let beta1 = dot(tau, n2) + dot(m1, pull);
+    let beta2 = dot(m2, pull) - dot(tau, n1);
+    // Δ⁻¹ L⁻¹ β and the rows of Δ⁻¹ L⁻¹ h.
+    let (z1, z2) = (beta1 * r1, (beta2 - ell * beta1) * r2);
+    let (g1, g2) = (scale(r1, h1), scale(r2, k2));
+    // Fold the link into the part below: b̃ − F − (m l/2) |ė|² e + hᵀ D⁻¹ β
+    // and A + m_n I − m^a e eᵀ − hᵀ D⁻¹ h, with hᵀ D⁻¹ = (L⁻¹ h)ᵀ Δ⁻¹ L⁻¹.
+    let b = axpy(sub(bt, f), -(0.5 * l * k.m[j] * w2), ei);
+    let b = axpy(axpy(b, z1, h1), z2, k2);
     let a = [a[0] + mn, a[1], a[2], a[3] + mn, a[4], a[5] + mn];
     let a = if k.added[j] != 0.0 {
         sym_add_rank1(a, -k.added[j], ei)
     } else {
         a
     };
-    let a = sym_add_rank1(a, -r1, h1);
-    let a = sym_add_rank1(a, -r2, k2);
+    let a = sym_sub_outer(sym_sub_outer(a, g1, h1), g2, k2);
     put(s.basis, 2 * j, n1);
     put(s.basis, 2 * j + 1, n2);
-    put(s.gain, 2 * j, h1);
-    put(s.gain, 2 * j + 1, k2);
-    put(s.inv, j, [r1, ell, r2]);
-    s.beta[2 * j] = beta1;
-    s.beta[2 * j + 1] = gamma2;
+    put(s.gain, 2 * j, g1);
+    put(s.gain, 2 * j + 1, g2);
+    s.ell[j] = ell;
+    s.beta[2 * j] = z1;
+    s.beta[2 * j + 1] = z2;
     (a, b)
 }
 
 /// Link `j + 1`'s `ë` from its upper node's acceleration, into `q̈`; returns
 /// its lower node's.
 #[inline(always)]
-pub fn forward_link(k: &Coefficients3, j: usize, acc: V3, s: &Sweeps<'_>, qdd: &mut [f64]) -> V3 {
-    let (h1, k2) = (at(s.gain, 2 * j), at(s.gain, 2 * j + 1));
-    let [r1, ell, r2] = at(s.inv, j);
-    // c = L⁻ᵀ Δ⁻¹ L⁻¹ (β − h a).
-    let z1 = (s.beta[2 * j] - dot(h1, acc)) * r1;
-    let c2 = (s.beta[2 * j + 1] - dot(k2, acc)) * r2;
-    let c1 = z1 - ell * c2;
-    let ui = at(s.applied.u, j);
-    let edd = axpy(
-        axpy(scale(c1, at(s.basis, 2 * j)), c2, at(s.basis, 2 * j + 1)),
-        -dot(ui, ui),
-        at(s.applied.e, j),
-    );
+pub fn forward_link(j: usize, acc: V3, s: &Sweeps<'_>, qdd: &mut [f64]) -> V3 {
+    // y = Δ⁻¹ L⁻¹ (β − h a), c = L⁻ᵀ y: ë = y_1 n_1 + y_2 (n_2 − ℓ n_1) − |ė|² e.
+    // What does not depend on `acc` is formed here, off the sweep's chain,
+    // rather than in the backward sweep, which is bound by its throughput.
+    let n1 = at(s.basis, 2 * j);
+    let m2 = axpy(at(s.basis, 2 * j + 1), -s.ell[j], n1);
+    let radial = scale(-s.applied.bend[j], get(s.applied.e, s.n, j));
+    let y1 = s.beta[2 * j] - dot(at(s.gain, 2 * j), acc);
+    let y2 = s.beta[2 * j + 1] - dot(at(s.gain, 2 * j + 1), acc);
+    let edd = add(add(scale(y1, n1), scale(y2, m2)), radial);
     put(qdd, j + 1, edd);
-    axpy(acc, k.l[j], edd)
+    axpy(acc, s.links.l[j], edd)
 }
 
 /// `a_{P0}`: the heave solved against the cable's articulated response
