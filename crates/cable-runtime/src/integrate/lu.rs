@@ -59,39 +59,19 @@ impl Div for Complex {
     }
 }
 
-/// What [`Lu`] factors over: `f64` or [`Complex`].
-pub(super) trait Scalar:
-    Copy + Default + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self>
-{
-    /// A magnitude for pivoting (`|re| + |im|` suffices).
-    fn size(self) -> f64;
-}
-
-impl Scalar for f64 {
-    fn size(self) -> f64 {
-        self.abs()
-    }
-}
-
-impl Scalar for Complex {
-    fn size(self) -> f64 {
-        self.re.abs() + self.im.abs()
-    }
-}
-
 /// A dense LU factorisation with partial pivoting, row-major, in place.
 #[derive(Debug, Clone)]
-pub(super) struct Lu<T> {
+pub(super) struct Lu {
     pub(super) n: usize,
-    pub(super) a: Vec<T>,
+    pub(super) a: Vec<f64>,
     pivots: Vec<usize>,
 }
 
-impl<T: Scalar> Lu<T> {
+impl Lu {
     pub(super) fn new(n: usize) -> Self {
         Lu {
             n,
-            a: vec![T::default(); n * n],
+            a: vec![0.0; n * n],
             pivots: vec![0; n],
         }
     }
@@ -103,12 +83,12 @@ impl<T: Scalar> Lu<T> {
         for k in 0..n {
             let mut p = k;
             for i in k + 1..n {
-                if a[i * n + k].size() > a[p * n + k].size() {
+                if a[i * n + k].abs() > a[p * n + k].abs() {
                     p = i;
                 }
             }
             self.pivots[k] = p;
-            let size = a[p * n + k].size();
+            let size = a[p * n + k].abs();
             if size == 0.0 || !size.is_finite() {
                 return false;
             }
@@ -123,9 +103,9 @@ impl<T: Scalar> Lu<T> {
             for row in lower.chunks_exact_mut(n) {
                 let m = row[k] / pivot;
                 row[k] = m;
-                if m.size() != 0.0 {
+                if m != 0.0 {
                     for (x, &u) in row[k + 1..].iter_mut().zip(pivot_row) {
-                        *x = *x - m * u;
+                        *x -= m * u;
                     }
                 }
             }
@@ -134,7 +114,7 @@ impl<T: Scalar> Lu<T> {
     }
 
     /// Solves in place with the factors.
-    pub(super) fn solve(&self, x: &mut [T]) {
+    pub(super) fn solve(&self, x: &mut [f64]) {
         let n = self.n;
         let a = &self.a;
         for k in 0..n {
@@ -143,22 +123,22 @@ impl<T: Scalar> Lu<T> {
         for i in 0..n {
             let mut s = x[i];
             for j in 0..i {
-                s = s - a[i * n + j] * x[j];
+                s -= a[i * n + j] * x[j];
             }
             x[i] = s;
         }
         for i in (0..n).rev() {
             let mut s = x[i];
             for j in i + 1..n {
-                s = s - a[i * n + j] * x[j];
+                s -= a[i * n + j] * x[j];
             }
             x[i] = s / a[i * n + i];
         }
     }
 }
 
-/// [`Lu`] over complex entries stored as two real arrays (the same
-/// arithmetic, in the same order, as `Lu<Complex>`).
+/// [`Lu`] over complex entries stored as two real arrays, so that the
+/// elimination vectorises.
 #[derive(Debug, Clone)]
 pub(super) struct ComplexLu {
     pub(super) n: usize,

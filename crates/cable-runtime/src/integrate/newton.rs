@@ -17,7 +17,7 @@ pub(super) struct Newton {
     /// Dense: `J`, `dim × dim`. Mechanical: the rows of `q̈` and of the tail
     /// over the columns `q, q̇`, `(dof + tail) × 2 dof`.
     jac: Vec<f64>,
-    real: Lu<f64>,
+    real: Lu,
     complex: ComplexLu,
     /// The `[0, I]` rows of a mechanical system have been checked.
     checked: bool,

@@ -26,7 +26,9 @@ const MAX_APPROACH: u32 = 8;
 pub(super) struct Switches {
     g0: Vec<f64>,
     g1: Vec<f64>,
+    /// `g` at probe states: ahead along `f0` (and on the extension), behind.
     probe_g: Vec<f64>,
+    behind_g: Vec<f64>,
     probe: Vec<f64>,
     /// Steps taken towards the crossing being approached (0: none).
     approach: u32,
@@ -53,6 +55,7 @@ impl Switches {
             g0: vec![0.0; m],
             g1: vec![0.0; m],
             probe_g: vec![0.0; m],
+            behind_g: vec![0.0; m],
             probe: vec![0.0; y.len()],
             approach: 0,
             h_resume: 0.0,
@@ -89,9 +92,9 @@ impl Switches {
         for ((p, &yv), &fv) in self.probe.iter_mut().zip(y).zip(f0) {
             *p = yv - s * fv;
         }
-        system.switch_values(&self.probe, &mut self.g1);
+        system.switch_values(&self.probe, &mut self.behind_g);
         let mut tau = f64::INFINITY;
-        for ((&g, &ahead), &behind) in self.g0.iter().zip(&self.probe_g).zip(&self.g1) {
+        for ((&g, &ahead), &behind) in self.g0.iter().zip(&self.probe_g).zip(&self.behind_g) {
             let rate = (ahead - behind) / (2.0 * s);
             if g < 0.0 && rate > 0.0 {
                 tau = tau.min(-g / rate);

@@ -43,15 +43,16 @@ impl<'a> PlanarChain<'a> {
         }
     }
 
-    /// Calls `each(j, contact)` for nodes `j = 1..n` from the platform down.
-    pub fn contacts(
+    /// Calls `each(j, p, v, area, tangent)` for nodes `j = 1..n` from the
+    /// platform down: the node's position and velocity in the world frame,
+    /// its contact area and its tangent (unnormalised, `e_j + e_{j+1}`).
+    pub fn nodes(
         &self,
-        bed: &Seabed,
         q: &[f64],
         qd: &[f64],
         s: &[f64],
         c: &[f64],
-        mut each: impl FnMut(usize, Contact),
+        mut each: impl FnMut(usize, [f64; 3], [f64; 3], f64, [f64; 3]),
     ) {
         let n = self.links.len();
         let (mut x, mut z) = (0.0, -q[0]);
@@ -68,9 +69,23 @@ impl<'a> PlanarChain<'a> {
                 (s[j], c[j])
             };
             let area = node_area(self.links, j, self.end_area);
-            let contact = bed.contact([x, 0.0, z], [vx, 0.0, vz], area, [ts, 0.0, -tc]);
-            each(j, contact);
+            each(j, [x, 0.0, z], [vx, 0.0, vz], area, [ts, 0.0, -tc]);
         }
+    }
+
+    /// Calls `each(j, contact)` for nodes `j = 1..n` from the platform down.
+    pub fn contacts(
+        &self,
+        bed: &Seabed,
+        q: &[f64],
+        qd: &[f64],
+        s: &[f64],
+        c: &[f64],
+        mut each: impl FnMut(usize, Contact),
+    ) {
+        self.nodes(q, qd, s, c, |j, p, v, area, tangent| {
+            each(j, bed.contact(p, v, area, tangent));
+        });
     }
 
     /// Adds the contact forces' generalised forces to `out` (`dof` long):
@@ -128,31 +143,12 @@ impl PlanarChain<'_> {
         }
         // Per node, in (x, z): ∂F/∂p, ∂F/∂v (2×2, [xx, xz, zx, zz]) and F.
         let mut jac = vec![([0.0; 4], [0.0; 4], [0.0; 2]); dof];
-        let mut j = 0;
-        self.contacts(bed, q, qd, &s, &c, |node, contact| {
-            jac[node].2 = [contact.force[0], contact.force[2]];
-            j = node;
+        let pick = |m: [[f64; 3]; 3]| [m[0][0], m[0][2], m[2][0], m[2][2]];
+        self.nodes(q, qd, &s, &c, |j, p, v, area, tangent| {
+            let force = bed.contact(p, v, area, tangent).force;
+            let ContactJacobian { position, velocity } = bed.contact_jacobian(p, v, area, tangent);
+            jac[j] = (pick(position), pick(velocity), [force[0], force[2]]);
         });
-        debug_assert_eq!(j, n);
-        let (mut x, mut z) = (0.0, -q[0]);
-        let (mut vx, mut vz) = (0.0, -qd[0]);
-        for j in 1..=n {
-            let l = self.links[j - 1].length;
-            x += l * s[j];
-            z -= l * c[j];
-            vx += l * c[j] * qd[j];
-            vz += l * s[j] * qd[j];
-            let (ts, tc) = if j < n {
-                (s[j] + s[j + 1], c[j] + c[j + 1])
-            } else {
-                (s[j], c[j])
-            };
-            let area = node_area(self.links, j, self.end_area);
-            let ContactJacobian { position, velocity } =
-                bed.contact_jacobian([x, 0.0, z], [vx, 0.0, vz], area, [ts, 0.0, -tc]);
-            let pick = |m: [[f64; 3]; 3]| [m[0][0], m[0][2], m[2][0], m[2][2]];
-            (jac[j].0, jac[j].1) = (pick(position), pick(velocity));
-        }
         // Suffix sums, in place: jac[m] becomes the sums over j ≥ m.
         for m in (1..n).rev() {
             let next = jac[m + 1];
@@ -224,10 +220,6 @@ pub fn planar_penetrations(p: &CableParams, q: &[f64], out: &mut [f64]) {
     }
 }
 
-/// The planar model's contact energy and dissipated power at `(q, q̇)`
-/// (zeros without a seabed). Allocates the angles' sines and cosines: for
-/// frames and checks, and for the dissipated work's integrand until it
-/// shares the recursion's sweep.
 /// The power the seabed takes out of the planar model at `(q, q̇)` (0
 /// without one), with the caller's buffers for the angles' sines and
 /// cosines (`n + 1` each): the dissipated work's integrand, at every
@@ -237,13 +229,12 @@ pub fn planar_power(p: &CableParams, q: &[f64], qd: &[f64], s: &mut [f64], c: &m
         return 0.0;
     };
     crate::kernel::trig::sin_cos_slice(&q[1..], &mut s[1..], &mut c[1..]);
-    let mut power = 0.0;
-    PlanarChain::of(p).contacts(bed, q, qd, s, c, |_, contact| {
-        power += contact.dissipated;
-    });
-    power
+    energy_and_power(p, bed, q, qd, s, c).1
 }
 
+/// The planar model's contact energy and dissipated power at `(q, q̇)`
+/// (zeros without a seabed). Allocates the angles' sines and cosines: for
+/// frames and checks.
 pub fn planar_energy_and_power(p: &CableParams, q: &[f64], qd: &[f64]) -> (f64, f64) {
     let Some(bed) = &p.seabed else {
         return (0.0, 0.0);
@@ -253,8 +244,21 @@ pub fn planar_energy_and_power(p: &CableParams, q: &[f64], qd: &[f64]) -> (f64, 
     for i in 1..=n {
         (s[i], c[i]) = q[i].sin_cos();
     }
+    energy_and_power(p, bed, q, qd, &s, &c)
+}
+
+/// The contact springs' energy and the power contact and friction take out,
+/// summed over the nodes.
+fn energy_and_power(
+    p: &CableParams,
+    bed: &Seabed,
+    q: &[f64],
+    qd: &[f64],
+    s: &[f64],
+    c: &[f64],
+) -> (f64, f64) {
     let (mut energy, mut power) = (0.0, 0.0);
-    PlanarChain::of(p).contacts(bed, q, qd, &s, &c, |_, contact| {
+    PlanarChain::of(p).contacts(bed, q, qd, s, c, |_, contact| {
         energy += contact.energy;
         power += contact.dissipated;
     });

@@ -45,6 +45,24 @@ impl Default for Seabed {
     }
 }
 
+/// The line's tangent projected into the bed's plane (normal `nrm`) and
+/// normalised; zero if the line stands normal to the bed.
+#[inline]
+fn in_plane(tangent: [f64; 3], nrm: [f64; 3]) -> [f64; 3] {
+    let tn = tangent[0] * nrm[0] + tangent[1] * nrm[1] + tangent[2] * nrm[2];
+    let t = [
+        tangent[0] - tn * nrm[0],
+        tangent[1] - tn * nrm[1],
+        tangent[2] - tn * nrm[2],
+    ];
+    let tl = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt();
+    if tl > 1e-12 {
+        [t[0] / tl, t[1] / tl, t[2] / tl]
+    } else {
+        [0.0; 3]
+    }
+}
+
 /// What the contact does at one node: the force on it, the contact springs'
 /// energy and the power contact and friction take out.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -122,19 +140,7 @@ impl Seabed {
         ];
         if normal_force > 0.0 && (self.friction > 0.0 || self.friction_axial > 0.0) {
             let vs = [v[0] - vn * nrm[0], v[1] - vn * nrm[1], v[2] - vn * nrm[2]];
-            // The tangent in the bed's plane, normalised.
-            let tn = tangent[0] * nrm[0] + tangent[1] * nrm[1] + tangent[2] * nrm[2];
-            let t = [
-                tangent[0] - tn * nrm[0],
-                tangent[1] - tn * nrm[1],
-                tangent[2] - tn * nrm[2],
-            ];
-            let tl = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt();
-            let t = if tl > 1e-12 {
-                [t[0] / tl, t[1] / tl, t[2] / tl]
-            } else {
-                [0.0; 3]
-            };
+            let t = in_plane(tangent, nrm);
             let along = vs[0] * t[0] + vs[1] * t[1] + vs[2] * t[2];
             let speed2 = vs[0] * vs[0] + vs[1] * vs[1] + vs[2] * vs[2];
             let scale =
@@ -201,18 +207,7 @@ impl Seabed {
             return out;
         }
         // F_f = −N K v / ρ, K = μ_a t tᵀ + μ (P − t tᵀ), P = I − n nᵀ, ρ = √(|P v|² + v_ε²).
-        let tn = tangent[0] * nrm[0] + tangent[1] * nrm[1] + tangent[2] * nrm[2];
-        let t = [
-            tangent[0] - tn * nrm[0],
-            tangent[1] - tn * nrm[1],
-            tangent[2] - tn * nrm[2],
-        ];
-        let tl = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt();
-        let t = if tl > 1e-12 {
-            [t[0] / tl, t[1] / tl, t[2] / tl]
-        } else {
-            [0.0; 3]
-        };
+        let t = in_plane(tangent, nrm);
         let mut k = [[0.0; 3]; 3];
         for i in 0..3 {
             for j in 0..3 {
