@@ -213,7 +213,8 @@ where
 
 /// Before a step of `h` at `t`: the step shortened to end short of a
 /// crossing ([`super::switches`]), or `y` carried across one by an explicit
-/// Euler step, with the frames inside it, `f(t, y)` renewed and `Ok(true)`.
+/// Euler step, with the frames inside it, `f(t, y)` renewed, a starting
+/// step in `h` and `Ok(true)`.
 #[allow(clippy::too_many_arguments)]
 fn switch<Sc, S, E, O>(
     sw: &mut Switches,
@@ -223,7 +224,8 @@ fn switch<Sc, S, E, O>(
     observer: &mut O,
     (t, h, t_end): (&mut f64, &mut f64, f64),
     y: &mut [f64],
-    out: &mut [f64],
+    (out, scratch): (&mut [f64], &mut [f64]),
+    (opts, h_max): (&Adaptive, f64),
     stats: &mut Stats,
 ) -> Result<bool, IntegrateError<E>>
 where
@@ -256,8 +258,15 @@ where
     system.rhs(*t, y, sc.f0());
     sc.resume();
     sw.reset(system, y);
-    stats.rhs_evals += 1;
+    stats.rhs_evals += 2;
     stats.accepted += 1;
+    // Past the jump the solution starts afresh, with a transient as fast as
+    // the contact's damping (a node's `m / (c_b a)`, 0.4 ms on the mooring
+    // preset): the step is chosen as at a start, from `f` there, and no
+    // longer than the one the crossing interrupted (resuming that one cost
+    // four failed Newton iterations and four rejections per touchdown).
+    let f0 = &*sc.f0();
+    *h = initial_step(system, *t, y, f0, out, scratch, opts, Sc::ORDER, h_max).min(resume);
     Ok(true)
 }
 
@@ -318,7 +327,8 @@ where
                 observer,
                 (&mut t, &mut h, t_end),
                 &mut y,
-                &mut out,
+                (&mut out, &mut y_new),
+                (opts, h_max),
                 stats,
             )?
         {

@@ -8,8 +8,9 @@
 //! steps that follow close in on it by linearising `g` along `f`, and once
 //! the gap is below [`SLIVER`] of the step, one explicit Euler step of twice
 //! the gap carries the state across. That step's error is the jump times the
-//! gap, far below the tolerance; the method then resumes its step size on
-//! the other side, where `f` is smooth again.
+//! gap, far below the tolerance; the method then starts afresh on the
+//! other side, where `f` is smooth again, with a starting step no longer
+//! than the one the crossing interrupted.
 
 use super::system::System;
 
