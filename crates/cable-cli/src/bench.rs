@@ -4,7 +4,9 @@
 //! Each figure is the median over 15 rounds; a round times a batch of every
 //! variant in turn, each batch sized to take about 10 ms so that the clock's
 //! resolution does not matter, and interleaved so that other load on the
-//! machine falls on all variants alike.
+//! machine falls on all variants alike. `--clock cpu` times the thread's CPU
+//! time instead of the wall clock: on a machine shared with builds, the
+//! time a variant waits for a core then counts for none of them.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -26,7 +28,8 @@ pub fn command() -> Command {
              generated model where there is one (free end: 10, 20, 40, 60, 80, 100, 160, 320 links; fixed: 20, 40, 60, 80, 100, 160, 320), its \
              dense assembly-plus-Cholesky path, and DynamicCable's O(n) and dense \
              paths. Prints `<variant>: <ns> ns/call`, each the median of 15 rounds that \
-             time a batch of about 10 ms of every variant in turn.",
+             time a batch of about 10 ms of every variant in turn, on the wall clock \
+             or, with `--clock cpu`, the thread's CPU time (Linux).",
         )
         .arg(
             Arg::new("links")
@@ -45,6 +48,14 @@ pub fn command() -> Command {
                 .help("3 also times the 3D models against the planar one"),
         )
         .arg(
+            Arg::new("clock")
+                .long("clock")
+                .value_name("CLOCK")
+                .default_value("wall")
+                .value_parser(["wall", "cpu"])
+                .help("wall, or cpu: the thread's CPU time (Linux), steadier on a loaded machine"),
+        )
+        .arg(
             Arg::new("end")
                 .long("end")
                 .value_name("END")
@@ -57,11 +68,40 @@ pub fn command() -> Command {
 /// A variant to time: its name and one call.
 type Variant<'a> = (String, Box<dyn FnMut() + 'a>);
 
+/// What a batch is timed with.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Clock {
+    /// The wall clock.
+    Wall(Instant),
+    /// The calling thread's CPU time, from Linux's
+    /// `/proc/thread-self/schedstat` (its first field, ns on a CPU).
+    Cpu,
+}
+
+impl Clock {
+    /// The clock's reading in ns, or why it cannot be read.
+    fn now(&self) -> anyhow::Result<f64> {
+        match self {
+            Clock::Wall(origin) => Ok(origin.elapsed().as_secs_f64() * 1e9),
+            Clock::Cpu => {
+                const PATH: &str = "/proc/thread-self/schedstat";
+                let text = std::fs::read_to_string(PATH)
+                    .map_err(|e| anyhow::anyhow!("--clock cpu reads {PATH} (Linux only): {e}"))?;
+                let field = text.split_whitespace().next().unwrap_or("");
+                let ns: u64 = field.parse().map_err(|_| {
+                    anyhow::anyhow!("--clock cpu: {PATH} starts with {field:?}, not a time in ns")
+                })?;
+                Ok(ns as f64)
+            }
+        }
+    }
+}
+
 /// Median ns per call of each variant over 15 rounds. A round times one
 /// batch of each variant in turn (a batch is sized to about 10 ms), so that
 /// a burst of other load on the machine falls on every variant alike and the
 /// ratios between them hold.
-fn time(variants: &mut [Variant<'_>]) -> Vec<f64> {
+fn time(variants: &mut [Variant<'_>], clock: Clock) -> anyhow::Result<Vec<f64>> {
     let batches: Vec<u64> = variants
         .iter_mut()
         .map(|(_, f)| {
@@ -77,20 +117,20 @@ fn time(variants: &mut [Variant<'_>]) -> Vec<f64> {
     let mut samples = vec![Vec::with_capacity(15); variants.len()];
     for _ in 0..15 {
         for ((_, f), (batch, out)) in variants.iter_mut().zip(batches.iter().zip(&mut samples)) {
-            let t = Instant::now();
+            let t = clock.now()?;
             for _ in 0..*batch {
                 f();
             }
-            out.push(t.elapsed().as_secs_f64() * 1e9 / *batch as f64);
+            out.push((clock.now()? - t) / *batch as f64);
         }
     }
-    samples
+    Ok(samples
         .into_iter()
         .map(|mut s| {
             s.sort_by(f64::total_cmp);
             s[s.len() / 2]
         })
-        .collect()
+        .collect())
 }
 
 /// A fixed, reproducible state: every angle 1 rad off the vertical in turn, rates 0.5.
@@ -205,7 +245,14 @@ pub fn run(m: &ArgMatches) -> anyhow::Result<()> {
     if three {
         variant_3d(&spatial, "dynamic-3d", &mut list);
     }
-    let ns = time(&mut list);
+    let clock = match m.get_one::<String>("clock").map(String::as_str) {
+        Some("cpu") => Clock::Cpu,
+        _ => Clock::Wall(Instant::now()),
+    };
+    // Read once before anything is timed, so that a clock that cannot be
+    // read fails at once.
+    clock.now()?;
+    let ns = time(&mut list, clock)?;
     for ((variant, _), ns) in list.iter().zip(ns) {
         println!("{variant}: {ns:.1} ns/call");
     }

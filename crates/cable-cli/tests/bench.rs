@@ -54,3 +54,27 @@ fn bench_rejects_bad_sizes() {
         assert!(run.stdout.is_empty());
     }
 }
+
+/// `--clock cpu` times the thread's CPU time: the same variants, each a
+/// positive figure; an unknown clock is a usage error naming the option.
+#[test]
+fn bench_times_cpu_time() {
+    let run = cable(&["bench", "--links", "10", "--clock", "cpu"]);
+    expect_code(&run, 0, "cable bench --links 10 --clock cpu");
+    let names: Vec<String> = lines(&text(&run.stdout))
+        .into_iter()
+        .map(|(v, _)| v)
+        .collect();
+    assert_eq!(
+        names,
+        ["generated", "generated-dense", "dynamic", "dynamic-dense"]
+    );
+    let run = cable(&["bench", "--links", "10", "--clock", "sundial"]);
+    expect_code(&run, 2, "cable bench --clock sundial");
+    assert!(
+        text(&run.stderr).contains("--clock"),
+        "{}",
+        text(&run.stderr)
+    );
+    assert!(run.stdout.is_empty());
+}
