@@ -1,7 +1,7 @@
 //! `cable bench` end to end: one `<variant>: <ns> ns/call` line per variant,
 //! the generated model where one is compiled in, DynamicCable always.
 
-mod common;
+use crate::common;
 use common::{cable, expect_code, text};
 
 /// The `(variant, ns)` pairs of the output, each line checked for the format.

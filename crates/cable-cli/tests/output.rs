@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-mod common;
+use crate::common;
 use common::{BIN, TempDir, arg, cable, code, expect_code, text};
 
 /// The names in a directory, sorted.

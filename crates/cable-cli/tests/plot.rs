@@ -4,7 +4,7 @@
 use std::fs;
 use std::path::PathBuf;
 
-mod common;
+use crate::common;
 use common::{TempDir, arg, cable, expect_code, text};
 
 /// A short `paper-fixed` run in `dir/out`.

@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};
 
-mod common;
+use crate::common;
 use common::{BIN, TempDir, arg, text};
 
 /// Cases per property.

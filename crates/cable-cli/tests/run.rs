@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use std::fs;
 use std::path::Path;
 
-mod common;
+use crate::common;
 use common::{TempDir, arg, cable, expect_code, text};
 
 impl TempDir {

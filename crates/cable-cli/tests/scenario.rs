@@ -5,7 +5,7 @@
 use std::fs;
 use std::path::Path;
 
-mod common;
+use crate::common;
 use common::{TempDir, arg, cable, expect_code, text};
 
 /// `cable init PRESET`.

@@ -2,7 +2,7 @@
 //! for bit, as the CSV files read back; `save` writes the same files;
 //! cancellation stops a run.
 
-mod common;
+use crate::common;
 
 use std::cell::Cell;
 use std::fs;

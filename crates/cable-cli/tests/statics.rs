@@ -5,7 +5,7 @@
 use std::fs;
 use std::path::{Path, PathBuf};
 
-mod common;
+use crate::common;
 use common::{TempDir, arg, cable, expect_code, text};
 
 /// Header and rows of numbers (non-numbers as NaN).

@@ -3,7 +3,7 @@
 //! extremes against the kept cases' own files, and usage errors before
 //! anything runs.
 
-mod common;
+use crate::common;
 
 use std::fs;
 use std::path::{Path, PathBuf};

@@ -4,7 +4,7 @@
 //! draws the pictures, or it fails with an error that names the file (and
 //! the line, where one is to blame).
 
-mod common;
+use crate::common;
 
 use std::fmt::Write as _;
 use std::panic::{AssertUnwindSafe, catch_unwind};

@@ -4,7 +4,7 @@
 //! and degenerate but finite runs get their pictures. Rendering never
 //! panics.
 
-mod common;
+use crate::common;
 
 use std::fmt::Write as _;
 use std::panic::{AssertUnwindSafe, catch_unwind};

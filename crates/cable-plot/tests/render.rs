@@ -3,7 +3,7 @@
 //! Each image decodes at its size, and its pixels show the cable where the
 //! frames put it and background where they do not.
 
-mod common;
+use crate::common;
 
 use cable_plot::{PlotError, PlotOptions, Rendered, View};
 use common::{Image, TempDir, along, angle_at, distance, luminance, saturation};

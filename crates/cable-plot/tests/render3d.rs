@@ -3,7 +3,7 @@
 //! `frames.png` and each frame of `animation.gif` shows the cable where its
 //! projection of the frames puts it, and nothing where none goes.
 
-mod common;
+use crate::common;
 
 use cable_plot::{OBLIQUE_VIEW, Pane, PlotOptions, Projection, Rendered};
 use common::{HELIX_DEPTH, HELIX_RADIUS, Image, TempDir, distance, helix, saturation};

@@ -11,7 +11,7 @@
 //!   gone from the last frame).
 //! - `viewer.html`: the seabed and every frame's touchdown in its data.
 
-mod common;
+use crate::common;
 
 use std::fs;
 

@@ -11,7 +11,7 @@
 //!
 //! Without Chromium these tests fail, saying how to install it.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
