@@ -154,7 +154,7 @@ impl Registered {
 pub const GENERATED_DIR: &str = "crates/cable-runtime/src/generated";
 
 /// The CLI's list of compiled-in models, from the workspace root.
-pub const CLI_MODELS: &str = "crates/cable-cli/src/models/compiled.rs";
+pub const CLI_MODELS: &str = "crates/cable-models/src/compiled.rs";
 
 /// A checked-in model's file name: `cable<n>_<end>[_ocean][_seabed].rs`.
 pub fn file_name(spec: &ModelSpec) -> String {
