@@ -22,5 +22,4 @@ mod statics;
 mod statics_current;
 mod stiff_contact;
 mod tension;
-mod ui;
 mod unroll;
