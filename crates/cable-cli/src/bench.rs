@@ -29,7 +29,7 @@ pub fn command() -> Command {
              dense assembly-plus-Cholesky path, and DynamicCable's O(n) and dense \
              paths. Prints `<variant>: <ns> ns/call`, each the median of 15 rounds that \
              time a batch of about 10 ms of every variant in turn, on the wall clock \
-             or, with `--clock cpu`, the thread's CPU time (Linux).",
+             or, with `--clock cpu`, the thread's CPU time.",
         )
         .arg(
             Arg::new("links")
@@ -53,7 +53,7 @@ pub fn command() -> Command {
                 .value_name("CLOCK")
                 .default_value("wall")
                 .value_parser(["wall", "cpu"])
-                .help("wall, or cpu: the thread's CPU time (Linux), steadier on a loaded machine"),
+                .help("wall, or cpu: the thread's CPU time, steadier on a loaded machine"),
         )
         .arg(
             Arg::new("end")
@@ -73,25 +73,21 @@ type Variant<'a> = (String, Box<dyn FnMut() + 'a>);
 enum Clock {
     /// The wall clock.
     Wall(Instant),
-    /// The calling thread's CPU time, from Linux's
-    /// `/proc/thread-self/schedstat` (its first field, ns on a CPU).
-    Cpu,
+    /// The calling thread's CPU time (`CLOCK_THREAD_CPUTIME_ID` on Unix),
+    /// exact to the call: `/proc`'s per-thread figures are only brought up to
+    /// date at scheduler ticks, a large part of a 10 ms batch.
+    Cpu(cpu_time::ThreadTime),
 }
 
 impl Clock {
-    /// The clock's reading in ns, or why it cannot be read.
+    /// The clock's reading in ns since its origin, or why it cannot be read.
     fn now(&self) -> anyhow::Result<f64> {
         match self {
             Clock::Wall(origin) => Ok(origin.elapsed().as_secs_f64() * 1e9),
-            Clock::Cpu => {
-                const PATH: &str = "/proc/thread-self/schedstat";
-                let text = std::fs::read_to_string(PATH)
-                    .map_err(|e| anyhow::anyhow!("--clock cpu reads {PATH} (Linux only): {e}"))?;
-                let field = text.split_whitespace().next().unwrap_or("");
-                let ns: u64 = field.parse().map_err(|_| {
-                    anyhow::anyhow!("--clock cpu: {PATH} starts with {field:?}, not a time in ns")
-                })?;
-                Ok(ns as f64)
+            Clock::Cpu(origin) => {
+                let now = cpu_time::ThreadTime::try_now()
+                    .map_err(|e| anyhow::anyhow!("--clock cpu: the thread's CPU clock: {e}"))?;
+                Ok(now.duration_since(*origin).as_secs_f64() * 1e9)
             }
         }
     }
@@ -246,7 +242,10 @@ pub fn run(m: &ArgMatches) -> anyhow::Result<()> {
         variant_3d(&spatial, "dynamic-3d", &mut list);
     }
     let clock = match m.get_one::<String>("clock").map(String::as_str) {
-        Some("cpu") => Clock::Cpu,
+        Some("cpu") => Clock::Cpu(
+            cpu_time::ThreadTime::try_now()
+                .map_err(|e| anyhow::anyhow!("--clock cpu: the thread's CPU clock: {e}"))?,
+        ),
         _ => Clock::Wall(Instant::now()),
     };
     // Read once before anything is timed, so that a clock that cannot be
