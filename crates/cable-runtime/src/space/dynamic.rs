@@ -202,12 +202,13 @@ pub fn backward_link(j: usize, a: Sym3, b: V3, s: &mut Sweeps<'_>) -> (Sym3, V3)
     // explicit inverse. Below a fixed end's 8e8 kg anchor, D is nearly of
     // rank one off the anchor link's plane; 1/det would cancel there and the
     // Schur update below would multiply that error by m_c².
-    // Δ_2 = d22 − ℓ d12, not det/d11: the latter's products cancel worse
+    // Δ_2 = det/d11 with det = d11 d22 − d12² to two ulps of the rounded
+    // entries (det2, Kahan's), so that the two divisions run side by side
+    // instead of one after the other. The plain product difference cancelled
     // (the out-of-plane modes above an anchor lost 5e-3 of ω² to it).
-    // d12² r1 rather than ℓ d12: one product fewer after the division.
     let r1 = 1.0 / d11;
     let ell = d12 * r1;
-    let r2 = 1.0 / (d22 - d12 * d12 * r1);
+    let r2 = d11 / det2(d11, d22, d12);
     let h1 = axpy(am1, 0.5 * mn, m1);
     let h2 = axpy(am2, 0.5 * mn, m2);
     // The second row of L⁻¹ h.
@@ -257,6 +258,14 @@ pub fn forward_link(j: usize, acc: V3, s: &Sweeps<'_>, qdd: &mut [f64]) -> V3 {
     let edd = add(add(scale(y1, n1), scale(y2, m2)), radial);
     put(qdd, j + 1, edd);
     axpy(acc, s.links.l[j], edd)
+}
+
+/// `a d − b²` to two ulps whatever the cancellation: Kahan's algorithm, the
+/// rounding error of `b²` recovered by a fused multiply-add.
+#[inline(always)]
+pub fn det2(a: f64, d: f64, b: f64) -> f64 {
+    let w = b * b;
+    a.mul_add(d, -w) + (-b).mul_add(b, w)
 }
 
 /// `a_{P0}`: the heave solved against the cable's articulated response
