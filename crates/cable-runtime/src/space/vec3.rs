@@ -22,12 +22,16 @@ pub fn scale(k: f64, a: V3) -> V3 {
 /// `a + k b`.
 #[inline(always)]
 pub fn axpy(a: V3, k: f64, b: V3) -> V3 {
-    [a[0] + k * b[0], a[1] + k * b[1], a[2] + k * b[2]]
+    [
+        k.mul_add(b[0], a[0]),
+        k.mul_add(b[1], a[1]),
+        k.mul_add(b[2], a[2]),
+    ]
 }
 
 #[inline(always)]
 pub fn dot(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    a[0].mul_add(b[0], a[1].mul_add(b[1], a[2] * b[2]))
 }
 
 #[inline(always)]
@@ -63,9 +67,9 @@ pub type Sym3 = [f64; 6];
 #[inline(always)]
 pub fn sym_mul(s: Sym3, v: V3) -> V3 {
     [
-        s[0] * v[0] + s[1] * v[1] + s[2] * v[2],
-        s[1] * v[0] + s[3] * v[1] + s[4] * v[2],
-        s[2] * v[0] + s[4] * v[1] + s[5] * v[2],
+        s[0].mul_add(v[0], s[1].mul_add(v[1], s[2] * v[2])),
+        s[1].mul_add(v[0], s[3].mul_add(v[1], s[4] * v[2])),
+        s[2].mul_add(v[0], s[4].mul_add(v[1], s[5] * v[2])),
     ]
 }
 
@@ -95,12 +99,12 @@ pub fn sym_add_rank1(s: Sym3, k: f64, a: V3) -> Sym3 {
 #[inline(always)]
 pub fn sym_sub_outer(s: Sym3, g: V3, h: V3) -> Sym3 {
     [
-        s[0] - g[0] * h[0],
-        s[1] - g[0] * h[1],
-        s[2] - g[0] * h[2],
-        s[3] - g[1] * h[1],
-        s[4] - g[1] * h[2],
-        s[5] - g[2] * h[2],
+        (-g[0]).mul_add(h[0], s[0]),
+        (-g[0]).mul_add(h[1], s[1]),
+        (-g[0]).mul_add(h[2], s[2]),
+        (-g[1]).mul_add(h[1], s[3]),
+        (-g[1]).mul_add(h[2], s[4]),
+        (-g[2]).mul_add(h[2], s[5]),
     ]
 }
 
