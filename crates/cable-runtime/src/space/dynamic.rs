@@ -4,7 +4,7 @@ use super::SpatialCable;
 use super::applied::{self, Applied, get};
 use super::coefficients::Coefficients3;
 use super::vec3::{
-    Sym3, V3, add, at, axpy, dot, put, scale, sub, sym_add_rank1, sym_identity, sym_mul,
+    Sym3, V3, at, axpy, dot, dot_add, put, scale, sub, sym_add_rank1, sym_identity, sym_mul,
     sym_sub_outer, tangent_basis,
 };
 use crate::model::params::{CableParams, Motion, ParamError};
@@ -195,9 +195,9 @@ pub fn backward_link(j: usize, a: Sym3, b: V3, s: &mut Sweeps<'_>) -> (Sym3, V3)
     // The bias with the centripetal acceleration −l |ė|² e of the lower node
     // taken in: β_k = Q_k − (l n_k)·b̃.
     let bt = axpy(b, -(l * w2), sym_mul(a, ei));
-    let d11 = k.inertia_top[j] + dot(m1, am1);
+    let d11 = dot_add(k.inertia_top[j], m1, am1);
     let d12 = dot(m1, am2);
-    let d22 = k.inertia_top[j] + dot(m2, am2);
+    let d22 = dot_add(k.inertia_top[j], m2, am2);
     // D = L Δ Lᵀ with L = [[1, 0], [ℓ, 1]]: a symmetric factorisation, not an
     // explicit inverse. Below a fixed end's 8e8 kg anchor, D is nearly of
     // rank one off the anchor link's plane; 1/det would cancel there and the
@@ -217,8 +217,8 @@ pub fn backward_link(j: usize, a: Sym3, b: V3, s: &mut Sweeps<'_>) -> (Sym3, V3)
     // (τ × e)·n_k = τ·(e × n_k), and the centre force's lever l/2.
     let (tau, f) = (get(s.applied.couple, n, j), get(s.applied.force, n, j));
     let pull = sub(scale(0.5, f), bt);
-    let beta1 = dot(tau, n2) + dot(m1, pull);
-    let beta2 = dot(m2, pull) - dot(tau, n1);
+    let beta1 = dot_add(dot(tau, n2), m1, pull);
+    let beta2 = dot_add(-dot(tau, n1), m2, pull);
     // Δ⁻¹ L⁻¹ β and the rows of Δ⁻¹ L⁻¹ h.
     let (z1, z2) = (beta1 * r1, (beta2 - ell * beta1) * r2);
     let (g1, g2) = (scale(r1, h1), scale(r2, k2));
@@ -255,7 +255,7 @@ pub fn forward_link(j: usize, acc: V3, s: &Sweeps<'_>, qdd: &mut [f64]) -> V3 {
     let radial = scale(-s.applied.bend[j], get(s.applied.e, s.n, j));
     let y1 = s.beta[2 * j] - dot(at(s.gain, 2 * j), acc);
     let y2 = s.beta[2 * j + 1] - dot(at(s.gain, 2 * j + 1), acc);
-    let edd = add(add(scale(y1, n1), scale(y2, m2)), radial);
+    let edd = axpy(axpy(radial, y1, n1), y2, m2);
     put(qdd, j + 1, edd);
     axpy(acc, s.links.l[j], edd)
 }

@@ -34,6 +34,12 @@ pub fn dot(a: V3, b: V3) -> f64 {
     a[0].mul_add(b[0], a[1].mul_add(b[1], a[2] * b[2]))
 }
 
+/// `c + a·b`.
+#[inline(always)]
+pub fn dot_add(c: f64, a: V3, b: V3) -> f64 {
+    a[0].mul_add(b[0], a[1].mul_add(b[1], a[2].mul_add(b[2], c)))
+}
+
 #[inline(always)]
 pub fn cross(a: V3, b: V3) -> V3 {
     [
