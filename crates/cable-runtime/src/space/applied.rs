@@ -77,16 +77,17 @@ fn joint(k: &Joints<'_>, j: usize, e_up: V3, w_up: V3, e: V3, u: V3, w2: f64) ->
     let axis = cross(e_up, e);
     let ratio = angle_over_sine(dot(axis, axis).sqrt(), dot(e_up, e));
     let omega = cross(e, u);
-    let joint = add(
+    let joint = axpy(
         scale(-k.spring[j] * ratio, axis),
-        scale(-k.damper[j], sub(omega, w_up)),
+        -k.damper[j],
+        sub(omega, w_up),
     );
     let paper = if k.paper[j] != 0.0 {
-        scale(-k.paper[j] * w2.sqrt(), omega)
+        -k.paper[j] * w2.sqrt()
     } else {
-        [0.0; 3]
+        0.0
     };
-    (add(paper, joint), joint)
+    (axpy(joint, paper, omega), joint)
 }
 
 /// Fills `out` from the state `(q, q̇)` (layout of [`super::SpatialCable`])

@@ -216,11 +216,11 @@ pub fn backward_link(j: usize, a: Sym3, b: V3, s: &mut Sweeps<'_>) -> (Sym3, V3)
     // Generalised forces on the two tangent rotations: the couple's
     // (τ × e)·n_k = τ·(e × n_k), and the centre force's lever l/2.
     let (tau, f) = (get(s.applied.couple, n, j), get(s.applied.force, n, j));
-    let pull = sub(scale(0.5, f), bt);
+    let pull = axpy(scale(-1.0, bt), 0.5, f);
     let beta1 = dot_add(dot(tau, n2), m1, pull);
     let beta2 = dot_add(-dot(tau, n1), m2, pull);
     // Δ⁻¹ L⁻¹ β and the rows of Δ⁻¹ L⁻¹ h.
-    let (z1, z2) = (beta1 * r1, (beta2 - ell * beta1) * r2);
+    let (z1, z2) = (beta1 * r1, (-ell).mul_add(beta1, beta2) * r2);
     let (g1, g2) = (scale(r1, h1), scale(r2, k2));
     // Fold the link into the part below: b̃ − F − (m l/2) |ė|² e + hᵀ D⁻¹ β
     // and A + m_n I − m^a e eᵀ − hᵀ D⁻¹ h, with hᵀ D⁻¹ = (L⁻¹ h)ᵀ Δ⁻¹ L⁻¹.
@@ -253,8 +253,8 @@ pub fn forward_link(j: usize, acc: V3, s: &Sweeps<'_>, qdd: &mut [f64]) -> V3 {
     let n1 = at(s.basis, 2 * j);
     let m2 = axpy(at(s.basis, 2 * j + 1), -s.ell[j], n1);
     let radial = scale(-s.applied.bend[j], get(s.applied.e, s.n, j));
-    let y1 = s.beta[2 * j] - dot(at(s.gain, 2 * j), acc);
-    let y2 = s.beta[2 * j + 1] - dot(at(s.gain, 2 * j + 1), acc);
+    let y1 = dot_add(s.beta[2 * j], scale(-1.0, at(s.gain, 2 * j)), acc);
+    let y2 = dot_add(s.beta[2 * j + 1], scale(-1.0, at(s.gain, 2 * j + 1)), acc);
     let edd = axpy(axpy(radial, y1, n1), y2, m2);
     put(qdd, j + 1, edd);
     axpy(acc, s.links.l[j], edd)
