@@ -1,5 +1,8 @@
 //! The few operations on 3-vectors the spatial model needs, written out so
-//! that the compiler sees straight-line arithmetic.
+//! that the compiler sees straight-line arithmetic, their products and sums
+//! as fused multiply-adds: the recursion is bound by its multiplications as
+//! much as by its chain (BENCHMARKS.md), and `mul_add` rounds the same on
+//! every target (an instruction with FMA, libm's `fma` without).
 
 /// A 3-vector.
 pub type V3 = [f64; 3];
@@ -101,7 +104,7 @@ pub fn sym_add_rank1(s: Sym3, k: f64, a: V3) -> Sym3 {
 }
 
 /// `S − g hᵀ` for `g` parallel to `h` (so symmetric up to rounding): the
-/// upper triangle, one product and a difference per entry.
+/// upper triangle, one multiply-add per entry.
 #[inline(always)]
 pub fn sym_sub_outer(s: Sym3, g: V3, h: V3) -> Sym3 {
     [
