@@ -48,7 +48,7 @@ pub fn angle(s: f64, c: f64) -> f64 {
     let z = t * t;
     let mut p = P[10];
     for k in (0..10).rev() {
-        p = p * z + P[k];
+        p = p.mul_add(z, P[k]);
     }
     let (hi, lo) = if big {
         (FRAC_PI_4, PI_4_LO)
