@@ -4,7 +4,7 @@ use super::SpatialCable;
 use super::applied::{self, Applied, get};
 use super::coefficients::Coefficients3;
 use super::vec3::{
-    Sym3, V3, add, at, axpy, dot, put, scale, sub, sym_add_rank1, sym_identity, sym_mul,
+    Sym3, V3, at, axpy, dot, dot_add, put, scale, sub, sym_add_rank1, sym_identity, sym_mul,
     sym_sub_outer, tangent_basis,
 };
 use crate::model::params::{CableParams, Motion, ParamError};
@@ -195,19 +195,20 @@ pub fn backward_link(j: usize, a: Sym3, b: V3, s: &mut Sweeps<'_>) -> (Sym3, V3)
     // The bias with the centripetal acceleration −l |ė|² e of the lower node
     // taken in: β_k = Q_k − (l n_k)·b̃.
     let bt = axpy(b, -(l * w2), sym_mul(a, ei));
-    let d11 = k.inertia_top[j] + dot(m1, am1);
+    let d11 = dot_add(k.inertia_top[j], m1, am1);
     let d12 = dot(m1, am2);
-    let d22 = k.inertia_top[j] + dot(m2, am2);
+    let d22 = dot_add(k.inertia_top[j], m2, am2);
     // D = L Δ Lᵀ with L = [[1, 0], [ℓ, 1]]: a symmetric factorisation, not an
     // explicit inverse. Below a fixed end's 8e8 kg anchor, D is nearly of
     // rank one off the anchor link's plane; 1/det would cancel there and the
     // Schur update below would multiply that error by m_c².
-    // Δ_2 = d22 − ℓ d12, not det/d11: the latter's products cancel worse
+    // Δ_2 = det/d11 with det = d11 d22 − d12² to two ulps of the rounded
+    // entries (det2, Kahan's), so that the two divisions run side by side
+    // instead of one after the other. The plain product difference cancelled
     // (the out-of-plane modes above an anchor lost 5e-3 of ω² to it).
-    // d12² r1 rather than ℓ d12: one product fewer after the division.
     let r1 = 1.0 / d11;
     let ell = d12 * r1;
-    let r2 = 1.0 / (d22 - d12 * d12 * r1);
+    let r2 = d11 / det2(d11, d22, d12);
     let h1 = axpy(am1, 0.5 * mn, m1);
     let h2 = axpy(am2, 0.5 * mn, m2);
     // The second row of L⁻¹ h.
@@ -215,11 +216,11 @@ pub fn backward_link(j: usize, a: Sym3, b: V3, s: &mut Sweeps<'_>) -> (Sym3, V3)
     // Generalised forces on the two tangent rotations: the couple's
     // (τ × e)·n_k = τ·(e × n_k), and the centre force's lever l/2.
     let (tau, f) = (get(s.applied.couple, n, j), get(s.applied.force, n, j));
-    let pull = sub(scale(0.5, f), bt);
-    let beta1 = dot(tau, n2) + dot(m1, pull);
-    let beta2 = dot(m2, pull) - dot(tau, n1);
+    let pull = axpy(scale(-1.0, bt), 0.5, f);
+    let beta1 = dot_add(dot(tau, n2), m1, pull);
+    let beta2 = dot_add(-dot(tau, n1), m2, pull);
     // Δ⁻¹ L⁻¹ β and the rows of Δ⁻¹ L⁻¹ h.
-    let (z1, z2) = (beta1 * r1, (beta2 - ell * beta1) * r2);
+    let (z1, z2) = (beta1 * r1, (-ell).mul_add(beta1, beta2) * r2);
     let (g1, g2) = (scale(r1, h1), scale(r2, k2));
     // Fold the link into the part below: b̃ − F − (m l/2) |ė|² e + hᵀ D⁻¹ β
     // and A + m_n I − m^a e eᵀ − hᵀ D⁻¹ h, with hᵀ D⁻¹ = (L⁻¹ h)ᵀ Δ⁻¹ L⁻¹.
@@ -252,11 +253,19 @@ pub fn forward_link(j: usize, acc: V3, s: &Sweeps<'_>, qdd: &mut [f64]) -> V3 {
     let n1 = at(s.basis, 2 * j);
     let m2 = axpy(at(s.basis, 2 * j + 1), -s.ell[j], n1);
     let radial = scale(-s.applied.bend[j], get(s.applied.e, s.n, j));
-    let y1 = s.beta[2 * j] - dot(at(s.gain, 2 * j), acc);
-    let y2 = s.beta[2 * j + 1] - dot(at(s.gain, 2 * j + 1), acc);
-    let edd = add(add(scale(y1, n1), scale(y2, m2)), radial);
+    let y1 = dot_add(s.beta[2 * j], scale(-1.0, at(s.gain, 2 * j)), acc);
+    let y2 = dot_add(s.beta[2 * j + 1], scale(-1.0, at(s.gain, 2 * j + 1)), acc);
+    let edd = axpy(axpy(radial, y1, n1), y2, m2);
     put(qdd, j + 1, edd);
     axpy(acc, s.links.l[j], edd)
+}
+
+/// `a d − b²` to two ulps whatever the cancellation: Kahan's algorithm, the
+/// rounding error of `b²` recovered by a fused multiply-add.
+#[inline(always)]
+pub fn det2(a: f64, d: f64, b: f64) -> f64 {
+    let w = b * b;
+    a.mul_add(d, -w) + (-b).mul_add(b, w)
 }
 
 /// `a_{P0}`: the heave solved against the cable's articulated response

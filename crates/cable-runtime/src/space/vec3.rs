@@ -1,5 +1,8 @@
 //! The few operations on 3-vectors the spatial model needs, written out so
-//! that the compiler sees straight-line arithmetic.
+//! that the compiler sees straight-line arithmetic, their products and sums
+//! as fused multiply-adds: the recursion is bound by its multiplications as
+//! much as by its chain (BENCHMARKS.md), and `mul_add` rounds the same on
+//! every target (an instruction with FMA, libm's `fma` without).
 
 /// A 3-vector.
 pub type V3 = [f64; 3];
@@ -22,12 +25,22 @@ pub fn scale(k: f64, a: V3) -> V3 {
 /// `a + k b`.
 #[inline(always)]
 pub fn axpy(a: V3, k: f64, b: V3) -> V3 {
-    [a[0] + k * b[0], a[1] + k * b[1], a[2] + k * b[2]]
+    [
+        k.mul_add(b[0], a[0]),
+        k.mul_add(b[1], a[1]),
+        k.mul_add(b[2], a[2]),
+    ]
 }
 
 #[inline(always)]
 pub fn dot(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    a[0].mul_add(b[0], a[1].mul_add(b[1], a[2] * b[2]))
+}
+
+/// `c + a·b`.
+#[inline(always)]
+pub fn dot_add(c: f64, a: V3, b: V3) -> f64 {
+    a[0].mul_add(b[0], a[1].mul_add(b[1], a[2].mul_add(b[2], c)))
 }
 
 #[inline(always)]
@@ -63,9 +76,9 @@ pub type Sym3 = [f64; 6];
 #[inline(always)]
 pub fn sym_mul(s: Sym3, v: V3) -> V3 {
     [
-        s[0] * v[0] + s[1] * v[1] + s[2] * v[2],
-        s[1] * v[0] + s[3] * v[1] + s[4] * v[2],
-        s[2] * v[0] + s[4] * v[1] + s[5] * v[2],
+        s[0].mul_add(v[0], s[1].mul_add(v[1], s[2] * v[2])),
+        s[1].mul_add(v[0], s[3].mul_add(v[1], s[4] * v[2])),
+        s[2].mul_add(v[0], s[4].mul_add(v[1], s[5] * v[2])),
     ]
 }
 
@@ -91,16 +104,16 @@ pub fn sym_add_rank1(s: Sym3, k: f64, a: V3) -> Sym3 {
 }
 
 /// `S − g hᵀ` for `g` parallel to `h` (so symmetric up to rounding): the
-/// upper triangle, one product and a difference per entry.
+/// upper triangle, one multiply-add per entry.
 #[inline(always)]
 pub fn sym_sub_outer(s: Sym3, g: V3, h: V3) -> Sym3 {
     [
-        s[0] - g[0] * h[0],
-        s[1] - g[0] * h[1],
-        s[2] - g[0] * h[2],
-        s[3] - g[1] * h[1],
-        s[4] - g[1] * h[2],
-        s[5] - g[2] * h[2],
+        (-g[0]).mul_add(h[0], s[0]),
+        (-g[0]).mul_add(h[1], s[1]),
+        (-g[0]).mul_add(h[2], s[2]),
+        (-g[1]).mul_add(h[1], s[3]),
+        (-g[1]).mul_add(h[2], s[4]),
+        (-g[2]).mul_add(h[2], s[5]),
     ]
 }
 
