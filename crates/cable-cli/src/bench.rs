@@ -80,14 +80,18 @@ enum Clock {
 }
 
 impl Clock {
+    /// The thread's CPU time now, or why it cannot be read.
+    fn thread_time() -> anyhow::Result<cpu_time::ThreadTime> {
+        cpu_time::ThreadTime::try_now()
+            .map_err(|e| anyhow::anyhow!("--clock cpu: the thread's CPU clock: {e}"))
+    }
+
     /// The clock's reading in ns since its origin, or why it cannot be read.
     fn now(&self) -> anyhow::Result<f64> {
         match self {
             Clock::Wall(origin) => Ok(origin.elapsed().as_secs_f64() * 1e9),
             Clock::Cpu(origin) => {
-                let now = cpu_time::ThreadTime::try_now()
-                    .map_err(|e| anyhow::anyhow!("--clock cpu: the thread's CPU clock: {e}"))?;
-                Ok(now.duration_since(*origin).as_secs_f64() * 1e9)
+                Ok(Self::thread_time()?.duration_since(*origin).as_secs_f64() * 1e9)
             }
         }
     }
@@ -242,15 +246,11 @@ pub fn run(m: &ArgMatches) -> anyhow::Result<()> {
         variant_3d(&spatial, "dynamic-3d", &mut list);
     }
     let clock = match m.get_one::<String>("clock").map(String::as_str) {
-        Some("cpu") => Clock::Cpu(
-            cpu_time::ThreadTime::try_now()
-                .map_err(|e| anyhow::anyhow!("--clock cpu: the thread's CPU clock: {e}"))?,
-        ),
+        // Read here, before anything is timed: a clock that cannot be read
+        // fails at once.
+        Some("cpu") => Clock::Cpu(Clock::thread_time()?),
         _ => Clock::Wall(Instant::now()),
     };
-    // Read once before anything is timed, so that a clock that cannot be
-    // read fails at once.
-    clock.now()?;
     let ns = time(&mut list, clock)?;
     for ((variant, _), ns) in list.iter().zip(ns) {
         println!("{variant}: {ns:.1} ns/call");

@@ -76,9 +76,6 @@ impl Switches {
         f0: &[f64],
         h: f64,
     ) -> Before {
-        // The rate of g along f0 by central differences: g depends on the
-        // positions, which move with the rates, so `f0` is exact for it even
-        // on the far side of a jump in the accelerations.
         if self.approach == 0 {
             self.h_resume = h;
         }
