@@ -6,6 +6,7 @@
 use cable_macros::cable_model;
 use cable_runtime::model::node_positions;
 use cable_runtime::model::params::{CableParams, Seabed};
+use cable_runtime::physics::contact::planar_power;
 use cable_runtime::simulate::dissipated_power;
 use cable_runtime::{CableModel, DynamicCable, End, ParamError};
 use cable_tests::{Rng, random_ocean_params, random_params};
@@ -129,7 +130,7 @@ fn bed_through(p: &CableParams, q: &[f64], rng: &mut Rng) -> CableParams {
 /// gives `DynamicCable`'s `q̈`, energy and dissipated power to the bit; the
 /// contact is on (`q̈` differs from the run without the bed).
 fn same_bits_on_a_bed<M: CableModel>(base: impl Fn(&mut Rng) -> CableParams, rng: &mut Rng) {
-    let mut touched = 0;
+    let (mut touched, mut powered) = (0, 0);
     for _ in 0..40 {
         let p0 = base(rng);
         let n = p0.n();
@@ -151,12 +152,41 @@ fn same_bits_on_a_bed<M: CableModel>(base: impl Fn(&mut Rng) -> CableParams, rng
             dissipated_power(&model, 0.3, &q, &qd).to_bits(),
             dissipated_power(&dynamic, 0.3, &q, &qd).to_bits()
         );
+        // The contact's power from the recursion's own pass over the nodes is
+        // the one a run's separate evaluation gave, and the q̈ is the same.
+        let (mut s, mut c) = (vec![0.0; n + 1], vec![0.0; n + 1]);
+        let want_power = planar_power(&p, &q, &qd, &mut s, &mut c);
+        for (name, m) in [
+            ("model", &model as &dyn CableModel),
+            ("DynamicCable", &dynamic),
+        ] {
+            let mut again = vec![f64::NAN; n + 1];
+            let power = m.accelerations_and_contact_power(0.3, &q, &qd, &mut again);
+            assert_eq!(
+                power.to_bits(),
+                want_power.to_bits(),
+                "{name}'s contact power, n = {n}"
+            );
+            assert!(
+                again
+                    .iter()
+                    .zip(&got)
+                    .all(|(a, g)| a.to_bits() == g.to_bits())
+            );
+        }
+        if want_power != 0.0 {
+            powered += 1;
+        }
         let mut free = vec![0.0; n + 1];
         M::new(&p0).unwrap().accelerations(0.3, &q, &qd, &mut free);
         if free != got {
             touched += 1;
         }
     }
+    assert!(
+        powered >= 35,
+        "the contact took power in only {powered} of 40 states"
+    );
     assert!(
         touched >= 35,
         "the bed changed q̈ in only {touched} of 40 states"

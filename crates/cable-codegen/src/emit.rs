@@ -509,7 +509,7 @@ pub fn accelerations(spec: &ModelSpec) -> TokenStream {
         let len = idx(bed_len);
         body.extend(quote! {
             let (buf, _) = scratch.split_first_chunk_mut::<#len>().expect("2 n values for the contact");
-            ::cable_runtime::__private::add_seabed_forces(&self.params, q, qd, s, c, buf, tq);
+            let contact_power = ::cable_runtime::__private::add_seabed_forces(&self.params, q, qd, s, c, buf, tq);
         });
     }
     let looped = first..first + blocks * b;
@@ -578,6 +578,26 @@ pub fn accelerations(spec: &ModelSpec) -> TokenStream {
         let qd: &[f64; #dof] = qd[..#dof].try_into().expect("q̇ has n + 1 entries");
         let qdd: &mut [f64; #dof] = (&mut qdd[..#dof]).try_into().expect("q̈ has n + 1 entries");
     };
+    if spec.seabed {
+        // One body, which also hands back the contact's power from its pass
+        // over the nodes, for a run's dissipated work.
+        return quote! {
+            #doc
+            fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) {
+                self.accelerations_and_contact_power(t, q, qd, qdd);
+            }
+
+            /// Not `#[inline]`: its MIR would be encoded into the crate's metadata and
+            /// built again by every caller, which for large `n` costs seconds.
+            fn accelerations_and_contact_power(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) -> f64 {
+                #slices
+                ::cable_runtime::__private::scratch::with(#scratch_len, |scratch| {
+                    #body
+                    contact_power
+                })
+            }
+        };
+    }
     quote! {
         #doc
         /// Not `#[inline]`: its MIR would be encoded into the crate's metadata and

@@ -24,9 +24,28 @@ fn dissipated_power_into<M: CableModel + ?Sized>(
     qd: &[f64],
     buf: &mut [f64],
 ) -> f64 {
+    let contact = if model.params().seabed.is_some() {
+        let (_, rest) = buf.split_at_mut(qd.len());
+        let (s, c) = rest.split_at_mut(qd.len());
+        crate::physics::contact::planar_power(model.params(), q, qd, s, c)
+    } else {
+        0.0
+    };
+    dissipated_power_with(model, t, q, qd, contact, buf)
+}
+
+/// [`dissipated_power_into`] with the contact's power given (`buf` holds the
+/// drag).
+fn dissipated_power_with<M: CableModel + ?Sized>(
+    model: &M,
+    t: f64,
+    q: &[f64],
+    qd: &[f64],
+    contact: f64,
+    buf: &mut [f64],
+) -> f64 {
     let p = model.params();
-    let (drag, rest) = buf.split_at_mut(qd.len());
-    let (s, c) = rest.split_at_mut(qd.len());
+    let drag = &mut buf[..qd.len()];
     let mut power = p.platform.damping * qd[0] * qd[0] - p.platform.forcing.force(t) * qd[0];
     let mut above = 0.0;
     for (i, link) in p.links.iter().enumerate() {
@@ -37,7 +56,7 @@ fn dissipated_power_into<M: CableModel + ?Sized>(
     }
     model.drag(q, qd, drag);
     if p.seabed.is_some() {
-        power += crate::physics::contact::planar_power(p, q, qd, s, c);
+        power += contact;
     }
     power - drag.iter().zip(qd).map(|(f, v)| f * v).sum::<f64>()
 }
@@ -132,8 +151,11 @@ impl<M: CableModel + ?Sized> System for Dissipating<'_, M> {
         let (q, rest) = y.split_at(d);
         let qd = &rest[..d];
         dy[..d].copy_from_slice(qd);
-        self.model.accelerations(t, q, qd, &mut dy[d..2 * d]);
-        dy[2 * d] = dissipated_power_into(self.model, t, q, qd, &mut self.drag.borrow_mut());
+        let contact = self
+            .model
+            .accelerations_and_contact_power(t, q, qd, &mut dy[d..2 * d]);
+        dy[2 * d] =
+            dissipated_power_with(self.model, t, q, qd, contact, &mut self.drag.borrow_mut());
     }
 }
 

@@ -55,6 +55,30 @@ pub trait CableModel {
     /// `q̈` from Eq. 9 at time `t`, by an O(n) recursion along the chain.
     fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]);
 
+    /// [`CableModel::accelerations`], and the power the seabed's contact
+    /// takes out at `(q, q̇)` (0 without a seabed): a run needs both at every
+    /// right-hand side. The recursion evaluates the contact at every node
+    /// anyway, and models with a seabed return the power from that pass
+    /// instead of evaluating the contact again (the same bits).
+    fn accelerations_and_contact_power(
+        &self,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &mut [f64],
+    ) -> f64 {
+        self.accelerations(t, q, qd, qdd);
+        let p = self.params();
+        if p.seabed.is_none() {
+            return 0.0;
+        }
+        let d = q.len();
+        crate::kernel::scratch::with(2 * d, |buf| {
+            let (s, c) = buf.split_at_mut(d);
+            crate::physics::contact::planar_power(p, q, qd, s, c)
+        })
+    }
+
     /// `q̈` from Eq. 9 by assembling every term and a dense Cholesky solve:
     /// O(n³), for analysis and cross-checks.
     fn accelerations_dense(

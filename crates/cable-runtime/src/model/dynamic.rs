@@ -167,12 +167,32 @@ impl CableModel for DynamicCable {
             self.recursion(t, q, qd, qdd, scratch)
         });
     }
+
+    fn accelerations_and_contact_power(
+        &self,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &mut [f64],
+    ) -> f64 {
+        let n = self.coef.n;
+        crate::kernel::scratch::with(7 * (n + 1) + 2 * n, |scratch| {
+            self.recursion(t, q, qd, qdd, scratch)
+        })
+    }
 }
 
 impl DynamicCable {
     /// [`CableModel::accelerations`] with its scratch; every entry it reads is
-    /// written first in the same call.
-    fn recursion(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64], scratch: &mut [f64]) {
+    /// written first in the same call. Returns the contact's power.
+    fn recursion(
+        &self,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &mut [f64],
+        scratch: &mut [f64],
+    ) -> f64 {
         let (n, k) = (self.coef.n, &self.coef);
         let d = n + 1;
         let (s, rest) = scratch.split_at_mut(d);
@@ -187,7 +207,7 @@ impl DynamicCable {
         let mut jm_below = 0.0;
         crate::kernel::trig::sin_cos_slice(&q[1..=n], &mut s[1..], &mut c[1..]);
         self.hydro.applied(q[0], s, c, qd, tq);
-        crate::physics::contact::add_seabed_forces(
+        let contact_power = crate::physics::contact::add_seabed_forces(
             &self.params,
             q,
             qd,
@@ -242,5 +262,6 @@ impl DynamicCable {
             acc_x += k.l[i - 1] * (thdd * c[i] - w2 * s[i]);
             acc_d -= k.l[i - 1] * (thdd * s[i] + w2 * c[i]);
         }
+        contact_power
     }
 }

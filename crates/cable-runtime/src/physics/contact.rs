@@ -90,7 +90,8 @@ impl<'a> PlanarChain<'a> {
 
     /// Adds the contact forces' generalised forces to `out` (`dof` long):
     /// `Q_0 += Σ F_D`, `Q_k += l_k n_k · Σ_{j≥k} F_j` with `n_k = (cos θ_k, −sin θ_k)`
-    /// in `(x, D)`, by a suffix sum kept in `buf` (`2 n` values).
+    /// in `(x, D)`, by a suffix sum kept in `buf` (`2 n` values). Returns the
+    /// power the contact takes out, summed from the same evaluations.
     #[allow(clippy::too_many_arguments)]
     pub fn add_generalised_forces(
         &self,
@@ -101,11 +102,13 @@ impl<'a> PlanarChain<'a> {
         c: &[f64],
         buf: &mut [f64],
         out: &mut [f64],
-    ) {
+    ) -> f64 {
         let n = self.links.len();
+        let mut power = 0.0;
         self.contacts(bed, q, qd, s, c, |j, contact| {
             buf[2 * (j - 1)] = contact.force[0];
             buf[2 * (j - 1) + 1] = -contact.force[2];
+            power += contact.dissipated;
         });
         let (mut sx, mut sd) = (0.0, 0.0);
         for k in (1..=n).rev() {
@@ -114,6 +117,7 @@ impl<'a> PlanarChain<'a> {
             out[k] += self.links[k - 1].length * (c[k] * sx - s[k] * sd);
         }
         out[0] += sd;
+        power
     }
 }
 
@@ -189,7 +193,8 @@ impl PlanarChain<'_> {
 /// The seabed's generalised forces added to `out`, if `p` has a seabed (else
 /// nothing): the step the O(n) recursion takes after the drag, shared by
 /// `DynamicCable` and the generated `seabed = true` models (the same bits).
-/// `buf` holds `2 n` values.
+/// `buf` holds `2 n` values. Returns the power the contact takes out (0
+/// without a seabed), the same bits as [`planar_power`]'s.
 pub fn add_seabed_forces(
     p: &CableParams,
     q: &[f64],
@@ -198,9 +203,10 @@ pub fn add_seabed_forces(
     c: &[f64],
     buf: &mut [f64],
     out: &mut [f64],
-) {
-    if let Some(bed) = &p.seabed {
-        PlanarChain::of(p).add_generalised_forces(bed, q, qd, s, c, buf, out);
+) -> f64 {
+    match &p.seabed {
+        Some(bed) => PlanarChain::of(p).add_generalised_forces(bed, q, qd, s, c, buf, out),
+        None => 0.0,
     }
 }
 
