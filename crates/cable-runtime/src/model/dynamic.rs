@@ -162,10 +162,7 @@ impl CableModel for DynamicCable {
     /// mass's velocity terms arrive as generalised forces. The generated models
     /// run the same operations in the same order.
     fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) {
-        let n = self.coef.n;
-        crate::kernel::scratch::with(7 * (n + 1) + 2 * n, |scratch| {
-            self.recursion(t, q, qd, qdd, scratch)
-        });
+        self.accelerations_and_contact_power(t, q, qd, qdd);
     }
 
     fn accelerations_and_contact_power(
