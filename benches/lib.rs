@@ -15,3 +15,14 @@ pub fn state(n: usize) -> (Vec<f64>, Vec<f64>) {
     let qd = (0..=n).map(|_| next()).collect();
     (q, qd)
 }
+
+/// The middle of `v` once sorted (the upper one of an even count), NaN for
+/// none: what the ratio benches report over their rounds.
+pub fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    if v.is_empty() {
+        f64::NAN
+    } else {
+        v[v.len() / 2]
+    }
+}

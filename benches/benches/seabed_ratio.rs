@@ -6,6 +6,7 @@
 //! evaluations, and the median ratio of the CPU times.
 //! `cargo bench -p cable-bench --bench seabed_ratio [-- ROUNDS]`.
 
+use cable_bench::median;
 use cable_cli::simulation::{self, Hooks, Sink, Status};
 use cable_scenario::Scenario;
 
@@ -27,11 +28,6 @@ fn run(scenario: &Scenario) -> (f64, u64, u64, u64) {
     assert!(matches!(out.status, Status::Completed), "{:?}", out.status);
     let s = out.stats;
     (cpu, s.accepted, s.rejected, s.rhs_evals)
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
 }
 
 fn main() {

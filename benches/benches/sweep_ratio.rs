@@ -8,6 +8,7 @@
 
 use std::time::Instant;
 
+use cable_bench::median;
 use cable_cli::sweep::{Base, CaseStatus, run_cases};
 
 #[path = "sweep_cases.rs"]
@@ -42,15 +43,6 @@ fn ticks() -> Option<(u64, u64)> {
         .filter_map(|v| v.parse().ok())
         .collect();
     Some((busy, rest.iter().sum()))
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    if v.is_empty() {
-        f64::NAN
-    } else {
-        v[v.len() / 2]
-    }
 }
 
 fn main() {

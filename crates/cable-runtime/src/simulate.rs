@@ -24,13 +24,9 @@ fn dissipated_power_into<M: CableModel + ?Sized>(
     qd: &[f64],
     buf: &mut [f64],
 ) -> f64 {
-    let contact = if model.params().seabed.is_some() {
-        let (_, rest) = buf.split_at_mut(qd.len());
-        let (s, c) = rest.split_at_mut(qd.len());
-        crate::physics::contact::planar_power(model.params(), q, qd, s, c)
-    } else {
-        0.0
-    };
+    let (_, rest) = buf.split_at_mut(qd.len());
+    let (s, c) = rest.split_at_mut(qd.len());
+    let contact = crate::physics::contact::planar_power(model.params(), q, qd, s, c);
     dissipated_power_with(model, t, q, qd, contact, buf)
 }
 

@@ -68,14 +68,10 @@ pub trait CableModel {
         qdd: &mut [f64],
     ) -> f64 {
         self.accelerations(t, q, qd, qdd);
-        let p = self.params();
-        if p.seabed.is_none() {
-            return 0.0;
-        }
         let d = q.len();
         crate::kernel::scratch::with(2 * d, |buf| {
             let (s, c) = buf.split_at_mut(d);
-            crate::physics::contact::planar_power(p, q, qd, s, c)
+            crate::physics::contact::planar_power(self.params(), q, qd, s, c)
         })
     }
 
