@@ -130,7 +130,8 @@ impl PlanarChain<'_> {
     /// `D̄_m = Σ_{j≥m} ∂F_j/∂v`, an entry is `u_aᵀ (S̄_m u_b + D̄_m w_b)`
     /// (`m = max(a, b)`, `w_b = q̇_b ∂u_b/∂θ_b` from the velocity's
     /// dependence on the angles), plus `(∂u_a/∂θ_a)·Σ_{j≥a} F_j` on the
-    /// diagonal. O(n²), allocating: once per factorisation, not per step.
+    /// diagonal. O(n²) with two products per entry, allocating: once per
+    /// attempt of the implicit method, not per evaluation.
     pub fn force_jacobian(
         &self,
         bed: &Seabed,
@@ -171,15 +172,35 @@ impl PlanarChain<'_> {
             *u = [l * c[b], l * s[b]];
             *w = [-l * qd[b] * s[b], l * qd[b] * c[b]];
         }
-        let form = |m: &[f64; 4], a: [f64; 2], b: [f64; 2]| {
-            a[0] * (m[0] * b[0] + m[1] * b[1]) + a[1] * (m[2] * b[0] + m[3] * b[1])
-        };
+        // An entry's sums are those of the later of its two coordinates, so
+        // each product with them is formed once per coordinate: below the
+        // diagonal `u_aᵀ S̄_a` and `u_aᵀ D̄_a` (rows), above it `S̄_b u_b + D̄_b w_b`
+        // and `D̄_b u_b` (columns); an entry is then a dot of two 2-vectors.
+        let left =
+            |m: &[f64; 4], a: [f64; 2]| [m[0] * a[0] + m[2] * a[1], m[1] * a[0] + m[3] * a[1]];
+        let right =
+            |m: &[f64; 4], b: [f64; 2]| [m[0] * b[0] + m[1] * b[1], m[2] * b[0] + m[3] * b[1]];
+        let dot = |x: [f64; 2], y: [f64; 2]| x[0] * y[0] + x[1] * y[1];
+        let columns: Vec<([f64; 2], [f64; 2])> = uw
+            .iter()
+            .enumerate()
+            .map(|(b, &(ub, wb))| {
+                let (sp, sv, _) = &jac[b.max(1)];
+                let (su, dw, du) = (right(sp, ub), right(sv, wb), right(sv, ub));
+                ([su[0] + dw[0], su[1] + dw[1]], du)
+            })
+            .collect();
         for a in 0..dof {
             let ua = uw[a].0;
-            for (b, &(ub, wb)) in uw.iter().enumerate() {
-                let (sp, sv, _) = &jac[a.max(b).max(1)];
-                dq[a * dof + b] = form(sp, ua, ub) + form(sv, ua, wb);
-                dqd[a * dof + b] = form(sv, ua, ub);
+            let (sp, sv, _) = &jac[a.max(1)];
+            let (rs, rd) = (left(sp, ua), left(sv, ua));
+            for (b, &(ub, wb)) in uw.iter().enumerate().take(a + 1) {
+                dq[a * dof + b] = dot(rs, ub) + dot(rd, wb);
+                dqd[a * dof + b] = dot(rd, ub);
+            }
+            for (b, &(cq, cqd)) in columns.iter().enumerate().skip(a + 1) {
+                dq[a * dof + b] = dot(ua, cq);
+                dqd[a * dof + b] = dot(ua, cqd);
             }
             if a > 0 {
                 let l = self.links[a - 1].length;
