@@ -26,3 +26,12 @@ pub fn median(mut v: Vec<f64>) -> f64 {
         v[v.len() / 2]
     }
 }
+
+/// The rounds a ratio bench runs: the first number among its arguments
+/// (`cargo bench … -- ROUNDS`), else `default`.
+pub fn rounds(default: usize) -> usize {
+    std::env::args()
+        .skip(1)
+        .find_map(|a| a.parse().ok())
+        .unwrap_or(default)
+}

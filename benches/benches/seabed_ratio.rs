@@ -31,10 +31,7 @@ fn run(scenario: &Scenario) -> (f64, u64, u64, u64) {
 }
 
 fn main() {
-    let rounds: usize = std::env::args()
-        .skip(1)
-        .find_map(|a| a.parse().ok())
-        .unwrap_or(5);
+    let rounds = cable_bench::rounds(5);
     let bed = Scenario::preset("mooring-seabed").unwrap();
     let bare = Scenario {
         seabed: None,

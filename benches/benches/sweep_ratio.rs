@@ -46,10 +46,7 @@ fn ticks() -> Option<(u64, u64)> {
 }
 
 fn main() {
-    let rounds: usize = std::env::args()
-        .skip(1)
-        .find_map(|a| a.parse().ok())
-        .unwrap_or(20);
+    let rounds = cable_bench::rounds(20);
     let base = Base::load("paper-free").unwrap();
     let cases = sweep_cases::cases();
     // Wall time of three sweeps on `jobs` threads, and the share of the two

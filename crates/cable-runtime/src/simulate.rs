@@ -30,8 +30,8 @@ fn dissipated_power_into<M: CableModel + ?Sized>(
     dissipated_power_with(model, t, q, qd, contact, buf)
 }
 
-/// [`dissipated_power_into`] with the contact's power given (`buf` holds the
-/// drag).
+/// [`dissipated_power_into`] with the contact's power given (0 without a
+/// seabed; `buf` holds the drag).
 fn dissipated_power_with<M: CableModel + ?Sized>(
     model: &M,
     t: f64,
@@ -51,9 +51,7 @@ fn dissipated_power_with<M: CableModel + ?Sized>(
         above = w;
     }
     model.drag(q, qd, drag);
-    if p.seabed.is_some() {
-        power += contact;
-    }
+    power += contact;
     power - drag.iter().zip(qd).map(|(f, v)| f * v).sum::<f64>()
 }
 
