@@ -113,18 +113,26 @@ fn a_dropped_line_settles_into_the_static_equilibrium() {
             .map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]))
             .fold(0.0f64, f64::max)
     };
-    let pull = cable_runtime::physics::tension::of_state(&model, t, &q_end, &qd).end;
+    let tensions = cable_runtime::physics::tension::of_state(&model, t, &q_end, &qd);
+    let pull = tensions.end;
     let anchor = pull[0].hypot(pull[1]);
     let static_anchor = eq.anchor_tension().unwrap();
+    // Every joint, the grounded ones too: the bed's push and friction are
+    // forces on the links in the dynamic recovery as in the static one.
+    let joints = (1..=p.n())
+        .map(|k| (tensions.tension(k) / eq.tensions.tension(k) - 1.0).abs())
+        .fold(0.0f64, f64::max);
     eprintln!(
         "dropped {start:.2} m from the equilibrium; after {t} s ({} steps) within {off:.1e} m; \
-         anchor {anchor:.2} N against {static_anchor:.2} N; the anchor moved {:.1e} m",
+         anchor {anchor:.2} N against {static_anchor:.2} N, joints within {joints:.1e}; \
+         the anchor moved {:.1e} m",
         report.accepted,
         (ax - x).hypot(az + h)
     );
     assert!(start > 1.0, "the drop must start away from the rest shape");
     assert!(off <= 1e-3, "{off:e} m from the static shape");
     assert!((anchor / static_anchor - 1.0).abs() <= 1e-3);
+    assert!(joints <= 1e-3, "joint tensions off by {joints:e}");
 }
 
 /// The planar and the 3D model on the same in-plane run, the line lifting

@@ -19,6 +19,12 @@
 //! opposite `m^a_j [(a_Gj·n_j − θ̇_j v_t) n_j − θ̇_j v_n e_j]` is the rate of
 //! change of the entrained water's momentum `m^a_j v_n n_j` (its Munk moment is a
 //! couple). The terminal body's added mass is inertia like its own mass.
+//!
+//! On a seabed the contact force at node `P_j` (push and friction) joins the
+//! external forces of link `j`, whose lower end it is, as in its virtual work
+//! (docs/model3d.md, "Seabed"); the end node's acts on the terminal body or
+//! anchor. On a line lying on a frictionless bed the tension is then the
+//! anchor's horizontal pull along the grounded part, as at rest.
 
 use crate::model::CableModel;
 use crate::model::params::CableParams;
@@ -119,6 +125,8 @@ pub struct TensionRecovery {
     drag: Vec<[f64; 2]>,
     centre: Vec<[f64; 2]>,
     water: Vec<[f64; 2]>,
+    /// The seabed's force on each node `P_1..P_n`, (X, D).
+    bed: Vec<[f64; 2]>,
     qdd: Vec<f64>,
     tensions: Tensions,
 }
@@ -135,6 +143,7 @@ impl TensionRecovery {
             drag: vec![[0.0; 2]; n + 1],
             centre: vec![[0.0; 2]; n],
             water: vec![[0.0; 2]; n],
+            bed: vec![[0.0; 2]; n],
             qdd: vec![0.0; n + 1],
             tensions: Tensions {
                 joints: vec![[0.0; 2]; n],
@@ -191,10 +200,20 @@ impl TensionRecovery {
         let g = p.gravity;
         let t = &p.terminal;
         let m_c = t.mass + t.added_mass;
-        let end = [
+        let mut end = [
             m_c * node[0] - drag[n][0],
             m_c * node[1] - g * t.wet_mass - drag[n][1],
         ];
+        if let Some(bed) = &p.seabed {
+            let forces = &mut self.bed;
+            crate::physics::contact::PlanarChain::of(p).contacts(bed, q, qd, s, c, |j, contact| {
+                forces[j - 1] = [contact.force[0], -contact.force[2]];
+            });
+            for (w, f) in water.iter_mut().zip(forces.iter()).take(n - 1) {
+                *w = [w[0] - f[0], w[1] - f[1]];
+            }
+            end = [end[0] - forces[n - 1][0], end[1] - forces[n - 1][1]];
+        }
         backward_into(p, end, |i| (centre[i], water[i]), &mut self.tensions);
         &self.tensions
     }
