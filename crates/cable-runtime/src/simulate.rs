@@ -130,6 +130,10 @@ impl<M: CableModel + ?Sized> System for Dissipating<'_, M> {
         }
     }
 
+    fn is_smooth(&self) -> bool {
+        self.model.params().seabed.is_none()
+    }
+
     /// The nodes' penetrations into the seabed, if there is one.
     fn switches(&self) -> usize {
         let p = self.model.params();

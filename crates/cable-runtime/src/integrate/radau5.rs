@@ -101,6 +101,20 @@ const THET: f64 = 0.1;
 /// within the step, which a new `J` does not cure (on `mooring-seabed`, 0.3
 /// takes 40 % fewer evaluations than 0.1 in about as many steps).
 const THET_SPLIT: f64 = 0.3;
+/// On a smooth system, Newton has reached the floor that rounding in `f`
+/// sets when an iteration that contracted fast (its first ratio ≤ `THET`)
+/// stops contracting (a ratio of `STALL` or more): its updates are then
+/// noise. A fixed end's 8e8 kg anchor makes the accelerations' rounding ~1e-8
+/// of their size, so at rtol ≲ 1e-9 that floor lies above the Newton
+/// tolerance below, and every such iteration failed (paper-fixed at 1e-10:
+/// 34 479 failures in 10 s). On a seabed a stall is more often a node
+/// switching sides of a kink between iterates; taken as converged, it let a
+/// 3D run's steps straddle kinks (1.1e-7 m off DOPRI5 1e-11 became 1.5e-6 m),
+/// so there it stays a failure.
+const STALL: f64 = 0.5;
+/// The floor is accepted as converged when it is below Hairer's largest
+/// `fnewt`: the stages are then within 3 % of the error tolerance.
+const FLOOR_MAX: f64 = 0.03;
 const SAFE: f64 = 0.9;
 /// Step ratio limits per step: `h/5 ≤ h_new ≤ 8 h`.
 const FACL: f64 = 5.0;
@@ -232,7 +246,8 @@ impl Radau5 {
         let (g, ab) = shifts;
         self.faccon = self.faccon.max(f64::EPSILON).powf(0.8);
         self.theta = THET;
-        let (mut dynold, mut thqold) = (0.0, 0.0);
+        let (mut dynold, mut thqold, mut first_ratio) = (0.0, 0.0, 1.0);
+        let floor_ok = system.is_smooth();
         self.newt = 0;
         loop {
             if self.newt >= NIT {
@@ -264,6 +279,15 @@ impl Radau5 {
             }
             if self.newt > 1 && self.newt < NIT {
                 let thq = dyno / dynold;
+                if self.newt == 2 {
+                    first_ratio = thq;
+                } else if floor_ok && first_ratio <= THET && thq >= STALL && dyno <= FLOOR_MAX {
+                    // At the rounding floor: the contraction is the first
+                    // ratio's, and this update is noise, not taken.
+                    self.theta = first_ratio;
+                    self.faccon = first_ratio / (1.0 - first_ratio);
+                    return Ok(());
+                }
                 self.theta = if self.newt == 2 {
                     thq
                 } else {

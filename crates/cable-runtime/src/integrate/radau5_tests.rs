@@ -192,3 +192,58 @@ fn radau5_follows_a_cable_on_the_seabed() {
         "{radau_stats:?} against {dopri_stats:?}"
     );
 }
+
+/// A fixed end's 8e8 kg anchor puts rounding of ~1e-8 of their size into the
+/// accelerations, so at rtol 1e-10 Newton's updates stop shrinking above its
+/// tolerance. Those iterations are taken as converged once they have
+/// contracted fast and then stall below Hairer's largest `fnewt`; before,
+/// each of them failed and cut the step. The paper's fixed end, 20 links
+/// falling from an L: 237 steps and 224 rejected before, 110 and 11 after,
+/// with node errors of 2.8e-8 and 1.6e-8 m against DOP853 1e-12 (the
+/// `paper-fixed` preset at 1e-10, 10 s: 20 995 steps and 34 479 Newton
+/// failures before, 2 513 steps and 210 rejected after).
+#[test]
+fn radau5_converges_at_the_rounding_floor() {
+    use crate::simulate::{Schedule, run as simulate};
+    let n = 20;
+    let mut p = CableParams::paper(n, End::Fixed);
+    p.platform.forcing = crate::Forcing::Harmonic {
+        amplitude: 3000.0,
+        omega: 1.0,
+        phase: 0.0,
+    };
+    let model = DynamicCable::new(&p).expect("valid parameters");
+    // The preset's "l": the first half hangs, the second lies out to the anchor.
+    let mut q = vec![0.0];
+    q.extend((0..n).map(|i| {
+        if 2 * i < n {
+            0.0
+        } else {
+            std::f64::consts::FRAC_PI_2
+        }
+    }));
+    let qd = vec![0.0; q.len()];
+    let schedule = Schedule {
+        duration: 1.0,
+        frame_dt: 0.05,
+    };
+    let nodes = |m: Integrator| {
+        let mut all = Vec::new();
+        let stats = simulate(&model, &m, schedule, &q, &qd, |f| -> Result<(), ()> {
+            all.extend_from_slice(f.nodes);
+            Ok(())
+        })
+        .expect("integrates");
+        (all, stats)
+    };
+    let (want, _) = nodes(Integrator::dop853(1e-12, 1e-12));
+    let (got, stats) = nodes(Integrator::radau5(1e-10, 1e-10));
+    let off = got
+        .iter()
+        .zip(&want)
+        .map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]))
+        .fold(0.0f64, f64::max);
+    eprintln!("fixed end, Radau5 1e-10: {stats:?}, largest node error {off:.2e} m");
+    assert!(stats.rejected * 5 < stats.accepted, "{stats:?}");
+    assert!(off < 1e-7, "off by {off:e} m");
+}

@@ -51,6 +51,14 @@ pub trait System {
     /// `∂Q_s/∂q` and `∂Q_s/∂q̇`, `dof × dof` row-major each.
     fn stiff_jacobian(&self, _t: f64, _y: &[f64], _dq: &mut [f64], _dqd: &mut [f64]) {}
 
+    /// Whether `f` is smooth in `y`. A seabed's contact law is not (its
+    /// `max(0, ·)` kinks, its jump at touchdown): there a Newton iteration
+    /// that stops contracting may be a node switching sides between
+    /// iterates, not rounding, and must fail to cut the step.
+    fn is_smooth(&self) -> bool {
+        true
+    }
+
     /// How many switching functions `g_k(y)` [`System::switch_values`] gives.
     fn switches(&self) -> usize {
         0

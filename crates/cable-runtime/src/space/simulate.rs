@@ -70,6 +70,10 @@ impl<M: SpatialCable + ?Sized> System for Dissipating3<'_, M> {
         self.mechanical.then_some((self.len, 1))
     }
 
+    fn is_smooth(&self) -> bool {
+        self.model.params().seabed.is_none()
+    }
+
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
         let d = self.len;
         let (q, rest) = y.split_at(d);
