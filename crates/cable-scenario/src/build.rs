@@ -211,7 +211,22 @@ impl Scenario {
     /// `(q(0), q̇(0))` of the planar model, or why the static initial shape
     /// has no equilibrium (or why `"directions"` leaving the `x–z` plane have
     /// no planar state). The 3D model's is [`Scenario::initial_state_3d`].
+    ///
+    /// A fixed end starts at rest: the rates asked for (`initial.y_rate`,
+    /// `initial.angle_rate`, a prescribed heave's `ẏ(0)`) are kept, and the
+    /// links' rates corrected by the smallest change in `Σ θ̇_i²` that gives
+    /// the anchor no velocity, as in 3D (docs/model.md, "The fixed end").
     pub fn initial_state(&self) -> Result<(Vec<f64>, Vec<f64>), StaticsError> {
+        let (q, mut qd) = self.planar_start()?;
+        if self.end_kind() == End::Fixed {
+            self.hold_the_planar_anchor(&q, &mut qd);
+        }
+        Ok((q, qd))
+    }
+
+    /// [`Scenario::initial_state`] as the keys give it, before a fixed end's
+    /// anchor is held.
+    pub(crate) fn planar_start(&self) -> Result<(Vec<f64>, Vec<f64>), StaticsError> {
         let n = self.cable.links;
         if self.initial.shape == Shape::Directions && !self.planar_directions() {
             return Err(ParamError::Layout(

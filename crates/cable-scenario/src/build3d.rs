@@ -183,6 +183,16 @@ impl Scenario {
     /// the static shape has none: no equilibrium, or a fixed end whose
     /// static shape would have to leave the current's plane.
     pub fn initial_state_3d(&self) -> Result<(Vec<f64>, Vec<f64>), StaticsError> {
+        let (q, mut qd) = self.start_3d()?;
+        if self.end_kind() == End::Fixed {
+            self.hold_the_anchor(&q, &mut qd);
+        }
+        Ok((q, qd))
+    }
+
+    /// [`Scenario::initial_state_3d`] as the keys give it, before a fixed
+    /// end's anchor is held.
+    pub(crate) fn start_3d(&self) -> Result<(Vec<f64>, Vec<f64>), StaticsError> {
         let n = self.cable.links;
         let (mut q, mut qd) = match self.initial.shape {
             Shape::Directions => {
@@ -218,7 +228,7 @@ impl Scenario {
                     // A free end hangs downstream.
                     heading = psi;
                 }
-                let (q, qd) = self.initial_state()?;
+                let (q, qd) = self.planar_start()?;
                 let (mut q, mut qd) = from_planar(&q, &qd);
                 turn(&mut q, heading.to_radians());
                 turn(&mut qd, heading.to_radians());
@@ -236,20 +246,53 @@ impl Scenario {
         if let Some((p, v)) = self.prescribed_start()? {
             q[..3].copy_from_slice(&p);
             qd[..3].copy_from_slice(&v);
-            if self.end_kind() == End::Fixed {
-                self.hold_the_anchor(&q, &mut qd);
-            }
         }
         Ok((q, qd))
     }
 
-    /// A fixed end's anchor at rest while the hang-off starts moving at
-    /// `Ṗ_0`: the links' rates that give the end node no velocity, the
-    /// smallest (in `Σ |ė_i|²`): `ė_i = l_i (1 − e_i e_iᵀ) w` with
+    /// The planar [`Scenario::hold_the_anchor`]: the state mapped into the
+    /// `x–z` plane, held there, and each link's correction read back as
+    /// `δθ̇_i = δė_i · (cos θ_i, 0, sin θ_i)` (the anchor's velocity lies in
+    /// the plane, so the correction does too). A link left alone keeps its
+    /// rate to the bit.
+    pub(crate) fn hold_the_planar_anchor(&self, q: &[f64], qd: &mut [f64]) {
+        let (q3, before) = from_planar(q, qd);
+        let mut after = before.clone();
+        self.hold_the_anchor(&q3, &mut after);
+        for i in 1..q.len() {
+            let (s, c) = q[i].sin_cos();
+            let d = |k: usize| after[3 * i + k] - before[3 * i + k];
+            qd[i] += d(0) * c + d(2) * s;
+        }
+    }
+
+    /// The velocity a start `(q, q̇)` in the 3D layout gives the end node,
+    /// `Ṗ_0 + Σ l ė_i`, and the scale it is measured against,
+    /// `|Ṗ_0| + Σ l |ė_i|`.
+    pub(crate) fn end_velocity(&self, q: &[f64], qd: &[f64]) -> ([f64; 3], f64) {
+        let n = (q.len() / 3) - 1;
+        let l = self.cable.length / n as f64;
+        let norm = |v: &[f64]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        let mut v = [qd[0], qd[1], qd[2]];
+        let mut scale = norm(&qd[..3]);
+        for i in 1..=n {
+            for k in 0..3 {
+                v[k] += l * qd[3 * i + k];
+            }
+            scale += l * norm(&qd[3 * i..3 * i + 3]);
+        }
+        (v, scale)
+    }
+
+    /// A fixed end's anchor at rest whatever rates the start is given (the
+    /// hang-off's `Ṗ_0`, `initial.y_rate`, `angle_rate`, `swing_rate`): the
+    /// links' rates corrected by the smallest change (in `Σ |δė_i|²`) that
+    /// gives the end node no velocity: `δė_i = l_i (1 − e_i e_iᵀ) w` with
     /// `Σ l_i² (1 − e_i e_iᵀ) w = −Ṗ_0 − Σ l_i ė_i` of the rates already
-    /// given. Without it the 8e8 kg anchor would keep the hang-off's start
-    /// velocity. A line straight along one direction cannot take motion
-    /// along itself: then nothing is changed.
+    /// given. Without it the 8e8 kg anchor would keep that velocity. A line
+    /// straight along one direction cannot take motion along itself: then
+    /// nothing is changed, and `cable check` refuses the start
+    /// (`Scenario::check_anchor_at_rest`). A start at rest is left as it is.
     ///
     /// With a seabed, the links lying on it (both nodes within
     /// [`ON_THE_BED`] of it) take no share, if the others can hold the
@@ -259,7 +302,10 @@ impl Scenario {
     /// contact's damping `c_b δ̇` switches on at once, a jump of the
     /// right-hand side that an implicit method can only step across with
     /// steps of 1e-14 s.
-    fn hold_the_anchor(&self, q: &[f64], qd: &mut [f64]) {
+    pub(crate) fn hold_the_anchor(&self, q: &[f64], qd: &mut [f64]) {
+        if qd.iter().all(|&v| v == 0.0) {
+            return;
+        }
         let n = (q.len() / 3) - 1;
         let l = self.cable.length / n as f64;
         let bed = self.seabed.as_ref().map(|b| b.seabed(None));

@@ -73,12 +73,15 @@ fn a_planar_preset_in_3d_starts_as_its_planar_state_mapped() {
 fn a_heading_turns_the_planar_shape_and_its_anchor_about_z() {
     let mut s = spatial("paper-fixed");
     s.initial.heading = Some(90.0);
-    s.initial.angle_rate = 0.2;
-    let (q, qd) = s.initial_state_3d().unwrap();
+    let mut free = s.clone();
+    free.end = preset("paper-free").end;
+    free.initial.angle_rate = 0.2;
+    let (q, qd) = free.initial_state_3d().unwrap();
     // The L: horizontal links along +y now, then straight down.
     assert!(close(&link(&q, 1), &[0.0, 1.0, 0.0], 1e-15));
     assert!(close(&link(&q, 80), &[0.0, 0.0, -1.0], 1e-15));
-    // θ̇ turns each link in its vertical plane, now the y–z plane.
+    // θ̇ turns each link in its vertical plane, now the y–z plane (of a
+    // free end: a fixed one's anchor would hold the L still).
     assert!(close(&link(&qd, 1), &[0.0, 0.0, 0.2], 1e-15));
     assert!(close(&link(&qd, 80), &[0.0, 0.2, 0.0], 1e-15));
     let a = s.anchor_3d().unwrap();
@@ -125,9 +128,17 @@ fn directions_are_normalised_and_start_from_initial_y() {
             0.0, 0.0, -0.5, 0.0, 0.6, -0.8, 1.0, 0.0, 0.0, 0.0, 0.0, -1.0
         ]
     );
+    // The rates as given on a free end; a fixed one's anchor is held.
+    let mut free = s.clone();
+    free.end = preset("paper-free").end;
     assert_eq!(
-        qd,
+        free.initial_state_3d().unwrap().1,
         [0.0, 0.0, 0.1, -0.6, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0]
+    );
+    let (v, _) = s.end_velocity(&q, &qd);
+    assert!(
+        v.iter().all(|x| x.abs() < 1e-12),
+        "the anchor moves at {v:?}"
     );
     // 80 m links: the end 80 m along each direction from the hang-off.
     let a = s.anchor_3d().unwrap();
@@ -411,5 +422,130 @@ fn a_sloped_bed_turns_with_the_static_plane() {
     assert!(
         err.contains("seabed.slope") && err.contains("across"),
         "{err}"
+    );
+}
+
+/// The planar anchor's velocity `(ẋ, ż)`: `ẋ = Σ l cos θ_i θ̇_i`,
+/// `ż = −ẏ + Σ l sin θ_i θ̇_i`.
+fn planar_end_velocity(s: &Scenario, q: &[f64], qd: &[f64]) -> [f64; 2] {
+    let l = s.cable.length / s.cable.links as f64;
+    let mut v = [0.0, -qd[0]];
+    for i in 1..q.len() {
+        let (sn, cs) = q[i].sin_cos();
+        v[0] += l * cs * qd[i];
+        v[1] += l * sn * qd[i];
+    }
+    v
+}
+
+/// A fixed end given start rates starts with its anchor at rest in the
+/// planar model: the hang-off keeps the `ẏ(0)` asked for (paper-fixed's
+/// anchor, 8e8 kg, kept it), the links take the smallest correction, and
+/// on mooring-seabed's bent line `angle_rate` keeps a share of its turn.
+#[test]
+fn planar_start_rates_leave_a_fixed_end_s_anchor_at_rest() {
+    for (name, y_rate, angle_rate) in [
+        ("paper-fixed", 0.5, 0.0),
+        ("mooring-seabed", 0.0, 0.01),
+        ("mooring-seabed", -0.3, 0.02),
+    ] {
+        let mut s = preset(name);
+        s.initial.y_rate = y_rate;
+        s.initial.angle_rate = angle_rate;
+        assert_eq!(s.validate(), Ok(()), "{name}");
+        let (q, qd) = s.initial_state().unwrap();
+        assert_eq!(qd[0], y_rate);
+        let v = planar_end_velocity(&s, &q, &qd);
+        assert!(
+            v.iter().all(|x| x.abs() < 1e-12),
+            "{name}, ẏ {y_rate}, θ̇ {angle_rate}: the anchor moves at {v:?}"
+        );
+        assert!(qd[1..].iter().any(|r| r.abs() > 1e-4), "{name}: {qd:?}");
+    }
+    // On the L the smallest correction is l t_i · w, t_i = (cos θ_i, sin θ_i):
+    // one rate for the links along the surface, one for those hanging.
+    let mut s = preset("paper-fixed");
+    s.initial.y_rate = 0.5;
+    let (_, qd) = s.initial_state().unwrap();
+    assert!(qd[1..=40].iter().all(|r| (r - qd[1]).abs() < 1e-15));
+    assert!(qd[41..].iter().all(|r| (r - qd[80]).abs() < 1e-15));
+    // ż of the anchor: −ẏ + Σ_surface l θ̇ = 0, so θ̇ = 0.5/120 on top.
+    assert!(
+        (qd[1] - 0.5 / 120.0).abs() < 1e-15 && qd[80].abs() < 1e-15,
+        "{qd:?}"
+    );
+}
+
+/// The 3D model holds the anchor against a swing and against the planar
+/// rates alike, and a planar start in 3D is the planar one mapped.
+#[test]
+fn a_swing_leaves_a_fixed_end_s_anchor_at_rest() {
+    let mut s = spatial("paper-fixed");
+    s.initial.swing_rate = 0.01;
+    s.initial.y_rate = 0.2;
+    assert_eq!(s.validate(), Ok(()));
+    let (q, qd) = s.initial_state_3d().unwrap();
+    let (v, _) = s.end_velocity(&q, &qd);
+    assert!(
+        v.iter().all(|x| x.abs() < 1e-12),
+        "the anchor moves at {v:?}"
+    );
+    // The links along the surface still swing across the plane, the
+    // hanging ones back: the swing of the whole L would carry the anchor.
+    assert!(qd[4] > 1e-3 && qd[3 * 80 + 1] < -1e-3, "{qd:?}");
+
+    s.initial.swing_rate = 0.0;
+    let (q3, qd3) = s.initial_state_3d().unwrap();
+    s.dimensions = 2;
+    let (q2, qd2) = s.initial_state().unwrap();
+    let (q2, qd2) = from_planar(&q2, &qd2);
+    assert!(close(&q3, &q2, 1e-15) && close(&qd3, &qd2, 1e-15));
+
+    let mut bed = spatial("mooring-seabed-3d");
+    bed.initial.swing_rate = 0.01;
+    assert_eq!(bed.validate(), Ok(()));
+    let (q, qd) = bed.initial_state_3d().unwrap();
+    let (v, _) = bed.end_velocity(&q, &qd);
+    assert!(
+        v.iter().all(|x| x.abs() < 1e-12),
+        "the anchor moves at {v:?}"
+    );
+}
+
+/// A start whose anchor cannot be held is refused, naming the rate and the
+/// speed it gives the anchor: a straight line turned or moved along itself,
+/// and the L turned by `angle_rate`, whose held start would be at rest. A
+/// start at rest is left to the bit as it was.
+#[test]
+fn a_start_that_cannot_hold_its_anchor_is_refused() {
+    let mut s = preset("paper-fixed");
+    s.initial.shape = Shape::Vertical;
+    assert_eq!(s.validate(), Ok(()));
+    assert!(s.initial_state().unwrap().1.iter().all(|&v| v == 0.0));
+    s.initial.angle_rate = 0.01;
+    let problems = s.validate().unwrap_err();
+    assert_eq!(problems.len(), 1, "{problems:?}");
+    assert_eq!(problems[0].field, "initial.angle_rate");
+    assert!(
+        problems[0]
+            .message
+            .contains("would start moving at 2.4 m/s")
+            && problems[0].message.contains("runs straight"),
+        "{problems:?}"
+    );
+    s.initial.angle_rate = 0.0;
+    s.initial.y_rate = 0.5;
+    let problems = s.validate().unwrap_err();
+    assert_eq!(problems[0].field, "initial.y_rate", "{problems:?}");
+    assert!(problems[0].message.contains("at 0.5 m/s"), "{problems:?}");
+
+    let mut s = preset("paper-fixed");
+    s.initial.angle_rate = 0.01;
+    let problems = s.validate().unwrap_err();
+    assert_eq!(problems[0].field, "initial.angle_rate", "{problems:?}");
+    assert!(
+        problems[0].message.contains("at 1.69706 m/s")
+            && problems[0].message.contains("would start at rest"),
+        "{problems:?}"
     );
 }

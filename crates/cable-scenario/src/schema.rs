@@ -398,11 +398,15 @@ pub struct Initial {
     /// `y(0)`, m (positive down).
     #[serde(default)]
     pub y: f64,
-    /// `ẏ(0)`, m/s.
+    /// `ẏ(0)`, m/s. With a fixed end the links' rates are corrected so that
+    /// the anchor starts at rest (docs/model.md, "The fixed end").
     #[serde(default)]
     pub y_rate: f64,
     /// `θ̇_i(0)` for every link, rad/s: each link turning in its vertical
-    /// plane (the planar shapes only; 0 with `"directions"`).
+    /// plane (the planar shapes only; 0 with `"directions"`). With a fixed
+    /// end, plus the smallest correction that keeps the anchor at rest; a
+    /// start where that cancels every rate (a straight run of links turning
+    /// about the hang-off) is refused.
     #[serde(default)]
     pub angle_rate: f64,
     /// 3D only, for `shape = "directions"`: each link's direction `[x, y, z]`
@@ -415,7 +419,8 @@ pub struct Initial {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub heading: Option<f64>,
     /// 3D only: every link starts turning about the vertical at this rate,
-    /// rad/s, `ė_i = swing_rate ẑ × e_i` (added to `angle_rate`'s).
+    /// rad/s, `ė_i = swing_rate ẑ × e_i` (added to `angle_rate`'s); with a
+    /// fixed end, corrected as `angle_rate` is to keep the anchor at rest.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub swing_rate: f64,
     /// For `shape = "static"` with a fixed end only: where the end is held,

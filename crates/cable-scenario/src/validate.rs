@@ -401,6 +401,7 @@ impl Scenario {
         let e = match self.params() {
             Ok(p) => {
                 self.check_link_terms(c, &p);
+                self.check_anchor_at_rest(c);
                 return self.check_seabed_start(c, &p);
             }
             Err(e) => e,
@@ -481,6 +482,79 @@ impl Scenario {
                 ),
             );
         }
+    }
+}
+
+/// How fast, relative to the start's own speeds (`|Ṗ_0| + Σ l |ė_i|` as the
+/// keys give them), a fixed end's anchor may start, and how little of the
+/// links' motion holding it may leave: the rounding of the correction.
+const ANCHOR_AT_REST: f64 = 1e-9;
+
+impl Scenario {
+    /// A fixed end's anchor starts at rest: the start's rates are corrected
+    /// to hold it (`hold_the_anchor`). Refused, naming the field that moves
+    /// the anchor and the speed it would give it: a start the correction
+    /// cannot hold (a line running straight along one direction, moved
+    /// along it or turned whole), and one it holds only by stopping every
+    /// link, so that the rates asked for would be silently void (the L of
+    /// `paper-fixed` with `angle_rate`: each straight half turning as one).
+    /// Only a start with rates is built.
+    fn check_anchor_at_rest(&self, c: &mut Checks) {
+        let i = &self.initial;
+        let prescribed = self.platform.motion == PlatformMotion::Prescribed;
+        if self.end_kind() != End::Fixed
+            || (i.y_rate == 0.0 && i.angle_rate == 0.0 && i.swing_rate == 0.0 && !prescribed)
+        {
+            return;
+        }
+        let start = match self.dimensions {
+            3 => self.start_3d(),
+            _ => self
+                .planar_start()
+                .map(|(q, qd)| cable_runtime::space::from_planar(&q, &qd)),
+        };
+        let Ok((q, asked)) = start else {
+            return;
+        };
+        let mut held = asked.clone();
+        self.hold_the_anchor(&q, &mut held);
+        let (v, scale) = self.end_velocity(&q, &asked);
+        let speed = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        let (after, _) = self.end_velocity(&q, &held);
+        let moving = (after[0].powi(2) + after[1].powi(2) + after[2].powi(2)).sqrt();
+        let links = |qd: &[f64]| self.end_velocity(&q, &[&[0.0; 3], &qd[3..]].concat()).1;
+        let why = if moving > ANCHOR_AT_REST * scale {
+            "the initial shape runs straight from the hang-off to the anchor, so no rates of \
+             its links hold the anchor still against this start"
+        } else if held[..3] == [0.0; 3] && links(&held) <= ANCHOR_AT_REST * links(&asked) {
+            "the links' rates that hold it still cancel every rate asked for, and the line \
+             would start at rest: on this shape each straight run of links turns as one, \
+             about the hang-off, and carries the anchor with it"
+        } else {
+            return;
+        };
+        let p = &self.platform;
+        let field = [
+            ("initial.y_rate", i.y_rate != 0.0),
+            ("initial.angle_rate", i.angle_rate != 0.0),
+            ("initial.swing_rate", i.swing_rate != 0.0),
+            ("platform.track", prescribed && p.track.is_some()),
+            ("platform.heave", prescribed && p.heave.is_some()),
+            ("platform.surge", prescribed && p.surge.is_some()),
+            ("platform.sway", prescribed && p.sway.is_some()),
+        ]
+        .into_iter()
+        .find_map(|(f, moves)| moves.then_some(f))
+        .unwrap_or("initial");
+        c.fail(
+            field,
+            format!(
+                "the fixed end's anchor would start moving at {} m/s: a fixed end starts at \
+                 rest (docs/model.md, \"The fixed end\"), but {why}; start the line at rest, \
+                 or from a shape its anchor can be held in",
+                num(format!("{speed:.5e}").parse().unwrap_or(speed))
+            ),
+        );
     }
 }
 
