@@ -494,9 +494,13 @@ pub struct Simulation {
     /// `"dop853"` or `"dopri5"` (adaptive, explicit), `"radau5"` (adaptive,
     /// implicit: for stiff seabed contact), or `"rk4"` (fixed step).
     pub integrator: IntegratorKind,
-    /// Relative tolerance (adaptive).
+    /// Relative tolerance (adaptive): at most [`crate::validate::MAX_TOLERANCE`]
+    /// (1e-2; the error estimate controls the steps only for errors small
+    /// against the state), and 0 (absolute control alone, DOPRI5 and DOP853
+    /// only) or at least [`crate::validate::MIN_RTOL`] (10 ε).
     pub rtol: f64,
-    /// Absolute tolerance (adaptive).
+    /// Absolute tolerance (adaptive), in metres, radians and their rates
+    /// alike: positive, at most [`crate::validate::MAX_TOLERANCE`].
     pub atol: f64,
     /// Step (RK4), s.
     pub dt: f64,

@@ -11,10 +11,19 @@ use cable_runtime::model::params::{self, End, MAX_LINKS};
 
 use crate::limits::num;
 use crate::schema::{
-    Drag, EndSpec, ForcingSpec, HarmonicSpec, HeaveSpec, JonswapSpec, PlatformMotion, Scenario,
-    Shape,
+    Drag, EndSpec, ForcingSpec, HarmonicSpec, HeaveSpec, IntegratorKind, JonswapSpec,
+    PlatformMotion, Scenario, Shape,
 };
 use crate::span::clip;
+
+/// The largest `simulation.rtol` and `atol` of an adaptive method: an error
+/// of 1 % of each step's state, the loosest an asymptotic error estimate
+/// still controls.
+pub const MAX_TOLERANCE: f64 = 1e-2;
+
+/// The smallest positive `simulation.rtol`: 10 ε, below which no step can
+/// be held to its relative error by rounding (Hairer's RADAU5 bound).
+pub const MIN_RTOL: f64 = 10.0 * f64::EPSILON;
 
 /// The longest scenario name, in characters.
 pub const MAX_NAME_LEN: usize = 100;
@@ -389,9 +398,67 @@ impl Scenario {
                 ),
             );
         }
-        c.positive("simulation.rtol", s.rtol);
-        c.positive("simulation.atol", s.atol);
+        if s.integrator == IntegratorKind::Rk4 {
+            c.positive("simulation.rtol", s.rtol);
+            c.positive("simulation.atol", s.atol);
+        } else {
+            self.check_tolerances(c);
+        }
         c.positive("simulation.dt", s.dt);
+    }
+
+    /// The adaptive methods' tolerances: each at most [`MAX_TOLERANCE`], the
+    /// relative one 0 (explicit methods only: pure absolute control) or at
+    /// least [`MIN_RTOL`], the absolute one positive.
+    fn check_tolerances(&self, c: &mut Checks) {
+        let s = &self.simulation;
+        let why = "the error estimate that sizes the steps holds only for errors small \
+                   against the state (metres, radians, unit directions, all of order 1); \
+                   beyond it the steps are not controlled (rtol = 0.1 drifted paper-free's \
+                   energy by 4 %)";
+        if c.non_negative("simulation.rtol", s.rtol) {
+            if s.rtol > MAX_TOLERANCE {
+                c.fail(
+                    "simulation.rtol",
+                    format!(
+                        "must be at most {}, got {}: {why}",
+                        num(MAX_TOLERANCE),
+                        num(s.rtol)
+                    ),
+                );
+            } else if s.integrator == IntegratorKind::Radau5 && s.rtol < MIN_RTOL {
+                c.fail(
+                    "simulation.rtol",
+                    format!(
+                        "must be at least {} for radau5, got {}: its Newton iteration stops at \
+                         a fraction of rtol (Hairer's RADAU5 refuses rtol ≤ 10 ε); for pure \
+                         absolute error control (rtol = 0) use dopri5 or dop853",
+                        num(MIN_RTOL),
+                        num(s.rtol)
+                    ),
+                );
+            } else if s.rtol > 0.0 && s.rtol < MIN_RTOL {
+                c.fail(
+                    "simulation.rtol",
+                    format!(
+                        "must be 0 (absolute error control alone, by atol) or at least {}, \
+                         got {}: no step can be held to a relative error below rounding",
+                        num(MIN_RTOL),
+                        num(s.rtol)
+                    ),
+                );
+            }
+        }
+        if c.positive("simulation.atol", s.atol) && s.atol > MAX_TOLERANCE {
+            c.fail(
+                "simulation.atol",
+                format!(
+                    "must be at most {}, got {}: {why}",
+                    num(MAX_TOLERANCE),
+                    num(s.atol)
+                ),
+            );
+        }
     }
 
     /// The derived quantities, through the runtime's own validation of the
@@ -605,6 +672,47 @@ mod tests {
         let problems = s.validate().unwrap_err();
         assert_eq!(problems[0].field, "drag.gamma", "{problems:?}");
         assert_eq!(problems[1].field, "cable.length", "{problems:?}");
+    }
+
+    /// The adaptive tolerances must be able to control the steps: 1e300
+    /// ran to exit 0 and garbage, 0.1 drifted the energy by 4 %. rtol = 0
+    /// is absolute control for the explicit methods, not for radau5 (whose
+    /// Newton tolerance is a fraction of rtol). RK4 does not read them.
+    #[test]
+    fn tolerances_are_refused_where_they_control_nothing() {
+        let problems = |rtol: f64, atol: f64, integrator| {
+            let mut s = paper_free();
+            s.simulation.rtol = rtol;
+            s.simulation.atol = atol;
+            s.simulation.integrator = integrator;
+            s.validate().err().unwrap_or_default()
+        };
+        let fields = |p: Vec<Problem>| p.into_iter().map(|p| p.field).collect::<Vec<_>>();
+        for kind in [
+            IntegratorKind::Dopri5,
+            IntegratorKind::Dop853,
+            IntegratorKind::Radau5,
+        ] {
+            assert_eq!(
+                fields(problems(1e300, 1e300, kind)),
+                ["simulation.rtol", "simulation.atol"]
+            );
+            let p = problems(0.1, 1e-7, kind);
+            assert!(
+                p[0].message.starts_with("must be at most 0.01, got 0.1"),
+                "{p:?}"
+            );
+            assert_eq!(problems(1e-2, 1e-2, kind), []);
+            assert_eq!(problems(1e-6, 1e-9, kind), []);
+            assert_eq!(fields(problems(1e-7, 0.0, kind)), ["simulation.atol"]);
+            assert_eq!(fields(problems(1e-300, 1e-7, kind)), ["simulation.rtol"]);
+        }
+        assert_eq!(problems(0.0, 1e-7, IntegratorKind::Dopri5), []);
+        assert_eq!(problems(0.0, 1e-7, IntegratorKind::Dop853), []);
+        let p = problems(0.0, 1e-7, IntegratorKind::Radau5);
+        assert_eq!(p.len(), 1, "{p:?}");
+        assert!(p[0].message.contains("for radau5"), "{p:?}");
+        assert_eq!(problems(1e300, 1e300, IntegratorKind::Rk4), []);
     }
 
     #[test]

@@ -16,8 +16,12 @@ use crate::validate::Checks;
 /// where it starts, so it should sit on or in the bed.
 pub(crate) const ANCHOR_ABOVE: f64 = 1e-6;
 
-/// How far below the bed a node of the line may start, m.
+/// How far below the bed a node of the line may start, m (and a static
+/// start's anchor).
 pub(crate) const BURIED: f64 = 0.1;
+
+/// The steepest bed, `|∇z|` of `seabed.slope`: 84.3° from the horizontal.
+pub(crate) const MAX_SLOPE: f64 = 10.0;
 
 /// A length as a message shows it: to six significant digits.
 fn metres(v: f64) -> String {
@@ -54,11 +58,26 @@ impl Scenario {
         let depth = c.positive("seabed.depth", bed.depth);
         let [gx, gy] = bed.slope;
         let slope = gx.is_finite() && gy.is_finite();
+        let mut slope_ok = slope;
         if !slope {
             c.fail(
                 "seabed.slope",
                 format!("must be finite, got [{}, {}]", num(gx), num(gy)),
             );
+        } else if gx.hypot(gy) > MAX_SLOPE {
+            c.fail(
+                "seabed.slope",
+                format!(
+                    "[{}, {}] is steeper than a gradient of {} ({:.1}° from the horizontal): \
+                     the bed is a plane given by its elevation z(x, y), which cannot describe \
+                     a wall; real seabeds, escarpments included, are far gentler",
+                    num(gx),
+                    num(gy),
+                    num(MAX_SLOPE),
+                    MAX_SLOPE.atan().to_degrees()
+                ),
+            );
+            slope_ok = false;
         } else if self.dimensions == 2 && gy != 0.0 {
             c.fail(
                 "seabed.slope",
@@ -87,8 +106,23 @@ impl Scenario {
             3 => self.anchor_3d(),
             _ => self.anchor().map(|[x, z]| [x, 0.0, z]),
         };
-        if let (true, true, Some(a)) = (depth, slope, anchor) {
-            self.check_anchor(c, &bed.seabed(None), a, "initial.anchor");
+        if let (true, true, Some(a)) = (depth, slope_ok, anchor) {
+            let bed = bed.seabed(None);
+            self.check_anchor(c, &bed, a, "initial.anchor");
+            let below = bed.penetration(a);
+            if below > BURIED {
+                c.fail(
+                    "initial.anchor",
+                    format!(
+                        "the fixed end's anchor, at {}, is {} m below the seabed, more than \
+                         the {} m a start's nodes may lie in it: the static shape would hold \
+                         the line's end buried in the bed; put the anchor on the bed",
+                        point(a, self.dimensions),
+                        metres(below),
+                        num(BURIED)
+                    ),
+                );
+            }
         }
     }
 

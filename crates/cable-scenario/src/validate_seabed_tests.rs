@@ -377,6 +377,44 @@ fn the_static_shape_with_a_bed_has_its_anchor_checked() {
     assert_eq!(fields(&s), ["initial.anchor"]);
 }
 
+/// A static start's anchor may lie in the bed no deeper than a geometric
+/// start's nodes: 50 m under it the static solve returned a 77 MN answer.
+#[test]
+fn a_static_anchor_deep_in_the_bed_is_refused() {
+    let mut s = preset("mooring-seabed");
+    s.initial.shape = Shape::Static;
+    s.initial.angles.clear();
+    s.initial.anchor = Some([200.0, -100.05]);
+    assert!(fields(&s).is_empty(), "{:?}", fields(&s));
+    s.initial.anchor = Some([200.0, -150.0]);
+    assert_eq!(fields(&s), ["initial.anchor"]);
+    let m = &messages(&s, "initial.anchor")[0];
+    assert!(m.contains("50 m below the seabed"), "{m}");
+    s.dimensions = 3;
+    assert_eq!(fields(&s), ["initial.anchor"]);
+}
+
+/// A slope whose square overflows passed every check (the start below the
+/// bed was measured as 0 m); any slope steeper than 10 is refused.
+#[test]
+fn a_wall_of_a_bed_is_refused() {
+    let mut s = preset("mooring-seabed");
+    for slope in [[1e300, 0.0], [1e200, 0.0], [10.5, 0.0]] {
+        s.seabed.as_mut().unwrap().slope = slope;
+        assert_eq!(fields(&s), ["seabed.slope"], "{slope:?}");
+        assert!(messages(&s, "seabed.slope")[0].contains("steeper than a gradient of 10"));
+    }
+    s.dimensions = 3;
+    s.seabed.as_mut().unwrap().slope = [8.0, -8.0];
+    assert_eq!(fields(&s), ["seabed.slope"]);
+    s.seabed.as_mut().unwrap().slope = [0.0, 10.0];
+    assert!(
+        !fields(&s).contains(&"seabed.slope".to_string()),
+        "{:?}",
+        fields(&s)
+    );
+}
+
 #[test]
 fn a_bad_start_is_reported_only_once_the_rest_is_good() {
     let mut s = on_bed("paper-fixed", 150.0);

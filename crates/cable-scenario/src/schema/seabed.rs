@@ -16,7 +16,8 @@ pub struct SeabedSpec {
     pub depth: f64,
     /// `[g_x, g_y]`: the gradient of the bed's elevation, `∂z/∂x` and
     /// `∂z/∂y` (a plane through `(0, 0, −depth)`; `[0, 0]`, the default, is
-    /// flat). In 2D only `g_x` may be non-zero.
+    /// flat). In 2D only `g_x` may be non-zero. At most 10 in magnitude
+    /// (84°): a plane given by its elevation cannot be a wall.
     #[serde(
         default,
         skip_serializing_if = "is_flat",
