@@ -395,7 +395,9 @@ pub struct Initial {
     /// Explicit `θ_i(0)`, rad, for `shape = "angles"` only.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub angles: Vec<f64>,
-    /// `y(0)`, m (positive down).
+    /// `y(0)`, m (positive down). Not with a prescribed motion (its own
+    /// start), nor with `shape = "static"` on a heaving platform, whose
+    /// equilibrium sets it; a held platform is held at it.
     #[serde(default)]
     pub y: f64,
     /// `ẏ(0)`, m/s. With a fixed end the links' rates are corrected so that

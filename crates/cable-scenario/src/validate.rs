@@ -287,17 +287,21 @@ impl Scenario {
                 "`motion = \"prescribed\"` needs `heave = { kind = \"harmonic\", amplitude, omega }` \
                  or `{ kind = \"jonswap\", hs, tp }`",
             ),
-            _ if self.initial.y == 0.0 && self.initial.y_rate == 0.0 => {}
-            (false, Some(_)) => c.fail(
-                "initial.y",
-                "a prescribed heave sets y(0) and ẏ(0) itself: leave `initial.y` and \
-                 `initial.y_rate` out",
-            ),
-            (true, _) => c.fail(
-                "initial.y",
-                "a prescribed path sets the hang-off's start P_0(0) and Ṗ_0(0) itself: leave \
-                 `initial.y` and `initial.y_rate` out",
-            ),
+            _ => {
+                let what = if path {
+                    "a prescribed path sets the hang-off's start P_0(0) and Ṗ_0(0) itself"
+                } else {
+                    "a prescribed heave sets y(0) and ẏ(0) itself"
+                };
+                for (field, v) in [
+                    ("initial.y", self.initial.y),
+                    ("initial.y_rate", self.initial.y_rate),
+                ] {
+                    if v != 0.0 {
+                        c.fail(field, format!("{what}: leave `{field}` out"));
+                    }
+                }
+            }
         }
     }
 
@@ -363,6 +367,14 @@ impl Scenario {
             c.fail(
                 "initial.angles",
                 "applies with shape = \"angles\" only; leave it out or set the shape",
+            );
+        }
+        if i.shape == Shape::Static && self.platform.motion == PlatformMotion::Heave && i.y != 0.0 {
+            c.fail(
+                "initial.y",
+                "a heaving platform's static equilibrium sets y(0): the cable's weight \
+                 against platform.stiffness; leave `initial.y` out, or hold the platform \
+                 (`motion = \"fixed\"`) at it",
             );
         }
         match (i.anchor, self.end_kind(), i.shape) {
@@ -713,6 +725,56 @@ mod tests {
         assert_eq!(p.len(), 1, "{p:?}");
         assert!(p[0].message.contains("for radau5"), "{p:?}");
         assert_eq!(problems(1e300, 1e300, IntegratorKind::Rk4), []);
+    }
+
+    /// A heaving platform's static start solves y(0): `initial.y` was
+    /// ignored there while run.json recorded it. A held platform keeps it.
+    #[test]
+    fn a_static_start_on_a_heaving_platform_refuses_initial_y() {
+        let mut s = paper_free();
+        s.initial.shape = Shape::Static;
+        assert_eq!(s.validate(), Ok(()));
+        s.initial.y = 5.0;
+        let problems = s.validate().unwrap_err();
+        assert_eq!(problems.len(), 1, "{problems:?}");
+        assert_eq!(problems[0].field, "initial.y");
+        assert!(problems[0].message.contains("sets y(0)"), "{problems:?}");
+        s.platform.motion = PlatformMotion::Fixed;
+        assert_eq!(s.validate(), Ok(()));
+        assert_eq!(s.initial_state().unwrap().0[0], 5.0);
+    }
+
+    /// With a prescribed motion each start value given is named by its own
+    /// field (`y_rate` was reported as `initial.y`).
+    #[test]
+    fn a_prescribed_start_names_each_value_it_overrides() {
+        let mut s = paper_free();
+        s.platform.motion = PlatformMotion::Prescribed;
+        s.platform.heave = Some(HeaveSpec::Harmonic(HarmonicSpec {
+            amplitude: 1.0,
+            omega: 0.5,
+            phase: 0.0,
+        }));
+        s.initial.y_rate = 3.0;
+        let fields = |s: &Scenario| -> Vec<String> {
+            s.validate()
+                .unwrap_err()
+                .into_iter()
+                .map(|p| p.field)
+                .collect()
+        };
+        assert_eq!(fields(&s), ["initial.y_rate"]);
+        s.initial.y = 1.0;
+        assert_eq!(fields(&s), ["initial.y", "initial.y_rate"]);
+        s.dimensions = 3;
+        s.platform.surge = s.platform.heave.clone();
+        s.initial.y = 0.0;
+        let problems = s.validate().unwrap_err();
+        assert_eq!(problems[0].field, "initial.y_rate", "{problems:?}");
+        assert!(
+            problems[0].message.contains("prescribed path"),
+            "{problems:?}"
+        );
     }
 
     #[test]
