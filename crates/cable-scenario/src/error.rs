@@ -119,19 +119,29 @@ impl Scenario {
         Ok(scenario)
     }
 
-    /// Parses TOML text without the physical checks.
+    /// Parses TOML text without the physical checks. A malformed file has
+    /// one diagnostic, except that every unknown key is listed: serde stops
+    /// at the first, so each is taken out of the file's table and the rest
+    /// read again.
     pub fn parse(text: &str, file: &str) -> Result<Self, ScenarioError> {
-        toml::from_str(text).map_err(|e| {
-            let message = clip_message(e.message());
-            let (line, field) = serde_location(text, e.span(), &message);
-            ScenarioError::Invalid {
-                file: file.to_string(),
-                diagnostics: vec![Diagnostic {
-                    line,
-                    field: field.map(|f| clip(&f)),
-                    message,
-                }],
-            }
+        let e = match toml::from_str(text) {
+            Ok(s) => return Ok(s),
+            Err(e) => e,
+        };
+        let message = clip_message(e.message());
+        let (line, field) = serde_location(text, e.span(), &message);
+        let mut diagnostics = vec![Diagnostic {
+            line,
+            field: field.as_deref().map(clip),
+            message,
+        }];
+        if let (true, Some(field)) = (is_unknown(e.message()), field) {
+            diagnostics.extend(more_unknown_keys(text, field));
+            diagnostics.sort_by_key(|d| d.line.unwrap_or(usize::MAX));
+        }
+        Err(ScenarioError::Invalid {
+            file: file.to_string(),
+            diagnostics,
         })
     }
 
@@ -161,4 +171,98 @@ impl Scenario {
     pub fn to_toml(&self) -> String {
         toml::to_string(self).unwrap_or_default()
     }
+}
+
+/// The most unknown keys listed for one file.
+const MAX_UNKNOWN: usize = 100;
+
+/// Whether a serde message is about an unknown key.
+fn is_unknown(message: &str) -> bool {
+    message.starts_with("unknown field ")
+}
+
+/// The unknown keys after `first`, in the order serde meets them: each
+/// one found is taken out of the file's table, which is written out and
+/// read again. A key it then misses in the same table (a misspelling's
+/// own: `raduis` for `radius`) gets the value taken out, so that reading
+/// goes on; it stops once the table reads or fails otherwise (that failure
+/// is left to be reported once the keys are fixed). Each key keeps its
+/// line in `text`.
+fn more_unknown_keys(text: &str, first: String) -> Vec<Diagnostic> {
+    let Ok(mut table) = text.parse::<toml::Table>() else {
+        return Vec::new();
+    };
+    let mut out = Vec::new();
+    let mut taken: Vec<(String, toml::Value)> = Vec::new();
+    let mut field = Some(first);
+    for _ in 0..2 * MAX_UNKNOWN {
+        if let Some(f) = field.take() {
+            let Some(value) = remove(&mut table, &f) else {
+                break;
+            };
+            taken.push((parent(&f).to_string(), value));
+        }
+        let Ok(pruned) = toml::to_string(&table) else {
+            break;
+        };
+        let Err(e) = toml::from_str::<Scenario>(&pruned) else {
+            break;
+        };
+        let message = clip_message(e.message());
+        let Some(at) = serde_location(&pruned, e.span(), &message).1 else {
+            break;
+        };
+        if is_unknown(e.message()) && out.len() < MAX_UNKNOWN {
+            out.push(Diagnostic {
+                line: locate(text, &at),
+                field: Some(clip(&at)),
+                message,
+            });
+            field = Some(at);
+        } else if e.message().starts_with("missing field ") {
+            let Some(i) = taken.iter().position(|(p, _)| p == parent(&at)) else {
+                break;
+            };
+            let (_, value) = taken.remove(i);
+            if !insert(&mut table, &at, value) {
+                break;
+            }
+        } else {
+            break;
+        }
+    }
+    out
+}
+
+/// The table a dotted key is in: `cable` of `cable.radius`.
+fn parent(field: &str) -> &str {
+    field.rsplit_once('.').map_or("", |(p, _)| p)
+}
+
+/// The table holding the dotted key `field`, if every table on the way is.
+fn table_of<'a>(table: &'a mut toml::Table, field: &str) -> Option<&'a mut toml::Table> {
+    let mut t = table;
+    if let Some((path, _)) = field.rsplit_once('.') {
+        for k in path.split('.') {
+            match t.get_mut(k) {
+                Some(toml::Value::Table(inner)) => t = inner,
+                _ => return None,
+            }
+        }
+    }
+    Some(t)
+}
+
+/// Puts `value` at the dotted key `field`; whether its table is there.
+fn insert(table: &mut toml::Table, field: &str, value: toml::Value) -> bool {
+    let key = field.rsplit_once('.').map_or(field, |(_, k)| k);
+    table_of(table, field)
+        .map(|t| t.insert(key.to_string(), value))
+        .is_some()
+}
+
+/// Takes the dotted key `field` out of `table`, with its value.
+fn remove(table: &mut toml::Table, field: &str) -> Option<toml::Value> {
+    let key = field.rsplit_once('.').map_or(field, |(_, k)| k);
+    table_of(table, field)?.remove(key)
 }

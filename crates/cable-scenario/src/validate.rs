@@ -664,6 +664,52 @@ mod tests {
         );
     }
 
+    /// Every unknown key is listed with its own line and field, in tables
+    /// and inline tables alike (serde stops at the first).
+    #[test]
+    fn every_unknown_key_is_reported() {
+        let text = crate::preset_toml("paper-free")
+            .unwrap()
+            .replace("radius = 0.01", "raduis = 0.01")
+            .replace("gamma = 200.0", "gamma = 200.0\ngama = 1.0")
+            .replace(
+                "forcing = { kind = \"none\" }",
+                "forcing = { kind = \"none\", amplitud = 1.0 }",
+            )
+            .replace("rtol = 1e-7", "rtool = 1e-7");
+        let line = |key: &str| {
+            text.lines()
+                .position(|l| l.contains(&format!("{key} = ")))
+                .unwrap()
+                + 1
+        };
+        let e = Scenario::from_toml(&text, "s.toml").unwrap_err();
+        let got: Vec<_> = e
+            .diagnostics()
+            .iter()
+            .map(|d| (d.line, d.field.clone().unwrap_or_default()))
+            .collect();
+        assert_eq!(
+            got,
+            [
+                (Some(line("raduis")), "cable.raduis".to_string()),
+                (Some(line("amplitud")), "platform.forcing.amplitud".into()),
+                (Some(line("gama")), "drag.gama".into()),
+                (Some(line("rtool")), "simulation.rtool".into()),
+            ],
+            "{e}"
+        );
+        assert!(
+            e.diagnostics()
+                .iter()
+                .all(|d| d.message.starts_with("unknown field"))
+        );
+        // A missing key after them is left for once they are fixed.
+        let text = text.replace("links = 60", "");
+        let e = Scenario::from_toml(&text, "s.toml").unwrap_err();
+        assert_eq!(e.diagnostics().len(), 1, "{e}");
+    }
+
     #[test]
     fn a_vanishing_radius_is_named_with_the_link_mass() {
         let mut s = paper_free();
