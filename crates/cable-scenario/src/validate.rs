@@ -813,7 +813,7 @@ mod tests {
         s.initial.y = 1.0;
         assert_eq!(fields(&s), ["initial.y", "initial.y_rate"]);
         s.dimensions = 3;
-        s.platform.surge = s.platform.heave.clone();
+        s.platform.surge = s.platform.heave;
         s.initial.y = 0.0;
         let problems = s.validate().unwrap_err();
         assert_eq!(problems[0].field, "initial.y_rate", "{problems:?}");
