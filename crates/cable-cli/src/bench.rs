@@ -252,8 +252,11 @@ pub fn run(m: &ArgMatches) -> anyhow::Result<()> {
         _ => Clock::Wall(Instant::now()),
     };
     let ns = time(&mut list, clock)?;
-    for ((variant, _), ns) in list.iter().zip(ns) {
-        println!("{variant}: {ns:.1} ns/call");
-    }
+    let lines: String = list
+        .iter()
+        .zip(ns)
+        .map(|((variant, _), ns)| format!("{variant}: {ns:.1} ns/call\n"))
+        .collect();
+    crate::output::print(&lines, "")?;
     Ok(())
 }

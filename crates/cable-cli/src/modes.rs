@@ -183,8 +183,15 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     }
     statics::write(dir, files::MODE_NODES_CSV, csv.as_str())?;
     aside.publish(true)?;
-
-    println!(
+    // The table on stdout, after the directory is in place (see `cable static`).
+    let mut text = String::new();
+    macro_rules! report {
+        ($($arg:tt)*) => {{
+            text.push_str(&format!($($arg)*));
+            text.push('\n');
+        }};
+    }
+    report!(
         "{}: {count} of {} natural modes about the static equilibrium ({}; residual {:.1e}{})",
         s.name,
         all.len(),
@@ -192,12 +199,12 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         eq.residual,
         if eq.stable { "" } else { ", UNSTABLE" }
     );
-    println!(
+    report!(
         "{:>5} {:>12} {:>12} {:>12}  {:<9} {:>6}",
         "mode", "ω (rad/s)", "period (s)", "f (Hz)", "main DOF", "share"
     );
     for (i, (mode, out)) in shown_all.iter().enumerate() {
-        println!(
+        report!(
             "{:>5} {} {:>12.4} {:>12.6}  {:<9} {:>5.1}%",
             i + 1,
             omega_text(mode),
@@ -207,10 +214,11 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
             100.0 * mode.share
         );
     }
-    println!(
+    report!(
         "wrote {}/{{modes.csv,mode_shapes.csv,mode_nodes.csv}}",
         out.display()
     );
+    crate::output::print(&text, &statics::kept_note(&out))?;
     Ok(())
 }
 

@@ -48,6 +48,14 @@ pub enum Error {
         /// What failed.
         cause: io::Error,
     },
+    /// Standard output cannot be written (exit 1): full, or not writable.
+    #[error("<stdout>: cannot write the output: {cause}{kept}")]
+    Stdout {
+        /// What failed.
+        cause: io::Error,
+        /// What was written to files all the same, as `; ...`, or empty.
+        kept: String,
+    },
 }
 
 impl Error {
@@ -55,8 +63,27 @@ impl Error {
     pub fn exit_code(&self) -> u8 {
         match self {
             Error::Refused { .. } => 2,
-            Error::Io { .. } => 1,
+            Error::Io { .. } | Error::Stdout { .. } => 1,
         }
+    }
+}
+
+/// Writes `text` to standard output, whole, and flushes it (`println!`
+/// panics when it cannot). A reader that closed the pipe early (`cable
+/// presets | head -1`) is not an error: the rest is dropped quietly and the
+/// command succeeds, as `accel` does. `kept` is added to the error: what the
+/// command has written to files all the same (`; ...`), or empty.
+pub fn print(text: &str, kept: &str) -> Result<(), Error> {
+    let mut stdout = io::stdout().lock();
+    match stdout
+        .write_all(text.as_bytes())
+        .and_then(|()| stdout.flush())
+    {
+        Err(e) if e.kind() != io::ErrorKind::BrokenPipe => Err(Error::Stdout {
+            cause: e,
+            kept: kept.to_owned(),
+        }),
+        _ => Ok(()),
     }
 }
 

@@ -87,6 +87,41 @@ pub fn options(m: &ArgMatches) -> PlotOptions {
     }
 }
 
+/// The interval `frames.png` is drawn at over `t0..t1` (`over` names them),
+/// checked: more than [`cable_plot::MAX_OVERLAY`] configurations is refused
+/// before anything is drawn, naming `--interval` as it was typed.
+pub fn check_interval(
+    m: &ArgMatches,
+    end: cable_plot::End,
+    t0: f64,
+    t1: f64,
+    over: &str,
+) -> Result<(), String> {
+    let interval = options(m).interval.unwrap_or(default_interval(end));
+    let steps = cable_plot::overlay_steps(t0, t1, interval);
+    if !(steps.is_nan() || steps >= cable_plot::MAX_OVERLAY as f64) {
+        return Ok(());
+    }
+    let given = match m.get_raw("interval").and_then(|mut v| v.next()) {
+        Some(typed) => format!("--interval {}", typed.to_string_lossy()),
+        None => format!("the default interval of {interval} s"),
+    };
+    Err(format!(
+        "{given}: t = {t0} s to {t1} s {over} at that interval is more than {} \
+         configurations for frames.png; choose an interval longer than {} s",
+        cable_plot::MAX_OVERLAY,
+        (t1 - t0) / cable_plot::MAX_OVERLAY as f64
+    ))
+}
+
+/// `frames.png`'s interval without `--interval`, as `cable_plot` draws it.
+fn default_interval(end: cable_plot::End) -> f64 {
+    match end {
+        cable_plot::End::Free => 2.0,
+        cable_plot::End::Fixed => 1.0,
+    }
+}
+
 fn positive(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
         Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
@@ -133,7 +168,16 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     }
     let opts = options(m);
     let aside = crate::output::begin_into(dir, &PICTURES)?;
-    render_pictures_into(dir, aside.path(), dir, &opts, m.get_flag("quiet"))?;
+    let frames = dir.join(cable_scenario::output::FRAMES_CSV);
+    let check = |run: &RunData| {
+        let rows = run.rows();
+        if rows == 0 {
+            return Ok(()); // `render_data` says what is wrong
+        }
+        let over = format!("(data rows 1 to {rows} of {})", frames.display());
+        check_interval(m, run.end, run.t[0], run.t[rows - 1], &over).map_err(PlotError::Options)
+    };
+    render_pictures_into(dir, aside.path(), dir, &opts, m.get_flag("quiet"), &check)?;
     aside.publish_into(&PICTURES)?;
     Ok(())
 }
@@ -176,21 +220,24 @@ pub fn render_pictures(
     opts: &PlotOptions,
     quiet: bool,
 ) -> Result<Rendered, PlotError> {
-    render_pictures_into(dir, dir, shown, opts, quiet)
+    render_pictures_into(dir, dir, shown, opts, quiet, &|_| Ok(()))
 }
 
-/// [`render_pictures`] of the output directory `dir`, the pictures written into `into`.
+/// [`render_pictures`] of the output directory `dir`, the pictures written
+/// into `into`, once `check` has passed the data read.
 fn render_pictures_into(
     dir: &Path,
     into: &Path,
     shown: &Path,
     opts: &PlotOptions,
     quiet: bool,
+    check: &dyn Fn(&RunData) -> Result<(), PlotError>,
 ) -> Result<Rendered, PlotError> {
     let started = std::time::Instant::now();
     let reporter = Reporter::new(quiet);
     let progress = |p| reporter.report(p);
     let rendered = RunData::load(dir).and_then(|run| {
+        check(&run)?;
         progress(Progress {
             stage: Stage::Read,
             done: 1,

@@ -2,7 +2,7 @@
 //! terminal, otherwise a plain line at each tenth of the work (logs and CI
 //! keep a short, readable record), nothing with `--quiet`.
 
-use std::io::{self, IsTerminal};
+use std::io::{self, IsTerminal, Write};
 
 /// A bar or plain lines, or nothing.
 #[derive(Debug)]
@@ -32,16 +32,22 @@ impl Progress {
         }
     }
 
-    /// Prints `line(percent)` for every tenth that `fraction` has passed, when
-    /// not on a terminal.
+    /// Prints `line(percent)` once when `fraction` has passed one or more
+    /// tenths since the last line, when not on a terminal. `percent` is
+    /// `fraction`'s own (rounded down), so that it agrees with whatever
+    /// count the line shows beside it: 1 of 3 is 33 %, not the 10, 20 and
+    /// 30 % it passed at once.
     pub fn tenths(&mut self, fraction: f64, line: impl Fn(u32) -> String) {
-        if !self.plain {
+        if !self.plain || self.next_tenth > 10 {
             return;
         }
-        while self.next_tenth <= 10 && fraction * 10.0 >= f64::from(self.next_tenth) - 1e-9 {
-            eprintln!("{}", line(self.next_tenth * 10));
-            self.next_tenth += 1;
+        let tenths = (fraction * 10.0 + 1e-9).floor();
+        if tenths.is_nan() || tenths < f64::from(self.next_tenth) {
+            return;
         }
+        let percent = (fraction * 100.0 + 1e-9).floor().clamp(0.0, 100.0) as u32;
+        let _ = writeln!(io::stderr(), "{}", line(percent));
+        self.next_tenth = tenths.min(10.0) as u32 + 1;
     }
 
     /// Clears the bar.

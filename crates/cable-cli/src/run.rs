@@ -11,8 +11,8 @@ use std::time::Instant;
 
 use cable_scenario::output as files;
 use cable_scenario::{
-    MAX_FRAMES, MAX_LINKS, MAX_OUTPUT_BYTES, MAX_RK4_STEPS, PRESETS, RunFlags, Scenario,
-    ScenarioError, preset_toml,
+    MAX_FRAMES, MAX_LINKS, MAX_OUTPUT_BYTES, MAX_RK4_STEPS, PRESETS, Overrides, RunFlags,
+    Scenario, preset_toml,
 };
 use clap::{Arg, ArgAction, ArgMatches, Command};
 
@@ -173,13 +173,19 @@ fn limits_help() -> String {
 
 /// A preset by name, else a file.
 pub fn load(arg: &str) -> Result<Scenario, Error> {
-    load_with(arg, &RunFlags::default())
+    load_with(arg, &RunFlags::default(), &Overrides::default())
 }
 
-/// [`load`] for a run with `flags`.
-fn load_with(arg: &str, flags: &RunFlags) -> Result<Scenario, Error> {
+/// [`load`] for a run with `flags`, `overrides` set in place of the
+/// scenario's values before it is validated (so that a flag can mend a file,
+/// and every check is of the run as it will be).
+pub(crate) fn load_with(
+    arg: &str,
+    flags: &RunFlags,
+    overrides: &Overrides,
+) -> Result<Scenario, Error> {
     if let Some(text) = preset_toml(arg) {
-        return Ok(Scenario::from_toml_with(text, arg, flags)?);
+        return Ok(Scenario::from_toml_overridden(text, arg, flags, overrides)?);
     }
     let path = Path::new(arg);
     if !path.exists() {
@@ -190,59 +196,52 @@ fn load_with(arg: &str, flags: &RunFlags) -> Result<Scenario, Error> {
             names.join(", ")
         )));
     }
-    Ok(Scenario::from_file_with(path, flags)?)
+    Ok(Scenario::from_file_overridden(path, flags, overrides)?)
 }
 
-/// Applies command-line overrides, then validates again.
-fn apply_overrides(
-    s: &mut Scenario,
-    m: &ArgMatches,
-    source: &str,
-    flags: &RunFlags,
-) -> Result<(), Error> {
-    let mut changed = Vec::new();
-    if let Some(&n) = m.get_one::<usize>("links") {
-        s.cable.links = n;
-        changed.push("--links");
+/// `--links`, `--duration`, `--frame-dt`, where the command has them.
+pub(crate) fn overrides(m: &ArgMatches) -> Overrides {
+    let has = |id: &str| m.try_contains_id(id).unwrap_or(false);
+    Overrides {
+        links: has("links")
+            .then(|| m.get_one::<usize>("links").copied())
+            .flatten(),
+        duration: has("duration")
+            .then(|| m.get_one::<f64>("duration").copied())
+            .flatten(),
+        frame_dt: has("frame-dt")
+            .then(|| m.get_one::<f64>("frame-dt").copied())
+            .flatten(),
     }
-    if let Some(&d) = m.get_one::<f64>("duration") {
-        s.simulation.duration = d;
-        changed.push("--duration");
-    }
-    if let Some(&f) = m.get_one::<f64>("frame-dt") {
-        s.simulation.frame_dt = f;
-        changed.push("--frame-dt");
-    }
-    if changed.is_empty() {
-        return Ok(());
-    }
-    let file = format!("{source} with {}", changed.join(" "));
-    s.validate_with(flags)
-        .map_err(|problems| ScenarioError::from_problems(&file, None, problems))?;
-    Ok(())
 }
 
 /// `cable check`: exit 0 and a one-line summary, or the error.
 pub fn check(m: &ArgMatches) -> Result<(), Error> {
     let arg = m.get_one::<String>("scenario").expect("required");
     let s = load(arg)?;
-    println!(
-        "{arg}: ok: `{}`, {} links, {} end, {} s in frames of {} s",
+    let line = format!(
+        "{arg}: ok: `{}`, {} links, {} end, {} s in frames of {} s\n",
         s.name,
         s.cable.links,
         s.end_kind(),
         s.simulation.duration,
         s.simulation.frame_dt
     );
-    Ok(())
+    Ok(crate::output::print(&line, "")?)
 }
 
 /// `cable presets`.
 pub fn presets() -> Result<(), Error> {
-    for (name, about) in PRESETS {
-        println!("{name:<12} {about}");
-    }
-    Ok(())
+    Ok(crate::output::print(&presets_text(), "")?)
+}
+
+/// The presets, one a line: the name, padded to the longest, and what it is.
+fn presets_text() -> String {
+    let width = PRESETS.iter().map(|(n, _)| n.chars().count()).max();
+    PRESETS
+        .iter()
+        .map(|(name, about)| format!("{name:<w$}  {about}\n", w = width.unwrap_or(0)))
+        .collect()
 }
 
 /// `cable init`.
@@ -255,8 +254,7 @@ pub fn init(m: &ArgMatches) -> Result<(), Error> {
             names.join(", ")
         ))
     })?;
-    print!("{text}");
-    Ok(())
+    Ok(crate::output::print(text, "")?)
 }
 
 /// `cable run`.
@@ -266,8 +264,7 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         tensions: m.get_flag("tensions"),
         allow_large_output: m.get_flag("allow-large-output"),
     };
-    let mut scenario = load_with(arg, &flags)?;
-    apply_overrides(&mut scenario, m, arg, &flags)?;
+    let scenario = load_with(arg, &flags, &overrides(m))?;
     let out = m
         .get_one::<String>("out")
         .map(PathBuf::from)
@@ -279,11 +276,21 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         )));
     }
     let prepared = prepare(&scenario, arg, m.get_flag("tensions"))?;
+    let pictures = scenario.output.pictures && !m.get_flag("no-pictures");
+    if pictures {
+        // Before anything is simulated or written: the frames will span
+        // t = 0 to the duration.
+        let end = match scenario.end_kind() {
+            cable_runtime::End::Free => cable_plot::End::Free,
+            cable_runtime::End::Fixed => cable_plot::End::Fixed,
+        };
+        let duration = scenario.simulation.duration;
+        crate::plot::check_interval(m, end, 0.0, duration, "of the run").map_err(Error::Usage)?;
+    }
     let options = RunOptions {
         quiet: m.get_flag("quiet"),
         keep_partial: m.get_flag("keep-partial"),
-        pictures: (scenario.output.pictures && !m.get_flag("no-pictures"))
-            .then(|| crate::plot::options(m)),
+        pictures: pictures.then(|| crate::plot::options(m)),
     };
     execute(&prepared, &out, &options)
 }

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use cable_runtime::analysis::statics::{Equilibrium, StaticsError};
 use cable_runtime::{CableParams, End, Motion};
 use cable_scenario::output::{self as files, Csv};
-use cable_scenario::{Scenario, ScenarioError, Shape};
+use cable_scenario::{RunFlags, Scenario, ScenarioError, Shape};
 use clap::{Arg, ArgMatches, Command};
 
 use crate::run;
@@ -128,20 +128,10 @@ pub fn command() -> Command {
     )
 }
 
-/// A scenario with `--links` applied and validated again.
+/// A scenario with `--links` set before it is validated.
 pub fn load(m: &ArgMatches) -> Result<(String, Scenario, CableParams), Error> {
     let arg = m.get_one::<String>("scenario").expect("required");
-    let mut s = run::load(arg)?;
-    if let Some(&n) = m.get_one::<usize>("links") {
-        s.cable.links = n;
-        s.validate().map_err(|problems| {
-            run::Error::Scenario(ScenarioError::from_problems(
-                &format!("{arg} with --links"),
-                None,
-                problems,
-            ))
-        })?;
-    }
+    let s = run::load_with(arg, &RunFlags::default(), &run::overrides(m))?;
     // A 3D scenario's equilibrium lies in a vertical plane (the current's,
     // or the initial shape's): it is solved there, then turned into it.
     let params = s
@@ -210,6 +200,15 @@ pub fn out_dir(m: &ArgMatches, s: &Scenario, tag: &str) -> Result<PathBuf, Error
         .unwrap_or_else(|| Path::new("out").join(format!("{}-{tag}", s.name)));
     crate::output::inspect_dir(&out)?;
     Ok(out)
+}
+
+/// What an output directory published before its summary is printed holds,
+/// for the error when stdout cannot be written.
+pub fn kept_note(out: &Path) -> String {
+    format!(
+        "; the output in {} is written whole and kept",
+        out.display()
+    )
 }
 
 /// `v` with `-0` written as `0`.
@@ -435,8 +434,17 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     })?;
     write(dir, files::SHAPE_PNG, png)?;
     aside.publish(true)?;
-    println!("{}: static equilibrium, {}", s.name, describe(&params, &eq));
-    println!(
+    // The summary on stdout, after the directory is in place: if stdout
+    // cannot take it, the directory is whole and stays.
+    let mut text = String::new();
+    macro_rules! report {
+        ($($arg:tt)*) => {{
+            text.push_str(&format!($($arg)*));
+            text.push('\n');
+        }};
+    }
+    report!("{}: static equilibrium, {}", s.name, describe(&params, &eq));
+    report!(
         "  platform y = {:.6} m ({})",
         eq.q[0],
         if eq.platform_free { "solved" } else { "held" }
@@ -445,9 +453,9 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         .anchor_tension()
         .map(|a| format!(", anchor tension {a:.3} N"))
         .unwrap_or_default();
-    println!("  top tension {:.3} N{anchor}", t.top_tension());
+    report!("  top tension {:.3} N{anchor}", t.top_tension());
     if let Some(td) = touchdown(&params, &nodes) {
-        println!(
+        report!(
             "  on the seabed from node {} at ({:.3}, {:.3}) m: {:.3} m of line on the bottom",
             td.0, td.1[0], td.1[1], td.2
         );
@@ -462,14 +470,14 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
             String::new()
         };
         let [x, z] = nodes[params.n()];
-        println!(
+        report!(
             "  in the current U = {}{shear} m/s: end node at ({:.3}, {:.3}) m",
             current.surface,
             tidy(x),
             tidy(z)
         );
     }
-    println!(
+    report!(
         "  residual {:.2e} (scaled; {:.2e} N m, {:.2e} m), {} Newton iterations, \
          {} continuation step{}, {}",
         eq.residual,
@@ -480,10 +488,11 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         if eq.continuation_steps == 1 { "" } else { "s" },
         if eq.stable { "stable" } else { "UNSTABLE" }
     );
-    println!(
+    report!(
         "  wrote {}/{{shape.csv,tensions.csv,static.json,shape.png}}",
         out.display()
     );
+    crate::output::print(&text, &kept_note(&out))?;
     if !eq.stable {
         eprintln!(
             "warning: {}: this equilibrium is unstable (the stiffness is not positive definite)",

@@ -16,13 +16,20 @@ const MAX_BLOCKS: usize = 32;
 /// a row up for): far more than can be told apart.
 pub const MAX_OVERLAY: usize = 100_000;
 
+/// How many intervals after the first configuration `frames.png` overlays
+/// between `t0` and `t1` (NaN for no interval): its configurations less one,
+/// refused from [`MAX_OVERLAY`] on.
+pub fn overlay_steps(t0: f64, t1: f64, interval: f64) -> f64 {
+    (t1 - t0) / interval + 1e-6
+}
+
 /// The rows nearest `t0, t0 + interval, ...` up to the last row; an error
 /// (naming `frames`, the path of `frames.csv`) if there would be more than
 /// [`MAX_OVERLAY`] of those times.
 pub fn overlay_rows(run: &RunData, interval: f64, frames: &str) -> Result<Vec<usize>, PlotError> {
     let t0 = run.t[0];
     let t1 = run.t[run.rows() - 1];
-    let times = (t1 - t0) / interval + 1e-6;
+    let times = overlay_steps(t0, t1, interval);
     if times.is_nan() || times >= MAX_OVERLAY as f64 {
         return Err(PlotError::Options(format!(
             "an interval of {} over t = {t0} s (data row 1) to {t1} s (data row {}) of {frames} \

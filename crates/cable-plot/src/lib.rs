@@ -71,6 +71,7 @@ use std::time::{Duration, Instant};
 
 pub use bed::Bed;
 pub use data::{DIMENSIONS, End, MAX_MAGNITUDE, RunData, Series};
+pub use frames::{MAX_OVERLAY, overlay_steps};
 pub use projection::{OBLIQUE_VIEW, Pane, Projection};
 
 /// The file names written into the output directory.

@@ -74,12 +74,34 @@ impl ScenarioError {
 
     /// Validation's problems, with the line of each field in `text` if given.
     pub fn from_problems(file: &str, text: Option<&str>, problems: Vec<Problem>) -> Self {
+        Self::from_problems_overridden(file, text, problems, &[])
+    }
+
+    /// [`ScenarioError::from_problems`] of a scenario whose `overridden`
+    /// fields were set in place of the text's ([`Overrides`]): a problem at
+    /// one of them has no line of the text and says where its value came from.
+    fn from_problems_overridden(
+        file: &str,
+        text: Option<&str>,
+        problems: Vec<Problem>,
+        overridden: &[&str],
+    ) -> Self {
         let mut diagnostics: Vec<Diagnostic> = problems
             .into_iter()
-            .map(|p| Diagnostic {
-                line: text.and_then(|t| locate(t, &p.field)),
-                field: Some(p.field),
-                message: p.message,
+            .map(|p| {
+                if overridden.contains(&p.field.as_str()) {
+                    Diagnostic {
+                        line: None,
+                        message: format!("{} (the value given on the command line)", p.message),
+                        field: Some(p.field),
+                    }
+                } else {
+                    Diagnostic {
+                        line: text.and_then(|t| locate(t, &p.field)),
+                        field: Some(p.field),
+                        message: p.message,
+                    }
+                }
             })
             .collect();
         diagnostics.sort_by_key(|d| d.line.unwrap_or(usize::MAX));
@@ -103,6 +125,41 @@ impl ScenarioError {
     }
 }
 
+/// Values given on the command line in place of a scenario file's (`cable
+/// run --links --duration --frame-dt`). They are set before the scenario is
+/// validated, so that it is checked, and its problems told, as it will run:
+/// a flag can mend a file, and a problem at an overridden field names no
+/// line of the file but the command line.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Overrides {
+    /// `cable.links`.
+    pub links: Option<usize>,
+    /// `simulation.duration`, s.
+    pub duration: Option<f64>,
+    /// `simulation.frame_dt`, s.
+    pub frame_dt: Option<f64>,
+}
+
+impl Overrides {
+    /// Sets the values given on `s`; the dotted fields set.
+    pub fn apply(&self, s: &mut Scenario) -> Vec<&'static str> {
+        let mut set = Vec::new();
+        if let Some(n) = self.links {
+            s.cable.links = n;
+            set.push("cable.links");
+        }
+        if let Some(d) = self.duration {
+            s.simulation.duration = d;
+            set.push("simulation.duration");
+        }
+        if let Some(f) = self.frame_dt {
+            s.simulation.frame_dt = f;
+            set.push("simulation.frame_dt");
+        }
+        set
+    }
+}
+
 impl Scenario {
     /// Parses and validates TOML text; `file` names it in errors. Relative
     /// paths in it (`platform.track`) are read from the current directory.
@@ -112,11 +169,34 @@ impl Scenario {
 
     /// [`Scenario::from_toml`] for a run with `flags`.
     pub fn from_toml_with(text: &str, file: &str, flags: &RunFlags) -> Result<Self, ScenarioError> {
-        let scenario = Self::parse(text, file)?;
-        scenario
-            .validate_with(flags)
-            .map_err(|problems| ScenarioError::from_problems(file, Some(text), problems))?;
+        Self::from_toml_overridden(text, file, flags, &Overrides::default())
+    }
+
+    /// [`Scenario::from_toml_with`] with `overrides` set in place of the
+    /// text's values before the scenario is validated.
+    pub fn from_toml_overridden(
+        text: &str,
+        file: &str,
+        flags: &RunFlags,
+        overrides: &Overrides,
+    ) -> Result<Self, ScenarioError> {
+        let mut scenario = Self::parse(text, file)?;
+        scenario.validate_overridden(file, text, flags, overrides)?;
         Ok(scenario)
+    }
+
+    /// Sets `overrides`, then validates; problems are located in `text`.
+    fn validate_overridden(
+        &mut self,
+        file: &str,
+        text: &str,
+        flags: &RunFlags,
+        overrides: &Overrides,
+    ) -> Result<(), ScenarioError> {
+        let overridden = overrides.apply(self);
+        self.validate_with(flags).map_err(|problems| {
+            ScenarioError::from_problems_overridden(file, Some(text), problems, &overridden)
+        })
     }
 
     /// Parses TOML text without the physical checks.
@@ -144,6 +224,16 @@ impl Scenario {
     /// file (`platform.track`) are read from its directory
     /// ([`Scenario::source_dir`]).
     pub fn from_file_with(path: &Path, flags: &RunFlags) -> Result<Self, ScenarioError> {
+        Self::from_file_overridden(path, flags, &Overrides::default())
+    }
+
+    /// [`Scenario::from_file_with`] with `overrides` set in place of the
+    /// file's values before the scenario is validated.
+    pub fn from_file_overridden(
+        path: &Path,
+        flags: &RunFlags,
+        overrides: &Overrides,
+    ) -> Result<Self, ScenarioError> {
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Unreadable {
             file: file.clone(),
@@ -151,9 +241,7 @@ impl Scenario {
         })?;
         let mut scenario = Self::parse(&text, &file)?;
         scenario.source_dir = Some(path.parent().unwrap_or(Path::new("")).to_path_buf());
-        scenario
-            .validate_with(flags)
-            .map_err(|problems| ScenarioError::from_problems(&file, Some(&text), problems))?;
+        scenario.validate_overridden(&file, &text, flags, overrides)?;
         Ok(scenario)
     }
 

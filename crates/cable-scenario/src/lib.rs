@@ -30,7 +30,7 @@ pub mod validate;
 mod validate3d;
 mod validate_seabed;
 
-pub use error::{Diagnostic, ScenarioError};
+pub use error::{Diagnostic, Overrides, ScenarioError};
 pub use limits::{BYTES_PER_VALUE, MAX_FRAMES, MAX_OUTPUT_BYTES, MAX_RK4_STEPS};
 pub use presets::{PRESETS, preset_toml};
 pub use schema::{
