@@ -170,34 +170,28 @@ pub enum Error {
         line: usize,
     },
     /// Nothing but blank lines.
-    #[error(
-        "{file}: the file is empty: expected a header row naming the columns \
-         y, th1..th{links}, yd, thd1..thd{links}"
-    )]
+    #[error("{file}: the file is empty: expected a header row naming the columns {columns}")]
     Empty {
         /// The file.
         file: String,
-        /// `--links`.
-        links: usize,
+        /// The columns needed ([`columns_needed`]).
+        columns: String,
     },
     /// The first line holds numbers, not column names.
     #[error(
         "{file}: line {line}: missing header row: the first line holds numbers, \
-         but it must name the columns (y, th1..th{links}, yd, thd1..thd{links})"
+         but it must name the columns ({columns})"
     )]
     NoHeader {
         /// The file.
         file: String,
         /// 1-based line of the would-be header.
         line: usize,
-        /// `--links`.
-        links: usize,
+        /// The columns needed ([`columns_needed`]).
+        columns: String,
     },
     /// A needed column is not in the header.
-    #[error(
-        "{file}: line {line} (header): missing column `{column}` \
-         (--links {links} needs y, th1..th{links}, yd, thd1..thd{links})"
-    )]
+    #[error("{file}: line {line} (header): missing column `{column}` ({given} needs {columns})")]
     MissingColumn {
         /// The file.
         file: String,
@@ -205,8 +199,10 @@ pub enum Error {
         line: usize,
         /// The column's name.
         column: String,
-        /// `--links`.
-        links: usize,
+        /// The options that set the columns: `--links N`, with `--dimensions 3`.
+        given: String,
+        /// The columns needed ([`columns_needed`]).
+        columns: String,
     },
     /// A needed column is named twice.
     #[error(
@@ -489,6 +485,23 @@ fn state_columns(n: usize, dims: u8) -> (Vec<String>, Vec<String>) {
     (q, qd)
 }
 
+/// The columns a state needs, for messages: `y, th1..thN, yd, thd1..thdN`,
+/// in 3D `px, py, pz, e1x, e1y, e1z..eNx, eNy, eNz` and the same with `d`.
+fn columns_needed(n: usize, dims: u8) -> String {
+    if dims == 3 {
+        let q = |d: &str| {
+            let first = format!("px{d}, py{d}, pz{d}, e1x{d}, e1y{d}, e1z{d}");
+            if n == 1 {
+                first
+            } else {
+                format!("{first}..e{n}x{d}, e{n}y{d}, e{n}z{d}")
+            }
+        };
+        return format!("{}, {}", q(""), q("d"));
+    }
+    format!("y, th1..th{n}, yd, thd1..thd{n}")
+}
+
 /// The fields of one CSV line: split at commas, trimmed, surrounding double
 /// quotes removed (quoted commas are not supported: the data are numbers).
 fn fields(line: &str) -> Vec<&str> {
@@ -514,7 +527,7 @@ impl Table {
         let Some((header_line, header)) = lines.next() else {
             return Err(Error::Empty {
                 file: file.to_owned(),
-                links: n,
+                columns: columns_needed(n, dims),
             });
         };
         let names = fields(header);
@@ -525,7 +538,7 @@ impl Table {
             return Err(Error::NoHeader {
                 file: file.to_owned(),
                 line: header_line,
-                links: n,
+                columns: columns_needed(n, dims),
             });
         }
         let index = |column: &String| -> Result<usize, Error> {
@@ -546,7 +559,12 @@ impl Table {
                     file: file.to_owned(),
                     line: header_line,
                     column: column.clone(),
-                    links: n,
+                    given: if dims == 3 {
+                        format!("--links {n} --dimensions 3")
+                    } else {
+                        format!("--links {n}")
+                    },
+                    columns: columns_needed(n, dims),
                 }),
             }
         };

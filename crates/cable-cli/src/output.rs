@@ -585,6 +585,25 @@ impl Aside {
     }
 }
 
+/// Removes `target` when it is an earlier output of cable ([`inspect_dir`]:
+/// its manifest lists everything in it), or an empty directory: renamed
+/// aside first, as [`Aside::publish`] does an old output, so that it never
+/// stays half-removed under its own name. `Ok(false)` when there is none;
+/// [`Error::Refused`] for anything cable did not write, which is left alone.
+pub fn remove_output(target: &Path) -> Result<bool, Error> {
+    let _aside = registry();
+    match inspect_dir(target)? {
+        Existing::Absent => Ok(false),
+        Existing::Empty | Existing::Output(_) => {
+            let old = sibling(target, "old");
+            remove_any(&old);
+            fs::rename(target, &old).map_err(io_error(target))?;
+            fs::remove_dir_all(&old).map_err(io_error(&old))?;
+            Ok(true)
+        }
+    }
+}
+
 impl Drop for Aside {
     fn drop(&mut self) {
         if !self.done {

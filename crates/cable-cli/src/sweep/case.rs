@@ -107,6 +107,26 @@ impl Base {
         }
     }
 
+    /// Whether `key` takes whole numbers only (`cable.links`,
+    /// `output.max_bytes`): set to `1` it reads, set to `1.5` it is of the
+    /// wrong type (a float where an integer belongs).
+    pub fn takes_integers(&self, key: &str) -> bool {
+        let type_error = |value: &str| {
+            let mut table = self.table.clone();
+            if set_key(&mut table, key, value).is_err() {
+                return None;
+            }
+            let text = toml::to_string(&table).ok()?;
+            Some(match Scenario::parse(&text, &self.source) {
+                Err(e) => e.diagnostics().iter().any(|d| {
+                    d.field.as_deref() == Some(key) && d.message.starts_with("invalid type")
+                }),
+                Ok(_) => false,
+            })
+        };
+        type_error("1") == Some(false) && type_error("1.5") == Some(true)
+    }
+
     /// The scenario's `name`.
     pub fn name(&self) -> &str {
         self.table

@@ -157,6 +157,20 @@ pub type Cases = Vec<(usize, Vec<(String, String)>)>;
 /// The cases of `axes` over `base` that `shard` runs; a key that `base` has
 /// not is a usage error.
 pub fn plan(base: &Base, axes: &[Axis], shard: Shard) -> Result<Cases, RunError> {
+    Ok(plan_all(base, axes)?
+        .into_iter()
+        .filter(|(k, _)| shard.runs(*k))
+        .collect())
+}
+
+/// Every case of `axes` over `base`, whatever the shard.
+fn plan_all(base: &Base, axes: &[Axis]) -> Result<Cases, RunError> {
+    let axes: Vec<Axis> = axes
+        .iter()
+        .map(|a| whole_numbers(base, a))
+        .collect::<Result<_, _>>()
+        .map_err(RunError::Usage)?;
+    let axes = axes.as_slice();
     for (i, axis) in axes.iter().enumerate() {
         if axes[..i].iter().any(|a| a.key == axis.key) {
             return Err(RunError::Usage(format!(
@@ -168,11 +182,38 @@ pub fn plan(base: &Base, axes: &[Axis], shard: Shard) -> Result<Cases, RunError>
             .map_err(RunError::Usage)?;
     }
     let cases = product(axes).map_err(RunError::Usage)?;
-    Ok(cases
-        .into_iter()
-        .enumerate()
-        .filter(|(k, _)| shard.runs(*k))
-        .collect())
+    Ok(cases.into_iter().enumerate().collect())
+}
+
+/// `axis` with its numbers written as integers where its key takes whole
+/// numbers only (`cable.links=10..20:5` reads 10.0, 15.0, 20.0: 10, 15,
+/// 20); a number that is not whole is refused before anything runs.
+fn whole_numbers(base: &Base, axis: &Axis) -> Result<Axis, String> {
+    let floats: Vec<usize> = (0..axis.values.len())
+        .filter(|&i| matches!(toml_value(&axis.values[i]), toml::Value::Float(_)))
+        .collect();
+    if floats.is_empty() || !base.takes_integers(&axis.key) {
+        return Ok(axis.clone());
+    }
+    let mut values = axis.values.clone();
+    for i in floats {
+        let toml::Value::Float(v) = toml_value(&values[i]) else {
+            continue;
+        };
+        // Whole and within f64's exact integers (2^53).
+        if v.fract() != 0.0 || v.abs() > 9_007_199_254_740_992.0 {
+            return Err(format!(
+                "--set {}: `{}` takes whole numbers, but {} is not one (a range a..b:step \
+                 over it needs a whole start, end and step)",
+                axis.key, axis.key, values[i]
+            ));
+        }
+        values[i] = format!("{}", v as i64);
+    }
+    Ok(Axis {
+        key: axis.key.clone(),
+        values,
+    })
 }
 
 /// `cable sweep`.
@@ -194,6 +235,7 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
     let base = Base::load(arg)?;
+    let all = plan_all(&base, &axes)?.len();
     let cases = plan(&base, &axes, shard)?;
     let out = match m.get_one::<String>("out") {
         Some(o) => PathBuf::from(o),
@@ -219,6 +261,7 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     if let Ok(p) = progress.lock() {
         p.done();
     }
+    remove_stale_cases(&out.join("cases"), all, shard, keep.is_some())?;
     let keys: Vec<&str> = axes.iter().map(|a| a.key.as_str()).collect();
     write_summary(&summary, &keys, &rows)?;
     let failed = rows
@@ -346,6 +389,50 @@ fn prepare_dir(out: &Path) -> Result<(), RunError> {
         // Another shard's, or an earlier sweep's.
         Err(e) if e.kind() == io::ErrorKind::AlreadyExists => {}
         Err(e) => return Err(io_err(&marker)(e)),
+    }
+    Ok(())
+}
+
+/// Removes from `cases` (DIR/cases) the case directories of an earlier sweep
+/// that this one does not write, so that DIR holds this sweep's cases alone:
+/// those past its `all` cases, or every one without `keep`. Each shard
+/// removes only the cases it would run (`k mod N = I`), so that shards
+/// sharing DIR do not race. Only what cable wrote goes: a `K` that is not
+/// cable's output, and any other name, is left, with a warning; `cases`
+/// itself goes once empty.
+fn remove_stale_cases(cases: &Path, all: usize, shard: Shard, keep: bool) -> Result<(), RunError> {
+    let entries = match fs::read_dir(cases) {
+        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(()),
+        Err(cause) => {
+            return Err(RunError::Output {
+                path: cases.display().to_string(),
+                cause,
+            });
+        }
+        Ok(entries) => entries,
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let Some(k) = name.to_str().and_then(|n| n.parse::<usize>().ok()) else {
+            continue;
+        };
+        if k.to_string() != name.to_string_lossy() || !shard.runs(k) || (keep && k < all) {
+            continue;
+        }
+        match crate::output::remove_output(&entry.path()) {
+            Ok(_) => {}
+            Err(crate::output::Error::Refused { path, reason }) => {
+                let _ = writeln!(
+                    io::stderr(),
+                    "warning: {path}: {reason}; not this sweep's, left alone"
+                );
+            }
+            Err(e) => return Err(e.into()),
+        }
+    }
+    if !keep {
+        // Only if empty: anything left in it is not this sweep's to remove.
+        let _ = fs::remove_dir(cases);
     }
     Ok(())
 }
