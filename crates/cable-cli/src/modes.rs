@@ -201,7 +201,12 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     );
     report!(
         "{:>5} {:>12} {:>12} {:>12}  {:<9} {:>6}",
-        "mode", "ω (rad/s)", "period (s)", "f (Hz)", "main DOF", "share"
+        "mode",
+        "ω (rad/s)",
+        "period (s)",
+        "f (Hz)",
+        "main DOF",
+        "share"
     );
     for (i, (mode, out)) in shown_all.iter().enumerate() {
         report!(

@@ -11,8 +11,8 @@ use std::time::Instant;
 
 use cable_scenario::output as files;
 use cable_scenario::{
-    MAX_FRAMES, MAX_LINKS, MAX_OUTPUT_BYTES, MAX_RK4_STEPS, PRESETS, Overrides, RunFlags,
-    Scenario, preset_toml,
+    MAX_FRAMES, MAX_LINKS, MAX_OUTPUT_BYTES, MAX_RK4_STEPS, Overrides, PRESETS, RunFlags, Scenario,
+    preset_toml,
 };
 use clap::{Arg, ArgAction, ArgMatches, Command};
 

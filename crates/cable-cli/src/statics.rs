@@ -457,7 +457,10 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     if let Some(td) = touchdown(&params, &nodes) {
         report!(
             "  on the seabed from node {} at ({:.3}, {:.3}) m: {:.3} m of line on the bottom",
-            td.0, td.1[0], td.1[1], td.2
+            td.0,
+            td.1[0],
+            td.1[1],
+            td.2
         );
     }
     let current = params.hydro.current;

@@ -425,3 +425,54 @@ fn help_describes_the_commands() {
     let none = cable(&[]);
     assert_eq!(none.status.code(), Some(2));
 }
+
+#[test]
+fn a_3d_run_names_the_3d_columns_it_needs() {
+    let dir = TempDir::new("3d-columns");
+    let planar = dir.0.join("planar.csv");
+    std::fs::write(&planar, "y,th1,yd,thd1\n0,0,0,0\n").unwrap();
+    let numbers = dir.0.join("numbers.csv");
+    std::fs::write(&numbers, "1,2,3\n").unwrap();
+    let empty = dir.0.join("empty.csv");
+    std::fs::write(&empty, "").unwrap();
+    for (file, says) in [
+        (
+            &planar,
+            "missing column `px` (--links 1 --dimensions 3 needs px, py, pz, e1x, e1y, e1z, pxd, pyd, pzd, e1xd, e1yd, e1zd)",
+        ),
+        (&numbers, "missing header row"),
+        (&empty, "the file is empty"),
+    ] {
+        let out = cable(&[
+            "accel",
+            "--links",
+            "1",
+            "--end",
+            "free",
+            "--dimensions",
+            "3",
+            "--states",
+            file.to_str().unwrap(),
+        ]);
+        let stderr = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{stderr}");
+        assert!(stderr.contains(says), "{says:?} not in {stderr:?}");
+        assert!(stderr.contains("e1zd"), "3D names: {stderr}");
+        assert!(!stderr.contains("th1"), "no planar names: {stderr}");
+    }
+    // The planar hint is unchanged.
+    let out = cable(&[
+        "accel",
+        "--links",
+        "2",
+        "--end",
+        "free",
+        "--states",
+        numbers.to_str().unwrap(),
+    ]);
+    assert!(
+        text(&out.stderr).contains("y, th1..th2, yd, thd1..thd2"),
+        "{}",
+        text(&out.stderr)
+    );
+}

@@ -174,3 +174,58 @@ fn run_draws_the_seabed_of_a_scenario_that_has_one() {
     expect_code(&cable(&["plot", arg(&out), "--quiet"]), 0, "cable plot");
     assert_eq!(fs::read(out.join("frames.png")).unwrap(), before);
 }
+
+/// The names in `dir` and beside it (`.out.partial-*` would show there).
+fn listing(dir: &std::path::Path) -> Vec<String> {
+    let mut names: Vec<String> = [dir, dir.parent().unwrap()]
+        .iter()
+        .flat_map(|d| fs::read_dir(d).unwrap())
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn plot_refuses_a_too_fine_interval_naming_it_and_the_frames_read() {
+    let dir = TempDir::new("fine");
+    let out = short_run(&dir);
+    let before = listing(&out);
+    let plot = cable(&["plot", arg(&out), "--interval", "1e-9"]);
+    expect_code(&plot, 2, "cable plot --interval 1e-9");
+    let stderr = text(&plot.stderr);
+    assert!(stderr.contains("--interval 1e-9:"), "as typed: {stderr}");
+    let frames = out.join("frames.csv");
+    assert!(
+        stderr.contains(&frames.display().to_string()),
+        "names {}: {stderr}",
+        frames.display()
+    );
+    assert!(!stderr.contains(".partial"), "no temporary path: {stderr}");
+    assert!(!stderr.contains("interval of 0 s"), "{stderr}");
+    assert_eq!(listing(&out), before, "nothing drawn or left aside");
+}
+
+#[test]
+fn gif_progress_lines_agree_with_their_counts() {
+    let dir = TempDir::new("gif-progress");
+    let out = short_run(&dir);
+    // Not quiet, and stderr is not a terminal: a plain line at the tenths.
+    let plot = cable(&["plot", arg(&out), "--speed", "0.1"]);
+    expect_code(&plot, 0, "cable plot");
+    let stderr = text(&plot.stderr);
+    let mut seen = 0;
+    for line in stderr.lines().filter(|l| l.starts_with("animation.gif: ")) {
+        // animation.gif: D of T frames (P%)
+        let words: Vec<&str> = line.split_whitespace().collect();
+        let done: u64 = words[1].parse().unwrap();
+        let total: u64 = words[3].parse().unwrap();
+        let percent: u64 = words[5]
+            .trim_matches(|c| c == '(' || c == ')' || c == '%')
+            .parse()
+            .unwrap();
+        assert_eq!(percent, 100 * done / total, "{line}");
+        seen += 1;
+    }
+    assert!(seen >= 1, "progress lines: {stderr}");
+}

@@ -7,7 +7,10 @@ use std::fs;
 use std::path::Path;
 
 use crate::common;
-use common::{TempDir, arg, cable, expect_code, text};
+use common::{
+    TempDir, arg, cable, cable_to_closed_pipe, cable_to_full, expect_code, expect_stdout_error,
+    text,
+};
 
 impl TempDir {
     /// The names in the directory, sorted.
@@ -306,7 +309,9 @@ fn bad_overrides_are_rejected_naming_the_field() {
         ]);
         expect_code(&run, 2, &format!("{flag} {value}"));
         let stderr = text(&run.stderr);
-        let wanted = format!("error: paper-free with {flag}: `{field}`: {says}\n");
+        // The value is the command line's, not a line of the preset's.
+        let wanted =
+            format!("error: paper-free: `{field}`: {says} (the value given on the command line)\n");
         assert_eq!(stderr, wanted, "{flag} {value}");
         assert!(!out.exists(), "{flag} {value} wrote {}", out.display());
     }
@@ -661,4 +666,236 @@ fn the_output_section_chooses_tensions_and_pictures() {
             "tensions.csv"
         ]
     );
+}
+
+/// `cable run FILE ARGS --out DIR/out -q --no-pictures` of `toml` (written to
+/// DIR/FILE), which must succeed; its run.json.
+fn run_file_ok(dir: &TempDir, name: &str, toml: &str, args: &[&str]) -> serde_json::Value {
+    let file = dir.join(name);
+    fs::write(&file, toml).unwrap();
+    let out = dir.join("out");
+    let _ = fs::remove_dir_all(&out);
+    let mut all = vec!["run", arg(&file)];
+    all.extend(args);
+    all.extend(["--out", arg(&out), "-q", "--no-pictures"]);
+    let run = cable(&all);
+    expect_code(&run, 0, &format!("{name} {args:?}"));
+    run_json(&out)
+}
+
+#[test]
+fn overrides_are_applied_before_the_file_is_validated() {
+    let dir = TempDir::new("override-first");
+    // A duration too long for the file alone, mended by --duration.
+    let (long, _) = with_line("simulation", "duration", "duration = 1e9");
+    let alone = dir.join("long-alone.toml");
+    fs::write(&alone, &long).unwrap();
+    let check = cable(&["check", arg(&alone)]);
+    expect_code(&check, 2, "the file alone is too long a run");
+    let record = run_file_ok(&dir, "long.toml", &long, &["--duration", "1"]);
+    let sim = &record["scenario"]["simulation"];
+    assert_eq!(sim["duration"].as_f64(), Some(1.0), "run.json: {sim}");
+    let frames = fs::read_to_string(dir.join("out").join("frames.csv")).unwrap();
+    let dt = sim["frame_dt"].as_f64().unwrap();
+    assert_eq!(rows(&frames), (1.0 / dt).round() as usize + 1);
+
+    // A frame interval longer than the file's duration, mended by both.
+    let (coarse, _) = with_line("simulation", "frame_dt", "frame_dt = 40");
+    let record = run_file_ok(
+        &dir,
+        "coarse.toml",
+        &coarse,
+        &["--frame-dt", "0.01", "--duration", "1"],
+    );
+    let sim = &record["scenario"]["simulation"];
+    assert_eq!(sim["frame_dt"].as_f64(), Some(0.01), "run.json: {sim}");
+    assert_eq!(sim["duration"].as_f64(), Some(1.0), "run.json: {sim}");
+
+    // Only --duration: the problem is the file's frame_dt (its line), set
+    // against the duration of the command line.
+    let file = dir.join("coarse.toml");
+    let out = dir.join("refused");
+    let run = cable(&[
+        "run",
+        arg(&file),
+        "--duration",
+        "1",
+        "--out",
+        arg(&out),
+        "-q",
+    ]);
+    expect_code(&run, 2, "frame_dt 40 against --duration 1");
+    let stderr = text(&run.stderr);
+    let line = line_of(&coarse, "simulation", "frame_dt");
+    assert!(
+        stderr.contains(&format!(
+            "{}:{line}: `simulation.frame_dt`: 40 is longer than the duration 1",
+            file.display()
+        )),
+        "{stderr}"
+    );
+    assert!(!out.exists());
+}
+
+#[test]
+fn an_override_shortens_the_run_a_track_must_cover() {
+    let dir = TempDir::new("override-track");
+    // A 10 s path for a 60 s file: refused as it stands, fine for 3 s.
+    let track: String = std::iter::once("t,x,y,z\n".to_owned())
+        .chain((0..=100).map(|i| {
+            let t = f64::from(i) * 0.1;
+            format!("{t},{},0,{}\n", 0.1 * t.sin(), -0.1 * t.cos() + 0.1)
+        }))
+        .collect();
+    fs::write(dir.join("ship.csv"), track).unwrap();
+    let init = cable(&["init", "tether-crossflow"]);
+    let toml: String = text(&init.stdout)
+        .lines()
+        .filter(|l| !l.starts_with("surge =") && !l.starts_with("heave ="))
+        .map(|l| {
+            if l.starts_with("motion = ") {
+                "motion = \"prescribed\"\ntrack = \"ship.csv\"\n".to_owned()
+            } else {
+                format!("{l}\n")
+            }
+        })
+        .collect();
+    let file = dir.join("ship.toml");
+    fs::write(&file, &toml).unwrap();
+    let check = cable(&["check", arg(&file)]);
+    expect_code(&check, 2, "a 10 s track for a 60 s run");
+    assert!(
+        text(&check.stderr).contains("t = 0 to 60 s"),
+        "{}",
+        text(&check.stderr)
+    );
+    let record = run_file_ok(
+        &dir,
+        "ship.toml",
+        &toml,
+        &["--duration", "3", "--frame-dt", "0.5"],
+    );
+    assert_eq!(
+        record["scenario"]["simulation"]["duration"].as_f64(),
+        Some(3.0)
+    );
+}
+
+#[test]
+fn an_output_limit_is_checked_against_the_frames_asked_for() {
+    let dir = TempDir::new("override-bytes");
+    let base = paper_free();
+    let line = header_line(&base, "output");
+    // paper-free writes 6001 frames of 132 values; 1 MB holds a few hundred.
+    let toml = insert_line(&base, line + 1, "max_bytes = 1000000");
+    let file = dir.join("small.toml");
+    fs::write(&file, &toml).unwrap();
+    let out = dir.join("out");
+    let run = cable(&[
+        "run",
+        arg(&file),
+        "--duration",
+        "5",
+        "--out",
+        arg(&out),
+        "-q",
+    ]);
+    expect_code(&run, 2, "--duration 5 is still too much for 1 MB");
+    let stderr = text(&run.stderr);
+    // 5 s in frames of 0.005 s: 1001 frames, not the file's 6001.
+    assert!(stderr.contains("1001 frames of "), "{stderr}");
+    assert!(!stderr.contains("6001"), "{stderr}");
+    assert!(!out.exists());
+    let record = run_file_ok(&dir, "small.toml", &toml, &["--duration", "0.5"]);
+    assert_eq!(
+        record["scenario"]["simulation"]["duration"].as_f64(),
+        Some(0.5)
+    );
+}
+
+#[test]
+fn a_picture_interval_too_fine_is_refused_before_anything_runs() {
+    let dir = TempDir::new("interval");
+    let out = dir.join("out");
+    for (typed, says) in [
+        ("1e-9", "--interval 1e-9"),
+        ("0.000001", "--interval 0.000001"),
+    ] {
+        let run = cable(&[
+            "run",
+            "mooring-seabed",
+            "--duration",
+            "3",
+            "--interval",
+            typed,
+            "--out",
+            arg(&out),
+            "-q",
+        ]);
+        expect_code(&run, 2, &format!("--interval {typed}"));
+        let stderr = text(&run.stderr);
+        assert!(stderr.contains(says), "the value as typed: {stderr}");
+        assert!(stderr.contains("frames.png"), "{stderr}");
+        assert!(!stderr.contains(".partial"), "no temporary path: {stderr}");
+        assert!(!stderr.contains("interval of 0 s"), "{stderr}");
+        assert!(!out.exists(), "--interval {typed}: nothing written");
+        assert_no_siblings(&out);
+    }
+    assert!(dir.names().is_empty(), "{:?}", dir.names());
+}
+
+#[test]
+fn stdout_that_cannot_be_written_is_exit_1_not_a_panic() {
+    for args in [
+        &["init", "paper-free"][..],
+        &["presets"],
+        &["check", "paper-free"],
+    ] {
+        if let Some(full) = cable_to_full(args) {
+            expect_stdout_error(&full, &format!("{args:?} > /dev/full"));
+        }
+        // A reader that has gone (`| head`): quietly done, as for `accel`.
+        let closed = cable_to_closed_pipe(args);
+        expect_code(&closed, 0, &format!("{args:?} | (closed)"));
+        assert!(
+            closed.stderr.is_empty(),
+            "{args:?}: {}",
+            text(&closed.stderr)
+        );
+    }
+}
+
+#[test]
+fn presets_are_in_columns_and_all_in_the_readme() {
+    let list = cable(&["presets"]);
+    expect_code(&list, 0, "cable presets");
+    let listing = text(&list.stdout);
+    let mut starts = Vec::new();
+    let mut names = Vec::new();
+    for line in listing.lines() {
+        let name = line.split_whitespace().next().unwrap();
+        let rest = line[name.len()..].trim_start();
+        starts.push(line.len() - rest.len());
+        names.push(name.to_owned());
+    }
+    assert_eq!(names.len(), 7, "{listing}");
+    assert!(starts.iter().all(|&s| s == starts[0]), "aligned: {listing}");
+    let readme =
+        fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
+    let at = readme
+        .find("    cable presets ")
+        .expect("README shows `cable presets`");
+    let comment: String = readme[at..]
+        .lines()
+        .take_while(|l| l.starts_with("    cable presets") || l.trim_start().starts_with('#'))
+        .collect();
+    for name in &names {
+        let listed = comment
+            .split(|c: char| c == ',' || c.is_whitespace())
+            .any(|w| w == name);
+        assert!(
+            listed,
+            "README's `cable presets` comment lists {name}: {comment}"
+        );
+    }
 }

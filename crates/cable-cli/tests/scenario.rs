@@ -223,10 +223,30 @@ fn runs_without_end_are_refused_up_front() {
         ]);
         expect_code(&run, 2, &format!("{flag} {value}"));
         let stderr = text(&run.stderr);
-        assert!(
-            stderr.starts_with(&format!("error: paper-free with {flag}: `{field}`: ")),
-            "{stderr}"
-        );
+        if field == "simulation.frame_dt" && flag == "--duration" {
+            // The preset's frame_dt (its line) against the duration given.
+            let text = preset("paper-free");
+            let line = 1 + text
+                .lines()
+                .position(|l| l.starts_with("frame_dt = "))
+                .unwrap();
+            assert!(
+                stderr.starts_with(&format!(
+                    "error: paper-free:{line}: `{field}`: 1000000000000 s "
+                )),
+                "{stderr}"
+            );
+        } else {
+            // The flag's own field: no line of the preset, the command line named.
+            assert!(
+                stderr.starts_with(&format!("error: paper-free: `{field}`: ")),
+                "{stderr}"
+            );
+            assert!(
+                stderr.contains("(the value given on the command line)"),
+                "{stderr}"
+            );
+        }
         assert!(!out.exists());
     }
 }

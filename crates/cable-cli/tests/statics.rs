@@ -6,7 +6,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use crate::common;
-use common::{TempDir, arg, cable, expect_code, text};
+use common::{TempDir, arg, cable, cable_to_full, expect_code, expect_stdout_error, text};
 
 /// Header and rows of numbers (non-numbers as NaN).
 fn csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
@@ -375,4 +375,94 @@ fn static_draws_shape_png_with_the_seabed_and_its_touchdown() {
     );
     let (_, pixels) = decode_png(&out.join("shape.png"));
     assert!(!pixels.contains(&GROUND) && !pixels.contains(&TOUCHDOWN));
+}
+
+#[test]
+fn a_full_stdout_after_the_output_is_written_is_exit_1_and_keeps_it_whole() {
+    let dir = TempDir::new("full");
+    for (command, files) in [
+        (
+            "static",
+            &["shape.csv", "tensions.csv", "static.json", "shape.png"][..],
+        ),
+        ("modes", &["modes.csv", "mode_shapes.csv", "mode_nodes.csv"]),
+    ] {
+        let out = dir.join(command);
+        let Some(run) =
+            cable_to_full(&[command, "paper-fixed", "--links", "10", "--out", arg(&out)])
+        else {
+            return; // no /dev/full here
+        };
+        let stderr = expect_stdout_error(&run, &format!("cable {command} > /dev/full"));
+        assert!(
+            stderr.contains(&format!(
+                "the output in {} is written whole and kept",
+                out.display()
+            )),
+            "{stderr}"
+        );
+        // The directory is the one a good run writes: its files and manifest.
+        let mut names: Vec<String> = fs::read_dir(&out)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        let mut wanted: Vec<String> = files.iter().map(|f| f.to_string()).collect();
+        wanted.push(".cable-output".into());
+        wanted.sort();
+        assert_eq!(names, wanted, "cable {command}");
+        let manifest = fs::read_to_string(out.join(".cable-output")).unwrap();
+        assert!(manifest.contains("\"complete\": true"), "{manifest}");
+    }
+    // Nothing staged or swapped beside them.
+    let mut left: Vec<String> = fs::read_dir(&dir.0)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    left.sort();
+    assert_eq!(left, ["modes", "static"]);
+}
+
+#[test]
+fn links_on_the_command_line_mend_a_file_before_it_is_checked() {
+    let dir = TempDir::new("links-override");
+    let init = cable(&["init", "paper-fixed"]);
+    let toml: String = text(&init.stdout)
+        .lines()
+        .map(|l| {
+            if l.starts_with("links = ") {
+                "links = 0\n".to_owned()
+            } else {
+                format!("{l}\n")
+            }
+        })
+        .collect();
+    let file = dir.join("zero.toml");
+    fs::write(&file, toml).unwrap();
+    let out = dir.join("out");
+    let alone = cable(&["static", arg(&file), "--out", arg(&out)]);
+    expect_code(&alone, 2, "links = 0");
+    assert!(!out.exists());
+    let mended = cable(&["static", arg(&file), "--links", "10", "--out", arg(&out)]);
+    expect_code(&mended, 0, "links = 0 with --links 10");
+    assert!(
+        text(&mended.stdout).contains("10 links"),
+        "{}",
+        text(&mended.stdout)
+    );
+    // A bad --links is the command line's, not a line of the file.
+    let bad = cable(&[
+        "static",
+        "paper-fixed",
+        "--links",
+        "0",
+        "--out",
+        arg(&dir.join("bad")),
+    ]);
+    expect_code(&bad, 2, "--links 0");
+    assert_eq!(
+        text(&bad.stderr),
+        "error: paper-fixed: `cable.links`: must be at least 1, got 0 (the value given on the command line)\n"
+    );
+    assert!(!dir.join("bad").exists());
 }

@@ -322,3 +322,157 @@ fn an_unknown_key_is_a_usage_error_before_anything_runs() {
     expect_code(&run, 2, "a foreign directory");
     assert_eq!(fs::read_dir(&out).unwrap().count(), 1);
 }
+
+/// The names in `dir`, sorted.
+fn names(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = fs::read_dir(dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn a_rerun_leaves_only_this_sweep_s_cases() {
+    let dir = TempDir::new("rerun");
+    let file = base(&dir, "paper-free", &[]);
+    let out = dir.join("out");
+    let sweep = |sets: &[&str], keep: bool| {
+        let mut args = vec!["sweep", arg(&file), "--out", arg(&out), "-q"];
+        for set in sets {
+            args.extend(["--set", set]);
+        }
+        if keep {
+            args.push("--keep");
+        }
+        cable(&args)
+    };
+    let first = sweep(&["end.mass=20,40,60"], true);
+    expect_code(&first, 0, "three cases kept");
+    assert_eq!(names(&out.join("cases")), ["0", "1", "2"]);
+    // Something of the user's in cases/, which is never cable's to remove.
+    fs::create_dir_all(out.join("cases").join("7")).unwrap();
+    fs::write(out.join("cases").join("7").join("notes.txt"), "mine").unwrap();
+    fs::write(out.join("cases").join("README"), "mine too").unwrap();
+
+    let second = sweep(&["end.mass=30"], true);
+    expect_code(&second, 0, "one case kept");
+    assert_eq!(names(&out.join("cases")), ["0", "7", "README"]);
+    let record: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("cases/0/run.json")).unwrap()).unwrap();
+    assert_eq!(record["scenario"]["end"]["mass"].as_f64(), Some(30.0));
+    let stderr = text(&second.stderr);
+    assert!(
+        stderr.contains("cases/7"),
+        "the foreign case is named: {stderr}"
+    );
+    assert_eq!(
+        fs::read_to_string(out.join("cases/7/notes.txt")).unwrap(),
+        "mine"
+    );
+    let (_, rows_) = rows(&out.join("summary.csv"));
+    assert_eq!(rows_.len(), 1);
+
+    // Without --keep no case of this sweep is kept: cable's go, the user's stay.
+    let third = sweep(&["end.mass=30"], false);
+    expect_code(&third, 0, "no cases kept");
+    assert_eq!(names(&out.join("cases")), ["7", "README"]);
+    fs::remove_dir_all(out.join("cases/7")).unwrap();
+    fs::remove_file(out.join("cases/README")).unwrap();
+    let fourth = sweep(&["end.mass=30"], false);
+    expect_code(&fourth, 0, "no cases kept");
+    assert_eq!(names(&out), [".cable-sweep", "summary.csv"]);
+}
+
+#[test]
+fn a_stepped_range_over_an_integer_key_gives_integers() {
+    let dir = TempDir::new("integer-range");
+    let file = base(&dir, "paper-free", &[]);
+    let out = dir.join("out");
+    let run = cable(&[
+        "sweep",
+        arg(&file),
+        "--out",
+        arg(&out),
+        "-q",
+        "--set",
+        "cable.links=4..8:2",
+    ]);
+    expect_code(&run, 0, "cable.links=4..8:2");
+    let (header, all) = rows(&out.join("summary.csv"));
+    let links: Vec<&str> = all
+        .iter()
+        .map(|r| column(&header, r, "cable.links"))
+        .collect();
+    assert_eq!(links, ["4", "6", "8"]);
+    assert!(
+        all.iter()
+            .all(|r| column(&header, r, "status") == "completed")
+    );
+    // A float key keeps its floats.
+    let run = cable(&[
+        "sweep",
+        arg(&file),
+        "--out",
+        arg(&out),
+        "-q",
+        "--set",
+        "end.mass=20..40:10",
+    ]);
+    expect_code(&run, 0, "end.mass=20..40:10");
+    let (header, all) = rows(&out.join("summary.csv"));
+    let mass: Vec<&str> = all.iter().map(|r| column(&header, r, "end.mass")).collect();
+    assert_eq!(mass, ["20.0", "30.0", "40.0"]);
+    // A step that is not whole is refused before anything runs.
+    let other = dir.join("other");
+    let run = cable(&[
+        "sweep",
+        arg(&file),
+        "--out",
+        arg(&other),
+        "--set",
+        "cable.links=4..8:1.5",
+    ]);
+    expect_code(&run, 2, "cable.links=4..8:1.5");
+    let stderr = text(&run.stderr);
+    assert!(stderr.contains("--set cable.links"), "{stderr}");
+    assert!(
+        stderr.contains("whole numbers") && stderr.contains("5.5"),
+        "{stderr}"
+    );
+    assert!(!other.exists(), "nothing written");
+}
+
+#[test]
+fn progress_lines_agree_with_their_counts() {
+    let dir = TempDir::new("progress");
+    let file = base(&dir, "paper-free", &[]);
+    let out = dir.join("out");
+    // Not quiet, and stderr is not a terminal: plain lines.
+    let run = cable(&[
+        "sweep",
+        arg(&file),
+        "--out",
+        arg(&out),
+        "-j",
+        "1",
+        "--set",
+        "end.mass=20,40,60",
+    ]);
+    expect_code(&run, 0, "a sweep of 3");
+    let stderr = text(&run.stderr);
+    let lines: Vec<&str> = stderr
+        .lines()
+        .filter(|l| l.contains(" cases done ("))
+        .collect();
+    // One line per case here: each is past a tenth.
+    assert_eq!(
+        lines,
+        [
+            "1 of 3 cases done (33%)",
+            "2 of 3 cases done (66%)",
+            "3 of 3 cases done (100%)"
+        ]
+    );
+}

@@ -75,3 +75,42 @@ impl Drop for TempDir {
         let _ = fs::remove_dir_all(&self.0);
     }
 }
+
+/// Runs `cable` with `args` and stdout on `/dev/full`, where every write
+/// fails with ENOSPC; `None` where there is no `/dev/full`.
+pub fn cable_to_full(args: &[&str]) -> Option<Output> {
+    let full = fs::OpenOptions::new().write(true).open("/dev/full").ok()?;
+    Some(
+        Command::new(BIN)
+            .args(args)
+            .stdout(full)
+            .output()
+            .unwrap_or_else(|e| panic!("cannot run {BIN}: {e}")),
+    )
+}
+
+/// Runs `cable` with `args` and stdout on a pipe whose reader is already
+/// closed (`cable … | head -0`), where every write fails with EPIPE.
+pub fn cable_to_closed_pipe(args: &[&str]) -> Output {
+    let (reader, writer) = std::io::pipe().expect("a pipe");
+    drop(reader);
+    Command::new(BIN)
+        .args(args)
+        .stdout(writer)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {BIN}: {e}"))
+}
+
+/// Asserts that a command whose stdout could not be written failed as the
+/// house rules say: exit 1, one message naming stdout, and no panic.
+pub fn expect_stdout_error(out: &Output, what: &str) -> String {
+    expect_code(out, 1, what);
+    let stderr = text(&out.stderr);
+    assert!(
+        stderr.starts_with("error: <stdout>: cannot write the output: "),
+        "{what}: {stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{what}: {stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{what}: one line: {stderr}");
+    stderr
+}
