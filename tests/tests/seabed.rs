@@ -325,3 +325,58 @@ fn statics_find_the_touchdown_of_the_catenary() {
         }
     }
 }
+
+/// A free end longer than the water is deep: the line hangs down to the bed
+/// and the rest lies on it. Hung straight through the bed instead, the bed's
+/// push stands the line on its end: a column that balances (42 kN of
+/// compression and the platform 40 m up, for the paper's 240 m line over a
+/// bed 200 m down) but buckles, which the stability check must see. On the
+/// answer nothing is deeper in the bed than the terminal body's own
+/// penetration, the length on the bottom is what the hanging part leaves
+/// (within the bend, two links), and the top tension is the hanging part's
+/// weight, `w` times the hang-off's height above the bed (within 1 %).
+#[test]
+fn a_free_end_longer_than_the_depth_lies_on_the_bed() {
+    use cable_runtime::analysis::statics;
+    use cable_runtime::model::params::CableParams;
+    let (n, depth) = (60, 200.0);
+    let mut p = CableParams::paper(n, End::Free);
+    p.seabed = Some(Seabed {
+        depth,
+        ..Seabed::default()
+    });
+    let eq = statics::solve(&p, 0.0, None).unwrap();
+    let nodes = eq.nodes(&p);
+    let length = p.length();
+    let l = length / n as f64;
+    let w: f64 = p.links.iter().map(|k| k.wet_mass).sum::<f64>() * p.gravity / length;
+    let height = nodes[0][1] + depth;
+    let deepest = nodes
+        .iter()
+        .map(|node| -depth - node[1])
+        .fold(0.0f64, f64::max);
+    let grounded = nodes[1..]
+        .iter()
+        .filter(|node| node[1] < -depth + 0.01)
+        .count() as f64
+        * l;
+    let top = eq.tensions.top_tension();
+    eprintln!(
+        "free end over a bed {depth} m down: platform y = {:.3} m, top {top:.2} N against \
+         w × {height:.3} m = {:.2} N, {grounded} m on the bottom, deepest {deepest:.2e} m, \
+         stable {}",
+        eq.q[0],
+        w * height,
+        eq.stable
+    );
+    assert!(eq.stable);
+    assert!(deepest < 0.01, "a node {deepest} m into the bed");
+    assert!(
+        (grounded - (length - height)).abs() <= 2.0 * l,
+        "{grounded} m on the bottom"
+    );
+    assert!(
+        (top / (w * height) - 1.0).abs() <= 0.01,
+        "top tension {top} N"
+    );
+}

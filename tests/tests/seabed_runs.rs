@@ -460,3 +460,45 @@ fn radau5_follows_dopri5_on_the_bed_in_3d() {
     assert!(depth > 1e-5 && moved > 0.5, "{depth} {moved}");
     assert!(worst <= 1e-6, "{worst:e} m");
 }
+
+/// The natural modes about a mooring's equilibrium on the bed carry the
+/// bed's springs. A grounded stretch of rigid links on node springs
+/// `k_b d l` bounces between `ω² = k_b d/m` (the links moving as one) and
+/// `3 k_b d/m` (the last link turning about the held anchor; neighbouring
+/// nodes in opposition give `3/2`), `m` the mass per metre: 156–270 rad/s
+/// on this steel line, where the joint springs alone give a few rad/s. One
+/// mode per grounded node must fall in that band (within 10 %), and every
+/// mode is stable; out of the plane the bed's push unloads the hanging
+/// links' stiffness but leaves it positive.
+#[test]
+fn the_modes_on_the_bed_carry_its_springs() {
+    use cable_runtime::analysis::{modes, modes3};
+    let (p, _) = mooring(24, 120.0, [50.0, 100.0, 3.0], 8);
+    let eq = statics::solve(&p, 0.0, Some([100.0, -50.0])).unwrap();
+    let nodes = eq.nodes(&p);
+    let bed = p.seabed.unwrap();
+    // Grounded nodes that move (the anchor's is held).
+    let grounded = nodes[1..p.n()].iter().filter(|n| n[1] < -bed.depth).count();
+    let link = &p.links[0];
+    let m = (link.mass + link.added_mass) / link.length;
+    let k = bed.stiffness * link.diameter;
+    let (lo, hi) = ((k / m).sqrt(), (3.0 * k / m).sqrt());
+    let found = modes::natural_modes(&p, &eq).unwrap();
+    let omega: Vec<f64> = found.iter().map(|md| md.omega2.sqrt()).collect();
+    let in_band = omega
+        .iter()
+        .filter(|&&w| w >= 0.9 * lo && w <= 1.1 * hi)
+        .count();
+    let lateral = modes3::out_of_plane_modes(&p, &eq).unwrap();
+    eprintln!(
+        "{grounded} grounded nodes; bed band {lo:.1}–{hi:.1} rad/s; in-plane ω {:.1}…{:.1} rad/s, \
+         {in_band} in the band; out of plane ω² from {:.3e}",
+        omega[0],
+        omega[omega.len() - 1],
+        lateral[0].omega2
+    );
+    assert!(grounded >= 5, "{grounded} nodes on the bed");
+    assert!(found.iter().all(|md| md.omega2 > 0.0));
+    assert!(in_band >= grounded, "{in_band} modes in the bed's band");
+    assert!(lateral.iter().all(|md| md.omega2 > 0.0));
+}

@@ -8,6 +8,8 @@ use nalgebra::DMatrix;
 use crate::model::CableModel;
 use crate::model::DynamicCable;
 use crate::model::coefficients::Coefficients;
+use crate::model::params::CableParams;
+use crate::physics::seabed::Seabed;
 
 /// The most memory, in bytes, the dense analyses (the static solve's
 /// Jacobians and stability checks, the modes' eigenproblem) may ask for:
@@ -65,6 +67,42 @@ impl Linearisation {
             None => mass,
         };
         (full, reduced)
+    }
+}
+
+/// `∂Q_bed/∂q` of `bed`'s contact on the cable `p` at rest at `q`, `(n+1)²`
+/// row-major: exact on the side of the contact's kink each node is on
+/// (friction and damping vanish at rest). Its negative is the bed's
+/// stiffness: the springs under the grounded nodes and its push's geometric
+/// stiffness (a push up on the nodes below a hanging link unloads it as
+/// weight loads it). Symmetric: the push is a potential's.
+pub(crate) fn seabed_force_jacobian(p: &CableParams, bed: &Seabed, q: &[f64]) -> Vec<f64> {
+    let dof = p.n() + 1;
+    let (mut dq, mut dqd) = (vec![0.0; dof * dof], vec![0.0; dof * dof]);
+    crate::physics::contact::PlanarChain::of(p).force_jacobian(
+        bed,
+        q,
+        &vec![0.0; dof],
+        &mut dq,
+        &mut dqd,
+    );
+    dq
+}
+
+impl Linearisation {
+    /// Adds `p`'s seabed's stiffness at `q` (nothing without one), over
+    /// [`Linearisation::dofs`].
+    pub fn add_seabed(&mut self, p: &CableParams, bed: Option<&Seabed>, q: &[f64]) {
+        let Some(bed) = bed else {
+            return;
+        };
+        let dq = seabed_force_jacobian(p, bed, q);
+        let d = p.n() + 1;
+        for (a, &i) in self.dofs.iter().enumerate() {
+            for (b, &j) in self.dofs.iter().enumerate() {
+                self.stiffness[(a, b)] -= 0.5 * (dq[i * d + j] + dq[j * d + i]);
+            }
+        }
     }
 }
 

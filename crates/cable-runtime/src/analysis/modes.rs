@@ -8,7 +8,10 @@
 //! `K_lin` gains the constraint's curvature, `−Σ λ_k ∂²c_k/∂q²`; the
 //! problem is projected on an orthonormal basis `Z` of those motions. The
 //! terminal mass does not move then, so its (heavy) inertia plays no part.
-//! A held platform removes `y`.
+//! A held platform removes `y`. On a seabed `K_lin` gains the bed's
+//! stiffness, `−∂Q_bed/∂q`: the springs under the grounded nodes and the
+//! geometric stiffness of its push (undamped modes: its damping and the
+//! friction, which vanish at rest, are left out).
 //!
 //! The undamped modes solve the symmetric generalised eigenproblem
 //! `K_lin v = ω² I v`: with `I = L Lᵀ` (Cholesky), `L⁻¹ K_lin L⁻ᵀ u = ω² u`
@@ -131,13 +134,14 @@ pub fn natural_modes(params: &CableParams, eq: &Equilibrium) -> Result<Vec<Mode>
             cap: DENSE_MEMORY_CAP,
         });
     }
-    let lin = linearisation(
+    let mut lin = linearisation(
         &Coefficients::new(params),
         1.0,
         &eq.q,
         eq.platform_free,
         eq.reaction,
     );
+    lin.add_seabed(params, params.seabed.as_ref(), &eq.q);
     // A held end node does not move: its terminal mass carries no inertia here.
     let mut inertial = params.clone();
     if eq.reaction.is_some() {

@@ -16,7 +16,9 @@
 //!   `β ≈ Δ + [cos Δ (ψ_{i−1}² + ψ_i²)/2 − ψ_{i−1} ψ_i] / sin Δ`, so its spring
 //!   `½ k β²` adds `k (Δ/sin Δ) cos Δ` to both diagonals and `−k Δ/sin Δ` off
 //!   them (`k` and `−k` for a straight joint, as in the plane);
-//! - a held end node stays put: `Σ l_i ψ_i = 0`.
+//! - a held end node stays put: `Σ l_i ψ_i = 0`;
+//! - a seabed's push `F̄_i` on the nodes below link `i` adds
+//!   `l_i e*_i · F̄_i` to its diagonal, as the anchor's reaction does.
 
 use nalgebra::DMatrix;
 
@@ -70,6 +72,31 @@ pub fn out_of_plane_modes(params: &CableParams, eq: &Equilibrium) -> Result<Vec<
             k[(j - 2, j - 2)] += kj * f * cs;
             k[(j - 2, j - 1)] -= kj * f;
             k[(j - 1, j - 2)] -= kj * f;
+        }
+    }
+    if let Some(bed) = &params.seabed {
+        // The bed's push on the nodes below link i, F̄_i, lifts out of the
+        // plane as it turns in it: `l_i e*_i · F̄_i` joins the diagonal (its
+        // springs act along the normal, which a flat or in-plane slope keeps
+        // in the plane: they take no part).
+        let (mut sn, mut cs) = (vec![0.0; n + 1], vec![0.0; n + 1]);
+        for i in 1..=n {
+            (sn[i], cs[i]) = eq.q[i].sin_cos();
+        }
+        let mut push = vec![[0.0; 2]; n + 1];
+        let rest = vec![0.0; n + 1];
+        crate::physics::contact::PlanarChain::of(params).contacts(
+            bed,
+            &eq.q,
+            &rest,
+            &sn,
+            &cs,
+            |j, contact| push[j] = [contact.force[0], contact.force[2]],
+        );
+        let mut below = [0.0; 2];
+        for i in (1..=n).rev() {
+            below = [below[0] + push[i][0], below[1] + push[i][1]];
+            k[(i - 1, i - 1)] += c.l[i - 1] * (sn[i] * below[0] - cs[i] * below[1]);
         }
     }
     let basis = eq.reaction.map(|_| {

@@ -95,6 +95,25 @@ impl Problem<'_> {
         self.continuation(z, path, o, count)
     }
 
+    /// A free end laid on the bed ([`Problem::grounded`]): the springs
+    /// switched on from there, on the bed at its own stiffness, in still
+    /// water. `None` where that start does not apply.
+    pub(super) fn start_grounded(
+        &self,
+        o: &Options,
+        count: &mut Count,
+    ) -> Option<Result<Vec<f64>, Failure>> {
+        let start = self.grounded()?;
+        let z = self.pack(&start, [0.0, 0.0]);
+        let path = |t: f64| Stage {
+            springs: t,
+            anchor: None,
+            current: 0.0,
+            bed: 1.0,
+        };
+        Some(self.continuation(z, path, o, count))
+    }
+
     /// From an equilibrium on a seabed softer by [`BED_START`], the bed's
     /// stiffness raised to its own by continuation in its logarithm (the
     /// line sinks into the soft bed and rises as it stiffens); nothing to do

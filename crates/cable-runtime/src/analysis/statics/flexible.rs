@@ -1,6 +1,6 @@
 //! The spring-free starts (module docs, steps 1 and 3): the flexible
 //! equilibrium for a given pull `λ` on the end, the pull that lands the end
-//! on the anchor, and the hanging cable.
+//! on the anchor, the hanging cable, and a free end's line laid on the bed.
 
 use super::problem::Problem;
 use super::types::{Failure, Options};
@@ -163,6 +163,61 @@ impl Problem<'_> {
             (true, false) => a[1] - depth,
         };
         q
+    }
+
+    /// A free end whose hanging cable would reach the seabed: the cable
+    /// hangs straight down to the bed, one link bends to land on it, and the
+    /// rest lies along it downhill (toward `+x` on a flat bed: its mirror
+    /// image is as good an answer), with a heaving platform raised by the
+    /// weight the bed takes. Hanging straight through the bed instead, the
+    /// bed's push would stand a column on its end: it balances, but buckles.
+    /// `None` without a seabed, for an anchored end, with a link that floats,
+    /// or for a cable that hangs clear of the bed.
+    pub(super) fn grounded(&self) -> Option<Vec<f64>> {
+        let bed = self.p.seabed.as_ref()?;
+        if self.anchor.is_some() || self.coef.alpha_wet.iter().any(|&a| a <= 0.0) {
+            return None;
+        }
+        let (n, l) = (self.n(), &self.coef.l);
+        let slope = bed.slope[0];
+        // Downhill: the bed's elevation −h + s x falls toward −sign(s) x.
+        let dir = if slope > 0.0 { -1.0 } else { 1.0 };
+        let rise = slope * dir;
+        let (r, phi) = ((1.0 + rise * rise).sqrt(), rise.atan());
+        let along = std::f64::consts::FRAC_PI_2 + phi;
+        let g = self.coef.g;
+        let shape = |y: f64| -> Option<(Vec<f64>, f64)> {
+            // The hang-off's height above the bed below it.
+            let mut gap = bed.depth - y;
+            let mut q = vec![y];
+            let mut k = 0;
+            while k < n && l[k] < gap {
+                q.push(0.0);
+                gap -= l[k];
+                k += 1;
+            }
+            if k == n {
+                return None;
+            }
+            // Link k lands where l (cos θ + s sin θ) = gap, s the rise downhill.
+            let landing = phi + (gap.max(0.0) / (l[k] * r)).min(1.0).acos();
+            q.push(dir * landing);
+            q.extend((k + 1..n).map(|_| dir * along));
+            let links = &self.p.links;
+            let on_bed = 0.5 * links[k].wet_mass
+                + links[k + 1..].iter().map(|link| link.wet_mass).sum::<f64>()
+                + self.p.terminal.wet_mass;
+            Some((q, g * on_bed))
+        };
+        let (mut q, mut weight) = shape(if self.y_free { 0.0 } else { self.y0 })?;
+        if self.y_free && self.coef.k_m > 0.0 {
+            // The platform's spring holds only what hangs: it rises by the
+            // rest, which lands fewer links (three passes settle the count).
+            for _ in 0..3 {
+                (q, weight) = shape(-weight / self.coef.k_m)?;
+            }
+        }
+        Some(q)
     }
 
     /// The hanging cable: each link down, or up where what hangs below it floats.

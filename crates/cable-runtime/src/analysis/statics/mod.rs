@@ -111,6 +111,12 @@ pub fn solve_with(
     let problem = Problem::new(params, y0, anchor.map(|[x, z]| [x, -z]), options.current);
     problem.check_reachable()?;
     let mut count = Count::default();
+    // 0. A free end longer than the water is deep: laid on the bed.
+    let grounded = match problem.start_grounded(options, &mut count) {
+        Some(Ok(z)) => return problem.in_current(z, options, count),
+        Some(Err(e)) => Some(e),
+        None => None,
+    };
     // 1. The flexible start, then the springs switched on.
     let first = match problem
         .start_flexible(options, &mut count)
@@ -135,7 +141,14 @@ pub fn solve_with(
                 stage: format!("{}; from a taut start, {}", first.stage, e.stage),
             },
         },
-        None => first,
+        None => match grounded {
+            Some(e) => Failure {
+                residual: first.residual.min(e.residual),
+                iterations: count.iterations,
+                stage: format!("laid on the bed, {}; hanging, {}", e.stage, first.stage),
+            },
+            None => first,
+        },
     };
     Err(failure.into_error(options.tolerance, count.iterations))
 }

@@ -5,6 +5,11 @@ use nalgebra::{DMatrix, DVector};
 
 use super::types::Options;
 
+/// How far above the tolerance a stalled solve may stop: the rounding of
+/// the residual itself (a seabed's 2.4e5 N/m node springs under positions of
+/// 100 m and more) reaches 1e-11 near a slack touchdown at 100–200 links.
+const FLOOR: f64 = 4.0;
+
 /// A converged Newton solve.
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct Converged {
@@ -63,9 +68,25 @@ pub(super) fn solve(
     let mut z = z0.to_vec();
     let (mut r, mut rs) = residual(&z);
     let mut best = f64::INFINITY;
+    let mut best_z = z.clone();
+    // Within FLOOR of the tolerance, a solve that can no longer descend has
+    // reached the residual's rounding floor: it is converged.
+    let floor = |best: f64, best_z: Vec<f64>, iterations: usize, e: NewtonError| {
+        if best <= FLOOR * o.tolerance {
+            Ok(Converged {
+                z: best_z,
+                iterations,
+            })
+        } else {
+            Err(e)
+        }
+    };
     for it in 0..=o.max_iterations {
         let norm = inf_norm(&rs);
-        best = best.min(norm);
+        if norm < best {
+            best = norm;
+            best_z.clone_from(&z);
+        }
         if norm <= o.tolerance {
             return Ok(Converged { z, iterations: it });
         }
@@ -76,10 +97,15 @@ pub(super) fn solve(
             });
         }
         if it == o.max_iterations {
-            return Err(NewtonError::IterationLimit {
+            return floor(
                 best,
-                iterations: it,
-            });
+                best_z,
+                it,
+                NewtonError::IterationLimit {
+                    best,
+                    iterations: it,
+                },
+            );
         }
         let jac = jacobian(&z);
         let rhs = DVector::from_iterator(r.len(), r.iter().map(|v| -v));
@@ -111,10 +137,15 @@ pub(super) fn solve(
             }
             alpha *= 0.5;
             if alpha < 1e-10 {
-                return Err(NewtonError::NoDescent {
+                return floor(
                     best,
-                    iterations: it + 1,
-                });
+                    best_z,
+                    it + 1,
+                    NewtonError::NoDescent {
+                        best,
+                        iterations: it + 1,
+                    },
+                );
             }
         }
     }

@@ -324,30 +324,28 @@ impl<'a> Problem<'a> {
         jac
     }
 
-    /// Subtracts `∂Q_seabed/∂q` by central differences, as the drag's. The
-    /// contact law is piecewise smooth: a node at the bed's surface gets the
-    /// mean of the two sides.
+    /// Subtracts `∂Q_seabed/∂q`, exact on the side of the contact's kink
+    /// each node is on ([`PlanarChain::force_jacobian`] at rest). Central
+    /// differences averaged the two sides for a node within a step of the
+    /// surface, so Newton only crept where nodes lift off as a line bends
+    /// onto the bed (a free end laid on it: 40 iterations a step).
+    ///
+    /// [`PlanarChain::force_jacobian`]: crate::physics::contact::PlanarChain::force_jacobian
     fn seabed_jacobian(&self, q: &[f64], scale: f64, jac: &mut DMatrix<f64>) {
-        if self.p.seabed.is_none() {
+        let Some(bed) = &self.p.seabed else {
             return;
-        }
+        };
+        let bed = crate::physics::seabed::Seabed {
+            stiffness: bed.stiffness * scale,
+            ..*bed
+        };
         let (n, off) = (self.n(), self.off());
-        let mut q = q.to_vec();
-        let columns = (1 - off..=n).map(|i| (i, if i == 0 { 0 } else { off + i - 1 }));
-        for (i, col) in columns {
-            let h = 1e-7 * (1.0 + q[i].abs());
-            let q_i = q[i];
-            q[i] = q_i + h;
-            let plus = self.seabed_forces(&q, scale);
-            q[i] = q_i - h;
-            let minus = self.seabed_forces(&q, scale);
-            q[i] = q_i;
-            for (j, (a, b)) in plus.iter().zip(&minus).enumerate() {
-                if j == 0 && !self.y_free {
-                    continue;
-                }
-                let row = if j == 0 { 0 } else { off + j - 1 };
-                jac[(row, col)] -= (a - b) / (2.0 * h);
+        let dof = n + 1;
+        let dq = crate::analysis::linear::seabed_force_jacobian(self.p, &bed, q);
+        let index = |i: usize| if i == 0 { 0 } else { off + i - 1 };
+        for a in 1 - off..=n {
+            for b in 1 - off..=n {
+                jac[(index(a), index(b))] -= dq[a * dof + b];
             }
         }
     }

@@ -16,6 +16,14 @@ impl Problem<'_> {
         let (q, lam) = self.unpack(z);
         let reaction = self.anchor.map(|_| lam);
         let mut lin = linearisation(&self.coef, stage.springs, &q, self.y_free, reaction);
+        // The bed's springs under the grounded nodes, and its push's
+        // geometric stiffness: a column stood on its end in the bed balances,
+        // but buckles.
+        let bed = self.p.seabed.map(|b| crate::physics::seabed::Seabed {
+            stiffness: b.stiffness * stage.bed,
+            ..b
+        });
+        lin.add_seabed(self.p, bed.as_ref(), &q);
         if self.hydro.is_none() || stage.current == 0.0 {
             return lin.is_stable();
         }
