@@ -181,6 +181,14 @@ impl Scenario {
     pub fn planar_params(&self) -> Result<CableParams, ParamError> {
         let mut p = self.params()?;
         p.hydro.current.heading = 0.0;
+        // The static frame has the hang-off at its start, and a prescribed
+        // motion moves the solved shape there from the origin (see
+        // `initial_state`, `anchor_3d`); the bed does not move, so in that
+        // frame it lies at its depth below the start: `h − g·P_0 + P_0z`.
+        if let (Some(bed), Some((p0, _))) = (&mut p.seabed, self.prescribed_start()?) {
+            let [gx, gy] = bed.slope;
+            bed.depth += p0[2] - (gx * p0[0] + gy * p0[1]);
+        }
         if let Some(bed) = &mut p.seabed {
             let heading = if self.has_current() {
                 self.water.current_heading

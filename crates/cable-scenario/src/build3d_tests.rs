@@ -549,3 +549,57 @@ fn a_start_that_cannot_hold_its_anchor_is_refused() {
         "{problems:?}"
     );
 }
+
+/// A static start under a prescribed motion that starts off `y = 0` (the
+/// preset's JONSWAP heave starts 0.42 m down, its sway across) is solved with
+/// the hang-off at its start, where the run moves it, and the bed where it
+/// is: every node of the run's first state lies above the bed or in it by
+/// no more than the contact's penetration under the line's weight
+/// (`w/(k_b d)`, 0.35 mm), and more than a fifth of the line lies on it.
+/// `initial.anchor` moves with the hang-off's start, so it is given 0.42 m
+/// up to lie on the bed. Solved with the bed 100 m below the start instead,
+/// the grounded part started 0.42 m above it, its last links slanting down.
+#[test]
+fn a_static_start_under_a_prescribed_motion_lies_on_the_bed() {
+    let mut s = preset("mooring-seabed-3d");
+    s.initial.shape = Shape::Static;
+    let (p0, _) = s.prescribed_start().unwrap().unwrap();
+    s.initial.anchor = Some([200.0 - p0[0], -100.0 - p0[2]]);
+    let depth = s.seabed.as_ref().unwrap().depth;
+    let l = s.cable.length / s.cable.links as f64;
+    let check = |nodes: Vec<f64>, what: &str| {
+        let deepest = nodes.iter().map(|z| -depth - z).fold(f64::MIN, f64::max);
+        let on = nodes.iter().filter(|&&z| z < -depth + 1e-3).count();
+        assert!(deepest < 1e-3, "{what}: a node {deepest} m into the bed");
+        assert!(
+            on as f64 * l > 0.2 * s.cable.length,
+            "{what}: {on} nodes on the bed"
+        );
+    };
+    // 3D: the nodes' z from the hang-off's start.
+    let (q, _) = s.initial_state_3d().unwrap();
+    let mut z = q[2];
+    let nodes: Vec<f64> = q[3..]
+        .chunks_exact(3)
+        .map(|e| {
+            z += l * e[2];
+            z
+        })
+        .collect();
+    assert!(q[2] < -0.1, "the heave starts the hang-off down: {}", q[2]);
+    check(nodes, "3D");
+    // The plane: a prescribed heave alone, y(0) > 0 down.
+    let mut planar = s.clone();
+    planar.dimensions = 2;
+    planar.platform.sway = None;
+    let (q, _) = planar.initial_state().unwrap();
+    let mut z = -q[0];
+    let nodes: Vec<f64> = q[1..]
+        .iter()
+        .map(|th| {
+            z -= l * th.cos();
+            z
+        })
+        .collect();
+    check(nodes, "2D");
+}
