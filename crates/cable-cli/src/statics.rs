@@ -324,10 +324,13 @@ pub fn static_json(
 
 /// Where a static line first touches the seabed: the first node in contact
 /// (from the hang-off), its position `[x, z]`, and the length of line from
-/// it to the end. `None` without a seabed or contact.
+/// it to the end. `None` without a seabed or contact. A fixed end's own node
+/// is the anchor, held where the file puts it (on the bed's surface to
+/// rounding): a line lifted clear of the bed has no touchdown there.
 fn touchdown(params: &CableParams, nodes: &[[f64; 2]]) -> Option<(usize, [f64; 2], f64)> {
     let bed = params.seabed.as_ref()?;
-    let j = (1..nodes.len()).find(|&j| {
+    let last = nodes.len() - usize::from(params.end == cable_runtime::End::Fixed);
+    let j = (1..last).find(|&j| {
         let [x, z] = nodes[j];
         bed.penetration([x, 0.0, z]) > 0.0
     })?;

@@ -466,3 +466,53 @@ fn links_on_the_command_line_mend_a_file_before_it_is_checked() {
     );
     assert!(!dir.join("bad").exists());
 }
+
+/// A mooring whose anchor is far enough out that the whole line lifts clear
+/// of the bed (215 m out, 100 m down, 240 m of line: the catenary leaves the
+/// bed at the anchor itself) has no touchdown, at any link count: the
+/// anchor's node is held on the bed's surface, to rounding either side of
+/// it, and is not a touchdown. With the anchor at 200 m the touchdown is a
+/// node of the line, 60 m or so from the anchor.
+#[test]
+fn a_line_lifted_clear_of_the_bed_has_no_touchdown_at_its_anchor() {
+    let dir = TempDir::new("lifted");
+    for (links, x, grounded) in [
+        (50, 215, false),
+        (100, 215, false),
+        (200, 215, false),
+        (50, 200, true),
+    ] {
+        let preset = cable_scenario::preset_toml("mooring-seabed")
+            .unwrap()
+            .replace("links = 60 ", &format!("links = {links} "))
+            .replace(
+                "shape = \"angles\"",
+                &format!("shape = \"static\"\nanchor = [{x}.0, -100.0]\n"),
+            );
+        // The geometric start's angles are not the static start's.
+        let file_text: String = {
+            let start = preset.find("angles = [").unwrap();
+            let end = start + preset[start..].find("]\n").unwrap() + 2;
+            format!("{}{}", &preset[..start], &preset[end..])
+        };
+        let file = dir.join(&format!("lifted-{links}-{x}.toml"));
+        fs::write(&file, file_text).unwrap();
+        let out = dir.join(&format!("out-{links}-{x}"));
+        let run = cable(&["static", arg(&file), "--out", arg(&out)]);
+        expect_code(&run, 0, "static");
+        let json: serde_json::Value =
+            serde_json::from_str(&fs::read_to_string(out.join("static.json")).unwrap()).unwrap();
+        let td = &json["touchdown"];
+        if grounded {
+            let node = td["node"].as_u64().expect("a touchdown") as usize;
+            assert!(node < links, "touchdown at node {node} of {links}");
+        } else {
+            assert!(td.is_null(), "{links} links, {x} m: touchdown {td}");
+            assert!(
+                !text(&run.stdout).contains("on the seabed from node"),
+                "{}",
+                text(&run.stdout)
+            );
+        }
+    }
+}

@@ -349,10 +349,12 @@ impl RunData {
     /// The touchdown of each of `rows` (see [`crate::bed`]): the first node
     /// on the seabed, if there is a seabed and a node on it.
     pub fn touchdowns(&self, rows: &[usize]) -> Vec<Option<usize>> {
+        // A fixed end's own node is the anchor, not a touchdown.
+        let nodes = self.nodes - usize::from(self.end == End::Fixed);
         match &self.seabed {
             Some(bed) => rows
                 .iter()
-                .map(|&i| bed.touchdown(self.nodes, |k| self.point(i, k)))
+                .map(|&i| bed.touchdown(nodes, |k| self.point(i, k)))
                 .collect(),
             None => vec![None; rows.len()],
         }

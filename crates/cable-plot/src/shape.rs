@@ -41,7 +41,9 @@ impl StaticShape {
     /// The touchdown (see [`crate::bed`]): the first node on the bed.
     pub fn touchdown(&self) -> Option<usize> {
         let bed = self.bed.as_ref()?;
-        bed.touchdown(self.nodes.len(), |k| {
+        // A fixed end's own node is the anchor, not a touchdown.
+        let nodes = self.nodes.len() - usize::from(self.end == End::Fixed);
+        bed.touchdown(nodes, |k| {
             let [x, z] = self.nodes[k];
             [x, 0.0, z]
         })
