@@ -200,8 +200,8 @@ fn radau5_follows_a_cable_on_the_seabed() {
 /// each of them failed and cut the step. The paper's fixed end, 20 links
 /// falling from an L: 237 steps and 224 rejected before, 110 and 11 after,
 /// with node errors of 2.8e-8 and 1.6e-8 m against DOP853 1e-12 (the
-/// `paper-fixed` preset at 1e-10, 10 s: 20 995 steps and 34 479 Newton
-/// failures before, 2 513 steps and 210 rejected after).
+/// `paper-fixed` preset at 1e-10, 10 s: 20 995 attempts through Newton and
+/// 34 479 Newton failures before, 2 513 steps and 210 rejected after).
 #[test]
 fn radau5_converges_at_the_rounding_floor() {
     use crate::simulate::{Schedule, run as simulate};
