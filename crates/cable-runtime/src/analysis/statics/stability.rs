@@ -18,12 +18,14 @@ impl Problem<'_> {
         let mut lin = linearisation(&self.coef, stage.springs, &q, self.y_free, reaction);
         // The bed's springs under the grounded nodes, and its push's
         // geometric stiffness: a column stood on its end in the bed balances,
-        // but buckles.
-        let bed = self.p.seabed.map(|b| crate::physics::seabed::Seabed {
-            stiffness: b.stiffness * stage.bed,
-            ..b
-        });
-        lin.add_seabed(self.p, bed.as_ref(), &q);
+        // but buckles. Only on the bed as it is: the softened beds the
+        // continuation passes through hold the line metres deep, where near
+        // slack their push buckles it, though the way up from there to the
+        // real bed is smooth and stable (a mooring 150 m out, 200 links,
+        // was turned onto a branch with a link tented 0.86 m up off the bed).
+        if stage.bed == 1.0 {
+            lin.add_seabed(self.p, self.p.seabed.as_ref(), &q);
+        }
         if self.hydro.is_none() || stage.current == 0.0 {
             return lin.is_stable();
         }
