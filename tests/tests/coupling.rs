@@ -556,3 +556,27 @@ fn the_damping_is_the_drag_of_the_translated_line() {
     eprintln!("tether-current damping {b:?}");
     assert!(b[0] > 0.0 && b[3] > 0.0, "{b:?}");
 }
+
+/// A scenario whose static initial shape has no equilibrium (an anchor 400 m
+/// out on a 240 m line) cannot be coupled, and says that its initial shape
+/// is why: the same static solve also gives the stiffness, whose name the
+/// error used to carry.
+#[test]
+fn an_unsolvable_initial_shape_is_named_as_such() {
+    let text = cable_scenario::preset_toml("paper-fixed").unwrap().replace(
+        "shape = \"l\" ",
+        "shape = \"static\"\nanchor = [400.0, -100.0]\n",
+    );
+    assert!(
+        text.contains("[400.0, -100.0]"),
+        "the preset's shape line moved"
+    );
+    let scenario = cable_scenario::Scenario::from_toml(&text, "far.toml").unwrap();
+    let err = scenario.coupled().unwrap_err();
+    let message = err.to_string();
+    assert!(matches!(err, CouplingError::InitialShape(_)), "{err:?}");
+    assert!(
+        message.starts_with("the initial shape: no static equilibrium"),
+        "{message}"
+    );
+}

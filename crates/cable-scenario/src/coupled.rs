@@ -16,10 +16,12 @@ impl Scenario {
         let params = self.params()?;
         let integrator = self.integrator();
         if self.dimensions() == 3 {
-            let (q, qd) = self.initial_state_3d()?;
+            let (q, qd) = self
+                .initial_state_3d()
+                .map_err(CouplingError::InitialShape)?;
             Coupled::spatial(&params, integrator, &q, &qd)
         } else {
-            let (q, qd) = self.initial_state()?;
+            let (q, qd) = self.initial_state().map_err(CouplingError::InitialShape)?;
             Coupled::planar(&params, integrator, &q, &qd)
         }
     }

@@ -84,6 +84,9 @@ pub enum CouplingError {
     /// The static solve behind the stiffness failed.
     #[error("stiffness: {0}")]
     Statics(#[from] StaticsError),
+    /// The scenario's initial shape, a static equilibrium, could not be solved.
+    #[error("the initial shape: {0}")]
+    InitialShape(StaticsError),
     /// The stiffness of this case is not something the planar static solve can give.
     #[error("stiffness: {0}")]
     Stiffness(String),
