@@ -465,6 +465,21 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
             td.1[1],
             td.2
         );
+        if let Some(bed) = params
+            .seabed
+            .as_ref()
+            .filter(|b| b.friction > 0.0 || b.friction_axial > 0.0)
+        {
+            // At rest the friction's share is undetermined (any pull within
+            // μ times the weight on the bottom holds): the solve leaves it out.
+            report!(
+                "  friction (μ = {}, along the line {}) is not in the static solve: at rest it may \
+                 hold any pull within μ × the weight on the bottom, and the shape is the \
+                 frictionless one",
+                bed.friction,
+                bed.friction_axial
+            );
+        }
     }
     let current = params.hydro.current;
     if current != cable_runtime::Current::default()

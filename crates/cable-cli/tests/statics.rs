@@ -472,7 +472,8 @@ fn links_on_the_command_line_mend_a_file_before_it_is_checked() {
 /// bed at the anchor itself) has no touchdown, at any link count: the
 /// anchor's node is held on the bed's surface, to rounding either side of
 /// it, and is not a touchdown. With the anchor at 200 m the touchdown is a
-/// node of the line, 60 m or so from the anchor.
+/// node of the line, 60 m or so from the anchor, and the summary says that
+/// the bed's friction is not in the static solve.
 #[test]
 fn a_line_lifted_clear_of_the_bed_has_no_touchdown_at_its_anchor() {
     let dir = TempDir::new("lifted");
@@ -506,6 +507,12 @@ fn a_line_lifted_clear_of_the_bed_has_no_touchdown_at_its_anchor() {
         if grounded {
             let node = td["node"].as_u64().expect("a touchdown") as usize;
             assert!(node < links, "touchdown at node {node} of {links}");
+            // The preset's μ = 0.5 is not in the static solve, and it says so.
+            assert!(
+                text(&run.stdout).contains("friction (μ = 0.5, along the line 0.5) is not in"),
+                "{}",
+                text(&run.stdout)
+            );
         } else {
             assert!(td.is_null(), "{links} links, {x} m: touchdown {td}");
             assert!(
