@@ -1,7 +1,9 @@
 //! `cable.run` and `cable.Run`: a scenario simulated in memory by the CLI's
 //! run core (`cable_cli::simulation::simulate`), with the GIL released; its
 //! frames handed to NumPy without a copy (read-only, so that `save` writes
-//! the run as it was). Ctrl-C stops it with `KeyboardInterrupt`: the
+//! the run as it was; the series, small, are also kept on the Rust side and
+//! shown through a read-only mapping, so that neither replacing an entry
+//! nor editing an array changes what `save` writes). Ctrl-C stops it with `KeyboardInterrupt`: the
 //! cancellation hook takes the GIL every [`SIGNAL_POLL`] to ask Python
 //! whether a signal came.
 
@@ -29,15 +31,19 @@ pub struct PyRun {
     stats: cable_runtime::integrate::Stats,
     status: Status,
     info_json: serde_json::Value,
+    /// series.csv's columns as recorded: what `save` writes, whatever
+    /// becomes of the arrays handed to Python.
+    recorded_series: Vec<(&'static str, Vec<f64>)>,
     /// Frame times, (frames,), s.
     #[pyo3(get)]
     t: Py<PyAny>,
     /// Node coordinates, (frames, n + 1, 2 or 3), m.
     #[pyo3(get)]
     nodes: Py<PyAny>,
-    /// series.csv's columns by name, each (frames,).
+    /// series.csv's columns by name, each (frames,): a read-only mapping
+    /// (`types.MappingProxyType`) of read-only arrays.
     #[pyo3(get)]
-    series: Py<PyDict>,
+    series: Py<PyAny>,
     /// `T1..Tn, T_end`, (frames, n + 1), N, when asked for; else None.
     #[pyo3(get)]
     tensions: Option<Py<PyAny>>,
@@ -142,9 +148,13 @@ impl PyRun {
         let frames = r.frames();
         let c = &r.columns;
         let series = PyDict::new(py);
-        for (name, values) in r.series {
-            series.set_item(name, frozen(py, values, &[frames])?)?;
+        for (name, values) in &r.series {
+            series.set_item(*name, frozen(py, values.clone(), &[frames])?)?;
         }
+        let series = py
+            .import("types")?
+            .getattr("MappingProxyType")?
+            .call1((series,))?;
         let tensions = match r.tensions {
             Some(t) => Some(frozen(py, t, &[frames, c.tension_values()])?.unbind()),
             None => None,
@@ -169,6 +179,7 @@ impl PyRun {
             t: frozen(py, r.t, &[frames])?.unbind(),
             nodes: frozen(py, r.nodes, &[frames, c.links + 1, c.dims])?.unbind(),
             series: series.unbind(),
+            recorded_series: r.series,
             tensions,
             info,
             info_json: r.info,
@@ -184,23 +195,11 @@ impl PyRun {
             let input = crate::arrays::read(a.bind(py), "run")?;
             Ok(input.values().to_vec())
         };
-        let series = self.series.bind(py);
-        let columns = self
-            .columns
-            .series
-            .iter()
-            .map(|name| {
-                let array = series.get_item(name)?.ok_or_else(|| {
-                    PyValueError::new_err(format!("series `{name}` was removed from the run"))
-                })?;
-                Ok((*name, crate::arrays::read(&array, name)?.values().to_vec()))
-            })
-            .collect::<PyResult<Vec<_>>>()?;
         Ok(Recorded {
             columns: self.columns.clone(),
             t: values(&self.t)?,
             nodes: values(&self.nodes)?,
-            series: columns,
+            series: self.recorded_series.clone(),
             tensions: self.tensions.as_ref().map(values).transpose()?,
             info: self.info_json.clone(),
             stats: self.stats,
@@ -232,20 +231,12 @@ impl PyRun {
     fn save(&self, py: Python<'_>, out: std::path::PathBuf, pictures: bool) -> PyResult<()> {
         let recorded = self.recorded(py)?;
         let options = pictures.then(cable_plot::PlotOptions::default);
+        // A failure to write is an OSError; a panic stays `InternalError`.
         py.detach(|| {
             guarded(|| {
                 recorded
                     .save(&out, options.as_ref())
-                    .map_err(|e| PyRuntimeError::new_err(e.to_string()))
-            })
-        })
-        .map_err(|e| {
-            Python::attach(|py| {
-                if e.is_instance_of::<PyRuntimeError>(py) {
-                    pyo3::exceptions::PyOSError::new_err(e.value(py).to_string())
-                } else {
-                    e
-                }
+                    .map_err(|e| pyo3::exceptions::PyOSError::new_err(e.to_string()))
             })
         })
     }

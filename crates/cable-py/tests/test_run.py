@@ -162,3 +162,40 @@ def test_the_gil_is_released_while_rust_works():
     during = np.array([s for s in stamps if start <= s <= end])
     assert end - start > 0.1 and len(during) > 10
     assert np.median(np.diff(during)) < 0.02
+
+
+def test_save_writes_the_run_as_recorded_whatever_is_done_to_series(tmp_path):
+    """`series` is a read-only mapping of read-only arrays; `save` writes the
+    recorded series, never a replacement (a wrong-length one used to be a
+    Rust panic surfacing as OSError)."""
+    run = cable.run(short("paper-free", 0.2), progress=False)
+    run.save(tmp_path / "before")
+    recorded = run.series["top_tension"].copy()
+    with pytest.raises(TypeError):
+        run.series["top_tension"] = np.zeros(run.frames)
+    with pytest.raises(TypeError):
+        run.series["y"] = np.zeros(3)
+    with pytest.raises(TypeError):
+        del run.series["top_tension"]
+    with pytest.raises(ValueError):
+        run.series["top_tension"][0] = 0.0
+    assert same_bits(run.series["top_tension"], recorded)
+    # Even an array made writeable again and edited is not what is saved.
+    array = run.series["top_tension"]
+    try:
+        array.flags.writeable = True
+    except ValueError:
+        pass
+    else:
+        array[:] = 0.0
+    run.save(tmp_path / "after")
+    for name in ["series.csv", "frames.csv"]:
+        assert (tmp_path / "after" / name).read_bytes() == (tmp_path / "before" / name).read_bytes()
+
+
+def test_a_panic_in_save_stays_internal_error_and_a_write_failure_is_oserror(tmp_path):
+    run = cable.run(short("paper-free", 0.2), progress=False)
+    (tmp_path / "file").write_text("not a directory")
+    with pytest.raises(OSError) as e:
+        run.save(tmp_path / "file" / "out")
+    assert not isinstance(e.value, cable.InternalError)
