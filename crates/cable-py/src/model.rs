@@ -238,24 +238,32 @@ impl PyModel {
         let (k, batch) = states(&q, "q", dof)?;
         let qv = q.values();
         let mut out = vec![0.0; k * nodes * d];
-        guarded(|| {
-            for (i, chunk) in out.chunks_exact_mut(nodes * d).enumerate() {
-                let q = &qv[i * dof..][..dof];
-                match &self.chain {
-                    Chain::Planar(m) => {
-                        let mut p = vec![[0.0; 2]; nodes];
-                        m.node_positions(q, &mut p);
-                        chunk.copy_from_slice(p.as_flattened());
-                    }
-                    Chain::Spatial(m) => {
-                        let mut p = vec![[0.0; 3]; nodes];
-                        m.node_positions(q, &mut p);
-                        chunk.copy_from_slice(p.as_flattened());
+        let work = |out: &mut [f64]| {
+            guarded(|| {
+                for (i, chunk) in out.chunks_exact_mut(nodes * d).enumerate() {
+                    let q = &qv[i * dof..][..dof];
+                    match &self.chain {
+                        Chain::Planar(m) => {
+                            let mut p = vec![[0.0; 2]; nodes];
+                            m.node_positions(q, &mut p);
+                            chunk.copy_from_slice(p.as_flattened());
+                        }
+                        Chain::Spatial(m) => {
+                            let mut p = vec![[0.0; 3]; nodes];
+                            m.node_positions(q, &mut p);
+                            chunk.copy_from_slice(p.as_flattened());
+                        }
                     }
                 }
-            }
-            Ok(())
-        })?;
+                Ok(())
+            })
+        };
+        // A batch's loop with the GIL released, as in `accelerations`.
+        if batch {
+            py.detach(|| work(&mut out))?;
+        } else {
+            work(&mut out)?;
+        }
         if batch {
             output(py, out, &[k, nodes, d])
         } else {
@@ -283,19 +291,24 @@ impl PyModel {
             )));
         }
         let (qv, qdv) = (q.values(), qd.values());
-        let (mut kinetic, mut potential) = (Vec::with_capacity(k), Vec::with_capacity(k));
-        guarded(|| {
-            for i in 0..k {
-                let (q, qd) = (&qv[i * dof..][..dof], &qdv[i * dof..][..dof]);
-                let e = match &self.chain {
-                    Chain::Planar(m) => m.energy(q, qd),
-                    Chain::Spatial(m) => m.energy(q, qd),
-                };
-                kinetic.push(e.kinetic);
-                potential.push(e.potential);
-            }
-            Ok(())
-        })?;
+        let work = || {
+            let (mut kinetic, mut potential) = (Vec::with_capacity(k), Vec::with_capacity(k));
+            guarded(|| {
+                for i in 0..k {
+                    let (q, qd) = (&qv[i * dof..][..dof], &qdv[i * dof..][..dof]);
+                    let e = match &self.chain {
+                        Chain::Planar(m) => m.energy(q, qd),
+                        Chain::Spatial(m) => m.energy(q, qd),
+                    };
+                    kinetic.push(e.kinetic);
+                    potential.push(e.potential);
+                }
+                Ok(())
+            })?;
+            Ok::<_, PyErr>((kinetic, potential))
+        };
+        // A batch's loop with the GIL released, as in `accelerations`.
+        let (kinetic, potential) = if batch { py.detach(work)? } else { work()? };
         let dict = PyDict::new(py);
         if batch {
             dict.set_item("kinetic", output(py, kinetic, &[k])?)?;

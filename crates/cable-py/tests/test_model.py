@@ -137,3 +137,40 @@ def test_the_3d_mass_matrix_reduces_to_the_planar_one():
     want = planar.mass_matrix(q)
     got = g.T @ space.mass_matrix(q3) @ g
     assert np.abs(got - want).max() <= 1e-9 * np.abs(want).max()
+
+
+@pytest.mark.parametrize("method", ["accelerations", "energy", "node_positions"])
+def test_a_batch_runs_with_the_gil_released(paper_free, method):
+    """Another Python thread keeps ticking while a batch is computed: its
+    1 ms sleeps are not held up for the length of the batch."""
+    import threading
+    import time
+
+    m = paper_free
+    k = {"accelerations": 20000}.get(method, 400000)
+    Q = np.zeros((k, m.dof))
+    call = {
+        "accelerations": lambda: m.accelerations(Q, Q),
+        "energy": lambda: m.energy(Q, Q),
+        "node_positions": lambda: m.node_positions(Q),
+    }[method]
+    stamps, done = [], threading.Event()
+
+    def tick():
+        while not done.is_set():
+            stamps.append(time.monotonic())
+            time.sleep(0.001)
+
+    ticker = threading.Thread(target=tick)
+    ticker.start()
+    try:
+        start = time.monotonic()
+        call()
+        end = time.monotonic()
+    finally:
+        done.set()
+        ticker.join()
+    during = np.array([s for s in stamps if start <= s <= end])
+    assert end - start > 0.05, "the batch is too short to tell"
+    assert len(during) > 10
+    assert np.max(np.diff(during)) < 0.5 * (end - start)
