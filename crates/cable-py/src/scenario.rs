@@ -133,22 +133,23 @@ impl PyScenario {
     }
 
     /// A new scenario with the dotted `field` set to `value` (bool, int,
-    /// float, str, or a list of them), validated again; or with every
-    /// `{field: value}` of a dict set, then validated once (for fields that
-    /// must change together).
-    #[pyo3(signature = (field, value = None))]
+    /// float, str, a list of them, or a NumPy array, taken as a list),
+    /// validated again; `None` removes the field (an optional one then takes
+    /// its default or is absent). Or with every `{field: value}` of a dict
+    /// set, then validated once (for fields that must change together).
+    #[pyo3(signature = (field, *value))]
     fn set(
         &self,
         py: Python<'_>,
         field: &Bound<'_, PyAny>,
-        value: Option<&Bound<'_, PyAny>>,
+        value: &Bound<'_, PyTuple>,
     ) -> PyResult<Self> {
-        let changes: Vec<(String, Bound<'_, PyAny>)> = match (field.cast::<PyDict>(), value) {
-            (Ok(dict), None) => dict
+        let changes: Vec<(String, Bound<'_, PyAny>)> = match (field.cast::<PyDict>(), value.len()) {
+            (Ok(dict), 0) => dict
                 .iter()
                 .map(|(k, v)| Ok((k.extract::<String>()?, v)))
                 .collect::<PyResult<_>>()?,
-            (Err(_), Some(v)) => vec![(field.extract::<String>()?, v.clone())],
+            (Err(_), 1) => vec![(field.extract::<String>()?, value.get_item(0)?)],
             _ => {
                 return Err(pyo3::exceptions::PyTypeError::new_err(
                     "set(field, value) or set({field: value, ...})",
@@ -158,6 +159,13 @@ impl PyScenario {
         let mut text = self.inner.to_toml();
         let mut shown = Vec::new();
         for (field, value) in &changes {
+            if value.is_none() {
+                shown.push(format!("{field} removed"));
+                let file = format!("{} with {}", self.origin, shown.join(", "));
+                text = with_field(&text, field, None)
+                    .map_err(|why| single_error(py, &file, Some(field), why))?;
+                continue;
+            }
             let value = to_toml_value(value).map_err(|why| {
                 single_error(
                     py,
@@ -168,7 +176,7 @@ impl PyScenario {
             })?;
             shown.push(format!("{field} = {value}"));
             let file = format!("{} with {}", self.origin, shown.join(", "));
-            text = with_field(&text, field, value)
+            text = with_field(&text, field, Some(value))
                 .map_err(|why| single_error(py, &file, Some(field), why))?;
         }
         let file = format!("{} with {}", self.origin, shown.join(", "));
@@ -326,6 +334,11 @@ pub fn to_toml_value(v: &Bound<'_, PyAny>) -> Result<toml::Value, String> {
     if let Ok(s) = v.extract::<String>() {
         return Ok(toml::Value::String(s));
     }
+    // A NumPy array as its list (of lists), its scalars as Python's.
+    if v.cast::<numpy::PyUntypedArray>().is_ok() {
+        let list = v.call_method0("tolist").map_err(|e| e.to_string())?;
+        return to_toml_value(&list);
+    }
     if let Ok(d) = v.cast::<PyDict>() {
         let mut table = toml::Table::new();
         for (k, x) in d.iter() {
@@ -353,8 +366,9 @@ pub fn to_toml_value(v: &Bound<'_, PyAny>) -> Result<toml::Value, String> {
 }
 
 /// `text` with the dotted `field` set to `value`: missing tables are made,
-/// and an int given for a float field is taken as a float.
-pub fn with_field(text: &str, field: &str, value: toml::Value) -> Result<String, String> {
+/// and an int given for a float field is taken as a float. `None` removes
+/// the field (nothing to do if it is absent).
+pub fn with_field(text: &str, field: &str, value: Option<toml::Value>) -> Result<String, String> {
     let mut root: toml::Table = toml::from_str(text).map_err(|e| e.to_string())?;
     let parts: Vec<&str> = field.split('.').collect();
     if parts.iter().any(|p| p.is_empty()) {
@@ -363,6 +377,10 @@ pub fn with_field(text: &str, field: &str, value: toml::Value) -> Result<String,
     let (last, tables) = parts.split_last().expect("split gives one part at least");
     let mut table = &mut root;
     for (i, part) in tables.iter().enumerate() {
+        if value.is_none() && !table.contains_key(*part) {
+            // Nothing to remove.
+            return toml::to_string(&root).map_err(|e| e.to_string());
+        }
         let entry = table
             .entry(part.to_string())
             .or_insert_with(|| toml::Value::Table(toml::Table::new()));
@@ -370,6 +388,10 @@ pub fn with_field(text: &str, field: &str, value: toml::Value) -> Result<String,
             .as_table_mut()
             .ok_or_else(|| format!("`{}` is a value, not a table", parts[..=i].join(".")))?;
     }
+    let Some(value) = value else {
+        table.remove(*last);
+        return toml::to_string(&root).map_err(|e| e.to_string());
+    };
     let value = match (table.get(*last), value) {
         (Some(toml::Value::Float(_)), toml::Value::Integer(i)) => toml::Value::Float(i as f64),
         (_, v) => v,

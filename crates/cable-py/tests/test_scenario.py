@@ -89,3 +89,28 @@ def test_scenarios_pickle_as_their_toml(tmp_path):
     assert loaded.source_dir == str(tmp_path / "sub") and s.source_dir is None
     again = pickle.loads(pickle.dumps(loaded))
     assert again == loaded and again.source_dir == loaded.source_dir
+
+
+def test_none_removes_a_field():
+    tomllib = pytest.importorskip("tomllib")
+    s = cable.Scenario.preset("mooring-seabed")
+    assert "angles" in tomllib.loads(s.to_toml())["initial"]
+    # A static start from an angles one: the angles must go, with the shape.
+    static = s.set({"initial.shape": "static", "initial.anchor": [200.0, -100.0], "initial.angles": None})
+    initial = tomllib.loads(static.to_toml())["initial"]
+    assert initial["shape"] == "static" and "angles" not in initial
+    # One field at a time; removing what is absent is nothing.
+    assert static.set("initial.angles", None).to_toml() == static.to_toml()
+    assert static.set("no_such_table.x", None).to_toml() == static.to_toml()
+    with pytest.raises(TypeError):
+        s.set("initial.angles")
+
+
+def test_a_numpy_array_is_a_list():
+    import numpy as np
+
+    s = cable.Scenario.preset("paper-free")
+    n = s.set("cable.links", 6)
+    a = n.set({"initial.shape": "angles", "initial.angles": np.full(6, 0.5)})
+    b = n.set({"initial.shape": "angles", "initial.angles": [0.5] * 6})
+    assert a.to_toml() == b.to_toml()
