@@ -182,8 +182,10 @@ pub unsafe extern "C" fn cable_dimensions(
 /// doubles, which must be [`cable_dimensions`]. `t` must be the cable's time
 /// (the last step's `t + dt`, 0 at the start) to advance, or the last step's
 /// `t` to repeat that step from its start with new kinematics (a correction
-/// step). The hang-off moves over the step on the cubic through its position
-/// and velocity at both ends.
+/// step). Either to rounding (a few ulps: docs/coupling.md), so that a clock
+/// `k * dt` is accepted; the step then runs from the `t` given. The hang-off
+/// moves over the step on the cubic through its position and velocity at
+/// both ends.
 ///
 /// # Safety
 /// `cable` is null or a live handle; `pos`, `vel`, `acc` are null or `dims`

@@ -56,6 +56,8 @@ impl PyCoupled {
     /// Advances from `t` to `t + dt` (or repeats the last step when `t` is
     /// that step's start) with the hang-off at `pos`, `vel`, `acc` at
     /// `t + dt`; returns the force the cable exerts on the vessel at `t + dt`, N.
+    /// `t` is matched to rounding (a few ulps, docs/coupling.md), so that a
+    /// loop's `k * dt` is the cable's time.
     fn step<'py>(
         &mut self,
         py: Python<'py>,

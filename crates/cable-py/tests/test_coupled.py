@@ -66,3 +66,21 @@ def test_bad_calls_raise_value_errors(moored):
         c.set_state(np.zeros(3))
     with pytest.raises(ValueError):
         c.step(5.0, 0.1, z, z, z)
+
+
+def test_a_loop_clock_k_dt_is_the_cables_time_to_rounding():
+    """`c.step(k * dt, dt, ...)`: 6 * 0.05 is 0.30000000000000004, the cable's
+    0.25 + 0.05 is 0.3; a few ulps apart is the same time. Far off is refused."""
+    c = cable.Coupled(cable.Scenario.preset("paper-free").set("cable.links", 10))
+    z = np.zeros(2)
+    dt = 0.05
+    for k in range(40):
+        c.step(k * dt, dt, z, z, z)
+    assert c.time == 39 * dt + dt
+    # A repeat of the last step from its start to rounding.
+    t = 39 * dt
+    c.step(np.nextafter(t, 1.0), dt, z, z, z)
+    with pytest.raises(ValueError, match="a step from t"):
+        c.step(c.time + 1e-9, dt, z, z, z)
+    with pytest.raises(ValueError, match="a step from t"):
+        c.step(c.time - 1e-9, dt, z, z, z)

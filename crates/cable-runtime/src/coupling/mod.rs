@@ -206,7 +206,10 @@ impl Coupled {
     /// - `t`, s: the start of the step. It must be [`Coupled::time`] (the
     ///   end of the last step) to advance, or the last step's `t` to repeat
     ///   that step from its saved start (a correction step: a new guess of
-    ///   the kinematics at its end).
+    ///   the kinematics at its end). Either to rounding ([`same_time`]: a
+    ///   few ulps), so that a caller's clock `k · dt` is accepted; the step
+    ///   then runs from the `t` given, to `t + dt`, and the cable takes the
+    ///   caller's clock.
     /// - `dt`, s: the step's length, `> 0`.
     /// - `pos`, `vel`, `acc`: the hang-off's position (m), velocity (m/s) and
     ///   acceleration (m/s²) at `t + dt`. The hang-off's position and
@@ -233,12 +236,16 @@ impl Coupled {
         let pos = self.kinematics("pos", pos)?;
         let vel = self.kinematics("vel", vel)?;
         let acc = self.kinematics("acc", acc)?;
-        let (y0, acc0, force0) = if t == self.time {
+        // An exact match first (a repeat whose start is a few ulps from the
+        // cable's time stays a repeat), then one to rounding.
+        let repeat = self.start.as_ref().filter(|s| s.t == t);
+        let advance = repeat.is_none() && same_time(t, self.time);
+        let (y0, acc0, force0) = if t == self.time || advance {
             (self.y.clone(), self.acc, self.force)
         } else {
-            match &self.start {
-                Some(s) if s.t == t => (s.y.clone(), s.acc, s.force),
-                _ => {
+            match repeat.or(self.start.as_ref().filter(|s| same_time(t, s.t))) {
+                Some(s) => (s.y.clone(), s.acc, s.force),
+                None => {
                     return Err(CouplingError::Time {
                         t,
                         now: self.time,
@@ -473,6 +480,19 @@ fn check_state(what: &'static str, v: &[f64], expected: usize) -> Result<(), Cou
     }
 }
 
+/// How far, in units of `f64::EPSILON · max(|a|, |b|)` (a few ulps), a
+/// step's `t` may be from the time it is matched with and still be taken
+/// for it: a caller's clock `k · dt` and the cable's `t + dt + dt + …`
+/// round differently (`6 · 0.05 = 0.30000000000000004`, `0.25 + 0.05 =
+/// 0.3`).
+pub const TIME_ULPS: f64 = 4.0;
+
+/// Whether `a` and `b` are the same time to rounding: within
+/// [`TIME_ULPS`] `· f64::EPSILON · max(|a|, |b|)` of each other.
+pub fn same_time(a: f64, b: f64) -> bool {
+    (a - b).abs() <= TIME_ULPS * f64::EPSILON * a.abs().max(b.abs())
+}
+
 fn integration(e: IntegrateError) -> CouplingError {
     CouplingError::Integrate(e.to_string())
 }
@@ -487,5 +507,68 @@ mod tests {
         fn send_sync<T: Send + Sync>() {}
         send_sync::<Coupled>();
         send_sync::<CouplingError>();
+    }
+
+    fn stepper() -> Coupled {
+        let n = 4;
+        let q0 = vec![0.0; n + 1];
+        Coupled::planar(
+            &CableParams::paper(n, End::Free),
+            Integrator::rk4(0.01),
+            &q0,
+            &q0,
+        )
+        .expect("a valid stepper")
+    }
+
+    #[test]
+    fn same_time_is_a_few_ulps() {
+        assert!(same_time(0.3, 6.0 * 0.05));
+        assert!(same_time(0.0, 0.0));
+        assert!(same_time(1.0, 1.0 + 4.0 * f64::EPSILON));
+        assert!(!same_time(1.0, 1.0 + 8.0 * f64::EPSILON));
+        assert!(!same_time(0.0, 1e-300));
+        assert!(!same_time(0.3, 0.3 + 1e-12));
+    }
+
+    /// The caller's clock `k · dt` drifts from the cable's sum of steps by
+    /// ulps; that is the same time. Far off stays an error.
+    #[test]
+    fn a_step_from_the_cables_time_to_rounding_advances() {
+        let mut c = stepper();
+        let z = [0.0; 2];
+        let dt = 0.05;
+        for k in 0..40 {
+            let t = k as f64 * dt;
+            c.step(t, dt, &z, &z, &z)
+                .unwrap_or_else(|e| panic!("step {k} from t = {t}: {e}"));
+        }
+        assert!(same_time(c.time(), 40.0 * dt));
+        let now = c.time();
+        let err = c.step(now + 1e-9, dt, &z, &z, &z).expect_err("far off");
+        assert!(matches!(err, CouplingError::Time { .. }), "{err}");
+        assert_eq!(c.time(), now, "a refused step leaves the cable as it was");
+    }
+
+    /// A repeat's `t` is matched to rounding too.
+    #[test]
+    fn a_repeat_from_the_last_start_to_rounding_repeats() {
+        let mut c = stepper();
+        let z = [0.0; 2];
+        for k in 0..6 {
+            c.step(k as f64 * 0.05, 0.05, &z, &z, &z).expect("a step");
+        }
+        let t = 6.0 * 0.05;
+        let pos = [0.0, 0.01];
+        let first = c.step(t, 0.05, &pos, &z, &z).expect("a step");
+        let near = t + 2.0 * f64::EPSILON * t;
+        assert!(near != t && same_time(near, t));
+        let again = c
+            .step(near, 0.05, &pos, &z, &z)
+            .expect("a repeat to rounding");
+        for (a, b) in first.iter().zip(&again) {
+            assert!((a - b).abs() <= 1e-9 * a.abs().max(1.0), "{a} vs {b}");
+        }
+        assert_eq!(c.time(), near + 0.05);
     }
 }
