@@ -142,35 +142,41 @@ def test_the_3d_mass_matrix_reduces_to_the_planar_one():
 @pytest.mark.parametrize("method", ["accelerations", "energy", "node_positions"])
 def test_a_batch_runs_with_the_gil_released(paper_free, method):
     """Another Python thread keeps ticking while a batch is computed: its
-    1 ms sleeps are not held up for the length of the batch."""
+    1 ms sleeps are not held up for the length of the batch. Holding the
+    GIL, the batch lets it tick at most once; released, every millisecond.
+    The batch grows until it lasts 30 ms, whatever the machine's speed."""
     import threading
     import time
 
     m = paper_free
-    k = {"accelerations": 20000}.get(method, 400000)
-    Q = np.zeros((k, m.dof))
-    call = {
-        "accelerations": lambda: m.accelerations(Q, Q),
-        "energy": lambda: m.energy(Q, Q),
-        "node_positions": lambda: m.node_positions(Q),
-    }[method]
-    stamps, done = [], threading.Event()
+    k = 5000
+    while True:
+        Q = np.zeros((k, m.dof))
+        call = {
+            "accelerations": lambda: m.accelerations(Q, Q),
+            "energy": lambda: m.energy(Q, Q),
+            "node_positions": lambda: m.node_positions(Q),
+        }[method]
+        stamps, done = [], threading.Event()
 
-    def tick():
-        while not done.is_set():
-            stamps.append(time.monotonic())
-            time.sleep(0.001)
+        def tick():
+            while not done.is_set():
+                stamps.append(time.monotonic())
+                time.sleep(0.001)
 
-    ticker = threading.Thread(target=tick)
-    ticker.start()
-    try:
-        start = time.monotonic()
-        call()
-        end = time.monotonic()
-    finally:
-        done.set()
-        ticker.join()
+        ticker = threading.Thread(target=tick)
+        ticker.start()
+        try:
+            time.sleep(0.005)
+            start = time.monotonic()
+            call()
+            end = time.monotonic()
+        finally:
+            done.set()
+            ticker.join()
+        if end - start >= 0.03 or k >= 400000:
+            break
+        k *= 2
     during = np.array([s for s in stamps if start <= s <= end])
-    assert end - start > 0.05, "the batch is too short to tell"
-    assert len(during) > 10
+    assert len(during) >= 3, f"{len(during)} ticks in a {end - start:.3f} s batch of {k}"
     assert np.max(np.diff(during)) < 0.5 * (end - start)
