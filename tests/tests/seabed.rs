@@ -252,6 +252,27 @@ fn the_planar_contact_keeps_the_energy_balance() {
     let _ = model.links();
 }
 
+/// A steel line of `n` links and `length` m from a held platform to an anchor
+/// on a flat bed `h` down (MoorDyn's default contact, μ = 0), with joint
+/// springs of `stiffness` N m/rad.
+fn moored(n: usize, length: f64, h: f64, stiffness: f64) -> cable_runtime::CableParams {
+    let mut p = steel_line(n, length);
+    p.end = End::Fixed;
+    p.terminal = cable_runtime::Terminal {
+        mass: cable_runtime::model::params::ANCHOR_MASS,
+        ..Default::default()
+    };
+    for k in &mut p.links {
+        k.stiffness = stiffness;
+    }
+    p.platform.motion = Motion::Fixed;
+    p.seabed = Some(Seabed {
+        depth: h,
+        ..Seabed::default()
+    });
+    p
+}
+
 /// `cable static`'s solver with a seabed against the inextensible catenary
 /// with touchdown (MODEL3D.md; no joint springs, platform held, μ = 0): with
 /// `H` the horizontal tension, the suspended length is `L_s = √(h² + 2hH/w)`,
@@ -263,20 +284,7 @@ fn statics_find_the_touchdown_of_the_catenary() {
     use cable_runtime::analysis::statics;
     let (length, h) = (240.0, 100.0);
     for x_anchor in [160.0, 190.0, 205.0] {
-        let mut p = steel_line(200, length);
-        p.end = End::Fixed;
-        p.terminal = cable_runtime::Terminal {
-            mass: cable_runtime::model::params::ANCHOR_MASS,
-            ..Default::default()
-        };
-        for k in &mut p.links {
-            k.stiffness = 0.0;
-        }
-        p.platform.motion = Motion::Fixed;
-        p.seabed = Some(Seabed {
-            depth: h,
-            ..Seabed::default()
-        });
+        let p = moored(200, length, h, 0.0);
         let w: f64 = p.links.iter().map(|k| k.wet_mass).sum::<f64>() * p.gravity / length;
         // H from the span: X = (L − L_s) + (H/w) asinh(w L_s / H), by bisection.
         let span = |hh: f64| {
@@ -391,20 +399,7 @@ fn a_free_end_longer_than_the_depth_lies_on_the_bed() {
 fn a_slack_mooring_lies_flat_on_the_bed() {
     use cable_runtime::analysis::statics;
     let (length, h, x) = (240.0, 100.0, 150.0);
-    let mut p = steel_line(200, length);
-    p.end = End::Fixed;
-    p.terminal = cable_runtime::Terminal {
-        mass: cable_runtime::model::params::ANCHOR_MASS,
-        ..Default::default()
-    };
-    for k in &mut p.links {
-        k.stiffness = 10.0;
-    }
-    p.platform.motion = Motion::Fixed;
-    p.seabed = Some(Seabed {
-        depth: h,
-        ..Seabed::default()
-    });
+    let p = moored(200, length, h, 10.0);
     let eq = statics::solve(&p, 0.0, Some([x, -h])).unwrap();
     let nodes = eq.nodes(&p);
     let first = nodes

@@ -126,7 +126,7 @@ fn radau5_steps_over_stiffness() {
 #[test]
 fn radau5_follows_a_cable_on_the_seabed() {
     use crate::model::params::Seabed;
-    use crate::simulate::{Schedule, run as simulate};
+    use crate::simulate::Schedule;
     let (n, l) = (12, 5.0);
     let mut p = CableParams::paper(n, End::Free);
     for k in &mut p.links {
@@ -158,15 +158,7 @@ fn radau5_follows_a_cable_on_the_seabed() {
         duration: 3.0,
         frame_dt: 0.05,
     };
-    let nodes = |m: Integrator| {
-        let mut all = Vec::new();
-        let stats = simulate(&model, &m, schedule, &q, &qd, |f| -> Result<(), ()> {
-            all.extend_from_slice(f.nodes);
-            Ok(())
-        })
-        .expect("integrates");
-        (all, stats)
-    };
+    let nodes = |m: Integrator| frames(&model, &m, schedule, &q, &qd);
     let (want, reference) = nodes(Integrator::dop853(1e-10, 1e-10));
     let (dopri, dopri_stats) = nodes(Integrator::dopri5(1e-7, 1e-7));
     let (radau, radau_stats) = nodes(Integrator::radau5(1e-7, 1e-7));
@@ -204,7 +196,7 @@ fn radau5_follows_a_cable_on_the_seabed() {
 /// 34 479 Newton failures before, 2 513 steps and 210 rejected after).
 #[test]
 fn radau5_converges_at_the_rounding_floor() {
-    use crate::simulate::{Schedule, run as simulate};
+    use crate::simulate::Schedule;
     let n = 20;
     let mut p = CableParams::paper(n, End::Fixed);
     p.platform.forcing = crate::Forcing::Harmonic {
@@ -227,15 +219,7 @@ fn radau5_converges_at_the_rounding_floor() {
         duration: 1.0,
         frame_dt: 0.05,
     };
-    let nodes = |m: Integrator| {
-        let mut all = Vec::new();
-        let stats = simulate(&model, &m, schedule, &q, &qd, |f| -> Result<(), ()> {
-            all.extend_from_slice(f.nodes);
-            Ok(())
-        })
-        .expect("integrates");
-        (all, stats)
-    };
+    let nodes = |m: Integrator| frames(&model, &m, schedule, &q, &qd);
     let (want, _) = nodes(Integrator::dop853(1e-12, 1e-12));
     let (got, stats) = nodes(Integrator::radau5(1e-10, 1e-10));
     let off = got
@@ -246,4 +230,21 @@ fn radau5_converges_at_the_rounding_floor() {
     eprintln!("fixed end, Radau5 1e-10: {stats:?}, largest node error {off:.2e} m");
     assert!(stats.rejected * 5 < stats.accepted, "{stats:?}");
     assert!(off < 1e-7, "off by {off:e} m");
+}
+
+/// Every node of every frame of `model` run by `integrator`, and its work.
+fn frames(
+    model: &DynamicCable,
+    integrator: &Integrator,
+    schedule: crate::simulate::Schedule,
+    q: &[f64],
+    qd: &[f64],
+) -> (Vec<[f64; 2]>, super::Stats) {
+    let mut all = Vec::new();
+    let stats = crate::simulate::run(model, integrator, schedule, q, qd, |f| -> Result<(), ()> {
+        all.extend_from_slice(f.nodes);
+        Ok(())
+    })
+    .expect("integrates");
+    (all, stats)
 }
