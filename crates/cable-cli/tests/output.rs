@@ -10,17 +10,7 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use crate::common;
-use common::{BIN, TempDir, arg, cable, code, expect_code, text};
-
-/// The names in a directory, sorted.
-fn names(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = fs::read_dir(dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    names
-}
+use common::{BIN, TempDir, arg, cable, code, expect_code, names, text};
 
 /// Every file under `dir`, recursively, by relative path (directories as `/`-ended names).
 fn tree(dir: &Path) -> BTreeMap<String, Vec<u8>> {

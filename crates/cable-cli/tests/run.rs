@@ -9,7 +9,7 @@ use std::path::Path;
 use crate::common;
 use common::{
     TempDir, arg, cable, cable_to_closed_pipe, cable_to_full, expect_code, expect_stdout_error,
-    text,
+    names, text,
 };
 
 impl TempDir {
@@ -17,15 +17,6 @@ impl TempDir {
     fn names(&self) -> Vec<String> {
         names(&self.0)
     }
-}
-
-fn names(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = fs::read_dir(dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    names
 }
 
 /// Every file of a directory (not recursive), by name.

@@ -9,7 +9,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use cable_cli::sweep::{Base, run_case};
-use common::{TempDir, arg, cable, expect_code, text};
+use common::{TempDir, arg, cable, expect_code, names, text};
 
 /// A short run of `preset`: 10 links, 2 s in frames of 0.05 s, and `edits`.
 fn base(dir: &TempDir, preset: &str, edits: &[(&str, &str)]) -> PathBuf {
@@ -323,16 +323,6 @@ fn an_unknown_key_is_a_usage_error_before_anything_runs() {
     assert_eq!(fs::read_dir(&out).unwrap().count(), 1);
 }
 
-/// The names in `dir`, sorted.
-fn names(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = fs::read_dir(dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    names
-}
-
 #[test]
 fn a_rerun_leaves_only_this_sweep_s_cases() {
     let dir = TempDir::new("rerun");
@@ -390,16 +380,18 @@ fn a_stepped_range_over_an_integer_key_gives_integers() {
     let dir = TempDir::new("integer-range");
     let file = base(&dir, "paper-free", &[]);
     let out = dir.join("out");
-    let run = cable(&[
-        "sweep",
-        arg(&file),
-        "--out",
-        arg(&out),
-        "-q",
-        "--set",
+    let sweep = |out: &Path, set: &str, quiet: bool| {
+        let mut args = vec!["sweep", arg(&file), "--out", arg(out), "--set", set];
+        if quiet {
+            args.push("-q");
+        }
+        cable(&args)
+    };
+    expect_code(
+        &sweep(&out, "cable.links=4..8:2", true),
+        0,
         "cable.links=4..8:2",
-    ]);
-    expect_code(&run, 0, "cable.links=4..8:2");
+    );
     let (header, all) = rows(&out.join("summary.csv"));
     let links: Vec<&str> = all
         .iter()
@@ -411,29 +403,17 @@ fn a_stepped_range_over_an_integer_key_gives_integers() {
             .all(|r| column(&header, r, "status") == "completed")
     );
     // A float key keeps its floats.
-    let run = cable(&[
-        "sweep",
-        arg(&file),
-        "--out",
-        arg(&out),
-        "-q",
-        "--set",
+    expect_code(
+        &sweep(&out, "end.mass=20..40:10", true),
+        0,
         "end.mass=20..40:10",
-    ]);
-    expect_code(&run, 0, "end.mass=20..40:10");
+    );
     let (header, all) = rows(&out.join("summary.csv"));
     let mass: Vec<&str> = all.iter().map(|r| column(&header, r, "end.mass")).collect();
     assert_eq!(mass, ["20.0", "30.0", "40.0"]);
     // A step that is not whole is refused before anything runs.
     let other = dir.join("other");
-    let run = cable(&[
-        "sweep",
-        arg(&file),
-        "--out",
-        arg(&other),
-        "--set",
-        "cable.links=4..8:1.5",
-    ]);
+    let run = sweep(&other, "cable.links=4..8:1.5", false);
     expect_code(&run, 2, "cable.links=4..8:1.5");
     let stderr = text(&run.stderr);
     assert!(stderr.contains("--set cable.links"), "{stderr}");

@@ -114,3 +114,13 @@ pub fn expect_stdout_error(out: &Output, what: &str) -> String {
     assert_eq!(stderr.lines().count(), 1, "{what}: one line: {stderr}");
     stderr
 }
+
+/// The names in `dir`, sorted.
+pub fn names(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = fs::read_dir(dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
