@@ -92,8 +92,8 @@ pub(crate) fn seabed_force_jacobian(p: &CableParams, bed: &Seabed, q: &[f64]) ->
 impl Linearisation {
     /// Adds `p`'s seabed's stiffness at `q` (nothing without one), over
     /// [`Linearisation::dofs`].
-    pub fn add_seabed(&mut self, p: &CableParams, bed: Option<&Seabed>, q: &[f64]) {
-        let Some(bed) = bed else {
+    pub fn add_seabed(&mut self, p: &CableParams, q: &[f64]) {
+        let Some(bed) = &p.seabed else {
             return;
         };
         let dq = seabed_force_jacobian(p, bed, q);

@@ -141,7 +141,7 @@ pub fn natural_modes(params: &CableParams, eq: &Equilibrium) -> Result<Vec<Mode>
         eq.platform_free,
         eq.reaction,
     );
-    lin.add_seabed(params, params.seabed.as_ref(), &eq.q);
+    lin.add_seabed(params, &eq.q);
     // A held end node does not move: its terminal mass carries no inertia here.
     let mut inertial = params.clone();
     if eq.reaction.is_some() {

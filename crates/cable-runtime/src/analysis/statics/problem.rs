@@ -241,16 +241,21 @@ impl<'a> Problem<'a> {
         (r, scaled)
     }
 
+    /// The seabed with its contact stiffness scaled by `scale` (a stage of
+    /// the continuation), if there is one.
+    fn bed_at(&self, scale: f64) -> Option<crate::physics::seabed::Seabed> {
+        self.p.seabed.map(|bed| crate::physics::seabed::Seabed {
+            stiffness: bed.stiffness * scale,
+            ..bed
+        })
+    }
+
     /// The seabed's generalised forces on the cable at rest at `q` (zeros
     /// without one): its contact springs (friction and damping vanish at rest).
     fn seabed_forces(&self, q: &[f64], scale: f64) -> Vec<f64> {
         let mut out = vec![0.0; q.len()];
-        let Some(bed) = &self.p.seabed else {
+        let Some(bed) = &self.bed_at(scale) else {
             return out;
-        };
-        let bed = &crate::physics::seabed::Seabed {
-            stiffness: bed.stiffness * scale,
-            ..*bed
         };
         let n = self.n();
         let (mut sn, mut cs) = (vec![0.0; n + 1], vec![0.0; n + 1]);
@@ -332,12 +337,8 @@ impl<'a> Problem<'a> {
     ///
     /// [`PlanarChain::force_jacobian`]: crate::physics::contact::PlanarChain::force_jacobian
     fn seabed_jacobian(&self, q: &[f64], scale: f64, jac: &mut DMatrix<f64>) {
-        let Some(bed) = &self.p.seabed else {
+        let Some(bed) = self.bed_at(scale) else {
             return;
-        };
-        let bed = crate::physics::seabed::Seabed {
-            stiffness: bed.stiffness * scale,
-            ..*bed
         };
         let (n, off) = (self.n(), self.off());
         let dof = n + 1;

@@ -24,7 +24,7 @@ impl Problem<'_> {
         // real bed is smooth and stable (a mooring 150 m out, 200 links,
         // was turned onto a branch with a link tented 0.86 m up off the bed).
         if stage.bed == 1.0 {
-            lin.add_seabed(self.p, self.p.seabed.as_ref(), &q);
+            lin.add_seabed(self.p, &q);
         }
         if self.hydro.is_none() || stage.current == 0.0 {
             return lin.is_stable();
