@@ -79,10 +79,7 @@ pub fn out_of_plane_modes(params: &CableParams, eq: &Equilibrium) -> Result<Vec<
         // plane as it turns in it: `l_i e*_i · F̄_i` joins the diagonal (its
         // springs act along the normal, which a flat or in-plane slope keeps
         // in the plane: they take no part).
-        let (mut sn, mut cs) = (vec![0.0; n + 1], vec![0.0; n + 1]);
-        for i in 1..=n {
-            (sn[i], cs[i]) = eq.q[i].sin_cos();
-        }
+        let (sn, cs) = crate::kernel::trig::angles(&eq.q, n);
         let mut push = vec![[0.0; 2]; n + 1];
         let rest = vec![0.0; n + 1];
         crate::physics::contact::PlanarChain::of(params).contacts(
