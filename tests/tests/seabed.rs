@@ -389,41 +389,47 @@ fn a_free_end_longer_than_the_depth_lies_on_the_bed() {
     );
 }
 
-/// Near slack (240 m of line to an anchor 150 m out on a bed 100 m down,
-/// 200 links, joint springs of 10 N m/rad), the line on the bottom lies flat
-/// from its touchdown to the anchor, and the top tension is `H + w h` of the
-/// catenary (within 0.5 %, `H` the anchor's horizontal pull). Checking the
-/// softened beds the solver passes through with their own push turned this
-/// case onto an equilibrium with a link tented 0.86 m up off the bed.
+/// Near slack (240 m of line to an anchor 150 m or 160 m out on a bed 100 m
+/// down, 200 links, joint springs of 10 or 30 N m/rad), the line on the
+/// bottom lies flat from its touchdown to the anchor, and the top tension is
+/// `H + w h` of the catenary (within 0.5 %, `H` the anchor's horizontal
+/// pull). Checking the softened beds the solver passes through with their
+/// own push turned the first case onto an equilibrium with a link tented
+/// 0.86 m up off the bed. The second had no answer: raising the softened bed
+/// to its stiffness loses the stable branch there, so the line is laid on the
+/// bed from the catenary with touchdown instead.
 #[test]
 fn a_slack_mooring_lies_flat_on_the_bed() {
     use cable_runtime::analysis::statics;
-    let (length, h, x) = (240.0, 100.0, 150.0);
-    let p = moored(200, length, h, 10.0);
-    let eq = statics::solve(&p, 0.0, Some([x, -h])).unwrap();
-    let nodes = eq.nodes(&p);
-    let first = nodes
-        .iter()
-        .position(|node| node[1] < -h)
-        .expect("a touchdown");
-    let highest = nodes[first..]
-        .iter()
-        .map(|node| node[1] + h)
-        .fold(f64::MIN, f64::max);
-    let w: f64 = p.links.iter().map(|k| k.wet_mass).sum::<f64>() * p.gravity / length;
-    let pull = eq.anchor_force.unwrap()[0].abs();
-    let top = eq.tensions.top_tension();
-    eprintln!(
-        "slack mooring: touchdown at node {first}, highest node after it {highest:.2e} m above \
-         the bed; top {top:.2} N against H + w h = {:.2} N",
-        pull + w * h
-    );
-    assert!(
-        highest < 0.01,
-        "a node {highest} m up off the bed after the touchdown"
-    );
-    assert!(
-        (top / (pull + w * h) - 1.0).abs() < 0.005,
-        "top tension {top} N"
-    );
+    let (length, h) = (240.0, 100.0);
+    for (x, springs) in [(150.0, 10.0), (160.0, 30.0)] {
+        let p = moored(200, length, h, springs);
+        let eq = statics::solve(&p, 0.0, Some([x, -h])).unwrap();
+        let nodes = eq.nodes(&p);
+        let first = nodes
+            .iter()
+            .position(|node| node[1] < -h)
+            .expect("a touchdown");
+        let highest = nodes[first..]
+            .iter()
+            .map(|node| node[1] + h)
+            .fold(f64::MIN, f64::max);
+        let w: f64 = p.links.iter().map(|k| k.wet_mass).sum::<f64>() * p.gravity / length;
+        let pull = eq.anchor_force.unwrap()[0].abs();
+        let top = eq.tensions.top_tension();
+        eprintln!(
+            "slack mooring, X = {x} m, k = {springs} N m/rad: touchdown at node {first}, highest \
+             node after it {highest:.2e} m above the bed; top {top:.2} N against H + w h = {:.2} N",
+            pull + w * h
+        );
+        assert!(eq.stable);
+        assert!(
+            highest < 0.01,
+            "X = {x}: a node {highest} m up off the bed after the touchdown"
+        );
+        assert!(
+            (top / (pull + w * h) - 1.0).abs() < 0.005,
+            "X = {x}: top tension {top} N"
+        );
+    }
 }

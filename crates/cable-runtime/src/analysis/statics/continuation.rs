@@ -114,6 +114,26 @@ impl Problem<'_> {
         Some(self.continuation(z, path, o, count))
     }
 
+    /// An anchored line laid on the bed from its catenary with touchdown
+    /// ([`Problem::laid_to_anchor`]): the springs switched on from there, on
+    /// the bed at its own stiffness, in still water. `None` where that start
+    /// does not apply.
+    pub(super) fn start_laid(
+        &self,
+        o: &Options,
+        count: &mut Count,
+    ) -> Option<Result<Vec<f64>, Failure>> {
+        let (start, lambda) = self.laid_to_anchor()?;
+        let z = self.pack(&start, lambda);
+        let path = |t: f64| Stage {
+            springs: t,
+            anchor: self.anchor,
+            current: 0.0,
+            bed: 1.0,
+        };
+        Some(self.continuation(z, path, o, count))
+    }
+
     /// From an equilibrium on a seabed softer by [`BED_START`], the bed's
     /// stiffness raised to its own by continuation in its logarithm (the
     /// line sinks into the soft bed and rises as it stiffens); nothing to do
@@ -286,6 +306,8 @@ fn stalled_at(path: &impl Fn(f64) -> Stage, t: f64, dt: f64, unstable: bool) -> 
     let moving = path(0.0).anchor != path(1.0).anchor;
     let what = if path(1.0).current != path(0.0).current {
         format!("with the current at {:.1} % of its speed", 100.0 * t)
+    } else if path(1.0).bed != path(0.0).bed {
+        format!("with the seabed at {:.1e} of its stiffness", path(t).bed)
     } else {
         format!(
             "with the joint springs at {:.1} % of their stiffness",

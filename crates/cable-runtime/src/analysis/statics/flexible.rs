@@ -220,6 +220,161 @@ impl Problem<'_> {
         Some(q)
     }
 
+    /// An anchored line that lies partly on the bed: the inextensible
+    /// catenary with touchdown (docs/model.md, "Statics on the seabed"). The
+    /// suspended part leaves the bed tangent to it at the touchdown and
+    /// rises to the hang-off; the rest lies straight along the bed to the
+    /// anchor, its nodes at the bed's static penetration under their weight;
+    /// the anchor pulls along the bed with the touchdown's tension plus the
+    /// grounded part's weight down the slope. Returns `q` and `λ`. The start
+    /// for lines near slack, where raising a softened bed to its stiffness
+    /// loses the stable branch: their grounded part, sunk into the soft bed,
+    /// buckles under its push. `None` without a seabed or an anchor, for an
+    /// anchor off the bed, a link that floats, a heaving platform without
+    /// stiffness, or a line that lies clear of the bed.
+    pub(super) fn laid_to_anchor(&self) -> Option<(Vec<f64>, [f64; 2])> {
+        let bed = self.p.seabed.as_ref()?;
+        let [xa, da] = self.anchor?;
+        let links = &self.p.links;
+        let shortest = self.coef.l.iter().copied().fold(f64::INFINITY, f64::min);
+        let za = -da;
+        if self.coef.alpha_wet.iter().any(|&a| a <= 0.0)
+            || bed.stiffness <= 0.0
+            || xa == 0.0
+            || (bed.elevation(xa, 0.0) - za).abs() > 0.5 * shortest
+            || (self.y_free && self.coef.k_m <= 0.0)
+        {
+            return None;
+        }
+        let length = self.p.length();
+        let g = self.p.gravity;
+        let wet: f64 = links.iter().map(|k| k.wet_mass).sum();
+        let w = g * wet / length;
+        // Along the bed from the anchor toward the hang-off, in (x, z).
+        let dir = -xa.signum();
+        let slope = bed.slope[0];
+        let norm = (1.0 + slope * slope).sqrt();
+        let u = [dir / norm, slope * dir / norm];
+        // The bed's rise per horizontal metre toward the hang-off.
+        let m = slope * dir;
+        let root = (1.0 + m * m).sqrt();
+        // The catenary from the touchdown `T = A + L_g u` with slope `m`
+        // there, horizontal tension `H`, to the hang-off at `(0, z_f)`: the
+        // misses in x and z.
+        // The catenary from the touchdown `T = A + L_g u` with slope `m`
+        // there and horizontal tension `H`, `σ` along it from `T`: `(ξ, ζ)`
+        // toward the hang-off and up.
+        let arc = |a: f64, sigma: f64| {
+            let top = m + sigma / a;
+            (
+                a * (top.asinh() - m.asinh()),
+                a * ((1.0 + top * top).sqrt() - root),
+            )
+        };
+        // The misses in x and z at the hang-off `(0, z_f)`, for a line of
+        // `total` metres.
+        let miss = |hh: f64, lg: f64, zf: f64, total: f64| {
+            let (xi, zeta) = arc(hh / w, total - lg);
+            [xa + lg * u[0] + dir * xi, za + lg * u[1] + zeta - zf]
+        };
+        let solve = |zf: f64, total: f64| -> Option<(f64, f64)> {
+            // The flat bed's closed form as the start: `L_s = √(h² + 2hH/w)`.
+            let (height, span) = (zf - za, xa.abs());
+            if height <= 0.0 {
+                return None;
+            }
+            let reach = |hh: f64| {
+                let ls = (height * height + 2.0 * height * hh / w).sqrt();
+                (total - ls) + (hh / w) * (w * ls / hh).asinh()
+            };
+            let (mut lo, mut hi) = (1e-9 * w * total, 1e9 * w * total);
+            if reach(lo) > span || reach(hi) < span {
+                return None;
+            }
+            for _ in 0..200 {
+                let mid = (lo * hi).sqrt();
+                if reach(mid) < span {
+                    lo = mid
+                } else {
+                    hi = mid
+                }
+            }
+            let hh = (lo * hi).sqrt();
+            let ls = (height * height + 2.0 * height * hh / w).sqrt();
+            // Newton's method on (ln H, L_g) for the slope, by differences.
+            let (mut lh, mut lg) = (hh.ln(), total - ls);
+            for _ in 0..100 {
+                let r = miss(lh.exp(), lg, zf, total);
+                if r[0].hypot(r[1]) <= 1e-12 * total {
+                    return (lg > 0.0 && lg < total).then_some((lh.exp(), lg));
+                }
+                let (eh, el) = (1e-7, 1e-7 * total);
+                let rh = miss((lh + eh).exp(), lg, zf, total);
+                let rl = miss(lh.exp(), lg + el, zf, total);
+                let j = [
+                    [(rh[0] - r[0]) / eh, (rl[0] - r[0]) / el],
+                    [(rh[1] - r[1]) / eh, (rl[1] - r[1]) / el],
+                ];
+                let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+                if !(det.is_finite() && det != 0.0) {
+                    return None;
+                }
+                let dh = (j[1][1] * r[0] - j[0][1] * r[1]) / det;
+                let dl = (j[0][0] * r[1] - j[1][0] * r[0]) / det;
+                // Damped: at most a tenth of the line, a factor e in H.
+                let damp = (0.1 * total / dl.abs()).min(1.0 / dh.abs()).min(1.0);
+                lh -= damp * dh;
+                lg = (lg - damp * dl).clamp(0.0, total);
+            }
+            None
+        };
+        let mut y = if self.y_free { 0.0 } else { self.y0 };
+        let mut found = None;
+        for _ in 0..if self.y_free { 4 } else { 1 } {
+            let (hh, lg) = solve(-y, length)?;
+            found = Some((hh, lg));
+            if self.y_free {
+                // The platform's spring holds what hangs: the line's pull at
+                // the top less its whole weight, which `y = 0` carries.
+                let top_pull = hh * m + w * (length - lg);
+                y = (top_pull - g * (wet + self.p.terminal.wet_mass)) / self.coef.k_m;
+            }
+        }
+        let (hh, lg) = found?;
+        let (a, ls) = (hh / w, length - lg);
+        let (tx, tz) = (xa + lg * u[0], za + lg * u[1]);
+        let areas = crate::physics::contact::node_areas(self.p);
+        // The nodes at their arc lengths from the hang-off, the grounded
+        // ones sunk until the bed carries their weight. Where the catenary
+        // bends within a link the chords fall short of it: Newton's method
+        // takes up the difference.
+        let mut prev = [0.0, -y];
+        let mut along = 0.0;
+        let mut q = vec![y];
+        for (k, link) in links.iter().enumerate() {
+            along += link.length;
+            let node = if along <= ls {
+                let (xi, zeta) = arc(a, ls - along);
+                [tx + dir * xi, tz + zeta]
+            } else {
+                let back = along - ls;
+                let share = 0.5 * (link.length + links.get(k + 1).map_or(0.0, |l| l.length));
+                let sink = w * share / (bed.stiffness * areas[k]);
+                [
+                    tx - back * u[0] + sink * slope / norm,
+                    tz - back * u[1] - sink / norm,
+                ]
+            };
+            q.push((node[0] - prev[0]).atan2(prev[1] - node[1]));
+            prev = node;
+        }
+        let tension = hh * root + w * (tz - za);
+        if tension <= 0.0 || !q.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        Some((q, [-tension * u[0], tension * u[1]]))
+    }
+
     /// The hanging cable: each link down, or up where what hangs below it floats.
     pub(super) fn hanging(&self) -> Vec<f64> {
         let mut q = vec![self.y0];

@@ -33,7 +33,16 @@
 //!    anchor, whose end lies elsewhere, and moves the anchor into place as
 //!    the springs are switched on.
 //!
-//! 4. **A current.** With Morison drag in a current, the drag on the cable at
+//!    On a seabed the bed's stiffness is raised after each of these from
+//!    1e-6 of its own, so the line first hangs through a soft bed.
+//! 4. **Laid on the bed.** An anchored line for which both fail (near
+//!    slack, where the grounded part sunk into the soft bed buckles under
+//!    its push) starts from the inextensible catenary with touchdown laid on
+//!    the bed (`Problem::laid_to_anchor`), the springs switched on at the
+//!    bed's own stiffness. (A free end longer than the water is deep starts
+//!    laid on the bed before all else.)
+//!
+//! 5. **A current.** With Morison drag in a current, the drag on the cable at
 //!    rest, `T_drag(q, 0)`, joins the equations (`K q + G − T_drag − Jᵀλ =
 //!    0`): from the still-water solution the current is switched on by
 //!    continuation in its speed, the drag's Jacobian by central differences.
@@ -135,10 +144,25 @@ pub fn solve_with(
             .and_then(|z| problem.onto_seabed(z, options, &mut count))
         {
             Ok(z) => return problem.in_current(z, options, count),
-            Err(e) => Failure {
-                residual: first.residual.min(e.residual),
-                iterations: count.iterations,
-                stage: format!("{}; from a taut start, {}", first.stage, e.stage),
+            // 3. Near slack on a bed: laid on it from the catenary with
+            // touchdown, the springs switched on at the bed's own stiffness.
+            Err(e) => match problem.start_laid(options, &mut count) {
+                Some(Ok(z)) => return problem.in_current(z, options, count),
+                laid => Failure {
+                    residual: first.residual.min(e.residual).min(
+                        laid.as_ref()
+                            .and_then(|r| r.as_ref().err())
+                            .map_or(f64::INFINITY, |f| f.residual),
+                    ),
+                    iterations: count.iterations,
+                    stage: match laid {
+                        Some(Err(l)) => format!(
+                            "{}; from a taut start, {}; laid on the bed, {}",
+                            first.stage, e.stage, l.stage
+                        ),
+                        _ => format!("{}; from a taut start, {}", first.stage, e.stage),
+                    },
+                },
             },
         },
         None => match grounded {

@@ -95,15 +95,15 @@ pub enum StaticsError {
     #[error(transparent)]
     Params(#[from] ParamError),
     /// The dense matrices of the solve would take more memory than
-    /// [`DENSE_MEMORY_CAP`]; nothing was allocated.
+    /// [`DENSE_MEMORY_CAP`](crate::analysis::linear::DENSE_MEMORY_CAP); nothing was allocated.
     #[error(
         "the static solve's dense matrices would need {needed} bytes, more than the \
          cap of {cap} bytes (DENSE_MEMORY_CAP)"
     )]
     TooLarge {
-        /// Bytes the solve would need ([`dense_memory`]).
+        /// Bytes the solve would need ([`dense_memory`](super::dense_memory)).
         needed: usize,
-        /// [`DENSE_MEMORY_CAP`].
+        /// [`DENSE_MEMORY_CAP`](crate::analysis::linear::DENSE_MEMORY_CAP).
         cap: usize,
     },
 }
@@ -133,7 +133,7 @@ pub struct Equilibrium {
     pub continuation_steps: usize,
     /// Whether the equilibrium is stable: the stiffness `K + ∂G/∂q − Σ λ ∂²c`,
     /// restricted to the motions the constraints allow, is positive definite.
-    /// [`solve`] follows stable branches only, so what it returns is stable;
+    /// [`solve`](super::solve) follows stable branches only, so what it returns is stable;
     /// the flag is checked again on the final state. In a current the drag's
     /// `−∂T/∂q` joins the stiffness, which is then not symmetric: stable means
     /// every eigenvalue has a positive real part (no static divergence).
