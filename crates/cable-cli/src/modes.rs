@@ -224,6 +224,21 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         out.display()
     );
     crate::output::print(&text, &statics::kept_note(&out))?;
+    let unstable: Vec<&(Mode, bool)> = all.iter().filter(|(mode, _)| mode.omega2 < 0.0).collect();
+    if let Some((lowest, out)) = unstable.first() {
+        eprintln!(
+            "warning: {}: {} mode{} with ω² < 0 (the lowest {:.4e} rad²/s², {}): the \
+             equilibrium is unstable and buckles along {}; modes.csv gives NaN for {} \
+             frequency",
+            s.name,
+            unstable.len(),
+            if unstable.len() == 1 { "" } else { "s" },
+            lowest.omega2,
+            name(lowest, *out),
+            if unstable.len() == 1 { "it" } else { "them" },
+            if unstable.len() == 1 { "its" } else { "their" },
+        );
+    }
     Ok(())
 }
 

@@ -105,13 +105,16 @@ pub fn command() -> Command {
                  otherwise where the initial shape ends. A held platform keeps \
                  y = initial.y; a heaving one is solved for.\n\n\
                  Writes into DIR (default out/<name>-static):\n  \
-                 shape.csv     node,x,z: the nodes P_0..P_n, m, z up\n  \
-                 tensions.csv  joint,x,z,fx,fz,tension,axial,direction: the force the \
-                 part above node P_(joint-1) exerts on the cable below it, N (axial: \
-                 along the link, positive in tension; direction: rad from the upward \
-                 vertical)\n  \
-                 static.json   residuals, iterations, platform y, top and anchor forces, \
-                 stability, q (and the touchdown, with a seabed)\n  \
+                 shape.csv     node,x,z (node,x,y,z in 3D, in the world frame): the \
+                 nodes P_0..P_n, m, z up\n  \
+                 tensions.csv  joint,x,z,fx,fz,tension,axial,direction (with y and fy in \
+                 3D): the force the part above node P_(joint-1) exerts on the cable below \
+                 it, N (axial: along the link, positive in tension; direction: rad from \
+                 the upward vertical, in the shape's vertical plane)\n  \
+                 static.json   residuals, iterations, platform y, top and anchor forces \
+                 (the anchor's axial force, negative where it pushes), stability (in 3D \
+                 out of the plane too), q (and the touchdown, with a seabed), in the \
+                 shape's vertical plane (x along it, z up)\n  \
                  shape.png     the shape from the side (a 3D shape in its vertical plane), \
                  the seabed and the touchdown marked\n\n\
                  ERRORS: exit code 2 when the solve cannot converge (for example an \
@@ -304,6 +307,7 @@ pub fn static_json(
         "anchor": eq.anchor,
         "anchor_force": eq.anchor_force,
         "anchor_tension": eq.anchor_tension(),
+        "anchor_axial": anchor_axial(params, eq),
         "q": eq.q,
         "current": {
             "surface_m_s": params.hydro.current.surface,
@@ -375,7 +379,18 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         eprintln!("{note}");
     }
     let out = out_dir(m, &s, "static")?;
-    let eq = solve(&s, &params, true)?;
+    let mut eq = solve(&s, &params, true)?;
+    // The solve and its stability check are planar: in 3D the equilibrium
+    // may still buckle out of its plane (a stretch pushed along the bed in
+    // compression, which only the friction the solve leaves out could hold).
+    let sideways = if s.dimensions() == 3 {
+        out_of_plane_instability(&params, &eq)
+    } else {
+        None
+    };
+    if sideways.is_some() {
+        eq.stable = false;
+    }
     let aside = crate::output::begin(&out, "static")?;
     let dir = aside.path();
     let nodes = eq.nodes(&params);
@@ -454,7 +469,13 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     );
     let anchor = eq
         .anchor_tension()
-        .map(|a| format!(", anchor tension {a:.3} N"))
+        .map(|a| match anchor_axial(&params, &eq) {
+            Some(axial) if axial < 0.0 => format!(
+                ", anchor force {a:.3} N, pushing: the last link is in compression \
+                 (axial {axial:.3} N)"
+            ),
+            _ => format!(", anchor tension {a:.3} N"),
+        })
         .unwrap_or_default();
     report!("  top tension {:.3} N{anchor}", t.top_tension());
     if let Some(td) = touchdown(&params, &nodes) {
@@ -507,20 +528,48 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         eq.iterations,
         eq.continuation_steps,
         if eq.continuation_steps == 1 { "" } else { "s" },
-        if eq.stable { "stable" } else { "UNSTABLE" }
+        match (eq.stable, sideways) {
+            (true, _) => "stable".to_string(),
+            (false, Some(w2)) => format!("UNSTABLE out of its plane (ω² = {w2:.4e} rad²/s²)"),
+            (false, None) => "UNSTABLE".to_string(),
+        }
     );
     report!(
         "  wrote {}/{{shape.csv,tensions.csv,static.json,shape.png}}",
         out.display()
     );
     crate::output::print(&text, &kept_note(&out))?;
-    if !eq.stable {
-        eprintln!(
+    match (eq.stable, sideways) {
+        (true, _) => {}
+        (false, Some(w2)) => eprintln!(
+            "warning: {}: this equilibrium in its vertical plane is unstable out of it: its \
+             lowest out-of-plane mode has ω² = {w2:.4e} rad²/s² (`cable modes` lists them). \
+             On a bed this is line pushed along the bottom in compression, which only \
+             friction could hold; the static solve leaves friction out",
+            s.name
+        ),
+        (false, None) => eprintln!(
             "warning: {}: this equilibrium is unstable (the stiffness is not positive definite)",
             s.name
-        );
+        ),
     }
     Ok(())
+}
+
+/// The last link's axial force at an anchored end (positive in tension,
+/// negative where the anchor pushes), or `None` for a free end.
+fn anchor_axial(params: &CableParams, eq: &Equilibrium) -> Option<f64> {
+    eq.anchor_force?;
+    Some(eq.tensions.axial(&eq.q, params.n()))
+}
+
+/// The lowest out-of-plane `ω²` of a planar equilibrium where it is negative
+/// (beyond the rounding of the largest), else `None`.
+fn out_of_plane_instability(params: &CableParams, eq: &Equilibrium) -> Option<f64> {
+    let modes = cable_runtime::analysis::modes3::out_of_plane_modes(params, eq).ok()?;
+    let largest = modes.iter().map(|m| m.omega2.abs()).fold(0.0, f64::max);
+    let lowest = modes.first()?.omega2;
+    (lowest < -1e-9 * largest).then_some(lowest)
 }
 
 #[cfg(test)]

@@ -523,3 +523,73 @@ fn a_line_lifted_clear_of_the_bed_has_no_touchdown_at_its_anchor() {
         }
     }
 }
+
+/// A line laid down a bed sloping toward its anchor pushes the anchor: the
+/// grounded stretch is in compression. In the vertical plane the bed holds
+/// it, but on a frictionless bed it buckles sideways, so in 3D `cable
+/// static` reports the planar equilibrium as unstable out of its plane (its
+/// stability check and solve are planar) and says the anchor pushes; the
+/// planar run of the same file is stable. `cable modes` warns of the
+/// negative `ω²` it finds.
+#[test]
+fn a_line_pushed_down_a_slope_buckles_out_of_its_plane() {
+    let dir = TempDir::new("pushed");
+    let preset = cable_scenario::preset_toml("mooring-seabed-3d")
+        .unwrap()
+        .replace("links = 60 ", "links = 40 ")
+        .replace("slope = [0.0, 0.0]", "slope = [-0.2, 0.0]")
+        .replace("friction = 0.5 ", "friction = 0.0 ")
+        .replace("motion = \"prescribed\"", "motion = \"fixed\"")
+        .replace(
+            "shape = \"angles\"",
+            "shape = \"static\"\nanchor = [150.0, -130.0]\n",
+        );
+    let file_text: String = {
+        let start = preset.find("angles = [").unwrap();
+        let end = start + preset[start..].find("]\n").unwrap() + 2;
+        preset[..start]
+            .lines()
+            .chain(preset[end..].lines())
+            .filter(|l| !l.starts_with("sway = ") && !l.starts_with("heave = "))
+            .map(|l| format!("{l}\n"))
+            .collect()
+    };
+    for dims in [3, 2] {
+        let file = dir.join(&format!("pushed-{dims}.toml"));
+        fs::write(
+            &file,
+            file_text.replace("dimensions = 3 ", &format!("dimensions = {dims} ")),
+        )
+        .unwrap();
+        let out = dir.join(&format!("out-{dims}"));
+        let run = cable(&["static", arg(&file), "--out", arg(&out)]);
+        expect_code(&run, 0, "static");
+        let said = text(&run.stdout);
+        let json: serde_json::Value =
+            serde_json::from_str(&fs::read_to_string(out.join("static.json")).unwrap()).unwrap();
+        let axial = json["anchor_axial"].as_f64().expect("an anchored end");
+        assert!(axial < -100.0, "the last link's axial force {axial} N");
+        assert!(
+            said.contains("pushing: the last link is in compression"),
+            "{said}"
+        );
+        if dims == 3 {
+            assert_eq!(json["stable"], false, "{said}");
+            assert!(said.contains("UNSTABLE out of its plane"), "{said}");
+            assert!(
+                text(&run.stderr).contains("unstable out of it"),
+                "{}",
+                text(&run.stderr)
+            );
+            let modes = cable(&["modes", arg(&file), "--out", arg(&dir.join("modes"))]);
+            expect_code(&modes, 0, "modes");
+            assert!(
+                text(&modes.stderr).contains("with ω² < 0"),
+                "{}",
+                text(&modes.stderr)
+            );
+        } else {
+            assert_eq!(json["stable"], true, "{said}");
+        }
+    }
+}

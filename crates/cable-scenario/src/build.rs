@@ -190,30 +190,42 @@ impl Scenario {
             bed.depth += p0[2] - (gx * p0[0] + gy * p0[1]);
         }
         if let Some(bed) = &mut p.seabed {
-            let heading = if self.has_current() {
-                self.water.current_heading
-            } else {
-                self.shape_heading()
-            };
-            let (s, c) = heading.to_radians().sin_cos();
-            let [gx, gy] = bed.slope;
-            let (along, across) = (c * gx + s * gy, c * gy - s * gx);
-            if across.abs() > 1e-12 * (1.0 + along.abs()) {
-                return Err(ParamError::Layout(format!(
-                    "`seabed.slope` = [{gx}, {gy}] rises by {across} across the vertical plane of \
-                     the static shape (heading {heading}°): the equilibrium would leave that \
-                     plane, which the static solver does not handle yet; slope the bed along \
-                     the plane, [{}, {}]",
-                    along * c,
-                    along * s
-                )));
-            }
-            bed.slope = [along, 0.0];
+            bed.slope = [
+                self.slope_along_static_plane(bed.slope)
+                    .map_err(ParamError::Layout)?,
+                0.0,
+            ];
         }
         if let Motion::Path(_) = p.platform.motion {
             p.platform.motion = Motion::Fixed;
         }
         Ok(p)
+    }
+
+    /// The bed's gradient along the vertical plane the static shape is
+    /// solved in (the current's heading, else the shape's), or why the
+    /// static solve cannot take it: a bed that rises across that plane would
+    /// carry the equilibrium out of it. `cable check` asks this as `run`
+    /// does, with no solve.
+    pub(crate) fn slope_along_static_plane(&self, [gx, gy]: [f64; 2]) -> Result<f64, String> {
+        let heading = if self.has_current() {
+            self.water.current_heading
+        } else {
+            self.shape_heading()
+        };
+        let (s, c) = heading.to_radians().sin_cos();
+        let (along, across) = (c * gx + s * gy, c * gy - s * gx);
+        if across.abs() > 1e-12 * (1.0 + along.abs()) {
+            return Err(format!(
+                "`seabed.slope` = [{gx}, {gy}] rises by {across} across the vertical plane of \
+                 the static shape (heading {heading}°): the equilibrium would leave that \
+                 plane, which the static solver does not handle yet; slope the bed along \
+                 the plane, [{}, {}]",
+                along * c,
+                along * s
+            ));
+        }
+        Ok(along)
     }
 
     /// `(q(0), q̇(0))` of the planar model, or why the static initial shape

@@ -90,7 +90,15 @@ impl Scenario {
                 ),
             );
         }
-        c.non_negative("seabed.stiffness", bed.stiffness);
+        if bed.stiffness == 0.0 {
+            c.fail(
+                "seabed.stiffness",
+                "must be positive: a bed without stiffness holds nothing up, and the line \
+                 sinks through it (leave out `[seabed]` for no bed), got 0",
+            );
+        } else {
+            c.positive("seabed.stiffness", bed.stiffness);
+        }
         c.non_negative("seabed.damping", bed.damping);
         c.non_negative("seabed.friction", bed.friction);
         if let Some(mu) = bed.friction_axial {
@@ -99,6 +107,12 @@ impl Scenario {
         c.positive("seabed.friction_velocity", bed.friction_velocity);
         if self.initial.shape != Shape::Static {
             return;
+        }
+        if slope_ok
+            && self.dimensions == 3
+            && let Err(message) = self.slope_along_static_plane(bed.slope)
+        {
+            c.fail("initial.shape", message);
         }
         // The static shape's touchdown is solved for; where the anchor is
         // held is known without a solve.
@@ -116,10 +130,11 @@ impl Scenario {
                     format!(
                         "the fixed end's anchor, at {}, is {} m below the seabed, more than \
                          the {} m a start's nodes may lie in it: the static shape would hold \
-                         the line's end buried in the bed; put the anchor on the bed",
+                         the line's end buried in the bed; put the anchor on the bed{}",
                         point(a, self.dimensions),
                         metres(below),
-                        num(BURIED)
+                        num(BURIED),
+                        self.anchor_moved_note(below)
                     ),
                 );
             }
@@ -135,13 +150,41 @@ impl Scenario {
                 format!(
                     "the fixed end's anchor, at {}, is {} m above the seabed: it is held where \
                      it starts, so it must start on or in the bed (within {} m); end the \
-                     initial shape on the bed, or change `seabed.depth`",
+                     initial shape on the bed, or change `seabed.depth`{}",
                     point(a, self.dimensions),
                     metres(above),
-                    num(ANCHOR_ABOVE)
+                    num(ANCHOR_ABOVE),
+                    self.anchor_moved_note(-above)
                 ),
             );
         }
+    }
+
+    /// For a static start under a prescribed motion, which moves the static
+    /// shape, anchor and all, to the hang-off's start `P_0(0)`: that it did,
+    /// and the `initial.anchor` that puts the end `below` metres higher (on
+    /// the bed); empty otherwise.
+    fn anchor_moved_note(&self, below: f64) -> String {
+        let (Shape::Static, Some([x, z]), Ok(Some((p0, _)))) = (
+            self.initial.shape,
+            self.initial.anchor,
+            self.prescribed_start(),
+        ) else {
+            return String::new();
+        };
+        if p0 == [0.0; 3] {
+            return String::new();
+        }
+        let norm = self.seabed.as_ref().map_or(1.0, |b| {
+            (1.0 + b.slope[0] * b.slope[0] + b.slope[1] * b.slope[1]).sqrt()
+        });
+        format!(
+            " (`initial.anchor` is measured from the hang-off's start, which the prescribed \
+             motion puts at {}: `anchor = [{}, {}]` puts the end on the bed)",
+            point(p0.map(|v| v + 0.0), self.dimensions),
+            num(x),
+            num(z + below * norm)
+        )
     }
 
     /// The nodes `P_0..P_n` at `t = 0` in space (`y = 0` in 2D), or `None`

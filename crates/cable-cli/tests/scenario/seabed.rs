@@ -31,7 +31,14 @@ fn bad_values_of_the_bed_are_rejected_naming_each() {
             "stiffness",
             "stiffness = -3e6",
             "seabed.stiffness",
-            "must be finite and not negative, got -3000000",
+            "must be positive and finite, got -3000000",
+        ),
+        (
+            "bed-stiffness-zero",
+            "stiffness",
+            "stiffness = 0.0",
+            "seabed.stiffness",
+            "a bed without stiffness holds nothing up",
         ),
         (
             "bed-slope",
@@ -125,4 +132,28 @@ fn a_contact_area_without_a_bed_is_rejected() {
     );
     let stderr = rejected("bed-area", &toml, "end.contact_area");
     assert!(stderr.contains("[seabed]"), "{stderr}");
+}
+
+/// A 3D static start over a bed that rises across the shape's vertical
+/// plane: `cable check` refuses it as `cable run` does, without a solve.
+#[test]
+fn a_static_start_on_a_bed_sloping_across_its_plane_is_rejected() {
+    let toml = set_bed(
+        &preset("mooring-seabed-3d"),
+        "slope",
+        "slope = [0.05, 0.05]",
+    );
+    let toml = set(
+        &toml,
+        "shape = ",
+        "shape = \"static\"\nanchor = [200.0, -100.0]",
+    );
+    let start = toml.find("angles = [").unwrap();
+    let end = start + toml[start..].find("]\n").unwrap() + 2;
+    let toml = format!("{}{}", &toml[..start], &toml[end..]);
+    let stderr = rejected("bed-across", &toml, "initial.shape");
+    assert!(
+        stderr.contains("rises by 0.05 across the vertical plane"),
+        "{stderr}"
+    );
 }

@@ -81,7 +81,8 @@ impl Seabed {
         finite("seabed.depth", None, self.depth)?;
         finite("seabed.slope", None, self.slope[0])?;
         finite("seabed.slope", None, self.slope[1])?;
-        non_negative("seabed.stiffness", None, self.stiffness)?;
+        // A bed without stiffness holds nothing up: the line sinks through it.
+        positive("seabed.stiffness", None, self.stiffness)?;
         non_negative("seabed.damping", None, self.damping)?;
         non_negative("seabed.friction", None, self.friction)?;
         non_negative("seabed.friction_axial", None, self.friction_axial)?;
