@@ -249,6 +249,29 @@ fn a_wrong_field_of_the_end_is_rejected_at_its_own_line() {
     );
 }
 
+/// The integrator's settings it does not use may be left out: DOPRI5
+/// needs no `dt`, and RK4 no tolerances (their defaults, 1e-4 s and 1e-7).
+#[test]
+fn settings_the_integrator_does_not_use_may_be_left_out() {
+    let dir = TempDir::new("unused");
+    for (integrator, drop) in [("dopri5", "dt "), ("rk4", "rtol "), ("rk4", "atol ")] {
+        let base = paper_free().replace(
+            "integrator = \"dopri5\"",
+            &format!("integrator = \"{integrator}\""),
+        );
+        let without: String = base
+            .lines()
+            .filter(|l| !l.starts_with(drop))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        assert_ne!(without, base, "no `{drop}` line to drop");
+        let file = dir.join(&format!("{integrator}-{}.toml", drop.trim()));
+        fs::write(&file, without).unwrap();
+        let out = cable(&["check", arg(&file)]);
+        expect_code(&out, 0, &format!("{integrator} without {drop}"));
+    }
+}
+
 #[test]
 fn the_good_file_checks() {
     let dir = TempDir::new("good");

@@ -499,13 +499,26 @@ pub struct Simulation {
     /// Relative tolerance (adaptive): at most [`crate::validate::MAX_TOLERANCE`]
     /// (1e-2; the error estimate controls the steps only for errors small
     /// against the state), and 0 (absolute control alone, DOPRI5 and DOP853
-    /// only) or at least [`crate::validate::MIN_RTOL`] (10 ε).
+    /// only) or at least [`crate::validate::MIN_RTOL`] (10 ε). Default 1e-7.
+    #[serde(default = "default_tolerance")]
     pub rtol: f64,
     /// Absolute tolerance (adaptive), in metres, radians and their rates
-    /// alike: positive, at most [`crate::validate::MAX_TOLERANCE`].
+    /// alike: positive, at most [`crate::validate::MAX_TOLERANCE`]. Default
+    /// 1e-7.
+    #[serde(default = "default_tolerance")]
     pub atol: f64,
-    /// Step (RK4), s.
+    /// Step (RK4), s. Default 1e-4: only RK4 uses it, so the adaptive
+    /// methods' files need not name it.
+    #[serde(default = "default_dt")]
     pub dt: f64,
+}
+
+fn default_tolerance() -> f64 {
+    Simulation::default().rtol
+}
+
+fn default_dt() -> f64 {
+    Simulation::default().dt
 }
 
 impl Default for Simulation {
