@@ -77,7 +77,8 @@ fn columns<'py>(
 pub fn statics<'py>(py: Python<'py>, scenario: &PyScenario) -> PyResult<Bound<'py, PyDict>> {
     let s = &scenario.inner;
     let (params, heading) = prepare(py, scenario)?;
-    let eq = solve(py, s, &params, true)?;
+    let mut eq = solve(py, s, &params, true)?;
+    cable_cli::statics::check_out_of_plane(s, &params, &mut eq);
     let nodes = eq.nodes(&params);
     let three = s.dimensions() == 3;
     let turn = turned(heading);

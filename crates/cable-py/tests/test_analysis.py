@@ -59,3 +59,30 @@ def test_no_equilibrium_is_an_error():
     text = s.to_toml().replace('shape = "l"', 'shape = "static"\nanchor = [250.0, -10.0]')
     with pytest.raises(ValueError, match="no static equilibrium"):
         cable.static(cable.Scenario.from_toml(text))
+
+
+def test_a_line_pushed_down_a_slope_is_unstable_out_of_its_plane(cli, tmp_path):
+    # The grounded stretch runs down the bed to its anchor in compression:
+    # stable in its plane, it buckles sideways on the frictionless bed of the
+    # static solve, and cable.static says so as `cable static` does.
+    s = cable.Scenario.preset("mooring-seabed-3d").set(
+        {
+            "initial.shape": "static",
+            "initial.anchor": [150.0, -130.0],
+            "initial.angles": None,
+            "cable.links": 40,
+            "seabed.slope": [-0.2, 0.0],
+            "seabed.friction": 0.0,
+            "platform.motion": "fixed",
+            "platform.sway": None,
+            "platform.heave": None,
+        }
+    )
+    got = cable.static(s)
+    assert got["info"]["stable"] is False
+    assert got["info"]["anchor_axial"] < -100.0
+    path = tmp_path / "pushed.toml"
+    path.write_text(s.to_toml())
+    out = tmp_path / "static"
+    cli("static", path, "--out", out)
+    assert got["info"] == read_json(out / "static.json")
