@@ -59,3 +59,32 @@ def same_bits(a, b):
     a = np.ascontiguousarray(a, dtype=np.float64)
     b = np.ascontiguousarray(b, dtype=np.float64)
     return a.shape == b.shape and a.view(np.uint64).tobytes() == b.view(np.uint64).tobytes()
+
+
+def ticks_during(call, settle=0.0):
+    """Runs `call()` while another thread ticks every 1 ms, and gives the
+    ticks that fell within the call (an array of `time.monotonic()` stamps)
+    and the call's length in seconds. `settle` s of ticking come first. With
+    the GIL held through the call the ticker stalls; released, it ticks on.
+    """
+    import threading
+    import time
+
+    stamps, done = [], threading.Event()
+
+    def tick():
+        while not done.is_set():
+            stamps.append(time.monotonic())
+            time.sleep(0.001)
+
+    ticker = threading.Thread(target=tick)
+    ticker.start()
+    try:
+        time.sleep(settle)
+        start = time.monotonic()
+        call()
+        end = time.monotonic()
+    finally:
+        done.set()
+        ticker.join()
+    return np.array([s for s in stamps if start <= s <= end]), end - start

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import cable
-from conftest import numeric, same_bits
+from conftest import numeric, same_bits, ticks_during
 
 
 @pytest.fixture(scope="module")
@@ -145,9 +145,6 @@ def test_a_batch_runs_with_the_gil_released(paper_free, method):
     1 ms sleeps are not held up for the length of the batch. Holding the
     GIL, the batch lets it tick at most once; released, every millisecond.
     The batch grows until it lasts 30 ms, whatever the machine's speed."""
-    import threading
-    import time
-
     m = paper_free
     k = 5000
     while True:
@@ -157,26 +154,9 @@ def test_a_batch_runs_with_the_gil_released(paper_free, method):
             "energy": lambda: m.energy(Q, Q),
             "node_positions": lambda: m.node_positions(Q),
         }[method]
-        stamps, done = [], threading.Event()
-
-        def tick():
-            while not done.is_set():
-                stamps.append(time.monotonic())
-                time.sleep(0.001)
-
-        ticker = threading.Thread(target=tick)
-        ticker.start()
-        try:
-            time.sleep(0.005)
-            start = time.monotonic()
-            call()
-            end = time.monotonic()
-        finally:
-            done.set()
-            ticker.join()
-        if end - start >= 0.03 or k >= 400000:
+        during, seconds = ticks_during(call, settle=0.005)
+        if seconds >= 0.03 or k >= 400000:
             break
         k *= 2
-    during = np.array([s for s in stamps if start <= s <= end])
-    assert len(during) >= 3, f"{len(during)} ticks in a {end - start:.3f} s batch of {k}"
-    assert np.max(np.diff(during)) < 0.5 * (end - start)
+    assert len(during) >= 3, f"{len(during)} ticks in a {seconds:.3f} s batch of {k}"
+    assert np.max(np.diff(during)) < 0.5 * seconds

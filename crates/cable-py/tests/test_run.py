@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import cable
-from conftest import numeric, read_json, same_bits
+from conftest import numeric, read_json, same_bits, ticks_during
 
 
 def short(preset, duration=2.0):
@@ -143,24 +143,12 @@ def test_the_gil_is_released_while_rust_works():
     """Another Python thread keeps running during a run: its 1 ms sleeps are
     not held up (were the GIL held, each would wait for the run to let go of
     it, at best at its 50 ms signal polls)."""
-    stamps, done = [], threading.Event()
-
-    def tick():
-        while not done.is_set():
-            stamps.append(time.monotonic())
-            time.sleep(0.001)
-
-    ticker = threading.Thread(target=tick)
-    ticker.start()
-    try:
-        start = time.monotonic()
-        cable.run(cable.Scenario.preset("mooring-seabed").set("simulation.duration", 4), progress=False)
-        end = time.monotonic()
-    finally:
-        done.set()
-        ticker.join()
-    during = np.array([s for s in stamps if start <= s <= end])
-    assert end - start > 0.1 and len(during) > 10
+    during, seconds = ticks_during(
+        lambda: cable.run(
+            cable.Scenario.preset("mooring-seabed").set("simulation.duration", 4), progress=False
+        )
+    )
+    assert seconds > 0.1 and len(during) > 10
     assert np.median(np.diff(during)) < 0.02
 
 

@@ -134,7 +134,7 @@ impl Scenario {
                         point(a, self.dimensions),
                         metres(below),
                         num(BURIED),
-                        self.anchor_moved_note(below)
+                        self.anchor_moved_note(&bed, a)
                     ),
                 );
             }
@@ -154,7 +154,7 @@ impl Scenario {
                     point(a, self.dimensions),
                     metres(above),
                     num(ANCHOR_ABOVE),
-                    self.anchor_moved_note(-above)
+                    self.anchor_moved_note(bed, a)
                 ),
             );
         }
@@ -162,9 +162,9 @@ impl Scenario {
 
     /// For a static start under a prescribed motion, which moves the static
     /// shape, anchor and all, to the hang-off's start `P_0(0)`: that it did,
-    /// and the `initial.anchor` that puts the end `below` metres higher (on
-    /// the bed); empty otherwise.
-    fn anchor_moved_note(&self, below: f64) -> String {
+    /// and the `initial.anchor` that puts the end, at `a`, on `bed`; empty
+    /// otherwise.
+    fn anchor_moved_note(&self, bed: &Seabed, a: [f64; 3]) -> String {
         let (Shape::Static, Some([x, z]), Ok(Some((p0, _)))) = (
             self.initial.shape,
             self.initial.anchor,
@@ -175,15 +175,12 @@ impl Scenario {
         if p0 == [0.0; 3] {
             return String::new();
         }
-        let norm = self.seabed.as_ref().map_or(1.0, |b| {
-            (1.0 + b.slope[0] * b.slope[0] + b.slope[1] * b.slope[1]).sqrt()
-        });
         format!(
             " (`initial.anchor` is measured from the hang-off's start, which the prescribed \
              motion puts at {}: `anchor = [{}, {}]` puts the end on the bed)",
             point(p0.map(|v| v + 0.0), self.dimensions),
             num(x),
-            num(z + below * norm)
+            num(z + bed.elevation(a[0], a[1]) - a[2])
         )
     }
 

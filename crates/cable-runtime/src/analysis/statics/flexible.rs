@@ -239,7 +239,6 @@ impl Problem<'_> {
         let shortest = self.coef.l.iter().copied().fold(f64::INFINITY, f64::min);
         let za = -da;
         if self.coef.alpha_wet.iter().any(|&a| a <= 0.0)
-            || bed.stiffness <= 0.0
             || xa == 0.0
             || (bed.elevation(xa, 0.0) - za).abs() > 0.5 * shortest
             || (self.y_free && self.coef.k_m <= 0.0)
@@ -259,9 +258,6 @@ impl Problem<'_> {
         let m = slope * dir;
         let root = (1.0 + m * m).sqrt();
         // The catenary from the touchdown `T = A + L_g u` with slope `m`
-        // there, horizontal tension `H`, to the hang-off at `(0, z_f)`: the
-        // misses in x and z.
-        // The catenary from the touchdown `T = A + L_g u` with slope `m`
         // there and horizontal tension `H`, `σ` along it from `T`: `(ξ, ζ)`
         // toward the hang-off and up.
         let arc = |a: f64, sigma: f64| {
@@ -271,13 +267,12 @@ impl Problem<'_> {
                 a * ((1.0 + top * top).sqrt() - root),
             )
         };
-        // The misses in x and z at the hang-off `(0, z_f)`, for a line of
-        // `total` metres.
-        let miss = |hh: f64, lg: f64, zf: f64, total: f64| {
-            let (xi, zeta) = arc(hh / w, total - lg);
+        // The misses in x and z at the hang-off `(0, z_f)`.
+        let miss = |hh: f64, lg: f64, zf: f64| {
+            let (xi, zeta) = arc(hh / w, length - lg);
             [xa + lg * u[0] + dir * xi, za + lg * u[1] + zeta - zf]
         };
-        let solve = |zf: f64, total: f64| -> Option<(f64, f64)> {
+        let solve = |zf: f64| -> Option<(f64, f64)> {
             // The flat bed's closed form as the start: `L_s = √(h² + 2hH/w)`.
             let (height, span) = (zf - za, xa.abs());
             if height <= 0.0 {
@@ -285,9 +280,9 @@ impl Problem<'_> {
             }
             let reach = |hh: f64| {
                 let ls = (height * height + 2.0 * height * hh / w).sqrt();
-                (total - ls) + (hh / w) * (w * ls / hh).asinh()
+                (length - ls) + (hh / w) * (w * ls / hh).asinh()
             };
-            let (mut lo, mut hi) = (1e-9 * w * total, 1e9 * w * total);
+            let (mut lo, mut hi) = (1e-9 * w * length, 1e9 * w * length);
             if reach(lo) > span || reach(hi) < span {
                 return None;
             }
@@ -302,15 +297,15 @@ impl Problem<'_> {
             let hh = (lo * hi).sqrt();
             let ls = (height * height + 2.0 * height * hh / w).sqrt();
             // Newton's method on (ln H, L_g) for the slope, by differences.
-            let (mut lh, mut lg) = (hh.ln(), total - ls);
+            let (mut lh, mut lg) = (hh.ln(), length - ls);
             for _ in 0..100 {
-                let r = miss(lh.exp(), lg, zf, total);
-                if r[0].hypot(r[1]) <= 1e-12 * total {
-                    return (lg > 0.0 && lg < total).then_some((lh.exp(), lg));
+                let r = miss(lh.exp(), lg, zf);
+                if r[0].hypot(r[1]) <= 1e-12 * length {
+                    return (lg > 0.0 && lg < length).then_some((lh.exp(), lg));
                 }
-                let (eh, el) = (1e-7, 1e-7 * total);
-                let rh = miss((lh + eh).exp(), lg, zf, total);
-                let rl = miss(lh.exp(), lg + el, zf, total);
+                let (eh, el) = (1e-7, 1e-7 * length);
+                let rh = miss((lh + eh).exp(), lg, zf);
+                let rl = miss(lh.exp(), lg + el, zf);
                 let j = [
                     [(rh[0] - r[0]) / eh, (rl[0] - r[0]) / el],
                     [(rh[1] - r[1]) / eh, (rl[1] - r[1]) / el],
@@ -322,16 +317,16 @@ impl Problem<'_> {
                 let dh = (j[1][1] * r[0] - j[0][1] * r[1]) / det;
                 let dl = (j[0][0] * r[1] - j[1][0] * r[0]) / det;
                 // Damped: at most a tenth of the line, a factor e in H.
-                let damp = (0.1 * total / dl.abs()).min(1.0 / dh.abs()).min(1.0);
+                let damp = (0.1 * length / dl.abs()).min(1.0 / dh.abs()).min(1.0);
                 lh -= damp * dh;
-                lg = (lg - damp * dl).clamp(0.0, total);
+                lg = (lg - damp * dl).clamp(0.0, length);
             }
             None
         };
         let mut y = if self.y_free { 0.0 } else { self.y0 };
         let mut found = None;
         for _ in 0..if self.y_free { 4 } else { 1 } {
-            let (hh, lg) = solve(-y, length)?;
+            let (hh, lg) = solve(-y)?;
             found = Some((hh, lg));
             if self.y_free {
                 // The platform's spring holds what hangs: the line's pull at

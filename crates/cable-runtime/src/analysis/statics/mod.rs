@@ -146,24 +146,27 @@ pub fn solve_with(
             Ok(z) => return problem.in_current(z, options, count),
             // 3. Near slack on a bed: laid on it from the catenary with
             // touchdown, the springs switched on at the bed's own stiffness.
-            Err(e) => match problem.start_laid(options, &mut count) {
-                Some(Ok(z)) => return problem.in_current(z, options, count),
-                laid => Failure {
-                    residual: first.residual.min(e.residual).min(
-                        laid.as_ref()
-                            .and_then(|r| r.as_ref().err())
-                            .map_or(f64::INFINITY, |f| f.residual),
-                    ),
+            Err(e) => {
+                let laid = match problem.start_laid(options, &mut count) {
+                    Some(Ok(z)) => return problem.in_current(z, options, count),
+                    Some(Err(l)) => Some(l),
+                    None => None,
+                };
+                Failure {
+                    residual: first
+                        .residual
+                        .min(e.residual)
+                        .min(laid.as_ref().map_or(f64::INFINITY, |l| l.residual)),
                     iterations: count.iterations,
                     stage: match laid {
-                        Some(Err(l)) => format!(
+                        Some(l) => format!(
                             "{}; from a taut start, {}; laid on the bed, {}",
                             first.stage, e.stage, l.stage
                         ),
-                        _ => format!("{}; from a taut start, {}", first.stage, e.stage),
+                        None => format!("{}; from a taut start, {}", first.stage, e.stage),
                     },
-                },
-            },
+                }
+            }
         },
         None => match grounded {
             Some(e) => Failure {
