@@ -324,18 +324,17 @@ impl Problem<'_> {
             None
         };
         let mut y = if self.y_free { 0.0 } else { self.y0 };
-        let mut found = None;
-        for _ in 0..if self.y_free { 4 } else { 1 } {
-            let (hh, lg) = solve(-y)?;
-            found = Some((hh, lg));
-            if self.y_free {
-                // The platform's spring holds what hangs: the line's pull at
-                // the top less its whole weight, which `y = 0` carries.
+        let (mut hh, mut lg) = solve(-y)?;
+        if self.y_free {
+            // The platform's spring holds what hangs: the line's pull at the
+            // top less its whole weight, which `y = 0` carries. Three passes
+            // settle it; the shape is the one solved at the `y` it keeps.
+            for _ in 0..3 {
                 let top_pull = hh * m + w * (length - lg);
                 y = (top_pull - g * (wet + self.p.terminal.wet_mass)) / self.coef.k_m;
+                (hh, lg) = solve(-y)?;
             }
         }
-        let (hh, lg) = found?;
         let (a, ls) = (hh / w, length - lg);
         let (tx, tz) = (xa + lg * u[0], za + lg * u[1]);
         let areas = crate::physics::contact::node_areas(self.p);
