@@ -561,21 +561,12 @@ fn anchor_axial(params: &CableParams, eq: &Equilibrium) -> Option<f64> {
 /// or where it is stable.
 pub fn check_out_of_plane(s: &Scenario, params: &CableParams, eq: &mut Equilibrium) -> Option<f64> {
     let sideways = (s.dimensions() == 3)
-        .then(|| out_of_plane_instability(params, eq))
+        .then(|| cable_runtime::analysis::modes3::out_of_plane_instability(params, eq))
         .flatten();
     if sideways.is_some() {
         eq.stable = false;
     }
     sideways
-}
-
-/// The lowest out-of-plane `ω²` of a planar equilibrium where it is negative
-/// (beyond the rounding of the largest), else `None`.
-fn out_of_plane_instability(params: &CableParams, eq: &Equilibrium) -> Option<f64> {
-    let modes = cable_runtime::analysis::modes3::out_of_plane_modes(params, eq).ok()?;
-    let largest = modes.iter().map(|m| m.omega2.abs()).fold(0.0, f64::max);
-    let lowest = modes.first()?.omega2;
-    (lowest < -1e-9 * largest).then_some(lowest)
 }
 
 #[cfg(test)]

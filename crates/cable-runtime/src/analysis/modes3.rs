@@ -122,3 +122,15 @@ pub fn out_of_plane_modes(params: &CableParams, eq: &Equilibrium) -> Result<Vec<
     };
     modes_of(&full, d, &dofs, m_r, &k_r, basis.as_ref())
 }
+
+/// The lowest out-of-plane `ω²` of the planar equilibrium `eq` where it is
+/// negative beyond the rounding of the largest (the equilibrium buckles out
+/// of its plane), else `None`, also where the modes cannot be formed. The
+/// static solve and its stability check are planar: a stretch pushed along a
+/// bed in compression balances in its plane but buckles sideways.
+pub fn out_of_plane_instability(params: &CableParams, eq: &Equilibrium) -> Option<f64> {
+    let modes = out_of_plane_modes(params, eq).ok()?;
+    let largest = modes.iter().map(|m| m.omega2.abs()).fold(0.0, f64::max);
+    let lowest = modes.first()?.omega2;
+    (lowest < -1e-9 * largest).then_some(lowest)
+}
