@@ -389,6 +389,125 @@ fn a_free_end_longer_than_the_depth_lies_on_the_bed() {
     );
 }
 
+/// A free end on a frictionless slope (bed `z = −h + s x`, `s < 0`, the
+/// line laid downhill toward `+x`, platform held, no joint springs) against
+/// the closed form: the grounded length `L_g` pulls at the touchdown with
+/// `T_0 = w L_g sin φ` (`tan φ = |s|`, the weight down the slope), where the
+/// suspended part leaves the bed tangent to it, so `H = T_0 cos φ`. From the
+/// touchdown toward the hang-off the catenary rises as
+/// `(H/w)(cosh(u_0 + w ξ/H) − cosh u_0)` over arc length
+/// `(H/w)(sinh(u_0 + w ξ/H) − sinh u_0)`, `sinh u_0 = tan φ`; `H` is the root
+/// that brings the hang-off to `(0, 0)` with `L − L_g` of line suspended.
+/// Top tension, hang-off pull and touchdown within 0.5 % at 100 links. The
+/// lines are long (320 m, 400 m over a bed 100 m down): Newton's method in
+/// the springs' continuation crept there (its full steps carry nodes through
+/// the bed), 5–20 s and then no answer, as on the flat bed beside them.
+#[test]
+fn a_free_end_slides_down_a_slope_until_its_catenary_holds_it() {
+    use cable_runtime::analysis::statics;
+    let h = 100.0;
+    for (length, s, springs) in [(320.0, -0.05, 0.0), (400.0, -0.1, 0.0), (400.0, 0.0, 104.7)] {
+        let mut p = steel_line(100, length);
+        p.platform.motion = Motion::Fixed;
+        for k in &mut p.links {
+            k.stiffness = springs;
+        }
+        p.seabed = Some(Seabed {
+            depth: h,
+            slope: [s, 0.0],
+            ..Seabed::default()
+        });
+        let w: f64 = p.links.iter().map(|k| k.wet_mass).sum::<f64>() * p.gravity / length;
+        let eq = statics::solve(&p, 0.0, None).unwrap();
+        let nodes = eq.nodes(&p);
+        let [fx, _] = eq.tensions.hang_off();
+        let top = eq.tensions.top_tension();
+        // The last node above the bed by more than the grounded nodes sink.
+        let bed = |x: f64| -h + s * x;
+        let touchdown = nodes
+            .iter()
+            .position(|&[x, z]| z < bed(x) + 0.01)
+            .expect("a touchdown");
+        assert!(eq.stable, "L = {length}, s = {s}");
+        let deepest = nodes
+            .iter()
+            .map(|&[x, z]| bed(x) - z)
+            .fold(0.0f64, f64::max);
+        assert!(
+            deepest < 0.01,
+            "L = {length}: a node {deepest} m into the bed"
+        );
+        if s == 0.0 {
+            // Flat: nothing pulls; the line hangs straight down to the bed.
+            let height = -h - nodes[0][1];
+            eprintln!(
+                "flat, L = {length}: top {top:.2} N against w h = {:.2} N, pull {fx:.3} N",
+                w * -height
+            );
+            assert!((top / (w * h) - 1.0).abs() <= 0.01, "top tension {top} N");
+            assert!(
+                fx.abs() <= 0.01 * w * h,
+                "a pull of {fx} N along a flat bed"
+            );
+            continue;
+        }
+        let phi = s.abs().atan();
+        let u0 = phi.tan().asinh();
+        // For a given H: the grounded length, the span, and how far the
+        // catenary's top misses the hang-off's height.
+        let shape = |hh: f64| {
+            let grounded = hh / (w * phi.sin() * phi.cos());
+            let span = hh / w * ((u0.sinh() + w * (length - grounded) / hh).asinh() - u0);
+            let rise = hh / w * ((u0 + w * span / hh).cosh() - u0.cosh());
+            (grounded, span, rise + bed(span))
+        };
+        let (mut lo, mut hi) = (1e-6, w * length * phi.sin() * phi.cos());
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            // Too little pull leaves too much line hanging: its top is high.
+            if shape(mid).2 > 0.0 {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        let hh = 0.5 * (lo + hi);
+        let (grounded, span, _) = shape(hh);
+        let t0 = hh / phi.cos();
+        let want_top = t0 + w * -bed(span);
+        // The length on the bottom from the weight the bed carries, and the
+        // touchdown: each within a link of the closed form (the nodes are a
+        // link apart).
+        let sea = p.seabed.unwrap();
+        let areas = cable_runtime::space::coefficients_node_areas(&p);
+        let carried: f64 = nodes[1..]
+            .iter()
+            .zip(&areas)
+            .map(|(&[x, z], &a)| {
+                let f = sea.contact([x, 0.0, z], [0.0; 3], a, [1.0, 0.0, 0.0]).force;
+                (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt()
+            })
+            .sum();
+        let on_bottom = carried / (w * phi.cos());
+        let found = nodes[touchdown][0];
+        let errors = [fx.abs() / hh - 1.0, top / want_top - 1.0];
+        eprintln!(
+            "L = {length}, s = {s}: H {hh:.2} N against {fx:.2} N, top {top:.2} N against \
+             {want_top:.2} N, touchdown x {found:.2} against {span:.2} m, {on_bottom:.2} m on the \
+             bottom against {grounded:.2} m; errors {errors:?}"
+        );
+        for e in errors {
+            assert!(e.abs() <= 0.005, "L = {length}, s = {s}: {errors:?}");
+        }
+        let link = length / p.n() as f64;
+        assert!(
+            (on_bottom - grounded).abs() <= link,
+            "{on_bottom} m on the bottom"
+        );
+        assert!((found - span).abs() <= link, "touchdown at x = {found}");
+    }
+}
+
 /// Near slack (240 m of line to an anchor 150 m or 160 m out on a bed 100 m
 /// down, 200 links, joint springs of 10 or 30 N m/rad), the line on the
 /// bottom lies flat from its touchdown to the anchor, and the top tension is

@@ -95,9 +95,11 @@ impl Problem<'_> {
         self.continuation(z, path, o, count)
     }
 
-    /// A free end laid on the bed ([`Problem::grounded`]): the springs
-    /// switched on from there, on the bed at its own stiffness, in still
-    /// water. `None` where that start does not apply.
+    /// A free end laid on the bed ([`Problem::grounded`]), relaxed to the
+    /// full problem ([`Problem::relax`]); where that does not land on a
+    /// stable equilibrium, the springs switched on from there by
+    /// continuation, on the bed at its own stiffness, in still water. `None`
+    /// where that start does not apply.
     pub(super) fn start_grounded(
         &self,
         o: &Options,
@@ -105,6 +107,23 @@ impl Problem<'_> {
     ) -> Option<Result<Vec<f64>, Failure>> {
         let start = self.grounded()?;
         let z = self.pack(&start, [0.0, 0.0]);
+        let full = Stage {
+            springs: 1.0,
+            anchor: None,
+            current: 0.0,
+            bed: 1.0,
+        };
+        // Pseudo-transient continuation at the full problem first: the
+        // springs' continuation from the laid start creeps (thousands of
+        // steps of tens of Newton iterations) and for long lines fails.
+        match self.relax(&z, full, o) {
+            Ok(c) if self.stable_at(&c.z, full) => {
+                count.iterations += c.iterations;
+                return Some(Ok(c.z));
+            }
+            Ok(c) => count.iterations += c.iterations,
+            Err(e) => count.iterations += e.iterations(),
+        }
         let path = |t: f64| Stage {
             springs: t,
             anchor: None,

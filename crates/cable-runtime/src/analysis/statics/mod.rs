@@ -40,7 +40,11 @@
 //!    its push) starts from the inextensible catenary with touchdown laid on
 //!    the bed (`Problem::laid_to_anchor`), the springs switched on at the
 //!    bed's own stiffness. (A free end longer than the water is deep starts
-//!    laid on the bed before all else.)
+//!    laid on the bed before all else, and is relaxed from there to the
+//!    full problem by pseudo-transient continuation, `(J + σ D) δ = −r` with
+//!    `J + σ D` positive definite and `σ` falling with the residual: Newton's
+//!    line search creeps there, its full steps carrying nodes through the
+//!    bed. The springs' continuation is its fallback.)
 //!
 //! 5. **A current.** With Morison drag in a current, the drag on the cable at
 //!    rest, `T_drag(q, 0)`, joins the equations (`K q + G − T_drag − Jᵀλ =
@@ -67,6 +71,7 @@ mod continuation;
 mod flexible;
 mod newton;
 mod problem;
+mod relax;
 mod stability;
 
 mod result;
@@ -120,7 +125,7 @@ pub fn solve_with(
     let problem = Problem::new(params, y0, anchor.map(|[x, z]| [x, -z]), options.current);
     problem.check_reachable()?;
     let mut count = Count::default();
-    // 0. A free end longer than the water is deep: laid on the bed.
+    // 0. A free end longer than the water is deep: laid on the bed, relaxed.
     let grounded = match problem.start_grounded(options, &mut count) {
         Some(Ok(z)) => return problem.in_current(z, options, count),
         Some(Err(e)) => Some(e),

@@ -8,7 +8,7 @@ use super::types::Options;
 /// How far above the tolerance a stalled solve may stop: the rounding of
 /// the residual itself (a seabed's 2.4e5 N/m node springs under positions of
 /// 100 m and more) reaches 1e-11 near a slack touchdown at 100–200 links.
-const FLOOR: f64 = 4.0;
+pub(super) const FLOOR: f64 = 4.0;
 
 /// A converged Newton solve.
 #[derive(Debug, Clone, PartialEq)]
