@@ -311,14 +311,14 @@ pub enum EndSpec {
         /// Its drag area `C_d A`, m² (Morison drag only).
         #[serde(default, skip_serializing_if = "is_zero")]
         drag_area: f64,
-        /// Its contact area on the seabed, m² (with `[seabed]` only); the
+        /// Its contact area on the seabed, m², positive (with `[seabed]` only); the
         /// last node's own, `d l_n / 2` (`d` the diameter), if not given.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         contact_area: Option<f64>,
     },
     /// Held at the ground where the initial shape ends (docs/model.md's heavy-mass anchor).
     Fixed {
-        /// The anchor body's contact area on the seabed, m² (with
+        /// The anchor body's contact area on the seabed, m², positive (with
         /// `[seabed]` only); the last node's own if not given.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         contact_area: Option<f64>,

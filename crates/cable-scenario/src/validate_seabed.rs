@@ -53,7 +53,16 @@ impl Scenario {
             return;
         };
         if let Some(a) = area {
-            c.non_negative("end.contact_area", a);
+            if a == 0.0 {
+                c.fail(
+                    "end.contact_area",
+                    "must be positive: an end without contact area takes no load from the bed, \
+                     and its node sinks through it under the end's weight; leave it out for the \
+                     node's own (half its link's)",
+                );
+            } else {
+                c.positive("end.contact_area", a);
+            }
         }
         let depth = c.positive("seabed.depth", bed.depth);
         let [gx, gy] = bed.slope;

@@ -134,6 +134,33 @@ fn a_contact_area_without_a_bed_is_rejected() {
     assert!(stderr.contains("[seabed]"), "{stderr}");
 }
 
+/// An end on the bed needs contact area: without it the end's node, under
+/// the end's weight, sinks through the bed. Zero and negative areas are
+/// refused, naming the field.
+#[test]
+fn an_end_without_contact_area_is_rejected() {
+    for (tag, area, says) in [
+        (
+            "bed-area-zero",
+            "0.0",
+            "an end without contact area takes no load",
+        ),
+        (
+            "bed-area-negative",
+            "-0.04",
+            "must be positive and finite, got -0.04",
+        ),
+    ] {
+        let toml = set(
+            &preset("mooring-seabed"),
+            "# contact_area = ",
+            &format!("contact_area = {area}"),
+        );
+        let stderr = rejected(tag, &toml, "end.contact_area");
+        assert!(stderr.contains(says), "{tag}: {stderr}");
+    }
+}
+
 /// A 3D static start over a bed that rises across the shape's vertical
 /// plane: `cable check` refuses it as `cable run` does, without a solve.
 #[test]

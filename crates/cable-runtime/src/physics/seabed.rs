@@ -88,7 +88,8 @@ impl Seabed {
         non_negative("seabed.friction_axial", None, self.friction_axial)?;
         positive("seabed.friction_velocity", None, self.friction_velocity)?;
         if let Some(a) = self.end_area {
-            non_negative("end.contact_area", None, a)?;
+            // Without area the end's node sinks through the bed.
+            positive("end.contact_area", None, a)?;
         }
         Ok(())
     }
