@@ -593,3 +593,36 @@ fn a_line_pushed_down_a_slope_buckles_out_of_its_plane() {
         }
     }
 }
+
+/// Under a prescribed path in 3D the shape is solved with the hang-off's
+/// start at the origin, and the anchor printed is measured from it: the
+/// console names that start, `P_0(0)` (the preset's JONSWAP heave starts
+/// the hang-off 0.42 m down), instead of a platform `y = 0` that was never
+/// the platform's, and the two add up to the preset's anchor at
+/// `(200, −100)`.
+#[test]
+fn a_prescribed_start_in_3d_is_named_with_the_anchor_measured_from_it() {
+    let dir = TempDir::new("prescribed-start");
+    let run = cable(&[
+        "static",
+        "mooring-seabed-3d",
+        "--out",
+        arg(&dir.join("out")),
+    ]);
+    expect_code(&run, 0, "static");
+    let said = text(&run.stdout);
+    assert!(!said.contains("platform y ="), "{said}");
+    let numbers = |after: &str| -> Vec<f64> {
+        let start = said.find(after).unwrap_or_else(|| panic!("{said}")) + after.len();
+        let end = start + said[start..].find(')').unwrap();
+        said[start..end]
+            .split(',')
+            .map(|v| v.trim().parse().unwrap())
+            .collect()
+    };
+    let p0 = numbers("prescribed start P_0(0) = (");
+    let anchor = numbers("fixed end held at (");
+    assert!(p0[2] < -0.4 && p0[2] > -0.43, "{said}");
+    assert!((anchor[0] + p0[0] - 200.0).abs() < 1e-9, "{said}");
+    assert!((anchor[1] + p0[2] + 100.0).abs() < 1e-6, "{said}");
+}

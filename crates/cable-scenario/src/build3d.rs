@@ -158,7 +158,7 @@ impl Scenario {
 
     /// `(P_0(0), Ṗ_0(0))` of a prescribed platform (its path, or its heave
     /// alone); `None` for a heaving or held one.
-    pub(crate) fn prescribed_start(&self) -> Result<Option<Motion3>, ParamError> {
+    pub fn prescribed_start(&self) -> Result<Option<Motion3>, ParamError> {
         if let Some(path) = self.path()? {
             return Ok(Some((path.position(0.0), path.velocity(0.0))));
         }
