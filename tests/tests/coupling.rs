@@ -296,7 +296,7 @@ fn bad_calls_are_errors_that_leave_the_cable_as_it_was() {
     );
     for dt in [0.0, -0.1, f64::NAN, f64::INFINITY] {
         let e = c.step(0.0, dt, &p, &v, &a).unwrap_err();
-        assert!(matches!(e, CouplingError::BadStep(_)), "{e}");
+        assert!(matches!(e, CouplingError::BadStep { .. }), "{e}");
     }
     let nan = [p[0], f64::NAN, p[2]];
     let e = c.step(0.0, 0.1, &nan, &v, &a).unwrap_err();

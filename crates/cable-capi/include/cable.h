@@ -26,7 +26,8 @@
 #define CABLE_BAD_SCENARIO 2
 
 /*
- An argument was refused: a length, a non-finite value, `dt`, a `t` that
+ An argument was refused: a length, a non-finite value, `dt` (not
+ positive, or too short for the integrators against `t`), a `t` that
  is neither the cable's time nor the last step's start, horizontal motion
  of a planar cable, a state of the wrong length.
  */

@@ -22,25 +22,26 @@ pub struct CableCoupled {
 }
 
 /// Runs `body`, turning a panic into [`CABLE_PANIC`] and any failure into
-/// its code and a message in `err`.
+/// its code and a message in `err` (an empty one on success).
 fn guard(err: *mut c_char, errlen: usize, body: impl FnOnce() -> Result<(), Failure>) -> i32 {
     let outcome = catch_unwind(AssertUnwindSafe(body))
         .unwrap_or_else(|payload| Err(Failure::new(CABLE_PANIC, panic_message(&*payload))));
-    match outcome {
-        Ok(()) => CABLE_OK,
-        Err(failure) => {
-            if !err.is_null() && errlen > 0 {
-                let bytes = truncated(&failure.message, errlen);
-                // SAFETY: the caller gives `err` as `errlen` writable bytes;
-                // `bytes.len() < errlen`, so the message and its NUL fit.
-                unsafe {
-                    std::ptr::copy_nonoverlapping(bytes.as_ptr(), err.cast::<u8>(), bytes.len());
-                    *err.add(bytes.len()) = 0;
-                }
-            }
-            failure.code
+    // On success the message is empty: a caller that prints `err` after
+    // any call never shows an earlier call's failure.
+    let (code, message) = match outcome {
+        Ok(()) => (CABLE_OK, String::new()),
+        Err(failure) => (failure.code, failure.message),
+    };
+    if !err.is_null() && errlen > 0 {
+        let bytes = truncated(&message, errlen);
+        // SAFETY: the caller gives `err` as `errlen` writable bytes;
+        // `bytes.len() < errlen`, so the message and its NUL fit.
+        unsafe {
+            std::ptr::copy_nonoverlapping(bytes.as_ptr(), err.cast::<u8>(), bytes.len());
+            *err.add(bytes.len()) = 0;
         }
     }
+    code
 }
 
 /// The handle behind `c`, or the null-pointer failure.

@@ -10,7 +10,8 @@ pub const CABLE_NULL_POINTER: i32 = 1;
 /// scenario (the message lists every problem, one `file:line: field:
 /// message` per line), or its initial state has no equilibrium.
 pub const CABLE_BAD_SCENARIO: i32 = 2;
-/// An argument was refused: a length, a non-finite value, `dt`, a `t` that
+/// An argument was refused: a length, a non-finite value, `dt` (not
+/// positive, or too short for the integrators against `t`), a `t` that
 /// is neither the cable's time nor the last step's start, horizontal motion
 /// of a planar cable, a state of the wrong length.
 pub const CABLE_BAD_ARGUMENT: i32 = 3;

@@ -129,6 +129,12 @@ static void misuse(CableCoupled *c, const char *toml) {
         fprintf(stderr, "a cut message is not NUL-terminated\n");
         exit(1);
     }
+    /* A call that succeeds leaves no earlier message behind. */
+    size_t dims = 0;
+    if (cable_dimensions(c, &dims, err, ERRLEN) != CABLE_OK || err[0] != 0) {
+        fprintf(stderr, "a successful call left a message: %s\n", err);
+        exit(1);
+    }
     cable_destroy(NULL);
 }
 

@@ -9,9 +9,19 @@ pub enum CouplingError {
     /// `t` is NaN or infinite.
     #[error("t must be finite, got {0}")]
     BadTime(f64),
-    /// `dt` is not positive and finite (or too small to advance `t`).
-    #[error("dt must be positive and finite (and advance t), got {0}")]
-    BadStep(f64),
+    /// `dt` is not positive and finite, or too small against `t` for the
+    /// integrators to resolve ([`super::STEP_ULPS`] ulps of `t`).
+    #[error(
+        "dt must be positive and finite, and longer than {} ulps of t = {t} ({:e} s), got {dt}",
+        super::STEP_ULPS,
+        super::STEP_ULPS * f64::EPSILON * t.abs()
+    )]
+    BadStep {
+        /// The step given.
+        dt: f64,
+        /// The time it starts from.
+        t: f64,
+    },
     /// A vector of the wrong length.
     #[error("{what} has {found} components, expected {expected}")]
     Length {

@@ -230,8 +230,10 @@ impl Coupled {
         if !t.is_finite() {
             return Err(CouplingError::BadTime(t));
         }
-        if !(dt.is_finite() && dt > 0.0) || t + dt <= t {
-            return Err(CouplingError::BadStep(dt));
+        // The integrators give up on a step below 16 ulps of the time: a
+        // `dt` they cannot resolve is the caller's argument, not a failed step.
+        if !(dt.is_finite() && dt > STEP_ULPS * f64::EPSILON * t.abs()) || t + dt <= t {
+            return Err(CouplingError::BadStep { dt, t });
         }
         let pos = self.kinematics("pos", pos)?;
         let vel = self.kinematics("vel", vel)?;
@@ -487,6 +489,11 @@ fn check_state(what: &'static str, v: &[f64], expected: usize) -> Result<(), Cou
 /// 0.3`).
 pub const TIME_ULPS: f64 = 4.0;
 
+/// The shortest step, in ulps of the time, that [`Coupled::step`] takes: the
+/// integrators stop at a step below 16 ulps of the time, and the margin
+/// keeps their last, shortened, step above that.
+pub const STEP_ULPS: f64 = 64.0;
+
 /// Whether `a` and `b` are the same time to rounding: within
 /// [`TIME_ULPS`] `· f64::EPSILON · max(|a|, |b|)` of each other.
 pub fn same_time(a: f64, b: f64) -> bool {
@@ -548,6 +555,34 @@ mod tests {
         let err = c.step(now + 1e-9, dt, &z, &z, &z).expect_err("far off");
         assert!(matches!(err, CouplingError::Time { .. }), "{err}");
         assert_eq!(c.time(), now, "a refused step leaves the cable as it was");
+    }
+
+    /// A `dt` too short for the adaptive integrators to resolve against `t`
+    /// (they stop below 16 ulps of it) is a bad argument, named with `t`,
+    /// not a failed step; one just above [`STEP_ULPS`] ulps steps.
+    #[test]
+    fn a_step_too_short_for_its_time_is_a_bad_argument() {
+        let n = 4;
+        let q0 = vec![0.0; n + 1];
+        let mut c = Coupled::planar(
+            &CableParams::paper(n, End::Free),
+            Integrator::dopri5(1e-8, 1e-8),
+            &q0,
+            &q0,
+        )
+        .expect("a valid stepper");
+        let mut state = c.state();
+        state[0] = 1e4;
+        c.set_state(&state).unwrap();
+        let z = [0.0; 2];
+        let ulp = f64::EPSILON * 1e4;
+        let err = c.step(1e4, 32.0 * ulp, &z, &z, &z).expect_err("too short");
+        assert!(matches!(err, CouplingError::BadStep { .. }), "{err}");
+        assert!(err.to_string().contains("ulps of t = 10000"), "{err}");
+        assert_eq!(c.time(), 1e4, "a refused step leaves the cable as it was");
+        c.step(1e4, 2.0 * STEP_ULPS * ulp, &z, &z, &z)
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert!(c.time() > 1e4);
     }
 
     /// A repeat's `t` is matched to rounding too.
