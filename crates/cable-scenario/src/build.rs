@@ -216,11 +216,19 @@ impl Scenario {
         let (s, c) = heading.to_radians().sin_cos();
         let (along, across) = (c * gx + s * gy, c * gy - s * gx);
         if across.abs() > 1e-12 * (1.0 + along.abs()) {
+            // A free end in still water lies downhill whatever its heading:
+            // the plane may be turned to the bed's fall instead.
+            let turn = if self.end_kind() == End::Free && !self.has_current() {
+                let downhill = (-gy).atan2(-gx).to_degrees();
+                format!(", or turn the shape downhill, `[initial] heading = {downhill}`")
+            } else {
+                String::new()
+            };
             return Err(format!(
                 "`seabed.slope` = [{gx}, {gy}] rises by {across} across the vertical plane of \
                  the static shape (heading {heading}°): the equilibrium would leave that \
                  plane, which the static solver does not handle yet; slope the bed along \
-                 the plane, [{}, {}]",
+                 the plane, [{}, {}]{turn}",
                 along * c,
                 along * s
             ));

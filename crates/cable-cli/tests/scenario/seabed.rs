@@ -184,3 +184,39 @@ fn a_static_start_on_a_bed_sloping_across_its_plane_is_rejected() {
         "{stderr}"
     );
 }
+
+/// A free end on a bed sloping across its shape's plane: the refusal names
+/// the heading that turns the plane downhill, and with it the static shape
+/// solves, laid down the slope (here toward `+y`).
+#[test]
+fn a_free_end_on_a_bed_sloping_across_its_plane_is_told_the_downhill_heading() {
+    let toml = preset("paper-free-3d") + "\n[seabed]\ndepth = 100.0\nslope = [0.0, -0.1]\n";
+    let toml = set(&toml, "shape = ", "shape = \"static\"");
+    let stderr = rejected("free-across", &toml, "initial.shape");
+    assert!(stderr.contains("`[initial] heading = 90`"), "{stderr}");
+    let toml = set(&toml, "heading = ", "heading = 90.0");
+    let (_, out) = check("free-downhill", &toml);
+    expect_code(&out, 0, "cable check with the heading it named");
+    let dir = crate::common::TempDir::new("free-downhill");
+    let file = dir.join("free.toml");
+    std::fs::write(&file, &toml).unwrap();
+    let shape = dir.join("out");
+    let run = cable(&[
+        "static",
+        file.to_str().unwrap(),
+        "--out",
+        shape.to_str().unwrap(),
+    ]);
+    expect_code(&run, 0, "cable static");
+    let csv = std::fs::read_to_string(shape.join("shape.csv")).unwrap();
+    let last: Vec<f64> = csv
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    // node, x, y, z: the end lies far down the slope toward +y, on the bed.
+    assert!(last[1].abs() < 1e-9 && last[2] > 100.0, "{csv}");
+    assert!((last[3] - (-100.0 - 0.1 * last[2])).abs() < 0.01, "{csv}");
+}
