@@ -1,0 +1,57 @@
+//! `analysis::statics::solve` on the seabed: a free end laid on the bed
+//! (the pseudo-transient relaxation) beside an anchored mooring with part
+//! of it on the bottom (the continuations), measured in the same run; the
+//! figures are in BENCHMARKS.md, "Statics on the seabed".
+
+use std::hint::black_box;
+
+use cable_runtime::analysis::statics;
+use cable_runtime::model::params::{CableParams, Motion, Seabed};
+use cable_runtime::{End, Terminal};
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+
+/// The paper's steel, `n` links over `length`, on a bed 100 m down sloping
+/// by `slope` along `x`.
+fn line(n: usize, length: f64, slope: f64) -> CableParams {
+    let mut p = CableParams::paper(n, End::Free);
+    let l = length / n as f64;
+    for k in &mut p.links {
+        let scale = l / k.length;
+        k.length = l;
+        k.mass *= scale;
+        k.wet_mass *= scale;
+    }
+    p.seabed = Some(Seabed {
+        depth: 100.0,
+        slope: [slope, 0.0],
+        ..Seabed::default()
+    });
+    p
+}
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("statics");
+    g.sample_size(10);
+    // The baseline: mooring-seabed's line, anchored 200 m out, held.
+    let mut moored = line(60, 240.0, 0.0);
+    moored.end = End::Fixed;
+    moored.terminal = Terminal {
+        mass: cable_runtime::model::params::ANCHOR_MASS,
+        ..Default::default()
+    };
+    moored.platform.motion = Motion::Fixed;
+    g.bench_function("anchored-60", |b| {
+        b.iter(|| statics::solve(black_box(&moored), 0.0, Some([200.0, -100.0])).unwrap())
+    });
+    for (n, length, slope) in [(60, 240.0, 0.0), (100, 400.0, 0.0), (100, 400.0, -0.1)] {
+        let p = line(n, length, slope);
+        let id = format!("{n}-links-{length}m-slope{slope}");
+        g.bench_function(BenchmarkId::new("free-laid", id), |b| {
+            b.iter(|| statics::solve(black_box(&p), 0.0, None).unwrap())
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
