@@ -162,10 +162,12 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         csv.field(&files::mode_nodes_header(count));
     }
     csv.end_row();
+    let origin = statics::plane_origin(&s);
     for (k, [x, z]) in nodes.iter().enumerate() {
         csv.int(k);
         if three {
-            world([*x, 0.0, *z]).iter().for_each(|v| csv.display(*v));
+            let w = world([*x, 0.0, *z]);
+            (0..3).for_each(|i| csv.display(tidy(w[i] + origin[i])));
         } else {
             csv.display(tidy(*x));
             csv.display(tidy(*z));

@@ -114,7 +114,8 @@ pub fn command() -> Command {
                  static.json   residuals, iterations, platform y, top and anchor forces \
                  (the anchor's axial force, negative where it pushes), stability (in 3D \
                  out of the plane too), q (and the touchdown, with a seabed), in the \
-                 shape's vertical plane (x along it, z up)\n  \
+                 shape's vertical plane (x along it, z up; in 3D under a prescribed \
+                 path, from the hang-off's start P_0(0))\n  \
                  shape.png     the shape from the side (a 3D shape in its vertical plane), \
                  the seabed and the touchdown marked\n\n\
                  ERRORS: exit code 2 when the solve cannot converge (for example an \
@@ -172,11 +173,31 @@ pub fn plane_heading(s: &Scenario) -> Result<f64, Error> {
     Ok(current)
 }
 
-/// A point `[x, z]` of the solving plane in the world frame: turned about
+/// A vector `[x, z]` of the solving plane in the world frame: turned about
 /// `z` to `heading` (degrees), `[x, 0, z]` at heading 0.
 pub fn turned(heading: f64) -> impl Fn([f64; 2]) -> [f64; 3] {
     let (sn, cs) = heading.to_radians().sin_cos();
     move |[x, z]| [tidy(cs * x), tidy(sn * x), tidy(z)]
+}
+
+/// Where the solving plane's origin is in the world: a 3D shape under a
+/// prescribed path is solved with the hang-off's start `P_0(0)` there; the
+/// origin otherwise.
+pub fn plane_origin(s: &Scenario) -> [f64; 3] {
+    match s.prescribed_start() {
+        Ok(Some((p0, _))) if s.dimensions() == 3 => p0,
+        _ => [0.0; 3],
+    }
+}
+
+/// A point `[x, z]` of the solving plane in the world frame: [`turned`],
+/// then moved by the plane's origin ([`plane_origin`]).
+pub fn placed(s: &Scenario, heading: f64) -> impl Fn([f64; 2]) -> [f64; 3] {
+    let (turn, origin) = (turned(heading), plane_origin(s));
+    move |v| {
+        let w = turn(v);
+        [0, 1, 2].map(|i| tidy(w[i] + origin[i]))
+    }
 }
 
 /// The static equilibrium of a loaded scenario: in its current (the steady
@@ -386,7 +407,7 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     let nodes = eq.nodes(&params);
     let three = s.dimensions() == 3;
     let heading = plane_heading(&s)?;
-    let turn = turned(heading);
+    let (turn, place) = (turned(heading), placed(&s, heading));
     let mut csv = Csv::new();
     if three {
         csv.header(&files::SHAPE_COLUMNS_3D);
@@ -396,7 +417,7 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     for (i, &[x, z]) in nodes.iter().enumerate() {
         csv.int(i);
         if three {
-            turn([x, z]).iter().for_each(|v| csv.display(*v));
+            place([x, z]).iter().for_each(|v| csv.display(*v));
         } else {
             csv.display(tidy(x));
             csv.display(tidy(z));
@@ -416,7 +437,7 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         let [fx, fz] = t.joints[k - 1];
         csv.int(k);
         if three {
-            let mut values = turn([x, z]).to_vec();
+            let mut values = place([x, z]).to_vec();
             values.extend(turn([fx, fz]));
             values.iter().for_each(|v| csv.display(*v));
         } else {
@@ -460,7 +481,8 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
             let [x, y, z] = p0.map(|v| v + 0.0);
             report!(
                 "  hang-off held at its prescribed start P_0(0) = ({x:.6}, {y:.6}, {z:.6}) m, \
-                 from which the anchor above and static.json's geometry are measured"
+                 from which the anchor above and static.json's geometry are measured (shape.csv \
+                 and tensions.csv are in the world frame)"
             )
         }
         _ => report!(

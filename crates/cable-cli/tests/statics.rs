@@ -599,7 +599,7 @@ fn a_line_pushed_down_a_slope_buckles_out_of_its_plane() {
 /// console names that start, `P_0(0)` (the preset's JONSWAP heave starts
 /// the hang-off 0.42 m down), instead of a platform `y = 0` that was never
 /// the platform's, and the two add up to the preset's anchor at
-/// `(200, −100)`.
+/// `(200, −100)`, where shape.csv, in the world frame, ends.
 #[test]
 fn a_prescribed_start_in_3d_is_named_with_the_anchor_measured_from_it() {
     let dir = TempDir::new("prescribed-start");
@@ -625,4 +625,12 @@ fn a_prescribed_start_in_3d_is_named_with_the_anchor_measured_from_it() {
     assert!(p0[2] < -0.4 && p0[2] > -0.43, "{said}");
     assert!((anchor[0] + p0[0] - 200.0).abs() < 1e-9, "{said}");
     assert!((anchor[1] + p0[2] + 100.0).abs() < 1e-6, "{said}");
+    // shape.csv is in the world frame: from P_0(0) to the anchor on the bed.
+    let (_, rows) = csv(&dir.join("out/shape.csv"));
+    let (first, last) = (&rows[0], &rows[rows.len() - 1]);
+    assert!((first[3] - p0[2]).abs() < 1e-6, "{first:?}");
+    assert!(
+        (last[1] - 200.0).abs() < 1e-9 && (last[3] + 100.0).abs() < 1e-9,
+        "{last:?}"
+    );
 }

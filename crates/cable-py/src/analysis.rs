@@ -3,7 +3,7 @@
 //! dict for static.json, computed the same way.
 
 use cable_cli::run;
-use cable_cli::statics::{Error as StaticError, plane_heading, tidy, turned};
+use cable_cli::statics::{Error as StaticError, placed, plane_heading, plane_origin, tidy, turned};
 use cable_runtime::CableParams;
 use cable_runtime::analysis::modes::{self as modal, Mode};
 use cable_runtime::analysis::statics::{Equilibrium, Options};
@@ -81,12 +81,12 @@ pub fn statics<'py>(py: Python<'py>, scenario: &PyScenario) -> PyResult<Bound<'p
     cable_cli::statics::check_out_of_plane(s, &params, &mut eq);
     let nodes = eq.nodes(&params);
     let three = s.dimensions() == 3;
-    let turn = turned(heading);
+    let (turn, place) = (turned(heading), placed(s, heading));
     let d = if three { 3 } else { 2 };
     let mut flat = Vec::with_capacity(nodes.len() * d);
     for &[x, z] in &nodes {
         if three {
-            flat.extend(turn([x, z]));
+            flat.extend(place([x, z]));
         } else {
             flat.extend([tidy(x), tidy(z)]);
         }
@@ -98,7 +98,7 @@ pub fn statics<'py>(py: Python<'py>, scenario: &PyScenario) -> PyResult<Bound<'p
             let [fx, fz] = t.joints[k - 1];
             let mut row = vec![k as f64];
             if three {
-                row.extend(turn([x, z]));
+                row.extend(place([x, z]));
                 row.extend(turn([fx, fz]));
             } else {
                 row.extend([tidy(x), tidy(z), tidy(fx), tidy(fz)]);
@@ -215,7 +215,19 @@ pub fn modes<'py>(
             vec![tidy(v[0]), tidy(v[2])]
         }
     };
-    let static_nodes: Vec<f64> = nodes.iter().flat_map(|&[x, z]| pick([x, 0.0, z])).collect();
+    let origin = plane_origin(s);
+    let static_nodes: Vec<f64> = nodes
+        .iter()
+        .flat_map(|&[x, z]| {
+            let mut v = pick([x, 0.0, z]);
+            if three {
+                v.iter_mut()
+                    .zip(origin)
+                    .for_each(|(a, o)| *a = tidy(*a + o));
+            }
+            v
+        })
+        .collect();
     let mut moved = Vec::with_capacity(count * nodes.len() * d);
     for (md, out) in shown {
         let shape: Vec<[f64; 3]> = if *out {

@@ -7,7 +7,9 @@ import cable
 from conftest import numeric, read_csv, read_json, same_bits
 
 
-@pytest.mark.parametrize("preset", ["paper-fixed", "mooring-seabed", "tether-crossflow"])
+@pytest.mark.parametrize(
+    "preset", ["paper-fixed", "mooring-seabed", "tether-crossflow", "mooring-seabed-3d"]
+)
 def test_static_is_the_clis(cli, tmp_path, preset):
     s = cable.Scenario.preset(preset)
     got = cable.static(s)
@@ -22,6 +24,11 @@ def test_static_is_the_clis(cli, tmp_path, preset):
     expected = read_json(out / "static.json")
     assert got["info"] == expected
     assert same_bits(got["q"], expected["q"])
+    if preset == "mooring-seabed-3d":
+        # The nodes are in the world frame: the prescribed heave starts the
+        # hang-off 0.42 m down, and the end is at the anchor on the bed.
+        assert -0.43 < got["nodes"][0, 2] < -0.4
+        assert np.allclose(got["nodes"][-1], [200.0, 0.0, -100.0], atol=1e-9)
 
 
 @pytest.mark.parametrize("preset", ["paper-free", "paper-free-3d"])
