@@ -8,19 +8,14 @@ use std::hint::black_box;
 use cable_runtime::analysis::statics;
 use cable_runtime::model::params::{CableParams, Motion, Seabed};
 use cable_runtime::{End, Terminal};
+use cable_tests::steel_line;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 
-/// The paper's steel, `n` links over `length`, on a bed 100 m down sloping
-/// by `slope` along `x`.
+/// The paper's steel, `n` links over `length`, free end, on a bed 100 m
+/// down sloping by `slope` along `x`.
 fn line(n: usize, length: f64, slope: f64) -> CableParams {
-    let mut p = CableParams::paper(n, End::Free);
-    let l = length / n as f64;
-    for k in &mut p.links {
-        let scale = l / k.length;
-        k.length = l;
-        k.mass *= scale;
-        k.wet_mass *= scale;
-    }
+    let mut p = steel_line(n, length);
+    p.terminal = CableParams::paper(n, End::Free).terminal;
     p.seabed = Some(Seabed {
         depth: 100.0,
         slope: [slope, 0.0],
