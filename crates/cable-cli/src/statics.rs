@@ -359,7 +359,8 @@ fn touchdown(params: &CableParams, nodes: &[[f64; 2]]) -> Option<(usize, [f64; 2
         let [x, z] = nodes[j];
         bed.penetration([x, 0.0, z]) > 0.0
     })?;
-    let below: f64 = params.links[j..].iter().map(|l| l.length).sum();
+    // `+ 0.0`: an empty sum is −0 (the end node alone on the bed).
+    let below: f64 = params.links[j..].iter().map(|l| l.length).sum::<f64>() + 0.0;
     Some((j, nodes[j], below))
 }
 
