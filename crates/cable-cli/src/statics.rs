@@ -115,7 +115,7 @@ pub fn command() -> Command {
                  (the anchor's axial force, negative where it pushes), stability (in 3D \
                  out of the plane too), q (and the touchdown, with a seabed), in the \
                  shape's vertical plane (x along it, z up; in 3D under a prescribed \
-                 path, from the hang-off's start P_0(0))\n  \
+                 path, from the hang-off's start P_0(0), its plane_origin)\n  \
                  shape.png     the shape from the side (a 3D shape in its vertical plane), \
                  the seabed and the touchdown marked\n\n\
                  ERRORS: exit code 2 when the solve cannot converge (for example an \
@@ -340,6 +340,8 @@ pub fn static_json(
         })),
         "dimensions": s.dimensions(),
         "plane_heading_deg": heading,
+        // Where the plane's origin is in the world (shape.csv's frame).
+        "plane_origin": plane_origin(s),
         // In the shape's plane (for `cable plot` to draw shape.png again).
         "seabed": params.seabed.as_ref().map(|b| serde_json::json!({
             "depth": b.depth, "slope": b.slope,

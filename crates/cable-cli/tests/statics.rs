@@ -633,4 +633,22 @@ fn a_prescribed_start_in_3d_is_named_with_the_anchor_measured_from_it() {
         (last[1] - 200.0).abs() < 1e-9 && (last[3] + 100.0).abs() < 1e-9,
         "{last:?}"
     );
+    // static.json names that origin, and `cable plot` draws shape.png again
+    // from the two frames: the same picture.
+    let out = dir.join("out");
+    let json: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("static.json")).unwrap()).unwrap();
+    let origin = json["plane_origin"][2].as_f64().expect("plane_origin");
+    assert!((origin - p0[2]).abs() < 1e-6, "{json}");
+    assert_eq!(
+        origin, first[3],
+        "shape.csv's hang-off is the plane's origin"
+    );
+    let drawn = fs::read(out.join("shape.png")).unwrap();
+    fs::remove_file(out.join("shape.png")).unwrap();
+    expect_code(&cable(&["plot", arg(&out), "--quiet"]), 0, "cable plot");
+    assert!(
+        fs::read(out.join("shape.png")).unwrap() == drawn,
+        "redrawn differently"
+    );
 }

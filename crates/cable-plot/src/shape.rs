@@ -139,6 +139,14 @@ pub fn load(dir: &Path) -> Result<StaticShape, PlotError> {
     let three = field("dimensions").and_then(serde_json::Value::as_u64) == Some(3);
     let heading = number(field("plane_heading_deg"), "plane_heading_deg").unwrap_or(0.0);
     let (sn, cs) = heading.to_radians().sin_cos();
+    // The plane's origin in the world (a 3D shape under a prescribed path is
+    // solved from the hang-off's start); the world's origin if not given.
+    let mut origin = [0.0; 3];
+    if let Some(o) = field("plane_origin") {
+        for (i, v) in origin.iter_mut().enumerate() {
+            *v = number(o.get(i), &format!("plane_origin[{i}]"))?;
+        }
+    }
     // The nodes, back in the shape's plane.
     let csv_path = shown(SHAPE_CSV);
     let mut nodes = Vec::new();
@@ -146,7 +154,10 @@ pub fn load(dir: &Path) -> Result<StaticShape, PlotError> {
         let values: Result<Vec<f64>, _> = line.split(',').map(str::parse::<f64>).collect();
         let node = match (values, three) {
             (Ok(v), false) if v.len() == 3 => [v[1], v[2]],
-            (Ok(v), true) if v.len() == 4 => [cs * v[1] + sn * v[2], v[3]],
+            (Ok(v), true) if v.len() == 4 => {
+                let (x, y) = (v[1] - origin[0], v[2] - origin[1]);
+                [cs * x + sn * y, v[3] - origin[2]]
+            }
             _ => {
                 return Err(input_error(
                     &csv_path,
