@@ -239,3 +239,49 @@ fn the_steady_shape_is_where_the_dynamics_rests() {
     eprintln!("drift from the steady shape over 10 s: {worst:.1e}");
     assert!(worst <= 1e-7, "{worst:e}");
 }
+
+/// A free tether whose vehicle reaches the bed, in a current (40 m of water,
+/// 100 m of tether): the whole line is carried downstream with the vehicle
+/// on the bottom, held by the line alone (the static bed has no friction).
+/// Relaxed into the current at once (the continuation in its speed crept to
+/// a halt at 0.7 % there), the solution must still be an equilibrium of the
+/// dynamic model with the bed's contact (no acceleration at rest) and
+/// balance the platform. Upstream, the line is laid the other way first.
+#[test]
+fn a_free_tether_on_the_bed_in_a_current_is_in_equilibrium() {
+    for (u, shear) in [(1.0, 0.0), (-0.6, 0.01)] {
+        let mut p = tether(50, 100.0, End::Free, u, shear, 0.008);
+        p.seabed = Some(cable_runtime::model::params::Seabed {
+            depth: 40.0,
+            ..Default::default()
+        });
+        let eq = statics::solve(&p, 0.0, None).unwrap();
+        assert!(eq.stable, "U = {u}");
+        let nodes = eq.nodes(&p);
+        let tip = nodes[50];
+        let deepest = nodes.iter().map(|n| -40.0 - n[1]).fold(f64::MIN, f64::max);
+        // On the bottom, sunk by the vehicle's wet weight (956 N) on its
+        // node's contact area (3 cm × 1 m at 3e6 Pa/m): about 1 cm.
+        assert!(
+            tip[1] < -40.005 && deepest < 0.015,
+            "tip at {tip:?}, deepest {deepest}"
+        );
+        assert!(tip[0] * u.signum() > 30.0, "tip x = {}", tip[0]);
+        let (moments, platform) = balances(&p, &eq);
+        let model = DynamicCable::new(&p).unwrap();
+        let mut qdd = vec![0.0; 51];
+        model.accelerations(0.0, &eq.q, &[0.0; 51], &mut qdd);
+        let accel = qdd.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+        eprintln!(
+            "U = {u}, shear {shear}: tip ({:.3}, {:.3}) m, link moments without the bed \
+             {moments:.1e}, platform {platform:.1e}, |q̈| {accel:.1e}, {} iterations",
+            tip[0], tip[1], eq.iterations
+        );
+        // `balances` has no bed: its link moments leave out the contact
+        // forces at grounded nodes (the upstream case lays links on the
+        // bottom). The dynamic model's accelerations, which have them, are
+        // the balance here.
+        assert!(platform <= 1e-9, "{platform:e}");
+        assert!(accel <= 1e-8, "{accel:e} rad/s²");
+    }
+}

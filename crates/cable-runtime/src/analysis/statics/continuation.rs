@@ -192,6 +192,18 @@ impl Problem<'_> {
             current: t,
             bed: 1.0,
         };
+        // A free end on the bed: relaxed into the whole current first, as in
+        // still water (the continuation in the current's speed creeps there).
+        if self.anchor.is_none() && self.p.seabed.is_some() {
+            match self.relax(&z, path(1.0), o) {
+                Ok(c) if self.stable_at(&c.z, path(1.0)) => {
+                    count.iterations += c.iterations;
+                    return Ok(self.finish(&c.z, count));
+                }
+                Ok(c) => count.iterations += c.iterations,
+                Err(e) => count.iterations += e.iterations(),
+            }
+        }
         match self.continuation(z, path, o, &mut count) {
             Ok(z) => {
                 let z = self.unwound(z, path(1.0), o, &mut count);

@@ -180,8 +180,15 @@ impl Problem<'_> {
         }
         let (n, l) = (self.n(), &self.coef.l);
         let slope = bed.slope[0];
-        // Downhill: the bed's elevation −h + s x falls toward −sign(s) x.
-        let dir = if slope > 0.0 { -1.0 } else { 1.0 };
+        // Downhill: the bed's elevation −h + s x falls toward −sign(s) x; on
+        // a flat bed, downstream in a current there.
+        let c = &self.p.hydro.current;
+        let at_bed = c.surface + c.shear * bed.depth;
+        let dir = if slope > 0.0 || (slope == 0.0 && self.hydro.is_some() && at_bed < 0.0) {
+            -1.0
+        } else {
+            1.0
+        };
         let rise = slope * dir;
         let (r, phi) = ((1.0 + rise * rise).sqrt(), rise.atan());
         let along = std::f64::consts::FRAC_PI_2 + phi;

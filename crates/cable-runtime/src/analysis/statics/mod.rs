@@ -44,7 +44,9 @@
 //!    full problem by pseudo-transient continuation, `(J + σ D) δ = −r` with
 //!    `J + σ D` positive definite and `σ` falling with the residual: Newton's
 //!    line search creeps there, its full steps carrying nodes through the
-//!    bed. The springs' continuation is its fallback.)
+//!    bed. The springs' continuation is its fallback. In a current such a
+//!    line, laid downstream on a flat bed, is relaxed into the whole current
+//!    at once, before the continuation of step 5.)
 //!
 //! 5. **A current.** With Morison drag in a current, the drag on the cable at
 //!    rest, `T_drag(q, 0)`, joins the equations (`K q + G − T_drag − Jᵀλ =

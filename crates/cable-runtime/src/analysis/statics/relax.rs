@@ -35,7 +35,8 @@ impl Problem<'_> {
 
     /// Pseudo-transient continuation at `stage` from `z0`, for a problem
     /// without an anchor (its unknowns `y` and the angles, its Jacobian the
-    /// potential's Hessian). Each step solves `(J + σ D) δ = −r` with
+    /// potential's Hessian in still water; in a current, that and the drag's
+    /// derivatives). Each step solves `(J + σ D) δ = −r` with
     /// `J + σ D` positive definite (else `σ` grows tenfold), so it runs
     /// downhill toward a stable equilibrium; `σ` follows the residual
     /// (switched evolution relaxation, `σ ← σ |r_new| / |r|`, and a further
@@ -82,17 +83,27 @@ impl Problem<'_> {
                     iterations: it,
                 });
             }
-            // `J` is the potential's Hessian, symmetric (a test below): the
-            // Cholesky factor tests that the step runs downhill and gives it.
+            // In still water `J` is the potential's Hessian, symmetric (a
+            // test below): its Cholesky factor tests that the step runs
+            // downhill and gives it. In a current the drag is no potential's:
+            // the factor of the symmetric part tests that `J + σ D` is
+            // positive real, and LU gives the step.
             let mut a = self.jacobian(&z, stage);
             for (i, di) in d.iter().enumerate() {
                 a[(i, i)] += sigma * di;
             }
-            let Some(chol) = a.cholesky() else {
+            let rhs = DVector::from_iterator(r.len(), r.iter().map(|v| -v));
+            let dz = if stage.current == 0.0 {
+                a.cholesky().map(|chol| chol.solve(&rhs))
+            } else {
+                ((&a + a.transpose()) * 0.5)
+                    .cholesky()
+                    .and_then(|_| a.lu().solve(&rhs))
+            };
+            let Some(dz) = dz else {
                 sigma *= 10.0;
                 continue;
             };
-            let dz = chol.solve(&DVector::from_iterator(r.len(), r.iter().map(|v| -v)));
             let trial: Vec<f64> = z.iter().zip(dz.iter()).map(|(a, b)| a + b).collect();
             let (rt, rst) = self.residual(&trial, stage);
             let (now, next) = (norm2(&rs), norm2(&rst));
