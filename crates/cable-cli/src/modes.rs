@@ -150,9 +150,10 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
             }
         })
         .collect();
-    let heading = statics::plane_heading(&s)?.to_radians();
+    let heading = statics::plane_heading(&s)?;
+    let place = statics::placed(&s, heading);
     let world = |[a, b, c]: [f64; 3]| {
-        let (sn, cs) = heading.sin_cos();
+        let (sn, cs) = heading.to_radians().sin_cos();
         [tidy(cs * a - sn * b), tidy(sn * a + cs * b), tidy(c)]
     };
     csv.clear();
@@ -162,15 +163,13 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         csv.field(&files::mode_nodes_header(count));
     }
     csv.end_row();
-    let origin = statics::plane_origin(&s);
-    for (k, [x, z]) in nodes.iter().enumerate() {
+    for (k, &[x, z]) in nodes.iter().enumerate() {
         csv.int(k);
         if three {
-            let w = world([*x, 0.0, *z]);
-            (0..3).for_each(|i| csv.display(tidy(w[i] + origin[i])));
+            place([x, z]).iter().for_each(|v| csv.display(*v));
         } else {
-            csv.display(tidy(*x));
-            csv.display(tidy(*z));
+            csv.display(tidy(x));
+            csv.display(tidy(z));
         }
         for shape in &moved {
             let [dx, dy, dz] = shape[k];

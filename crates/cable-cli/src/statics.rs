@@ -480,8 +480,8 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         // In 3D the shape is solved with the hang-off's start at the origin:
         // its y there is 0, whatever the path's start.
         Ok(Some((p0, _))) if three => {
-            // `+ 0.0` prints a sine's −0 at t = 0 as 0.
-            let [x, y, z] = p0.map(|v| v + 0.0);
+            // A sine's −0 at t = 0 printed as 0.
+            let [x, y, z] = p0.map(tidy);
             report!(
                 "  hang-off held at its prescribed start P_0(0) = ({x:.6}, {y:.6}, {z:.6}) m, \
                  from which the anchor above and static.json's geometry are measured (shape.csv \

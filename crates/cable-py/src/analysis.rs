@@ -3,7 +3,7 @@
 //! dict for static.json, computed the same way.
 
 use cable_cli::run;
-use cable_cli::statics::{Error as StaticError, placed, plane_heading, plane_origin, tidy, turned};
+use cable_cli::statics::{Error as StaticError, placed, plane_heading, tidy, turned};
 use cable_runtime::CableParams;
 use cable_runtime::analysis::modes::{self as modal, Mode};
 use cable_runtime::analysis::statics::{Equilibrium, Options};
@@ -215,17 +215,15 @@ pub fn modes<'py>(
             vec![tidy(v[0]), tidy(v[2])]
         }
     };
-    let origin = plane_origin(s);
+    let place = placed(s, heading);
     let static_nodes: Vec<f64> = nodes
         .iter()
         .flat_map(|&[x, z]| {
-            let mut v = pick([x, 0.0, z]);
             if three {
-                v.iter_mut()
-                    .zip(origin)
-                    .for_each(|(a, o)| *a = tidy(*a + o));
+                place([x, z]).to_vec()
+            } else {
+                vec![tidy(x), tidy(z)]
             }
-            v
         })
         .collect();
     let mut moved = Vec::with_capacity(count * nodes.len() * d);

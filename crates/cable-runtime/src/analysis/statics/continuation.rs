@@ -116,13 +116,8 @@ impl Problem<'_> {
         // Pseudo-transient continuation at the full problem first: the
         // springs' continuation from the laid start creeps (thousands of
         // steps of tens of Newton iterations) and for long lines fails.
-        match self.relax(&z, full, o) {
-            Ok(c) if self.stable_at(&c.z, full) => {
-                count.iterations += c.iterations;
-                return Some(Ok(c.z));
-            }
-            Ok(c) => count.iterations += c.iterations,
-            Err(e) => count.iterations += e.iterations(),
+        if let Some(z) = self.relaxed(&z, full, o, count) {
+            return Some(Ok(z));
         }
         let path = |t: f64| Stage {
             springs: t,
@@ -194,15 +189,11 @@ impl Problem<'_> {
         };
         // A free end on the bed: relaxed into the whole current first, as in
         // still water (the continuation in the current's speed creeps there).
-        if self.anchor.is_none() && self.p.seabed.is_some() {
-            match self.relax(&z, path(1.0), o) {
-                Ok(c) if self.stable_at(&c.z, path(1.0)) => {
-                    count.iterations += c.iterations;
-                    return Ok(self.finish(&c.z, count));
-                }
-                Ok(c) => count.iterations += c.iterations,
-                Err(e) => count.iterations += e.iterations(),
-            }
+        if self.anchor.is_none()
+            && self.p.seabed.is_some()
+            && let Some(z) = self.relaxed(&z, path(1.0), o, &mut count)
+        {
+            return Ok(self.finish(&z, count));
         }
         match self.continuation(z, path, o, &mut count) {
             Ok(z) => {
@@ -215,6 +206,21 @@ impl Problem<'_> {
                 iterations: count.iterations,
                 stage: e.stage,
             }),
+        }
+    }
+
+    /// [`Problem::relax`] at `stage` from `z`, if it lands on a stable
+    /// equilibrium; its iterations are counted either way.
+    fn relaxed(&self, z: &[f64], stage: Stage, o: &Options, count: &mut Count) -> Option<Vec<f64>> {
+        match self.relax(z, stage, o) {
+            Ok(c) => {
+                count.iterations += c.iterations;
+                self.stable_at(&c.z, stage).then_some(c.z)
+            }
+            Err(e) => {
+                count.iterations += e.iterations();
+                None
+            }
         }
     }
 
