@@ -187,10 +187,10 @@ impl Problem<'_> {
             current: t,
             bed: 1.0,
         };
-        // A free end on the bed: relaxed into the whole current first, as in
-        // still water (the continuation in the current's speed creeps there).
-        if self.anchor.is_none()
-            && self.p.seabed.is_some()
+        // A free end that reaches the bed (it started laid on it): relaxed
+        // into the whole current first, as in still water (the continuation
+        // in the current's speed creeps there).
+        if self.grounded().is_some()
             && let Some(z) = self.relaxed(&z, path(1.0), o, &mut count)
         {
             return Ok(self.finish(&z, count));
