@@ -398,7 +398,8 @@ fn a_free_end_longer_than_the_depth_lies_on_the_bed() {
 /// `(H/w)(cosh(u_0 + w ξ/H) − cosh u_0)` over arc length
 /// `(H/w)(sinh(u_0 + w ξ/H) − sinh u_0)`, `sinh u_0 = tan φ`; `H` is the root
 /// that brings the hang-off to `(0, 0)` with `L − L_g` of line suspended.
-/// Top tension, hang-off pull and touchdown within 0.5 % at 100 links. The
+/// Top tension and hang-off pull within 0.5 % at 100 links, the length on
+/// the bottom and the touchdown within a link. The
 /// lines are long (320 m, 400 m over a bed 100 m down): Newton's method in
 /// the springs' continuation crept there (its full steps carry nodes through
 /// the bed), 5–20 s and then no answer, as on the flat bed beside them.
@@ -422,7 +423,8 @@ fn a_free_end_slides_down_a_slope_until_its_catenary_holds_it() {
         let nodes = eq.nodes(&p);
         let [fx, _] = eq.tensions.hang_off();
         let top = eq.tensions.top_tension();
-        // The last node above the bed by more than the grounded nodes sink.
+        // The first node within 1 cm of the bed (the grounded nodes sink by
+        // less than that).
         let bed = |x: f64| -h + s * x;
         let touchdown = nodes
             .iter()
@@ -439,10 +441,10 @@ fn a_free_end_slides_down_a_slope_until_its_catenary_holds_it() {
         );
         if s == 0.0 {
             // Flat: nothing pulls; the line hangs straight down to the bed.
-            let height = -h - nodes[0][1];
+            let height = nodes[0][1] + h;
             eprintln!(
                 "flat, L = {length}: top {top:.2} N against w h = {:.2} N, pull {fx:.3} N",
-                w * -height
+                w * height
             );
             assert!((top / (w * h) - 1.0).abs() <= 0.01, "top tension {top} N");
             assert!(
