@@ -248,3 +248,59 @@ fn frames(
     .expect("integrates");
     (all, stats)
 }
+
+/// A point mass on a spring-and-damper floor (MoorDyn's law: `max(0, k δ +
+/// c δ̇)`, `ω = 100 rad/s`, critically damped), with the floor's touch as a
+/// switching function, pulled down by `a` (m/s²) above it.
+struct Ball {
+    a: f64,
+}
+
+impl super::System for Ball {
+    fn dim(&self) -> usize {
+        2
+    }
+
+    fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) {
+        let (depth, rate) = (-y[0], -y[1]);
+        let push = if depth > 0.0 {
+            (1e4 * depth + 200.0 * rate).max(0.0)
+        } else {
+            0.0
+        };
+        dy[0] = y[1];
+        dy[1] = push - self.a;
+    }
+
+    fn switches(&self) -> usize {
+        1
+    }
+
+    fn switch_values(&self, y: &[f64], g: &mut [f64]) {
+        g[0] = -y[0];
+    }
+}
+
+/// A mass all but balanced (pulled down by 1e-6 m/s²), at rest 1e-16 m
+/// above the floor, as a grounded node of a static shape rests on the bed:
+/// its first step is long and lands it. That step is cut short of the
+/// crossing found on its extension, where the prediction along `f` sees none
+/// (its rate, the speed, is zero at the start), and the cut step must stand:
+/// resuming the interrupted one found the same crossing again, for ever (a
+/// mooring started from its static shape never left t = 0). It settles
+/// where the floor carries it, `δ = a / k`.
+#[test]
+fn a_mass_resting_just_above_the_floor_settles_onto_it() {
+    let ball = Ball { a: 1e-6 };
+    let mut last = [0.0; 2];
+    let stats = Integrator::radau5(1e-8, 1e-8)
+        .integrate(&ball, 0.0, &[1e-16, 0.0], 1.0, 1.0, |_, y: &[f64]| {
+            last.copy_from_slice(y);
+            Ok::<(), ()>(())
+        })
+        .expect("integrates");
+    let rest = -ball.a / 1e4;
+    eprintln!("settled: {stats:?}, at {:.6e} m, rest {rest:e} m", last[0]);
+    assert!(stats.accepted + stats.rejected < 1000, "{stats:?}");
+    assert!((last[0] - rest).abs() <= 1e-3 * rest.abs(), "{} m", last[0]);
+}

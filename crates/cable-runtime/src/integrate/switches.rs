@@ -115,13 +115,21 @@ impl Switches {
             }
             return Before::Step(h);
         }
-        // Closing in: turned away, or too many steps, and the error control
-        // takes over from the step the crossing interrupted.
-        if !tau.is_finite() || self.approach >= MAX_APPROACH {
+        // Closing in: after too many steps the error control takes over
+        // from the step the crossing interrupted.
+        if self.approach >= MAX_APPROACH {
             self.approach = 0;
             return Before::Step(h.max(self.h_resume));
         }
         self.approach += 1;
+        // The prediction along `f0` sees no crossing (a node starting at rest
+        // just above the bed, which only its acceleration brings down): the
+        // step cut short of the one the extension found stands. Resuming the
+        // interrupted step there would find the same crossing again, and be
+        // cut again, for ever.
+        if !tau.is_finite() {
+            return Before::Step(h);
+        }
         // A retaken step may have come out shorter than the gap it aimed at.
         let h = if h > floor { h } else { tau };
         Before::Step(h.min(tau * (1.0 - SHORT)))
