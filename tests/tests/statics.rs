@@ -463,3 +463,71 @@ fn a_run_from_the_static_shape_stays_there() {
         Err(StaticsError::Unreachable { .. })
     ));
 }
+
+/// `mooring-seabed`'s line near slack: the anchor 0.5–1 m beyond the 140 m
+/// that would leave its 240 m hanging straight down onto the bed 100 m
+/// below, on a flat bed and on beds rising and falling 0.05 toward the
+/// anchor. Each had failed (the continuations lost the stable branch, and
+/// the laid start was refused for a grounded part pushing on its anchor);
+/// each is now laid on the bed and relaxed with the anchor held. Along the
+/// frictionless grounded part the axial force grows with height as in the
+/// water, `dT = w dz`, so the anchor is pulled by the touchdown's tension
+/// plus the climb's weight, or pushed where the bed runs down to it. And
+/// the answer is where the dynamic model, bed and all, rests: 1 s from it
+/// (platform forcing off) no node moves by 1e-6 m, ten times the run's
+/// tolerance in metres (its node accuracy, BENCHMARKS.md).
+#[test]
+fn a_mooring_near_slack_is_solved_on_flat_and_sloped_beds() {
+    for (links, x, slope) in [(60, 140.5, 0.0), (60, 141.0, -0.05), (100, 140.5, 0.05)] {
+        let mut s = Scenario::preset("mooring-seabed").unwrap();
+        s.cable.links = links;
+        s.platform.forcing = cable_scenario::ForcingSpec::None {};
+        let bed = s.seabed.as_mut().unwrap();
+        bed.slope = [slope, 0.0];
+        let za = -bed.depth + slope * x;
+        s.initial.shape = Shape::Static;
+        s.initial.angles.clear();
+        s.initial.anchor = Some([x, za]);
+        s.simulation.duration = 1.0;
+        s.simulation.frame_dt = 0.5;
+        s.validate().unwrap();
+        let p = s.params().unwrap();
+        let eq = s.equilibrium().unwrap();
+        assert!(eq.stable);
+        assert!(eq.position_residual <= 1e-8, "{}", eq.position_residual);
+        let nodes = eq.nodes(&p);
+        let elevation = |x: f64| -100.0 + slope * x;
+        let touchdown = nodes
+            .iter()
+            .position(|node| node[1] < elevation(node[0]))
+            .expect("a touchdown");
+        // Well past the touchdown's bend, to the anchor's link.
+        let (k1, k2) = (touchdown + 6, links);
+        let w: f64 = p.links.iter().map(|k| k.wet_mass).sum::<f64>() * p.gravity / p.length();
+        let climb = w * (nodes[k2 - 1][1] - nodes[k1 - 1][1]);
+        let gained = eq.tensions.axial(&eq.q, k2) - eq.tensions.axial(&eq.q, k1);
+        let anchor = eq.tensions.axial(&eq.q, k2);
+        eprintln!(
+            "near slack, {links} links, X = {x} m, slope {slope}: touchdown at node {touchdown}, \
+             anchor axial {anchor:.3} N; along the bed the axial force gains {gained:.4} N \
+             against w Δz = {climb:.4} N"
+        );
+        assert!(
+            (gained - climb).abs() <= 0.01 * climb.abs().max(w),
+            "{gained} vs {climb}"
+        );
+        if slope < 0.0 {
+            assert!(
+                anchor < 0.0,
+                "a grounded part running downhill pushes: {anchor}"
+            );
+        } else {
+            assert!(anchor > 0.0, "{anchor}");
+        }
+        let model = DynamicCable::new(&p).unwrap();
+        let (q, _) = last_frame(&model, &s);
+        let moved = node_distance(&p, &q, &eq.q);
+        eprintln!("  1 s from the static shape: nodes moved {moved:.2e} m");
+        assert!(moved <= 1e-6, "{moved} m");
+    }
+}

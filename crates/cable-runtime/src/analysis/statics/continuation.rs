@@ -129,6 +129,22 @@ impl Problem<'_> {
     }
 
     /// An anchored line laid on the bed from its catenary with touchdown
+    /// ([`Problem::laid_to_anchor`]), relaxed to the full problem in still
+    /// water ([`Problem::relax`], the anchor held exactly), if that lands on
+    /// a stable equilibrium. `None` where it does not, or where that start
+    /// does not apply.
+    pub(super) fn laid_relaxed(&self, o: &Options, count: &mut Count) -> Option<Vec<f64>> {
+        let (start, lambda) = self.laid_to_anchor()?;
+        let full = Stage {
+            springs: 1.0,
+            anchor: self.anchor,
+            current: 0.0,
+            bed: 1.0,
+        };
+        self.relaxed(&self.pack(&start, lambda), full, o, count)
+    }
+
+    /// An anchored line laid on the bed from its catenary with touchdown
     /// ([`Problem::laid_to_anchor`]): the springs switched on from there, on
     /// the bed at its own stiffness, in still water. `None` where that start
     /// does not apply.

@@ -289,9 +289,13 @@ impl Problem<'_> {
                 let ls = (height * height + 2.0 * height * hh / w).sqrt();
                 (length - ls) + (hh / w) * (w * ls / hh).asinh()
             };
+            // Outside the flat bed's range (a sloped bed near slack), Newton's
+            // method below starts from the nearer end.
             let (mut lo, mut hi) = (1e-9 * w * length, 1e9 * w * length);
-            if reach(lo) > span || reach(hi) < span {
-                return None;
+            if reach(lo) > span {
+                hi = lo;
+            } else if reach(hi) < span {
+                lo = hi;
             }
             for _ in 0..200 {
                 let mid = (lo * hi).sqrt();
@@ -369,8 +373,13 @@ impl Problem<'_> {
             q.push((node[0] - prev[0]).atan2(prev[1] - node[1]));
             prev = node;
         }
-        let tension = hh * root + w * (tz - za);
-        if tension <= 0.0 || !q.iter().all(|v| v.is_finite()) {
+        // Along a frictionless bed the tension grows with height as in the
+        // water (`dT = w dz`). A grounded part running downhill to the anchor
+        // near slack may push on it: the start's reaction is then a push,
+        // which the solve revises (joint springs hold a short compressed
+        // stretch on the bed, within its buckling load).
+        let tension = hh * root + w * (za - tz);
+        if !(tension.is_finite() && q.iter().all(|v| v.is_finite())) {
             return None;
         }
         Some((q, [-tension * u[0], tension * u[1]]))

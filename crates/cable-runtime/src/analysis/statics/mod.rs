@@ -35,11 +35,17 @@
 //!
 //!    On a seabed the bed's stiffness is raised after each of these from
 //!    1e-6 of its own, so the line first hangs through a soft bed.
-//! 4. **Laid on the bed.** An anchored line for which both fail (near
-//!    slack, where the grounded part sunk into the soft bed buckles under
-//!    its push) starts from the inextensible catenary with touchdown laid on
-//!    the bed (`Problem::laid_to_anchor`), the springs switched on at the
-//!    bed's own stiffness. (A free end longer than the water is deep starts
+//! 4. **Laid on the bed.** An anchored line that reaches the bed starts,
+//!    before all else, from the inextensible catenary with touchdown laid on
+//!    the bed (`Problem::laid_to_anchor`), and is relaxed from there to the
+//!    full problem by pseudo-transient continuation with the anchor held
+//!    exactly (below). Near slack the steps above lose the stable branch: the
+//!    grounded part, sunk into the soft bed, buckles under its push. Where
+//!    the relaxation fails, steps 1–3 follow, and last the springs are
+//!    switched on from the laid start at the bed's own stiffness. A grounded
+//!    part that runs downhill to its anchor near slack pushes on it: its
+//!    weight down the slope exceeds what the touchdown pulls, and the joint
+//!    springs hold the compressed stretch. (A free end longer than the water is deep starts
 //!    laid on the bed before all else, and is relaxed from there to the
 //!    full problem by pseudo-transient continuation, `(J + σ D) δ = −r` with
 //!    `J + σ D` positive definite and `σ` falling with the residual: Newton's
@@ -133,6 +139,10 @@ pub fn solve_with(
         Some(Err(e)) => Some(e),
         None => None,
     };
+    // 0. An anchored line that reaches the bed: laid on it, relaxed.
+    if let Some(z) = problem.laid_relaxed(options, &mut count) {
+        return problem.in_current(z, options, count);
+    }
     // 1. The flexible start, then the springs switched on.
     let first = match problem
         .start_flexible(options, &mut count)

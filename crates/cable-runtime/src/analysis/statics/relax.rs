@@ -1,11 +1,12 @@
 //! Pseudo-transient continuation (Kelley and Keyes, SIAM J. Numer. Anal. 35,
 //! 1998): implicit Euler steps along the flow `D ż = −r(z)` toward a
 //! minimum of the potential whose gradient `r` is, the step growing into
-//! Newton's as the residual falls. For a free end laid on the bed, where
-//! the bed's node springs (2.4e5 N/m) against the line's weight make
-//! Newton's method with a line search creep (its full steps carry nodes
-//! through the bed, and are cut to 1/128 and less), and the springs'
-//! continuation takes thousands of steps.
+//! Newton's as the residual falls. For a line laid on the bed (a free end,
+//! or an anchored one with the anchor held exactly), where the bed's node
+//! springs (2.4e5 N/m) against the line's weight make Newton's method with
+//! a line search creep (its full steps carry nodes through the bed, and are
+//! cut to 1/128 and less), and the springs' continuation takes thousands of
+//! steps or, near slack, loses the stable branch.
 
 use nalgebra::DVector;
 
@@ -33,12 +34,17 @@ impl Problem<'_> {
         d
     }
 
-    /// Pseudo-transient continuation at `stage` from `z0`, for a problem
-    /// without an anchor (its unknowns `y` and the angles, its Jacobian the
-    /// potential's Hessian in still water; in a current, that and the drag's
-    /// derivatives). Each step solves `(J + σ D) δ = −r` with
-    /// `J + σ D` positive definite (else `σ` grows tenfold), so it runs
-    /// downhill toward a stable equilibrium; `σ` follows the residual
+    /// Pseudo-transient continuation at `stage` from `z0`: for a free end,
+    /// its unknowns `y` and the angles, its Jacobian the potential's Hessian
+    /// in still water (in a current, that and the drag's derivatives). Each
+    /// step solves `(J + σ D) δ = −r` with `J + σ D` positive definite (else
+    /// `σ` grows tenfold), so it runs downhill toward a stable equilibrium.
+    /// An anchored end's step keeps the anchor's constraints exact to first
+    /// order: `σ D` joins the angles' (and `y`'s) block of the saddle-point
+    /// system `[[K + σ D, −Cᵀ], [C, 0]]` only, that block tested positive
+    /// definite, and the multipliers `λ` solved with the rest, so the flow is
+    /// the potential's descent along the motions the anchor allows. `σ`
+    /// follows the residual
     /// (switched evolution relaxation, `σ ← σ |r_new| / |r|`, and a further
     /// 0.7 per step while it falls), to Newton's step near the solution. A
     /// step that multiplies the residual tenfold is refused, `σ` raised.
@@ -48,8 +54,8 @@ impl Problem<'_> {
         stage: Stage,
         o: &Options,
     ) -> Result<Converged, NewtonError> {
-        debug_assert!(self.anchor.is_none());
         let d = self.metric();
+        let primal = d.len();
         let mut z = z0.to_vec();
         let (mut r, mut rs) = self.residual(&z, stage);
         let mut sigma = SIGMA_START;
@@ -93,7 +99,14 @@ impl Problem<'_> {
                 a[(i, i)] += sigma * di;
             }
             let rhs = DVector::from_iterator(r.len(), r.iter().map(|v| -v));
-            let dz = if stage.current == 0.0 {
+            let dz = if self.anchor.is_some() {
+                // The saddle point: the primal block's symmetric part tested
+                // (in still water, the block itself), the whole solved by LU.
+                let block = a.view((0, 0), (primal, primal));
+                ((block + block.transpose()) * 0.5)
+                    .cholesky()
+                    .and_then(|_| a.lu().solve(&rhs))
+            } else if stage.current == 0.0 {
                 a.cholesky().map(|chol| chol.solve(&rhs))
             } else {
                 ((&a + a.transpose()) * 0.5)
