@@ -472,16 +472,29 @@ fn a_run_from_the_static_shape_stays_there() {
 /// each is now laid on the bed and relaxed with the anchor held. Along the
 /// frictionless grounded part the axial force grows with height as in the
 /// water, `dT = w dz`, so the anchor is pulled by the touchdown's tension
-/// plus the climb's weight, or pushed where the bed runs down to it. And
-/// the answer is where the dynamic model, bed and all, rests: 1 s from it
+/// plus the climb's weight, or pushed where the bed runs down to it. In a
+/// 1 m/s current along the line (Morison drag) it is relaxed into the whole
+/// current from there (the continuation in its speed had stalled at 42 %),
+/// and the grounded part's axial force falls toward the anchor by the
+/// tangential drag on it.
+/// And the answer is where the dynamic model, bed and all, rests: 1 s from it
 /// (platform forcing off) no node moves by 1e-6 m, ten times the run's
 /// tolerance in metres (its node accuracy, BENCHMARKS.md).
 #[test]
 fn a_mooring_near_slack_is_solved_on_flat_and_sloped_beds() {
-    for (links, x, slope) in [(60, 140.5, 0.0), (60, 141.0, -0.05), (100, 140.5, 0.05)] {
+    for (links, x, slope, current) in [
+        (60, 140.5, 0.0, 0.0),
+        (60, 141.0, -0.05, 0.0),
+        (100, 140.5, 0.05, 0.0),
+        (60, 141.0, 0.0, 1.0),
+    ] {
         let mut s = Scenario::preset("mooring-seabed").unwrap();
         s.cable.links = links;
         s.platform.forcing = cable_scenario::ForcingSpec::None {};
+        if current != 0.0 {
+            s.drag = cable_scenario::Drag::of(cable_scenario::DragModel::Morison);
+            s.water.current = current;
+        }
         let bed = s.seabed.as_mut().unwrap();
         bed.slope = [slope, 0.0];
         let za = -bed.depth + slope * x;
@@ -512,11 +525,38 @@ fn a_mooring_near_slack_is_solved_on_flat_and_sloped_beds() {
              anchor axial {anchor:.3} N; along the bed the axial force gains {gained:.4} N \
              against w Δz = {climb:.4} N"
         );
-        assert!(
-            (gained - climb).abs() <= 0.01 * climb.abs().max(w),
-            "{gained} vs {climb}"
+        eprintln!(
+            "  in a current of {current} m/s: {} iterations",
+            eq.iterations
         );
-        if slope < 0.0 {
+        if current != 0.0 {
+            // On the flat bed the current along the line drags the grounded
+            // part toward the anchor by its tangential drag alone,
+            // `½ ρ_w C_dt π d U²` per metre (MODEL3D.md).
+            let cable_scenario::Drag::Morison { tangential, .. } = s.drag else {
+                unreachable!()
+            };
+            let per_metre = 0.5
+                * s.water.density
+                * tangential
+                * std::f64::consts::PI
+                * 2.0
+                * s.cable.radius
+                * current
+                * current.abs();
+            let dragged = -per_metre
+                * p.links[k1 - 1..k2 - 1]
+                    .iter()
+                    .map(|k| k.length)
+                    .sum::<f64>();
+            eprintln!("  against the tangential drag's {dragged:.4} N");
+            assert!(
+                (gained - dragged).abs() <= 0.01 * dragged.abs(),
+                "{gained} vs {dragged}"
+            );
+        } else if (gained - climb).abs() > 0.01 * climb.abs().max(w) {
+            panic!("{gained} vs {climb}");
+        } else if slope < 0.0 {
             assert!(
                 anchor < 0.0,
                 "a grounded part running downhill pushes: {anchor}"

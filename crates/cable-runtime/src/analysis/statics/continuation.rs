@@ -203,10 +203,11 @@ impl Problem<'_> {
             current: t,
             bed: 1.0,
         };
-        // A free end that reaches the bed (it started laid on it): relaxed
-        // into the whole current first, as in still water (the continuation
-        // in the current's speed creeps there).
-        if self.grounded().is_some()
+        // A line that reaches the bed (a free end, or an anchored one, laid
+        // on it): relaxed into the whole current first, as in still water
+        // (the continuation in the current's speed creeps there, and near
+        // slack stalls).
+        if (self.grounded().is_some() || self.laid_to_anchor().is_some())
             && let Some(z) = self.relaxed(&z, path(1.0), o, &mut count)
         {
             return Ok(self.finish(&z, count));
