@@ -1,7 +1,8 @@
-//! `analysis::statics::solve` on the seabed: a free end laid on the bed
-//! (the pseudo-transient relaxation) beside an anchored mooring with part
-//! of it on the bottom (the continuations), measured in the same run; the
-//! figures are in BENCHMARKS.md, "Statics on the seabed".
+//! `analysis::statics::solve` on the seabed: a free end laid on the bed and
+//! anchored moorings with part of them on the bottom (the pseudo-transient
+//! relaxation), beside the same mooring without a bed (the flexible start and
+//! the springs' continuation, which no seabed change touches), measured in
+//! the same run; the figures are in BENCHMARKS.md, "Statics on the seabed".
 
 use std::hint::black_box;
 
@@ -27,7 +28,7 @@ fn line(n: usize, length: f64, slope: f64) -> CableParams {
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("statics");
     g.sample_size(10);
-    // The baseline: mooring-seabed's line, anchored 200 m out, held.
+    // mooring-seabed's line, anchored 200 m out, held.
     let mut moored = line(60, 240.0, 0.0);
     moored.end = End::Fixed;
     moored.terminal = Terminal {
@@ -35,9 +36,25 @@ fn bench(c: &mut Criterion) {
         ..Default::default()
     };
     moored.platform.motion = Motion::Fixed;
+    // The baseline: that line without its bed.
+    let mut hanging = moored.clone();
+    hanging.seabed = None;
+    g.bench_function("anchored-60-no-bed", |b| {
+        b.iter(|| statics::solve(black_box(&hanging), 0.0, Some([200.0, -100.0])).unwrap())
+    });
     g.bench_function("anchored-60", |b| {
         b.iter(|| statics::solve(black_box(&moored), 0.0, Some([200.0, -100.0])).unwrap())
     });
+    // Near slack: 1 m beyond the 140 m that would hang it straight down.
+    for n in [60, 100] {
+        let mut p = line(n, 240.0, 0.0);
+        p.end = End::Fixed;
+        p.terminal = moored.terminal;
+        p.platform.motion = Motion::Fixed;
+        g.bench_function(BenchmarkId::new("anchored-near-slack", n), |b| {
+            b.iter(|| statics::solve(black_box(&p), 0.0, Some([141.0, -100.0])).unwrap())
+        });
+    }
     for (n, length, slope) in [(60, 240.0, 0.0), (100, 400.0, 0.0), (100, 400.0, -0.1)] {
         let p = line(n, length, slope);
         let id = format!("{n}-links-{length}m-slope{slope}");
