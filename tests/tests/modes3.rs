@@ -145,3 +145,46 @@ fn out_of_plane_modes_match_the_3d_models_accelerations() {
     assert!(fixed <= 1e-4, "{fixed:e}");
     let _ = SpatialCable::links(&DynamicCable3::new(&p).unwrap());
 }
+
+/// `Scenario::equilibrium` in 3D asks the modes out of the solving plane too:
+/// `mooring-seabed-3d`'s line near slack (1 m beyond the line hanging
+/// straight down onto the bed) pushes its grounded part into the anchor, a
+/// stretch in compression on the frictionless bed of the static solve that
+/// balances in its plane but buckles sideways. Its planar twin is stable, as
+/// is the preset's own anchor 200 m out, in 3D.
+#[test]
+fn a_3d_equilibrium_that_buckles_out_of_its_plane_is_unstable() {
+    let mut three = Scenario::preset("mooring-seabed-3d").unwrap();
+    let ([_, _, z0], _) = three
+        .prescribed_start()
+        .unwrap()
+        .expect("a prescribed heave");
+    three.initial.shape = cable_scenario::Shape::Static;
+    three.initial.angles.clear();
+    // In 3D the anchor is measured from the hang-off's start.
+    let stable_at = |s: &Scenario, x: f64| {
+        let mut s = s.clone();
+        let z = if s.dimensions == 3 {
+            -100.0 - z0
+        } else {
+            -100.0
+        };
+        s.initial.anchor = Some([x, z]);
+        s.validate().unwrap();
+        let eq = s.equilibrium().unwrap();
+        let p = s.planar_params().unwrap();
+        let sideways = cable_runtime::analysis::modes3::out_of_plane_instability(&p, &eq);
+        (eq.stable, sideways)
+    };
+    let (near, omega2) = stable_at(&three, 141.0);
+    eprintln!("near slack in 3D: stable {near}, out-of-plane ω² {omega2:?}");
+    assert!(
+        !near && omega2.is_some_and(|w| w < 0.0),
+        "{near} {omega2:?}"
+    );
+    let mut two = three.clone();
+    two.dimensions = 2;
+    two.platform.sway = None;
+    assert!(stable_at(&two, 141.0).0, "the planar twin");
+    assert_eq!(stable_at(&three, 200.0), (true, None));
+}

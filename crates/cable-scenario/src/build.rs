@@ -265,7 +265,7 @@ impl Scenario {
             .into());
         }
         let mut q = match self.initial.shape {
-            Shape::Static => self.equilibrium()?.q,
+            Shape::Static => self.planar_equilibrium(&self.planar_params()?)?.q,
             _ => self.geometric_shape(),
         };
         let mut qd = vec![self.initial.y_rate];
@@ -330,9 +330,25 @@ impl Scenario {
 
     /// The static equilibrium of this scenario's cable (see [`cable_runtime::analysis::statics`]),
     /// with a fixed end held at [`Scenario::anchor`] and a held platform at `initial.y`;
-    /// in 3D, in the static shape's vertical plane ([`Scenario::planar_params`]).
+    /// in 3D, in the static shape's vertical plane ([`Scenario::planar_params`]),
+    /// where `stable` also asks the modes out of that plane
+    /// ([`out_of_plane_instability`](cable_runtime::analysis::modes3::out_of_plane_instability)):
+    /// a stretch pushed along the bed in compression balances in the plane
+    /// but buckles sideways.
     pub fn equilibrium(&self) -> Result<Equilibrium, StaticsError> {
         let params = self.planar_params()?;
-        cable_runtime::analysis::statics::solve(&params, self.initial.y, self.anchor())
+        let mut eq = self.planar_equilibrium(&params)?;
+        if self.dimensions() == 3
+            && cable_runtime::analysis::modes3::out_of_plane_instability(&params, &eq).is_some()
+        {
+            eq.stable = false;
+        }
+        Ok(eq)
+    }
+
+    /// [`Scenario::equilibrium`] without the check out of the plane: the
+    /// start of a run from the static shape needs only the shape.
+    fn planar_equilibrium(&self, params: &CableParams) -> Result<Equilibrium, StaticsError> {
+        cable_runtime::analysis::statics::solve(params, self.initial.y, self.anchor())
     }
 }
