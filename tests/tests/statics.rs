@@ -476,10 +476,11 @@ fn a_run_from_the_static_shape_stays_there() {
 /// 1 m/s current along the line (Morison drag) it is relaxed into the whole
 /// current from there (the continuation in its speed had stalled at 42 %),
 /// and the grounded part's axial force falls toward the anchor by the
-/// tangential drag on it.
-/// And the answer is where the dynamic model, bed and all, rests: 1 s from it
-/// (platform forcing off) no node moves by 1e-6 m, ten times the run's
-/// tolerance in metres (its node accuracy, BENCHMARKS.md).
+/// tangential drag on it. And the answer is where the dynamic model, bed
+/// and all, rests: 1 s from it (platform forcing off) no node moves by
+/// 1e-6 m, ten times the run's tolerance in metres (its node accuracy,
+/// BENCHMARKS.md). That run of the 100-link case had never left t = 0: a
+/// node resting a hair above the bed, see `integrate::switches`.
 #[test]
 fn a_mooring_near_slack_is_solved_on_flat_and_sloped_beds() {
     for (links, x, slope, current) in [
