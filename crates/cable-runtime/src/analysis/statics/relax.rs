@@ -89,27 +89,22 @@ impl Problem<'_> {
                     iterations: it,
                 });
             }
-            // In still water `J` is the potential's Hessian, symmetric (a
-            // test below): its Cholesky factor tests that the step runs
-            // downhill and gives it. In a current the drag is no potential's:
-            // the factor of the symmetric part tests that `J + σ D` is
-            // positive real, and LU gives the step.
+            // A free end in still water: `J` is the potential's Hessian,
+            // symmetric (a test below), and its Cholesky factor tests that
+            // the step runs downhill and gives it. In a current the drag is
+            // no potential's, and with an anchor the matrix is a saddle
+            // point: the factor of the angles' block's symmetric part tests
+            // that `J + σ D` is positive real there, and LU gives the step.
             let mut a = self.jacobian(&z, stage);
             for (i, di) in d.iter().enumerate() {
                 a[(i, i)] += sigma * di;
             }
             let rhs = DVector::from_iterator(r.len(), r.iter().map(|v| -v));
-            let dz = if self.anchor.is_some() {
-                // The saddle point: the primal block's symmetric part tested
-                // (in still water, the block itself), the whole solved by LU.
-                let block = a.view((0, 0), (primal, primal));
-                ((block + block.transpose()) * 0.5)
-                    .cholesky()
-                    .and_then(|_| a.lu().solve(&rhs))
-            } else if stage.current == 0.0 {
+            let dz = if self.anchor.is_none() && stage.current == 0.0 {
                 a.cholesky().map(|chol| chol.solve(&rhs))
             } else {
-                ((&a + a.transpose()) * 0.5)
+                let block = a.view((0, 0), (primal, primal));
+                ((block + block.transpose()) * 0.5)
                     .cholesky()
                     .and_then(|_| a.lu().solve(&rhs))
             };
