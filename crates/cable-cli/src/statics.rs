@@ -404,7 +404,7 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     }
     let out = out_dir(m, &s, "static")?;
     let mut eq = solve(&s, &params, true)?;
-    let sideways = check_out_of_plane(&s, &params, &mut eq);
+    let sideways = s.check_out_of_plane(&params, &mut eq);
     let aside = crate::output::begin(&out, "static")?;
     let dir = aside.path();
     let nodes = eq.nodes(&params);
@@ -588,22 +588,6 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
 fn anchor_axial(params: &CableParams, eq: &Equilibrium) -> Option<f64> {
     eq.anchor_force?;
     Some(eq.tensions.axial(&eq.q, params.n()))
-}
-
-/// In 3D, the planar equilibrium's stability out of its plane: the solve
-/// and its check are planar, and a stretch pushed along the bed in
-/// compression (which only the friction the solve leaves out could hold)
-/// balances in the plane but buckles sideways. Marks `eq` unstable and
-/// returns the lowest out-of-plane `ω²` where that is negative; `None` in 2D
-/// or where it is stable.
-pub fn check_out_of_plane(s: &Scenario, params: &CableParams, eq: &mut Equilibrium) -> Option<f64> {
-    let sideways = (s.dimensions() == 3)
-        .then(|| cable_runtime::analysis::modes3::out_of_plane_instability(params, eq))
-        .flatten();
-    if sideways.is_some() {
-        eq.stable = false;
-    }
-    sideways
 }
 
 #[cfg(test)]

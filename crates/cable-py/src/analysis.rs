@@ -78,7 +78,7 @@ pub fn statics<'py>(py: Python<'py>, scenario: &PyScenario) -> PyResult<Bound<'p
     let s = &scenario.inner;
     let (params, heading) = prepare(py, scenario)?;
     let mut eq = solve(py, s, &params, true)?;
-    cable_cli::statics::check_out_of_plane(s, &params, &mut eq);
+    s.check_out_of_plane(&params, &mut eq);
     let nodes = eq.nodes(&params);
     let three = s.dimensions() == 3;
     let (turn, place) = (turned(heading), placed(s, heading));

@@ -338,12 +338,25 @@ impl Scenario {
     pub fn equilibrium(&self) -> Result<Equilibrium, StaticsError> {
         let params = self.planar_params()?;
         let mut eq = self.planar_equilibrium(&params)?;
-        if self.dimensions() == 3
-            && cable_runtime::analysis::modes3::out_of_plane_instability(&params, &eq).is_some()
-        {
+        self.check_out_of_plane(&params, &mut eq);
+        Ok(eq)
+    }
+
+    /// In 3D, the planar equilibrium `eq` (of `params`, this scenario's
+    /// [`Scenario::planar_params`]) checked out of its plane: the solve and
+    /// its check are planar, and a stretch pushed along the bed in
+    /// compression (which only the friction the solve leaves out could hold)
+    /// balances in the plane but buckles sideways. Marks `eq` unstable and
+    /// returns the lowest out-of-plane `ω²` where that is negative; `None` in
+    /// 2D or where it is stable.
+    pub fn check_out_of_plane(&self, params: &CableParams, eq: &mut Equilibrium) -> Option<f64> {
+        let sideways = (self.dimensions() == 3)
+            .then(|| cable_runtime::analysis::modes3::out_of_plane_instability(params, eq))
+            .flatten();
+        if sideways.is_some() {
             eq.stable = false;
         }
-        Ok(eq)
+        sideways
     }
 
     /// [`Scenario::equilibrium`] without the check out of the plane: the
