@@ -19,6 +19,7 @@ mod simulate;
 mod space;
 mod space_runs;
 mod statics;
+mod statics3;
 mod statics_current;
 mod stiff_contact;
 mod tension;

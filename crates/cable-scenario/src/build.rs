@@ -181,6 +181,15 @@ impl Scenario {
     pub fn planar_params(&self) -> Result<CableParams, ParamError> {
         let mut p = self.params()?;
         p.hydro.current.heading = 0.0;
+        // An anchored line in a current across its plane starts from the
+        // current's part along the plane (`Scenario::static_leaves_plane`).
+        if let Some((h, psi)) = self.static_heading_conflict()
+            && self.static_leaves_plane()
+        {
+            let along = (psi - h).to_radians().cos();
+            p.hydro.current.surface *= along;
+            p.hydro.current.shear *= along;
+        }
         // The static frame has the hang-off at its start, and a prescribed
         // motion moves the solved shape there from the origin (see
         // `initial_state`, `anchor_3d`); the bed does not move, so in that
@@ -190,16 +199,51 @@ impl Scenario {
             bed.depth += p0[2] - (gx * p0[0] + gy * p0[1]);
         }
         if let Some(bed) = &mut p.seabed {
-            bed.slope = [
+            let along = if self.static_leaves_plane() {
+                self.slope_components(bed.slope).0
+            } else {
                 self.slope_along_static_plane(bed.slope)
-                    .map_err(ParamError::Layout)?,
-                0.0,
-            ];
+                    .map_err(ParamError::Layout)?
+            };
+            bed.slope = [along, 0.0];
         }
         if let Motion::Path(_) = p.platform.motion {
             p.platform.motion = Motion::Fixed;
         }
         Ok(p)
+    }
+
+    /// A bed gradient's parts `(along, across)` the vertical plane of the
+    /// static shape.
+    pub(crate) fn slope_components(&self, [gx, gy]: [f64; 2]) -> (f64, f64) {
+        let (s, c) = self.static_plane_heading().to_radians().sin_cos();
+        (c * gx + s * gy, c * gy - s * gx)
+    }
+
+    /// The heading, degrees, of the vertical plane the static shape is
+    /// solved in: an anchored line's own ([`Scenario::shape_heading`]), a
+    /// free end's the current's where there is one (it hangs downstream).
+    pub fn static_plane_heading(&self) -> f64 {
+        if self.has_current() && self.end_kind() == End::Free {
+            self.water.current_heading
+        } else {
+            self.shape_heading()
+        }
+    }
+
+    /// Whether this scenario's static shape leaves its vertical plane, and
+    /// is solved in space ([`cable_runtime::analysis::statics3`]): an
+    /// anchored 3D line in a current that crosses its plane, or on a seabed
+    /// that slopes across it.
+    pub fn static_leaves_plane(&self) -> bool {
+        if self.dimensions() != 3 || self.end_kind() != End::Fixed {
+            return false;
+        }
+        let across = self.seabed.as_ref().is_some_and(|b| {
+            let (along, across) = self.slope_components(b.slope);
+            across.abs() > 1e-12 * (1.0 + along.abs())
+        });
+        self.static_heading_conflict().is_some() || across
     }
 
     /// The bed's gradient along the vertical plane the static shape is
@@ -208,13 +252,12 @@ impl Scenario {
     /// carry the equilibrium out of it. `cable check` asks this as `run`
     /// does, with no solve.
     pub(crate) fn slope_along_static_plane(&self, [gx, gy]: [f64; 2]) -> Result<f64, String> {
-        let heading = if self.has_current() {
-            self.water.current_heading
-        } else {
-            self.shape_heading()
-        };
+        let heading = self.static_plane_heading();
         let (s, c) = heading.to_radians().sin_cos();
         let (along, across) = (c * gx + s * gy, c * gy - s * gx);
+        if self.static_leaves_plane() {
+            return Ok(along);
+        }
         if across.abs() > 1e-12 * (1.0 + along.abs()) {
             // A free end in still water lies downhill whatever its heading:
             // the plane may be turned to the bed's fall instead.

@@ -11,6 +11,7 @@
 
 use cable_runtime::ParamError;
 use cable_runtime::analysis::statics::StaticsError;
+use cable_runtime::analysis::statics3::{self, Equilibrium3};
 use cable_runtime::model::params::{End, Path};
 use cable_runtime::physics::sea::Waves;
 use cable_runtime::space::from_planar;
@@ -211,21 +212,15 @@ impl Scenario {
                 }
                 (q, qd)
             }
+            Shape::Static if self.static_leaves_plane() => {
+                let q = self.equilibrium_3d()?.q;
+                (q, vec![0.0; 3 * (n + 1)])
+            }
             _ => {
                 let mut heading = self.shape_heading();
-                if let Some((h, psi)) = self.static_heading_conflict() {
-                    if self.end_kind() == End::Fixed {
-                        return Err(ParamError::Layout(format!(
-                            "the static shape of a fixed end in a current off its plane is \
-                             not supported: the shape and its anchor lie in the vertical \
-                             plane at initial.heading = {}°, the current flows at \
-                             water.current_heading = {}°",
-                            num(h),
-                            num(psi)
-                        ))
-                        .into());
-                    }
-                    // A free end hangs downstream.
+                if let Some((_, psi)) = self.static_heading_conflict() {
+                    // A free end hangs downstream (an anchored line is in
+                    // space, above).
                     heading = psi;
                 }
                 let (q, qd) = self.planar_start()?;
@@ -248,6 +243,45 @@ impl Scenario {
             qd[..3].copy_from_slice(&v);
         }
         Ok((q, qd))
+    }
+
+    /// The static equilibrium of an anchored 3D line that leaves its
+    /// vertical plane ([`Scenario::static_leaves_plane`]), solved in space
+    /// ([`statics3`]) from the planar one with what crosses the plane left
+    /// out, which that solve switches on. The anchor is
+    /// [`Scenario::anchor_3d`]'s, the platform held at its start or, heaving,
+    /// solved for.
+    pub fn equilibrium_3d(&self) -> Result<Equilibrium3, StaticsError> {
+        let start = self.planar_params()?;
+        let planar =
+            cable_runtime::analysis::statics::solve(&start, self.initial.y, self.anchor())?;
+        let heading = self.static_plane_heading().to_radians();
+        let (mut q, _) = from_planar(&planar.q, &vec![0.0; planar.q.len()]);
+        turn(&mut q, heading);
+        if let Some((p, _)) = self.prescribed_start()? {
+            q[..3].copy_from_slice(&p);
+        }
+        let target = self.params()?;
+        // The start in the world: the bed's gradient and the current along
+        // the plane only.
+        let mut from = target.clone();
+        let (sn, cs) = heading.sin_cos();
+        if let Some(bed) = &mut from.seabed {
+            let along = self.slope_components(bed.slope).0;
+            bed.slope = [along * cs, along * sn];
+        }
+        let c = &mut from.hydro.current;
+        let along = (c.heading - heading).cos();
+        (c.surface, c.shear, c.heading) = (c.surface * along, c.shear * along, heading);
+        let anchor = self.anchor_3d().ok_or(StaticsError::NoAnchor)?;
+        statics3::solve(
+            &from,
+            &target,
+            &q,
+            Some(anchor),
+            planar.platform_free,
+            &cable_runtime::analysis::statics::Options::default(),
+        )
     }
 
     /// The planar [`Scenario::hold_the_anchor`]: the state mapped into the

@@ -264,7 +264,7 @@ fn the_static_shape_in_3d_is_the_planar_equilibrium_turned_downstream() {
 }
 
 #[test]
-fn a_fixed_end_s_static_shape_off_the_current_s_plane_is_an_error() {
+fn a_fixed_end_s_static_shape_off_the_current_s_plane_is_solved_in_space() {
     let mut s = spatial("paper-fixed");
     s.cable.links = 20;
     s.initial.shape = Shape::Static;
@@ -281,13 +281,23 @@ fn a_fixed_end_s_static_shape_off_the_current_s_plane_is_an_error() {
         .map(|k| q[k] + (1..=20).map(|i| l * q[3 * i + k]).sum::<f64>())
         .collect();
     assert!(close(&end, &a, 1e-6), "{end:?} {a:?}");
+    assert!(!s.static_leaves_plane());
+    // Anchored along +x, the current across toward −y: the shape leaves
+    // its plane downstream, its end held at the anchor.
     s.initial.heading = Some(0.0);
-    let e = s.initial_state_3d().unwrap_err().to_string();
-    assert!(e.contains("not supported"), "{e}");
-    assert!(
-        e.contains("initial.heading = 0°") && e.contains("= -90°"),
-        "{e}"
-    );
+    assert!(s.static_leaves_plane());
+    let a = s.anchor_3d().unwrap();
+    assert!(close(&a, &[120.0, 0.0, -120.0], 1e-12), "{a:?}");
+    let (q, qd) = s.initial_state_3d().unwrap();
+    assert!(qd.iter().all(|&v| v == 0.0));
+    let mut end = [q[0], q[1], q[2]];
+    let mut downstream = 0.0f64;
+    for i in 1..=20 {
+        (0..3).for_each(|k| end[k] += l * q[3 * i + k]);
+        downstream = downstream.min(end[1]);
+    }
+    assert!(close(&end, &a, 1e-8), "{end:?} {a:?}");
+    assert!(downstream < -0.1, "{downstream}");
 }
 
 #[test]
@@ -397,8 +407,8 @@ fn a_line_on_the_bed_starts_at_rest_on_it() {
 }
 
 /// A 3D mooring turned to 30° on a bed sloping along its plane solves the
-/// planar equilibrium of the unturned one; a slope across the plane is an
-/// error naming the field.
+/// planar equilibrium of the unturned one; with a slope across the plane it
+/// is solved in space, from the planar one on the slope along it.
 #[test]
 fn a_sloped_bed_turns_with_the_static_plane() {
     let mut two = preset("mooring-seabed");
@@ -417,12 +427,11 @@ fn a_sloped_bed_turns_with_the_static_plane() {
     );
     let (a, b) = (two.equilibrium().unwrap(), three.equilibrium().unwrap());
     assert!(close(&a.q, &b.q, 1e-12), "{:?} against {:?}", a.q, b.q);
+    assert!(!three.static_leaves_plane());
     three.seabed.as_mut().unwrap().slope = [0.05, 0.0];
-    let err = three.planar_params().unwrap_err().to_string();
-    assert!(
-        err.contains("seabed.slope") && err.contains("across"),
-        "{err}"
-    );
+    assert!(three.static_leaves_plane());
+    let slope = three.planar_params().unwrap().seabed.unwrap().slope;
+    assert!((slope[0] - 0.05 * c).abs() < 1e-16, "{slope:?}");
 }
 
 /// The planar anchor's velocity `(ẋ, ż)`: `ẋ = Σ l cos θ_i θ̇_i`,

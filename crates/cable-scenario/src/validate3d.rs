@@ -172,20 +172,17 @@ impl Scenario {
         c.listed("initial.directions", bad);
     }
 
-    /// The static shape in a current: the planar solve has the current in
-    /// its plane, so a heading given must be the current's.
+    /// The static shape in a current: a free end hangs downstream, so a
+    /// heading given must be the current's. An anchored line's plane is its
+    /// own, and the current may cross it (solved in space).
     fn check_static_heading(&self, c: &mut Checks) {
         let Some((h, psi)) = self.static_heading_conflict() else {
             return;
         };
         let (h, psi) = (num(h), num(psi));
         let message = match self.end_kind() {
-            End::Fixed => format!(
-                "the static shape of a fixed end in a current off its plane is not supported: \
-                 the shape and its anchor would lie in the vertical plane at {h}°, the current \
-                 flows at water.current_heading = {psi}°; leave `initial.heading` out (the \
-                 plane follows the current) or make it {psi}"
-            ),
+            // Solved in space (`Scenario::static_leaves_plane`).
+            End::Fixed => return,
             End::Free => format!(
                 "a free end's static shape in a current hangs downstream, in the plane of \
                  water.current_heading = {psi}°, not at {h}°; leave `initial.heading` out or \

@@ -339,7 +339,7 @@ fn the_static_shape_in_a_current_lies_in_the_current_s_plane() {
     // Without a current any heading goes.
     s.water.current = 0.0;
     assert_eq!(fields(&s), Vec::<String>::new());
-    // A fixed end off the current's plane is not supported.
+    // A fixed end off the current's plane is solved in space.
     let mut s = spatial("paper-fixed");
     s.initial.shape = Shape::Static;
     s.initial.anchor = Some([120.0, -120.0]);
@@ -348,8 +348,8 @@ fn the_static_shape_in_a_current_lies_in_the_current_s_plane() {
     s.water.current_heading = 90.0;
     assert_eq!(fields(&s), Vec::<String>::new());
     s.initial.heading = Some(0.0);
-    assert_eq!(fields(&s), ["initial.heading"]);
-    assert!(messages(&s, "initial.heading")[0].contains("not supported"));
+    assert_eq!(fields(&s), Vec::<String>::new());
+    assert!(s.static_leaves_plane());
 }
 
 #[test]

@@ -10,5 +10,6 @@ mod linear;
 pub mod modes;
 pub mod modes3;
 pub mod statics;
+pub mod statics3;
 
 pub use linear::DENSE_MEMORY_CAP;

@@ -15,13 +15,13 @@
 //! `q̈` holds `P̈_0` and each `ë_i`, whose part along `e_i` is `−|ė_i|²`: node
 //! accelerations are `P̈_i = P̈_{i−1} + l_i ë_i`.
 
-mod applied;
+pub(crate) mod applied;
 mod coefficients;
 pub(crate) mod dynamic;
 mod energy;
 mod simulate;
 pub mod tension;
-mod vec3;
+pub(crate) mod vec3;
 
 pub use crate::physics::contact::node_areas as coefficients_node_areas;
 pub use coefficients::Coefficients3;
