@@ -19,6 +19,7 @@ mod record;
 pub mod run;
 pub mod simulation;
 pub mod statics;
+pub mod statics3;
 pub mod sweep;
 mod writers;
 

@@ -59,6 +59,8 @@ fn omega_text(mode: &Mode) -> String {
 /// `cable modes`.
 pub fn run(m: &ArgMatches) -> Result<(), Error> {
     let (_, s, params) = statics::load(m)?;
+    // Before the solve: a bed sloping across the plane has no planar shape.
+    statics::plane_heading(&s)?;
     let out = statics::out_dir(m, &s, "modes")?;
     if let Some(note) = statics::still_water_note(&s, &params, true) {
         eprintln!("{note}");

@@ -144,33 +144,27 @@ pub fn load(m: &ArgMatches) -> Result<(String, Scenario, CableParams), Error> {
     Ok((arg.clone(), s, params))
 }
 
-/// The heading, degrees, of the vertical plane a 3D scenario's equilibrium
-/// lies in: the current's, in a current (a free end hangs downstream), else
-/// the initial shape's. A fixed end anchored off the current's plane would
-/// be pulled out of its plane: not supported (exit 2).
+/// The heading, degrees, of the vertical plane a 3D scenario's planar
+/// equilibrium lies in ([`Scenario::static_plane_heading`]): a free end's in
+/// a current is the current's (it hangs downstream), an anchored line's its
+/// own. An anchored line whose bed slopes across that plane has no planar
+/// equilibrium, even in still water (exit 2; `cable static` solves it in
+/// space).
 pub fn plane_heading(s: &Scenario) -> Result<f64, Error> {
-    if !s.has_current() {
-        return Ok(s.shape_heading());
-    }
-    let current = s.water.current_heading;
-    let anchored_off = s.end_kind() == End::Fixed
-        && ((s.shape_heading() - current).rem_euclid(360.0))
-            .min((current - s.shape_heading()).rem_euclid(360.0))
-            > 1e-9;
-    if s.dimensions() == 3 && anchored_off {
+    if s.bed_slopes_across() && s.end_kind() == End::Fixed {
         return Err(run::Error::Scenario(ScenarioError::single(
             &s.name,
-            Some("water.current_heading"),
+            Some("seabed.slope"),
             format!(
-                "the current (heading {current}°) crosses the vertical plane of the anchored \
-                 cable (heading {}°): its equilibrium would leave that plane, which the static \
-                 solver does not handle yet; set `[initial] heading = {current}`",
-                s.shape_heading()
+                "the seabed slopes across the vertical plane of the anchored cable (heading \
+                 {}°), so its equilibrium, in still water too, leaves that plane: `cable \
+                 static` solves it in space, but the modes about it are not supported yet",
+                s.static_plane_heading()
             ),
         ))
         .into());
     }
-    Ok(current)
+    Ok(s.static_plane_heading())
 }
 
 /// A vector `[x, z]` of the solving plane in the world frame: turned about
@@ -399,6 +393,9 @@ fn shape_png(
 /// `cable static`.
 pub fn run(m: &ArgMatches) -> Result<(), Error> {
     let (_, s, params) = load(m)?;
+    if s.static_leaves_plane() {
+        return crate::statics3::run(m, &s);
+    }
     if let Some(note) = still_water_note(&s, &params, false) {
         eprintln!("{note}");
     }

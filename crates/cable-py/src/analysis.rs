@@ -76,6 +76,9 @@ fn columns<'py>(
 #[pyfunction(name = "static")]
 pub fn statics<'py>(py: Python<'py>, scenario: &PyScenario) -> PyResult<Bound<'py, PyDict>> {
     let s = &scenario.inner;
+    if s.static_leaves_plane() {
+        return in_space(py, s);
+    }
     let (params, heading) = prepare(py, scenario)?;
     let mut eq = solve(py, s, &params, true)?;
     s.check_out_of_plane(&params, &mut eq);
@@ -118,6 +121,31 @@ pub fn statics<'py>(py: Python<'py>, scenario: &PyScenario) -> PyResult<Bound<'p
     out.set_item("tensions", columns(py, names, &rows)?)?;
     out.set_item("q", output(py, eq.q.clone(), &[eq.q.len()])?)?;
     out.set_item("info", json(py, &info)?)?;
+    Ok(out)
+}
+
+/// [`statics`] of an anchored 3D line whose equilibrium leaves its plane,
+/// solved in space as `cable static` does (`info["solved_in_space"]`).
+fn in_space<'py>(py: Python<'py>, s: &Scenario) -> PyResult<Bound<'py, PyDict>> {
+    let solved = py.detach(|| {
+        guarded(|| {
+            cable_cli::statics3::solve(s).map_err(|e| match e {
+                StaticError::Statics { scenario, cause } => {
+                    PyValueError::new_err(format!("{scenario}: {cause}"))
+                }
+                other => PyValueError::new_err(other.to_string()),
+            })
+        })
+    })?;
+    let flat: Vec<f64> = solved.nodes.iter().flatten().copied().collect();
+    let out = PyDict::new(py);
+    out.set_item("nodes", output(py, flat, &[solved.nodes.len(), 3])?)?;
+    out.set_item(
+        "tensions",
+        columns(py, &files::STATIC_TENSIONS_COLUMNS_3D, &solved.tensions)?,
+    )?;
+    out.set_item("q", output(py, solved.eq.q.clone(), &[solved.eq.q.len()])?)?;
+    out.set_item("info", json(py, &solved.json)?)?;
     Ok(out)
 }
 

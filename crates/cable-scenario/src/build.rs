@@ -239,11 +239,17 @@ impl Scenario {
         if self.dimensions() != 3 || self.end_kind() != End::Fixed {
             return false;
         }
-        let across = self.seabed.as_ref().is_some_and(|b| {
-            let (along, across) = self.slope_components(b.slope);
-            across.abs() > 1e-12 * (1.0 + along.abs())
-        });
-        self.static_heading_conflict().is_some() || across
+        self.static_heading_conflict().is_some() || self.bed_slopes_across()
+    }
+
+    /// Whether a 3D scenario's seabed slopes across the vertical plane of its
+    /// static shape: its still-water equilibrium too leaves that plane.
+    pub fn bed_slopes_across(&self) -> bool {
+        self.dimensions() == 3
+            && self.seabed.as_ref().is_some_and(|b| {
+                let (along, across) = self.slope_components(b.slope);
+                across.abs() > 1e-12 * (1.0 + along.abs())
+            })
     }
 
     /// The bed's gradient along the vertical plane the static shape is

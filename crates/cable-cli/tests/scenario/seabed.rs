@@ -161,27 +161,70 @@ fn an_end_without_contact_area_is_rejected() {
     }
 }
 
-/// A 3D static start over a bed that rises across the shape's vertical
-/// plane: `cable check` refuses it as `cable run` does, without a solve.
+/// A 3D anchored line over a bed that rises across its vertical plane:
+/// `cable check` takes it, and `cable static` solves it in space, the
+/// grounded part slid downhill (toward −y) off the plane and resting on the
+/// sloped bed; `cable modes` refuses it, naming the field.
 #[test]
-fn a_static_start_on_a_bed_sloping_across_its_plane_is_rejected() {
-    let toml = set_bed(
-        &preset("mooring-seabed-3d"),
-        "slope",
-        "slope = [0.05, 0.05]",
-    );
+fn an_anchored_line_on_a_bed_sloping_across_its_plane_is_solved_in_space() {
+    let toml = set_bed(&preset("mooring-seabed-3d"), "slope", "slope = [0.0, 0.05]");
+    // The anchor measured from the hang-off's prescribed start (0.4175 m
+    // down): on the bed, 100 m below the hang-off's equilibrium.
     let toml = set(
         &toml,
         "shape = ",
-        "shape = \"static\"\nanchor = [200.0, -100.0]",
+        "shape = \"static\"\nanchor = [200.0, -99.58249521602106]",
     );
     let start = toml.find("angles = [").unwrap();
     let end = start + toml[start..].find("]\n").unwrap() + 2;
     let toml = format!("{}{}", &toml[..start], &toml[end..]);
-    let stderr = rejected("bed-across", &toml, "initial.shape");
+    let (_, out) = check("bed-across", &toml);
+    expect_code(&out, 0, "cable check");
+    let dir = crate::common::TempDir::new("bed-across");
+    let file = dir.join("across.toml");
+    std::fs::write(&file, &toml).unwrap();
+    let shape = dir.join("out");
+    let run = cable(&[
+        "static",
+        file.to_str().unwrap(),
+        "--out",
+        shape.to_str().unwrap(),
+    ]);
+    expect_code(&run, 0, "cable static");
     assert!(
-        stderr.contains("rises by 0.05 across the vertical plane"),
-        "{stderr}"
+        text(&run.stdout).contains("in space"),
+        "{}",
+        text(&run.stdout)
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(shape.join("static.json")).unwrap()).unwrap();
+    assert_eq!(json["solved_in_space"], true);
+    assert_eq!(json["stable"], true);
+    let csv = std::fs::read_to_string(shape.join("shape.csv")).unwrap();
+    let nodes: Vec<Vec<f64>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let td = json["touchdown"]["node"].as_u64().unwrap() as usize;
+    // node, x, y, z: the grounded nodes lie on the bed, z = −100 + 0.05 y
+    // (to its penetration under their weight, < 1 mm), downhill of the plane.
+    for node in &nodes[td + 1..nodes.len() - 1] {
+        let bed = -100.0 + 0.05 * node[2];
+        assert!(node[3] < bed && node[3] > bed - 1e-3, "{node:?}");
+        assert!(node[2] < -0.05, "{node:?}");
+    }
+    let end = nodes.last().unwrap();
+    assert!(
+        (end[1] - 200.0).abs() < 1e-8 && end[2].abs() < 1e-8,
+        "{end:?}"
+    );
+    let modes = cable(&["modes", file.to_str().unwrap()]);
+    expect_code(&modes, 2, "cable modes");
+    assert!(
+        text(&modes.stderr).contains("`seabed.slope`"),
+        "{}",
+        text(&modes.stderr)
     );
 }
 
