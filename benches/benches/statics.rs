@@ -2,7 +2,8 @@
 //! anchored moorings with part of them on the bottom (the pseudo-transient
 //! relaxation), beside the same mooring without a bed (the flexible start and
 //! the springs' continuation, which no seabed change touches), measured in
-//! the same run; the figures are in BENCHMARKS.md, "Statics on the seabed".
+//! the same run, and anchored lines solved in space off their plane; the
+//! figures are in BENCHMARKS.md, "Statics on the seabed".
 
 use std::hint::black_box;
 
@@ -53,6 +54,28 @@ fn bench(c: &mut Criterion) {
         p.platform.motion = Motion::Fixed;
         g.bench_function(BenchmarkId::new("anchored-near-slack", n), |b| {
             b.iter(|| statics::solve(black_box(&p), 0.0, Some([141.0, -100.0])).unwrap())
+        });
+    }
+    // In space (`analysis::statics3`): mooring-seabed-3d's line, held,
+    // anchored 200 m out along +x, in a current across its plane and on a
+    // bed sloping across it; `anchored-60` above is the same line in its
+    // plane.
+    for (name, current, slope) in [("cross-current", 0.5, 0.0), ("cross-slope", 0.0, 0.05)] {
+        let mut s = cable_scenario::Scenario::preset("mooring-seabed-3d").unwrap();
+        s.platform.heave = None;
+        s.platform.sway = None;
+        s.platform.motion = cable_scenario::PlatformMotion::Fixed;
+        s.initial.shape = cable_scenario::Shape::Static;
+        s.initial.angles.clear();
+        s.initial.anchor = Some([200.0, -100.0]);
+        s.initial.heading = Some(0.0);
+        s.drag = cable_scenario::Drag::of(cable_scenario::DragModel::Morison);
+        s.water.current = current;
+        s.water.current_heading = 90.0;
+        s.seabed.as_mut().unwrap().slope = [0.0, slope];
+        assert!(s.static_leaves_plane());
+        g.bench_function(BenchmarkId::new("in-space-60", name), |b| {
+            b.iter(|| black_box(&s).equilibrium_3d().unwrap())
         });
     }
     for (n, length, slope) in [(60, 240.0, 0.0), (100, 400.0, 0.0), (100, 400.0, -0.1)] {

@@ -170,6 +170,7 @@ fn solved_back_into_the_plane_it_lands_on_the_planar_answer() {
             &target,
             &away.q,
             from.anchor_3d(),
+            away.anchor_force.unwrap().map(|f| -f),
             false,
             &Options::default(),
         )

@@ -93,3 +93,45 @@ def test_a_line_pushed_down_a_slope_is_unstable_out_of_its_plane(cli, tmp_path):
     out = tmp_path / "static"
     cli("static", path, "--out", out)
     assert got["info"] == read_json(out / "static.json")
+
+
+def test_a_mooring_in_a_cross_current_is_solved_in_space(cli, tmp_path):
+    """Anchored along +x, the current along +y: cable.static solves it in
+    space as `cable static` does, bit for bit, and the coupling stepper
+    starts from that shape, its force at rest the static hang-off force."""
+    s = cable.Scenario.preset("mooring-seabed-3d").set(
+        {
+            "cable.links": 30,
+            "platform.motion": "fixed",
+            "platform.heave": None,
+            "platform.sway": None,
+            "initial.shape": "static",
+            "initial.angles": None,
+            "initial.heading": 0.0,
+            "initial.anchor": [200.0, -100.0],
+            "drag": {"model": "morison"},
+            "water.current": 0.6,
+            "water.current_heading": 90.0,
+        }
+    )
+    got = cable.static(s)
+    assert got["info"]["solved_in_space"] and got["info"]["stable"]
+    nodes = got["nodes"]
+    assert nodes.shape == (31, 3)
+    # Downstream of the anchor's plane, the end held at the anchor.
+    assert nodes[:, 1].max() > 2.0
+    assert np.allclose(nodes[-1], [200.0, 0.0, -100.0], atol=1e-9)
+    path = tmp_path / "s.toml"
+    path.write_text(s.to_toml())
+    out = tmp_path / "static"
+    cli("static", path, "--out", out)
+    header, shape = numeric(out / "shape.csv")
+    assert same_bits(nodes, shape[:, 1:])
+    header, tensions = numeric(out / "tensions.csv")
+    for j, name in enumerate(header):
+        assert same_bits(got["tensions"][name], tensions[:, j]), name
+    assert got["info"] == read_json(out / "static.json")
+    c = cable.Coupled(s)
+    assert c.dimensions == 3
+    # Two solves of the same equilibrium, each to the static solver's tolerance.
+    assert np.allclose(c.force, got["info"]["hang_off_force"], rtol=1e-6, atol=0)

@@ -252,9 +252,21 @@ impl Scenario {
     /// [`Scenario::anchor_3d`]'s, the platform held at its start or, heaving,
     /// solved for.
     pub fn equilibrium_3d(&self) -> Result<Equilibrium3, StaticsError> {
+        // From still water: the planar solve's continuation in the current
+        // creeps near slack (a line 150 m out in 1 m/s at 45°: 132 k
+        // iterations, then no answer), where the one in space, on a
+        // softened bed, goes.
         let start = self.planar_params()?;
-        let planar =
-            cable_runtime::analysis::statics::solve(&start, self.initial.y, self.anchor())?;
+        let still = cable_runtime::analysis::statics::Options {
+            current: false,
+            ..Default::default()
+        };
+        let planar = cable_runtime::analysis::statics::solve_with(
+            &start,
+            self.initial.y,
+            self.anchor(),
+            &still,
+        )?;
         let heading = self.static_plane_heading().to_radians();
         let (mut q, _) = from_planar(&planar.q, &vec![0.0; planar.q.len()]);
         turn(&mut q, heading);
@@ -262,8 +274,8 @@ impl Scenario {
             q[..3].copy_from_slice(&p);
         }
         let target = self.params()?;
-        // The start in the world: the bed's gradient and the current along
-        // the plane only.
+        // The start in the world: still water, the bed's gradient along the
+        // plane only.
         let mut from = target.clone();
         let (sn, cs) = heading.sin_cos();
         if let Some(bed) = &mut from.seabed {
@@ -271,14 +283,17 @@ impl Scenario {
             bed.slope = [along * cs, along * sn];
         }
         let c = &mut from.hydro.current;
-        let along = (c.heading - heading).cos();
-        (c.surface, c.shear, c.heading) = (c.surface * along, c.shear * along, heading);
+        (c.surface, c.shear) = (0.0, 0.0);
         let anchor = self.anchor_3d().ok_or(StaticsError::NoAnchor)?;
+        // The anchor's reaction on the end, turned into the world.
+        let [fx, fz] = planar.anchor_force.unwrap_or_default();
+        let reaction = [-fx * cs, -fx * sn, -fz];
         statics3::solve(
             &from,
             &target,
             &q,
             Some(anchor),
+            reaction,
             planar.platform_free,
             &cable_runtime::analysis::statics::Options::default(),
         )

@@ -130,14 +130,15 @@ fn blend(start: &CableParams, target: &CableParams, s: f64) -> CableParams {
 
 /// The equilibrium of `target` from `q0`, an equilibrium of `start` (the same
 /// line with what crosses the plane left out, see the module docs), with the
-/// end held at `anchor` (world frame) and the heave solved for where
-/// `y_free`. Fails with the residual reached where a continuation step
+/// end held at `anchor` (world frame), whose reaction on the end there is
+/// `reaction` (zero if not known), and the heave solved for where `y_free`. Fails with the residual reached where a continuation step
 /// cannot converge to a stable equilibrium at the smallest step.
 pub fn solve(
     start: &CableParams,
     target: &CableParams,
     q0: &[f64],
     anchor: Option<V3>,
+    reaction: V3,
     y_free: bool,
     options: &Options,
 ) -> Result<Equilibrium3, StaticsError> {
@@ -151,11 +152,13 @@ pub fn solve(
             cap: crate::analysis::DENSE_MEMORY_CAP,
         });
     }
-    // The reaction starts at zero: Newton's first step at s = 0 finds it
-    // (the equations are linear in λ), the planar shape being balanced.
+    // Given the start's reaction, the start is balanced to its solve's
+    // tolerance. Else Newton's first step finds it (the equations are linear
+    // in λ), but a near-slack line's grounded part, whose sideways stiffness
+    // is its small tension, then takes that step's rounding sideways.
     let mut state = State {
         q: q0.to_vec(),
-        lam: [0.0; 3],
+        lam: reaction,
     };
     let path = Path {
         start,
@@ -165,6 +168,8 @@ pub fn solve(
     let (mut iterations, mut steps) = (0, 0);
     let (mut tau, mut step) = (0.0f64, 0.0f64);
     let mut best = f64::INFINITY;
+    // Whether the last step that failed converged to an unstable state.
+    let mut unstable = false;
     loop {
         let at = (tau + step).min(path.end());
         let (params, firm) = path.at(at);
@@ -180,11 +185,13 @@ pub fn solve(
             }
             Ok((_, it, _)) => {
                 iterations += it;
+                unstable = true;
                 false
             }
             Err((residual, it)) => {
                 iterations += it;
                 best = best.min(residual);
+                unstable = false;
                 false
             }
         };
@@ -206,15 +213,21 @@ pub fn solve(
                 (2.0 * step).min(1.0)
             };
         } else if step == 0.0 {
-            return Err(failure(best, options.tolerance, iterations, 0.0));
+            return Err(failure(
+                best,
+                options.tolerance,
+                iterations,
+                path.stage(0.0),
+            ));
         } else {
             step *= 0.5;
             if step < options.min_step {
+                let best = if unstable { f64::INFINITY } else { best };
                 return Err(failure(
                     best,
                     options.tolerance,
                     iterations,
-                    path.crossing(tau),
+                    path.stage(tau),
                 ));
             }
         }
@@ -253,6 +266,29 @@ impl Path<'_> {
         }
     }
 
+    /// Where the path stopped at `τ`, for the error.
+    fn stage(&self, tau: f64) -> String {
+        let percent = |t: f64| 100.0 * t.clamp(0.0, 1.0);
+        if !self.bed || (1.0..2.0).contains(&tau) {
+            format!(
+                "in space, with what crosses the static plane (the current's velocity and the \
+                 seabed's slope across it) at {:.1} % of its size",
+                percent(self.crossing(tau))
+            )
+        } else if tau < 1.0 {
+            format!(
+                "in space, softening the seabed for the crossing loads ({:.1} % of the way)",
+                percent(tau)
+            )
+        } else {
+            format!(
+                "in space, with the crossing loads on, raising the softened seabed's stiffness \
+                 back to its own ({:.1} % of the way, in its logarithm)",
+                percent(tau - 2.0)
+            )
+        }
+    }
+
     /// The problem at `τ`, and whether its bed is the firm one.
     fn at(&self, tau: f64) -> (CableParams, bool) {
         let mut p = blend(self.start, self.target, self.crossing(tau));
@@ -270,12 +306,7 @@ impl Path<'_> {
     }
 }
 
-fn failure(residual: f64, tolerance: f64, iterations: usize, s: f64) -> StaticsError {
-    let stage = format!(
-        "with what crosses the static plane (the current's and the seabed's slope across it) \
-         at {:.1} % of its size",
-        100.0 * s
-    );
+fn failure(residual: f64, tolerance: f64, iterations: usize, stage: String) -> StaticsError {
     if residual.is_finite() {
         StaticsError::NotConverged {
             residual,
