@@ -103,8 +103,16 @@ fn imbalance(s: &Scenario, eq: &cable_runtime::analysis::statics3::Equilibrium3)
 
 #[test]
 fn a_mooring_in_a_cross_current_is_at_rest_and_balanced() {
-    for (speed, heading, links) in [(0.5, 90.0, 40), (1.0, 60.0, 40), (0.7, 135.0, 30)] {
-        let mut s = mooring(links, 200.0);
+    // The last near slack: on the frictionless bed the current sweeps the
+    // grounded part some 50 m downstream, and Newton's full steps there once
+    // landed on a far root (nodes 36 m in the bed), now refused.
+    for (speed, heading, links, x) in [
+        (0.5, 90.0, 40, 200.0),
+        (1.0, 60.0, 40, 200.0),
+        (0.7, 135.0, 30, 200.0),
+        (1.0, 90.0, 30, 150.0),
+    ] {
+        let mut s = mooring(links, x);
         in_current(&mut s, speed, heading);
         s.validate().unwrap();
         assert!(s.static_leaves_plane());
@@ -116,7 +124,7 @@ fn a_mooring_in_a_cross_current_is_at_rest_and_balanced() {
         let accel = largest_acceleration(&s);
         let drift = eq.anchor_tension().unwrap() / cable_runtime::model::params::ANCHOR_MASS;
         eprintln!(
-            "{speed} m/s at {heading}°, {links} links: top tension {:.3} N, anchor {:.3} N, \
+            "{speed} m/s at {heading}°, {links} links, {x} m out: top tension {:.3} N, anchor {:.3} N, \
              bowed {sideways:.3} m downstream, residual {:.1e}, {} iterations, {} steps; \
              imbalance {balance:.1e} of the weight; nodes accelerate at {accel:.1e} m/s² (the anchor body {drift:.1e})",
             eq.top_tension(),

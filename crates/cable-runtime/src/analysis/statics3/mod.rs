@@ -178,7 +178,7 @@ pub fn solve(
         let converged = match result {
             // The softened beds on the way hold the line deep, where their
             // push may buckle it: only the firm bed's steps are checked.
-            Ok((next, it, _)) if !firm || problem.stable(&next) => {
+            Ok((next, it, _)) if problem.plausible(&next) && (!firm || problem.stable(&next)) => {
                 iterations += it;
                 state = next;
                 true

@@ -70,6 +70,42 @@ impl Problem {
         a.complex_eigenvalues().iter().all(|e| e.re > 0.0)
     }
 
+    /// Whether `s` is on the branch a continuation step may reach: no node
+    /// sunk more than ten times its own weight's penetration (and 1 mm) into
+    /// the bed, no joint folded past 170°. Newton's full steps can land on a
+    /// far root, balanced but not the line's (a mooring 150 m out in 1 m/s
+    /// of cross current, on the softened bed: nodes 36 m deep, a joint at
+    /// 172°, the anchor's reaction 5e5 N), which the softened beds, left
+    /// unchecked for stability, would otherwise pass on.
+    pub(super) fn plausible(&self, s: &State) -> bool {
+        let n = self.n();
+        let folded = (1..n).any(|j| {
+            let (a, b) = (
+                unit(&s.q[3 * j..3 * j + 3]),
+                unit(&s.q[3 * j + 3..3 * j + 6]),
+            );
+            dot(a, b) < (170f64).to_radians().cos()
+        });
+        if folded {
+            return false;
+        }
+        let Some(bed) = &self.k.seabed else {
+            return true;
+        };
+        let mut nodes = vec![[0.0; 3]; n + 1];
+        crate::space::node_positions(&self.params, &s.q, &mut nodes);
+        (1..=n).all(|j| {
+            let below = if j < n {
+                self.k.weight[j]
+            } else {
+                self.k.end_weight
+            };
+            let weight = 0.5 * (self.k.weight[j - 1] + below);
+            let sink = weight / (bed.stiffness * self.k.node_area[j - 1]);
+            bed.penetration(nodes[j]) <= 10.0 * sink + 1e-3
+        })
+    }
+
     /// The inertia on the motions: `Σ J_pᵀ A_p J_p` over the link centres
     /// (mass, and added mass normal to the link) and a free end's body, the
     /// links' rotary inertia about their centres, and the platform's mass.
