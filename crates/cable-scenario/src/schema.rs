@@ -417,7 +417,10 @@ pub struct Initial {
     pub directions: Vec<Vec<f64>>,
     /// 3D only: the planar shape turned about the vertical by this heading,
     /// degrees from `+x` towards `+y`. For `shape = "static"` in a current
-    /// it defaults to, and must equal, `water.current_heading`.
+    /// it defaults to `water.current_heading`; a free end's must equal it (it
+    /// hangs downstream), an anchored line's may differ: its anchor lies in
+    /// this plane and the current carries the shape out of it (solved in
+    /// space, as on a seabed sloping across the plane).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub heading: Option<f64>,
     /// 3D only: every link starts turning about the vertical at this rate,
