@@ -249,3 +249,62 @@ fn a_mooring_on_a_bed_sloping_across_it_slides_downhill_and_turns_with_it() {
     eprintln!("  turned by 40°: within {worst:.1e} m of the turned shape");
     assert!(worst <= 1e-8, "{worst}");
 }
+
+/// The coupling stepper of a mooring in a cross current starts from the
+/// shape solved in space, its force at rest is the static fairlead force,
+/// and its stiffness, solved in space at each difference, tends to the
+/// planar one (checked against the catenary in tests/coupling.rs) as the
+/// current fades, and turns with the scenario.
+#[test]
+fn a_cross_current_mooring_s_stiffness_is_solved_in_space() {
+    let stiffness = |speed: f64, turn: f64| {
+        let mut s = mooring(20, 200.0);
+        in_current(&mut s, speed, 90.0 + turn);
+        s.initial.heading = Some(turn);
+        let c = s.coupled().unwrap();
+        let p = s.params().unwrap();
+        let top = c.nodes()[0];
+        let f = cable_runtime::coupling::static_fairlead_force_3d(&p, top, s.anchor_3d()).unwrap();
+        let at_rest = c.force();
+        let off = (0..3)
+            .map(|k| (f[k] - at_rest[k]).abs())
+            .fold(0.0, f64::max);
+        assert!(off <= 1e-6 * f[2].abs(), "{f:?} against {at_rest:?}");
+        c.stiffness().unwrap()
+    };
+    let still = {
+        let mut s = mooring(20, 200.0);
+        s.initial.heading = Some(0.0);
+        s.coupled().unwrap().stiffness().unwrap()
+    };
+    let faint = stiffness(1e-3, 0.0);
+    let worst = (0..9)
+        .map(|i| (faint[i] - still[i]).abs())
+        .fold(0.0, f64::max);
+    let scale = still.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    eprintln!("still water K = {still:.3?}\n1 mm/s across: within {worst:.2e} N/m of it");
+    // The differences' noise: the solves' 1e-11 residual over a 1 cm step,
+    // ~1e-3 N/m on stiffnesses of up to 1e3 N/m.
+    assert!(worst <= 1e-5 * scale, "{faint:?} against {still:?}");
+    let k = stiffness(0.8, 0.0);
+    let kt = stiffness(0.8, 30.0);
+    let (sn, cs) = 30f64.to_radians().sin_cos();
+    let r = [[cs, -sn, 0.0], [sn, cs, 0.0], [0.0, 0.0, 1.0]];
+    let mut worst = 0.0f64;
+    for i in 0..3 {
+        for j in 0..3 {
+            let turned: f64 = (0..3)
+                .flat_map(|a| (0..3).map(move |b| (a, b)))
+                .map(|(a, b)| r[i][a] * k[a * 3 + b] * r[j][b])
+                .sum();
+            worst = worst.max((turned - kt[i * 3 + j]).abs());
+        }
+    }
+    eprintln!("0.8 m/s across: K = {k:.3?}; turned by 30°, within {worst:.2e} N/m");
+    assert!(k.iter().all(|v| v.is_finite()));
+    assert!(worst <= 1e-5 * scale, "{kt:?}");
+    // The current across changes the line's sideways stiffness (13.1
+    // against 11.5 N/m: it pulls it taut) and couples the axes.
+    assert!((k[4] - still[4]).abs() > 1e-3 * still[4].abs(), "{k:?}");
+    assert!(k[1].abs() > 1e-3 * scale, "{k:?}");
+}

@@ -135,3 +135,6 @@ def test_a_mooring_in_a_cross_current_is_solved_in_space(cli, tmp_path):
     assert c.dimensions == 3
     # Two solves of the same equilibrium, each to the static solver's tolerance.
     assert np.allclose(c.force, got["info"]["hang_off_force"], rtol=1e-6, atol=0)
+    # Its stiffness is solved in space too: the current couples the axes.
+    k = np.asarray(c.stiffness())
+    assert k.shape == (3, 3) and np.all(np.isfinite(k)) and abs(k[0, 1]) > 1e-2

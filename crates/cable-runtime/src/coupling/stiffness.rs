@@ -17,14 +17,16 @@
 //! hang-off turns that plane, which is how the transverse stiffness
 //! `H / ρ` of a line (`H` its horizontal pull, `ρ` the horizontal distance
 //! to the anchor) comes out of the differences. A sloped seabed moves with
-//! the hang-off into the plane's axes; one that slopes across the plane, or
-//! a current across it, is an error (the equilibrium would leave the plane).
-//! Only the sideways steps see a bed sloping across their turned plane
-//! (by the slope times `δ/ρ`), and leave that out: on a sloped bed the
+//! the hang-off into the plane's axes. An anchored line with a current
+//! across its plane, or a bed sloping across it, leaves the plane: its force
+//! is solved in space ([`crate::analysis::statics3`], from the planar
+//! still-water shape), for each of the differences. Only the sideways steps
+//! of a line in its plane see a bed sloping across their turned plane (by
+//! the slope times `δ/ρ`), and leave that out: on a sloped bed the
 //! transverse stiffness lacks the bed's sideways push.
 
 use super::{Cable, Coupled, CouplingError};
-use crate::analysis::statics;
+use crate::analysis::{statics, statics3};
 use crate::model::params::{CableParams, DragLaw, Motion};
 use crate::space::DynamicCable3;
 
@@ -53,7 +55,8 @@ pub fn static_fairlead_force(
 
 /// [`static_fairlead_force`] in space: `fairlead` and `anchor` are `[x, y,
 /// z]`, and so is the force. The planar solve runs in the vertical plane
-/// through both (see the module docs); a current must flow in that plane.
+/// through both (see the module docs); an anchored line with a current or a
+/// seabed slope across that plane is solved in space.
 pub fn static_fairlead_force_3d(
     params: &CableParams,
     fairlead: [f64; 3],
@@ -84,6 +87,18 @@ fn static_force(
         _ => [1.0, 0.0],
     };
     let across = [-u[1], u[0]];
+    let current_off = flowing && (flow[0] * across[0] + flow[1] * across[1]).abs() > 1e-9;
+    let slope_off = params.seabed.as_ref().is_some_and(|bed| {
+        let s = bed.slope;
+        let (along, off) = (
+            s[0] * u[0] + s[1] * u[1],
+            s[0] * across[0] + s[1] * across[1],
+        );
+        !turned && off.abs() > 1e-12 * (1.0 + along.abs())
+    });
+    if let (true, Some(a)) = (current_off || slope_off, anchor) {
+        return in_space(params, fairlead, a, u);
+    }
     let mut p = params.clone();
     p.platform.motion = Motion::Fixed;
     p.hydro.current.heading = 0.0;
@@ -113,7 +128,8 @@ fn static_force(
         );
         if !turned && off.abs() > 1e-12 * (1.0 + along.abs()) {
             return Err(CouplingError::Stiffness(format!(
-                "the seabed rises by {off} across the line's vertical plane (heading {:.6} rad),                  where the static solve is planar",
+                "the seabed rises by {off} across the line's vertical plane (heading {:.6} rad), \
+                 where the static solve is planar",
                 u[1].atan2(u[0])
             )));
         }
@@ -123,6 +139,55 @@ fn static_force(
     let eq = statics::solve(&p, -fairlead[2], anchor.map(|a| [rho, a[2]]))?;
     let [fu, fz] = eq.tensions.hang_off();
     Ok([fu * u[0], fu * u[1], fz])
+}
+
+/// [`static_force`] of an anchored line whose equilibrium leaves the
+/// vertical plane through the hang-off and the anchor (horizontal axis `u`):
+/// the planar solve in still water with the bed's slope along the plane,
+/// then the solve in space ([`statics3`]) from there.
+fn in_space(
+    params: &CableParams,
+    fairlead: [f64; 3],
+    anchor: [f64; 3],
+    u: [f64; 2],
+) -> Result<[f64; 3], CouplingError> {
+    let rho = (anchor[0] - fairlead[0]).hypot(anchor[1] - fairlead[1]);
+    let mut target = params.clone();
+    target.platform.motion = Motion::Fixed;
+    let mut start = target.clone();
+    (start.hydro.current.surface, start.hydro.current.shear) = (0.0, 0.0);
+    let mut plane = start.clone();
+    plane.hydro.current.heading = 0.0;
+    if let (Some(bed), Some(flat)) = (&mut start.seabed, &mut plane.seabed) {
+        let along = bed.slope[0] * u[0] + bed.slope[1] * u[1];
+        bed.slope = [along * u[0], along * u[1]];
+        flat.depth -= bed.slope[0] * fairlead[0] + bed.slope[1] * fairlead[1];
+        flat.slope = [along, 0.0];
+    }
+    let still = statics::Options {
+        current: false,
+        ..Default::default()
+    };
+    let eq = statics::solve_with(&plane, -fairlead[2], Some([rho, anchor[2]]), &still)?;
+    let (mut q, _) = crate::space::from_planar(&eq.q, &vec![0.0; eq.q.len()]);
+    for e in q.chunks_exact_mut(3) {
+        let (x, y) = (e[0], e[1]);
+        e[0] = u[0] * x - u[1] * y;
+        e[1] = u[1] * x + u[0] * y;
+    }
+    q[..3].copy_from_slice(&fairlead);
+    let [fx, fz] = eq.anchor_force.unwrap_or_default();
+    let reaction = [-fx * u[0], -fx * u[1], -fz];
+    let e3 = statics3::solve(
+        &start,
+        &target,
+        &q,
+        Some(anchor),
+        reaction,
+        false,
+        &statics::Options::default(),
+    )?;
+    Ok(e3.hang_off_force())
 }
 
 impl Coupled {
