@@ -177,28 +177,55 @@ pub fn load(dir: &Path) -> Result<StaticShape, PlotError> {
         }
         nodes.push(node);
     }
+    // A shape solved in space (`solved_in_space`) has its anchor and
+    // touchdown in the world: seen across the plane, as `cable static` drew it.
+    let in_space = field("solved_in_space").and_then(serde_json::Value::as_bool) == Some(true);
+    let across = |[x, y, z]: [f64; 3]| {
+        let (x, y) = (x - origin[0], y - origin[1]);
+        [cs * x + sn * y, z - origin[2]]
+    };
+    let triple = |v: &serde_json::Value, key: &str| -> Result<[f64; 3], PlotError> {
+        Ok([
+            number(v.get(0).or(v.get("x")), &format!("{key}.x"))?,
+            number(v.get(1).or(v.get("y")), &format!("{key}.y"))?,
+            number(v.get(2).or(v.get("z")), &format!("{key}.z"))?,
+        ])
+    };
+    let anchor = match (in_space, field("anchor")) {
+        (true, Some(a)) => Some(across(triple(a, "anchor")?)),
+        _ => pair("anchor")?,
+    };
     let caption = Caption {
         links: nodes.len().saturating_sub(1),
         end,
-        anchor: pair("anchor")?,
+        anchor,
         top_tension: number(field("top_tension"), "top_tension")?,
         anchor_tension: field("anchor_tension").and_then(serde_json::Value::as_f64),
         touchdown: match field("touchdown") {
             None => None,
             // In the shape's plane, as `cable static` finds it.
             Some(td) => Some((
-                number(td.get("x"), "touchdown.x")?,
+                if in_space {
+                    across(triple(td, "touchdown")?)[0]
+                } else {
+                    number(td.get("x"), "touchdown.x")?
+                },
                 number(td.get("length_on_bottom_m"), "touchdown.length_on_bottom_m")?,
             )),
         },
-        heading: three.then_some(heading),
+        heading: (three && !in_space).then_some(heading),
+    };
+    let caption = if in_space {
+        format!("{}; in space, side view at {heading}°", caption.text())
+    } else {
+        caption.text()
     };
     Ok(StaticShape {
         name: field("name")
             .and_then(serde_json::Value::as_str)
             .unwrap_or("static")
             .to_string(),
-        caption: caption.text(),
+        caption,
         end,
         nodes,
         bed,

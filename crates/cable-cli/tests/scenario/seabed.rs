@@ -219,6 +219,12 @@ fn an_anchored_line_on_a_bed_sloping_across_its_plane_is_solved_in_space() {
         (end[1] - 200.0).abs() < 1e-8 && end[2].abs() < 1e-8,
         "{end:?}"
     );
+    // `cable plot` draws shape.png again from the files, the same bytes.
+    let drawn = std::fs::read(shape.join("shape.png")).unwrap();
+    std::fs::remove_file(shape.join("shape.png")).unwrap();
+    let plot = cable(&["plot", shape.to_str().unwrap()]);
+    expect_code(&plot, 0, "cable plot");
+    assert!(std::fs::read(shape.join("shape.png")).unwrap() == drawn);
     let modes = cable(&["modes", file.to_str().unwrap()]);
     expect_code(&modes, 2, "cable modes");
     assert!(
