@@ -254,13 +254,11 @@ pub fn run(m: &ArgMatches, s: &Scenario) -> Result<(), Error> {
             "tension"
         }
     ));
+    let (sn, cs) = s.static_plane_heading().to_radians().sin_cos();
+    let origin = crate::statics::plane_origin(s);
     let sideways = nodes
         .iter()
-        .map(|p| {
-            let (sn, cs) = s.static_plane_heading().to_radians().sin_cos();
-            let origin = crate::statics::plane_origin(s);
-            -(p[0] - origin[0]) * sn + (p[1] - origin[1]) * cs
-        })
+        .map(|p| -(p[0] - origin[0]) * sn + (p[1] - origin[1]) * cs)
         .fold(0.0f64, |m, d| if d.abs() > m.abs() { d } else { m });
     line(format!(
         "  farthest from that plane {:.3} m (positive to its left)",

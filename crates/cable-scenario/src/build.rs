@@ -181,8 +181,9 @@ impl Scenario {
     pub fn planar_params(&self) -> Result<CableParams, ParamError> {
         let mut p = self.params()?;
         p.hydro.current.heading = 0.0;
-        // An anchored line in a current across its plane starts from the
-        // current's part along the plane (`Scenario::static_leaves_plane`).
+        // An anchored line in a current across its plane: its planar shape
+        // (`Scenario::equilibrium`) takes the current's part along the plane;
+        // the shape in space is `Scenario::equilibrium_3d`'s.
         if let Some((h, psi)) = self.static_heading_conflict()
             && self.static_leaves_plane()
         {

@@ -247,55 +247,25 @@ impl Scenario {
 
     /// The static equilibrium of an anchored 3D line that leaves its
     /// vertical plane ([`Scenario::static_leaves_plane`]), solved in space
-    /// ([`statics3`]) from the planar one with what crosses the plane left
-    /// out, which that solve switches on. The anchor is
-    /// [`Scenario::anchor_3d`]'s, the platform held at its start or, heaving,
-    /// solved for.
+    /// ([`statics3::from_plane`]) from the planar one in still water, which
+    /// that solve takes into the current and the slope across the plane.
+    /// (From still water: the planar solve's continuation in the current
+    /// creeps near slack, a line 150 m out in 1 m/s at 45° taking 132 k
+    /// iterations for no answer, where the one in space, on a softened bed,
+    /// goes.) The anchor is [`Scenario::anchor_3d`]'s, the platform held at
+    /// its start or, heaving, solved for.
     pub fn equilibrium_3d(&self) -> Result<Equilibrium3, StaticsError> {
-        // From still water: the planar solve's continuation in the current
-        // creeps near slack (a line 150 m out in 1 m/s at 45°: 132 k
-        // iterations, then no answer), where the one in space, on a
-        // softened bed, goes.
-        let start = self.planar_params()?;
-        let still = cable_runtime::analysis::statics::Options {
-            current: false,
-            ..Default::default()
-        };
-        let planar = cable_runtime::analysis::statics::solve_with(
-            &start,
-            self.initial.y,
-            self.anchor(),
-            &still,
-        )?;
-        let heading = self.static_plane_heading().to_radians();
-        let (mut q, _) = from_planar(&planar.q, &vec![0.0; planar.q.len()]);
-        turn(&mut q, heading);
-        if let Some((p, _)) = self.prescribed_start()? {
-            q[..3].copy_from_slice(&p);
-        }
-        let target = self.params()?;
-        // The start in the world: still water, the bed's gradient along the
-        // plane only.
-        let mut from = target.clone();
-        let (sn, cs) = heading.sin_cos();
-        if let Some(bed) = &mut from.seabed {
-            let along = self.slope_components(bed.slope).0;
-            bed.slope = [along * cs, along * sn];
-        }
-        let c = &mut from.hydro.current;
-        (c.surface, c.shear) = (0.0, 0.0);
+        let [x, z] = self.anchor().ok_or(StaticsError::NoAnchor)?;
         let anchor = self.anchor_3d().ok_or(StaticsError::NoAnchor)?;
-        // The anchor's reaction on the end, turned into the world.
-        let [fx, fz] = planar.anchor_force.unwrap_or_default();
-        let reaction = [-fx * cs, -fx * sn, -fz];
-        statics3::solve(
-            &from,
-            &target,
-            &q,
-            Some(anchor),
-            reaction,
-            planar.platform_free,
-            &cable_runtime::analysis::statics::Options::default(),
+        let (sn, cs) = self.static_plane_heading().to_radians().sin_cos();
+        let hang_off = self.prescribed_start()?.map(|(p, _)| p);
+        statics3::from_plane(
+            &self.planar_params()?,
+            self.initial.y,
+            &self.params()?,
+            [cs, sn],
+            hang_off,
+            ([x, z], anchor),
         )
     }
 

@@ -2,6 +2,9 @@
 //! and each start that does not fit the bed with exit code 2, naming the
 //! field; the seabed presets check.
 
+use std::path::PathBuf;
+use std::process::Output;
+
 use super::{check, preset, rejected, set};
 use crate::common::{cable, expect_code, text};
 
@@ -161,6 +164,24 @@ fn an_end_without_contact_area_is_rejected() {
     }
 }
 
+/// `cable static` of `toml`, written to a file in a temporary directory
+/// (kept while the first value lives): the file, the output directory and
+/// the run, which succeeded.
+fn solved(tag: &str, toml: &str) -> (crate::common::TempDir, PathBuf, PathBuf, Output) {
+    let dir = crate::common::TempDir::new(tag);
+    let file = dir.join("scenario.toml");
+    std::fs::write(&file, toml).unwrap();
+    let shape = dir.join("out");
+    let run = cable(&[
+        "static",
+        file.to_str().unwrap(),
+        "--out",
+        shape.to_str().unwrap(),
+    ]);
+    expect_code(&run, 0, "cable static");
+    (dir, file, shape, run)
+}
+
 /// A 3D anchored line over a bed that rises across its vertical plane:
 /// `cable check` takes it, and `cable static` solves it in space, the
 /// grounded part slid downhill (toward −y) off the plane and resting on the
@@ -180,17 +201,7 @@ fn an_anchored_line_on_a_bed_sloping_across_its_plane_is_solved_in_space() {
     let toml = format!("{}{}", &toml[..start], &toml[end..]);
     let (_, out) = check("bed-across", &toml);
     expect_code(&out, 0, "cable check");
-    let dir = crate::common::TempDir::new("bed-across");
-    let file = dir.join("across.toml");
-    std::fs::write(&file, &toml).unwrap();
-    let shape = dir.join("out");
-    let run = cable(&[
-        "static",
-        file.to_str().unwrap(),
-        "--out",
-        shape.to_str().unwrap(),
-    ]);
-    expect_code(&run, 0, "cable static");
+    let (_dir, file, shape, run) = solved("bed-across", &toml);
     assert!(
         text(&run.stdout).contains("in space"),
         "{}",
@@ -246,17 +257,7 @@ fn a_free_end_on_a_bed_sloping_across_its_plane_is_told_the_downhill_heading() {
     let toml = set(&toml, "heading = ", "heading = 90.0");
     let (_, out) = check("free-downhill", &toml);
     expect_code(&out, 0, "cable check with the heading it named");
-    let dir = crate::common::TempDir::new("free-downhill");
-    let file = dir.join("free.toml");
-    std::fs::write(&file, &toml).unwrap();
-    let shape = dir.join("out");
-    let run = cable(&[
-        "static",
-        file.to_str().unwrap(),
-        "--out",
-        shape.to_str().unwrap(),
-    ]);
-    expect_code(&run, 0, "cable static");
+    let (_dir, _, shape, _) = solved("free-downhill", &toml);
     let csv = std::fs::read_to_string(shape.join("shape.csv")).unwrap();
     let last: Vec<f64> = csv
         .lines()

@@ -143,8 +143,8 @@ fn static_force(
 
 /// [`static_force`] of an anchored line whose equilibrium leaves the
 /// vertical plane through the hang-off and the anchor (horizontal axis `u`):
-/// the planar solve in still water with the bed's slope along the plane,
-/// then the solve in space ([`statics3`]) from there.
+/// [`statics3::from_plane`], from the plane's still-water solve with the
+/// bed's slope along it.
 fn in_space(
     params: &CableParams,
     fairlead: [f64; 3],
@@ -154,40 +154,24 @@ fn in_space(
     let rho = (anchor[0] - fairlead[0]).hypot(anchor[1] - fairlead[1]);
     let mut target = params.clone();
     target.platform.motion = Motion::Fixed;
-    let mut start = target.clone();
-    (start.hydro.current.surface, start.hydro.current.shear) = (0.0, 0.0);
-    let mut plane = start.clone();
+    let mut plane = target.clone();
     plane.hydro.current.heading = 0.0;
-    if let (Some(bed), Some(flat)) = (&mut start.seabed, &mut plane.seabed) {
+    if let Some(bed) = &mut plane.seabed {
+        // The bed as seen from the hang-off, its slope along the plane only.
         let along = bed.slope[0] * u[0] + bed.slope[1] * u[1];
-        bed.slope = [along * u[0], along * u[1]];
-        flat.depth -= bed.slope[0] * fairlead[0] + bed.slope[1] * fairlead[1];
-        flat.slope = [along, 0.0];
+        let slope = [along * u[0], along * u[1]];
+        bed.depth -= slope[0] * fairlead[0] + slope[1] * fairlead[1];
+        bed.slope = [along, 0.0];
     }
-    let still = statics::Options {
-        current: false,
-        ..Default::default()
-    };
-    let eq = statics::solve_with(&plane, -fairlead[2], Some([rho, anchor[2]]), &still)?;
-    let (mut q, _) = crate::space::from_planar(&eq.q, &vec![0.0; eq.q.len()]);
-    for e in q.chunks_exact_mut(3) {
-        let (x, y) = (e[0], e[1]);
-        e[0] = u[0] * x - u[1] * y;
-        e[1] = u[1] * x + u[0] * y;
-    }
-    q[..3].copy_from_slice(&fairlead);
-    let [fx, fz] = eq.anchor_force.unwrap_or_default();
-    let reaction = [-fx * u[0], -fx * u[1], -fz];
-    let e3 = statics3::solve(
-        &start,
+    let eq = statics3::from_plane(
+        &plane,
+        -fairlead[2],
         &target,
-        &q,
-        Some(anchor),
-        reaction,
-        false,
-        &statics::Options::default(),
+        u,
+        Some(fairlead),
+        ([rho, anchor[2]], anchor),
     )?;
-    Ok(e3.hang_off_force())
+    Ok(eq.hang_off_force())
 }
 
 impl Coupled {

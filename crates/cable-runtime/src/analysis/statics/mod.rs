@@ -91,7 +91,8 @@ use crate::analysis::linear::{DENSE_MEMORY_CAP, dense_bytes};
 use crate::model::params::CableParams;
 
 use problem::Problem;
-use types::{Count, Failure};
+use types::Count;
+pub(crate) use types::Failure;
 
 /// Solves for the static equilibrium with default [`Options`].
 ///

@@ -163,9 +163,10 @@ pub(super) struct Count {
     pub(super) steps: usize,
 }
 
-/// How a solve stopped short.
+/// How a solve stopped short (also the solve in space's,
+/// [`crate::analysis::statics3`]).
 #[derive(Debug, Clone)]
-pub(super) struct Failure {
+pub(crate) struct Failure {
     /// The smallest scaled residual reached; infinite when only unstable
     /// equilibria were found.
     pub(super) residual: f64,
@@ -174,7 +175,7 @@ pub(super) struct Failure {
 }
 
 impl Failure {
-    pub(super) fn new(residual: f64, iterations: usize, stage: &str) -> Self {
+    pub(crate) fn new(residual: f64, iterations: usize, stage: &str) -> Self {
         Failure {
             residual,
             iterations,
@@ -183,7 +184,7 @@ impl Failure {
     }
 
     /// The error reported after `iterations` Newton iterations in all.
-    pub(super) fn into_error(self, tolerance: f64, iterations: usize) -> StaticsError {
+    pub(crate) fn into_error(self, tolerance: f64, iterations: usize) -> StaticsError {
         if self.residual.is_finite() {
             StaticsError::NotConverged {
                 residual: self.residual,

@@ -21,20 +21,20 @@
 //! dynamic model's own applied sweep at `q̇ = 0`, so a state that solves
 //! them is at rest in the simulation too.
 //!
-//! The solve starts from the planar equilibrium of the same line with the
-//! current and the seabed's gradient resolved in its plane, and switches on
-//! what crosses the plane by continuation in `s = 0 → 1` (the slope and the
-//! current's velocity interpolated as vectors), each step by Newton's method
-//! with a backtracking line search and a central-difference Jacobian, and
-//! each step's equilibrium checked stable ([`Problem::stable`]), so the
-//! solve follows the stable branch it starts on. Convergence is judged on
-//! the residual scaled as the planar solve's: moments over `F l_i`, the
-//! heave over `F`, the end's distance over `L`.
+//! The solve starts from the planar equilibrium of the same line in still
+//! water, the seabed's gradient resolved in its plane ([`from_plane`]), and
+//! switches on the current and the gradient across the plane by
+//! continuation (interpolated as vectors) on a softened bed ([`Path`]),
+//! each step by Newton's method with a central-difference Jacobian, and
+//! each step's equilibrium checked plausible and, on the firm bed, stable
+//! ([`Problem::stable`]), so the solve follows the stable branch it starts
+//! on. Convergence is judged on the residual scaled as the planar solve's:
+//! moments over `F l_i`, the heave over `F`, the end's distance over `L`.
 
 mod problem;
 mod stability;
 
-use crate::analysis::statics::{Options, StaticsError};
+use crate::analysis::statics::{self, Options, StaticsError};
 use crate::model::params::CableParams;
 use crate::space::vec3::{V3, dot, norm, scale, sub};
 use problem::{Problem, State, max_abs};
@@ -128,11 +128,64 @@ fn blend(start: &CableParams, target: &CableParams, s: f64) -> CableParams {
     p
 }
 
+/// The equilibrium in space of `target` (world frame), an anchored line,
+/// from its planar equilibrium in still water: `plane` is the same line in
+/// the frame of its vertical plane (horizontal axis `u = (cos ψ, sin ψ)`),
+/// the bed's gradient resolved along it, solved with the platform at `y0`
+/// and the end at `anchor.0` (`[x, z]` in that plane); the shape is turned
+/// into the world with its hang-off at `hang_off` (where the planar solve
+/// put it if `None`) and its end at `anchor.1`. Then [`solve`] switches on
+/// the current and the gradient across the plane.
+pub fn from_plane(
+    plane: &CableParams,
+    y0: f64,
+    target: &CableParams,
+    u: [f64; 2],
+    hang_off: Option<V3>,
+    anchor: ([f64; 2], V3),
+) -> Result<Equilibrium3, StaticsError> {
+    let still = Options {
+        current: false,
+        ..Default::default()
+    };
+    let planar = statics::solve_with(plane, y0, Some(anchor.0), &still)?;
+    let (mut q, _) = crate::space::from_planar(&planar.q, &vec![0.0; planar.q.len()]);
+    for e in q.chunks_exact_mut(3) {
+        let (x, y) = (e[0], e[1]);
+        e[0] = u[0] * x - u[1] * y;
+        e[1] = u[1] * x + u[0] * y;
+    }
+    if let Some(p) = hang_off {
+        q[..3].copy_from_slice(&p);
+    }
+    // The start in the world: still water, the bed's gradient along the
+    // plane only.
+    let mut start = target.clone();
+    (start.hydro.current.surface, start.hydro.current.shear) = (0.0, 0.0);
+    if let Some(bed) = &mut start.seabed {
+        let along = bed.slope[0] * u[0] + bed.slope[1] * u[1];
+        bed.slope = [along * u[0], along * u[1]];
+    }
+    // The anchor's reaction on the end, turned into the world.
+    let [fx, fz] = planar.anchor_force.unwrap_or_default();
+    let reaction = [-fx * u[0], -fx * u[1], -fz];
+    solve(
+        &start,
+        target,
+        &q,
+        Some(anchor.1),
+        reaction,
+        planar.platform_free,
+        &Options::default(),
+    )
+}
+
 /// The equilibrium of `target` from `q0`, an equilibrium of `start` (the same
 /// line with what crosses the plane left out, see the module docs), with the
 /// end held at `anchor` (world frame), whose reaction on the end there is
-/// `reaction` (zero if not known), and the heave solved for where `y_free`. Fails with the residual reached where a continuation step
-/// cannot converge to a stable equilibrium at the smallest step.
+/// `reaction` (zero if not known), and the heave solved for where `y_free`.
+/// Fails with the residual reached where a continuation step cannot converge
+/// to a stable equilibrium at the smallest step.
 pub fn solve(
     start: &CableParams,
     target: &CableParams,
@@ -199,6 +252,7 @@ pub fn solve(
             steps += usize::from(step > 0.0);
             tau = at;
             if tau >= path.end() {
+                // The last step's bed is the firm one: checked stable above.
                 return Ok(finish(
                     &mut problem,
                     state,
@@ -306,20 +360,14 @@ impl Path<'_> {
     }
 }
 
+/// The error of a path that stopped at `stage`: the smallest residual
+/// reached, or infinite where only unstable equilibria were.
 fn failure(residual: f64, tolerance: f64, iterations: usize, stage: String) -> StaticsError {
-    if residual.is_finite() {
-        StaticsError::NotConverged {
-            residual,
-            tolerance,
-            iterations,
-            stage,
-        }
-    } else {
-        StaticsError::OnlyUnstable { iterations, stage }
-    }
+    statics::Failure::new(residual, iterations, &stage).into_error(tolerance, iterations)
 }
 
-/// The equilibrium's report: joint forces, anchor force, residuals.
+/// The equilibrium's report: joint forces, anchor force, residuals. Stable,
+/// as every state the path ends on has been checked so.
 fn finish(
     problem: &mut Problem,
     state: State,
@@ -335,7 +383,6 @@ fn finish(
         .chain(y_free.then(|| r[2 * n].abs() * problem.force_scale))
         .fold(0.0, f64::max);
     let loads = problem.loads(&state);
-    let stable = problem.stable(&state);
     Equilibrium3 {
         platform_free: y_free,
         anchor: problem.anchor,
@@ -348,7 +395,7 @@ fn finish(
             .map_or(0.0, |a| norm(sub(problem.end(&state.q), a))),
         iterations,
         continuation_steps: steps,
-        stable,
+        stable: true,
         q: state.q,
     }
 }

@@ -64,26 +64,29 @@ impl Problem {
     /// current, the seabed's push (friction is zero at rest).
     pub(super) fn loads(&self, s: &State) -> Loads {
         let n = self.n();
-        let mut scratch = vec![0.0; PER_LINK * n];
         let rest = vec![0.0; 3 * (n + 1)];
-        let mut sw = crate::space::dynamic::Sweeps::split(&self.k, n, &mut scratch);
-        let end = crate::space::applied::sweep(&self.k, n, &s.q, &rest, &mut sw.applied);
-        let get = crate::space::applied::get;
-        let mut moment = vec![[0.0; 3]; n];
-        let mut below = vec![[0.0; 3]; n];
-        let mut acc = add(end, s.lam);
-        for j in (0..n).rev() {
-            let (f, tau, e) = (
-                get(sw.applied.force, n, j),
-                get(sw.applied.couple, n, j),
-                get(sw.applied.e, n, j),
-            );
-            let l = self.k.l[j];
-            moment[j] = add(axpy(scale(l, acc), 0.5 * l, f), cross(tau, e));
-            acc = add(acc, f);
-            below[j] = acc;
-        }
-        Loads { moment, below }
+        // The thread's scratch, as the dynamics' recursion takes it: the
+        // Jacobian's differences call this 2 (2n + 4) times.
+        crate::kernel::scratch::with(PER_LINK * n, |scratch| {
+            let mut sw = crate::space::dynamic::Sweeps::split(&self.k, n, scratch);
+            let end = crate::space::applied::sweep(&self.k, n, &s.q, &rest, &mut sw.applied);
+            let get = crate::space::applied::get;
+            let mut moment = vec![[0.0; 3]; n];
+            let mut below = vec![[0.0; 3]; n];
+            let mut acc = add(end, s.lam);
+            for j in (0..n).rev() {
+                let (f, tau, e) = (
+                    get(sw.applied.force, n, j),
+                    get(sw.applied.couple, n, j),
+                    get(sw.applied.e, n, j),
+                );
+                let l = self.k.l[j];
+                moment[j] = add(axpy(scale(l, acc), 0.5 * l, f), cross(tau, e));
+                acc = add(acc, f);
+                below[j] = acc;
+            }
+            Loads { moment, below }
+        })
     }
 
     /// The end node `P_n`.
