@@ -403,6 +403,31 @@ fn jonswap_sea_is_reproducible_and_has_its_spectrum() {
     assert!((fd - sea.rate(3.0)).abs() <= 1e-6 * sea.rate(3.0).abs().max(1.0));
 }
 
+/// The sea remembers its latest few values: visited in any order, as an
+/// implicit step's stages visit them, each time gives the bits a fresh sea
+/// (nothing remembered) computes, whether it was remembered or evicted.
+#[test]
+fn a_remembered_sea_value_is_the_computed_one() {
+    let spec = Jonswap {
+        hs: 3.0,
+        tp: 9.0,
+        gamma: 3.3,
+        seed: 1,
+        components: 200,
+    };
+    let sea = Waves::jonswap(&spec).unwrap();
+    let times = [
+        0.0, 0.155, 0.645, 1.0, 0.155, 7.25, 0.645, 0.0, 1.0, -3.5, 7.25, 0.155,
+    ];
+    for (i, &t) in times.iter().cycle().take(60).enumerate() {
+        let fresh = Waves::jonswap(&spec).unwrap().value(t);
+        let got = sea.value(t);
+        assert_eq!(got.to_bits(), fresh.to_bits(), "visit {i} at t = {t}");
+    }
+    // Remembering is not a different function: nearby times differ.
+    assert_ne!(sea.value(1.0), sea.value(1.0 + 1e-9));
+}
+
 /// A paper model refuses what it was not generated for, naming it.
 #[test]
 fn paper_models_refuse_ocean_parameters() {

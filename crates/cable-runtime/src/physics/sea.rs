@@ -26,14 +26,26 @@ pub struct Waves {
     last: Last,
 }
 
-/// The latest `(t, s(t))`. A JONSWAP sea is 200 sines, more than a cable's
-/// whole right-hand side; an implicit method evaluates it at the same few
-/// times over and over (every Newton iteration's stages, every column of a
-/// difference Jacobian), and a run twice per evaluation (the equations and
-/// the work the forcing does). The value is the same bits either way. Each
-/// clone has its own; a thread that finds it busy computes.
+/// The latest few `(t, s(t))`. A JONSWAP sea is 200 sines, more than a
+/// cable's whole right-hand side; an implicit method evaluates it at the same
+/// few times over and over (every Newton iteration visits the step's three
+/// stage times in turn, every column of a difference Jacobian the step's
+/// start), and a run twice per evaluation (the equations and the work the
+/// forcing does). With one entry the stages evicted each other; `RECENT`
+/// holds a step's start and its three stages. The value is the same bits
+/// either way. Each clone has its own; a thread that finds it busy computes.
 #[derive(Default)]
-struct Last(std::sync::Mutex<Option<(u64, f64)>>);
+struct Last(std::sync::Mutex<Recent>);
+
+/// How many recent times [`Last`] remembers.
+const RECENT: usize = 4;
+
+/// A ring of `(t.to_bits(), s(t))`, the oldest overwritten first.
+#[derive(Default)]
+struct Recent {
+    entries: [Option<(u64, f64)>; RECENT],
+    next: usize,
+}
 
 impl Clone for Last {
     fn clone(&self) -> Self {
@@ -93,10 +105,9 @@ impl Waves {
     pub fn value(&self, t: f64) -> f64 {
         let key = t.to_bits();
         if let Ok(last) = self.last.0.try_lock()
-            && let Some((k, v)) = *last
-            && k == key
+            && let Some((_, v)) = last.entries.iter().flatten().find(|(k, _)| *k == key)
         {
-            return v;
+            return *v;
         }
         let v = self
             .components
@@ -104,7 +115,9 @@ impl Waves {
             .map(|w| w.amplitude * (w.omega * t + w.phase).sin())
             .sum();
         if let Ok(mut last) = self.last.0.try_lock() {
-            *last = Some((key, v));
+            let i = last.next;
+            last.entries[i] = Some((key, v));
+            last.next = (i + 1) % RECENT;
         }
         v
     }
