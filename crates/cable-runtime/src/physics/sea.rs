@@ -34,8 +34,9 @@ pub struct Waves {
 /// forcing does). With one entry the stages evicted each other; `RECENT`
 /// holds a step's start and its three stages. The value is the same bits
 /// either way. Each clone has its own; a thread that finds it busy computes.
+/// Boxed: a sea stays small where it is one variant of an enum.
 #[derive(Default)]
-struct Last(std::sync::Mutex<Recent>);
+struct Last(Box<std::sync::Mutex<Recent>>);
 
 /// How many recent times [`Last`] remembers.
 const RECENT: usize = 4;
