@@ -60,6 +60,52 @@ impl Div for Complex {
 }
 
 /// A dense LU factorisation with partial pivoting, row-major, in place.
+/// `Σ a_j b_j` in four interleaved partial sums: the solves' and the Newton
+/// right-hand sides' inner products are short (a few dozen terms) and, summed
+/// in one chain, wait on each addition's latency; four chains keep the
+/// multiply-adds flowing (and vectorise). The order of the sum is fixed, so
+/// the result is deterministic.
+#[inline]
+pub(super) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0f64; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    let mut tail = 0.0;
+    for (x, y) in ra.iter().zip(rb) {
+        tail += x * y;
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
+/// `Σ (a_j + i b_j) x_j` for the complex solves, the real and imaginary parts
+/// of the matrix in two arrays, in two interleaved partial sums each.
+#[inline]
+fn complex_dot(a: &[f64], b: &[f64], x: &[Complex]) -> Complex {
+    let n = a.len().min(b.len()).min(x.len());
+    let (a, b, x) = (&a[..n], &b[..n], &x[..n]);
+    let (mut re, mut im) = ([0.0f64; 2], [0.0f64; 2]);
+    let (ca, cb, cx) = (a.chunks_exact(2), b.chunks_exact(2), x.chunks_exact(2));
+    let (ra, rb, rx) = (ca.remainder(), cb.remainder(), cx.remainder());
+    for ((p, q), v) in ca.zip(cb).zip(cx) {
+        for k in 0..2 {
+            re[k] += p[k] * v[k].re - q[k] * v[k].im;
+            im[k] += p[k] * v[k].im + q[k] * v[k].re;
+        }
+    }
+    let mut sum = Complex::new(re[0] + re[1], im[0] + im[1]);
+    for ((&p, &q), v) in ra.iter().zip(rb).zip(rx) {
+        sum = sum + Complex::new(p * v.re - q * v.im, p * v.im + q * v.re);
+    }
+    sum
+}
+
 #[derive(Debug, Clone)]
 pub(super) struct Lu {
     pub(super) n: usize,
@@ -121,17 +167,10 @@ impl Lu {
             x.swap(k, self.pivots[k]);
         }
         for i in 0..n {
-            let mut s = x[i];
-            for j in 0..i {
-                s -= a[i * n + j] * x[j];
-            }
-            x[i] = s;
+            x[i] -= dot(&a[i * n..i * n + i], &x[..i]);
         }
         for i in (0..n).rev() {
-            let mut s = x[i];
-            for j in i + 1..n {
-                s -= a[i * n + j] * x[j];
-            }
+            let s = x[i] - dot(&a[i * n + i + 1..(i + 1) * n], &x[i + 1..]);
             x[i] = s / a[i * n + i];
         }
     }
@@ -221,19 +260,95 @@ impl ComplexLu {
             x.swap(k, self.pivots[k]);
         }
         let row = |i: usize| (&self.re[i * n..(i + 1) * n], &self.im[i * n..(i + 1) * n]);
-        let less = |s: Complex, re: &[f64], im: &[f64], x: &[Complex]| {
-            re.iter().zip(im).zip(x).fold(s, |s, ((&a, &b), v)| {
-                Complex::new(s.re - (a * v.re - b * v.im), s.im - (a * v.im + b * v.re))
-            })
-        };
         for i in 0..n {
             let (re, im) = row(i);
-            x[i] = less(x[i], &re[..i], &im[..i], &x[..i]);
+            x[i] = x[i] - complex_dot(&re[..i], &im[..i], &x[..i]);
         }
         for i in (0..n).rev() {
             let (re, im) = row(i);
-            let s = less(x[i], &re[i + 1..], &im[i + 1..], &x[i + 1..]);
+            let s = x[i] - complex_dot(&re[i + 1..], &im[i + 1..], &x[i + 1..]);
             x[i] = s / Complex::new(re[i], im[i]);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A fixed pseudo-random matrix, diagonally weighted so that it is well
+    /// conditioned but still needs pivoting (its largest entries sit off the
+    /// diagonal in some columns).
+    fn entry(n: usize, i: usize, j: usize, salt: u64) -> f64 {
+        let mut z = (i * n + j) as u64 ^ salt.wrapping_mul(0x9e37_79b9_7f4a_7c15);
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        let u = (z >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+        if (i + 2 * j).is_multiple_of(7) {
+            3.0 * u + 2.0
+        } else {
+            u
+        }
+    }
+
+    /// Real and complex solves leave residuals at rounding level for sizes
+    /// that exercise every remainder of the interleaved sums (1 to 4 terms
+    /// left over) and the mooring preset's 61.
+    #[test]
+    fn solves_leave_rounding_residuals() {
+        for n in [1, 2, 3, 4, 5, 6, 7, 9, 61] {
+            let mut lu = Lu::new(n);
+            let mut clu = ComplexLu::new(n);
+            for i in 0..n {
+                for j in 0..n {
+                    let d = if i == j { n as f64 } else { 0.0 };
+                    lu.a[i * n + j] = entry(n, i, j, 1) + d;
+                    clu.set(
+                        i * n + j,
+                        Complex::new(entry(n, i, j, 2) + d, entry(n, i, j, 3)),
+                    );
+                }
+            }
+            let (a, ca) = (lu.a.clone(), (clu.re.clone(), clu.im.clone()));
+            assert!(lu.factor() && clu.factor(), "n = {n}");
+            let b: Vec<f64> = (0..n).map(|i| entry(n, i, n, 4)).collect();
+            let mut x = b.clone();
+            lu.solve(&mut x);
+            let cb: Vec<Complex> = (0..n)
+                .map(|i| Complex::new(entry(n, i, n, 5), entry(n, i, n, 6)))
+                .collect();
+            let mut cx = cb.clone();
+            clu.solve(&mut cx);
+            let (mut worst, mut cworst) = (0.0f64, 0.0f64);
+            for i in 0..n {
+                let r: f64 = (0..n).map(|j| a[i * n + j] * x[j]).sum::<f64>() - b[i];
+                worst = worst.max(r.abs());
+                let mut s = Complex::default();
+                for (j, &v) in cx.iter().enumerate() {
+                    s = s + Complex::new(ca.0[i * n + j], ca.1[i * n + j]) * v;
+                }
+                let d = s - cb[i];
+                cworst = cworst.max(d.re.abs() + d.im.abs());
+            }
+            let scale = n as f64 * f64::EPSILON * 64.0;
+            assert!(worst <= scale, "n = {n}: real residual {worst:e}");
+            assert!(cworst <= scale, "n = {n}: complex residual {cworst:e}");
+        }
+    }
+
+    /// The interleaved sum is the plain one to rounding, for every length.
+    #[test]
+    fn dot_is_the_sum_of_products() {
+        for n in 0..40 {
+            let a: Vec<f64> = (0..n).map(|i| entry(40, i, 0, 7)).collect();
+            let b: Vec<f64> = (0..n).map(|i| entry(40, i, 1, 8)).collect();
+            let plain: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
+            let bound: f64 = a.iter().zip(&b).map(|(x, y)| (x * y).abs()).sum();
+            let got = dot(&a, &b);
+            assert!(
+                (got - plain).abs() <= 2.0 * n as f64 * f64::EPSILON * bound,
+                "n = {n}: {got} against {plain}"
+            );
         }
     }
 }

@@ -5,7 +5,7 @@
 //! matrix `s² I − s B − A` (`A = ∂q̈/∂q`, `B = ∂q̈/∂q̇`), eight times
 //! cheaper to factor than the whole.
 
-use super::lu::{Complex, ComplexLu, Lu};
+use super::lu::{Complex, ComplexLu, Lu, dot};
 use super::system::System;
 
 /// `J ≈ ∂f/∂y` at a point, and `s I − J` factored for a real and a complex `s`.
@@ -75,12 +75,8 @@ fn product(out: &mut [f64], a: &[f64], b: &[f64], dof: usize, cols: usize, offse
 /// `out = m · x`.
 fn apply(out: &mut [f64], m: &[f64], x: &[f64]) {
     let n = x.len();
-    for (i, o) in out.iter_mut().enumerate() {
-        *o = m[i * n..(i + 1) * n]
-            .iter()
-            .zip(x)
-            .map(|(a, b)| a * b)
-            .sum();
+    for (o, row) in out.iter_mut().zip(m.chunks_exact(n)) {
+        *o = dot(row, x);
     }
 }
 
@@ -314,11 +310,6 @@ impl Newton {
         self.real.factor() && self.complex.factor()
     }
 
-    /// `Σ_j row_j x_j` over the first `x.len()` entries of `row`.
-    fn dot(row: &[f64], x: &[f64]) -> f64 {
-        row.iter().zip(x).map(|(a, b)| a * b).sum()
-    }
-
     /// Solves `(s I − J) x = r` in place for the real shift `s` of [`Newton::factor`].
     pub(super) fn solve_real(&mut self, r: &mut [f64]) {
         let s = self.shifts.0;
@@ -344,7 +335,7 @@ impl Newton {
                 } else {
                     for (i, x) in r2.iter_mut().enumerate() {
                         let b = &self.jac[i * cols + dof..(i + 1) * cols];
-                        *x += s * r1[i] - Self::dot(b, r1);
+                        *x += s * r1[i] - dot(b, r1);
                     }
                 }
                 self.real.solve(r2);
@@ -355,7 +346,7 @@ impl Newton {
                 }
                 for (k, x) in rw.iter_mut().enumerate().take(tail) {
                     let row = &self.jac[(dof + k) * cols..(dof + k + 1) * cols];
-                    let c = Self::dot(&row[..dof], r1) + Self::dot(&row[dof..], r2);
+                    let c = dot(&row[..dof], r1) + dot(&row[dof..], r2);
                     *x = (*x + c) / s;
                 }
             }
@@ -407,7 +398,7 @@ impl Newton {
                         let b = &self.jac[i * cols + dof..(i + 1) * cols];
                         let r1 = Complex::new(re[i], im[i]);
                         let r2 = Complex::new(re[dof + i], im[dof + i]);
-                        let br1 = Complex::new(Self::dot(b, &re[..dof]), Self::dot(b, &im[..dof]));
+                        let br1 = Complex::new(dot(b, &re[..dof]), dot(b, &im[..dof]));
                         *w = r2 + s * r1 - br1;
                     }
                 }
@@ -419,7 +410,7 @@ impl Newton {
                 }
                 for k in 0..tail {
                     let row = &self.jac[(dof + k) * cols..(dof + k + 1) * cols];
-                    let c = Complex::new(Self::dot(row, &re[..cols]), Self::dot(row, &im[..cols]));
+                    let c = Complex::new(dot(row, &re[..cols]), dot(row, &im[..cols]));
                     let w = 2 * dof + k;
                     let x = (Complex::new(re[w], im[w]) + c) / s;
                     (re[w], im[w]) = (x.re, x.im);
