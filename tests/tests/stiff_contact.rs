@@ -99,3 +99,49 @@ fn the_contact_force_jacobian_is_exact() {
         }
     }
 }
+
+/// The kink functions the implicit integrator searches when Newton fails:
+/// each grounded node's contact pressure before `max(0, ·)`, `k_b δ + c_b δ̇`,
+/// with `δ̇` here by central differences of the penetrations along the
+/// motion, and NaN for the nodes above the bed.
+#[test]
+fn the_kink_functions_are_the_grounded_nodes_pressures() {
+    use cable_runtime::physics::contact::{planar_penetrations, planar_pressures};
+    let mut rng = Rng::new(11);
+    for _ in 0..5 {
+        let (p, q, qd) = on_the_bed(30, &mut rng);
+        let bed = p.seabed.unwrap();
+        let n = p.n();
+        let (mut delta, mut ahead, mut behind) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        planar_penetrations(&p, &q, &mut delta);
+        let eps = 1e-6;
+        let moved = |s: f64| -> Vec<f64> { q.iter().zip(&qd).map(|(a, b)| a + s * b).collect() };
+        planar_penetrations(&p, &moved(eps), &mut ahead);
+        planar_penetrations(&p, &moved(-eps), &mut behind);
+        let mut sigma = vec![0.0; n];
+        planar_pressures(&p, &q, &qd, &mut sigma);
+        let mut grounded = 0;
+        for j in 0..n {
+            if delta[j] <= 0.0 {
+                assert!(
+                    sigma[j].is_nan(),
+                    "node {}: {} above the bed",
+                    j + 1,
+                    sigma[j]
+                );
+                continue;
+            }
+            grounded += 1;
+            let rate = (ahead[j] - behind[j]) / (2.0 * eps);
+            let want = bed.stiffness * delta[j] + bed.damping * rate;
+            let scale = bed.stiffness * delta[j] + bed.damping * rate.abs();
+            assert!(
+                (sigma[j] - want).abs() <= 1e-6 * scale,
+                "node {}: {} against {want}",
+                j + 1,
+                sigma[j]
+            );
+        }
+        assert!(grounded >= 5 && grounded < n, "{grounded} of {n} grounded");
+    }
+}

@@ -134,6 +134,21 @@ impl<M: CableModel + ?Sized> System for Dissipating<'_, M> {
         self.model.params().seabed.is_none()
     }
 
+    fn kinks(&self) -> usize {
+        let p = self.model.params();
+        if p.seabed.is_some() { p.n() } else { 0 }
+    }
+
+    fn kink_values(&self, y: &[f64], sigma: &mut [f64]) {
+        let d = self.dof;
+        crate::physics::contact::planar_pressures(
+            self.model.params(),
+            &y[..d],
+            &y[d..2 * d],
+            sigma,
+        );
+    }
+
     /// The nodes' penetrations into the seabed, if there is one.
     fn switches(&self) -> usize {
         let p = self.model.params();

@@ -77,6 +77,11 @@ pub(super) trait Scheme {
     /// The last attempt is retaken shorter to end before a crossing: not a
     /// rejection by the error control.
     fn retarget(&mut self) {}
+    /// The last rejection retook the step to end just past a kink it met,
+    /// not for its error: the step after it is not held to the retaken one.
+    fn retargets(&self) -> bool {
+        false
+    }
     /// The state was carried across a crossing outside a step; `f(t, y)` is
     /// in [`Scheme::f0`] anew.
     fn resume(&mut self) {}
@@ -415,7 +420,7 @@ where
                 .control(h, err, false)
                 .unwrap_or_else(|| h / (fac11 / SAFETY).min(1.0 / Sc::FAC_MIN));
             stats.rejected += 1;
-            rejected_last = true;
+            rejected_last = !sc.retargets();
         }
     }
 }

@@ -17,80 +17,13 @@
 //! Frames come from the collocation polynomial (3rd order).
 
 use super::adaptive::Scheme;
+use super::kinks::{self, Kinks};
 use super::lu::Complex;
 use super::newton::Newton;
+use super::radau5_tableau::{C, DD, T, TI, eigenvalues};
 use super::settings::Adaptive;
 use super::system::System;
 
-const SQ6: f64 = 2.449_489_742_783_178;
-/// Nodes `c_i`: `(4 ∓ √6)/10` and 1.
-pub(super) const C: [f64; 3] = [(4.0 - SQ6) / 10.0, (4.0 + SQ6) / 10.0, 1.0];
-/// The Butcher matrix (the method uses it through `T`, `TI` and `DD`).
-#[cfg(test)]
-pub(super) const A: [[f64; 3]; 3] = [
-    [
-        (88.0 - 7.0 * SQ6) / 360.0,
-        (296.0 - 169.0 * SQ6) / 1800.0,
-        (-2.0 + 3.0 * SQ6) / 225.0,
-    ],
-    [
-        (296.0 + 169.0 * SQ6) / 1800.0,
-        (88.0 + 7.0 * SQ6) / 360.0,
-        (-2.0 - 3.0 * SQ6) / 225.0,
-    ],
-    [(16.0 - SQ6) / 36.0, (16.0 + SQ6) / 36.0, 1.0 / 9.0],
-];
-/// The eigenvectors of `A⁻¹` (real, then the real and imaginary parts of the
-/// complex pair's), Hairer's `T`, with his digits.
-#[allow(clippy::excessive_precision)]
-pub(super) const T: [[f64; 3]; 3] = [
-    [
-        9.123_239_487_089_294_279e-2,
-        -0.141_255_295_020_954_208_43,
-        -3.002_919_410_514_742_449_2e-2,
-    ],
-    [
-        0.241_717_932_707_107_018_96,
-        0.204_129_352_293_799_931_99,
-        0.382_942_112_757_261_937_79,
-    ],
-    [0.966_048_182_615_092_936_19, 1.0, 0.0],
-];
-/// `T⁻¹`.
-#[allow(clippy::excessive_precision)]
-pub(super) const TI: [[f64; 3]; 3] = [
-    [
-        4.325_579_890_063_155_351,
-        0.339_199_251_815_809_869_54,
-        0.541_770_539_935_874_871_19,
-    ],
-    [
-        -4.178_718_591_551_904_727_3,
-        -0.327_682_820_761_062_387_08,
-        0.476_623_554_500_550_451_96,
-    ],
-    [
-        -0.502_872_634_945_786_875_95,
-        2.571_926_949_855_605_429_2,
-        -0.596_039_204_828_224_924_97,
-    ],
-];
-
-/// `γ`, `α`, `β`: the eigenvalues `γ` and `α ± iβ` of `A⁻¹`.
-pub(super) fn eigenvalues() -> (f64, f64, f64) {
-    let (c81, c9) = (81f64.cbrt(), 9f64.cbrt());
-    let u1 = (6.0 + c81 - c9) / 30.0;
-    let (alpha, beta) = ((12.0 - c81 + c9) / 60.0, (c81 + c9) * 3f64.sqrt() / 60.0);
-    let cno = alpha * alpha + beta * beta;
-    (1.0 / u1, alpha / cno, beta / cno)
-}
-
-/// The error estimate's weights on `Z`, `e/γ₀` (`γ₀ = 1/γ`).
-const DD: [f64; 3] = [
-    -(13.0 + 7.0 * SQ6) / 3.0,
-    (-13.0 + 7.0 * SQ6) / 3.0,
-    -1.0 / 3.0,
-];
 /// Newton iterations per step before it is given up.
 const NIT: usize = 10;
 /// `J` is kept for the next step when Newton contracted by this or better
@@ -140,6 +73,12 @@ pub(super) struct Radau5 {
     stage: Vec<f64>,
     err: Vec<f64>,
     newton: Option<Newton>,
+    kinks: Kinks,
+    /// The step that failed on a kink and was retaken to end just past it:
+    /// the step after the kink may be that long again.
+    kink_resume: Option<f64>,
+    /// The last attempt failed on a kink and is retaken, not cut for error.
+    kink_retake: bool,
     evals: u64,
     /// `J` was formed at the current step's start; it must be formed anew.
     caljac: bool,
@@ -214,12 +153,9 @@ impl Radau5 {
             return;
         }
         let q = h / self.h_old;
-        let (c1m1, c2m1) = (C[0] - 1.0, C[1] - 1.0);
         for i in 0..n {
-            let (a1, a2, a3) = (self.cont[n + i], self.cont[2 * n + i], self.cont[3 * n + i]);
             for (k, &c) in C.iter().enumerate() {
-                let s = c * q;
-                self.z[k * n + i] = s * (a1 + (s - c2m1) * (a2 + (s - c1m1) * a3));
+                self.z[k * n + i] = self.extrapolated(i, c * q);
             }
         }
         for i in 0..n {
@@ -227,6 +163,61 @@ impl Radau5 {
                 self.w[k * n + i] = Self::mix(ti, &self.z, n, i);
             }
         }
+    }
+
+    /// The last step's collocation polynomial, less its end value, at `s`
+    /// of that step past its end: component `i` of `y(t + s h_old) − y(t)`.
+    fn extrapolated(&self, i: usize, s: f64) -> f64 {
+        let n = self.n;
+        let (c1m1, c2m1) = (C[0] - 1.0, C[1] - 1.0);
+        let (a1, a2, a3) = (self.cont[n + i], self.cont[2 * n + i], self.cont[3 * n + i]);
+        s * (a1 + (s - c2m1) * (a2 + (s - c1m1) * a3))
+    }
+
+    /// The attempt's collocation polynomial from its stages `Z`, in Newton
+    /// form from the step's end, into `cont_new` (read by [`Scheme::dense`]).
+    fn collocation(&mut self, y: &[f64]) {
+        let n = self.n;
+        let (c1m1, c2m1, c1mc2) = (C[0] - 1.0, C[1] - 1.0, C[0] - C[1]);
+        for (i, &yv) in y.iter().enumerate().take(n) {
+            let (z1, z2, z3) = (self.z[i], self.z[n + i], self.z[2 * n + i]);
+            let d1 = (z2 - z3) / c2m1;
+            let ak = (z1 - z2) / c1mc2;
+            let a3 = (ak - z1 / C[0]) / C[1];
+            let d2 = (ak - d1) / c1m1;
+            self.cont_new[i] = yv + z3;
+            self.cont_new[n + i] = d1;
+            self.cont_new[2 * n + i] = d2;
+            self.cont_new[3 * n + i] = d2 - a3;
+        }
+    }
+
+    /// After Newton failed on a step of `h` from `y`: the fraction of `h` to
+    /// retake it with, just past the first kink on its predicted path
+    /// ([`kinks`]). The path is the last step's polynomial extrapolated on a
+    /// step's first failure; after that (the prediction did not hold) the
+    /// failed iterate's own.
+    fn kink_cut<S: System + ?Sized>(&mut self, system: &S, y: &[f64], h: f64) -> Option<f64> {
+        if system.kinks() == 0 {
+            return None;
+        }
+        let mut kinks = std::mem::take(&mut self.kinks);
+        let theta = if self.failures == 0 && !self.first && self.h_old > 0.0 {
+            let q = h / self.h_old;
+            kinks.first(system, y, |theta, out| {
+                for (i, o) in out.iter_mut().enumerate() {
+                    *o = y[i] + self.extrapolated(i, theta * q);
+                }
+            })
+        } else if self.z.iter().all(|v| v.is_finite()) {
+            self.collocation(y);
+            kinks.first(system, y, |theta, out| self.dense(theta, y, out))
+        } else {
+            None
+        };
+        self.kinks = kinks;
+        let cut = theta? * (1.0 + kinks::PAST);
+        (cut > kinks::NEAREST && cut < 1.0).then_some(cut)
     }
 
     /// Simplified Newton on the stages; `Err(cut)` with the factor for `h`
@@ -381,6 +372,9 @@ impl Scheme for Radau5 {
             stage: vec![0.0; n],
             err: vec![0.0; n],
             newton: None,
+            kinks: Kinks::default(),
+            kink_resume: None,
+            kink_retake: false,
             evals: 0,
             caljac: false,
             need_jac: true,
@@ -467,9 +461,15 @@ impl Scheme for Radau5 {
             return f64::INFINITY;
         }
         self.start(h);
+        self.kink_retake = false;
         if let Err(cut) = self.iterate(system, &mut newton, t, h, y, fnewt, shifts) {
             self.newton = Some(newton);
-            self.newton_cut = Some(cut);
+            let kink = self.kink_cut(system, y, h);
+            self.kink_retake = kink.is_some();
+            if self.kink_retake {
+                self.kink_resume = Some(h);
+            }
+            self.newton_cut = Some(kink.unwrap_or(cut));
             self.failures += 1;
             return f64::INFINITY;
         }
@@ -481,20 +481,11 @@ impl Scheme for Radau5 {
         }
         let err = self.estimate(system, &mut newton, t, h, y);
         self.newton = Some(newton);
-        // The collocation polynomial, in Newton form from the step's end.
-        let (c1m1, c2m1, c1mc2) = (C[0] - 1.0, C[1] - 1.0, C[0] - C[1]);
-        for (i, &yn) in y_new.iter().enumerate() {
-            let (z1, z2, z3) = (self.z[i], self.z[n + i], self.z[2 * n + i]);
-            let d1 = (z2 - z3) / c2m1;
-            let ak = (z1 - z2) / c1mc2;
-            let a3 = (ak - z1 / C[0]) / C[1];
-            let d2 = (ak - d1) / c1m1;
-            self.cont_new[i] = yn;
-            self.cont_new[n + i] = d1;
-            self.cont_new[2 * n + i] = d2;
-            self.cont_new[3 * n + i] = d2 - a3;
-        }
+        self.collocation(y);
         self.dense_ready = true;
+        if err > 1.0 {
+            self.kink_resume = None;
+        }
         if err <= 1.0 {
             let (_, f_new) = self.f.split_at_mut(4 * n);
             system.rhs(t + h, y_new, f_new);
@@ -505,6 +496,10 @@ impl Scheme for Radau5 {
 
     fn dense_attempt(&self) -> bool {
         self.dense_ready
+    }
+
+    fn retargets(&self) -> bool {
+        self.kink_retake
     }
 
     fn retarget(&mut self) {
@@ -537,7 +532,11 @@ impl Scheme for Radau5 {
         self.accepted += 1;
         self.h_acc = h;
         self.err_acc = err.max(1e-2);
-        let h_new = h / quot;
+        let mut h_new = h / quot;
+        if let Some(h_fail) = self.kink_resume.take() {
+            // Past the kink, the step it interrupted (and no more).
+            h_new = h_new.min(h_fail);
+        }
         let ratio = h_new / h;
         Some(if self.theta <= THET && (1.0..=QUOT2).contains(&ratio) {
             h

@@ -9,7 +9,7 @@ use crate::{CableModel, CableParams, DynamicCable, End};
 /// inverse, to round-off: the constants behind every Newton iteration.
 #[test]
 fn radau5_transformation_diagonalises_a() {
-    use super::radau5::{A, T, TI, eigenvalues};
+    use super::radau5_tableau::{A, T, TI, eigenvalues};
     let mul = |x: &[[f64; 3]; 3], y: &[[f64; 3]; 3]| {
         let mut p = [[0.0; 3]; 3];
         for i in 0..3 {
@@ -32,7 +32,7 @@ fn radau5_transformation_diagonalises_a() {
         }
     }
     // The collocation conditions: Σ_j a_ij c_j^(k−1) = c_i^k / k, k ≤ 3.
-    use super::radau5::C;
+    use super::radau5_tableau::C;
     for i in 0..3 {
         for k in 1..=3 {
             let lhs: f64 = (0..3).map(|j| A[i][j] * C[j].powi(k - 1)).sum();
@@ -303,4 +303,97 @@ fn a_mass_resting_just_above_the_floor_settles_onto_it() {
     eprintln!("settled: {stats:?}, at {:.6e} m, rest {rest:e} m", last[0]);
     assert!(stats.accepted + stats.rejected < 1000, "{stats:?}");
     assert!((last[0] - rest).abs() <= 1e-3 * rest.abs(), "{} m", last[0]);
+}
+
+/// The ball on its floor, pulled up by `b t` (m/s²) against the weight `a`:
+/// it leaves at the kink, where the floor's push `k δ + c δ̇` reaches zero
+/// while the ball is still in it. `kinks` says whether the system tells
+/// the integrator where that is.
+struct LiftedBall {
+    ball: Ball,
+    b: f64,
+    kinks: bool,
+}
+
+impl super::System for LiftedBall {
+    fn dim(&self) -> usize {
+        2
+    }
+
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.ball.rhs(t, y, dy);
+        dy[1] += self.b * t;
+    }
+
+    fn switches(&self) -> usize {
+        1
+    }
+
+    fn switch_values(&self, y: &[f64], g: &mut [f64]) {
+        self.ball.switch_values(y, g);
+    }
+
+    fn is_smooth(&self) -> bool {
+        false
+    }
+
+    fn kinks(&self) -> usize {
+        usize::from(self.kinks)
+    }
+
+    fn kink_values(&self, y: &[f64], sigma: &mut [f64]) {
+        let (depth, rate) = (-y[0], -y[1]);
+        sigma[0] = if depth > 0.0 {
+            1e4 * depth + 200.0 * rate
+        } else {
+            f64::NAN
+        };
+    }
+}
+
+/// Lifted off its floor, the ball follows a tight DOP853 run as closely with
+/// the kink located as without, and Radau5 retakes the step that met the
+/// kink just past it instead of cutting it down over several failures: the
+/// kink costs fewer rejected steps.
+#[test]
+fn radau5_steps_past_a_kink_it_is_told_of() {
+    let run = |integrator: &Integrator, kinks: bool| {
+        let system = LiftedBall {
+            ball: Ball { a: 9.81 },
+            b: 9.81,
+            kinks,
+        };
+        let start = [-9.81 / 1e4, 0.0];
+        let mut path = Vec::new();
+        let stats = integrator
+            .integrate(&system, 0.0, &start, 1.6, 0.05, |_, y: &[f64]| {
+                path.push(y[0]);
+                Ok::<(), ()>(())
+            })
+            .expect("integrates");
+        (path, stats)
+    };
+    let (reference, _) = run(&Integrator::dop853(1e-12, 1e-12), false);
+    let off = |path: &[f64]| {
+        path.iter()
+            .zip(&reference)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0f64, f64::max)
+    };
+    let (told, with) = run(&Integrator::radau5(1e-8, 1e-8), true);
+    let (blind, without) = run(&Integrator::radau5(1e-8, 1e-8), false);
+    eprintln!(
+        "told: {with:?}, {:.2e} m off; not told: {without:?}, {:.2e} m off; height {:.3} m",
+        off(&told),
+        off(&blind),
+        reference.last().unwrap()
+    );
+    // It left the floor and rose.
+    assert!(*reference.last().unwrap() > 0.1);
+    assert!(off(&told) <= 1e-6, "{:e} m", off(&told));
+    assert!(off(&told) <= 2.0 * off(&blind).max(1e-8));
+    assert!(
+        with.rejected < without.rejected,
+        "{with:?} against {without:?}"
+    );
 }

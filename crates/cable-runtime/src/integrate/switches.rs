@@ -17,8 +17,14 @@ use super::system::System;
 /// The gap, as a fraction of the step the event interrupted, that an Euler
 /// step crosses.
 const SLIVER: f64 = 1e-9;
-/// A retaken step ends this fraction short of the crossing it aims at.
-const SHORT: f64 = 1e-6;
+/// A retaken step ends this fraction short of the crossing it aims at. Not
+/// closer: a node arriving at 0.27 m/s (the mooring preset) stood 1 nm
+/// above the bed at the end of a 4 ms step retaken 1e-6 short, Newton's
+/// iterates crossed that, met the contact's damping and failed, and each
+/// failure halved the step (a touchdown's approach took five of them). A
+/// hundredth leaves the iterates a margin, for a step or two more of
+/// approach: 3 % fewer attempts on the preset, and 29 % fewer rejections.
+const SHORT: f64 = 1e-2;
 /// Steps spent closing in on one crossing before it is left to the error
 /// control.
 const MAX_APPROACH: u32 = 8;

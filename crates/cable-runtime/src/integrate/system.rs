@@ -59,6 +59,17 @@ pub trait System {
         true
     }
 
+    /// How many kink functions [`System::kink_values`] gives.
+    fn kinks(&self) -> usize {
+        0
+    }
+
+    /// The kink functions `σ_k(y)`: where one changes sign, `f` is
+    /// continuous but its derivative jumps (a grounded node's contact
+    /// pressure `k_b δ + c_b δ̇` reaching zero, where `max(0, ·)` cuts it).
+    /// NaN where there is no kink to meet (a node above the bed).
+    fn kink_values(&self, _y: &[f64], _sigma: &mut [f64]) {}
+
     /// How many switching functions `g_k(y)` [`System::switch_values`] gives.
     fn switches(&self) -> usize {
         0

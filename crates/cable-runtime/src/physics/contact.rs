@@ -247,6 +247,22 @@ pub fn planar_penetrations(p: &CableParams, q: &[f64], out: &mut [f64]) {
     }
 }
 
+/// Every node's contact pressure before `max(0, ·)` (NaN above the bed),
+/// node `j` at index `j − 1`: the kink functions of a run.
+pub fn planar_pressures(p: &CableParams, q: &[f64], qd: &[f64], out: &mut [f64]) {
+    let Some(bed) = &p.seabed else {
+        return;
+    };
+    let n = p.links.len();
+    let (mut s, mut c) = (vec![0.0; n + 1], vec![0.0; n + 1]);
+    for j in 1..=n {
+        (s[j], c[j]) = q[j].sin_cos();
+    }
+    PlanarChain::of(p).nodes(q, qd, &s, &c, |j, pos, v, _, _| {
+        out[j - 1] = bed.pressure(pos, v).unwrap_or(f64::NAN);
+    });
+}
+
 /// The power the seabed takes out of the planar model at `(q, q̇)` (0
 /// without one), with the caller's buffers for the angles' sines and
 /// cosines (`n + 1` each): the dissipated work's integrand, at every

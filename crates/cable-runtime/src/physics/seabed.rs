@@ -111,6 +111,19 @@ impl Seabed {
         ((-self.depth + gx * p[0] + gy * p[1]) - p[2]) / len
     }
 
+    /// The contact pressure before `max(0, ·)`, `k_b δ + c_b δ̇`, of a node
+    /// in the bed at `p` moving at `v`; `None` above it.
+    #[inline]
+    pub fn pressure(&self, p: [f64; 3], v: [f64; 3]) -> Option<f64> {
+        let delta = self.penetration(p);
+        if delta <= 0.0 {
+            return None;
+        }
+        let (nrm, _) = self.normal();
+        let vn = v[0] * nrm[0] + v[1] * nrm[1] + v[2] * nrm[2];
+        Some(self.stiffness * delta - self.damping * vn)
+    }
+
     /// The seabed's elevation under `(x, y)`.
     pub fn elevation(&self, x: f64, y: f64) -> f64 {
         -self.depth + self.slope[0] * x + self.slope[1] * y
