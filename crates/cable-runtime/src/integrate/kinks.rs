@@ -18,8 +18,9 @@ use super::system::System;
 
 /// Samples of the path before bisecting the first interval with a change.
 const SAMPLES: usize = 8;
-/// Bisections of that interval: the kink to 2⁻³⁰ of `h / 8`.
-const BISECTIONS: usize = 30;
+/// Bisections of that interval: the kink to 2⁻²⁰ of `h / 8`, within
+/// [`PAST`] of it for kinks no nearer the start than [`NEAREST`].
+const BISECTIONS: usize = 20;
 /// The retaken step ends this fraction of itself past the kink.
 pub(super) const PAST: f64 = 1e-3;
 /// Kinks closer than this fraction of the step to its start are left to the
@@ -68,17 +69,8 @@ impl Kinks {
             let hi = k as f64 / SAMPLES as f64;
             path(hi, &mut self.probe);
             system.kink_values(&self.probe, &mut self.at);
-            let mut first: Option<f64> = None;
-            for j in 0..m {
-                let (a, b) = (self.before[j], self.at[j]);
-                if !(a.is_finite() && b.is_finite()) || (a > 0.0) == (b > 0.0) {
-                    continue;
-                }
-                let theta = self.bisect(system, j, a > 0.0, (lo, hi), &mut path);
-                first = Some(first.map_or(theta, |f| f.min(theta)));
-            }
-            if first.is_some() {
-                return first;
+            if changed(&self.before, &self.at) {
+                return Some(self.bisect(system, (lo, hi), &mut path));
             }
             std::mem::swap(&mut self.before, &mut self.at);
             lo = hi;
@@ -86,13 +78,11 @@ impl Kinks {
         None
     }
 
-    /// The end of `(lo, hi)` past function `j`'s change of sign from
-    /// `positive`, narrowed by bisection.
+    /// The end of `(lo, hi)` past the first change of sign from `before`,
+    /// of whichever function, narrowed by bisection.
     fn bisect<S: System + ?Sized>(
         &mut self,
         system: &S,
-        j: usize,
-        positive: bool,
         (mut lo, mut hi): (f64, f64),
         path: &mut impl FnMut(f64, &mut [f64]),
     ) -> f64 {
@@ -100,15 +90,22 @@ impl Kinks {
             let mid = 0.5 * (lo + hi);
             path(mid, &mut self.probe);
             system.kink_values(&self.probe, &mut self.mid);
-            let v = self.mid[j];
-            if v.is_finite() && (v > 0.0) == positive {
-                lo = mid;
-            } else {
+            if changed(&self.before, &self.mid) {
                 hi = mid;
+            } else {
+                lo = mid;
             }
         }
         hi
     }
+}
+
+/// Whether a function finite at both ends changed sign between them.
+fn changed(before: &[f64], after: &[f64]) -> bool {
+    before
+        .iter()
+        .zip(after)
+        .any(|(&a, &b)| a.is_finite() && b.is_finite() && (a > 0.0) != (b > 0.0))
 }
 
 #[cfg(test)]

@@ -255,9 +255,7 @@ pub fn planar_pressures(p: &CableParams, q: &[f64], qd: &[f64], out: &mut [f64])
     };
     let n = p.links.len();
     let (mut s, mut c) = (vec![0.0; n + 1], vec![0.0; n + 1]);
-    for j in 1..=n {
-        (s[j], c[j]) = q[j].sin_cos();
-    }
+    crate::kernel::trig::sin_cos_slice(&q[1..=n], &mut s[1..], &mut c[1..]);
     PlanarChain::of(p).nodes(q, qd, &s, &c, |j, pos, v, _, _| {
         out[j - 1] = bed.pressure(pos, v).unwrap_or(f64::NAN);
     });

@@ -94,21 +94,32 @@ impl Seabed {
         Ok(())
     }
 
-    /// The unit normal out of the bed (up) and `|(−g_x, −g_y, 1)|`.
+    /// The unit normal out of the bed (up) and `|(−g_x, −g_y, 1)|`. A flat
+    /// bed's are exact without the square root and divisions, which a
+    /// contact sweep would otherwise pay at every node of every evaluation.
     #[inline]
     fn normal(&self) -> ([f64; 3], f64) {
         let [gx, gy] = self.slope;
+        if gx == 0.0 && gy == 0.0 {
+            return ([-gx, -gy, 1.0], 1.0);
+        }
         let len = (1.0 + gx * gx + gy * gy).sqrt();
         ([-gx / len, -gy / len, 1.0 / len], len)
+    }
+
+    /// `δ |(−g_x, −g_y, 1)|`: the penetration's sign without its division.
+    #[inline]
+    fn depth_below(&self, p: [f64; 3]) -> f64 {
+        let [gx, gy] = self.slope;
+        (-self.depth + gx * p[0] + gy * p[1]) - p[2]
     }
 
     /// The penetration `δ` of a point below the plane, measured normal to it
     /// (negative above).
     #[inline]
     pub fn penetration(&self, p: [f64; 3]) -> f64 {
-        let [gx, gy] = self.slope;
         let (_, len) = self.normal();
-        ((-self.depth + gx * p[0] + gy * p[1]) - p[2]) / len
+        self.depth_below(p) / len
     }
 
     /// The contact pressure before `max(0, ·)`, `k_b δ + c_b δ̇`, of a node
@@ -134,8 +145,20 @@ impl Seabed {
     /// `max(0, k_b δ + c_b δ̇) a` along the normal, never pulling, and the
     /// friction `−μ N v_s / √(|v_s|² + v_ε²)` on the velocity in the bed's
     /// plane, with `μ_axial` along the tangent's projection and `μ` across it.
-    #[inline]
+    ///
+    /// The test for a node above the bed is inlined into the caller's sweep:
+    /// most nodes of a line are off the bed, and a call that only returned
+    /// nothing for them was most of the sweep's time.
+    #[inline(always)]
     pub fn contact(&self, p: [f64; 3], v: [f64; 3], area: f64, tangent: [f64; 3]) -> Contact {
+        if self.depth_below(p) <= 0.0 {
+            return Contact::default();
+        }
+        self.contact_in_bed(p, v, area, tangent)
+    }
+
+    /// [`Seabed::contact`] for a node at or below the bed's plane.
+    fn contact_in_bed(&self, p: [f64; 3], v: [f64; 3], area: f64, tangent: [f64; 3]) -> Contact {
         let delta = self.penetration(p);
         if delta <= 0.0 {
             return Contact::default();
