@@ -145,3 +145,52 @@ fn the_kink_functions_are_the_grounded_nodes_pressures() {
         assert!(grounded >= 5 && grounded < n, "{grounded} of {n} grounded");
     }
 }
+
+/// The 3D run's switching and kink functions are the planar run's on the
+/// same line in the `x–z` plane: each node's penetration, and its pressure
+/// before `max(0, ·)` (NaN above the bed), to rounding.
+#[test]
+fn the_3d_contact_functions_are_the_planar_ones_in_the_plane() {
+    use cable_runtime::physics::contact::{planar_penetrations, planar_pressures};
+    use cable_runtime::space::{from_planar, node_contact};
+    let mut rng = Rng::new(13);
+    for _ in 0..5 {
+        let (p, q, qd) = on_the_bed(30, &mut rng);
+        let n = p.n();
+        let (mut d2, mut s2) = (vec![0.0; n], vec![0.0; n]);
+        planar_penetrations(&p, &q, &mut d2);
+        planar_pressures(&p, &q, &qd, &mut s2);
+        let (q3, qd3) = from_planar(&q, &qd);
+        let (mut d3, mut s3) = (vec![0.0; n], vec![0.0; n]);
+        node_contact(&p, &q3, Some(&qd3), &mut d3, &mut s3);
+        let bed = p.seabed.unwrap();
+        let mut grounded = 0;
+        for j in 0..n {
+            assert!(
+                (d3[j] - d2[j]).abs() <= 1e-12,
+                "node {}: δ {} against {}",
+                j + 1,
+                d3[j],
+                d2[j]
+            );
+            if s2[j].is_nan() {
+                assert!(s3[j].is_nan(), "node {}: {} above the bed", j + 1, s3[j]);
+                continue;
+            }
+            grounded += 1;
+            let scale = bed.stiffness * d2[j].abs() + bed.damping * 1e-2;
+            assert!(
+                (s3[j] - s2[j]).abs() <= 1e-9 * scale,
+                "node {}: {} against {}",
+                j + 1,
+                s3[j],
+                s2[j]
+            );
+        }
+        // Without rates only the penetrations are formed.
+        let mut d0 = vec![0.0; n];
+        node_contact(&p, &q3, None, &mut d0, &mut []);
+        assert_eq!(d0, d3);
+        assert!(grounded >= 5, "{grounded} grounded");
+    }
+}

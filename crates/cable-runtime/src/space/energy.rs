@@ -72,6 +72,38 @@ pub fn energy(p: &CableParams, q: &[f64], qd: &[f64]) -> Energy {
     Energy { kinetic, potential }
 }
 
+/// Every node's penetration `δ_j` into the seabed (negative above), node `j`
+/// at index `j − 1`, and with `qd` given its contact pressure before
+/// `max(0, ·)`, `k_b δ + c_b δ̇` (NaN above the bed), into `pressure`: the
+/// switching and kink functions of a 3D run. Nothing without a seabed.
+pub fn node_contact(
+    p: &CableParams,
+    q: &[f64],
+    qd: Option<&[f64]>,
+    penetration: &mut [f64],
+    pressure: &mut [f64],
+) {
+    let Some(bed) = &p.seabed else {
+        return;
+    };
+    let zero = [0.0; 3];
+    let (mut pos, mut v) = (at(q, 0), qd.map_or(zero, |qd| at(qd, 0)));
+    for (j, link) in p.links.iter().enumerate() {
+        let (e, u) = match qd {
+            Some(qd) => direction(q, qd, j + 1),
+            None => (near_unit(at(q, j + 1)), zero),
+        };
+        pos = axpy(pos, link.length, e);
+        v = axpy(v, link.length, u);
+        if let Some(d) = penetration.get_mut(j) {
+            *d = bed.penetration(pos);
+        }
+        if let Some(s) = pressure.get_mut(j) {
+            *s = bed.pressure(pos, v).unwrap_or(f64::NAN);
+        }
+    }
+}
+
 /// The seabed's contact energy and the power contact and friction take out,
 /// summed over the nodes (zeros without a seabed).
 fn seabed_sweep(p: &CableParams, q: &[f64], qd: &[f64]) -> (f64, f64) {

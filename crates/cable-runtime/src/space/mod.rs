@@ -26,7 +26,7 @@ pub(crate) mod vec3;
 pub use crate::physics::contact::node_areas as coefficients_node_areas;
 pub use coefficients::Coefficients3;
 pub use dynamic::DynamicCable3;
-pub use energy::{dissipated_power, energy, node_positions};
+pub use energy::{dissipated_power, energy, node_contact, node_positions};
 pub use simulate::{Dissipating3, run, run_counted};
 
 use crate::model::params::{CableParams, ParamError};

@@ -74,6 +74,27 @@ impl<M: SpatialCable + ?Sized> System for Dissipating3<'_, M> {
         self.model.params().seabed.is_none()
     }
 
+    /// The nodes' penetrations into the seabed, if there is one.
+    fn switches(&self) -> usize {
+        let p = self.model.params();
+        if p.seabed.is_some() { p.n() } else { 0 }
+    }
+
+    fn switch_values(&self, y: &[f64], g: &mut [f64]) {
+        let p = self.model.params();
+        super::energy::node_contact(p, &y[..self.len], None, g, &mut []);
+    }
+
+    fn kinks(&self) -> usize {
+        self.switches()
+    }
+
+    fn kink_values(&self, y: &[f64], sigma: &mut [f64]) {
+        let d = self.len;
+        let p = self.model.params();
+        super::energy::node_contact(p, &y[..d], Some(&y[d..2 * d]), &mut [], sigma);
+    }
+
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
         let d = self.len;
         let (q, rest) = y.split_at(d);
