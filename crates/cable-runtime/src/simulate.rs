@@ -135,8 +135,7 @@ impl<M: CableModel + ?Sized> System for Dissipating<'_, M> {
     }
 
     fn kinks(&self) -> usize {
-        let p = self.model.params();
-        if p.seabed.is_some() { p.n() } else { 0 }
+        self.switches()
     }
 
     fn kink_values(&self, y: &[f64], sigma: &mut [f64]) {

@@ -27,10 +27,10 @@ pub(super) const PAST: f64 = 1e-3;
 /// step control: the start is on the kink itself.
 pub(super) const NEAREST: f64 = 1e-3;
 
-/// The kink functions at the step's start and along its path.
+/// The kink functions along a step's path: at the last sample, at the
+/// next, and at a bisection's midpoint.
 #[derive(Debug, Default)]
 pub(super) struct Kinks {
-    start: Vec<f64>,
     before: Vec<f64>,
     at: Vec<f64>,
     mid: Vec<f64>,
@@ -53,17 +53,11 @@ impl Kinks {
         if m == 0 {
             return None;
         }
-        for v in [
-            &mut self.start,
-            &mut self.before,
-            &mut self.at,
-            &mut self.mid,
-        ] {
+        for v in [&mut self.before, &mut self.at, &mut self.mid] {
             v.resize(m, 0.0);
         }
         self.probe.resize(y.len(), 0.0);
-        system.kink_values(y, &mut self.start);
-        self.before.copy_from_slice(&self.start);
+        system.kink_values(y, &mut self.before);
         let mut lo = 0.0;
         for k in 1..=SAMPLES {
             let hi = k as f64 / SAMPLES as f64;

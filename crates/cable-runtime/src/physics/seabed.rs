@@ -127,12 +127,17 @@ impl Seabed {
     #[inline]
     pub fn pressure(&self, p: [f64; 3], v: [f64; 3]) -> Option<f64> {
         let delta = self.penetration(p);
-        if delta <= 0.0 {
-            return None;
-        }
+        (delta > 0.0).then(|| self.normal_pressure(delta, v).2)
+    }
+
+    /// The normal `n`, the velocity along it `v·n` and the pressure before
+    /// `max(0, ·)`, `k_b δ − c_b v·n`, at penetration `δ`: the contact's
+    /// law, its derivatives and its kink functions all start from these.
+    #[inline]
+    fn normal_pressure(&self, delta: f64, v: [f64; 3]) -> ([f64; 3], f64, f64) {
         let (nrm, _) = self.normal();
         let vn = v[0] * nrm[0] + v[1] * nrm[1] + v[2] * nrm[2];
-        Some(self.stiffness * delta - self.damping * vn)
+        (nrm, vn, self.stiffness * delta - self.damping * vn)
     }
 
     /// The seabed's elevation under `(x, y)`.
@@ -163,10 +168,9 @@ impl Seabed {
         if delta <= 0.0 {
             return Contact::default();
         }
-        let (nrm, _) = self.normal();
-        let vn = v[0] * nrm[0] + v[1] * nrm[1] + v[2] * nrm[2];
+        let (nrm, vn, pressure) = self.normal_pressure(delta, v);
         let rate = -vn;
-        let pressure = (self.stiffness * delta + self.damping * rate).max(0.0);
+        let pressure = pressure.max(0.0);
         let normal_force = pressure * area;
         let spring = 0.5 * self.stiffness * area * delta * delta;
         // Normal part of the dissipation: (N − k δ a) δ̇.
@@ -226,9 +230,7 @@ impl Seabed {
         if delta < 0.0 {
             return out;
         }
-        let (nrm, _) = self.normal();
-        let vn = v[0] * nrm[0] + v[1] * nrm[1] + v[2] * nrm[2];
-        let pressure = self.stiffness * delta - self.damping * vn;
+        let (nrm, vn, pressure) = self.normal_pressure(delta, v);
         if pressure < 0.0 {
             return out;
         }

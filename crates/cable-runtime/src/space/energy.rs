@@ -72,6 +72,38 @@ pub fn energy(p: &CableParams, q: &[f64], qd: &[f64]) -> Energy {
     Energy { kinetic, potential }
 }
 
+/// Walks the nodes `P_1..P_n` from the hang-off, calling `each(j, P, Ṗ,
+/// tangent)` for node `j + 1`: its position and velocity from the
+/// directions as the equations see them, and its tangent `e_j + e_{j+1}`
+/// (`e_n` alone at the end). Without `qd`, velocities are zero.
+fn each_node(
+    p: &CableParams,
+    q: &[f64],
+    qd: Option<&[f64]>,
+    mut each: impl FnMut(usize, V3, V3, V3),
+) {
+    let zero = [0.0; 3];
+    let dir = |i: usize| match qd {
+        Some(qd) => direction(q, qd, i),
+        None => (near_unit(at(q, i)), zero),
+    };
+    let n = p.n();
+    let (mut pos, mut v) = (at(q, 0), qd.map_or(zero, |qd| at(qd, 0)));
+    let mut here = dir(1);
+    for (j, link) in p.links.iter().enumerate() {
+        let (e, u) = here;
+        pos = axpy(pos, link.length, e);
+        v = axpy(v, link.length, u);
+        let tangent = if j + 1 < n {
+            here = dir(j + 2);
+            super::vec3::add(e, here.0)
+        } else {
+            e
+        };
+        each(j, pos, v, tangent);
+    }
+}
+
 /// Every node's penetration `δ_j` into the seabed (negative above), node `j`
 /// at index `j − 1`, and with `qd` given its contact pressure before
 /// `max(0, ·)`, `k_b δ + c_b δ̇` (NaN above the bed), into `pressure`: the
@@ -86,22 +118,14 @@ pub fn node_contact(
     let Some(bed) = &p.seabed else {
         return;
     };
-    let zero = [0.0; 3];
-    let (mut pos, mut v) = (at(q, 0), qd.map_or(zero, |qd| at(qd, 0)));
-    for (j, link) in p.links.iter().enumerate() {
-        let (e, u) = match qd {
-            Some(qd) => direction(q, qd, j + 1),
-            None => (near_unit(at(q, j + 1)), zero),
-        };
-        pos = axpy(pos, link.length, e);
-        v = axpy(v, link.length, u);
+    each_node(p, q, qd, |j, pos, v, _| {
         if let Some(d) = penetration.get_mut(j) {
             *d = bed.penetration(pos);
         }
         if let Some(s) = pressure.get_mut(j) {
             *s = bed.pressure(pos, v).unwrap_or(f64::NAN);
         }
-    }
+    });
 }
 
 /// The seabed's contact energy and the power contact and friction take out,
@@ -110,27 +134,14 @@ fn seabed_sweep(p: &CableParams, q: &[f64], qd: &[f64]) -> (f64, f64) {
     let Some(bed) = &p.seabed else {
         return (0.0, 0.0);
     };
-    let n = p.n();
     let end_area = bed.end_area;
-    let (mut pos, mut v) = (at(q, 0), at(qd, 0));
     let (mut energy, mut power) = (0.0, 0.0);
-    let mut here = direction(q, qd, 1);
-    for (j, link) in p.links.iter().enumerate() {
-        let (e, u) = here;
-        pos = axpy(pos, link.length, e);
-        v = axpy(v, link.length, u);
-        // The node's tangent from its two links, `e_n` alone at the end.
-        let tangent = if j + 1 < n {
-            here = direction(q, qd, j + 2);
-            super::vec3::add(e, here.0)
-        } else {
-            e
-        };
+    each_node(p, q, Some(qd), |j, pos, v, tangent| {
         let area = crate::physics::contact::node_area(&p.links, j + 1, end_area);
         let c = bed.contact(pos, v, area, tangent);
         energy += c.energy;
         power += c.dissipated;
-    }
+    });
     (energy, power)
 }
 
