@@ -273,6 +273,39 @@ fn moored(n: usize, length: f64, h: f64, stiffness: f64) -> cable_runtime::Cable
     p
 }
 
+/// A stiffer bed puts the residual's rounding floor above the default
+/// tolerance: at 3e8 Pa/m a node's spring is 2.4e7 N/m, and the last bit of
+/// a 100 m position moves its force by ~1e-6 N. The solve stops at that
+/// floor, measured at its best point, instead of failing (it failed at 1e8
+/// and 3e8 Pa/m on `mooring-seabed`'s line with 60 links). The tensions
+/// agree with the default bed's within 1e-4: the penetration, 0.35 mm at
+/// 3e6 Pa/m and 100× less at 3e8, moves the line by less than that
+/// fraction of its 100 m depth.
+#[test]
+fn statics_on_a_stiff_bed_stop_at_the_residual_s_rounding_floor() {
+    use cable_runtime::analysis::statics;
+    let tensions = |stiffness: f64| {
+        let mut p = moored(60, 240.0, 100.0, 104.7);
+        p.seabed.as_mut().unwrap().stiffness = stiffness;
+        let eq = statics::solve(&p, 0.0, Some([200.0, -100.0]))
+            .unwrap_or_else(|e| panic!("{stiffness:e} Pa/m: {e}"));
+        (eq.tensions.top_tension(), eq.anchor_tension().unwrap())
+    };
+    let (top, anchor) = tensions(3e6);
+    for stiffness in [3e7, 1e8, 3e8, 1e9] {
+        let (t, a) = tensions(stiffness);
+        eprintln!("{stiffness:e} Pa/m: top {t:.4} N, anchor {a:.4} N (3e6: {top:.4}, {anchor:.4})");
+        assert!(
+            (t / top - 1.0).abs() < 1e-4,
+            "{stiffness:e}: top {t} against {top}"
+        );
+        assert!(
+            (a / anchor - 1.0).abs() < 1e-4,
+            "{stiffness:e}: anchor {a} against {anchor}"
+        );
+    }
+}
+
 /// `cable static`'s solver with a seabed against the inextensible catenary
 /// with touchdown (MODEL3D.md; no joint springs, platform held, μ = 0): with
 /// `H` the horizontal tension, the suspended length is `L_s = √(h² + 2hH/w)`,

@@ -485,6 +485,13 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
                  and tensions.csv are in the world frame)"
             )
         }
+        // In the plane too the shape is solved from the hang-off's start:
+        // printing that frame's y = 0 as the platform's would hide y(0).
+        Ok(Some((p0, _))) => report!(
+            "  platform held at its prescribed y(0) = {:.6} m (down), from which the anchor \
+             above, shape.csv, tensions.csv and static.json's geometry are measured",
+            tidy(-p0[2])
+        ),
         _ => report!(
             "  platform y = {:.6} m ({})",
             eq.q[0],

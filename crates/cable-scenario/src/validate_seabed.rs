@@ -124,10 +124,16 @@ impl Scenario {
             c.fail("initial.shape", message);
         }
         // The static shape's touchdown is solved for; where the anchor is
-        // held is known without a solve.
+        // held is known without a solve. `initial.anchor` is measured from
+        // the hang-off's start, where a prescribed motion moves the shape
+        // (`Scenario::planar_params`): in 2D as in 3D, the bed is compared
+        // with the anchor where the run holds it.
         let anchor = match self.dimensions {
             3 => self.anchor_3d(),
-            _ => self.anchor().map(|[x, z]| [x, 0.0, z]),
+            _ => self.anchor().map(|[x, z]| match self.prescribed_start() {
+                Ok(Some((p0, _))) => [x + p0[0], 0.0, z + p0[2]],
+                _ => [x, 0.0, z],
+            }),
         };
         if let (true, true, Some(a)) = (depth, slope_ok, anchor) {
             let bed = bed.seabed(None);

@@ -443,3 +443,28 @@ fn the_file_names_the_start_s_fields_at_their_tables() {
     let initial = text.lines().position(|l| l == "[initial]").unwrap() + 1;
     assert_eq!(e.diagnostics()[0].line, Some(initial), "{e}");
 }
+
+/// Under a prescribed heave the static shape, anchor and all, is moved to
+/// the hang-off's start (the JONSWAP heave starts 0.42 m down), so the
+/// anchor is checked against the bed where the run holds it, in 2D as in
+/// 3D. The planar check compared `initial.anchor` itself with the bed: it
+/// passed an anchor given on the bed, which the run then held 0.42 m inside
+/// it (a 50 kN static anchor force), and refused the one the note suggests.
+#[test]
+fn under_a_prescribed_heave_the_anchor_is_checked_where_the_run_holds_it() {
+    let mut s = preset("mooring-seabed-3d");
+    s.initial.shape = Shape::Static;
+    s.initial.angles.clear();
+    s.platform.sway = None;
+    let (p0, _) = s.prescribed_start().unwrap().unwrap();
+    assert!(p0[2] < -0.4, "the heave starts the hang-off down: {p0:?}");
+    for dimensions in [2, 3] {
+        s.dimensions = dimensions;
+        s.initial.anchor = Some([200.0, -100.0]);
+        assert_eq!(fields(&s), ["initial.anchor"], "{dimensions}D");
+        let m = &messages(&s, "initial.anchor")[0];
+        assert!(m.contains("below the seabed"), "{dimensions}D: {m}");
+        s.initial.anchor = Some([200.0, -100.0 - p0[2]]);
+        assert!(fields(&s).is_empty(), "{dimensions}D: {:?}", fields(&s));
+    }
+}

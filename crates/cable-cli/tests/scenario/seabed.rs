@@ -270,3 +270,51 @@ fn a_free_end_on_a_bed_sloping_across_its_plane_is_told_the_downhill_heading() {
     assert!(last[1].abs() < 1e-9 && last[2] > 100.0, "{csv}");
     assert!((last[3] - (-100.0 - 0.1 * last[2])).abs() < 0.01, "{csv}");
 }
+
+/// The planar model under a prescribed heave solves its static shape from
+/// the hang-off's start (the preset's JONSWAP heave starts it 0.4175 m
+/// down), and `initial.anchor` is measured from there, as in 3D. An anchor
+/// given on the bed itself lies that far inside it where the run holds it:
+/// `cable check` refuses it, naming the anchor that puts the end on the
+/// bed, and with that one `cable static` says from where the shape is
+/// measured instead of printing that frame's `y = 0` as the platform's.
+/// Before, the planar check passed the buried anchor, and the static solve
+/// returned the bed's 50 kN push on it as the anchor tension.
+#[test]
+fn a_planar_prescribed_heave_measures_the_static_anchor_from_its_start() {
+    let toml = set(
+        &preset("mooring-seabed-3d"),
+        "dimensions = ",
+        "dimensions = 2",
+    );
+    let toml = set(&toml, "sway = ", "");
+    let toml = set(
+        &toml,
+        "shape = ",
+        "shape = \"static\"\nanchor = [200.0, -100.0]",
+    );
+    let start = toml.find("angles = [").unwrap();
+    let end = start + toml[start..].find("]\n").unwrap() + 2;
+    let toml = format!("{}{}", &toml[..start], &toml[end..]);
+    let stderr = rejected("prescribed-2d", &toml, "initial.anchor");
+    assert!(
+        stderr.contains("0.417505 m below the seabed")
+            && stderr.contains("`anchor = [200, -99.58249521602106]`"),
+        "{stderr}"
+    );
+    let toml = set(&toml, "anchor = ", "anchor = [200.0, -99.58249521602106]");
+    let (_dir, _file, _shape, run) = solved("prescribed-2d", &toml);
+    let said = text(&run.stdout);
+    assert!(
+        said.contains("prescribed y(0) = 0.417505 m (down), from which the anchor above")
+            && !said.contains("platform y ="),
+        "{said}"
+    );
+    let anchor: f64 = said
+        .split("anchor tension ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("{said}"));
+    assert!(anchor < 5e3, "the bed pushes on a buried anchor: {said}");
+}

@@ -5,10 +5,55 @@ use nalgebra::{DMatrix, DVector};
 
 use super::types::Options;
 
-/// How far above the tolerance a stalled solve may stop: the rounding of
-/// the residual itself (a seabed's 2.4e5 N/m node springs under positions of
+/// How far above the tolerance, or above the residual's rounding floor
+/// ([`rounding_floor`]), a stalled solve may stop: the rounding of the
+/// residual itself (a seabed's 2.4e5 N/m node springs under positions of
 /// 100 m and more) reaches 1e-11 near a slack touchdown at 100–200 links.
 pub(super) const FLOOR: f64 = 4.0;
+
+/// The scaled residual's rounding floor at `z`, where it is `rs`: how much
+/// it moves when every unknown moves by its last bit (two sign patterns).
+/// No solve can resolve the residual below this, since `z` itself cannot
+/// come closer; it grows with the bed's stiffness (3e8 Pa/m puts it near
+/// 1e-11, the default tolerance, at 60 links).
+pub(super) fn rounding_floor(
+    z: &[f64],
+    rs: &[f64],
+    residual: impl Fn(&[f64]) -> (Vec<f64>, Vec<f64>),
+) -> f64 {
+    (0..2)
+        .map(|k| {
+            let trial: Vec<f64> = z
+                .iter()
+                .enumerate()
+                .map(|(i, &v)| {
+                    let sign = if (i + k) % 2 == 0 { 1.0 } else { -1.0 };
+                    v + sign * f64::EPSILON * v.abs()
+                })
+                .collect();
+            let (_, moved) = residual(&trial);
+            moved
+                .iter()
+                .zip(rs)
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Whether a stalled solve's `best` residual, at `best_z`, is at its
+/// rounding floor: within [`FLOOR`] of the tolerance, or of the floor.
+pub(super) fn at_floor(
+    best: f64,
+    best_z: &[f64],
+    tolerance: f64,
+    residual: impl Fn(&[f64]) -> (Vec<f64>, Vec<f64>),
+) -> bool {
+    if best <= FLOOR * tolerance {
+        return true;
+    }
+    let (_, rs) = residual(best_z);
+    best <= FLOOR * rounding_floor(best_z, &rs, residual)
+}
 
 /// A converged Newton solve.
 #[derive(Debug, Clone, PartialEq)]
@@ -69,10 +114,11 @@ pub(super) fn solve(
     let (mut r, mut rs) = residual(&z);
     let mut best = f64::INFINITY;
     let mut best_z = z.clone();
-    // Within FLOOR of the tolerance, a solve that can no longer descend has
-    // reached the residual's rounding floor: it is converged.
+    // A solve that can no longer descend, within FLOOR of the tolerance or
+    // of the residual's rounding floor, has reached that floor: it is
+    // converged.
     let floor = |best: f64, best_z: Vec<f64>, iterations: usize, e: NewtonError| {
-        if best <= FLOOR * o.tolerance {
+        if at_floor(best, &best_z, o.tolerance, &residual) {
             Ok(Converged {
                 z: best_z,
                 iterations,

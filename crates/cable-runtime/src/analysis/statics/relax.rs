@@ -10,14 +10,15 @@
 
 use nalgebra::DVector;
 
-use super::newton::{Converged, FLOOR, NewtonError, inf_norm};
+use super::newton::{Converged, NewtonError, at_floor, inf_norm};
 use super::problem::Problem;
 use super::types::{Options, Stage};
 
 /// Iterations before giving up.
 const MAX_ITERATIONS: usize = 4000;
 /// Iterations without a new best residual after which a solve within
-/// [`FLOOR`] of the tolerance has reached the residual's rounding.
+/// [`FLOOR`] of the tolerance, or of the residual's rounding floor, has
+/// reached that floor.
 const STALL: usize = 50;
 /// The pseudo-time's inverse at the start, in the residual's scale: the
 /// first step turns a link by about its scaled moment.
@@ -71,7 +72,12 @@ impl Problem<'_> {
             if norm <= o.tolerance {
                 return Ok(Converged { z, iterations: it });
             }
-            if it - best_at >= STALL && best <= FLOOR * o.tolerance {
+            // Checked once per STALL iterations without a new best: the
+            // floor costs three residuals.
+            if it - best_at >= STALL
+                && (it - best_at) % STALL == 0
+                && at_floor(best, &best_z, o.tolerance, |z| self.residual(z, stage))
+            {
                 return Ok(Converged {
                     z: best_z,
                     iterations: it,
