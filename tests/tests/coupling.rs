@@ -580,3 +580,49 @@ fn an_unsolvable_initial_shape_is_named_as_such() {
         "{message}"
     );
 }
+
+/// A violent step onto the bed: `mooring-seabed`'s line from its static
+/// shape, its hang-off dropped 0.41 m in 0.1 s from rest to rest (on the
+/// cubic, up to ~250 m/s²). Radau5 came to a grounded node at rest a hair
+/// above the bed, which only its acceleration brings down: the linear
+/// prediction never put it within a sliver, the approach was given up after
+/// its eight steps, and the next attempt found the same crossing and began
+/// another, for ever (a Python `Coupled.step` ran for hours). Given up, an
+/// approach now leaves the crossing to the error control until a step is
+/// accepted. The step returns, with the force DOPRI5's run of it gives to
+/// 1e-4 (both at 1e-7, against a force that changes by 10 kN in the step).
+#[test]
+fn a_violent_step_onto_the_bed_returns() {
+    let mut s = cable_scenario::Scenario::preset("mooring-seabed").unwrap();
+    s.initial.shape = cable_scenario::schema::Shape::Static;
+    s.initial.angles.clear();
+    s.initial.anchor = Some([200.0, -100.0]);
+    let params = s.params().unwrap();
+    let (q, qd) = s.initial_state().unwrap();
+    let step = |integrator: Integrator| {
+        let mut c = Coupled::planar(&params, integrator, &q, &qd).unwrap();
+        let at_rest = c.force();
+        let f = c
+            .step(0.0, 0.1, &[0.0, 0.6], &[0.0, 0.0], &[0.0, 0.0])
+            .unwrap_or_else(|e| panic!("{e}"));
+        (at_rest, f)
+    };
+    // A cap far above what the step takes, so that a loop fails, not hangs.
+    let capped = |i: cable_runtime::integrate::Adaptive| i.with_max_steps(100_000);
+    let base = cable_runtime::integrate::Adaptive::new(1e-7, 1e-7);
+    let (at_rest, radau) = step(Integrator::Radau5(capped(base)));
+    let (_, dopri) = step(Integrator::Dopri5(capped(base)));
+    eprintln!("at rest {at_rest:?}, after the drop: Radau5 {radau:?}, DOPRI5 {dopri:?}");
+    let size = dopri.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let moved = (0..2).fold(0.0f64, |m, k| m.max((dopri[k] - at_rest[k]).abs()));
+    assert!(
+        moved > 1e3,
+        "the drop moves the force: {at_rest:?} to {dopri:?}"
+    );
+    for k in 0..2 {
+        assert!(
+            (radau[k] - dopri[k]).abs() <= 1e-4 * size,
+            "{radau:?} against {dopri:?}"
+        );
+    }
+}

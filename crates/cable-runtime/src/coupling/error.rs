@@ -10,11 +10,12 @@ pub enum CouplingError {
     #[error("t must be finite, got {0}")]
     BadTime(f64),
     /// `dt` is not positive and finite, or too small against `t` for the
-    /// integrators to resolve ([`super::STEP_ULPS`] ulps of `t`).
+    /// integrators to resolve ([`super::STEP_ULPS`] ulps of `t`, or of 1 s
+    /// before `t` = 1 s: [`super::shortest_step`]).
     #[error(
-        "dt must be positive and finite, and longer than {} ulps of t = {t} ({:e} s), got {dt}",
+        "dt must be positive and finite, and longer than {} ulps of t = {t} (of 1 s while |t| < 1 s): {:e} s, got {dt}",
         super::STEP_ULPS,
-        super::STEP_ULPS * f64::EPSILON * t.abs()
+        super::shortest_step(*t)
     )]
     BadStep {
         /// The step given.

@@ -232,7 +232,7 @@ impl Coupled {
         }
         // The integrators give up on a step below 16 ulps of the time: a
         // `dt` they cannot resolve is the caller's argument, not a failed step.
-        if !(dt.is_finite() && dt > STEP_ULPS * f64::EPSILON * t.abs()) || t + dt <= t {
+        if !(dt.is_finite() && dt > shortest_step(t)) || t + dt <= t {
             return Err(CouplingError::BadStep { dt, t });
         }
         let pos = self.kinematics("pos", pos)?;
@@ -493,6 +493,14 @@ pub const TIME_ULPS: f64 = 4.0;
 /// integrators stop at a step below 16 ulps of the time, and the margin
 /// keeps their last, shortened, step above that.
 pub const STEP_ULPS: f64 = 64.0;
+
+/// The shortest `dt` [`Coupled::step`] takes from `t`: [`STEP_ULPS`] ulps of
+/// `t`, and of 1 s while `|t| < 1 s`. Near `t = 0` ulps of `t` vanish, and
+/// a `dt` of 1e-300 s passed, to overflow the hang-off's cubic (its
+/// coefficients divide by `dt³`) into a failed integration.
+pub fn shortest_step(t: f64) -> f64 {
+    STEP_ULPS * f64::EPSILON * t.abs().max(1.0)
+}
 
 /// Whether `a` and `b` are the same time to rounding: within
 /// [`TIME_ULPS`] `· f64::EPSILON · max(|a|, |b|)` of each other.

@@ -79,6 +79,35 @@ fn a_step_too_short_for_its_time_is_a_bad_argument() {
     assert!(c.time() > 1e4);
 }
 
+/// At `t = 0` ulps of `t` are zero: below 1 s the shortest step is that of
+/// 1 s, so a `dt` of 1e-300 s is refused as the argument it is, where it
+/// overflowed the hang-off's cubic into a failed integration.
+#[test]
+fn a_step_too_short_at_the_start_is_a_bad_argument() {
+    let n = 4;
+    let q0 = vec![0.0; n + 1];
+    let mut c = Coupled::planar(
+        &CableParams::paper(n, End::Free),
+        Integrator::dopri5(1e-8, 1e-8),
+        &q0,
+        &q0,
+    )
+    .expect("a valid stepper");
+    let z = [0.0; 2];
+    for dt in [1e-300, 1e-20, 0.5 * shortest_step(0.0)] {
+        let err = c.step(0.0, dt, &z, &z, &z).expect_err("too short");
+        assert!(
+            matches!(err, CouplingError::BadStep { .. }),
+            "{dt:e}: {err}"
+        );
+        assert!(err.to_string().contains("of 1 s while |t| < 1 s"), "{err}");
+    }
+    assert_eq!(c.time(), 0.0, "a refused step leaves the cable as it was");
+    c.step(0.0, 2.0 * shortest_step(0.0), &z, &z, &z)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(c.time() > 0.0);
+}
+
 /// A repeat's `t` is matched to rounding too.
 #[test]
 fn a_repeat_from_the_last_start_to_rounding_repeats() {

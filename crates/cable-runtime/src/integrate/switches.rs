@@ -39,6 +39,13 @@ pub(super) struct Switches {
     probe: Vec<f64>,
     /// Steps taken towards the crossing being approached (0: none).
     approach: u32,
+    /// An approach was given up after [`MAX_APPROACH`] steps: until a step
+    /// is accepted, the error control alone sets the steps, and crossings
+    /// are stepped across. (Without it the next attempt found the same
+    /// crossing again and began a new approach, for ever: a node at rest a
+    /// hair above the bed, which only its acceleration brings down, is never
+    /// within a sliver by the linear prediction.)
+    abandoned: bool,
     /// The step the crossing interrupted, to resume with on the other side.
     h_resume: f64,
 }
@@ -65,6 +72,7 @@ impl Switches {
             behind_g: vec![0.0; m],
             probe: vec![0.0; y.len()],
             approach: 0,
+            abandoned: false,
             h_resume: 0.0,
         };
         system.switch_values(y, &mut sw.g0);
@@ -82,6 +90,9 @@ impl Switches {
         f0: &[f64],
         h: f64,
     ) -> Before {
+        if self.abandoned {
+            return Before::Step(h);
+        }
         if self.approach == 0 {
             self.h_resume = h;
         }
@@ -125,6 +136,7 @@ impl Switches {
         // from the step the crossing interrupted.
         if self.approach >= MAX_APPROACH {
             self.approach = 0;
+            self.abandoned = true;
             return Before::Step(h.max(self.h_resume));
         }
         self.approach += 1;
@@ -153,7 +165,7 @@ impl Switches {
         mut dense: impl FnMut(f64, &mut [f64]),
     ) -> Option<f64> {
         system.switch_values(y_new, &mut self.g1);
-        if !dense_ok || self.approach >= MAX_APPROACH {
+        if !dense_ok || self.abandoned {
             return None;
         }
         let mut first = f64::INFINITY;
@@ -205,6 +217,7 @@ impl Switches {
     /// The step ending at `y_new` was accepted.
     pub(super) fn accept(&mut self) {
         std::mem::swap(&mut self.g0, &mut self.g1);
+        self.abandoned = false;
     }
 
     /// The state changed outside a step (the Euler sliver).
