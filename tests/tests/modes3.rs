@@ -161,15 +161,10 @@ fn a_3d_equilibrium_that_buckles_out_of_its_plane_is_unstable() {
         .expect("a prescribed heave");
     three.initial.shape = cable_scenario::Shape::Static;
     three.initial.angles.clear();
-    // In 3D the anchor is measured from the hang-off's start.
+    // The anchor is measured from the hang-off's start, in 2D as in 3D.
     let stable_at = |s: &Scenario, x: f64| {
         let mut s = s.clone();
-        let z = if s.dimensions == 3 {
-            -100.0 - z0
-        } else {
-            -100.0
-        };
-        s.initial.anchor = Some([x, z]);
+        s.initial.anchor = Some([x, -100.0 - z0]);
         s.validate().unwrap();
         let eq = s.equilibrium().unwrap();
         let p = s.planar_params().unwrap();
@@ -187,4 +182,40 @@ fn a_3d_equilibrium_that_buckles_out_of_its_plane_is_unstable() {
     two.platform.sway = None;
     assert!(stable_at(&two, 141.0).0, "the planar twin");
     assert_eq!(stable_at(&three, 200.0), (true, None));
+}
+
+/// A free line whose end lies on a frictionless flat bed (`paper-free-3d`'s
+/// 240 m line and 60 kg end over a bed 230 m down, its last ~10 m on the
+/// bottom) may turn about the vertical for nothing: a neutral mode. The eigen
+/// solver gave it as ω² = −2e-12 rad²/s², which `cable modes` called an
+/// instability while `cable static` said stable. Within the rounding of the
+/// largest ω² it is 0, and the equilibrium is stable in both.
+#[test]
+fn a_line_laid_on_a_frictionless_bed_turns_about_the_vertical_for_nothing() {
+    let mut s = Scenario::preset("paper-free-3d").unwrap();
+    s.initial.shape = cable_scenario::Shape::Static;
+    s.initial.angles.clear();
+    s.initial.directions.clear();
+    s.seabed = Some(cable_scenario::schema::SeabedSpec {
+        depth: 230.0,
+        slope: [0.0, 0.0],
+        stiffness: 3e6,
+        damping: 3e5,
+        friction: 0.5,
+        friction_axial: None,
+        friction_velocity: 0.01,
+    });
+    s.validate().unwrap();
+    let eq = s.equilibrium().unwrap();
+    let p = s.planar_params().unwrap();
+    let modes = out_of_plane_modes(&p, &eq).unwrap();
+    let (lowest, next) = (modes[0].omega2, modes[1].omega2);
+    eprintln!("out of the plane: ω² {lowest:e}, then {next:e} rad²/s²");
+    assert!(eq.stable);
+    assert_eq!(lowest, 0.0, "the neutral turn");
+    assert!(next > 1e-3, "{next}");
+    assert_eq!(
+        cable_runtime::analysis::modes3::out_of_plane_instability(&p, &eq),
+        None
+    );
 }

@@ -26,6 +26,10 @@ use crate::model::coefficients::Coefficients;
 use crate::model::params::{CableParams, ParamError};
 use crate::{DynamicCable, Terminal};
 
+/// `|ω²|` within this fraction of the largest is the eigen solver's
+/// rounding of a neutral mode, reported as `ω² = 0`.
+pub const NEUTRAL: f64 = 1e-9;
+
 /// One natural mode.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mode {
@@ -182,6 +186,11 @@ pub(crate) fn modes_of(
     let mut order: Vec<usize> = (0..size).collect();
     order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
     let lt = l.transpose();
+    // A neutral mode (a line laid on a frictionless flat bed, turned about
+    // the vertical: ω² = −2e-12 rad²/s² against a largest of ~1e4) comes out
+    // at the rounding of the largest, of either sign: it is 0, not a
+    // buckling. The threshold is `out_of_plane_instability`'s.
+    let largest = eig.eigenvalues.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let mut modes = Vec::with_capacity(size);
     for &i in &order {
         let u = eig.eigenvectors.column(i).into_owned();
@@ -209,8 +218,13 @@ pub(crate) fn modes_of(
             .enumerate()
             .max_by(|a, b| a.1.total_cmp(b.1))
             .expect("at least one coordinate");
+        let omega2 = eig.eigenvalues[i];
         modes.push(Mode {
-            omega2: eig.eigenvalues[i],
+            omega2: if omega2.abs() <= NEUTRAL * largest {
+                0.0
+            } else {
+                omega2
+            },
             shape,
             main_dof,
             share: if total > 0.0 { top / total } else { 0.0 },

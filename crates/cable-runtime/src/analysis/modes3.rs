@@ -132,5 +132,5 @@ pub fn out_of_plane_instability(params: &CableParams, eq: &Equilibrium) -> Optio
     let modes = out_of_plane_modes(params, eq).ok()?;
     let largest = modes.iter().map(|m| m.omega2.abs()).fold(0.0, f64::max);
     let lowest = modes.first()?.omega2;
-    (lowest < -1e-9 * largest).then_some(lowest)
+    (lowest < -super::modes::NEUTRAL * largest).then_some(lowest)
 }
