@@ -456,3 +456,49 @@ fn progress_lines_agree_with_their_counts() {
         ]
     );
 }
+
+/// An array is one value: `--set seabed.slope=[0.0,0.0],[0.0002,0.0]` is
+/// two cases, not four strings that made every case invalid. The summary
+/// quotes each array (it holds commas). The tilted bed (4 cm higher at the
+/// anchor, 200 m out, so that the grounded links start up to 4 cm in it)
+/// loads the anchor differently.
+#[test]
+fn an_array_value_is_one_case() {
+    let dir = TempDir::new("array-values");
+    let init = cable(&["init", "mooring-seabed"]);
+    let toml = text(&init.stdout)
+        .replace("duration = 60.0", "duration = 0.2")
+        .replace("pictures = true", "pictures = false");
+    let file = dir.join("base.toml");
+    fs::write(&file, toml).unwrap();
+    let out = dir.join("out");
+    let run = cable(&[
+        "sweep",
+        arg(&file),
+        "--out",
+        arg(&out),
+        "--set",
+        "seabed.slope=[0.0,0.0],[0.0002,0.0]",
+        "-q",
+    ]);
+    expect_code(&run, 0, "sweep over slopes");
+    let summary = fs::read_to_string(out.join("summary.csv")).unwrap();
+    let lines: Vec<&str> = summary.lines().collect();
+    assert_eq!(lines.len(), 3, "{summary}");
+    assert!(
+        lines[1].starts_with("0,\"[0.0,0.0]\",completed,")
+            && lines[2].starts_with("1,\"[0.0002,0.0]\",completed,"),
+        "{summary}"
+    );
+    let anchor = |line: &str| -> f64 {
+        let header: Vec<&str> = lines[0].split(',').collect();
+        let k = header
+            .iter()
+            .position(|h| *h == "max_anchor_tension")
+            .unwrap();
+        // The slope's own comma sits inside the quotes: one field more.
+        line.split(',').nth(k + 1).unwrap().parse().unwrap()
+    };
+    let (flat, tilted) = (anchor(lines[1]), anchor(lines[2]));
+    assert!((tilted - flat).abs() > 1.0, "{flat} N against {tilted} N");
+}

@@ -88,7 +88,8 @@ pub fn command() -> Command {
              error  why it failed or is invalid\n\
              The extremes are over the frames simulated (up to the blow-up of a failed \
              case). A failed or invalid case never stops the sweep.\n\n\
-             VALUES is a comma list of TOML values (0.5, 3, true, \"text\"; a bare word \
+             VALUES is a comma list of TOML values (0.5, 3, true, \"text\", an array \
+             [0.0, 0.05] or inline table, whose own commas do not split; a bare word \
              is a string), integer ranges a..b with both ends included (1..200 is 200 \
              values; a..=b is the same) and number ranges a..b:step (0.5..1.5:0.25).\n\n\
              --shard I/N runs only the cases k with k mod N = I and writes \

@@ -2,7 +2,8 @@
 //! keys' values (the cases, in order) and `--shard I/N`.
 //!
 //! VALUES is a comma list of items; an item is a TOML value (`0.5`, `3`,
-//! `true`, `"angles"`; a bare word is a string), an integer range `a..b`
+//! `true`, `"angles"`, an array `[0.0, 0.05]` or inline table, whose own
+//! commas do not split; a bare word is a string), an integer range `a..b`
 //! (both ends included: `1..200` is 200 values, as `seq 1 200`), or a float
 //! range `a..b:step` (`a`, `a + step`, … up to `b` included, each rounded to
 //! the decimals written).
@@ -45,17 +46,61 @@ pub fn parse_set(text: &str) -> Result<Axis, String> {
     })
 }
 
+/// `text` split at its commas outside brackets, braces and quotes, so
+/// that an array or inline table is one item (`[0.0, 0.05],[0.02, 0.0]`
+/// is two slopes); `None` if a bracket or quote is left open or closed
+/// unopened.
+fn items(text: &str) -> Option<Vec<&str>> {
+    let (mut out, mut start, mut depth) = (Vec::new(), 0, 0i32);
+    let mut quote: Option<char> = None;
+    let mut escaped = false;
+    for (i, c) in text.char_indices() {
+        if let Some(q) = quote {
+            if escaped {
+                escaped = false;
+            } else if c == '\\' && q == '"' {
+                escaped = true;
+            } else if c == q {
+                quote = None;
+            }
+            continue;
+        }
+        match c {
+            '"' | '\'' => quote = Some(c),
+            '[' | '{' => depth += 1,
+            ']' | '}' => {
+                depth -= 1;
+                if depth < 0 {
+                    return None;
+                }
+            }
+            ',' if depth == 0 => {
+                out.push(&text[start..i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    (depth == 0 && quote.is_none()).then(|| {
+        out.push(&text[start..]);
+        out
+    })
+}
+
 /// Parses VALUES (see the module's doc) into the values, in order.
 pub fn parse_values(text: &str) -> Result<Vec<String>, String> {
     let mut out = Vec::new();
-    for item in text.split(',') {
+    let items = items(text)
+        .ok_or_else(|| format!("`{text}`: its brackets, braces or quotes do not pair up"))?;
+    for item in items {
         let item = item.trim();
         if item.is_empty() {
             return Err("an empty value (two commas, or a comma at an end)".into());
         }
+        let literal = ['"', '\'', '[', '{'].iter().any(|&c| item.starts_with(c));
         match item.split_once("..") {
-            // A quoted string may hold `..`.
-            Some((a, b)) if !item.starts_with('"') && !item.starts_with('\'') => {
+            // A quoted string may hold `..`, and an array or table is a value.
+            Some((a, b)) if !literal => {
                 range(a, b.strip_prefix('=').unwrap_or(b), &mut out)?;
             }
             _ => out.push(item.to_owned()),
@@ -212,6 +257,31 @@ mod tests {
         );
         assert_eq!(parse_values("0.5,1.0").unwrap(), ["0.5", "1.0"]);
         assert_eq!(parse_values("\"a..b\"").unwrap(), ["\"a..b\""]);
+    }
+
+    /// An array's or inline table's commas, and a quoted string's, do not
+    /// split: `seabed.slope` and `initial.anchor` can be swept.
+    #[test]
+    fn arrays_and_tables_are_single_values() {
+        assert_eq!(
+            parse_values("[0.0, 0.05],[0.02,0.0]").unwrap(),
+            ["[0.0, 0.05]", "[0.02,0.0]"]
+        );
+        assert_eq!(
+            parse_values("{ kind = \"jonswap\", hs = 3.0 }, { kind = \"none\" }").unwrap(),
+            ["{ kind = \"jonswap\", hs = 3.0 }", "{ kind = \"none\" }"]
+        );
+        assert_eq!(
+            parse_values("[[1, 2], [3]],\"a, b\",'c,d'").unwrap(),
+            ["[[1, 2], [3]]", "\"a, b\"", "'c,d'"]
+        );
+        assert_eq!(parse_values("[0..1]").unwrap(), ["[0..1]"]);
+        for open in ["[0.0, 0.05", "0.0]", "\"a, b", "{ a = 1"] {
+            assert!(
+                parse_values(open).unwrap_err().contains("do not pair up"),
+                "{open}"
+            );
+        }
     }
 
     #[test]
