@@ -502,3 +502,39 @@ fn an_array_value_is_one_case() {
     let (flat, tilted) = (anchor(lines[1]), anchor(lines[2]));
     assert!((tilted - flat).abs() > 1.0, "{flat} N against {tilted} N");
 }
+
+/// A base that no case can mend is a usage error before anything runs
+/// (exit 2, its file, line and field named, nothing written), as `sweep
+/// --help` promises; it was a summary of invalid rows and exit 4. A problem
+/// that the swept key mends leaves the sweep to run.
+#[test]
+fn a_base_no_case_mends_is_a_usage_error() {
+    let dir = TempDir::new("bad-base");
+    let file = base(&dir, "paper-free", &[("gamma", "-1.0")]);
+    let out = dir.join("out");
+    let run = cable(&[
+        "sweep",
+        arg(&file),
+        "--out",
+        arg(&out),
+        "--set",
+        "end.mass=20,60",
+    ]);
+    expect_code(&run, 2, "a negative drag gamma, the end's mass swept");
+    let stderr = text(&run.stderr);
+    assert!(
+        stderr.contains("base.toml:") && stderr.contains("`drag.gamma`"),
+        "{stderr}"
+    );
+    assert!(!out.exists(), "nothing written");
+    let mended = cable(&[
+        "sweep",
+        arg(&file),
+        "--out",
+        arg(&out),
+        "--set",
+        "drag.gamma=100.0,200.0",
+        "-q",
+    ]);
+    expect_code(&mended, 0, "gamma swept");
+}

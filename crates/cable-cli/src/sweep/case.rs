@@ -16,6 +16,8 @@ use crate::simulation::{self, Columns, Error, Halt, Hooks, Sink, Status};
 #[derive(Debug, Clone)]
 pub struct Base {
     table: toml::Table,
+    /// The text it was read from, for its problems' lines.
+    text: String,
     /// Names it in errors (the file, the preset).
     source: String,
     /// Where its relative paths (`platform.track`) are read from.
@@ -51,9 +53,33 @@ impl Base {
         })?;
         Ok(Base {
             table,
+            text: text.to_owned(),
             source: source.to_owned(),
             source_dir: None,
         })
+    }
+
+    /// The base's own problems as a run with `flags` would find them, with
+    /// their lines in its text (none if it is valid).
+    pub fn problems(&self, flags: &RunFlags) -> Vec<cable_scenario::Diagnostic> {
+        let parsed = Scenario::parse(&self.text, &self.source).map(|mut s| {
+            s.source_dir = self.source_dir.clone();
+            s
+        });
+        let invalid = parsed.and_then(|s| {
+            s.validate_with(flags).map_err(|problems| {
+                ScenarioError::from_problems(&self.source, Some(&self.text), problems)
+            })
+        });
+        match invalid {
+            Err(e) => e.diagnostics().to_vec(),
+            Ok(()) => Vec::new(),
+        }
+    }
+
+    /// The file or preset it was read from.
+    pub fn source(&self) -> &str {
+        &self.source
     }
 
     /// A scenario already read (as it will run, defaults written out).

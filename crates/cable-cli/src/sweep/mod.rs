@@ -25,6 +25,7 @@ use clap::{Arg, ArgAction, ArgMatches, Command};
 use rayon::prelude::*;
 
 use crate::simulation::Error as RunError;
+use cable_scenario::RunFlags;
 
 /// The subcommand's name.
 pub const NAME: &str = "sweep";
@@ -183,7 +184,55 @@ fn plan_all(base: &Base, axes: &[Axis]) -> Result<Cases, RunError> {
             .map_err(RunError::Usage)?;
     }
     let cases = product(axes).map_err(RunError::Usage)?;
+    base_fault(base, &cases).map_err(RunError::Usage)?;
     Ok(cases.into_iter().enumerate().collect())
+}
+
+/// The most cases [`base_fault`] validates; beyond, an even spread of them.
+const FAULT_SAMPLE: usize = 2000;
+
+/// A problem of the base that every case keeps (a negative stiffness with
+/// only the friction swept), as a usage error: no case could run, so the
+/// sweep refuses before anything runs instead of writing a summary of
+/// invalid rows. A problem some case's values mend (the key swept, or one
+/// it depends on) leaves the sweep to run, that case's row its own.
+fn base_fault(base: &Base, cases: &[Vec<(String, String)>]) -> Result<(), String> {
+    let flags = RunFlags {
+        tensions: false,
+        allow_large_output: true,
+    };
+    let problems = |settings: &[(String, String)]| -> Vec<(Option<String>, String)> {
+        match base.with(settings, &flags) {
+            Err(RunError::Scenario(e)) => e
+                .diagnostics()
+                .iter()
+                .map(|d| (d.field.clone(), d.message.clone()))
+                .collect(),
+            _ => Vec::new(),
+        }
+    };
+    let mut kept = base.problems(&flags);
+    let step = cases.len().div_ceil(FAULT_SAMPLE).max(1);
+    for case in cases.iter().step_by(step) {
+        if kept.is_empty() {
+            return Ok(());
+        }
+        let here = problems(case);
+        kept.retain(|d| here.contains(&(d.field.clone(), d.message.clone())));
+    }
+    match kept.first() {
+        None => Ok(()),
+        Some(d) => Err(format!(
+            "{}{}: {}{} (the base's, whatever the --set values; nothing run)",
+            base.source(),
+            d.line.map(|l| format!(":{l}")).unwrap_or_default(),
+            d.field
+                .as_ref()
+                .map(|f| format!("`{f}`: "))
+                .unwrap_or_default(),
+            d.message
+        )),
+    }
 }
 
 /// `axis` with its numbers written as integers where its key takes whole
@@ -236,8 +285,9 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
     let base = Base::load(arg)?;
-    let all = plan_all(&base, &axes)?.len();
-    let cases = plan(&base, &axes, shard)?;
+    let every = plan_all(&base, &axes)?;
+    let all = every.len();
+    let cases: Cases = every.into_iter().filter(|(k, _)| shard.runs(*k)).collect();
     let out = match m.get_one::<String>("out") {
         Some(o) => PathBuf::from(o),
         None => Path::new("out").join(format!("{}-sweep", base.name())),
