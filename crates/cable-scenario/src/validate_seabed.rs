@@ -9,7 +9,7 @@ use cable_runtime::CableParams;
 use cable_runtime::model::params::{End, Seabed};
 
 use crate::limits::num;
-use crate::schema::{Scenario, Shape};
+use crate::schema::{IntegratorKind, Scenario, Shape};
 use crate::validate::Checks;
 
 /// How far above the bed a fixed end's anchor may start, m: it is held
@@ -225,6 +225,9 @@ impl Scenario {
         let Some(bed) = &p.seabed else {
             return;
         };
+        if self.simulation.integrator == IntegratorKind::Rk4 {
+            rk4_on_the_bed(c, p, bed, self.simulation.dt);
+        }
         if self.initial.shape == Shape::Static {
             return;
         }
@@ -272,3 +275,56 @@ impl Scenario {
 #[cfg(test)]
 #[path = "validate_seabed_tests.rs"]
 mod tests;
+
+/// RK4's step on a grounded node's contact, the bed's spring `k_b a` and
+/// damper `c_b a` on the node's own mass (half of each link beside it, with
+/// its added mass, and a free end's body): beyond `2.78/|λ|` (the method's
+/// reach along the negative axis; `2.8/|λ|` for a complex pair) a node that
+/// touches down grows without bound, and the run "completed" with 1e8 J of
+/// kinetic energy (`mooring-seabed` at `dt = 2e-3`). The chain's rigid
+/// links make the effective mass smaller still, so the bound is an upper
+/// one: a `dt` above it is certain to fail.
+fn rk4_on_the_bed(c: &mut Checks, p: &CableParams, bed: &Seabed, dt: f64) {
+    // A dt that is not positive is `check_simulation`'s to report.
+    if dt.is_nan() || dt <= 0.0 {
+        return;
+    }
+    let areas = cable_runtime::space::coefficients_node_areas(p);
+    let links = &p.links;
+    let n = links.len();
+    let inertia = |k: usize| links.get(k).map_or(0.0, |l| l.mass + l.added_mass);
+    let mut worst: Option<(f64, usize, f64)> = None;
+    for j in 1..=n {
+        let mut m = 0.5 * (inertia(j - 1) + inertia(j));
+        if j == n {
+            m += p.terminal.mass;
+        }
+        let a = areas[j - 1];
+        let (damp, spring) = (bed.damping * a / m, bed.stiffness * a / m);
+        let disc = damp * damp - 4.0 * spring;
+        let (rate, reach) = if disc >= 0.0 {
+            (0.5 * (damp + disc.sqrt()), 2.78)
+        } else {
+            (spring.sqrt(), 2.8)
+        };
+        let limit = reach / rate;
+        if limit.is_finite() && worst.is_none_or(|(w, _, _)| limit < w) {
+            worst = Some((limit, j, rate));
+        }
+    }
+    if let Some((limit, j, rate)) = worst
+        && dt > limit
+    {
+        c.fail(
+            "simulation.dt",
+            format!(
+                "{} s is beyond RK4's stable step on the seabed's contact, at most {limit:.3e} \
+                 s: node {j}'s bed spring and damper (seabed.stiffness, seabed.damping on its \
+                 contact area) give rates up to {rate:.0} /s; take dt well below that, or an \
+                 adaptive integrator (radau5 takes the contact's stiffness without the small \
+                 steps)",
+                num(dt),
+            ),
+        );
+    }
+}

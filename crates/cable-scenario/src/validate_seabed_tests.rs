@@ -468,3 +468,27 @@ fn under_a_prescribed_heave_the_anchor_is_checked_where_the_run_holds_it() {
         assert!(fields(&s).is_empty(), "{dimensions}D: {:?}", fields(&s));
     }
 }
+
+/// RK4 on the bed: a `dt` beyond the stable step of a grounded node's
+/// contact (`mooring-seabed`: 2.78 over the damping's 2 423 /s, 1.15 ms) is
+/// refused, naming `simulation.dt`; at 2 ms the run had "completed" with
+/// 1e8 J of kinetic energy. Half that step checks, and without a bed the
+/// same `dt` does too.
+#[test]
+fn an_rk4_step_beyond_the_contact_s_stability_is_refused() {
+    let mut s = preset("mooring-seabed");
+    s.simulation.integrator = IntegratorKind::Rk4;
+    s.simulation.dt = 2e-3;
+    assert_eq!(fields(&s), ["simulation.dt"]);
+    let m = &messages(&s, "simulation.dt")[0];
+    assert!(m.contains("stable step") && m.contains("1.147e-3"), "{m}");
+    s.simulation.dt = 5e-4;
+    assert!(fields(&s).is_empty(), "{:?}", fields(&s));
+    s.simulation.dt = 2e-3;
+    s.seabed = None;
+    assert!(
+        !fields(&s).contains(&"simulation.dt".to_string()),
+        "{:?}",
+        fields(&s)
+    );
+}
