@@ -234,9 +234,20 @@ pub fn run(m: &ArgMatches, s: &Scenario) -> Result<(), Error> {
     };
     let a = eq.anchor.unwrap_or_default();
     let p0 = [eq.q[0], eq.q[1], eq.q[2]].map(tidy);
+    // A heaving platform's height is solved with the shape, not held.
+    let hang_off = if eq.platform_free {
+        "hang-off at"
+    } else {
+        "hang-off held at"
+    };
+    let solved = if eq.platform_free {
+        ", its heave solved"
+    } else {
+        ""
+    };
     line(format!(
         "{}: static equilibrium in space, {n} links, fixed end held at ({:.6}, {:.6}, {:.6}) m, \
-         hang-off held at ({:.6}, {:.6}, {:.6}) m (world frame)",
+         {hang_off} ({:.6}, {:.6}, {:.6}) m (world frame{solved})",
         s.name, a[0], a[1], a[2], p0[0], p0[1], p0[2]
     ));
     line(format!(
