@@ -273,7 +273,8 @@ fn draw(
 ) -> Result<View, String> {
     let (si, sf) = (s as i32, f64::from(s));
     let root = BitMapBackend::with_buffer(rgb, (w * s, h * s)).into_drawing_area();
-    let (head, plot) = root.split_vertically(64 * s);
+    let caption = caption_lines(&shape.caption);
+    let (head, plot) = root.split_vertically((44 + 20 * caption.len() as u32) * s);
     let mut b = (
         f64::INFINITY,
         f64::NEG_INFINITY,
@@ -304,12 +305,14 @@ fn draw(
         style::bold(24.0 * sf),
     ))
     .map_err(message)?;
-    head.draw(&Text::new(
-        shape.caption.clone(),
-        (20 * si, 40 * si),
-        style::regular(16.0 * sf).color(&RGBColor(80, 80, 80)),
-    ))
-    .map_err(message)?;
+    for (k, line) in caption.iter().enumerate() {
+        head.draw(&Text::new(
+            line.to_string(),
+            (20 * si, (40 + 20 * k as i32) * si),
+            style::regular(16.0 * sf).color(&RGBColor(80, 80, 80)),
+        ))
+        .map_err(message)?;
+    }
     if let Some(bed) = &shape.bed {
         draw_bed_side(&mut chart, bed, &view, s)?;
     }
@@ -343,9 +346,51 @@ fn draw(
     Ok(view)
 }
 
+/// The most characters of the caption on one line: at 16 px a line of
+/// ~165 ran off the picture's right edge (a shape solved in space, its
+/// view's heading last).
+const CAPTION_CHARS: usize = 140;
+
+/// The caption in lines of at most [`CAPTION_CHARS`], broken after a `; `
+/// where it is longer (a part longer than a line stands alone).
+fn caption_lines(caption: &str) -> Vec<&str> {
+    let mut lines = Vec::new();
+    let mut rest = caption;
+    while rest.chars().count() > CAPTION_CHARS {
+        let cut = rest
+            .char_indices()
+            .take_while(|&(i, _)| rest[..i].chars().count() <= CAPTION_CHARS)
+            .filter(|&(i, _)| rest[i..].starts_with("; "))
+            .map(|(i, _)| i)
+            .last();
+        let Some(cut) = cut.filter(|&c| c > 0) else {
+            break;
+        };
+        lines.push(&rest[..=cut]);
+        rest = &rest[cut + 2..];
+    }
+    lines.push(rest);
+    lines
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_long_caption_breaks_after_a_semicolon() {
+        let short = "3 links; top tension 12.5 N";
+        assert_eq!(caption_lines(short), [short]);
+        let long = format!(
+            "{}; {}; in space, side view at 30°",
+            "a".repeat(90),
+            "b".repeat(40)
+        );
+        let lines = caption_lines(&long);
+        assert_eq!(lines.len(), 2, "{lines:?}");
+        assert!(lines[0].ends_with(';') && lines[1] == "in space, side view at 30°");
+        assert!(lines.iter().all(|l| l.chars().count() <= CAPTION_CHARS));
+    }
 
     /// The colour of pixel `(x, y)` of a PNG file.
     fn pixel(png: &[u8], (x, y): (usize, usize)) -> [u8; 3] {
