@@ -273,8 +273,10 @@ fn draw(
 ) -> Result<View, String> {
     let (si, sf) = (s as i32, f64::from(s));
     let root = BitMapBackend::with_buffer(rgb, (w * s, h * s)).into_drawing_area();
+    // Room for two caption lines whatever the caption: the map from metres
+    // to pixels depends on the nodes, the bed and the size alone.
     let caption = caption_lines(&shape.caption);
-    let (head, plot) = root.split_vertically((44 + 20 * caption.len() as u32) * s);
+    let (head, plot) = root.split_vertically(84 * s);
     let mut b = (
         f64::INFINITY,
         f64::NEG_INFINITY,
@@ -351,23 +353,23 @@ fn draw(
 /// view's heading last).
 const CAPTION_CHARS: usize = 140;
 
-/// The caption in lines of at most [`CAPTION_CHARS`], broken after a `; `
-/// where it is longer (a part longer than a line stands alone).
+/// The caption in at most two lines, the first of at most
+/// [`CAPTION_CHARS`], broken after a `; ` where it is longer (a first part
+/// longer than a line stands alone).
 fn caption_lines(caption: &str) -> Vec<&str> {
     let mut lines = Vec::new();
     let mut rest = caption;
-    while rest.chars().count() > CAPTION_CHARS {
+    if rest.chars().count() > CAPTION_CHARS {
         let cut = rest
             .char_indices()
             .take_while(|&(i, _)| rest[..i].chars().count() <= CAPTION_CHARS)
             .filter(|&(i, _)| rest[i..].starts_with("; "))
             .map(|(i, _)| i)
             .last();
-        let Some(cut) = cut.filter(|&c| c > 0) else {
-            break;
-        };
-        lines.push(&rest[..=cut]);
-        rest = &rest[cut + 2..];
+        if let Some(cut) = cut.filter(|&c| c > 0) {
+            lines.push(&rest[..=cut]);
+            rest = &rest[cut + 2..];
+        }
     }
     lines.push(rest);
     lines

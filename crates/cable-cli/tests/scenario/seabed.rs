@@ -167,6 +167,19 @@ fn an_end_without_contact_area_is_rejected() {
 /// `cable static` of `toml`, written to a file in a temporary directory
 /// (kept while the first value lives): the file, the output directory and
 /// the run, which succeeded.
+/// `toml` (a preset's, started from its `angles`) started from the static
+/// shape instead, with its fixed end held at `anchor`.
+fn static_start(toml: &str, anchor: &str) -> String {
+    let toml = set(
+        toml,
+        "shape = ",
+        &format!("shape = \"static\"\nanchor = {anchor}"),
+    );
+    let start = toml.find("angles = [").unwrap();
+    let end = start + toml[start..].find("]\n").unwrap() + 2;
+    format!("{}{}", &toml[..start], &toml[end..])
+}
+
 fn solved(tag: &str, toml: &str) -> (crate::common::TempDir, PathBuf, PathBuf, Output) {
     let dir = crate::common::TempDir::new(tag);
     let file = dir.join("scenario.toml");
@@ -191,14 +204,7 @@ fn an_anchored_line_on_a_bed_sloping_across_its_plane_is_solved_in_space() {
     let toml = set_bed(&preset("mooring-seabed-3d"), "slope", "slope = [0.0, 0.05]");
     // The anchor measured from the hang-off's prescribed start (0.4175 m
     // down): on the bed, 100 m below the hang-off's equilibrium.
-    let toml = set(
-        &toml,
-        "shape = ",
-        "shape = \"static\"\nanchor = [200.0, -99.58249521602106]",
-    );
-    let start = toml.find("angles = [").unwrap();
-    let end = start + toml[start..].find("]\n").unwrap() + 2;
-    let toml = format!("{}{}", &toml[..start], &toml[end..]);
+    let toml = static_start(&toml, "[200.0, -99.58249521602106]");
     let (_, out) = check("bed-across", &toml);
     expect_code(&out, 0, "cable check");
     let (_dir, file, shape, run) = solved("bed-across", &toml);
@@ -288,14 +294,7 @@ fn a_planar_prescribed_heave_measures_the_static_anchor_from_its_start() {
         "dimensions = 2",
     );
     let toml = set(&toml, "sway = ", "");
-    let toml = set(
-        &toml,
-        "shape = ",
-        "shape = \"static\"\nanchor = [200.0, -100.0]",
-    );
-    let start = toml.find("angles = [").unwrap();
-    let end = start + toml[start..].find("]\n").unwrap() + 2;
-    let toml = format!("{}{}", &toml[..start], &toml[end..]);
+    let toml = static_start(&toml, "[200.0, -100.0]");
     let stderr = rejected("prescribed-2d", &toml, "initial.anchor");
     assert!(
         stderr.contains("0.417505 m below the seabed")

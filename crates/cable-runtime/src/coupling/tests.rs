@@ -11,15 +11,14 @@ fn a_stepper_can_move_between_threads() {
 }
 
 fn stepper() -> Coupled {
-    let n = 4;
-    let q0 = vec![0.0; n + 1];
-    Coupled::planar(
-        &CableParams::paper(n, End::Free),
-        Integrator::rk4(0.01),
-        &q0,
-        &q0,
-    )
-    .expect("a valid stepper")
+    stepper_on(Integrator::rk4(0.01))
+}
+
+/// The paper's free cable of 4 links hanging straight at rest.
+fn stepper_on(integrator: Integrator) -> Coupled {
+    let q0 = vec![0.0; 5];
+    Coupled::planar(&CableParams::paper(4, End::Free), integrator, &q0, &q0)
+        .expect("a valid stepper")
 }
 
 #[test]
@@ -56,15 +55,7 @@ fn a_step_from_the_cables_time_to_rounding_advances() {
 /// not a failed step; one just above [`STEP_ULPS`] ulps steps.
 #[test]
 fn a_step_too_short_for_its_time_is_a_bad_argument() {
-    let n = 4;
-    let q0 = vec![0.0; n + 1];
-    let mut c = Coupled::planar(
-        &CableParams::paper(n, End::Free),
-        Integrator::dopri5(1e-8, 1e-8),
-        &q0,
-        &q0,
-    )
-    .expect("a valid stepper");
+    let mut c = stepper_on(Integrator::dopri5(1e-8, 1e-8));
     let mut state = c.state();
     state[0] = 1e4;
     c.set_state(&state).unwrap();
@@ -84,15 +75,7 @@ fn a_step_too_short_for_its_time_is_a_bad_argument() {
 /// overflowed the hang-off's cubic into a failed integration.
 #[test]
 fn a_step_too_short_at_the_start_is_a_bad_argument() {
-    let n = 4;
-    let q0 = vec![0.0; n + 1];
-    let mut c = Coupled::planar(
-        &CableParams::paper(n, End::Free),
-        Integrator::dopri5(1e-8, 1e-8),
-        &q0,
-        &q0,
-    )
-    .expect("a valid stepper");
+    let mut c = stepper_on(Integrator::dopri5(1e-8, 1e-8));
     let z = [0.0; 2];
     for dt in [1e-300, 1e-20, 0.5 * shortest_step(0.0)] {
         let err = c.step(0.0, dt, &z, &z, &z).expect_err("too short");
