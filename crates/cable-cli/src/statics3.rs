@@ -235,15 +235,10 @@ pub fn run(m: &ArgMatches, s: &Scenario) -> Result<(), Error> {
     let a = eq.anchor.unwrap_or_default();
     let p0 = [eq.q[0], eq.q[1], eq.q[2]].map(tidy);
     // A heaving platform's height is solved with the shape, not held.
-    let hang_off = if eq.platform_free {
-        "hang-off at"
+    let (hang_off, solved) = if eq.platform_free {
+        ("hang-off at", ", its heave solved")
     } else {
-        "hang-off held at"
-    };
-    let solved = if eq.platform_free {
-        ", its heave solved"
-    } else {
-        ""
+        ("hang-off held at", "")
     };
     line(format!(
         "{}: static equilibrium in space, {n} links, fixed end held at ({:.6}, {:.6}, {:.6}) m, \

@@ -362,7 +362,7 @@ fn caption_lines(caption: &str) -> Vec<&str> {
     if rest.chars().count() > CAPTION_CHARS {
         let cut = rest
             .char_indices()
-            .take_while(|&(i, _)| rest[..i].chars().count() <= CAPTION_CHARS)
+            .take(CAPTION_CHARS + 1)
             .filter(|&(i, _)| rest[i..].starts_with("; "))
             .map(|(i, _)| i)
             .last();

@@ -285,9 +285,9 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
     let base = Base::load(arg)?;
-    let every = plan_all(&base, &axes)?;
-    let all = every.len();
-    let cases: Cases = every.into_iter().filter(|(k, _)| shard.runs(*k)).collect();
+    let cases = plan(&base, &axes, shard)?;
+    // Every shard's count, the product `plan` bounded.
+    let all: usize = axes.iter().map(|a| a.values.len()).product();
     let out = match m.get_one::<String>("out") {
         Some(o) => PathBuf::from(o),
         None => Path::new("out").join(format!("{}-sweep", base.name())),
