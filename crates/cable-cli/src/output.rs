@@ -311,10 +311,13 @@ fn registry() -> MutexGuard<'static, Vec<PathBuf>> {
     ASIDE.lock().unwrap_or_else(|e| e.into_inner())
 }
 
+/// Whether the signals are caught, or left to the host ([`leave_signals`]).
+static INSTALLED: Once = Once::new();
+
 /// From now on SIGINT, SIGTERM and SIGHUP remove what is being written aside,
-/// print one line and exit with 130, 143 or 129. Idempotent.
+/// print one line and exit with 130, 143 or 129. Idempotent; nothing once
+/// [`leave_signals`] was called.
 pub fn catch_signals() {
-    static INSTALLED: Once = Once::new();
     INSTALLED.call_once(|| {
         use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
         match signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) {
@@ -333,6 +336,14 @@ pub fn catch_signals() {
             Err(e) => eprintln!("warning: cannot catch signals: {e}"),
         }
     });
+}
+
+/// For a host with its own handlers (an interpreter, where Ctrl-C is
+/// `KeyboardInterrupt`): the signals are never caught here, from whichever
+/// thread the output is first written. What is written aside is then
+/// removed as it is dropped, when the host unwinds.
+pub fn leave_signals() {
+    INSTALLED.call_once(|| {});
 }
 
 /// Removes everything written aside and exits, holding the registry's lock

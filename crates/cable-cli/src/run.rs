@@ -137,7 +137,8 @@ pub fn check_command() -> Command {
             "Validates a scenario file (or a preset) without running it: exit code 0 and a \
              one-line summary, or exit code 2 with every problem found, one line each, as \
              FILE:LINE: `FIELD`: MESSAGE. Besides each value's range it checks the \
-             quantities derived from them and the run's size: {}",
+             quantities derived from them and the run's size, and solves a static initial \
+             shape as `run` does: {}",
             limits_help()
         ))
         .arg(scenario_arg())
@@ -219,6 +220,11 @@ pub(crate) fn overrides(m: &ArgMatches) -> Overrides {
 pub fn check(m: &ArgMatches) -> Result<(), Error> {
     let arg = m.get_one::<String>("scenario").expect("required");
     let s = load(arg)?;
+    // A static start is solved as `run` solves it: one with no equilibrium
+    // is bad input here too, not only once a run begins.
+    if s.initial.shape == cable_scenario::Shape::Static {
+        crate::simulation::prepare(&s, arg, false)?;
+    }
     let line = format!(
         "{arg}: ok: `{}`, {} links, {} end, {} s in frames of {} s\n",
         s.name,

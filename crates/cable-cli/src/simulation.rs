@@ -209,11 +209,16 @@ pub fn prepare<'s>(
         scenario.initial_state()
     }
     .map_err(|e| {
-        ScenarioError::single(
-            source,
-            Some("initial.shape"),
-            format!("no static initial shape: {e}"),
-        )
+        // With the line of `shape = "static"` when `source` is the file read.
+        let text = scenario
+            .source_dir
+            .as_ref()
+            .and_then(|_| std::fs::read_to_string(source).ok());
+        let problem = cable_scenario::Problem {
+            field: "initial.shape".into(),
+            message: format!("no static initial shape: {e}"),
+        };
+        ScenarioError::from_problems(source, text.as_deref(), vec![problem])
     })?;
     let usage = |e: cable_runtime::ParamError| Error::Usage(e.to_string());
     let (model, info) = if three {

@@ -473,6 +473,12 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         }};
     }
     report!("{}: static equilibrium, {}", s.name, describe(&params, &eq));
+    // A free end has no anchor to measure.
+    let anchor = if s.end_kind() == End::Fixed {
+        "the anchor above, "
+    } else {
+        ""
+    };
     match s.prescribed_start() {
         // In 3D the shape is solved with the hang-off's start at the origin:
         // its y there is 0, whatever the path's start.
@@ -481,15 +487,15 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
             let [x, y, z] = p0.map(tidy);
             report!(
                 "  hang-off held at its prescribed start P_0(0) = ({x:.6}, {y:.6}, {z:.6}) m, \
-                 from which the anchor above and static.json's geometry are measured (shape.csv \
-                 and tensions.csv are in the world frame)"
+                 from which {anchor}static.json's geometry is measured (shape.csv and \
+                 tensions.csv are in the world frame)"
             )
         }
         // In the plane too the shape is solved from the hang-off's start:
         // printing that frame's y = 0 as the platform's would hide y(0).
         Ok(Some((p0, _))) => report!(
-            "  platform held at its prescribed y(0) = {:.6} m (down), from which the anchor \
-             above, shape.csv, tensions.csv and static.json's geometry are measured",
+            "  platform held at its prescribed y(0) = {:.6} m (down), from which {anchor}shape.csv, \
+             tensions.csv and static.json's geometry are measured",
             tidy(-p0[2])
         ),
         _ => report!(

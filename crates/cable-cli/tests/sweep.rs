@@ -538,3 +538,56 @@ fn a_base_no_case_mends_is_a_usage_error() {
     ]);
     expect_code(&mended, 0, "gamma swept");
 }
+
+/// A key beside the table it is in (`end.mass` with `end = {…}`) is refused
+/// before anything runs: one overwrote the other, and each row was labelled
+/// with a mass that did not run.
+#[test]
+fn a_key_beside_its_own_table_is_a_usage_error() {
+    let dir = TempDir::new("overlapping-keys");
+    let out = dir.join("out");
+    let run = cable(&[
+        "sweep",
+        "paper-free",
+        "--out",
+        arg(&out),
+        "--set",
+        "end.mass=1",
+        "--set",
+        "end={kind=\"free\",mass=5.0}",
+    ]);
+    expect_code(&run, 2, "end.mass beside end");
+    let stderr = text(&run.stderr);
+    assert!(
+        stderr.contains("--set end: it overlaps --set end.mass"),
+        "{stderr}"
+    );
+    assert!(!out.exists(), "nothing written");
+}
+
+/// `--shard 0/1`, a job array of one task, writes `summary-0-of-1.csv` as
+/// `--help` says, so the README's merge of `summary-*-of-N.csv` finds it.
+#[test]
+fn a_single_shard_names_its_summary_as_a_shard() {
+    let dir = TempDir::new("one-shard");
+    let out = dir.join("out");
+    let run = cable(&[
+        "sweep",
+        "paper-free",
+        "--set",
+        "cable.links=10",
+        "--set",
+        "simulation.duration=0.1",
+        "--set",
+        "end.mass=1..3",
+        "--shard",
+        "0/1",
+        "--out",
+        arg(&out),
+        "-q",
+    ]);
+    expect_code(&run, 0, "one shard of one");
+    let summary = fs::read_to_string(out.join("summary-0-of-1.csv")).unwrap();
+    assert_eq!(summary.lines().count(), 4, "{summary}");
+    assert!(!out.join("summary.csv").exists());
+}

@@ -41,23 +41,10 @@ pub fn panic_for_tests(py: Python<'_>, message: String) -> PyResult<()> {
 /// The CLI's output module, on its first use, hands SIGINT, SIGTERM and
 /// SIGHUP to a thread that removes half-written outputs and exits the
 /// process: right for `cable`, wrong inside an interpreter, where Ctrl-C is
-/// `KeyboardInterrupt`. So it is made to install them once, here, and
-/// Python's own handlers (whatever they are) are put back over them; its
-/// later calls do nothing. Only possible from the main thread (else a no-op).
-pub fn keep_python_signals(py: Python<'_>) -> PyResult<()> {
-    cable_cli::output::catch_signals();
-    let threading = py.import("threading")?;
-    let main = threading.call_method0("main_thread")?;
-    if !threading.call_method0("current_thread")?.is(&main) {
-        return Ok(());
-    }
-    let signal = py.import("signal")?;
-    for name in ["SIGINT", "SIGTERM", "SIGHUP"] {
-        let number = signal.getattr(name)?;
-        let handler = signal.call_method1("getsignal", (&number,))?;
-        if !handler.is_none() {
-            signal.call_method1("signal", (&number, &handler))?;
-        }
-    }
-    Ok(())
+/// `KeyboardInterrupt`. It is told, here, never to: Python keeps its own
+/// handlers whichever thread imports the package first (putting them back
+/// after the CLI's was possible from the main thread only, and a dask
+/// worker's import left Ctrl-C exiting the whole process).
+pub fn keep_python_signals() {
+    cable_cli::output::leave_signals();
 }

@@ -26,7 +26,7 @@ use pyo3::prelude::*;
 #[pymodule(name = "_cable")]
 fn cable_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
-    guard::keep_python_signals(py)?;
+    guard::keep_python_signals();
     m.add("ScenarioError", py.get_type::<scenario::ScenarioError>())?;
     m.add("InternalError", py.get_type::<guard::InternalError>())?;
     m.add_class::<scenario::PyScenario>()?;
@@ -39,6 +39,7 @@ fn cable_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(analysis::modes, m)?)?;
     m.add_function(wrap_pyfunction!(guard::panic_for_tests, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::run_case, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::check_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::toml_text, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

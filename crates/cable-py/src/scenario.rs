@@ -325,6 +325,17 @@ pub fn to_toml_value(v: &Bound<'_, PyAny>) -> Result<toml::Value, String> {
             v.extract::<bool>().map_err(|e| e.to_string())?,
         ));
     }
+    // A NumPy bool (`np.True_`) is not a Python `bool`, and would read as 1.0.
+    let numpy_bool = v.cast::<numpy::PyUntypedArray>().is_err()
+        && v.getattr("dtype")
+            .and_then(|d| d.getattr("kind"))
+            .and_then(|k| k.extract::<String>())
+            .is_ok_and(|k| k == "b");
+    if numpy_bool {
+        return Ok(toml::Value::Boolean(
+            v.is_truthy().map_err(|e| e.to_string())?,
+        ));
+    }
     if let Ok(i) = v.extract::<i64>() {
         return Ok(toml::Value::Integer(i));
     }

@@ -2,7 +2,7 @@
 //! sweep, run by `cable_cli::sweep::run_case` (the same row as `cable sweep`
 //! writes), from plain strings, so that a task pickles to any executor.
 
-use cable_cli::sweep::{Base, run_case as cli_case};
+use cable_cli::sweep::{Axis, Base, Shard, plan, run_case as cli_case};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -23,19 +23,7 @@ pub fn run_case<'py>(
     settings: Vec<(String, String)>,
     source_dir: Option<std::path::PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let bad = |e| match e {
-        cable_cli::simulation::Error::Scenario(e) => scenario_error(py, &e),
-        other => pyo3::exceptions::PyValueError::new_err(other.to_string()),
-    };
-    let base = match source_dir {
-        None => Base::from_toml(base, source).map_err(bad)?,
-        Some(dir) => {
-            let mut scenario = cable_scenario::Scenario::parse(base, source)
-                .map_err(|e| scenario_error(py, &e))?;
-            scenario.source_dir = Some(dir);
-            Base::from_scenario(&scenario).map_err(bad)?
-        }
-    };
+    let base = load(py, base, source, source_dir)?;
     let row = py.detach(|| guarded(|| Ok(cli_case(&base, case, &settings, None))))?;
     let dict = PyDict::new(py);
     dict.set_item("case", row.case)?;
@@ -49,6 +37,55 @@ pub fn run_case<'py>(
     dict.set_item("wall_time_s", row.wall_time_s)?;
     dict.set_item("error", row.error)?;
     Ok(dict)
+}
+
+/// The base of a sweep from its TOML text.
+fn load(
+    py: Python<'_>,
+    base: &str,
+    source: &str,
+    source_dir: Option<std::path::PathBuf>,
+) -> PyResult<Base> {
+    match source_dir {
+        None => Base::from_toml(base, source).map_err(|e| error(py, e)),
+        Some(dir) => {
+            let mut scenario = cable_scenario::Scenario::parse(base, source)
+                .map_err(|e| scenario_error(py, &e))?;
+            scenario.source_dir = Some(dir);
+            Base::from_scenario(&scenario).map_err(|e| error(py, e))
+        }
+    }
+}
+
+fn error(py: Python<'_>, e: cable_cli::simulation::Error) -> PyErr {
+    match e {
+        cable_cli::simulation::Error::Scenario(e) => scenario_error(py, &e),
+        other => pyo3::exceptions::PyValueError::new_err(other.to_string()),
+    }
+}
+
+/// Checks a sweep before any case runs, as `cable sweep` does: each key is
+/// one of the base's, none is set twice or beside its own table, and the
+/// base has no problem that every case keeps. `axes`: (key, TOML value texts).
+#[pyfunction(name = "_check_sweep")]
+#[pyo3(signature = (base, source, axes, source_dir = None))]
+pub fn check_sweep(
+    py: Python<'_>,
+    base: &str,
+    source: &str,
+    axes: Vec<(String, Vec<String>)>,
+    source_dir: Option<std::path::PathBuf>,
+) -> PyResult<()> {
+    let base = load(py, base, source, source_dir)?;
+    let axes: Vec<Axis> = axes
+        .into_iter()
+        .map(|(key, values)| Axis { key, values })
+        .collect();
+    if axes.iter().any(|a| a.values.is_empty()) {
+        return Ok(());
+    }
+    py.detach(|| guarded(|| Ok(plan(&base, &axes, Shard::ALL).map(|_| ()))))?
+        .map_err(|e| error(py, e))
 }
 
 /// A Python value as the TOML text `cable sweep --set` takes for it.

@@ -187,3 +187,25 @@ def test_a_panic_in_save_stays_internal_error_and_a_write_failure_is_oserror(tmp
     with pytest.raises(OSError) as e:
         run.save(tmp_path / "file" / "out")
     assert not isinstance(e.value, cable.InternalError)
+
+
+def test_ctrl_c_stays_python_s_when_a_thread_imports_cable_first():
+    """A dask worker imports `cable` off the main thread: Ctrl-C must still
+    be KeyboardInterrupt, not the CLI's exit of the whole process."""
+    import subprocess
+    import sys
+    script = (
+        "import os, signal, threading, time\n"
+        "t = threading.Thread(target=lambda: __import__('cable')); t.start(); t.join()\n"
+        "import cable, tempfile\n"
+        "cable.run(cable.Scenario.preset('paper-free').set({'simulation.duration': 0.05, 'cable.links': 4}),"
+        " progress=False).save(tempfile.mkdtemp() + '/o')\n"
+        "try:\n"
+        "    os.kill(os.getpid(), signal.SIGINT); time.sleep(2)\n"
+        "except KeyboardInterrupt:\n"
+        "    print('KeyboardInterrupt')\n"
+        "print('alive')\n"
+    )
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["KeyboardInterrupt", "alive"], (done.stdout, done.stderr)

@@ -91,6 +91,24 @@ def test_scenarios_pickle_as_their_toml(tmp_path):
     assert again == loaded and again.source_dir == loaded.source_dir
 
 
+def test_a_file_loaded_by_a_relative_path_keeps_its_directory_absolute(tmp_path, monkeypatch):
+    """`Scenario.load("../trk/s.toml")`, then `os.chdir`: its track is still
+    found (the directory was kept as written, and lost with the chdir)."""
+    (tmp_path / "trk").mkdir()
+    (tmp_path / "elsewhere").mkdir()
+    (tmp_path / "trk" / "ship.csv").write_text("t,x,y,z\n0,0,0,0\n1,0,0,0.1\n")
+    monkeypatch.chdir(tmp_path / "trk")  # where `set` reads the track
+    s = cable.Scenario.preset("tether-crossflow").set({
+        "simulation.duration": 0.2, "cable.links": 4, "platform.surge": None, "platform.heave": None,
+        "platform.track": "ship.csv"})
+    (tmp_path / "trk" / "s.toml").write_text(s.to_toml())
+    monkeypatch.chdir(tmp_path / "elsewhere")
+    loaded = cable.Scenario.load("../trk/s.toml")
+    assert loaded.source_dir == str(tmp_path / "trk")
+    monkeypatch.chdir(tmp_path)
+    assert cable.run(loaded, progress=False).t.shape[0] > 1
+
+
 def test_none_removes_a_field():
     tomllib = pytest.importorskip("tomllib")
     s = cable.Scenario.preset("mooring-seabed")

@@ -66,3 +66,24 @@ def test_cases_pickle(base):
     task = (base.to_toml(), base.name, 0, [("cable.links", cable._cable._toml_text(6))])
     again = pickle.loads(pickle.dumps((_sweep.run_case, task)))
     assert again[0](again[1])["status"] == "completed"
+
+
+def test_a_bad_sweep_is_refused_before_anything_runs_as_by_the_cli(cli, tmp_path, base):
+    """A key the base has not, or one beside its own table: a ValueError
+    with `cable sweep`'s message, not a row of `invalid` per case."""
+    with pytest.raises(ValueError, match="end.masss") as bad:
+        cable.sweep(base, {"end.masss": [1, 2]})
+    done = cli("sweep", "paper-free", "--set", "end.masss=1,2", "--out", tmp_path / "o", check=False)
+    assert done.returncode == 2
+    assert str(bad.value) in done.stderr
+    with pytest.raises(ValueError, match="overlaps"):
+        cable.sweep(base, {"end.mass": [1.0], "end": [{"kind": "free", "mass": 5.0}]})
+
+
+def test_numpy_bools_are_bools(base):
+    """`np.True_` is TOML's true, not 1.0 (which made every row invalid)."""
+    np = pytest.importorskip("numpy")
+    assert cable._cable._toml_text(np.True_) == "true"
+    rows = cable.sweep(base.set("cable.links", 4), {"output.tensions": np.array([True, False])})
+    assert [r["status"] for r in rows] == ["completed", "completed"]
+    assert "tensions = true" in base.set("output.tensions", np.True_).to_toml()

@@ -279,8 +279,8 @@ impl Scenario {
                  the static shape (heading {heading}°): the equilibrium would leave that \
                  plane, which the static solver does not handle yet; slope the bed along \
                  the plane, [{}, {}]{turn}",
-                along * c,
-                along * s
+                tidy(along * c, gx.hypot(gy)),
+                tidy(along * s, gx.hypot(gy))
             ));
         }
         Ok(along)
@@ -414,4 +414,10 @@ impl Scenario {
     fn planar_equilibrium(&self, params: &CableParams) -> Result<Equilibrium, StaticsError> {
         cable_runtime::analysis::statics::solve(params, self.initial.y, self.anchor())
     }
+}
+
+/// `v`, a component of a vector as long as `of`, as 0 where it is rounding
+/// (`cos 90°` is 6e-17).
+fn tidy(v: f64, of: f64) -> f64 {
+    if v.abs() <= 1e-12 * of.abs() { 0.0 } else { v }
 }

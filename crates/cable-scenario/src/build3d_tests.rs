@@ -612,3 +612,23 @@ fn a_static_start_under_a_prescribed_motion_lies_on_the_bed() {
         .collect();
     check(nodes, "2D");
 }
+
+/// A bed sloping across the static plane (the current's heading, 90°) is
+/// refused with the slope along the plane to use instead, `[0, 0]` here,
+/// not its rounding (`cos 90°` is 6e-17).
+#[test]
+fn the_slope_suggested_along_the_static_plane_is_clean() {
+    let mut s = preset("tether-crossflow");
+    s.initial.shape = Shape::Static;
+    let mut bed = s.seabed.clone().unwrap_or_else(|| {
+        crate::Scenario::preset("mooring-seabed")
+            .unwrap()
+            .seabed
+            .unwrap()
+    });
+    bed.depth = 50.0;
+    bed.slope = [0.05, 0.0];
+    s.seabed = Some(bed);
+    let e = s.initial_state_3d().unwrap_err().to_string();
+    assert!(e.contains("slope the bed along the plane, [0, 0]"), "{e}");
+}

@@ -1,7 +1,7 @@
 //! Reading a scenario file: [`ScenarioError`], which lists every problem of
 //! a file with its line and field.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::schema::Scenario;
 use crate::span::{clip, clip_message, locate, serde_location};
@@ -250,9 +250,23 @@ impl Scenario {
             message: e.to_string(),
         })?;
         let mut scenario = Self::parse(&text, &file)?;
-        scenario.source_dir = Some(path.parent().unwrap_or(Path::new("")).to_path_buf());
+        scenario.source_dir = Some(Self::source_dir_of(path));
         scenario.validate_overridden(&file, &text, flags, overrides)?;
         Ok(scenario)
+    }
+
+    /// The directory of the scenario file `path`, absolute (and canonical
+    /// where it exists), so that a later change of the working directory (a
+    /// Python session's `os.chdir`, an executor's worker) still finds the
+    /// files the scenario names.
+    pub fn source_dir_of(path: &Path) -> PathBuf {
+        let dir = match path.parent() {
+            Some(dir) if !dir.as_os_str().is_empty() => dir,
+            _ => Path::new("."),
+        };
+        std::fs::canonicalize(dir)
+            .or_else(|_| std::path::absolute(dir))
+            .unwrap_or_else(|_| dir.to_path_buf())
     }
 
     /// The scenario as TOML, as it will run.

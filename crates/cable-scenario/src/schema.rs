@@ -359,10 +359,17 @@ impl TryFrom<EndTable> for EndSpec {
     type Error = String;
 
     fn try_from(end: EndTable) -> Result<Self, String> {
-        if let (EndKind::Fixed, Some(_), _) | (EndKind::Fixed, _, Some(_)) =
-            (&end.kind, end.added_mass, end.drag_area)
-        {
-            return Err("a fixed end is held still: it has no `added_mass` or `drag_area`".into());
+        // Worded as serde's "unknown field `…`", so that the error points at
+        // the key's own line, not the table's.
+        if let EndKind::Fixed = end.kind {
+            for (key, value) in [("added_mass", end.added_mass), ("drag_area", end.drag_area)] {
+                if value.is_some() {
+                    return Err(format!(
+                        "unknown field `{key}`: a fixed end is held still: it has no \
+                         `added_mass` or `drag_area`"
+                    ));
+                }
+            }
         }
         match (end.kind, end.mass, end.density) {
             (EndKind::Free, Some(mass), density) => Ok(EndSpec::Free {

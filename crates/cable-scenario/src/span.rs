@@ -85,6 +85,9 @@ pub fn serde_location(
     span: Option<Range<usize>>,
     message: &str,
 ) -> (Option<usize>, Option<String>) {
+    // An empty span at the start is the whole document's (a top-level key
+    // missing), not the first key's, which begins there too.
+    let span = span.filter(|s| !(s.start == 0 && s.end == 0));
     let line = span.as_ref().map(|s| line_of(text, s.start));
     let at = span.as_ref().and_then(|s| field_at(text, s.start));
     let named = ["missing field ", "unknown field "]
@@ -273,6 +276,32 @@ mod tests {
         assert_eq!(
             (line, field.as_deref()),
             (Some(2), Some("platform.forcing.seed"))
+        );
+    }
+
+    /// A missing top-level section or key is named alone, not after the
+    /// file's first key (`name.end`, `cable.name`), whose position serde
+    /// gives for the whole document; one missing in the first table is
+    /// still that table's.
+    #[test]
+    fn a_missing_top_level_field_is_named_alone() {
+        use crate::Scenario;
+        let field = |text: &str| {
+            let e = toml::from_str::<Scenario>(text).unwrap_err();
+            serde_location(text, e.span(), e.message()).1
+        };
+        let cable = "[cable]\nlength = 1.0\nlinks = 2\nradius = 0.01\ndensity = 7850.0\n";
+        assert_eq!(field(cable).as_deref(), Some("name"));
+        assert_eq!(
+            field("[cable]\nlength = 1.0\n").as_deref(),
+            Some("cable.links")
+        );
+        assert_eq!(field("dimensions = 3\n").as_deref(), Some("name"));
+        assert_eq!(field("name = \"a\"\n").as_deref(), Some("cable"));
+        assert_eq!(
+            field("name = \"a\"\n[end]\nkind = \"fixed\"\n[platform.forcing]\nhs = 1.0\n")
+                .as_deref(),
+            Some("platform.forcing.kind")
         );
     }
 }

@@ -265,6 +265,16 @@ impl Scenario {
                 None => {}
             }
         }
+        // The wave force moves a platform on its mass-spring-damper only:
+        // a fixed or prescribed one would run as if it were not there,
+        // while run.json recorded it.
+        if p.motion != PlatformMotion::Heave && !matches!(p.forcing, ForcingSpec::None {}) {
+            c.fail(
+                "platform.forcing",
+                "applies with `motion = \"heave\"` only (a fixed or prescribed platform does \
+                 not answer the wave force): remove it, or set `forcing = { kind = \"none\" }`",
+            );
+        }
         if p.track.is_some() && !prescribed {
             c.fail(
                 "platform.track",

@@ -1,6 +1,6 @@
 use super::*;
 use crate::ScenarioError;
-use crate::schema::{EndSpec, SeabedSpec};
+use crate::schema::{EndSpec, ForcingSpec, PlatformMotion, SeabedSpec};
 
 fn preset(name: &str) -> Scenario {
     Scenario::preset(name).unwrap_or_else(|| panic!("{name}"))
@@ -491,4 +491,44 @@ fn an_rk4_step_beyond_the_contact_s_stability_is_refused() {
         "{:?}",
         fields(&s)
     );
+}
+
+/// A key a fixed end has not (`added_mass`, `drag_area`) is named at its own
+/// line, as `mass` and `density` are, not at `[end]`'s.
+#[test]
+fn a_fixed_end_s_foreign_keys_are_named_at_their_lines() {
+    let text = crate::preset_toml("mooring-seabed").unwrap();
+    for key in ["added_mass", "drag_area", "mass"] {
+        let with = text.replace(
+            "kind = \"fixed\"",
+            &format!("kind = \"fixed\"\n{key} = 5.0"),
+        );
+        let line = with[..with.find(&format!("\n{key} = 5.0")).unwrap() + 1]
+            .matches('\n')
+            .count()
+            + 1;
+        assert_eq!(
+            located(&with),
+            [(Some(line), Some(format!("end.{key}")))],
+            "{key}"
+        );
+    }
+}
+
+/// A wave force on a platform that does not answer it (held, or moved as
+/// prescribed) is an error: it ran as if absent, while run.json recorded it.
+#[test]
+fn a_wave_force_on_a_platform_that_cannot_answer_it_is_refused() {
+    let heaving = preset("mooring-seabed");
+    assert_eq!(fields(&heaving), Vec::<String>::new());
+    let mut held = heaving.clone();
+    held.platform.motion = PlatformMotion::Fixed;
+    assert_eq!(fields(&held), ["platform.forcing"]);
+    assert!(messages(&held, "platform.forcing")[0].contains("`motion = \"heave\"` only"));
+    held.platform.forcing = ForcingSpec::None {};
+    assert_eq!(fields(&held), Vec::<String>::new());
+    let mut moved = preset("mooring-seabed-3d");
+    assert_eq!(fields(&moved), Vec::<String>::new());
+    moved.platform.forcing = heaving.platform.forcing;
+    assert_eq!(fields(&moved), ["platform.forcing"]);
 }

@@ -40,7 +40,7 @@ impl Base {
             message: e.to_string(),
         })?;
         let mut base = Base::from_toml(&text, arg)?;
-        base.source_dir = Some(path.parent().unwrap_or(Path::new("")).to_path_buf());
+        base.source_dir = Some(Scenario::source_dir_of(path));
         Ok(base)
     }
 

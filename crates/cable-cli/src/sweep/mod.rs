@@ -92,7 +92,9 @@ pub fn command() -> Command {
              VALUES is a comma list of TOML values (0.5, 3, true, \"text\", an array \
              [0.0, 0.05] or inline table, whose own commas do not split; a bare word \
              is a string), integer ranges a..b with both ends included (1..200 is 200 \
-             values; a..=b is the same) and number ranges a..b:step (0.5..1.5:0.25).\n\n\
+             values; a..=b is the same) and number ranges a..b:step (0.5..1.5:0.25). \
+             A sweep has at most 1000000 cases, and a key may not be set beside the \
+             table that holds it (end.mass with end).\n\n\
              --shard I/N runs only the cases k with k mod N = I and writes \
              DIR/summary-I-of-N.csv instead: with a Slurm job array, --array=0-(N-1) and \
              --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT. The shards' rows \
@@ -178,6 +180,22 @@ fn plan_all(base: &Base, axes: &[Axis]) -> Result<Cases, RunError> {
             return Err(RunError::Usage(format!(
                 "--set {}: the key is set twice",
                 axis.key
+            )));
+        }
+        // `end.mass` beside `end = {…}`: one would overwrite the other, and
+        // the rows would be labelled with a value that did not run.
+        let within = |inner: &str, outer: &str| {
+            inner
+                .strip_prefix(outer)
+                .is_some_and(|rest| rest.starts_with('.'))
+        };
+        if let Some(other) = axes[..i]
+            .iter()
+            .find(|a| within(&a.key, &axis.key) || within(&axis.key, &a.key))
+        {
+            return Err(RunError::Usage(format!(
+                "--set {}: it overlaps --set {}: set the table's keys one by one, or the table alone",
+                axis.key, other.key
             )));
         }
         base.check_key(&axis.key, &axis.values[0])
@@ -293,7 +311,9 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         None => Path::new("out").join(format!("{}-sweep", base.name())),
     };
     prepare_dir(&out)?;
-    let summary = out.join(if shard == Shard::ALL {
+    // `--shard 0/1`, a job array of one task, names its summary as every
+    // other shard does, for the merge that follows.
+    let summary = out.join(if m.get_one::<String>("shard").is_none() {
         "summary.csv".to_owned()
     } else {
         format!("summary-{}-of-{}.csv", shard.index, shard.count)

@@ -317,3 +317,65 @@ fn a_planar_prescribed_heave_measures_the_static_anchor_from_its_start() {
         .unwrap_or_else(|| panic!("{said}"));
     assert!(anchor < 5e3, "the bed pushes on a buried anchor: {said}");
 }
+
+/// 330 m of line for an anchor 256 m off, down a frictionless static bed
+/// sloping 0.3 toward the anchor: the slack has nowhere to lie and the
+/// static shape has no equilibrium. `cable check` says so as `cable run`
+/// does (it said `ok`, and the run then refused it), and both name the
+/// line of `shape = "static"`.
+#[test]
+fn a_static_start_without_equilibrium_is_refused_by_check_as_by_run_with_its_line() {
+    let toml = preset("mooring-seabed-3d");
+    let toml = set(&toml, "length = ", "length = 330.0");
+    let toml = set(&toml, "motion = ", "motion = \"fixed\"");
+    let toml = set(&toml, "sway = ", "");
+    let toml = set(&toml, "heave = ", "");
+    let toml = set_bed(&toml, "slope", "slope = [-0.3, 0.0]");
+    let toml = static_start(&toml, "[200.0, -160.0]");
+    let line = toml[..toml.find("shape = \"static\"").unwrap()]
+        .matches('\n')
+        .count()
+        + 1;
+    let said = rejected("no-equilibrium", &toml, "initial.shape");
+    assert!(
+        said.contains(&format!(
+            "s.toml:{line}: `initial.shape`: no static initial shape"
+        )),
+        "{said}"
+    );
+    let dir = crate::common::TempDir::new("no-equilibrium-run");
+    let file = dir.join("s.toml");
+    std::fs::write(&file, &toml).unwrap();
+    let out = dir.join("out");
+    let run = cable(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    expect_code(&run, 2, "cable run");
+    assert!(
+        text(&run.stderr).contains(&format!("s.toml:{line}: `initial.shape`")),
+        "{}",
+        text(&run.stderr)
+    );
+    assert!(!out.exists());
+}
+
+/// A free end's static summary under a prescribed motion says from where
+/// the geometry is measured without an anchor it has not.
+#[test]
+fn a_free_end_s_static_summary_names_no_anchor() {
+    let toml = set(
+        &preset("tether-crossflow"),
+        "shape = ",
+        "shape = \"static\"",
+    );
+    let toml = set(&toml, "duration = ", "duration = 1.0");
+    let (_dir, _file, _shape, run) = solved("free-static", &toml);
+    let said = text(&run.stdout);
+    assert!(
+        said.contains("from which static.json's geometry is measured") && !said.contains("anchor"),
+        "{said}"
+    );
+}

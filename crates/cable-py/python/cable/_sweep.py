@@ -29,15 +29,20 @@ def sweep(base, settings, executor=None):
     (completed, failed, invalid), ``max_top_tension``, ``min_top_tension``,
     ``max_anchor_tension``, ``max_tip_excursion`` (None where there is none),
     ``frames``, ``t_end``, ``wall_time_s``, ``error``. A bad case is a row,
-    never an exception. ``pandas.DataFrame(rows)`` makes a table of it.
+    never an exception; a bad sweep is a ValueError before anything runs,
+    as ``cable sweep``'s usage errors (a key the base has not, a key set
+    twice or beside its own table, a problem of the base that every case
+    keeps). ``pandas.DataFrame(rows)`` makes a table of it.
     """
     keys = list(settings)
     axes = [list(settings[k]) for k in keys]
     text, source, where = base.to_toml(), base.name, base.source_dir
+    texts = [[_cable._toml_text(v) for v in values] for values in axes]
+    _cable._check_sweep(text, source, list(zip(keys, texts)), where)
     cases = list(itertools.product(*axes))
     tasks = [
-        (text, source, i, [(k, _cable._toml_text(v)) for k, v in zip(keys, values)], where)
-        for i, values in enumerate(cases)
+        (text, source, i, [(k, t) for k, t in zip(keys, case_texts)], where)
+        for i, case_texts in enumerate(itertools.product(*texts))
     ]
     if executor is None:
         results = [run_case(t) for t in tasks]

@@ -353,7 +353,11 @@ impl Scheme for Radau5 {
     const BETA: f64 = 0.0;
     const FAC_MIN: f64 = 0.2;
     const FAC_MAX: f64 = 8.0;
-    const ORDER: f64 = 5.0;
+    // The starting step's order is the error estimate's (`err ∝ h⁴`, the
+    // exponent above), not the method's: after a touchdown, whose transient is
+    // as fast as the contact's damping, order 5 guessed a step ten times too
+    // long, and two rejections followed each landing; order 4, one.
+    const ORDER: f64 = 4.0;
     const STEP_EVALS: u64 = 0;
     const DENSE_EVALS: u64 = 0;
     const LOCATES_SWITCHES: bool = true;
