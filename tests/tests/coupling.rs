@@ -327,6 +327,19 @@ fn bad_calls_are_errors_that_leave_the_cable_as_it_was() {
     assert!(e.to_string().contains("the cable is at t = 0"), "{e}");
     let e = c.set_state(&state[1..]).unwrap_err();
     assert!(matches!(e, CouplingError::StateLength { .. }), "{e}");
+    // A direction that is no unit vector (zero, or scaled) is refused,
+    // naming its link; it failed the next step as a non-finite state.
+    for scale in [0.0, 1.01] {
+        let mut bad = state.clone();
+        for v in &mut bad[4 + 3 * 2..4 + 3 * 2 + 3] {
+            *v *= scale;
+        }
+        let e = c.set_state(&bad).unwrap_err();
+        assert!(
+            matches!(e, CouplingError::StateDirection { link: 2, .. }),
+            "{e}"
+        );
+    }
     assert_eq!(bits(&c.state()), bits(&state));
     // The planar model's hang-off moves only vertically.
     let p2 = CableParams::paper(4, End::Free);

@@ -107,8 +107,8 @@ int32_t cable_dimensions(const CableCoupled *cable, size_t *out, char *err, size
 
  # Safety
  `cable` is null or a live handle; `pos`, `vel`, `acc` are null or `dims`
- readable doubles, `force` null or `dims` writable ones; `err` is null or
- `errlen` writable bytes.
+ readable doubles, `force` null or `dims` writable ones (it may be the
+ same buffer as one of them); `err` is null or `errlen` writable bytes.
  */
 int32_t cable_step(CableCoupled *cable,
                    double t,

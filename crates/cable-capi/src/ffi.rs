@@ -190,8 +190,8 @@ pub unsafe extern "C" fn cable_dimensions(
 ///
 /// # Safety
 /// `cable` is null or a live handle; `pos`, `vel`, `acc` are null or `dims`
-/// readable doubles, `force` null or `dims` writable ones; `err` is null or
-/// `errlen` writable bytes.
+/// readable doubles, `force` null or `dims` writable ones (it may be the
+/// same buffer as one of them); `err` is null or `errlen` writable bytes.
 #[unsafe(no_mangle)]
 #[allow(clippy::too_many_arguments)]
 pub unsafe extern "C" fn cable_step(
@@ -209,13 +209,14 @@ pub unsafe extern "C" fn cable_step(
     guard(err, errlen, || {
         let c = handle_mut(cable)?;
         length("dims", dims, c.coupled.dimensions())?;
+        // Copied before `force` is borrowed, so that it may be one of them.
         let (p, v, a) = (
-            doubles("pos", pos, dims)?,
-            doubles("vel", vel, dims)?,
-            doubles("acc", acc, dims)?,
+            doubles("pos", pos, dims)?.to_vec(),
+            doubles("vel", vel, dims)?.to_vec(),
+            doubles("acc", acc, dims)?.to_vec(),
         );
         let out = doubles_mut("force", force, dims)?;
-        let f = c.coupled.step(t, dt, p, v, a)?;
+        let f = c.coupled.step(t, dt, &p, &v, &a)?;
         out.copy_from_slice(&f);
         Ok(())
     })

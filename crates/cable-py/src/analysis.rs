@@ -160,12 +160,19 @@ fn in_space<'py>(py: Python<'py>, s: &Scenario) -> PyResult<Bound<'py, PyDict>> 
 pub fn modes<'py>(
     py: Python<'py>,
     scenario: &PyScenario,
-    count: usize,
+    count: i64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = &scenario.inner;
-    if count == 0 {
-        return Err(PyValueError::new_err("count must be at least 1"));
-    }
+    // Taken signed, so that −1 is this message, not an OverflowError that
+    // names no argument.
+    let count = match usize::try_from(count) {
+        Ok(c) if c >= 1 => c,
+        _ => {
+            return Err(PyValueError::new_err(format!(
+                "count must be at least 1, not {count}"
+            )));
+        }
+    };
     let (params, heading) = prepare(py, scenario)?;
     let eq = solve(py, s, &params, false)?;
     let three = s.dimensions() == 3;

@@ -3,7 +3,7 @@
 //! in, the cable's force on the vessel out, NumPy arrays both ways.
 
 use cable_runtime::coupling::{Coupled, CouplingError};
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 
 use crate::arrays::{output, read};
@@ -26,6 +26,18 @@ fn error(e: CouplingError) -> PyErr {
 #[derive(Debug)]
 pub struct PyCoupled {
     inner: Coupled,
+}
+
+/// A real number, or a TypeError naming the argument (PyO3's own names none).
+fn number(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
+    obj.extract::<f64>().map_err(|_| {
+        let kind = obj
+            .get_type()
+            .name()
+            .map(|n| n.to_string())
+            .unwrap_or_default();
+        PyTypeError::new_err(format!("{name} must be a real number, not {kind}"))
+    })
 }
 
 fn vector(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<f64>> {
@@ -61,12 +73,13 @@ impl PyCoupled {
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        t: f64,
-        dt: f64,
+        t: &Bound<'py, PyAny>,
+        dt: &Bound<'py, PyAny>,
         pos: &Bound<'py, PyAny>,
         vel: &Bound<'py, PyAny>,
         acc: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
+        let (t, dt) = (number(t, "t")?, number(dt, "dt")?);
         let (pos, vel, acc) = (
             vector(pos, "pos")?,
             vector(vel, "vel")?,

@@ -66,6 +66,14 @@ def test_bad_calls_raise_value_errors(moored):
         c.set_state(np.zeros(3))
     with pytest.raises(ValueError):
         c.step(5.0, 0.1, z, z, z)
+    # A wrong type names its argument (PyO3's message named none).
+    with pytest.raises(TypeError, match="^t must be a real number, not NoneType$"):
+        c.step(None, 0.1, z, z, z)
+    with pytest.raises(TypeError, match="^dt must be a real number, not ndarray$"):
+        c.step(0.0, np.array([0.1]), z, z, z)
+    assert c.step(np.float64(0.0), np.float32(0.1), z, z, z).shape == (2,)
+    with pytest.raises(ValueError, match="count must be at least 1, not -1"):
+        cable.modes(moored, -1)
 
 
 def test_a_loop_clock_k_dt_is_the_cables_time_to_rounding():

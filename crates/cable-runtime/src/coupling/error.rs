@@ -89,6 +89,20 @@ pub enum CouplingError {
         /// The value.
         value: f64,
     },
+    /// A 3D state whose link direction is not a unit vector (the model
+    /// moves each `e_i` on the unit sphere; another length is no cable).
+    #[error(
+        "state: link {link}'s direction e_{link} has length {norm}, not 1 (state[{index}..{}])",
+        index + 3
+    )]
+    StateDirection {
+        /// The link, from 1.
+        link: usize,
+        /// Its first entry in the state.
+        index: usize,
+        /// `|e_i|`.
+        norm: f64,
+    },
     /// The parameters cannot make the model.
     #[error(transparent)]
     Params(#[from] ParamError),

@@ -355,6 +355,21 @@ impl Coupled {
             });
         }
         let n = self.y.len();
+        if let Cable::Spatial(_) = self.cable {
+            // y = [P_0, e_1..e_n, ...]: state[4 + 3 i..] is e_i's. A saved
+            // state holds unit directions to the integrator's tolerance (the
+            // model normalises them as it reads them); 1e-3 off is no
+            // saved state, and a zero one no direction at all.
+            let links = (self.coordinates() - 3) / 3;
+            for link in 1..=links {
+                let index = 4 + 3 * link;
+                let e = &state[index..index + 3];
+                let norm = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt();
+                if (norm - 1.0).abs() > 1e-3 {
+                    return Err(CouplingError::StateDirection { link, index, norm });
+                }
+            }
+        }
         let acc = [state[1], state[2], state[3]];
         let force = [state[4 + n], state[5 + n], state[6 + n]];
         let y = state[4..4 + n].to_vec();
