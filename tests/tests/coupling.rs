@@ -325,6 +325,13 @@ fn bad_calls_are_errors_that_leave_the_cable_as_it_was() {
     );
     let e = c.step(0.5, 0.1, &p, &v, &a).unwrap_err();
     assert!(e.to_string().contains("the cable is at t = 0"), "{e}");
+    // A huge time in exponent form, not 301 digits.
+    let e = c.step(1e300, 0.1, &p, &v, &a).unwrap_err();
+    assert!(e.to_string().contains("ulps of t = 1e300 "), "{e}");
+    let e = c.step(1e6, 0.1, &p, &v, &a).unwrap_err();
+    assert!(e.to_string().contains("a step from t = 1000000,"), "{e}");
+    let e = c.step(0.0, -1e300, &p, &v, &a).unwrap_err();
+    assert!(e.to_string().ends_with("got -1e300"), "{e}");
     let e = c.set_state(&state[1..]).unwrap_err();
     assert!(matches!(e, CouplingError::StateLength { .. }), "{e}");
     // A direction that is no unit vector (zero, or scaled) is refused,

@@ -27,6 +27,16 @@ pub mod simulate;
 pub mod space;
 
 pub use coupling::{Coupled, CouplingError};
+
+/// A number as a message shows it: plain in the usual range, else in
+/// exponent form (`1e300`, not 301 digits; `1e-300`, not 300 zeros).
+pub fn shown(v: f64) -> String {
+    if v == 0.0 || (1e-4..1e15).contains(&v.abs()) || !v.is_finite() {
+        v.to_string()
+    } else {
+        format!("{v:e}")
+    }
+}
 pub use model::{
     CableBuilder, CableModel, CableParams, Coefficients, CompiledCable, Current, DragLaw,
     DynamicCable, End, Energy, FixedCoefficients, Forcing, Hydro, Link, Motion, ParamError,

@@ -20,14 +20,9 @@ pub const MAX_OUTPUT_BYTES: u64 = 2_000_000_000;
 /// round-trip form and its comma).
 pub const BYTES_PER_VALUE: f64 = 22.0;
 
-/// A number as a message shows it: plain in the usual range, else in
-/// exponent form (`1e-300`, not 300 zeros).
+/// A number as a message shows it ([`cable_runtime::shown`]).
 pub(crate) fn num(v: f64) -> String {
-    if v == 0.0 || (1e-4..1e15).contains(&v.abs()) || !v.is_finite() {
-        v.to_string()
-    } else {
-        format!("{v:e}")
-    }
+    cable_runtime::shown(v)
 }
 
 impl Scenario {

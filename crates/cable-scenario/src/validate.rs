@@ -188,8 +188,13 @@ impl Scenario {
                 "name",
                 format!(
                     "`{}` cannot name an output directory: use 1 to {MAX_NAME_LEN} letters, \
-                     digits, `.`, `-` or `_`",
-                    clip(name)
+                     digits, `.`, `-` or `_`{}",
+                    clip(name),
+                    if name == "." || name == ".." {
+                        ", other than `.` and `..`"
+                    } else {
+                        ""
+                    }
                 ),
             );
         }

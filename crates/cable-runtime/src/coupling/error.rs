@@ -7,15 +7,17 @@ use crate::model::params::ParamError;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CouplingError {
     /// `t` is NaN or infinite.
-    #[error("t must be finite, got {0}")]
+    #[error("t must be finite, got {}", crate::shown(*.0))]
     BadTime(f64),
     /// `dt` is not positive and finite, or too small against `t` for the
     /// integrators to resolve ([`super::STEP_ULPS`] ulps of `t`, or of 1 s
     /// before `t` = 1 s: [`super::shortest_step`]).
     #[error(
-        "dt must be positive and finite, and longer than {} ulps of t = {t} (of 1 s while |t| < 1 s): {:e} s, got {dt}",
+        "dt must be positive and finite, and longer than {} ulps of t = {} (of 1 s while |t| < 1 s): {:e} s, got {}",
         super::STEP_ULPS,
-        super::shortest_step(*t)
+        crate::shown(*t),
+        super::shortest_step(*t),
+        crate::shown(*dt)
     )]
     BadStep {
         /// The step given.
@@ -56,7 +58,8 @@ pub enum CouplingError {
     },
     /// A step that starts neither where the cable is nor where the last step started.
     #[error(
-        "a step from t = {t}, but the cable is at t = {now}{}",
+        "a step from t = {}, but the cable is at t = {now}{}",
+        crate::shown(*t),
         match repeatable {
             Some(t0) => format!(" (and the last step, which can be repeated, started at t = {t0})"),
             None => String::new(),
