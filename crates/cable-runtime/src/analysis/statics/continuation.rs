@@ -291,7 +291,17 @@ impl Problem<'_> {
             best = best.min(residual);
             dt /= 2.0;
             if dt < o.min_step {
-                let stage = stalled_at(&path, t, dt, unstable);
+                let mut stage = stalled_at(&path, t, dt, unstable);
+                // A grounded end pushed by its anchor (a current toward it):
+                // the solve's frictionless bed lets rigid links buckle.
+                if let Some(push) = self.end_compression(&z) {
+                    stage += &format!(
+                        "; there the anchor pushes on the line's end with {push:.3} N along its \
+                         last link, a compression that the static solve's bed, which leaves \
+                         friction out, cannot hold (a run from `angles`, whose bed has \
+                         friction, may settle)"
+                    );
+                }
                 return Err(Failure::new(best, count.iterations, &stage));
             }
         }

@@ -249,4 +249,39 @@ mod tests {
         assert!(message.contains(&needed.to_string()), "{message}");
         assert!(message.contains(&DENSE_MEMORY_CAP.to_string()), "{message}");
     }
+
+    /// The anchor's multiplier `λ` is its force on the line's end node in
+    /// `(x, depth)`: the residual of the last link changes by that force's
+    /// virtual work, `λ·∂P_n/∂θ_n`. So on a last link lying along `+x`, a
+    /// `λ` toward the platform pushes it (compression, which the failure
+    /// message reports) and one away from it pulls.
+    #[test]
+    fn the_anchor_pushing_the_line_s_end_is_compression() {
+        use problem::Problem;
+        use types::Stage;
+        let params = CableParams::paper(4, End::Fixed);
+        let problem = Problem::new(&params, 0.0, Some([10.0, 5.0]), false);
+        let q = [0.0, 0.3, 0.6, 1.2, std::f64::consts::FRAC_PI_2];
+        let stage = Stage {
+            springs: 1.0,
+            anchor: Some([10.0, 5.0]),
+            current: 0.0,
+            bed: 1.0,
+        };
+        let last = problem.off() + problem.n() - 1;
+        let r = |lam: [f64; 2]| problem.residual(&problem.pack(&q, lam), stage).0[last];
+        let l = params.links[3].length;
+        let (sn, cs) = q[4].sin_cos();
+        let virtual_work = |[fx, fd]: [f64; 2]| fx * l * cs - fd * l * sn;
+        for lam in [[-10.0, 0.0], [3.0, -2.0]] {
+            let change = r(lam) - r([0.0, 0.0]);
+            assert!((change + virtual_work(lam)).abs() < 1e-9, "{change}");
+        }
+        let push = problem.end_compression(&problem.pack(&q, [-10.0, 0.0]));
+        assert!(push.is_some_and(|p| (p - 10.0).abs() < 1e-12), "{push:?}");
+        assert_eq!(
+            problem.end_compression(&problem.pack(&q, [10.0, 0.0])),
+            None
+        );
+    }
 }

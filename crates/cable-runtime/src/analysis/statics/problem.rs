@@ -177,6 +177,17 @@ impl<'a> Problem<'a> {
         z
     }
 
+    /// How hard the anchor pushes the line's end along its last link, N, if
+    /// it pushes (the link in compression): `λ` is the anchor's force on the
+    /// end node in `(x, depth)`, the link's direction `(sin θ_n, cos θ_n)`.
+    pub(super) fn end_compression(&self, z: &[f64]) -> Option<f64> {
+        self.anchor?;
+        let (q, lam) = self.unpack(z);
+        let (sn, cs) = q[self.n()].sin_cos();
+        let axial = lam[0] * sn + lam[1] * cs;
+        (axial < 0.0).then_some(-axial)
+    }
+
     /// `(q, λ)` from `z`.
     pub(super) fn unpack(&self, z: &[f64]) -> (Vec<f64>, [f64; 2]) {
         let (n, off) = (self.n(), self.off());
