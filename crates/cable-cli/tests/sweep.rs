@@ -591,3 +591,42 @@ fn a_single_shard_names_its_summary_as_a_shard() {
     assert_eq!(summary.lines().count(), 4, "{summary}");
     assert!(!out.join("summary.csv").exists());
 }
+
+/// The whole sweep into the directory of an earlier sharded one leaves no
+/// shard's summary beside its `summary.csv` (a merge of the directory read
+/// them as this sweep's). Shards that follow leave `summary.csv`, which the
+/// README's merge writes there, not cable.
+#[test]
+fn an_earlier_layout_s_summaries_are_removed() {
+    let dir = TempDir::new("stale-summaries");
+    let out = dir.join("out");
+    let sweep = |shard: Option<&str>| {
+        let mut args = vec![
+            "sweep",
+            "paper-free",
+            "--set",
+            "cable.links=4",
+            "--set",
+            "simulation.duration=0.1",
+            "--set",
+            "end.mass=1..3",
+            "--out",
+            arg(&out),
+            "-q",
+        ];
+        if let Some(s) = shard {
+            args.extend(["--shard", s]);
+        }
+        expect_code(&cable(&args), 0, &format!("shard {shard:?}"));
+        let mut listed = names(&out);
+        listed.retain(|n| n.starts_with("summary"));
+        listed
+    };
+    assert_eq!(sweep(Some("0/2")), ["summary-0-of-2.csv"]);
+    assert_eq!(
+        sweep(Some("1/2")),
+        ["summary-0-of-2.csv", "summary-1-of-2.csv"]
+    );
+    assert_eq!(sweep(None), ["summary.csv"]);
+    assert_eq!(sweep(Some("2/3")), ["summary-2-of-3.csv", "summary.csv"]);
+}

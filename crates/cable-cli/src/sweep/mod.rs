@@ -333,6 +333,9 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         p.done();
     }
     remove_stale_cases(&out.join("cases"), all, shard, keep.is_some())?;
+    if m.get_one::<String>("shard").is_none() {
+        remove_shard_summaries(&out)?;
+    }
     let keys: Vec<&str> = axes.iter().map(|a| a.key.as_str()).collect();
     write_summary(&summary, &keys, &rows)?;
     let failed = rows
@@ -462,6 +465,40 @@ fn prepare_dir(out: &Path) -> Result<(), RunError> {
         Err(e) => return Err(io_err(&marker)(e)),
     }
     Ok(())
+}
+
+/// Removes the shards' summaries (`summary-I-of-N.csv`, as cable writes
+/// them) of an earlier sweep into `out`, before the whole sweep writes its
+/// `summary.csv`: beside it they would be read or merged as this sweep's.
+/// A `summary.csv` a sharded sweep finds stays: the README's merge of the
+/// shards writes one there, which cable did not write.
+fn remove_shard_summaries(out: &Path) -> Result<(), RunError> {
+    let io_err = |path: &Path| {
+        let path = path.display().to_string();
+        move |cause| RunError::Output { path, cause }
+    };
+    for entry in fs::read_dir(out).map_err(io_err(out))?.flatten() {
+        let shard = entry.file_name().to_str().is_some_and(is_shard_summary);
+        if shard && entry.file_type().is_ok_and(|t| t.is_file()) {
+            fs::remove_file(entry.path()).map_err(io_err(&entry.path()))?;
+        }
+    }
+    Ok(())
+}
+
+/// Whether `name` is `summary-I-of-N.csv` (`I < N`) as cable writes it.
+fn is_shard_summary(name: &str) -> bool {
+    let Some((i, n)) = name
+        .strip_prefix("summary-")
+        .and_then(|r| r.strip_suffix(".csv"))
+        .and_then(|r| r.split_once("-of-"))
+    else {
+        return false;
+    };
+    match (i.parse::<usize>(), n.parse::<usize>()) {
+        (Ok(index), Ok(count)) => index.to_string() == i && count.to_string() == n && index < count,
+        _ => false,
+    }
 }
 
 /// Removes from `cases` (DIR/cases) the case directories of an earlier sweep
