@@ -137,8 +137,9 @@ pub fn check_command() -> Command {
             "Validates a scenario file (or a preset) without running it: exit code 0 and a \
              one-line summary, or exit code 2 with every problem found, one line each, as \
              FILE:LINE: `FIELD`: MESSAGE. Besides each value's range it checks the \
-             quantities derived from them and the run's size, and solves a static initial \
-             shape as `run` does: {}",
+             quantities derived from them and the run's size, and builds the model and its \
+             start as `run` does (a static initial shape solved, the accelerations at t = 0 \
+             finite): {}",
             limits_help()
         ))
         .arg(scenario_arg())
@@ -220,11 +221,10 @@ pub(crate) fn overrides(m: &ArgMatches) -> Overrides {
 pub fn check(m: &ArgMatches) -> Result<(), Error> {
     let arg = m.get_one::<String>("scenario").expect("required");
     let s = load(arg)?;
-    // A static start is solved as `run` solves it: one with no equilibrium
-    // is bad input here too, not only once a run begins.
-    if s.initial.shape == cable_scenario::Shape::Static {
-        crate::simulation::prepare(&s, arg, false)?;
-    }
+    // The model built and its start solved as `run` does: a static start
+    // with no equilibrium, or accelerations at t = 0 beyond double
+    // precision, are bad input here too, not only once a run begins.
+    crate::simulation::prepare(&s, arg, false)?;
     let line = format!(
         "{arg}: ok: `{}`, {} links, {} end, {} s in frames of {} s\n",
         s.name,

@@ -228,6 +228,7 @@ pub fn prepare<'s>(
         let (m, info) = crate::models::best(&params).map_err(usage)?;
         (Model::Planar(m), info)
     };
+    starts_finite(&model, &initial, source)?;
     let end = scenario.end_kind();
     let sim = &scenario.simulation;
     let columns = Columns {
@@ -250,6 +251,38 @@ pub fn prepare<'s>(
         initial,
         columns,
     })
+}
+
+/// Bad input, not a blow-up: values each in range but together beyond
+/// double precision (an end of 1e308 kg) make the accelerations at t = 0
+/// non-finite, before any step could go wrong.
+fn starts_finite(model: &Model, (q, qd): &(Vec<f64>, Vec<f64>), source: &str) -> Result<(), Error> {
+    let mut qdd = vec![0.0; q.len()];
+    match model {
+        Model::Planar(m) => m.accelerations(0.0, q, qd, &mut qdd),
+        Model::Spatial(m) => m.accelerations(0.0, q, qd, &mut qdd),
+    }
+    let state = q.iter().chain(qd.iter()).position(|v| !v.is_finite());
+    let rates = qdd.iter().position(|v| !v.is_finite());
+    if state.is_none() && rates.is_none() {
+        return Ok(());
+    }
+    let what = match state {
+        Some(k) => format!("the initial state (component {k} of q, q̇)"),
+        None => format!(
+            "the accelerations at t = 0 (component {} of q̈)",
+            rates.unwrap_or_default()
+        ),
+    };
+    Err(ScenarioError::single(
+        source,
+        None,
+        format!(
+            "{what} are not finite: some values of the scenario, each in range, are together \
+             beyond double precision (a mass, stiffness, density or speed far from a cable's)"
+        ),
+    )
+    .into())
 }
 
 /// What a run may be told while it runs. Both are called at every frame, on

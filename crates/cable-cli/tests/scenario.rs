@@ -614,3 +614,33 @@ fn every_problem_of_the_3d_keys_is_listed_with_its_line() {
 
 #[path = "scenario/seabed.rs"]
 mod seabed;
+
+/// Values each in range but together beyond double precision (gravity of
+/// 1e308 m/s²): `cable check` refuses them as `run` does, as bad input
+/// (exit 2, nothing written), where the run blew up at t = 0 with exit 3.
+#[test]
+fn accelerations_beyond_double_precision_at_the_start_are_bad_input() {
+    let toml = set(&preset("paper-free"), "gravity = ", "gravity = 1e308");
+    let said = rejected_anywhere("huge-gravity", &toml);
+    assert!(said.contains("are not finite"), "{said}");
+    let dir = TempDir::new("huge-gravity-run");
+    let file = dir.join("s.toml");
+    fs::write(&file, &toml).unwrap();
+    let out = dir.join("out");
+    let run = cable(&["run", arg(&file), "--out", arg(&out)]);
+    expect_code(&run, 2, "cable run");
+    assert!(
+        text(&run.stderr).contains("are not finite"),
+        "{}",
+        text(&run.stderr)
+    );
+    assert!(!out.exists() && !dir.join("out.failed").exists());
+}
+
+/// `cable check` exits 2 on `toml`; returns stderr.
+fn rejected_anywhere(tag: &str, toml: &str) -> String {
+    let (_dir, out) = check(tag, toml);
+    expect_code(&out, 2, &format!("cable check on {tag}"));
+    assert!(out.stdout.is_empty(), "{tag}");
+    text(&out.stderr)
+}
