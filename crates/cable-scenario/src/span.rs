@@ -36,7 +36,13 @@ pub fn clip_message(message: &str) -> String {
         let Some(close) = rest.find(quote) else {
             break;
         };
-        out.push_str(&clip(&rest[..close]));
+        // serde writes a float in full (1e308 as 309 digits): a number is
+        // shown as the checks show theirs.
+        let quoted = &rest[..close];
+        match quoted.parse::<f64>() {
+            Ok(v) if quote == '`' && quoted.len() > 24 => out.push_str(&crate::limits::num(v)),
+            _ => out.push_str(&clip(quoted)),
+        }
         out.push(quote);
         rest = &rest[close + 1..];
     }
@@ -266,6 +272,21 @@ mod tests {
             m.chars().count() < 120 && m.ends_with("expected f64"),
             "{m}"
         );
+    }
+
+    #[test]
+    fn a_float_serde_writes_in_full_is_shown_in_exponent_form() {
+        let long = format!("1{}.0", "0".repeat(308));
+        let m = clip_message(&format!(
+            "invalid type: floating point `{long}`, expected u8"
+        ));
+        assert_eq!(m, "invalid type: floating point `1e308`, expected u8");
+        let tiny = format!("0.{}1", "0".repeat(299));
+        let m = clip_message(&format!(
+            "invalid type: floating point `{tiny}`, expected u8"
+        ));
+        assert_eq!(m, "invalid type: floating point `1e-300`, expected u8");
+        assert_eq!(clip_message("`1.5` and `x`"), "`1.5` and `x`");
     }
 
     #[test]
