@@ -565,28 +565,35 @@ fn a_key_beside_its_own_table_is_a_usage_error() {
     assert!(!out.exists(), "nothing written");
 }
 
+/// `cable sweep` of paper-free (4 links, 0.1 s) over three end masses into
+/// `out`, as the shard given if one is.
+fn three_masses(out: &Path, shard: Option<&str>) -> std::process::Output {
+    let mut args = vec![
+        "sweep",
+        "paper-free",
+        "--set",
+        "cable.links=4",
+        "--set",
+        "simulation.duration=0.1",
+        "--set",
+        "end.mass=1..3",
+        "--out",
+        arg(out),
+        "-q",
+    ];
+    if let Some(s) = shard {
+        args.extend(["--shard", s]);
+    }
+    cable(&args)
+}
+
 /// `--shard 0/1`, a job array of one task, writes `summary-0-of-1.csv` as
 /// `--help` says, so the README's merge of `summary-*-of-N.csv` finds it.
 #[test]
 fn a_single_shard_names_its_summary_as_a_shard() {
     let dir = TempDir::new("one-shard");
     let out = dir.join("out");
-    let run = cable(&[
-        "sweep",
-        "paper-free",
-        "--set",
-        "cable.links=10",
-        "--set",
-        "simulation.duration=0.1",
-        "--set",
-        "end.mass=1..3",
-        "--shard",
-        "0/1",
-        "--out",
-        arg(&out),
-        "-q",
-    ]);
-    expect_code(&run, 0, "one shard of one");
+    expect_code(&three_masses(&out, Some("0/1")), 0, "one shard of one");
     let summary = fs::read_to_string(out.join("summary-0-of-1.csv")).unwrap();
     assert_eq!(summary.lines().count(), 4, "{summary}");
     assert!(!out.join("summary.csv").exists());
@@ -601,23 +608,7 @@ fn an_earlier_layout_s_summaries_are_removed() {
     let dir = TempDir::new("stale-summaries");
     let out = dir.join("out");
     let sweep = |shard: Option<&str>| {
-        let mut args = vec![
-            "sweep",
-            "paper-free",
-            "--set",
-            "cable.links=4",
-            "--set",
-            "simulation.duration=0.1",
-            "--set",
-            "end.mass=1..3",
-            "--out",
-            arg(&out),
-            "-q",
-        ];
-        if let Some(s) = shard {
-            args.extend(["--shard", s]);
-        }
-        expect_code(&cable(&args), 0, &format!("shard {shard:?}"));
+        expect_code(&three_masses(&out, shard), 0, &format!("shard {shard:?}"));
         let mut listed = names(&out);
         listed.retain(|n| n.starts_with("summary"));
         listed

@@ -71,6 +71,14 @@ pub fn show(shape: &[usize]) -> String {
     }
 }
 
+/// The name of `obj`'s Python type (`NoneType`, `ndarray`), for messages.
+pub fn type_name(obj: &Bound<'_, PyAny>) -> String {
+    obj.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_default()
+}
+
 /// `values` as an array of `shape`, owned by NumPy (no copy).
 pub fn output<'py>(
     py: Python<'py>,

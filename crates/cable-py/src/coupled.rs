@@ -6,7 +6,7 @@ use cable_runtime::coupling::{Coupled, CouplingError};
 use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 
-use crate::arrays::{output, read};
+use crate::arrays::{output, read, type_name};
 use crate::guard::guarded;
 use crate::scenario::{PyScenario, initial};
 
@@ -31,12 +31,10 @@ pub struct PyCoupled {
 /// A real number, or a TypeError naming the argument (PyO3's own names none).
 fn number(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
     obj.extract::<f64>().map_err(|_| {
-        let kind = obj
-            .get_type()
-            .name()
-            .map(|n| n.to_string())
-            .unwrap_or_default();
-        PyTypeError::new_err(format!("{name} must be a real number, not {kind}"))
+        PyTypeError::new_err(format!(
+            "{name} must be a real number, not {}",
+            type_name(obj)
+        ))
     })
 }
 

@@ -366,13 +366,9 @@ pub fn to_toml_value(v: &Bound<'_, PyAny>) -> Result<toml::Value, String> {
             .collect::<Result<Vec<_>, _>>()
             .map(toml::Value::Array);
     }
-    let kind = v
-        .get_type()
-        .name()
-        .map(|n| n.to_string())
-        .unwrap_or_default();
     Err(format!(
-        "a {kind} is not a TOML value (bool, int, float, str, list or dict)"
+        "a {} is not a TOML value (bool, int, float, str, list or dict)",
+        crate::arrays::type_name(v)
     ))
 }
 

@@ -27,6 +27,12 @@ pub mod simulate;
 pub mod space;
 
 pub use coupling::{Coupled, CouplingError};
+pub use model::{
+    CableBuilder, CableModel, CableParams, Coefficients, CompiledCable, Current, DragLaw,
+    DynamicCable, End, Energy, FixedCoefficients, Forcing, Hydro, Link, Motion, ParamError,
+    Platform, Segment, SolveError, Terminal, node_positions,
+};
+pub use physics::{Hydrodynamics, Jonswap, Wave, Waves};
 
 /// A number as a message shows it: plain in the usual range, else in
 /// exponent form (`1e300`, not 301 digits; `1e-300`, not 300 zeros).
@@ -37,12 +43,6 @@ pub fn shown(v: f64) -> String {
         format!("{v:e}")
     }
 }
-pub use model::{
-    CableBuilder, CableModel, CableParams, Coefficients, CompiledCable, Current, DragLaw,
-    DynamicCable, End, Energy, FixedCoefficients, Forcing, Hydro, Link, Motion, ParamError,
-    Platform, Segment, SolveError, Terminal, node_positions,
-};
-pub use physics::{Hydrodynamics, Jonswap, Wave, Waves};
 
 /// Everything the generated code names, and nothing else names from outside:
 /// emitted models reach the runtime only through this module, so the runtime's

@@ -20,10 +20,8 @@ pub const MAX_OUTPUT_BYTES: u64 = 2_000_000_000;
 /// round-trip form and its comma).
 pub const BYTES_PER_VALUE: f64 = 22.0;
 
-/// A number as a message shows it ([`cable_runtime::shown`]).
-pub(crate) fn num(v: f64) -> String {
-    cable_runtime::shown(v)
-}
+/// A number as a message shows it.
+pub(crate) use cable_runtime::shown as num;
 
 impl Scenario {
     /// Frames the run writes: at `t = 0` and every `frame_dt` up to `duration`.

@@ -313,10 +313,11 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     prepare_dir(&out)?;
     // `--shard 0/1`, a job array of one task, names its summary as every
     // other shard does, for the merge that follows.
-    let summary = out.join(if m.get_one::<String>("shard").is_none() {
-        "summary.csv".to_owned()
-    } else {
+    let sharded = m.get_one::<String>("shard").is_some();
+    let summary = out.join(if sharded {
         format!("summary-{}-of-{}.csv", shard.index, shard.count)
+    } else {
+        "summary.csv".to_owned()
     });
     let keep = m.get_flag("keep").then(|| out.join("cases"));
     let quiet = m.get_flag("quiet");
@@ -333,7 +334,7 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         p.done();
     }
     remove_stale_cases(&out.join("cases"), all, shard, keep.is_some())?;
-    if m.get_one::<String>("shard").is_none() {
+    if !sharded {
         remove_shard_summaries(&out)?;
     }
     let keys: Vec<&str> = axes.iter().map(|a| a.key.as_str()).collect();
