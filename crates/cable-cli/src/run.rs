@@ -187,6 +187,13 @@ pub(crate) fn load_with(
     overrides: &Overrides,
 ) -> Result<Scenario, Error> {
     if let Some(text) = preset_toml(arg) {
+        if Path::new(arg).is_file() {
+            // A file that shares a preset's name is not what runs: say so.
+            eprintln!(
+                "note: `{arg}` is a preset; the file of that name here is not read \
+                 (give it as ./{arg} to use it)"
+            );
+        }
         return Ok(Scenario::from_toml_overridden(text, arg, flags, overrides)?);
     }
     let path = Path::new(arg);

@@ -246,7 +246,7 @@ pub fn write(dir: &Path, name: &str, text: impl AsRef<[u8]>) -> Result<(), Error
 /// One line on how the cable is held.
 pub fn describe(params: &CableParams, eq: &Equilibrium) -> String {
     let end = match (params.end, eq.anchor) {
-        (_, Some([x, z])) => format!("{} end held at ({x}, {z}) m", params.end),
+        (_, Some([x, z])) => format!("{} end held at ({x:.6}, {z:.6}) m", params.end),
         (End::Free, None) => format!(
             "free end{}",
             if params.terminal.mass > 0.0 {

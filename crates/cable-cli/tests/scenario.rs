@@ -644,3 +644,31 @@ fn rejected_anywhere(tag: &str, toml: &str) -> String {
     assert!(out.stdout.is_empty(), "{tag}");
     text(&out.stderr)
 }
+
+/// A file that shares a preset's name does not run in its place silently:
+/// the preset runs with a note, and `./NAME` reads the file.
+#[test]
+fn a_file_named_like_a_preset_is_named_in_a_note() {
+    let dir = TempDir::new("preset-named-file");
+    let toml = set(&preset("paper-free"), "duration = ", "duration = -1.0");
+    fs::write(dir.join("paper-free"), &toml).unwrap();
+    let in_dir = |what: &str| {
+        std::process::Command::new(common::BIN)
+            .args(["check", what])
+            .current_dir(&dir.0)
+            .output()
+            .unwrap()
+    };
+    let preset_run = in_dir("paper-free");
+    expect_code(&preset_run, 0, "check of the preset");
+    let note = text(&preset_run.stderr);
+    assert!(
+        note.contains("`paper-free` is a preset") && note.contains("./paper-free"),
+        "{note}"
+    );
+    let file_run = in_dir("./paper-free");
+    expect_code(&file_run, 2, "check of the file");
+    let said = text(&file_run.stderr);
+    assert!(said.contains("duration"), "{said}");
+    assert!(!said.contains("is a preset"), "{said}");
+}
