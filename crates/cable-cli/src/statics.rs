@@ -119,8 +119,10 @@ pub fn command() -> Command {
                  shape.png     the shape from the side (a 3D shape in its vertical plane), \
                  the seabed and the touchdown marked\n\n\
                  ERRORS: exit code 2 when the solve cannot converge (for example an \
-                 anchor farther away than the cable is long), with the residual reached; \
-                 nothing is written then.\n\n\
+                 anchor farther away than the cable is long, or a slack line: one longer \
+                 than the way from the hang-off straight down to a flat bed and along it to \
+                 the anchor, which the message names), with the residual reached; nothing \
+                 is written then.\n\n\
                  The directory is written aside and renamed into place whole, with a \
                  .cable-output manifest; an existing DIR is replaced only if it is empty \
                  or an earlier output of cable holding nothing but the files its manifest \

@@ -652,3 +652,77 @@ fn a_prescribed_start_in_3d_is_named_with_the_anchor_measured_from_it() {
         "redrawn differently"
     );
 }
+
+/// The preset's line with a static start anchored at `x` on the bed, its
+/// platform held (`fixed`) or heaving.
+fn near_slack(dir: &TempDir, x: f64, fixed: bool) -> PathBuf {
+    let mut text = cable_scenario::preset_toml("mooring-seabed")
+        .unwrap()
+        .replace(
+            "shape = \"angles\"",
+            &format!("shape = \"static\"\nanchor = [{x:?}, -100.0]\n"),
+        );
+    let start = text.find("angles = [").unwrap();
+    let end = start + text[start..].find("]\n").unwrap() + 2;
+    text.replace_range(start..end, "");
+    if fixed {
+        text = text
+            .replace("motion = \"heave\"", "motion = \"fixed\"")
+            .replace(
+                "kind = \"jonswap\", hs = 3.0, tp = 9.0, seed = 1",
+                "kind = \"none\"",
+            );
+    }
+    let file = dir.join(&format!("slack-{x}-{fixed}.toml"));
+    fs::write(&file, text).unwrap();
+    file
+}
+
+/// Near slack the line hangs almost straight down to the bed: the static
+/// solve finds it with the platform risen to that load (it used to fail),
+/// and the top tension is then the weight of what hangs, `w (h − y)` (H
+/// near zero; the joint springs bending the line onto the bed and the
+/// lumped nodes shift it by about 1 %). A line longer than the way straight
+/// down and along the bed to the anchor is slack, and its error says so.
+#[test]
+fn a_line_near_slack_is_solved_and_a_slack_one_is_named() {
+    let dir = TempDir::new("slack");
+    let w = 9.81 * (7850.0 - 1025.0) * std::f64::consts::PI * 0.01f64.powi(2);
+    let out = dir.join("out");
+    let run = cable(&[
+        "static",
+        arg(&near_slack(&dir, 138.0, false)),
+        "--out",
+        arg(&out),
+    ]);
+    expect_code(&run, 0, "static near slack");
+    let json: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("static.json")).unwrap()).unwrap();
+    let y = json["platform"]["y"].as_f64().unwrap();
+    let top = json["top_tension"].as_f64().unwrap();
+    assert!(json["stable"].as_bool().unwrap(), "{json}");
+    assert!(json["touchdown"]["node"].is_u64(), "{json}");
+    let hanging = w * (100.0 - y);
+    assert!(
+        (top / hanging - 1.0).abs() < 0.02,
+        "top {top} N, w (h − y) {hanging} N"
+    );
+    for (x, fixed, excess) in [(139.9, true, "0.100"), (137.4, false, "0.188")] {
+        let out = dir.join(&format!("out-{x}"));
+        let run = cable(&[
+            "static",
+            arg(&near_slack(&dir, x, fixed)),
+            "--out",
+            arg(&out),
+        ]);
+        expect_code(&run, 2, "static of a slack line");
+        let said = text(&run.stderr);
+        assert!(
+            said.contains(&format!(
+                "the line is slack: its 240.000 m are {excess} m more"
+            )),
+            "{said}"
+        );
+        assert!(!out.exists(), "{} was written", out.display());
+    }
+}

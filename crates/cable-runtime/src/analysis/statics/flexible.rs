@@ -335,7 +335,12 @@ impl Problem<'_> {
             None
         };
         let mut y = if self.y_free { 0.0 } else { self.y0 };
-        let (mut hh, mut lg) = solve(-y)?;
+        let mut found = solve(-y);
+        if found.is_none() && self.y_free {
+            y = self.slack_height()?; // slack here: first risen to the line hanging straight down
+            found = solve(-y);
+        }
+        let (mut hh, mut lg) = found?;
         if self.y_free {
             // The platform's spring holds what hangs: the line's pull at the
             // top less its whole weight, which `y = 0` carries. Three passes
@@ -383,6 +388,34 @@ impl Problem<'_> {
             return None;
         }
         Some((q, [-tension * u[0], tension * u[1]]))
+    }
+
+    /// The platform's `y` where it holds the line hanging straight down to a
+    /// flat bed, `w` per metre of height (its spring carries what hangs less
+    /// the whole weight, which `y = 0` carries); `y(0)` for a platform held.
+    /// `None` for a free platform without stiffness.
+    pub(super) fn slack_height(&self) -> Option<f64> {
+        let bed = self.p.seabed.as_ref()?;
+        if !self.y_free {
+            return Some(self.y0);
+        }
+        if self.coef.k_m <= 0.0 {
+            return None;
+        }
+        let g = self.p.gravity;
+        let wet: f64 = self.p.links.iter().map(|k| k.wet_mass).sum();
+        let w = g * wet / self.p.length();
+        let whole = g * (wet + self.p.terminal.wet_mass);
+        let mut y = 0.0;
+        for _ in 0..200 {
+            let next = (w * (bed.depth - y) - whole) / self.coef.k_m;
+            let done = (next - y).abs() <= 1e-12 * bed.depth.abs().max(1.0);
+            y = next;
+            if done {
+                break;
+            }
+        }
+        y.is_finite().then_some(y)
     }
 
     /// The hanging cable: each link down, or up where what hangs below it floats.

@@ -195,6 +195,23 @@ pub fn solve_with(
             None => first,
         },
     };
+    let failure = match problem.slack_excess() {
+        Some((excess, way)) => Failure {
+            stage: format!(
+                "{}; the line is slack: its {:.3} m are {:.3} m more than the {:.3} m from the \
+                 hang-off straight down to the bed and along it to the anchor, so no tension \
+                 holds it and its rigid links have no shape but with the excess folded or \
+                 arched on the bed (move the anchor {excess:.3} m farther out, or shorten the \
+                 line)",
+                failure.stage,
+                problem.p.length(),
+                excess,
+                way,
+            ),
+            ..failure
+        },
+        None => failure,
+    };
     Err(failure.into_error(options.tolerance, count.iterations))
 }
 

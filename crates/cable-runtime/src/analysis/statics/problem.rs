@@ -154,6 +154,28 @@ impl<'a> Problem<'a> {
         Ok(())
     }
 
+    /// How much longer the line is than the way from its held hang-off
+    /// straight down to a flat bed and along it to an anchor on the bed, and
+    /// that way, when it is longer. Such a line is slack: no tension holds
+    /// it, and a chain of rigid links has no shape there but with its excess
+    /// folded or arched on the bed. A heaving platform is taken where it
+    /// holds the line hanging straight down ([`Problem::slack_height`]).
+    /// `None` where that does not decide it (a sloped bed, drag in a current).
+    pub(super) fn slack_excess(&self) -> Option<(f64, f64)> {
+        let bed = self.p.seabed.as_ref()?;
+        let [xa, da] = self.anchor?;
+        if bed.slope[0] != 0.0 || self.hydro.is_some() {
+            return None;
+        }
+        let length = self.p.length();
+        if (da - bed.depth).abs() > 1e-3 * length {
+            return None;
+        }
+        let way = (bed.depth - self.slack_height()?) + xa.abs();
+        let excess = length - way;
+        (excess > 1e-9 * length).then_some((excess, way))
+    }
+
     /// The end node `(X_n, D_n)`.
     pub(super) fn end_node(&self, q: &[f64]) -> [f64; 2] {
         let mut p = [0.0, q[0]];
