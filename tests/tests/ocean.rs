@@ -420,12 +420,78 @@ fn a_remembered_sea_value_is_the_computed_one() {
         0.0, 0.155, 0.645, 1.0, 0.155, 7.25, 0.645, 0.0, 1.0, -3.5, 7.25, 0.155,
     ];
     for (i, &t) in times.iter().cycle().take(60).enumerate() {
-        let fresh = Waves::jonswap(&spec).unwrap().value(t);
-        let got = sea.value(t);
-        assert_eq!(got.to_bits(), fresh.to_bits(), "visit {i} at t = {t}");
+        let fresh = Waves::jonswap(&spec).unwrap().motion(t);
+        let got = sea.motion(t);
+        assert_eq!(
+            got.map(f64::to_bits),
+            fresh.map(f64::to_bits),
+            "visit {i} at t = {t}"
+        );
+        assert_eq!(sea.value(t).to_bits(), fresh[0].to_bits());
+        assert_eq!(sea.acceleration(t).to_bits(), fresh[2].to_bits());
     }
     // Remembering is not a different function: nearby times differ.
     assert_ne!(sea.value(1.0), sea.value(1.0 + 1e-9));
+}
+
+/// The sea's value, rate and acceleration, summed in one pass from one sine
+/// and cosine per component, are the sums of libm's sines and cosines to
+/// rounding (each term within 1 ulp, so the sums within `200 ε Σ|a ωᵏ|`),
+/// and the rate and acceleration are the derivatives of what precedes them
+/// (central differences of step `δ` are off by `δ² s⁽ᵏ⁺³⁾/6`, bounded by
+/// `δ² Σ|a| ω_max^(k+3)/6`).
+#[test]
+fn a_sea_s_rate_and_acceleration_are_its_derivatives() {
+    let spec = Jonswap {
+        hs: 3.0,
+        tp: 9.0,
+        gamma: 3.3,
+        seed: 7,
+        components: 200,
+    };
+    let sea = Waves::jonswap(&spec).unwrap();
+    let parts = sea.components();
+    let bound = |k: i32| {
+        parts
+            .iter()
+            .map(|w| (w.amplitude * w.omega.powi(k)).abs())
+            .sum::<f64>()
+    };
+    let w_max = parts.iter().map(|w| w.omega).fold(0.0, f64::max);
+    let delta = 1e-4;
+    for t in [0.0, 0.37, 12.5, 1234.5, -40.0] {
+        let [s, v, a] = sea.motion(t);
+        let libm: [f64; 3] = [0, 1, 2].map(|k| {
+            parts
+                .iter()
+                .map(|w| {
+                    let x = w.omega * t + w.phase;
+                    let f = [x.sin(), x.cos(), -x.sin()][k];
+                    w.amplitude * w.omega.powi(k as i32) * f
+                })
+                .sum()
+        });
+        for (k, (&got, &want)) in [s, v, a].iter().zip(&libm).enumerate() {
+            let tol = 200.0 * f64::EPSILON * bound(k as i32);
+            assert!(
+                (got - want).abs() <= tol,
+                "t {t}, derivative {k}: {got} against {want}"
+            );
+        }
+        let ahead = sea.motion(t + delta);
+        let behind = sea.motion(t - delta);
+        for k in 0..2 {
+            let diff = (ahead[k] - behind[k]) / (2.0 * delta);
+            let truncation = delta * delta * bound(k as i32) * w_max.powi(3) / 6.0;
+            let rounding = 4.0 * f64::EPSILON * bound(k as i32) / delta;
+            let got = [v, a][k];
+            assert!(
+                (diff - got).abs() <= truncation + rounding,
+                "t {t}: derivative {} is {got}, differences give {diff}",
+                k + 1
+            );
+        }
+    }
 }
 
 /// A paper model refuses what it was not generated for, naming it.

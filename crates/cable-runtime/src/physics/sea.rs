@@ -4,6 +4,7 @@
 use std::f64::consts::{PI, TAU};
 use std::sync::Arc;
 
+use crate::kernel::trig::sin_cos_slice;
 use crate::model::ParamError;
 use crate::model::params::positive;
 
@@ -26,7 +27,7 @@ pub struct Waves {
     last: Last,
 }
 
-/// The latest few `(t, s(t))`. A JONSWAP sea is 200 sines, more than a
+/// The latest few `(t, s(t), ṡ(t), s̈(t))`. A JONSWAP sea is 200 sines, more than a
 /// cable's whole right-hand side; an implicit method evaluates it at the same
 /// few times over and over (every Newton iteration visits the step's three
 /// stage times in turn, every column of a difference Jacobian the step's
@@ -41,10 +42,10 @@ struct Last(Box<std::sync::Mutex<Recent>>);
 /// How many recent times [`Last`] remembers.
 const RECENT: usize = 4;
 
-/// A ring of `(t.to_bits(), s(t))`, the oldest overwritten first.
+/// A ring of `(t.to_bits(), [s, ṡ, s̈](t))`, the oldest overwritten first.
 #[derive(Default)]
 struct Recent {
-    entries: [Option<(u64, f64)>; RECENT],
+    entries: [Option<(u64, [f64; 3])>; RECENT],
     next: usize,
 }
 
@@ -104,40 +105,53 @@ impl Waves {
 
     /// `s(t)`.
     pub fn value(&self, t: f64) -> f64 {
+        self.motion(t)[0]
+    }
+
+    /// `ṡ(t)`.
+    pub fn rate(&self, t: f64) -> f64 {
+        self.motion(t)[1]
+    }
+
+    /// `s̈(t)`.
+    pub fn acceleration(&self, t: f64) -> f64 {
+        self.motion(t)[2]
+    }
+
+    /// `(s, ṡ, s̈)` at `t`, from one sine and cosine per component: a
+    /// prescribed heave asks for all three at each evaluation, and an
+    /// explicit method's stages are at times of their own, so three libm
+    /// passes over a JONSWAP sea's 200 sines were a quarter of a 3D run.
+    /// The phases go through [`sin_cos_slice`] in batches (within 1 ulp of
+    /// the correctly rounded values); the sums run in the components' order.
+    pub fn motion(&self, t: f64) -> [f64; 3] {
         let key = t.to_bits();
         if let Ok(last) = self.last.0.try_lock()
             && let Some((_, v)) = last.entries.iter().flatten().find(|(k, _)| *k == key)
         {
             return *v;
         }
-        let v = self
-            .components
-            .iter()
-            .map(|w| w.amplitude * (w.omega * t + w.phase).sin())
-            .sum();
+        const BATCH: usize = 64;
+        let (mut phase, mut s, mut c) = ([0.0; BATCH], [0.0; BATCH], [0.0; BATCH]);
+        let mut sum = [0.0; 3];
+        for batch in self.components.chunks(BATCH) {
+            let m = batch.len();
+            for (p, w) in phase.iter_mut().zip(batch) {
+                *p = w.omega * t + w.phase;
+            }
+            sin_cos_slice(&phase[..m], &mut s[..m], &mut c[..m]);
+            for (k, w) in batch.iter().enumerate() {
+                sum[0] += w.amplitude * s[k];
+                sum[1] += w.amplitude * w.omega * c[k];
+                sum[2] -= w.amplitude * w.omega * w.omega * s[k];
+            }
+        }
         if let Ok(mut last) = self.last.0.try_lock() {
             let i = last.next;
-            last.entries[i] = Some((key, v));
+            last.entries[i] = Some((key, sum));
             last.next = (i + 1) % RECENT;
         }
-        v
-    }
-
-    /// `ṡ(t)`.
-    pub fn rate(&self, t: f64) -> f64 {
-        self.components
-            .iter()
-            .map(|w| w.amplitude * w.omega * (w.omega * t + w.phase).cos())
-            .sum()
-    }
-
-    /// `s̈(t)`.
-    pub fn acceleration(&self, t: f64) -> f64 {
-        -self
-            .components
-            .iter()
-            .map(|w| w.amplitude * w.omega * w.omega * (w.omega * t + w.phase).sin())
-            .sum::<f64>()
+        sum
     }
 
     /// The significant height `4 √m₀` of the signal, `m₀ = Σ a²/2`.
