@@ -189,7 +189,7 @@ mod generated {
 
     fn same_bits<M: SpatialCable>(new: impl Fn(&cable_runtime::CableParams) -> M, n: usize) {
         let mut rng = Rng::new(n as u64);
-        for s in 0..10 {
+        for s in 0..10u64 {
             let end = if s % 2 == 0 { End::Free } else { End::Fixed };
             let mut p = random_ocean_params(n, end, &mut Rng::new(s));
             p.hydro.current.heading = rng.range(-3.0, 3.0);
@@ -205,7 +205,56 @@ mod generated {
             new(&p).accelerations(0.7, &q, &qd, &mut got);
             assert_eq!(got, want, "n = {n}, case {s}");
             assert!(got.iter().all(|v| v.is_finite()));
+            fused(&new(&p), &p, &q, &qd, n, s);
+            // On a bed through the middle node, sloped, with friction.
+            let mut z = q[2];
+            let mut depths = Vec::new();
+            for (link, e) in p.links.iter().zip(q[3..].chunks_exact(3)) {
+                z += link.length * e[2];
+                depths.push(-z);
+            }
+            depths.sort_by(f64::total_cmp);
+            p.seabed = Some(cable_runtime::model::params::Seabed {
+                depth: depths[n / 2],
+                slope: [rng.range(-0.1, 0.1), rng.range(-0.1, 0.1)],
+                friction: 0.6,
+                friction_axial: 0.3,
+                friction_velocity: 0.05,
+                ..Default::default()
+            });
+            let mut want = vec![0.0; 3 * (n + 1)];
+            DynamicCable3::new(&p)
+                .unwrap()
+                .accelerations(0.7, &q, &qd, &mut want);
+            new(&p).accelerations(0.7, &q, &qd, &mut got);
+            assert_eq!(got, want, "n = {n}, case {s}, on a bed");
+            fused(&new(&p), &p, &q, &qd, n, s);
+            fused(&DynamicCable3::new(&p).unwrap(), &p, &q, &qd, n, s);
         }
+    }
+
+    /// The right-hand side's fused call gives the accelerations to the bit
+    /// and the dissipated power of the separate sweep to rounding (the
+    /// contact's share summed along the accelerations' own sweep).
+    fn fused<M: SpatialCable>(
+        model: &M,
+        p: &cable_runtime::CableParams,
+        q: &[f64],
+        qd: &[f64],
+        n: usize,
+        case: u64,
+    ) {
+        let (mut apart, mut fused) = (vec![0.0; 3 * (n + 1)], vec![0.0; 3 * (n + 1)]);
+        model.accelerations(0.7, q, qd, &mut apart);
+        let power = model.dissipated_power(0.7, q, qd);
+        let got = model.accelerations_and_dissipated_power(0.7, q, qd, &mut fused);
+        assert_eq!(fused, apart, "n = {n}, case {case}");
+        let contact = p.seabed.is_some();
+        let scale = power.abs().max(1e-300);
+        assert!(
+            (got - power).abs() <= 1e-12 * scale,
+            "n = {n}, case {case}, bed {contact}: {got} against {power}"
+        );
     }
 
     /// Written out, blocked (blocks of 4 with a remainder; one block of 20

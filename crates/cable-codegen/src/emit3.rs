@@ -94,7 +94,10 @@ fn accelerations(spec: &ModelSpec) -> TokenStream {
     };
     quote! {
         #[doc = #doc]
-        fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) {
+        #[doc = ""]
+        #[doc = " Returns the power the seabed's contact takes out, from the same sweep."]
+        #[allow(unused_assignments)] // the last link's `acc` is not read again
+        fn sweeps(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) -> f64 {
             let q: &[f64; #len] = q[..#len].try_into().expect("q has 3 (n + 1) entries");
             let qd: &[f64; #len] = qd[..#len].try_into().expect("q̇ has 3 (n + 1) entries");
             let qdd: &mut [f64; #len] = (&mut qdd[..#len]).try_into().expect("q̈ has 3 (n + 1) entries");
@@ -104,8 +107,9 @@ fn accelerations(spec: &ModelSpec) -> TokenStream {
                     let mut s = ::cable_runtime::__private::space::Sweeps::split(&self.coef, #links, scratch);
                     let (mut a, mut b) = ::cable_runtime::__private::space::start(&self.coef, q, qd, &mut s);
                     #body
+                    s.applied.contact_power
                 },
-            );
+            )
         }
     }
 }
@@ -140,6 +144,8 @@ pub fn model(spec: &ModelSpec) -> TokenStream {
                 let coef = ::cable_runtime::__private::space::for_compiled(params, #n)?;
                 ::core::result::Result::Ok(Self { params: params.clone(), coef })
             }
+
+            #acc
         }
 
         #[automatically_derived]
@@ -156,10 +162,25 @@ pub fn model(spec: &ModelSpec) -> TokenStream {
                 &self.coef
             }
 
-            #acc
+            fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) {
+                self.sweeps(t, q, qd, qdd);
+            }
 
             fn dissipated_power(&self, t: f64, q: &[f64], qd: &[f64]) -> f64 {
                 ::cable_runtime::__private::space::dissipated_power(&self.coef, &self.params, t, q, qd)
+            }
+
+            fn accelerations_and_dissipated_power(
+                &self,
+                t: f64,
+                q: &[f64],
+                qd: &[f64],
+                qdd: &mut [f64],
+            ) -> f64 {
+                self.sweeps(t, q, qd, qdd)
+                    + ::cable_runtime::__private::space::power_apart_from_contact(
+                        &self.coef, &self.params, t, q, qd,
+                    )
             }
         }
     }

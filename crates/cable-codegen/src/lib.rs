@@ -36,7 +36,8 @@ pub fn gen_command(spec: &ModelSpec) -> String {
     if spec.end == EndKind::Fixed {
         cmd.push_str(" --end fixed");
     }
-    if !spec.dense {
+    // A 3D model takes every term at run time: `--dense` is planar only.
+    if !spec.dense && spec.dimensions != 3 {
         cmd.push_str(" --dense false");
     }
     if spec.ocean {

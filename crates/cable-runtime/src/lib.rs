@@ -62,6 +62,8 @@ pub mod __private {
         pub use crate::space::dynamic::{
             PER_LINK, Sweeps, backward_link, forward_link, platform_acceleration, start,
         };
-        pub use crate::space::{Coefficients3, SpatialCable, dissipated_power, for_compiled};
+        pub use crate::space::{
+            Coefficients3, SpatialCable, dissipated_power, for_compiled, power_apart_from_contact,
+        };
     }
 }

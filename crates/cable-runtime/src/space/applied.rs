@@ -60,6 +60,10 @@ pub struct Applied<'a> {
     /// `|ė_i|²` (first `n`, kept for the recursion), then the couple of
     /// joint `i` on link `i` (next `3n`, by component).
     pub bend: &'a mut [f64],
+    /// The power the seabed's contact takes out at the nodes (its damping
+    /// and friction), from the same contacts as the forces: the
+    /// `dissipated` column's share that would otherwise take a sweep of its own.
+    pub contact_power: f64,
 }
 
 /// The joints' and the paper drag's coefficients, as slices of exactly `n`.
@@ -161,7 +165,9 @@ pub fn sweep(k: &Coefficients3, n: usize, q: &[f64], qd: &[f64], out: &mut Appli
     }
     let mut end: V3 = [0.0, 0.0, -k.end_weight];
     if k.moving_terms {
-        end = moving(k, n, q, qd, (out.e, out.u, out.force, out.couple), end);
+        (end, out.contact_power) = moving(k, n, q, qd, (out.e, out.u, out.force, out.couple), end);
+    } else {
+        out.contact_power = 0.0;
     }
     end
 }
@@ -178,10 +184,11 @@ fn moving(
     qd: &[f64],
     (e_all, u_all, force_all, couple_all): (&[f64], &[f64], &mut [f64], &mut [f64]),
     end: V3,
-) -> V3 {
+) -> (V3, f64) {
     let mut p = at(q, 0);
     let mut v = at(qd, 0);
     let mut end_contact: V3 = [0.0; 3];
+    let mut contact_power = 0.0;
     for j in 0..n {
         let (e, u) = (get(e_all, n, j), get(u_all, n, j));
         let l = k.l[j];
@@ -213,7 +220,9 @@ fn moving(
             } else {
                 e
             };
-            let f = bed.contact(p, v, k.node_area[j], tangent).force;
+            let c = bed.contact(p, v, k.node_area[j], tangent);
+            contact_power += c.dissipated;
+            let f = c.force;
             if j + 1 < n {
                 force = add(force, f);
                 couple = axpy(couple, 0.5 * l, cross(e, f));
@@ -229,5 +238,5 @@ fn moving(
         let w = sub(v, k.current_at(p[2]));
         end = axpy(end, -k.end_drag * norm(w), w);
     }
-    end
+    (end, contact_power)
 }

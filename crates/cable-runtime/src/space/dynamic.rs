@@ -55,12 +55,26 @@ impl SpatialCable for DynamicCable3 {
     fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) {
         let n = self.coef.n;
         crate::kernel::scratch::with(PER_LINK * n, |s| {
-            recursion(&self.coef, &self.params, t, q, qd, qdd, s)
+            recursion(&self.coef, &self.params, t, q, qd, qdd, s);
         });
     }
 
     fn dissipated_power(&self, t: f64, q: &[f64], qd: &[f64]) -> f64 {
         super::dissipated_power(&self.coef, &self.params, t, q, qd)
+    }
+
+    fn accelerations_and_dissipated_power(
+        &self,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &mut [f64],
+    ) -> f64 {
+        let n = self.coef.n;
+        let contact = crate::kernel::scratch::with(PER_LINK * n, |s| {
+            recursion(&self.coef, &self.params, t, q, qd, qdd, s)
+        });
+        contact + super::power_apart_from_contact(&self.coef, &self.params, t, q, qd)
     }
 
     fn coefficients(&self) -> &Coefficients3 {
@@ -134,6 +148,7 @@ impl<'a> Sweeps<'a> {
                 force,
                 couple,
                 bend,
+                contact_power: 0.0,
             },
             basis,
             gain,
@@ -160,7 +175,7 @@ pub(crate) fn recursion(
     qd: &[f64],
     qdd: &mut [f64],
     scratch: &mut [f64],
-) {
+) -> f64 {
     let mut s = Sweeps::split(k, k.n, scratch);
     let (mut a, mut b) = start(k, q, qd, &mut s);
     for j in (0..k.n).rev() {
@@ -171,6 +186,7 @@ pub(crate) fn recursion(
     for j in 0..k.n {
         acc = forward_link(j, acc, &s, qdd);
     }
+    s.applied.contact_power
 }
 
 /// The applied sweep, and the end body's articulated inertia and bias.

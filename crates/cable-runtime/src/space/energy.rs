@@ -145,10 +145,23 @@ fn seabed_sweep(p: &CableParams, q: &[f64], qd: &[f64]) -> (f64, f64) {
     (energy, power)
 }
 
-/// The power the dampers and the drag take out, less what the platform's
-/// forcing puts in: `Σ c_i |ω_i − ω_{i−1}|² + c_m ẏ² + Σ γ_i (l_i²/4) |ω_i|³
-/// − Σ F_drag·v − F_wave ẏ`, the integrand of the `dissipated` column.
+/// The power the dampers, the drag and the seabed's contact take out, less
+/// what the platform's forcing puts in: `Σ c_i |ω_i − ω_{i−1}|² + c_m ẏ² +
+/// Σ γ_i (l_i²/4) |ω_i|³ − Σ F_drag·v − F_wave ẏ` and the contact's
+/// damping and friction, the integrand of the `dissipated` column.
 pub fn dissipated_power(k: &Coefficients3, p: &CableParams, t: f64, q: &[f64], qd: &[f64]) -> f64 {
+    power_apart_from_contact(k, p, t, q, qd) + seabed_sweep(p, q, qd).1
+}
+
+/// [`dissipated_power`] less the seabed's contact, for a model whose
+/// accelerations' sweep gives that share ([`SpatialCable::accelerations_and_dissipated_power`](super::SpatialCable::accelerations_and_dissipated_power)).
+pub fn power_apart_from_contact(
+    k: &Coefficients3,
+    p: &CableParams,
+    t: f64,
+    q: &[f64],
+    qd: &[f64],
+) -> f64 {
     let mut power = 0.0;
     let mut v = at(qd, 0);
     let mut z = q[2];
@@ -183,5 +196,5 @@ pub fn dissipated_power(k: &Coefficients3, p: &CableParams, t: f64, q: &[f64], q
         let w = sub(v, k.current_at(z));
         power += k.end_drag * norm(w) * dot(w, v);
     }
-    power + seabed_sweep(p, q, qd).1
+    power
 }

@@ -26,7 +26,9 @@ pub(crate) mod vec3;
 pub use crate::physics::contact::node_areas as coefficients_node_areas;
 pub use coefficients::Coefficients3;
 pub use dynamic::DynamicCable3;
-pub use energy::{dissipated_power, energy, node_contact, node_positions};
+pub use energy::{
+    dissipated_power, energy, node_contact, node_positions, power_apart_from_contact,
+};
 pub use simulate::{Dissipating3, run, run_counted};
 
 use crate::model::params::{CableParams, ParamError};
@@ -66,6 +68,22 @@ pub trait SpatialCable {
     /// The power the dampers and drag take out less what the forcing puts
     /// in (see [`dissipated_power`]).
     fn dissipated_power(&self, t: f64, q: &[f64], qd: &[f64]) -> f64;
+
+    /// [`SpatialCable::accelerations`] into `qdd`, and
+    /// [`SpatialCable::dissipated_power`]: what a run's right-hand side
+    /// needs at once. A model may take the seabed's share of the power from
+    /// the contacts its accelerations' sweep evaluates, instead of a second
+    /// sweep of the nodes (a sixth of a 3D run on the bed).
+    fn accelerations_and_dissipated_power(
+        &self,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &mut [f64],
+    ) -> f64 {
+        self.accelerations(t, q, qd, qdd);
+        self.dissipated_power(t, q, qd)
+    }
 }
 
 /// What a generated 3D model's `new` calls: validates `params`, checks they

@@ -117,8 +117,9 @@ impl<M: SpatialCable + ?Sized> System for Dissipating3<'_, M> {
                 }
             }
         }
-        self.model.accelerations(t, q, qd, &mut dy[d..2 * d]);
-        dy[2 * d] = self.model.dissipated_power(t, q, qd);
+        dy[2 * d] = self
+            .model
+            .accelerations_and_dissipated_power(t, q, qd, &mut dy[d..2 * d]);
     }
 }
 

@@ -72,6 +72,7 @@ pub fn of_state<M: SpatialCable + ?Sized>(model: &M, t: f64, q: &[f64], qd: &[f6
         force,
         couple,
         bend,
+        contact_power: 0.0,
     };
     let end_force = applied::sweep(k, n, q, qd, &mut sweep);
     // Forward: every centre's acceleration, and the end's.
