@@ -326,6 +326,16 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         ));
     };
     let out = m.get_one::<PathBuf>("out");
+    if let Some(out) = out
+        && states.as_os_str() != "-"
+        && let (Ok(a), Ok(b)) = (fs::canonicalize(out), fs::canonicalize(states))
+        && a == b
+    {
+        return Err(Error::Usage(
+            "--out names the --states file, which the accelerations would replace; \
+             choose another --out",
+        ));
+    }
 
     let dims = m.get_one::<u8>("dimensions").copied().unwrap_or(2);
     let (name, text) = read_states(states)?;

@@ -413,7 +413,11 @@ fn alive(pid: u32) -> bool {
 }
 
 /// Removes `.NAME.partial-PID` and `.NAME.old-PID` beside `target` whose
-/// process no longer runs (an old output is put back if the target is gone).
+/// process no longer runs (an old output is put back if the target is gone):
+/// only directories that show they are cable's, a partial one by the
+/// manifest [`begin`] writes into it first, an old one by being a whole
+/// output (see [`inspect_dir`]). Anything else of such a name, a file
+/// included, is left alone with a note: it may be the user's.
 fn clean_stale(target: &Path) {
     let (Some(name), parent) = (target.file_name(), target.parent()) else {
         return;
@@ -445,6 +449,14 @@ fn clean_stale(target: &Path) {
         {
             continue;
         }
+        if !marked(&path, tag) {
+            eprintln!(
+                "note: left {} alone: it is named like an interrupted cable's (process \
+                 {pid}), but cable did not mark it as its own",
+                path.display()
+            );
+            continue;
+        }
         if tag == "old"
             && fs::symlink_metadata(target).is_err()
             && fs::rename(&path, target).is_ok()
@@ -460,6 +472,40 @@ fn clean_stale(target: &Path) {
             );
         }
     }
+}
+
+/// Whether `path`, debris of kind `tag` by its name, is a directory that
+/// cable marked as its own: a partial one with a manifest in it, an old one
+/// a whole output.
+fn marked(path: &Path, tag: &str) -> bool {
+    let Ok(meta) = fs::symlink_metadata(path) else {
+        return false;
+    };
+    if !meta.is_dir() {
+        return false;
+    }
+    match tag {
+        "partial" => matches!(Manifest::read(path), Ok(Some(_))),
+        _ => matches!(inspect_dir(path), Ok(Existing::Output(_))),
+    }
+}
+
+/// Creates the directory `dir` to write an output of `kind` into, and marks
+/// it as cable's at once (a manifest of no files, not complete), so that a
+/// later run may tell it from the user's if this one is killed.
+fn create_marked(dir: &Path, kind: &str) -> Result<(), Error> {
+    fs::create_dir(dir).map_err(io_error(dir))?;
+    let marked = Manifest {
+        kind: kind.to_owned(),
+        complete: false,
+        files: Vec::new(),
+    }
+    .write(&dir.join(MARKER));
+    if marked.is_err() {
+        // Created here, so cable's to remove.
+        remove_any(dir);
+    }
+    marked
 }
 
 // --- Output directories -----------------------------------------------------
@@ -491,7 +537,7 @@ pub fn begin(target: &Path, kind: &'static str) -> Result<Aside, Error> {
     clean_stale(target);
     let dir = sibling(target, "partial");
     let mut aside = registry();
-    fs::create_dir(&dir).map_err(io_error(&dir))?;
+    create_marked(&dir, kind)?;
     aside.push(dir.clone());
     Ok(Aside {
         dir,
@@ -689,7 +735,7 @@ pub fn begin_into(target: &Path, names: &[&str]) -> Result<Aside, Error> {
     clean_stale(&target);
     let dir = sibling(&target, "partial");
     let mut aside = registry();
-    fs::create_dir(&dir).map_err(io_error(&dir))?;
+    create_marked(&dir, "pictures")?;
     aside.push(dir.clone());
     Ok(Aside {
         dir,
@@ -701,9 +747,12 @@ pub fn begin_into(target: &Path, names: &[&str]) -> Result<Aside, Error> {
 
 // --- Output files -----------------------------------------------------------
 
-/// A file being written aside for a target; removed unless committed.
+/// A file being written aside for a target, in a directory of its own
+/// beside it that cable marks as its own (as [`begin`]'s); removed unless
+/// committed.
 #[derive(Debug)]
 pub struct AsideFile {
+    dir: PathBuf,
     path: PathBuf,
     target: PathBuf,
     file: Option<fs::File>,
@@ -719,15 +768,18 @@ pub fn begin_file(target: &Path) -> Result<AsideFile, Error> {
     }
     inspect_file(target)?;
     clean_stale(target);
-    let path = sibling(target, "partial");
+    let dir = sibling(target, "partial");
     let mut aside = registry();
+    create_marked(&dir, "file")?;
+    aside.push(dir.clone());
+    let path = dir.join(target.file_name().unwrap_or_else(|| "out".as_ref()));
     let file = fs::OpenOptions::new()
         .write(true)
         .create_new(true)
         .open(&path)
         .map_err(io_error(target))?;
-    aside.push(path.clone());
     Ok(AsideFile {
+        dir,
         path,
         target: target.to_owned(),
         file: Some(file),
@@ -748,7 +800,8 @@ impl AsideFile {
         let mut aside = registry();
         inspect_file(&self.target)?;
         fs::rename(&self.path, &self.target).map_err(io_error(&self.target))?;
-        aside.retain(|p| *p != self.path);
+        remove_any(&self.dir);
+        aside.retain(|p| *p != self.dir);
         Ok(())
     }
 }
@@ -756,10 +809,10 @@ impl AsideFile {
 impl Drop for AsideFile {
     fn drop(&mut self) {
         let mut aside = registry();
-        if aside.contains(&self.path) {
+        if aside.contains(&self.dir) {
             self.file = None;
-            let _ = fs::remove_file(&self.path);
-            aside.retain(|p| *p != self.path);
+            remove_any(&self.dir);
+            aside.retain(|p| *p != self.dir);
         }
     }
 }

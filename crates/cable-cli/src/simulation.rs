@@ -214,8 +214,13 @@ pub fn prepare<'s>(
             .source_dir
             .as_ref()
             .and_then(|_| std::fs::read_to_string(source).ok());
+        let field = if e.is_about_the_anchor() {
+            "initial.anchor"
+        } else {
+            "initial.shape"
+        };
         let problem = cable_scenario::Problem {
-            field: "initial.shape".into(),
+            field: field.into(),
             message: format!("no static initial shape: {e}"),
         };
         ScenarioError::from_problems(source, text.as_deref(), vec![problem])

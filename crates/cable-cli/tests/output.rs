@@ -437,6 +437,10 @@ fn a_signal_removes_what_was_being_written_and_exits_128_plus_its_number() {
     }
 }
 
+/// Debris of a dead cable beside an output, a directory carrying cable's
+/// manifest, is removed; a live process's is kept; and anything of such a
+/// name that cable did not mark (a plain file, a folder of the user's, an
+/// "old" folder that is no whole output) is left alone, with a note.
 #[test]
 fn stale_debris_of_a_dead_process_is_removed_and_a_live_ones_kept() {
     let dir = TempDir::new("stale");
@@ -445,6 +449,10 @@ fn stale_debris_of_a_dead_process_is_removed_and_a_live_ones_kept() {
     let dead = child.id();
     child.wait().unwrap();
     let live = std::process::id();
+    // A manifest as cable writes it, from an output of its own.
+    let first = dir.join("first");
+    expect_code(&short_run(&first), 0, "a first run");
+    let manifest = fs::read(first.join(".cable-output")).unwrap();
 
     let out = dir.join("out");
     let dead_partial = dir.join(&format!(".out.partial-{dead}"));
@@ -452,26 +460,73 @@ fn stale_debris_of_a_dead_process_is_removed_and_a_live_ones_kept() {
     for p in [&dead_partial, &live_partial] {
         fs::create_dir(p).unwrap();
         fs::write(p.join("frames.csv"), "t\n").unwrap();
+        fs::write(p.join(".cable-output"), &manifest).unwrap();
     }
-    let qdd = dir.join("qdd.csv");
-    let dead_file = dir.join(&format!(".qdd.csv.partial-{dead}"));
-    let live_file = dir.join(&format!(".qdd.csv.partial-{live}"));
-    fs::write(&dead_file, "ydd").unwrap();
-    fs::write(&live_file, "ydd").unwrap();
+    // The user's, named alike.
+    let users_dir = dir.join(&format!(".out.partial-{}", dead + 1_000_000));
+    fs::create_dir(&users_dir).unwrap();
+    fs::write(users_dir.join("thesis.tex"), "mine").unwrap();
+    let users_file = dir.join(&format!(".out.partial-{}", dead + 1_000_001));
+    fs::write(&users_file, "mine").unwrap();
+    let users_old = dir.join(&format!(".out.old-{}", dead + 1_000_002));
+    fs::create_dir(&users_old).unwrap();
+    fs::write(users_old.join("thesis.tex"), "mine").unwrap();
 
     let run = short_run(&out);
     expect_code(&run, 0, "run beside stale debris");
+    let said = text(&run.stderr);
     assert!(!dead_partial.exists(), "a dead process's debris is removed");
     assert!(
         live_partial.join("frames.csv").exists(),
         "a live one's is kept"
     );
-    assert!(text(&run.stderr).contains("left by an interrupted cable"));
+    assert!(said.contains("left by an interrupted cable"), "{said}");
+    assert_eq!(fs::read(users_dir.join("thesis.tex")).unwrap(), b"mine");
+    assert_eq!(fs::read(&users_file).unwrap(), b"mine");
+    assert_eq!(fs::read(users_old.join("thesis.tex")).unwrap(), b"mine");
+    assert!(
+        !out.join("thesis.tex").exists(),
+        "the user's folder was put in place"
+    );
+    assert!(said.contains("did not mark it as its own"), "{said}");
 
+    // A single file's debris is a marked directory too.
+    let qdd = dir.join("qdd.csv");
+    let dead_file = dir.join(&format!(".qdd.csv.partial-{dead}"));
+    let live_file = dir.join(&format!(".qdd.csv.partial-{live}"));
+    for p in [&dead_file, &live_file] {
+        fs::create_dir(p).unwrap();
+        fs::write(p.join("qdd.csv"), "ydd").unwrap();
+        fs::write(p.join(".cable-output"), &manifest).unwrap();
+    }
     let states = states(&dir);
     expect_code(&accel_to(&states, &qdd), 0, "accel beside stale debris");
     assert!(!dead_file.exists());
     assert!(live_file.exists());
+    assert!(qdd.is_file());
+    let debris: Vec<String> = fs::read_dir(&dir.0)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with(".qdd.csv."))
+        .collect();
+    assert_eq!(
+        debris,
+        [format!(".qdd.csv.partial-{live}")],
+        "accel left its own"
+    );
+}
+
+/// `cable accel --out` naming its own `--states` file is refused: the
+/// states would be lost.
+#[test]
+fn accel_refuses_to_write_over_its_states() {
+    let dir = TempDir::new("accel-self");
+    let states = states(&dir);
+    let before = fs::read(&states).unwrap();
+    let run = accel_to(&states, &states);
+    expect_code(&run, 2, "accel over its states");
+    assert!(text(&run.stderr).contains("--out names the --states file"));
+    assert_eq!(fs::read(&states).unwrap(), before);
 }
 
 /// A scenario that blows up at t = 3 s: RK4 with a step far too large.

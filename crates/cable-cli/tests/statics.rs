@@ -725,4 +725,21 @@ fn a_line_near_slack_is_solved_and_a_slack_one_is_named() {
         );
         assert!(!out.exists(), "{} was written", out.display());
     }
+    // An anchor out of reach is the anchor's fault: `check` names its line.
+    let far = near_slack(&dir, 300.0, true);
+    let run = cable(&["check", arg(&far)]);
+    expect_code(&run, 2, "check of an anchor out of reach");
+    let said = text(&run.stderr);
+    let line = fs::read_to_string(&far)
+        .unwrap()
+        .lines()
+        .position(|l| l.starts_with("anchor = "))
+        .unwrap()
+        + 1;
+    assert!(
+        said.contains(&format!(
+            ":{line}: `initial.anchor`: no static initial shape"
+        )),
+        "{said}"
+    );
 }

@@ -312,7 +312,11 @@ pub fn initial(py: Python<'_>, s: &PyScenario) -> PyResult<(Vec<f64>, Vec<f64>)>
         single_error(
             py,
             &s.origin,
-            Some("initial.shape"),
+            Some(if e.is_about_the_anchor() {
+                "initial.anchor"
+            } else {
+                "initial.shape"
+            }),
             format!("no static initial shape: {e}"),
         )
     })

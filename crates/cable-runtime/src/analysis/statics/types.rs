@@ -108,6 +108,21 @@ pub enum StaticsError {
     },
 }
 
+impl StaticsError {
+    /// Whether the anchor itself is the problem (out of reach, too near, not
+    /// finite, missing), not the solve: a scenario's error then names
+    /// `initial.anchor` rather than `initial.shape`.
+    pub fn is_about_the_anchor(&self) -> bool {
+        matches!(
+            self,
+            StaticsError::Unreachable { .. }
+                | StaticsError::TooNear { .. }
+                | StaticsError::BadAnchor(..)
+                | StaticsError::NoAnchor
+        )
+    }
+}
+
 /// A static equilibrium.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Equilibrium {
