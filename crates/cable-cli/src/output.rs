@@ -9,14 +9,17 @@
 //! else is refused (exit 2) before anything is written.
 //!
 //! An output is written into a hidden sibling of its target,
-//! `.NAME.partial-PID`, and renamed into place when it is whole; an old output
-//! is moved to `.NAME.old-PID` for that moment and then removed. Every path
+//! `.NAME.partial-PID`, a directory marked with a manifest as soon as it
+//! exists (a single file is written inside one), and renamed into place when
+//! it is whole; an old output is moved to `.NAME.old-PID` for that moment
+//! and then removed. Every path
 //! written aside is kept in a process-wide registry: SIGINT, SIGTERM and
 //! SIGHUP remove them all, print one line and exit with 128 + the signal.
 //! Publishing takes the registry's lock too, so a signal never lands halfway
 //! through a rename. Debris of a process that no longer runs (killed with
 //! SIGKILL, a crash, a power cut) is removed by the next command that writes
-//! the same target; that of a live process is left alone.
+//! the same target, if it is marked as cable's; that of a live process, and
+//! anything of such a name that cable did not mark, is left alone.
 
 use std::fs;
 use std::io::{self, Write};
