@@ -96,21 +96,23 @@ impl RunData {
     /// `frames.csv` before that of `series.csv`, and `run.json`'s
     /// [`DIMENSIONS`] checked against the header of `frames.csv` between them.
     fn assemble(
-        (name, end, status, frame_dt_recorded, dimensions, seabed): RunJson,
+        json: RunJson,
         frames: (&str, Result<Table, PlotError>),
         series: Option<std::thread::Result<Result<Series, PlotError>>>,
     ) -> Result<RunData, PlotError> {
         let (t, nodes, positions) = frames.1?;
+        let dimensions = json.dimensions;
+        let (links, count) = (json.links, json.frames);
         let run = RunData {
-            name,
-            end,
-            status,
-            frame_dt_recorded,
+            name: json.name,
+            end: json.end,
+            status: json.status,
+            frame_dt_recorded: json.frame_dt,
             t,
             nodes,
             positions,
             series: Series::default(),
-            seabed,
+            seabed: json.seabed,
         };
         let found = run.dimensions();
         if dimensions.unwrap_or(2) != found {
@@ -128,10 +130,73 @@ impl RunData {
                 format!("line 1: the header is {header}, but {RUN_JSON} has {said}"),
             ));
         }
-        Ok(RunData {
-            series: series_result(series)?,
-            ..run
-        })
+        run.agrees(frames.0, links, count)?;
+        let series = series_result(series)?;
+        // A run's output records its frames; texts without that are not
+        // held to each other's times.
+        if count.is_some() {
+            run.same_times(frames.0, &series)?;
+        }
+        Ok(RunData { series, ..run })
+    }
+
+    /// `frames.csv` (named `frames` in errors) as `run.json` describes it: a
+    /// node more than its `links` a row, and its `frames` rows.
+    fn agrees(
+        &self,
+        frames: &str,
+        links: Option<usize>,
+        count: Option<usize>,
+    ) -> Result<(), PlotError> {
+        if let Some(l) = links
+            && self.nodes != l + 1
+        {
+            return Err(input_error(
+                frames,
+                format!(
+                    "line 1: {} nodes a row, but {RUN_JSON}'s scenario has {l} links ({} nodes)",
+                    self.nodes,
+                    l + 1
+                ),
+            ));
+        }
+        match count {
+            Some(f) if f != self.t.len() => Err(input_error(
+                frames,
+                format!("{} data rows, but {RUN_JSON} says {f} frames", self.t.len()),
+            )),
+            _ => Ok(()),
+        }
+    }
+
+    /// `series.csv`'s times are `frames.csv`'s, row for row: one is not
+    /// another run's.
+    fn same_times(&self, frames: &str, series: &Series) -> Result<(), PlotError> {
+        let path = std::path::Path::new(frames).with_file_name(SERIES_CSV);
+        let path = path.display().to_string();
+        if series.t.len() != self.t.len() {
+            return Err(input_error(
+                &path,
+                format!(
+                    "{} data rows, but {} has {}",
+                    series.t.len(),
+                    FRAMES_CSV,
+                    self.t.len()
+                ),
+            ));
+        }
+        match series.t.iter().zip(&self.t).position(|(a, b)| a != b) {
+            Some(i) => Err(input_error(
+                &path,
+                format!(
+                    "data row {}: t = {}, but {FRAMES_CSV} has t = {} there",
+                    i + 1,
+                    series.t[i],
+                    self.t[i]
+                ),
+            )),
+            None => Ok(()),
+        }
     }
 
     /// Checks what the pictures rely on, for a run that need not have been
@@ -392,16 +457,20 @@ impl RunData {
 /// 3D run, none (or `2`) for a planar one.
 pub const DIMENSIONS: &str = "dimensions";
 
-/// `name`, `end`, `status`, `frame_dt`, [`DIMENSIONS`] (if given) and the
-/// seabed of `run.json`.
-type RunJson = (
-    String,
-    End,
-    Option<String>,
-    Option<f64>,
-    Option<usize>,
-    Option<Bed>,
-);
+/// What the pictures take from `run.json`.
+struct RunJson {
+    name: String,
+    end: End,
+    status: Option<String>,
+    frame_dt: Option<f64>,
+    /// [`DIMENSIONS`], if given.
+    dimensions: Option<usize>,
+    seabed: Option<Bed>,
+    /// `scenario.cable.links` and `frames`, if given: `frames.csv` must
+    /// agree with them.
+    links: Option<usize>,
+    frames: Option<usize>,
+}
 
 /// The result of parsing `series.csv` on its thread (`None`: not read).
 fn series_result(
@@ -452,7 +521,17 @@ fn parse_run_json(path: &str, text: &str) -> Result<RunJson, PlotError> {
         },
     };
     let seabed = parse_seabed(path, &json)?;
-    Ok((name, end, status, frame_dt, dimensions, seabed))
+    let count = |v: Option<&serde_json::Value>| v.and_then(|v| v.as_u64()).map(|v| v as usize);
+    Ok(RunJson {
+        name,
+        end,
+        status,
+        frame_dt,
+        dimensions,
+        seabed,
+        links: count(json.pointer("/scenario/cable/links")),
+        frames: count(json.get("frames")),
+    })
 }
 
 /// `scenario.seabed` of `run.json`: its `depth` and `slope` (`[0, 0]` if

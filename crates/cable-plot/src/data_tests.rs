@@ -350,3 +350,45 @@ fn a_3d_run_in_memory_is_checked_as_one() {
         "{err}"
     );
 }
+
+/// A run's output records its links and frames in run.json, and its two
+/// CSVs share their times: files cut or edited apart are refused, naming
+/// what disagrees, instead of drawn wrong.
+#[test]
+fn the_files_of_a_run_must_agree() {
+    let run = |links: usize, frames: usize| {
+        format!(
+            r#"{{"name":"demo","frames":{frames},"scenario":{{"cable":{{"links":{links}}},"end":{{"kind":"fixed"}}}}}}"#
+        )
+    };
+    let parse_with = |json: &str, series: &str| {
+        RunData::parse(
+            ("run.json", json),
+            ("frames.csv", FRAMES),
+            ("series.csv", series),
+        )
+    };
+    assert!(parse_with(&run(1, 3), SERIES).is_ok());
+    let err = parse_with(&run(5, 3), SERIES).unwrap_err().to_string();
+    assert!(
+        err.contains("frames.csv: line 1: 2 nodes a row, but run.json's scenario has 5 links"),
+        "{err}"
+    );
+    let err = parse_with(&run(1, 4), SERIES).unwrap_err().to_string();
+    assert!(
+        err.contains("frames.csv: 3 data rows, but run.json says 4 frames"),
+        "{err}"
+    );
+    let shifted = "t,y,tip_x\n0,0,1\n0.25,0.1,0.9\n1,0,0\n";
+    let err = parse_with(&run(1, 3), shifted).unwrap_err().to_string();
+    assert!(
+        err.contains("series.csv: data row 2: t = 0.25, but frames.csv has t = 0.5 there"),
+        "{err}"
+    );
+    let short = "t,y,tip_x\n0,0,1\n0.5,0.1,0.9\n";
+    let err = parse_with(&run(1, 3), short).unwrap_err().to_string();
+    assert!(
+        err.contains("series.csv: 2 data rows, but frames.csv has 3"),
+        "{err}"
+    );
+}

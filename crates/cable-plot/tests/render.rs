@@ -264,6 +264,11 @@ fn a_run_of_one_frame_still_gets_its_pictures() {
         let first_two: Vec<&str> = text.lines().take(2).collect();
         std::fs::write(&path, first_two.join("\n") + "\n").unwrap();
     }
+    // run.json records the frames written: one.
+    let json = dir.path().join("run.json");
+    let text = std::fs::read_to_string(&json).unwrap();
+    let one = with_frames(&text, 1);
+    std::fs::write(&json, one).unwrap();
     let r = cable_plot::render(dir.path(), &PlotOptions::default()).unwrap();
     assert_eq!(r.rows, 1);
     assert_eq!(r.overlay_times, vec![0.0]);
@@ -338,4 +343,14 @@ fn a_render_that_fails_part_way_leaves_the_previous_pictures_and_nothing_aside()
         assert!(read(name) != *bytes, "{name} was not replaced");
     }
     assert_eq!(listing(dir.path()), inputs_and_pictures);
+}
+
+/// `text` (a run.json) with its `"frames":N` set to `count`.
+fn with_frames(text: &str, count: usize) -> String {
+    let start = text
+        .find("\"frames\":")
+        .expect("run.json records its frames")
+        + 9;
+    let end = start + text[start..].find(|c: char| !c.is_ascii_digit()).unwrap();
+    format!("{}{count}{}", &text[..start], &text[end..])
 }
