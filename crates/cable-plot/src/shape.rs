@@ -169,13 +169,31 @@ pub fn load(dir: &Path) -> Result<StaticShape, PlotError> {
                 ));
             }
         };
-        if !node.iter().all(|v| v.is_finite()) {
+        let raw = line.split(',').skip(1);
+        let columns: &[&str] = if three { &["x", "y", "z"] } else { &["x", "z"] };
+        if let Some((column, value)) = columns
+            .iter()
+            .zip(raw)
+            .find(|(_, v)| !v.parse::<f64>().is_ok_and(f64::is_finite))
+        {
             return Err(input_error(
                 &csv_path,
-                format!("line {}: not finite", i + 1),
+                format!("line {}, column `{column}`: `{value}` is not finite", i + 1),
             ));
         }
         nodes.push(node);
+    }
+    if let Some(links) = field("links").and_then(serde_json::Value::as_u64)
+        && nodes.len() as u64 != links + 1
+    {
+        return Err(input_error(
+            &csv_path,
+            format!(
+                "{} nodes, but {STATIC_JSON} has {links} links ({} nodes)",
+                nodes.len(),
+                links + 1
+            ),
+        ));
     }
     // A shape solved in space (`solved_in_space`) has its anchor and
     // touchdown in the world: seen across the plane, as `cable static` drew it.
@@ -440,6 +458,24 @@ mod tests {
         let err = load(&dir).unwrap_err();
         assert_eq!(err.exit_code(), 2);
         assert!(err.to_string().contains("shape.csv: line 3"), "{err}");
+        fs::write(dir.join(SHAPE_CSV), "node,x,y,z\n0,0,0,0\n1,0,NaN,-5\n").unwrap();
+        let err = load(&dir).unwrap_err().to_string();
+        assert!(
+            err.contains("line 3, column `y`: `NaN` is not finite"),
+            "{err}"
+        );
+        // static.json's links and shape.csv's nodes agree.
+        fs::write(
+            dir.join(STATIC_JSON),
+            json.replace("\"dimensions\"", "\"links\":3,\"dimensions\""),
+        )
+        .unwrap();
+        fs::write(dir.join(SHAPE_CSV), "node,x,y,z\n0,0,0,0\n1,0,5,-5\n").unwrap();
+        let err = load(&dir).unwrap_err().to_string();
+        assert!(
+            err.contains("2 nodes, but static.json has 3 links (4 nodes)"),
+            "{err}"
+        );
         fs::write(dir.join(STATIC_JSON), r#"{"end":"fixed","dimensions":3}"#).unwrap();
         fs::write(dir.join(SHAPE_CSV), "node,x,y,z\n0,0,0,0\n").unwrap();
         let err = load(&dir).unwrap_err().to_string();
