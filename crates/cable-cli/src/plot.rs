@@ -238,6 +238,13 @@ fn render_pictures_into(
     let progress = |p| reporter.report(p);
     let rendered = RunData::load(dir).and_then(|run| {
         check(&run)?;
+        if run.status.as_deref() == Some("failed") && !quiet {
+            eprintln!(
+                "note: the run failed: drawn up to t = {} s, the last frame within drawing \
+                 range (see run.json for the cause)",
+                run.t.last().copied().unwrap_or(0.0)
+            );
+        }
         progress(Progress {
             stage: Stage::Read,
             done: 1,

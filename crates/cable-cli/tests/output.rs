@@ -597,6 +597,26 @@ fn a_blow_up_exits_3_and_keeps_its_frames_under_out_failed() {
     expect_code(&run_file(&file, &out, &[]), 3, "again");
     assert_eq!(names(&dir.0), ["blow-up.toml", "out", "out.failed"]);
     assert!(debris(&out).is_empty() && debris(&failed).is_empty());
+
+    // It is drawn up to the frames that no picture can take: series.csv's
+    // last row (t = 2.5 s) already holds the blow-up's energies (1e49 J).
+    let series = fs::read_to_string(failed.join("series.csv")).unwrap();
+    let last = series.lines().last().unwrap();
+    assert!(last.starts_with("2.5,"), "{last}");
+    assert!(
+        last.split(',')
+            .any(|v| v.parse::<f64>().unwrap().abs() > 1e12),
+        "{last}"
+    );
+    let plot = cable(&["plot", arg(&failed)]);
+    expect_code(&plot, 0, "plot of the failed run");
+    let said = text(&plot.stderr);
+    assert!(
+        said.contains("the run failed: drawn up to t = 2 s"),
+        "{said}"
+    );
+    assert!(said.contains("viewer.html (5 frames)"), "{said}");
+    assert!(failed.join("frames.png").is_file());
 }
 
 #[test]

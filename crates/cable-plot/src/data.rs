@@ -58,6 +58,17 @@ impl RunData {
         let read =
             |name: &'static str| fs::read_to_string(dir.join(name)).map_err(read_error(name));
         let run_json = read(RUN_JSON)?;
+        if failed(&run_json) {
+            // A run that blew up: its last frames may hold values no picture
+            // can take (the blow-up itself); it is drawn up to them.
+            let (frames, series) = (read(FRAMES_CSV)?, read(SERIES_CSV)?);
+            let rows = drawable_rows(&frames).min(drawable_rows(&series));
+            return RunData::parse(
+                (&shown(RUN_JSON), &run_json),
+                (&shown(FRAMES_CSV), first_rows(&frames, rows)),
+                (&shown(SERIES_CSV), first_rows(&series, rows)),
+            );
+        }
         let series_text = read(SERIES_CSV);
         let frames_path = shown(FRAMES_CSV);
         let (frames, series) = std::thread::scope(|scope| {
@@ -161,10 +172,13 @@ impl RunData {
             ));
         }
         match count {
-            Some(f) if f != self.t.len() => Err(input_error(
-                frames,
-                format!("{} data rows, but {RUN_JSON} says {f} frames", self.t.len()),
-            )),
+            // A failed run is drawn up to its blow-up (`load`).
+            Some(f) if f != self.t.len() && self.status.as_deref() != Some("failed") => {
+                Err(input_error(
+                    frames,
+                    format!("{} data rows, but {RUN_JSON} says {f} frames", self.t.len()),
+                ))
+            }
             _ => Ok(()),
         }
     }
@@ -456,6 +470,44 @@ impl RunData {
 /// The key of `run.json` that says how many dimensions a run has: `3` for a
 /// 3D run, none (or `2`) for a planar one.
 pub const DIMENSIONS: &str = "dimensions";
+
+/// Whether a `run.json` text says the run failed.
+fn failed(run_json: &str) -> bool {
+    serde_json::from_str::<serde_json::Value>(run_json)
+        .ok()
+        .and_then(|j| j.get("status")?.as_str().map(|s| s == "failed"))
+        .unwrap_or(false)
+}
+
+/// How many data rows of a CSV text come before the first with a field that
+/// is not a number within [`MAX_MAGNITUDE`] (blank lines not counted).
+fn drawable_rows(text: &str) -> usize {
+    text.lines()
+        .skip(1)
+        .map(|l| l.trim_end_matches('\r'))
+        .filter(|l| !l.trim().is_empty())
+        .take_while(|l| {
+            l.split(',')
+                .all(|f| f.trim().parse::<f64>().is_ok_and(within_limit))
+        })
+        .count()
+}
+
+/// The header and the first `rows` data rows of a CSV text.
+fn first_rows(text: &str, rows: usize) -> &str {
+    let mut seen = 0;
+    let mut end = 0;
+    for (i, line) in text.split_inclusive('\n').enumerate() {
+        if i > 0 && !line.trim().is_empty() {
+            if seen == rows {
+                break;
+            }
+            seen += 1;
+        }
+        end += line.len();
+    }
+    &text[..end]
+}
 
 /// What the pictures take from `run.json`.
 struct RunJson {
