@@ -157,9 +157,14 @@ impl Error {
 pub fn run(m: &ArgMatches) -> Result<(), Error> {
     let dir = m.get_one::<PathBuf>("dir").expect("DIR is required");
     if !dir.is_dir() {
+        let message = if std::fs::symlink_metadata(dir).is_err() {
+            "does not exist: give the output directory of a `cable run`, `static` or `modes`"
+        } else {
+            "is not a directory: give the output directory of a `cable run`, `static` or `modes`"
+        };
         return Err(PlotError::Input {
             path: dir.display().to_string(),
-            message: "is not a directory".into(),
+            message: message.into(),
         }
         .into());
     }
@@ -259,15 +264,20 @@ fn render_pictures_into(
         let a = &rendered.animation;
         let t = &rendered.timings;
         eprintln!(
-            "pictures in {}: frames.png ({} configurations every {} s), series.png, \
+            "pictures in {}: frames.png ({} configuration{} every {} s), series.png, \
              animation.gif ({} frames at {} fps, {}× real time), viewer.html ({} frames); \
              {:.2} s",
             shown.display(),
             rendered.overlay_times.len(),
-            rendered.interval,
+            if rendered.overlay_times.len() == 1 {
+                ""
+            } else {
+                "s"
+            },
+            cable_runtime::shown(rendered.interval),
             a.frames,
-            a.fps,
-            (a.speed * 1000.0).round() / 1000.0,
+            cable_runtime::shown(a.fps),
+            cable_runtime::shown((a.speed * 1000.0).round() / 1000.0),
             rendered.rows,
             t.total.as_secs_f64()
         );

@@ -82,7 +82,12 @@ fn plot_rejects_bad_input_with_exit_code_2() {
     let missing = dir.0.join("missing");
     let out = cable(&["plot", arg(&missing)]);
     expect_code(&out, 2, "a missing directory");
-    assert!(text(&out.stderr).contains("is not a directory"));
+    assert!(text(&out.stderr).contains("missing: does not exist"));
+    let file = dir.0.join("a-file");
+    fs::write(&file, "x").unwrap();
+    let out = cable(&["plot", arg(&file)]);
+    expect_code(&out, 2, "a file");
+    assert!(text(&out.stderr).contains("a-file: is not a directory"));
 
     let out = cable(&["plot", arg(&dir.0), "--speed", "0"]);
     expect_code(&out, 2, "--speed 0");
