@@ -399,13 +399,29 @@ fn remove_any(path: &Path) -> bool {
     false
 }
 
-/// `.NAME.TAG-PID` beside `target`.
+/// `.NAME.TAG-PID` beside `target`, `NAME` cut to [`stem`].
 fn sibling(target: &Path, tag: &str) -> PathBuf {
     let name = target
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "out".into());
-    target.with_file_name(format!(".{name}.{tag}-{}", std::process::id()))
+    target.with_file_name(format!(".{}.{tag}-{}", stem(&name), std::process::id()))
+}
+
+/// `name`, cut on a character boundary to 235 bytes: with the dot, the tag
+/// and a process id of up to ten digits, the sibling's name then fits the
+/// 255 bytes a file name may have, so a target whose own name nearly fills
+/// them can still be written aside.
+fn stem(name: &str) -> &str {
+    const MOST: usize = 255 - ".".len() - ".partial-".len() - 10;
+    if name.len() <= MOST {
+        return name;
+    }
+    let mut end = MOST;
+    while !name.is_char_boundary(end) {
+        end -= 1;
+    }
+    &name[..end]
 }
 
 /// Whether process `pid` runs (on a system without `/proc`, always: then
@@ -429,7 +445,7 @@ fn clean_stale(target: &Path) {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
     };
-    let prefix = format!(".{}.", name.to_string_lossy());
+    let prefix = format!(".{}.", stem(&name.to_string_lossy()));
     let Ok(entries) = fs::read_dir(parent) else {
         return;
     };

@@ -722,3 +722,16 @@ fn a_signal_before_anything_is_written_says_so_and_exits_130() {
     );
     assert!(done.stdout.is_empty());
 }
+
+/// A target whose name nearly fills the 255 bytes a file name may have is
+/// written aside all the same (its sibling's name is cut to fit).
+#[test]
+fn an_output_with_a_name_of_250_bytes_is_written() {
+    let dir = TempDir::new("long-name");
+    let out = dir.join(&"n".repeat(250));
+    let run = short_run(&out);
+    expect_code(&run, 0, "a run into a 250-byte name");
+    assert!(out.join("frames.csv").is_file());
+    assert_eq!(names(&dir.0), ["n".repeat(250)], "nothing left beside it");
+    expect_code(&short_run(&out), 0, "and again, over it");
+}
