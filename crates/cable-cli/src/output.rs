@@ -180,6 +180,7 @@ pub enum Existing {
 /// [`Error::Refused`] naming the reason (the foreign file, the missing
 /// manifest) when it may not.
 pub fn inspect_dir(target: &Path) -> Result<Existing, Error> {
+    not_through_a_file(target)?;
     let meta = match fs::symlink_metadata(target) {
         Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(Existing::Absent),
         Err(e) => return Err(io_error(target)(e)),
@@ -259,6 +260,25 @@ pub fn inspect_dir(target: &Path) -> Result<Existing, Error> {
     Ok(Existing::Output(manifest))
 }
 
+/// A path that goes through a file (`--out afile/sub`) is refused as a
+/// mistake in the path (exit 2), not reported as a failure to write.
+fn not_through_a_file(target: &Path) -> Result<(), Error> {
+    let through = target.parent().and_then(|p| {
+        p.ancestors()
+            .find(|a| !a.as_os_str().is_empty() && fs::metadata(a).is_ok_and(|m| !m.is_dir()))
+    });
+    match through {
+        Some(file) => Err(refused(
+            target,
+            format!(
+                "goes through `{}`, which is a file, not a directory",
+                file.display()
+            ),
+        )),
+        None => Ok(()),
+    }
+}
+
 /// `a regular file`, `a directory`, `a character device`, ...
 fn describe(meta: &fs::Metadata) -> &'static str {
     let t = meta.file_type();
@@ -291,6 +311,7 @@ fn describe(meta: &fs::Metadata) -> &'static str {
 
 /// Whether `target` may be replaced by an output file: absent or a regular file.
 pub fn inspect_file(target: &Path) -> Result<(), Error> {
+    not_through_a_file(target)?;
     match fs::symlink_metadata(target) {
         Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(()),
         Err(e) => Err(io_error(target)(e)),

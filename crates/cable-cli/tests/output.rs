@@ -735,3 +735,20 @@ fn an_output_with_a_name_of_250_bytes_is_written() {
     assert_eq!(names(&dir.0), ["n".repeat(250)], "nothing left beside it");
     expect_code(&short_run(&out), 0, "and again, over it");
 }
+
+/// An output path through a file is a mistake in the path: exit 2, the
+/// file named, nothing written, for a directory output and a file output.
+#[test]
+fn an_output_path_through_a_file_is_bad_usage() {
+    let dir = TempDir::new("through-a-file");
+    let file = dir.join("afile");
+    fs::write(&file, "mine").unwrap();
+    let run = short_run(&file.join("sub"));
+    expect_code(&run, 2, "run --out afile/sub");
+    assert!(text(&run.stderr).contains("which is a file, not a directory"));
+    let states = states(&dir);
+    let accel = accel_to(&states, &file.join("q.csv"));
+    expect_code(&accel, 2, "accel --out afile/q.csv");
+    assert_eq!(fs::read(&file).unwrap(), b"mine");
+    assert_eq!(names(&dir.0), ["afile", "states.csv"]);
+}
