@@ -211,6 +211,31 @@ pub fn solve(s: &Scenario, params: &CableParams, current: bool) -> Result<Equili
     )
 }
 
+/// A solve's error about a static start's own anchor (out of reach, too
+/// near) located at `initial.anchor`'s line in the file `arg`, as `cable
+/// check` and `run` report it; any other error as it is.
+fn at_the_anchor(arg: &str, s: &Scenario, e: Error) -> Error {
+    match &e {
+        Error::Statics { cause, .. }
+            if cause.is_about_the_anchor()
+                && s.initial.shape == Shape::Static
+                && s.source_dir.is_some() =>
+        {
+            let text = fs::read_to_string(arg).ok();
+            let problem = cable_scenario::Problem {
+                field: "initial.anchor".into(),
+                message: cause.to_string(),
+            };
+            Error::Input(run::Error::Scenario(ScenarioError::from_problems(
+                arg,
+                text.as_deref(),
+                vec![problem],
+            )))
+        }
+        _ => e,
+    }
+}
+
 /// `--out`, or `out/<name>-<tag>`, checked to be absent, empty or an earlier
 /// output of `cable` (see [`crate::output::inspect_dir`]); nothing is written yet.
 pub fn out_dir(m: &ArgMatches, s: &Scenario, tag: &str) -> Result<PathBuf, Error> {
@@ -394,7 +419,7 @@ fn shape_png(
 
 /// `cable static`.
 pub fn run(m: &ArgMatches) -> Result<(), Error> {
-    let (_, s, params) = load(m)?;
+    let (arg, s, params) = load(m)?;
     if s.static_leaves_plane() {
         return crate::statics3::run(m, &s);
     }
@@ -402,7 +427,7 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
         eprintln!("{note}");
     }
     let out = out_dir(m, &s, "static")?;
-    let mut eq = solve(&s, &params, true)?;
+    let mut eq = solve(&s, &params, true).map_err(|e| at_the_anchor(&arg, &s, e))?;
     let sideways = s.check_out_of_plane(&params, &mut eq);
     let aside = crate::output::begin(&out, "static")?;
     let dir = aside.path();

@@ -730,6 +730,13 @@ fn a_line_near_slack_is_solved_and_a_slack_one_is_named() {
     let run = cable(&["check", arg(&far)]);
     expect_code(&run, 2, "check of an anchor out of reach");
     let said = text(&run.stderr);
+    let solved = cable(&["static", arg(&far), "--out", arg(&dir.join("far"))]);
+    expect_code(&solved, 2, "static of an anchor out of reach");
+    let solved = text(&solved.stderr);
+    assert!(
+        solved.contains("`initial.anchor`: no static equilibrium"),
+        "{solved}"
+    );
     let line = fs::read_to_string(&far)
         .unwrap()
         .lines()
@@ -741,5 +748,9 @@ fn a_line_near_slack_is_solved_and_a_slack_one_is_named() {
             ":{line}: `initial.anchor`: no static initial shape"
         )),
         "{said}"
+    );
+    assert!(
+        solved.contains(&format!(":{line}: `initial.anchor`")),
+        "{solved}"
     );
 }
