@@ -158,9 +158,9 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     let dir = m.get_one::<PathBuf>("dir").expect("DIR is required");
     if !dir.is_dir() {
         let message = if std::fs::symlink_metadata(dir).is_err() {
-            "does not exist: give the output directory of a `cable run`, `static` or `modes`"
+            "does not exist: give the output directory of a `cable run` or `cable static`"
         } else {
-            "is not a directory: give the output directory of a `cable run`, `static` or `modes`"
+            "is not a directory: give the output directory of a `cable run` or `cable static`"
         };
         return Err(PlotError::Input {
             path: dir.display().to_string(),
@@ -170,6 +170,17 @@ pub fn run(m: &ArgMatches) -> Result<(), Error> {
     }
     if is_static_output(dir) {
         return redraw_shape(dir, m.get_flag("quiet"));
+    }
+    if dir.join(cable_scenario::output::MODES_CSV).is_file()
+        && !dir.join(cable_scenario::output::FRAMES_CSV).exists()
+    {
+        return Err(PlotError::Input {
+            path: dir.display().to_string(),
+            message: "is an output of `cable modes`, which has no pictures: plot the output \
+                      of a `cable run` or `cable static`"
+                .into(),
+        }
+        .into());
     }
     let opts = options(m);
     let aside = crate::output::begin_into(dir, &PICTURES)?;

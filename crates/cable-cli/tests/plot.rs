@@ -88,6 +88,24 @@ fn plot_rejects_bad_input_with_exit_code_2() {
     let out = cable(&["plot", arg(&file)]);
     expect_code(&out, 2, "a file");
     assert!(text(&out.stderr).contains("a-file: is not a directory"));
+    let modes = dir.0.join("modes");
+    expect_code(
+        &cable(&["modes", "paper-fixed", "--links", "4", "--out", arg(&modes)]),
+        0,
+        "modes",
+    );
+    let before: Vec<_> = fs::read_dir(&modes)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    let out = cable(&["plot", arg(&modes)]);
+    expect_code(&out, 2, "plot of a modes output");
+    assert!(text(&out.stderr).contains("is an output of `cable modes`"));
+    let after: Vec<_> = fs::read_dir(&modes)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(after, before, "nothing written into it");
 
     let out = cable(&["plot", arg(&dir.0), "--speed", "0"]);
     expect_code(&out, 2, "--speed 0");
