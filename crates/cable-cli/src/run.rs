@@ -52,8 +52,8 @@ pub fn run_command() -> Command {
              refused with exit code 2.\n\n\
              When the simulation blows up (a value goes non-finite, the step size \
              collapses), the cause and time are printed, the frames up to then are kept \
-             under DIR.failed (or in DIR with --keep-partial, unless DIR holds a complete \
-             earlier run), run.json says `failed`, and the exit code is 3.\n\n\
+             under DIR.failed (or in DIR with --keep-partial), never over a complete \
+             earlier run, run.json says `failed`, and the exit code is 3.\n\n\
              EXIT CODES: 0 ok; 1 the output cannot be written; 2 bad input or usage \
              (nothing written); 3 the simulation blew up; 130, 143, 129 interrupted by \
              SIGINT, SIGTERM, SIGHUP (nothing left behind).\n\n\
@@ -396,9 +396,19 @@ fn execute(p: &Prepared<'_>, out: &Path, options: &RunOptions) -> Result<(), Err
             } else {
                 (out.to_owned(), String::new())
             };
-            let kept = match aside.publish_to(&target, false) {
-                Ok(()) => format!("the frames up to then are in {}{note}", target.display()),
-                Err(e) => format!("the frames up to then are not kept: {e}"),
+            // Nor at `OUT.failed`, if an output named so is complete.
+            let complete_at_target = target != out
+                && matches!(output::inspect_dir(&target), Ok(Existing::Output(m)) if m.complete);
+            let kept = if complete_at_target {
+                format!(
+                    "the frames up to then are not kept: {} holds a complete run, which is kept",
+                    target.display()
+                )
+            } else {
+                match aside.publish_to(&target, false) {
+                    Ok(()) => format!("the frames up to then are in {}{note}", target.display()),
+                    Err(e) => format!("the frames up to then are not kept: {e}"),
+                }
             };
             Err(Error::BlowUp { reason, kept })
         }

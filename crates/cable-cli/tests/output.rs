@@ -752,3 +752,24 @@ fn an_output_path_through_a_file_is_bad_usage() {
     assert_eq!(fs::read(&file).unwrap(), b"mine");
     assert_eq!(names(&dir.0), ["afile", "states.csv"]);
 }
+
+/// A blow-up never replaces a complete run that sits at `OUT.failed` (an
+/// output the user named so): its frames are not kept, and it says so.
+#[test]
+fn a_blow_up_keeps_a_complete_run_named_out_failed() {
+    let dir = TempDir::new("failed-complete");
+    let file = blow_up(&dir);
+    let out = dir.join("out");
+    let failed = dir.join("out.failed");
+    expect_code(&short_run(&failed), 0, "a complete run named out.failed");
+    let before = tree(&failed);
+    let run = run_file(&file, &out, &[]);
+    expect_code(&run, 3, "a run that blows up");
+    let said = text(&run.stderr);
+    assert!(
+        said.contains("not kept") && said.contains("holds a complete run"),
+        "{said}"
+    );
+    assert_eq!(tree(&failed), before, "the complete run is untouched");
+    assert_eq!(names(&dir.0), ["blow-up.toml", "out.failed"]);
+}
