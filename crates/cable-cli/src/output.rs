@@ -601,6 +601,8 @@ impl Aside {
     }
 
     /// [`Aside::publish`] to another target beside the first (`OUT.failed`).
+    /// A partial output (`complete` false) never replaces a complete one:
+    /// that is [`Error::Refused`], and the complete one stays.
     pub fn publish_to(mut self, target: &Path, complete: bool) -> Result<(), Error> {
         let mut files = Vec::new();
         for entry in fs::read_dir(&self.dir).map_err(io_error(&self.dir))? {
@@ -623,6 +625,13 @@ impl Aside {
         let mut aside = registry();
         // Checked again: the target may have changed while this was written.
         let existing = inspect_dir(target)?;
+        if !complete && matches!(&existing, Existing::Output(m) if m.complete) {
+            // A partial output never replaces a complete one.
+            return Err(refused(
+                target,
+                "holds a complete run, which is kept: a partial output does not replace it",
+            ));
+        }
         if existing == Existing::Absent {
             fs::rename(&self.dir, target).map_err(io_error(target))?;
         } else {

@@ -396,19 +396,11 @@ fn execute(p: &Prepared<'_>, out: &Path, options: &RunOptions) -> Result<(), Err
             } else {
                 (out.to_owned(), String::new())
             };
-            // Nor at `OUT.failed`, if an output named so is complete.
-            let complete_at_target = target != out
-                && matches!(output::inspect_dir(&target), Ok(Existing::Output(m)) if m.complete);
-            let kept = if complete_at_target {
-                format!(
-                    "the frames up to then are not kept: {} holds a complete run, which is kept",
-                    target.display()
-                )
-            } else {
-                match aside.publish_to(&target, false) {
-                    Ok(()) => format!("the frames up to then are in {}{note}", target.display()),
-                    Err(e) => format!("the frames up to then are not kept: {e}"),
-                }
+            // `publish_to` never puts a partial output over a complete one
+            // (at `OUT.failed` too, if an output named so is complete).
+            let kept = match aside.publish_to(&target, false) {
+                Ok(()) => format!("the frames up to then are in {}{note}", target.display()),
+                Err(e) => format!("the frames up to then are not kept: {e}"),
             };
             Err(Error::BlowUp { reason, kept })
         }

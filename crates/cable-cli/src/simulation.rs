@@ -189,6 +189,27 @@ pub struct Prepared<'s> {
     pub columns: Columns,
 }
 
+/// A static start's failure `cause`, said by `message`, as an error of the
+/// scenario `source`: at the line of the field it is the fault of
+/// ([`cable_scenario::build::static_start_field`]) when `source` is the file
+/// read.
+pub fn static_start_error(
+    scenario: &Scenario,
+    source: &str,
+    cause: &cable_runtime::analysis::statics::StaticsError,
+    message: String,
+) -> ScenarioError {
+    let text = scenario
+        .source_dir
+        .as_ref()
+        .and_then(|_| std::fs::read_to_string(source).ok());
+    let problem = cable_scenario::Problem {
+        field: cable_scenario::build::static_start_field(cause).into(),
+        message,
+    };
+    ScenarioError::from_problems(source, text.as_deref(), vec![problem])
+}
+
 /// Builds the model and solves the initial state of `scenario`: `source`
 /// names it in errors (a file, a preset). Tensions are recorded with
 /// `tensions` or the scenario's `output.tensions`. Errors are bad input.
@@ -209,21 +230,12 @@ pub fn prepare<'s>(
         scenario.initial_state()
     }
     .map_err(|e| {
-        // With the line of `shape = "static"` when `source` is the file read.
-        let text = scenario
-            .source_dir
-            .as_ref()
-            .and_then(|_| std::fs::read_to_string(source).ok());
-        let field = if e.is_about_the_anchor() {
-            "initial.anchor"
-        } else {
-            "initial.shape"
-        };
-        let problem = cable_scenario::Problem {
-            field: field.into(),
-            message: format!("no static initial shape: {e}"),
-        };
-        ScenarioError::from_problems(source, text.as_deref(), vec![problem])
+        static_start_error(
+            scenario,
+            source,
+            &e,
+            format!("no static initial shape: {e}"),
+        )
     })?;
     let usage = |e: cable_runtime::ParamError| Error::Usage(e.to_string());
     let (model, info) = if three {

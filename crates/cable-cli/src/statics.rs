@@ -221,16 +221,8 @@ fn at_the_anchor(arg: &str, s: &Scenario, e: Error) -> Error {
                 && s.initial.shape == Shape::Static
                 && s.source_dir.is_some() =>
         {
-            let text = fs::read_to_string(arg).ok();
-            let problem = cable_scenario::Problem {
-                field: "initial.anchor".into(),
-                message: cause.to_string(),
-            };
-            Error::Input(run::Error::Scenario(ScenarioError::from_problems(
-                arg,
-                text.as_deref(),
-                vec![problem],
-            )))
+            let located = crate::simulation::static_start_error(s, arg, cause, cause.to_string());
+            Error::Input(run::Error::Scenario(located))
         }
         _ => e,
     }

@@ -58,7 +58,9 @@ impl RunData {
         let read =
             |name: &'static str| fs::read_to_string(dir.join(name)).map_err(read_error(name));
         let run_json = read(RUN_JSON)?;
-        if failed(&run_json) {
+        let failed = parse_run_json(&shown(RUN_JSON), &run_json)
+            .is_ok_and(|j| j.status.as_deref() == Some("failed"));
+        if failed {
             // A run that blew up: its last frames may hold values no picture
             // can take (the blow-up itself); it is drawn up to them.
             let (frames, series) = (read(FRAMES_CSV)?, read(SERIES_CSV)?);
@@ -470,14 +472,6 @@ impl RunData {
 /// The key of `run.json` that says how many dimensions a run has: `3` for a
 /// 3D run, none (or `2`) for a planar one.
 pub const DIMENSIONS: &str = "dimensions";
-
-/// Whether a `run.json` text says the run failed.
-fn failed(run_json: &str) -> bool {
-    serde_json::from_str::<serde_json::Value>(run_json)
-        .ok()
-        .and_then(|j| j.get("status")?.as_str().map(|s| s == "failed"))
-        .unwrap_or(false)
-}
 
 /// How many data rows of a CSV text come before the first with a field that
 /// is not a number within [`MAX_MAGNITUDE`] (blank lines not counted).

@@ -152,12 +152,9 @@ pub fn load(dir: &Path) -> Result<StaticShape, PlotError> {
     let mut nodes = Vec::new();
     for (i, line) in read(SHAPE_CSV)?.lines().enumerate().skip(1) {
         let values: Result<Vec<f64>, _> = line.split(',').map(str::parse::<f64>).collect();
-        let node = match (values, three) {
-            (Ok(v), false) if v.len() == 3 => [v[1], v[2]],
-            (Ok(v), true) if v.len() == 4 => {
-                let (x, y) = (v[1] - origin[0], v[2] - origin[1]);
-                [cs * x + sn * y, v[3] - origin[2]]
-            }
+        let columns: &[&str] = if three { &["x", "y", "z"] } else { &["x", "z"] };
+        let v = match values {
+            Ok(v) if v.len() == columns.len() + 1 => v,
             _ => {
                 return Err(input_error(
                     &csv_path,
@@ -169,18 +166,23 @@ pub fn load(dir: &Path) -> Result<StaticShape, PlotError> {
                 ));
             }
         };
-        let raw = line.split(',').skip(1);
-        let columns: &[&str] = if three { &["x", "y", "z"] } else { &["x", "z"] };
-        if let Some((column, value)) = columns
-            .iter()
-            .zip(raw)
-            .find(|(_, v)| !v.parse::<f64>().is_ok_and(f64::is_finite))
-        {
+        if let Some(k) = v[1..].iter().position(|x| !x.is_finite()) {
+            let value = line.split(',').nth(k + 1).unwrap_or_default();
             return Err(input_error(
                 &csv_path,
-                format!("line {}, column `{column}`: `{value}` is not finite", i + 1),
+                format!(
+                    "line {}, column `{}`: `{value}` is not finite",
+                    i + 1,
+                    columns[k]
+                ),
             ));
         }
+        let node = if three {
+            let (x, y) = (v[1] - origin[0], v[2] - origin[1]);
+            [cs * x + sn * y, v[3] - origin[2]]
+        } else {
+            [v[1], v[2]]
+        };
         nodes.push(node);
     }
     if let Some(links) = field("links").and_then(serde_json::Value::as_u64)

@@ -312,11 +312,7 @@ pub fn initial(py: Python<'_>, s: &PyScenario) -> PyResult<(Vec<f64>, Vec<f64>)>
         single_error(
             py,
             &s.origin,
-            Some(if e.is_about_the_anchor() {
-                "initial.anchor"
-            } else {
-                "initial.shape"
-            }),
+            Some(cable_scenario::build::static_start_field(&e)),
             format!("no static initial shape: {e}"),
         )
     })

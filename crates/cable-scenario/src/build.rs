@@ -421,3 +421,14 @@ impl Scenario {
 fn tidy(v: f64, of: f64) -> f64 {
     if v.abs() <= 1e-12 * of.abs() { 0.0 } else { v }
 }
+
+/// The field a static start's failure `e` is the fault of: `initial.anchor`
+/// when the anchor itself is (out of reach, too near, missing), else
+/// `initial.shape` (`shape = "static"`, whose equilibrium was not found).
+pub fn static_start_field(e: &StaticsError) -> &'static str {
+    if e.is_about_the_anchor() {
+        "initial.anchor"
+    } else {
+        "initial.shape"
+    }
+}

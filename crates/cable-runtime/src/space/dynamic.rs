@@ -40,6 +40,14 @@ impl DynamicCable3 {
         }
         Ok(())
     }
+
+    /// `q̈` into `qdd` by the recursion; the power the seabed's contact takes
+    /// out, from the same sweep (as a generated model's `sweeps`).
+    fn sweeps(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) -> f64 {
+        crate::kernel::scratch::with(PER_LINK * self.coef.n, |s| {
+            recursion(&self.coef, &self.params, t, q, qd, qdd, s)
+        })
+    }
 }
 
 /// Values per link in the scratch: e, u, force, couple (3 each) and the
@@ -53,10 +61,7 @@ impl SpatialCable for DynamicCable3 {
     }
 
     fn accelerations(&self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) {
-        let n = self.coef.n;
-        crate::kernel::scratch::with(PER_LINK * n, |s| {
-            recursion(&self.coef, &self.params, t, q, qd, qdd, s);
-        });
+        self.sweeps(t, q, qd, qdd);
     }
 
     fn dissipated_power(&self, t: f64, q: &[f64], qd: &[f64]) -> f64 {
@@ -70,11 +75,8 @@ impl SpatialCable for DynamicCable3 {
         qd: &[f64],
         qdd: &mut [f64],
     ) -> f64 {
-        let n = self.coef.n;
-        let contact = crate::kernel::scratch::with(PER_LINK * n, |s| {
-            recursion(&self.coef, &self.params, t, q, qd, qdd, s)
-        });
-        contact + super::power_apart_from_contact(&self.coef, &self.params, t, q, qd)
+        self.sweeps(t, q, qd, qdd)
+            + super::power_apart_from_contact(&self.coef, &self.params, t, q, qd)
     }
 
     fn coefficients(&self) -> &Coefficients3 {

@@ -253,9 +253,7 @@ impl Problem<'_> {
             return None;
         }
         let length = self.p.length();
-        let g = self.p.gravity;
-        let wet: f64 = links.iter().map(|k| k.wet_mass).sum();
-        let w = g * wet / length;
+        let (w, whole) = self.wet_weights();
         // Along the bed from the anchor toward the hang-off, in (x, z).
         let dir = -xa.signum();
         let slope = bed.slope[0];
@@ -347,7 +345,7 @@ impl Problem<'_> {
             // settle it; the shape is the one solved at the `y` it keeps.
             for _ in 0..3 {
                 let top_pull = hh * m + w * (length - lg);
-                y = (top_pull - g * (wet + self.p.terminal.wet_mass)) / self.coef.k_m;
+                y = (top_pull - whole) / self.coef.k_m;
                 (hh, lg) = solve(-y)?;
             }
         }
@@ -390,10 +388,22 @@ impl Problem<'_> {
         Some((q, [-tension * u[0], tension * u[1]]))
     }
 
+    /// The links' wet weight per metre `w` and the whole wet weight `W`
+    /// (with the end body's), N/m and N.
+    fn wet_weights(&self) -> (f64, f64) {
+        let g = self.p.gravity;
+        let wet: f64 = self.p.links.iter().map(|k| k.wet_mass).sum();
+        (
+            g * wet / self.p.length(),
+            g * (wet + self.p.terminal.wet_mass),
+        )
+    }
+
     /// The platform's `y` where it holds the line hanging straight down to a
-    /// flat bed, `w` per metre of height (its spring carries what hangs less
-    /// the whole weight, which `y = 0` carries); `y(0)` for a platform held.
-    /// `None` for a free platform without stiffness.
+    /// flat bed, `w` per metre of height: its spring carries what hangs less
+    /// the whole weight, which `y = 0` carries, `k_m y = w (h − y) − W`;
+    /// `y(0)` for a platform held. `None` for a free platform without
+    /// stiffness.
     pub(super) fn slack_height(&self) -> Option<f64> {
         let bed = self.p.seabed.as_ref()?;
         if !self.y_free {
@@ -402,19 +412,8 @@ impl Problem<'_> {
         if self.coef.k_m <= 0.0 {
             return None;
         }
-        let g = self.p.gravity;
-        let wet: f64 = self.p.links.iter().map(|k| k.wet_mass).sum();
-        let w = g * wet / self.p.length();
-        let whole = g * (wet + self.p.terminal.wet_mass);
-        let mut y = 0.0;
-        for _ in 0..200 {
-            let next = (w * (bed.depth - y) - whole) / self.coef.k_m;
-            let done = (next - y).abs() <= 1e-12 * bed.depth.abs().max(1.0);
-            y = next;
-            if done {
-                break;
-            }
-        }
+        let (w, whole) = self.wet_weights();
+        let y = (w * bed.depth - whole) / (self.coef.k_m + w);
         y.is_finite().then_some(y)
     }
 
